@@ -1,0 +1,7 @@
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_sources)
+  add_executable(pneumarm_bench ${bench_sources})
+  target_compile_options(pneumarm_bench PRIVATE ${PNEUMARM_WARNINGS})
+  target_link_libraries(pneumarm_bench PRIVATE pneumarm benchmark::benchmark)
+  target_compile_definitions(pneumarm_bench PRIVATE PNEUMARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

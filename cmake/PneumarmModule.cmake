@@ -1,0 +1,42 @@
+# pneumarm_add_module(NAME DEPS ...): a static library pneumarm_<NAME> from
+# src/<NAME>/*.cpp with the public headers of include/pneumarm/<NAME>/.
+set(PNEUMARM_WARNINGS -Wall -Wextra -Wpedantic)
+function(pneumarm_add_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(sources)
+    add_library(pneumarm_${name} STATIC ${sources})
+    set(scope PUBLIC)
+    target_compile_options(pneumarm_${name} PRIVATE ${PNEUMARM_WARNINGS})
+    target_link_libraries(pneumarm_${name} PRIVATE ${ARG_PRIVATE_DEPS})
+  else()
+    # a module still without sources is header-only until its first .cpp lands
+    add_library(pneumarm_${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  add_library(pneumarm::${name} ALIAS pneumarm_${name})
+  target_include_directories(pneumarm_${name} ${scope}
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(pneumarm_${name} ${scope} cxx_std_17)
+  target_link_libraries(pneumarm_${name} ${scope} ${ARG_DEPS})
+  set_target_properties(pneumarm_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS pneumarm_${name} EXPORT pneumarmTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# pneumarm_add_tests(NAME LIBS ...): one GoogleTest program test_<NAME> from
+# tests/<NAME>/*_test.cpp, registered with ctest through gtest_discover_tests.
+function(pneumarm_add_tests name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${name}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_compile_options(test_${name} PRIVATE ${PNEUMARM_WARNINGS})
+  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_${name} PRIVATE
+    PNEUMARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PNEUMARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,42 @@
+// pneumarm: the command-line program. A thin layer: it parses flags, calls the
+// library and prints; bad input ends with one message on stderr and exit code 2.
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "pneumarm/config/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "pneumarm: simulation, reproduction and deployment of the parameterized PVA control "
+      "of the first joint of a 5-DOF pneumatic cylindrical robot"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pneumarm 0.1.0");
+
+  pneumarm::cli::Runner run;
+  pneumarm::cli::RegisterInertia(app, run);
+  pneumarm::cli::RegisterUrdf(app, run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return pneumarm::kInputErrorExitCode;
+  }
+
+  try {
+    return run ? run() : 0;
+  } catch (const pneumarm::InputError& e) {
+    std::cerr << "pneumarm: error: " << e.what() << "\n";
+    return pneumarm::kInputErrorExitCode;
+  } catch (const std::exception& e) {
+    std::cerr << "pneumarm: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
