@@ -1,0 +1,50 @@
+#pragma once
+// Velocity and acceleration of the measured position by backward differences at the
+// control period, as the paper obtains them ("numerical differentiation of the
+// position data"), each optionally low-passed:
+//   v_k = LP((y_k - y_{k-1}) / T),  a_k = LP((v_k - v_{k-1}) / T).
+// Unfiltered, v_k is exact for a quadratic at t_k - T/2 and a_k for a cubic at t_k - T.
+
+#include "pneumarm/control/low_pass_filter.hpp"
+
+namespace pneumarm::control {
+
+// differentiator settings (a plain struct filled from YAML)
+struct DifferentiatorConfig {
+  double period_s = 1.8e-3;  // sample (control) period [s], the paper's 1.8 ms
+  LowPassConfig velocity_filter;      // on the differenced velocity (default: off)
+  LowPassConfig acceleration_filter;  // on the differenced acceleration (default: off)
+};
+
+// the estimated derivatives of the position
+struct DerivativeEstimate {
+  double velocity = 0.0;      // [m/s]
+  double acceleration = 0.0;  // [m/s^2]
+};
+
+// backward-difference differentiator with optional low-pass filters
+class Differentiator {
+ public:
+  // throws std::invalid_argument for a bad period or cutoff (see LowPassFilter)
+  explicit Differentiator(const DifferentiatorConfig& config);
+
+  // forgets the history: the next sample is taken as being at rest
+  void Reset() noexcept;
+  // one position sample [m], one period after the previous; returns the estimate.
+  // The velocity is 0 on the first sample after Reset() and the acceleration 0 on
+  // the first two, so that start-up does not differentiate a jump from zero.
+  DerivativeEstimate Step(double position) noexcept;
+
+  // the last estimate
+  const DerivativeEstimate& estimate() const noexcept { return estimate_; }
+
+ private:
+  double inv_period_;
+  LowPassFilter velocity_filter_;
+  LowPassFilter acceleration_filter_;
+  int samples_ = 0;  // samples since Reset(), saturating at 3
+  double last_position_ = 0.0;
+  DerivativeEstimate estimate_;
+};
+
+}  // namespace pneumarm::control
