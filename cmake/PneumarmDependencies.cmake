@@ -1,4 +1,5 @@
 # Every dependency is a Debian 12 package; scripts/setup installs them.
+# Debian's mujoco config names /usr/include/libqhull_r (package libqhull-dev) as an include dir
 find_package(mujoco 2.2.2 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED CONFIG)

@@ -8,7 +8,7 @@ target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}")
 pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control
                     pneumarm::config mujoco::mujoco Eigen3::Eigen
-                    PRIVATE_DEPS urdfdom::urdfdom_model urdfdom::urdf_parser)
+                    PRIVATE_DEPS urdfdom::urdfdom_model)
 pneumarm_add_module(experiment DEPS pneumarm::sim nlohmann_json::nlohmann_json Threads::Threads)
 pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)

@@ -12,6 +12,6 @@ namespace pneumarm::cli {
 using Runner = std::function<int()>;
 
 void RegisterInertia(CLI::App& app, Runner& run);
-void RegisterUrdf(CLI::App& app, Runner& run);
+
 
 }  // namespace pneumarm::cli

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
 
   pneumarm::cli::Runner run;
   pneumarm::cli::RegisterInertia(app, run);
-  pneumarm::cli::RegisterUrdf(app, run);
+
 
   try {
     app.parse(argc, argv);

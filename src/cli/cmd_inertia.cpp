@@ -1,0 +1,93 @@
+// pneumarm inertia: the Steiner-law equivalent mass against MuJoCo's over the workspace.
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/sim/inertia_validation.hpp"
+#include "pneumarm/sim/model.hpp"
+#include "pneumarm/sim/steiner_from_model.hpp"
+
+namespace pneumarm::cli {
+namespace {
+
+struct InertiaOptions {
+  std::string model;
+  bool json = false;
+  sim::InertiaGrid grid;
+};
+
+nlohmann::json PoseJson(const sim::InertiaPose& p) {
+  return {{"name", p.name},
+          {"q", p.q},
+          {"mE_steiner", p.me_steiner_kg},
+          {"mE_mujoco", p.me_mujoco_kg}};
+}
+
+int RunInertia(const InertiaOptions& opt) {
+  const std::string file =
+      opt.model.empty() ? config::DataPath("mjcf/scene.xml").string() : opt.model;
+  const sim::Model model = sim::Model::LoadXml(file);
+  const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), file);
+  const inertia::SteinerParams steiner = sim::SteinerParamsFromModel(model.get(), layout, file);
+  const sim::InertiaComparison cmp = sim::CompareInertia(model.get(), layout, steiner, opt.grid);
+
+  if (opt.json) {
+    nlohmann::json out;
+    out["poses"] = nlohmann::json::array();
+    for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
+    out["max_rel_error"] = cmp.max_rel_error;
+    out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;
+    out["worst"] = PoseJson(cmp.worst);
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+
+  std::printf("Equivalent mass of joint 1 at the piston, m_E [kg]: Steiner (eqs. 1-3) vs MuJoCo M[0,0]/R_p^2\n");
+  std::printf("model: %s (R_p = %.4f m)\n\n", file.c_str(), layout.pulley_radius_m);
+  std::printf("%-24s %8s %8s %8s %8s %8s %12s %12s %9s\n", "pose", "q1", "q2 [m]", "q3 [m]",
+              "q4", "q5", "Steiner", "MuJoCo", "rel err");
+  int shown = 0;
+  for (const auto& p : cmp.poses) {
+    // the keyframes, then the q3-q4 grid at the reference q2, q5, every 4th point
+    const bool keyframe = p.name.rfind("grid", 0) != 0;
+    if (!keyframe && !(p.steiner_assumptions_hold && (shown++ % 4 == 0))) continue;
+    std::printf("%-24.24s %8.3f %8.3f %8.3f %8.4f %8.3f %12.3f %12.3f %9.2e\n",
+                keyframe ? p.name.c_str() : "grid", p.q[0], p.q[1], p.q[2], p.q[3], p.q[4],
+                p.me_steiner_kg, p.me_mujoco_kg, p.RelativeError());
+  }
+  std::printf("\n%zu poses. Where the Steiner model's assumptions hold (q2, q5 at zero): "
+              "max relative error %.3e\n", cmp.poses.size(), cmp.max_rel_error);
+  std::printf("Across all joints: max relative error %.3e at q = [%.3f %.3f %.3f %.4f %.3f] "
+              "(Steiner %.3f kg, MuJoCo %.3f kg)\n",
+              cmp.max_rel_error_all_joints, cmp.worst.q[0], cmp.worst.q[1], cmp.worst.q[2],
+              cmp.worst.q[3], cmp.worst.q[4], cmp.worst.me_steiner_kg, cmp.worst.me_mujoco_kg);
+  std::printf("Neglected by the Steiner model: the gripper's roll q5 turns the gripper's "
+              "inertia tensor out of joint 4's plane; q2 is a translation along the axis and "
+              "changes nothing.\n");
+  return 0;
+}
+
+}  // namespace
+
+void RegisterInertia(CLI::App& app, Runner& run) {
+  auto opt = std::make_shared<InertiaOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "inertia",
+      "Compare the paper's Steiner-law equivalent mass (eqs. 1-3) with MuJoCo's joint-space "
+      "inertia over a grid of the workspace");
+  cmd->add_option("--model", opt->model, "MJCF scene (default: the installed mjcf/scene.xml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", opt->json,
+                "Print {poses: [{name, q, mE_steiner, mE_mujoco}], max_rel_error, "
+                "max_rel_error_all_joints, worst} (masses in kg, q in model order)");
+  cmd->add_option("--q3-points", opt->grid.q3_points, "Grid points over joint 3's range")
+      ->check(CLI::Range(2, 1000));
+  cmd->add_option("--q4-points", opt->grid.q4_points, "Grid points over joint 4's range")
+      ->check(CLI::Range(2, 1000));
+  cmd->callback([opt, &run] { run = [opt] { return RunInertia(*opt); }; });
+}
+
+}  // namespace pneumarm::cli
