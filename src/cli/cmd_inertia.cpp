@@ -19,7 +19,7 @@ struct InertiaOptions {
   sim::InertiaGrid grid;
 };
 
-nlohmann::json PoseJson(const sim::InertiaPose& p) {
+nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
   return {{"name", p.name},
           {"q", p.q},
           {"mE_steiner", p.me_steiner_kg},
@@ -35,8 +35,8 @@ int RunInertia(const InertiaOptions& opt) {
   const sim::InertiaComparison cmp = sim::CompareInertia(model.get(), layout, steiner, opt.grid);
 
   if (opt.json) {
-    nlohmann::json out;
-    out["poses"] = nlohmann::json::array();
+    nlohmann::ordered_json out;
+    out["poses"] = nlohmann::ordered_json::array();
     for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
     out["max_rel_error"] = cmp.max_rel_error;
     out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;

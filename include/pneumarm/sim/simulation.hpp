@@ -1,0 +1,108 @@
+#pragma once
+// The simulated robot: one shared, read-only ArmModel (the compiled MJCF with the
+// pneumatic parameters written in) and any number of Simulations, each with its own
+// mjData, sensors and random stream, safe to run on separate threads.
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <random>
+
+#include "pneumarm/inertia/steiner_model.hpp"
+#include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+#include "pneumarm/sim/arm_layout.hpp"
+#include "pneumarm/sim/model.hpp"
+#include "pneumarm/sim/sensors.hpp"
+
+namespace pneumarm::sim {
+
+// the compiled arm with its pneumatic parameters; immutable once built
+class ArmModel {
+ public:
+  // compiles `mjcf`, writes `pneumatics` into it (validated against the model's
+  // cylinder: joint 1's range must lie within the stroke), sets the physics timestep
+  // [s], and reads the arm layout and the Steiner parameters; throws InputError
+  ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
+           double timestep_s);
+
+  const mjModel* mj() const { return model_.get(); }
+  const ArmLayout& layout() const { return layout_; }
+  const inertia::SteinerParams& steiner() const { return steiner_; }
+  const pneumatics::ActuatorParams& pneumatics() const { return pneumatics_; }
+  const std::filesystem::path& file() const { return model_.file(); }
+
+  // piston position [m] at joint-1 angle q1 [rad]: y = L/2 + R_p q1
+  double PistonPosition(double q1_rad) const;
+  // joint-1 angle [rad] at piston position y [m]
+  double Joint1Angle(double y_m) const;
+
+ private:
+  Model model_;
+  ArmLayout layout_;
+  inertia::SteinerParams steiner_;
+  pneumatics::ActuatorParams pneumatics_;
+};
+
+// references of the servo-driven joints 2-5 [m, rad]
+struct ServoTargets {
+  double q2_m = 0.0;
+  double q3_m = 0.0;
+  double q4_rad = 0.0;
+  double q5_rad = 0.0;
+};
+
+// what the sensors report at one sample (with quantisation and noise)
+struct Measurement {
+  double t_s = 0.0;
+  double piston_position_m = 0.0;  // magnetostrictive sensor
+  double pressure_a_pa = 0.0;      // absolute
+  double pressure_b_pa = 0.0;
+  double q3_m = 0.0;               // joint 3 and 4 encoders
+  double q4_rad = 0.0;
+};
+
+class Simulation {
+ public:
+  // `model` must outlive the simulation; `seed` seeds the sensor noise
+  Simulation(const ArmModel& model, const SensorParams& sensors, std::uint64_t seed);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // time 0, piston at y0_m [m], servos and joints at `pose`, fingers closed, valve
+  // centred, chambers at the pneumatic initial state
+  void Reset(double y0_m, const ServoTargets& pose);
+
+  // the valve voltage held until the next call [V] (clamped to the valve's range)
+  void SetValveCommand(double u_v);
+  void SetServoTargets(const ServoTargets& targets);
+
+  // one physics step of the model's timestep
+  void Step();
+  // physics steps until time reaches t_s (to within half a step)
+  void AdvanceTo(double t_s);
+
+  // samples the sensors (advances the noise stream)
+  Measurement Measure();
+
+  double time_s() const { return data_.get()->time; }
+  double piston_position_m() const;      // true
+  double piston_velocity_m_per_s() const;
+  double pressure_a_pa() const;          // true
+  double pressure_b_pa() const;
+  double equivalent_mass_mujoco_kg() const;  // M[0,0] / R_p^2 at the last step
+  std::array<double, kArmJoints> joint_positions() const;
+  double valve_command_v() const;
+
+  const ArmModel& model() const { return model_; }
+  const mjModel* mj_model() const { return model_.mj(); }
+  mjData* mj_data() const { return data_.get(); }
+
+ private:
+  const ArmModel& model_;
+  Data data_;
+  SensorModel sensors_;
+};
+
+}  // namespace pneumarm::sim

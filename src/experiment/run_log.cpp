@@ -1,0 +1,88 @@
+#include "pneumarm/experiment/run_log.hpp"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/atomic_file.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+// the row's fields in column order
+constexpr std::size_t kColumns = 19;
+std::array<double*, kColumns> Fields(LogRow& r) {
+  return {&r.t_s,  &r.y_d_m, &r.y_m,    &r.e_m,          &r.u_v,        &r.p1_pa,       &r.p2_pa,
+          &r.me_steiner_kg,  &r.me_mujoco_kg, &r.q3_m,   &r.q3_d_m,     &r.q4_rad,      &r.q4_d_rad,
+          &r.kp_v_per_m, &r.kv_v_s_per_m, &r.ka_v_s2_per_m, &r.y_true_m, &r.q2_m,      &r.q5_rad};
+}
+
+}  // namespace
+
+const std::vector<std::string>& LogColumns() {
+  static const std::vector<std::string> columns = {
+      "t", "y_d", "y", "e", "u", "p1", "p2", "mE_steiner", "mE_mujoco", "q3", "q3_d", "q4",
+      "q4_d", "kp", "kv", "ka", "y_true", "q2", "q5"};
+  return columns;
+}
+
+std::string FormatLogRow(const LogRow& row) {
+  LogRow copy = row;
+  std::string line;
+  char buf[32];
+  for (double* f : Fields(copy)) {
+    // 17 significant digits: the text reads back to the same double
+    std::snprintf(buf, sizeof buf, "%.17g", *f);
+    if (!line.empty()) line += ',';
+    line += buf;
+  }
+  return line;
+}
+
+void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& rows) {
+  AtomicFile out(file);
+  std::string header;
+  for (const auto& c : LogColumns()) header += (header.empty() ? "" : ",") + c;
+  out.stream() << header << '\n';
+  for (const LogRow& row : rows) out.stream() << FormatLogRow(row) << '\n';
+  out.Commit();
+}
+
+std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open the log");
+  std::string line;
+  std::getline(in, line);
+  std::string header;
+  for (const auto& c : LogColumns()) header += (header.empty() ? "" : ",") + c;
+  if (line != header) {
+    throw InputError(file.string() + ": line 1: not a pneumarm log (expected the header '" +
+                     header + "')");
+  }
+  std::vector<LogRow> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    LogRow row;
+    std::stringstream fields(line);
+    std::string cell;
+    std::size_t i = 0;
+    for (double* f : Fields(row)) {
+      char* end = nullptr;
+      if (!std::getline(fields, cell, ',') ||
+          (*f = std::strtod(cell.c_str(), &end), end == cell.c_str() || *end != '\0')) {
+        throw InputError(file.string() + ": line " + std::to_string(line_no) + ": column '" +
+                         LogColumns()[i] + "' is not a number");
+      }
+      ++i;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace pneumarm::experiment
