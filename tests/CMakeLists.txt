@@ -1,7 +1,7 @@
 include(GoogleTest)
 pneumarm_add_tests(pneumatics pneumarm::pneumatics)
 pneumarm_add_tests(inertia pneumarm::inertia)
-pneumarm_add_tests(control pneumarm::control)
+pneumarm_add_tests(control pneumarm::control Eigen3::Eigen)
 pneumarm_add_tests(config pneumarm::config)
 pneumarm_add_tests(sim pneumarm::sim)
 pneumarm_add_tests(experiment pneumarm::experiment)

@@ -1,0 +1,237 @@
+// SPVA / PPVA: eq. 6 with the gains of eq. 12, closed-loop behaviour on the linear
+// plant, and a real-time step loop that allocates nothing.
+
+#include "pneumarm/control/pva_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <stdexcept>
+
+#include "pneumarm/control/table2.hpp"
+
+// every allocation of this test program is counted (the replaced global operator new)
+namespace {
+std::atomic<long> g_allocations{0};
+// keeps the probe allocation observable
+void* volatile g_probe = nullptr;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pneumarm::control {
+namespace {
+
+PvaConfig Config(PvaMode mode) {
+  PvaConfig config;
+  config.mode = mode;
+  return config;
+}
+
+PvaGains GainsAt(double mass_kg) {
+  return GainsFromModel(Eq5(PlantModelParams{}, mass_kg), DesignCoefficients(PoleSpec{}));
+}
+
+TEST(PvaController, FixedGainsAreTheNominalDesignWhateverTheMass) {
+  PvaController spva(Config(PvaMode::kFixed));
+  const PvaGains nominal = GainsAt(134.0);
+  for (double m : {86.5, 180.5, -1.0}) {
+    spva.Step({0.0, 0.1, 0.1, 0.0, 0.0, m});
+    EXPECT_EQ(spva.telemetry().gains.kp, nominal.kp);
+    EXPECT_EQ(spva.telemetry().gains.kv, nominal.kv);
+    EXPECT_EQ(spva.telemetry().gains.ka, nominal.ka);
+    EXPECT_EQ(spva.telemetry().gain_mass_kg, 134.0);
+  }
+  EXPECT_EQ(spva.rejected_mass_steps(), 0);
+}
+
+TEST(PvaController, ScheduledGainsFollowTheMass) {
+  PvaController ppva(Config(PvaMode::kScheduled));
+  for (double m : {86.5, 134.0, 180.5}) {
+    ppva.Step({0.0, 0.1, 0.1, 0.0, 0.0, m});
+    const PvaGains expected = GainsAt(m);
+    EXPECT_DOUBLE_EQ(ppva.telemetry().gains.kp, expected.kp) << m;
+    EXPECT_DOUBLE_EQ(ppva.telemetry().gains.kv, expected.kv) << m;
+    EXPECT_DOUBLE_EQ(ppva.telemetry().gains.ka, expected.ka) << m;
+  }
+  // a bad mass keeps the last gains and is counted
+  for (double m : {0.0, -5.0, std::numeric_limits<double>::quiet_NaN()}) {
+    ppva.Step({0.0, 0.1, 0.1, 0.0, 0.0, m});
+    EXPECT_DOUBLE_EQ(ppva.telemetry().gains.kp, GainsAt(180.5).kp);
+  }
+  EXPECT_EQ(ppva.rejected_mass_steps(), 3);
+  ppva.Reset();
+  EXPECT_EQ(ppva.rejected_mass_steps(), 0);
+  EXPECT_DOUBLE_EQ(ppva.telemetry().gains.kp, GainsAt(134.0).kp);
+}
+
+TEST(PvaController, Eq6ThroughTheDeadZoneInverse) {
+  PvaController c(Config(PvaMode::kFixed));
+  // first sample: the estimates are zero, so u = kp e + kv dy_d + ka ddy_d
+  const double u = c.Step({0.0, 0.20, 0.21, 0.02, 0.1, 134.0});
+  const PvaGains g = GainsAt(134.0);
+  const double u_pva = g.kp * 0.01 + g.kv * 0.02 + g.ka * 0.1;
+  EXPECT_NEAR(c.telemetry().u_pva_v, u_pva, 1e-12);
+  EXPECT_NEAR(u, u_pva + 0.25, 1e-12);  // default estimate of the dead zone
+  EXPECT_EQ(c.telemetry().u_v, u);
+  // a large error saturates at the valve limit
+  EXPECT_EQ(c.Step({0.0018, 0.0, 1.0, 0.0, 0.0, 134.0}), 5.0);
+  EXPECT_DOUBLE_EQ(c.period_s(), 1.8e-3);
+}
+
+TEST(PvaController, RejectsABadNominalMass) {
+  PvaConfig config;
+  config.nominal_mass_kg = 0.0;
+  EXPECT_THROW(PvaController{config}, std::invalid_argument);
+}
+
+// the linear plant of eq. 4 at `mass_kg` (x = [y, y', y'']) under `controller`
+// with a zero-order hold, tracking `reference`; returns the error history [m]
+Eigen::VectorXd SimulateLinearLoop(Controller& controller, double mass_kg, double duration_s,
+                                   const Trajectory& reference, double y0_m) {
+  const LinearModel plant = Eq5(PlantModelParams{}, mass_kg);
+  const double period = controller.period_s();
+  const int substeps = 10;
+  const double h = period / substeps;
+  const int n = static_cast<int>(duration_s / period);
+  Eigen::Vector3d x(y0_m, 0.0, 0.0);
+  Eigen::VectorXd error(n);
+  auto f = [&](const Eigen::Vector3d& s, double u) {
+    return Eigen::Vector3d(s(1), s(2), -plant.a1 * s(1) - plant.a2 * s(2) + plant.b0 * u);
+  };
+  for (int k = 0; k < n; ++k) {
+    const double t = k * period;
+    const TrajectoryPoint r = reference.Sample(t);
+    error(k) = r.position - x(0);
+    const double u = controller.Step({t, x(0), r.position, r.velocity, r.acceleration, mass_kg});
+    for (int i = 0; i < substeps; ++i) {  // RK4
+      const Eigen::Vector3d k1 = f(x, u), k2 = f(x + 0.5 * h * k1, u),
+                            k3 = f(x + 0.5 * h * k2, u), k4 = f(x + h * k3, u);
+      x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+  }
+  return error;
+}
+
+// no dead zone to compensate on the linear plant
+PvaConfig LinearPlantConfig(PvaMode mode) {
+  PvaConfig config = Config(mode);
+  config.dead_zone.dead_zone_estimate_v = 0.0;
+  return config;
+}
+
+TEST(PvaController, StepResponseOfTheSampledLoopIsTheDesignedOne) {
+  // regulation from 10 mm off: the continuous closed loop a0d / (s^3 + a2d s^2 + a1d s + a0d)
+  const DesiredCoefficients d = DesignCoefficients(PoleSpec{});
+  const double y0 = 0.01, period = 1.8e-3, duration = 3.0;
+  const Trajectory zero = Trajectory::Constant(0.0);
+  Eigen::Matrix3d a;
+  a << 0, 1, 0, 0, 0, 1, -d.a0d, -d.a1d, -d.a2d;
+  for (double m : {86.5, 180.5}) {
+    PvaController ppva(LinearPlantConfig(PvaMode::kScheduled));
+    const Eigen::VectorXd error = SimulateLinearLoop(ppva, m, duration, zero, y0);
+    // the ideal error e(t) = -y(t): x_{k+1} = exp(A T) x_k, with exp(A T) from the
+    // eigen-decomposition of the companion matrix (distinct poles)
+    const Eigen::EigenSolver<Eigen::Matrix3d> eig(a);
+    const Eigen::Matrix3cd v = eig.eigenvectors();
+    const Eigen::Vector3cd growth = (eig.eigenvalues() * period).array().exp();
+    const Eigen::Matrix3d transition = (v * growth.asDiagonal() * v.inverse()).real();
+    Eigen::Vector3d ideal(y0, 0, 0);
+    double worst = 0.0;
+    for (int k = 0; k < error.size(); ++k) {
+      worst = std::max(worst, std::abs(error(k) + ideal(0)));
+      ideal = transition * ideal;
+    }
+    // the backward differences delay v by T/2 and a by T: observed 0.64 % of y0
+    EXPECT_LT(worst, 0.05 * y0) << m;
+  }
+}
+
+TEST(PvaController, SchedulingKeepsThePolesAcrossMassesAndFixedGainsDoNot) {
+  // regulation from 10 mm off: the error history is set by the closed-loop poles alone
+  const Trajectory zero = Trajectory::Constant(0.0);
+  auto run = [&](PvaMode mode, double m) {
+    PvaController c(LinearPlantConfig(mode));
+    return SimulateLinearLoop(c, m, 3.0, zero, 0.01);
+  };
+  const double ppva_spread =
+      (run(PvaMode::kScheduled, 86.5) - run(PvaMode::kScheduled, 180.5)).cwiseAbs().maxCoeff();
+  const double spva_spread =
+      (run(PvaMode::kFixed, 86.5) - run(PvaMode::kFixed, 180.5)).cwiseAbs().maxCoeff();
+  // observed: 4.8e-6 m (sampling effects) against 4.1e-4 m
+  EXPECT_LT(ppva_spread, 5e-5);
+  EXPECT_GT(spva_spread, 2e-4);
+}
+
+TEST(PvaController, TrackingErrorScalesAsTheLinearModelPredicts) {
+  // eq. 6 has no feed-forward of the plant's a1 dy_d, so a ramp at speed V leaves
+  // e = a1 V / (b0 kp): with a1/b0 independent of the mass this is constant for the
+  // SPVA and ~ 1/m for the PPVA (kp ~ m), the trend of Table 3's tracking errors
+  const Trajectory j1 = Table2Joint1();
+  auto peak = [&](PvaMode mode, double m) {
+    PvaController c(LinearPlantConfig(mode));
+    return SimulateLinearLoop(c, m, 30.0, j1, 0.13).cwiseAbs().maxCoeff();
+  };
+  const double ppva_light = peak(PvaMode::kScheduled, 86.5);
+  const double ppva_heavy = peak(PvaMode::kScheduled, 180.5);
+  const double spva_light = peak(PvaMode::kFixed, 86.5);
+  const double spva_heavy = peak(PvaMode::kFixed, 180.5);
+  const LinearModel model = Eq5(PlantModelParams{}, 134.0);
+  // the quintic's peak speed: 15/8 of 0.095 m over 3 s
+  const double v_peak = 15.0 / 8.0 * 0.095 / 3.0;
+  const double ramp_error_134 = model.a1 * v_peak / (model.b0 * GainsAt(134.0).kp);
+  // the quintic is no ramp: observed ratios 2.18 (against 2.09) and 1.05 (against 1)
+  EXPECT_NEAR(ppva_light / ppva_heavy, 180.5 / 86.5, 0.2);
+  EXPECT_NEAR(spva_light / spva_heavy, 1.0, 0.1);
+  // observed within 0.9 % of the ramp formula
+  EXPECT_NEAR(ppva_light, ramp_error_134 * 134.0 / 86.5, 0.03 * ppva_light);
+  EXPECT_NEAR(spva_light, ramp_error_134, 0.03 * spva_light);
+}
+
+TEST(PvaController, StepAllocatesNothing) {
+  PvaConfig config = Config(PvaMode::kScheduled);
+  config.differentiator.velocity_filter = {LowPassOrder::kButterworth2, 30.0};
+  config.differentiator.acceleration_filter = {LowPassOrder::kFirst, 20.0};
+  PvaController ppva(config);
+  PvaController spva(Config(PvaMode::kFixed));
+  Controller* controllers[2] = {&ppva, &spva};
+  const Trajectory j1 = Table2Joint1();
+  const Trajectory j4 = Table2Joint4();
+  double sink = 0.0;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 40000; ++k) {
+    const double t = k * 1.8e-3;
+    const TrajectoryPoint r = j1.Sample(t);
+    const double mass = 130.0 + 40.0 * std::cos(j4.Sample(t).position);
+    for (Controller* c : controllers) {
+      sink += c->Step({t, r.position - 1e-3, r.position, r.velocity, r.acceleration, mass});
+    }
+  }
+  ppva.Reset();
+  spva.Reset();
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  // the counter works: a vector allocates
+  const long probe = g_allocations.load();
+  g_probe = ::operator new(64);
+  ::operator delete(g_probe);
+  EXPECT_EQ(g_allocations.load(), probe + 1);
+}
+
+}  // namespace
+}  // namespace pneumarm::control
