@@ -1,0 +1,64 @@
+#pragma once
+// Friction on the piston: viscous (Table 1's C_f) plus dry friction, either LuGre
+// (Canudas de Wit et al. 1995, IEEE TAC 40: bristle state z, true stiction and
+// stick-slip, the source of the paper's steady-state errors) or a static Stribeck map.
+//
+//   g(v)   = F_c + (F_s - F_c) exp(-(v / v_s)^2)            Stribeck curve [N]
+//   LuGre:    dz/dt = v - sigma0 |v| z / g(v)
+//             F = sigma0 z + sigma1 dz/dt + C_f v
+//   Stribeck: F = g(v) tanh(v / v_smooth) + C_f v
+//   viscous:  F = C_f v
+// F is the force the friction exerts against the motion (positive for v > 0).
+
+namespace pneumarm::pneumatics {
+
+// friction law
+enum class FrictionModel {
+  kViscous,
+  kLuGre,
+  kStribeck,
+};
+
+// friction parameters; the dry-friction ones are assumptions for a 32 mm rodless
+// cylinder (Table 1 gives only C_f), in the range of the LuGre identifications of
+// pneumatic cylinders by Sobczyk et al. 2016 (the paper's ref. 10) and Perondi 2002
+struct FrictionParams {
+  FrictionModel model = FrictionModel::kLuGre;
+  // viscous coefficient C_f [N s/m] (Table 1)
+  double viscous_n_s_per_m = 266.55;
+  // Coulomb (sliding) friction F_c [N] (assumption)
+  double coulomb_n = 25.0;
+  // static (breakaway) friction F_s >= F_c [N] (assumption)
+  double static_n = 40.0;
+  // Stribeck velocity v_s [m/s] (assumption)
+  double stribeck_velocity_m_per_s = 0.02;
+  // LuGre bristle stiffness sigma0 [N/m] (assumption: presliding of 40 um at F_s)
+  double bristle_stiffness_n_per_m = 1.0e6;
+  // LuGre bristle damping sigma1 [N s/m] (assumption: damping ratio about 0.15 of
+  // the stuck piston at 86.5..180 kg)
+  double bristle_damping_n_s_per_m = 3000.0;
+  // Stribeck map: velocity of the tanh that replaces sign(v) [m/s] (assumption)
+  double smoothing_velocity_m_per_s = 1.0e-3;
+};
+
+// throws InputError for a negative coefficient or F_s < F_c
+void Validate(const FrictionParams& p);
+
+// Stribeck curve g(v) [N] (dry part of the steady sliding friction, >= 0)
+double StribeckCurve_n(const FrictionParams& p, double velocity_m_per_s);
+
+// steady sliding friction g(v) sign(v) + C_f v [N], which LuGre tends to at constant v
+double SteadySlidingFriction_n(const FrictionParams& p, double velocity_m_per_s);
+
+// LuGre bristle rate dz/dt [m/s] (zero for the other models)
+double BristleRate_m_per_s(const FrictionParams& p, double bristle_m, double velocity_m_per_s);
+
+// friction force against the motion [N]
+double FrictionForce_n(const FrictionParams& p, double bristle_m, double velocity_m_per_s);
+
+// advances z over h [s] at constant velocity by implicit Euler (unconditionally stable,
+// z stays within g(v) / sigma0); returns the new z [m]
+double AdvanceBristle(const FrictionParams& p, double bristle_m, double velocity_m_per_s,
+                      double h_s);
+
+}  // namespace pneumarm::pneumatics

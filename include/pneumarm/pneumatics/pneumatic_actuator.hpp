@@ -1,0 +1,91 @@
+#pragma once
+// The whole pneumatic actuator of the first joint: valve, two chambers, piston
+// friction. Given the command u [V] and the piston motion (y [m], v [m/s]) from the
+// rigid body, it gives the state derivatives, the net piston force and a sub-stepped
+// update of its state over one physics step.
+
+#include "pneumarm/pneumatics/chamber.hpp"
+#include "pneumarm/pneumatics/cylinder.hpp"
+#include "pneumarm/pneumatics/friction.hpp"
+#include "pneumarm/pneumatics/valve.hpp"
+
+namespace pneumarm::pneumatics {
+
+// all the actuator's parameters
+struct ActuatorParams {
+  CylinderParams cylinder;
+  ValveParams valve;
+  ThermoParams thermo;
+  FrictionParams friction;
+  // sub-steps of the pneumatic states per physics step (see Advance)
+  int substeps = 4;
+};
+
+// the actuator's state
+struct ActuatorState {
+  double spool = 0.0;             // spool position, fraction of half stroke [-], -1..1
+  double spool_rate_per_s = 0.0;  // its velocity (2nd-order spool only) [1/s]
+  double pressure_a_pa = 0.0;     // chamber A, absolute [Pa]
+  double pressure_b_pa = 0.0;     // chamber B, absolute [Pa]
+  double temperature_a_k = 0.0;   // chamber A gas [K]
+  double temperature_b_k = 0.0;   // chamber B gas [K]
+  double bristle_m = 0.0;         // LuGre bristle deflection z [m]
+};
+
+// time derivative of ActuatorState, field by field
+struct ActuatorRates {
+  double spool_per_s = 0.0;
+  double spool_rate_per_s2 = 0.0;
+  double pressure_a_pa_per_s = 0.0;
+  double pressure_b_pa_per_s = 0.0;
+  double temperature_a_k_per_s = 0.0;
+  double temperature_b_k_per_s = 0.0;
+  double bristle_m_per_s = 0.0;
+};
+
+// mass flows into the two chambers [kg/s]
+struct ChamberFlows {
+  double a_kg_per_s = 0.0;
+  double b_kg_per_s = 0.0;
+};
+
+// air in the two chambers [kg]
+struct ChamberAirMass {
+  double a_kg = 0.0;
+  double b_kg = 0.0;
+};
+
+// the state after one physics step and the mean flows over it
+struct StepResult {
+  ActuatorState state;
+  ChamberFlows mean_flows;  // sum of sub-step flows * h / dt [kg/s]
+};
+
+// throws InputError naming the first bad parameter of any part
+void Validate(const ActuatorParams& p);
+
+// spool centred and at rest, both chambers at P0 and T_s, bristle relaxed
+ActuatorState InitialState(const ActuatorParams& p);
+
+// state derivatives at command u [V], piston position y [m] and velocity v [m/s]
+ActuatorRates Derivative(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                         double y_m, double v_m_per_s);
+
+// instantaneous mass flows into the chambers (depend on spool, pressures, temperatures)
+ChamberFlows MassFlows(const ActuatorParams& p, const ActuatorState& s);
+
+// net force on the piston toward +y [N]: A (p_a - p_b) minus friction
+double PistonForce_n(const ActuatorParams& p, const ActuatorState& s, double v_m_per_s);
+
+// air mass in each chamber at piston position y [m]
+ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y_m);
+
+// advances the state over dt [s] at constant command u [V], with the piston moving
+// from y [m] at constant v [m/s]; `substeps` equal sub-steps, each one: spool exact
+// (1st order) or semi-implicit (2nd), chambers linearly implicit in the pressure
+// with the mass balance kept exact, bristle implicit. Stable at full valve opening
+// next to the dead volumes for sub-steps far above the fill time constant.
+StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                   double y_m, double v_m_per_s, double dt_s);
+
+}  // namespace pneumarm::pneumatics

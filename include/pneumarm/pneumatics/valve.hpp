@@ -1,0 +1,101 @@
+#pragma once
+// The 5/3 proportional valve: spool dynamics from the command voltage, a dead zone
+// around centre, four metering edges (P->A and B->T open for u > 0, P->B and A->T for
+// u < 0) with a small leakage through every edge, and two flow laws: ISO 6358 orifices
+// or the linear gain k_q of Table 1 (which reproduces eq. 5 when linearised).
+
+#include "pneumarm/pneumatics/iso6358.hpp"
+
+namespace pneumarm::pneumatics {
+
+// how a metering edge turns opening and pressures into mass flow
+enum class ValveFlowModel {
+  kIso6358,  // sonic conductance, choked and subsonic regimes (nonlinear plant)
+  kLinear,   // q = k_q * u_eff, pressure independent (the model behind eq. 5)
+};
+
+// the valve and its supply
+struct ValveParams {
+  ValveFlowModel flow_model = ValveFlowModel::kIso6358;
+  // command for full spool stroke [V] (paper: -5..+5 V)
+  double max_command_v = 5.0;
+  // dead zone (overlap) as a fraction of the spool half stroke [-] (paper 5.3: 5 %)
+  double dead_zone_fraction = 0.05;
+  // spool dynamics order, 1 or 2
+  int spool_order = 1;
+  // spool bandwidth [Hz] (assumption: 100 Hz, the -3 dB frequency of Festo MPYE
+  // valves is 65..125 Hz by size)
+  double spool_bandwidth_hz = 100.0;
+  // damping ratio of the 2nd-order spool [-] (assumption: 0.7)
+  double spool_damping_ratio = 0.7;
+  // sonic conductance of one fully open metering edge [m^3/(s Pa)] (chosen so that
+  // the mean flow gain of the supply and exhaust edges just outside the dead zone at
+  // P0 = 3.85e5 Pa is Table 1's k_q = 6.7e-3 kg/(s V); 5.9 l/(s bar))
+  double sonic_conductance_m3_per_s_pa = 5.911e-8;
+  // ISO 6358 law constants
+  Iso6358Params iso;
+  // leakage conductance of each closed supply edge (P->A, P->B) [m^3/(s Pa)]
+  // (assumption: 0.5 % of the full-open conductance)
+  double leak_conductance_supply_m3_per_s_pa = 3.0e-10;
+  // leakage conductance of each exhaust edge (A->T, B->T) [m^3/(s Pa)]; 1.360 x the
+  // supply leak puts the centred-valve equilibrium of both chambers at P0 = 3.85e5 Pa
+  double leak_conductance_exhaust_m3_per_s_pa = 4.0806e-10;
+  // linear model: mass flow gain [kg/(s V)] (Table 1 k_q)
+  double flow_gain_kg_per_s_v = 6.7e-3;
+  // linear model: the flow fades to zero over this fraction of (supply - exhaust)
+  // next to either pressure limit, so a chamber never fills beyond supply or empties
+  // below atmosphere [-] (assumption)
+  double linear_limit_band_fraction = 0.02;
+  // supply pressure, absolute [Pa] (assumption: 6 bar abs., usual shop air)
+  double supply_pressure_pa = 6.0e5;
+  // exhaust (atmospheric) pressure, absolute [Pa]
+  double exhaust_pressure_pa = 1.01325e5;
+};
+
+// openings of the four metering edges after the dead zone, each in [0, 1]
+struct EdgeOpenings {
+  double supply_to_a = 0.0;
+  double a_to_exhaust = 0.0;
+  double supply_to_b = 0.0;
+  double b_to_exhaust = 0.0;
+};
+
+// mass flow into one chamber through its two edges, with its pressure derivative
+struct PortFlow {
+  double mass_flow_kg_per_s = 0.0;        // net flow into the chamber
+  double d_flow_d_p = 0.0;                // d(mass flow)/d(chamber pressure) [kg/(s Pa)]
+  double flow_temperature_kg_k_per_s = 0.0;  // sum of q_i * T_i (T of the upstream gas)
+  double d_flow_temperature_d_p = 0.0;       // its chamber-pressure derivative
+};
+
+// throws InputError for a non-physical valve (supply below exhaust, dead zone >= 1, ...)
+void Validate(const ValveParams& p);
+
+// spool reference position x_ref = clamp(u / u_max, -1, 1) [-]
+double SpoolReference(const ValveParams& p, double command_v);
+
+// edge openings at normalised spool position x in [-1, 1] [-]
+EdgeOpenings Openings(const ValveParams& p, double spool);
+
+// flow into a chamber at pressure p [Pa], gas temperature t [K], through a supply
+// edge and an exhaust edge with the given openings; both reservoirs at t_supply [K]
+PortFlow ChamberPortFlow(const ValveParams& p, double supply_opening, double exhaust_opening,
+                         double chamber_pressure_pa, double chamber_temperature_k,
+                         double supply_temperature_k);
+
+// spool acceleration or velocity: returns d(spool)/dt for order 1 [1/s], and for
+// order 2 writes d(spool_rate)/dt [1/s^2] to *spool_accel
+double SpoolRate(const ValveParams& p, double spool, double spool_rate, double command_v,
+                 double* spool_accel);
+
+// advances the spool over h [s] at constant command: exact for order 1,
+// semi-implicit Euler for order 2; the spool stays within [-1, 1]
+void AdvanceSpool(const ValveParams& p, double command_v, double h_s, double* spool,
+                  double* spool_rate);
+
+// ISO model: mean of the supply- and exhaust-edge flow gains d q / d u [kg/(s V)]
+// just outside the dead zone with both chambers at p [Pa] and temperature t [K]
+double IsoFlowGain_kg_per_s_v(const ValveParams& p, double chamber_pressure_pa,
+                              double temperature_k);
+
+}  // namespace pneumarm::pneumatics

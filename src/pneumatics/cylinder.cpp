@@ -1,0 +1,42 @@
+#include "pneumarm/pneumatics/cylinder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "parameter_check.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double ClampToStroke(const CylinderParams& p, double y_m) {
+  return std::clamp(y_m, 0.0, Stroke_m(p));
+}
+
+}  // namespace
+
+void Validate(const CylinderParams& p) {
+  detail::RequirePositive(p.area_m2, "cylinder", "area_m2");
+  detail::RequirePositive(p.swept_volume_m3, "cylinder", "swept_volume_m3");
+  detail::RequirePositive(p.dead_volume_a_m3, "cylinder", "dead_volume_a_m3");
+  detail::RequirePositive(p.dead_volume_b_m3, "cylinder", "dead_volume_b_m3");
+}
+
+double Stroke_m(const CylinderParams& p) { return p.swept_volume_m3 / p.area_m2; }
+
+double Bore_m(const CylinderParams& p) { return 2.0 * std::sqrt(p.area_m2 / kPi); }
+
+double WallArea_m2(const CylinderParams& p, double volume_m3) {
+  return 2.0 * p.area_m2 + kPi * Bore_m(p) * volume_m3 / p.area_m2;
+}
+
+double VolumeA_m3(const CylinderParams& p, double y_m) {
+  return p.dead_volume_a_m3 + p.area_m2 * ClampToStroke(p, y_m);
+}
+
+double VolumeB_m3(const CylinderParams& p, double y_m) {
+  return p.dead_volume_b_m3 + p.area_m2 * (Stroke_m(p) - ClampToStroke(p, y_m));
+}
+
+}  // namespace pneumarm::pneumatics

@@ -1,0 +1,70 @@
+#include "pneumarm/pneumatics/friction.hpp"
+
+#include <cmath>
+
+#include "parameter_check.hpp"
+
+namespace pneumarm::pneumatics {
+
+void Validate(const FrictionParams& p) {
+  detail::RequireNonNegative(p.viscous_n_s_per_m, "friction", "viscous_n_s_per_m");
+  if (p.model == FrictionModel::kViscous) return;
+  detail::RequireNonNegative(p.coulomb_n, "friction", "coulomb_n");
+  if (!(p.static_n >= p.coulomb_n) || !std::isfinite(p.static_n)) {
+    detail::Reject("friction", "static_n", "a breakaway force >= coulomb_n", p.static_n);
+  }
+  detail::RequirePositive(p.stribeck_velocity_m_per_s, "friction", "stribeck_velocity_m_per_s");
+  if (p.model == FrictionModel::kLuGre) {
+    detail::RequirePositive(p.bristle_stiffness_n_per_m, "friction", "bristle_stiffness_n_per_m");
+    detail::RequireNonNegative(p.bristle_damping_n_s_per_m, "friction",
+                               "bristle_damping_n_s_per_m");
+    if (!(p.coulomb_n > 0.0)) {
+      detail::Reject("friction", "coulomb_n", "a positive force for LuGre", p.coulomb_n);
+    }
+  } else {
+    detail::RequirePositive(p.smoothing_velocity_m_per_s, "friction",
+                            "smoothing_velocity_m_per_s");
+  }
+}
+
+double StribeckCurve_n(const FrictionParams& p, double velocity_m_per_s) {
+  const double x = velocity_m_per_s / p.stribeck_velocity_m_per_s;
+  return p.coulomb_n + (p.static_n - p.coulomb_n) * std::exp(-x * x);
+}
+
+double SteadySlidingFriction_n(const FrictionParams& p, double velocity_m_per_s) {
+  const double v = velocity_m_per_s;
+  const double dry = v > 0.0 ? StribeckCurve_n(p, v) : (v < 0.0 ? -StribeckCurve_n(p, v) : 0.0);
+  return (p.model == FrictionModel::kViscous ? 0.0 : dry) + p.viscous_n_s_per_m * v;
+}
+
+double BristleRate_m_per_s(const FrictionParams& p, double bristle_m, double velocity_m_per_s) {
+  if (p.model != FrictionModel::kLuGre) return 0.0;
+  const double v = velocity_m_per_s;
+  return v - p.bristle_stiffness_n_per_m * std::fabs(v) * bristle_m / StribeckCurve_n(p, v);
+}
+
+double FrictionForce_n(const FrictionParams& p, double bristle_m, double velocity_m_per_s) {
+  const double v = velocity_m_per_s;
+  const double viscous = p.viscous_n_s_per_m * v;
+  switch (p.model) {
+    case FrictionModel::kViscous:
+      return viscous;
+    case FrictionModel::kLuGre:
+      return p.bristle_stiffness_n_per_m * bristle_m +
+             p.bristle_damping_n_s_per_m * BristleRate_m_per_s(p, bristle_m, v) + viscous;
+    case FrictionModel::kStribeck:
+      return StribeckCurve_n(p, v) * std::tanh(v / p.smoothing_velocity_m_per_s) + viscous;
+  }
+  return viscous;
+}
+
+double AdvanceBristle(const FrictionParams& p, double bristle_m, double velocity_m_per_s,
+                      double h_s) {
+  if (p.model != FrictionModel::kLuGre) return 0.0;
+  const double v = velocity_m_per_s;
+  const double decay = p.bristle_stiffness_n_per_m * std::fabs(v) / StribeckCurve_n(p, v);
+  return (bristle_m + h_s * v) / (1.0 + h_s * decay);
+}
+
+}  // namespace pneumarm::pneumatics

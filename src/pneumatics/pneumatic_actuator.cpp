@@ -1,0 +1,114 @@
+#include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+
+#include "parameter_check.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+// port flows of both chambers at one state
+struct PortFlows {
+  PortFlow a;
+  PortFlow b;
+};
+
+PortFlows Ports(const ActuatorParams& p, const ActuatorState& s) {
+  const EdgeOpenings o = Openings(p.valve, s.spool);
+  const double ts = p.thermo.supply_temperature_k;
+  return {ChamberPortFlow(p.valve, o.supply_to_a, o.a_to_exhaust, s.pressure_a_pa,
+                          s.temperature_a_k, ts),
+          ChamberPortFlow(p.valve, o.supply_to_b, o.b_to_exhaust, s.pressure_b_pa,
+                          s.temperature_b_k, ts)};
+}
+
+}  // namespace
+
+void Validate(const ActuatorParams& p) {
+  Validate(p.cylinder);
+  Validate(p.valve);
+  Validate(p.thermo);
+  Validate(p.friction);
+  if (p.substeps < 1 || p.substeps > 1000) {
+    detail::Reject("actuator", "substeps", "an integer in [1, 1000]", p.substeps);
+  }
+}
+
+ActuatorState InitialState(const ActuatorParams& p) {
+  ActuatorState s;
+  s.pressure_a_pa = p.thermo.initial_pressure_pa;
+  s.pressure_b_pa = p.thermo.initial_pressure_pa;
+  s.temperature_a_k = p.thermo.supply_temperature_k;
+  s.temperature_b_k = p.thermo.supply_temperature_k;
+  return s;
+}
+
+ActuatorRates Derivative(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                         double y_m, double v_m_per_s) {
+  ActuatorRates r;
+  r.spool_per_s = SpoolRate(p.valve, s.spool, s.spool_rate_per_s, command_v,
+                            &r.spool_rate_per_s2);
+  const PortFlows f = Ports(p, s);
+  const double va = VolumeA_m3(p.cylinder, y_m);
+  const double vb = VolumeB_m3(p.cylinder, y_m);
+  const double stroke = Stroke_m(p.cylinder);
+  // the volumes stop changing at the end stops
+  const bool inside = y_m > 0.0 && y_m < stroke;
+  const double dva = inside ? p.cylinder.area_m2 * v_m_per_s : 0.0;
+  const ChamberRates ra = ChamberDerivative(p.thermo, s.pressure_a_pa, s.temperature_a_k, va,
+                                            dva, WallArea_m2(p.cylinder, va), f.a);
+  const ChamberRates rb = ChamberDerivative(p.thermo, s.pressure_b_pa, s.temperature_b_k, vb,
+                                            -dva, WallArea_m2(p.cylinder, vb), f.b);
+  r.pressure_a_pa_per_s = ra.pressure_pa_per_s;
+  r.pressure_b_pa_per_s = rb.pressure_pa_per_s;
+  r.temperature_a_k_per_s = ra.temperature_k_per_s;
+  r.temperature_b_k_per_s = rb.temperature_k_per_s;
+  r.bristle_m_per_s = BristleRate_m_per_s(p.friction, s.bristle_m, v_m_per_s);
+  return r;
+}
+
+ChamberFlows MassFlows(const ActuatorParams& p, const ActuatorState& s) {
+  const PortFlows f = Ports(p, s);
+  return {f.a.mass_flow_kg_per_s, f.b.mass_flow_kg_per_s};
+}
+
+double PistonForce_n(const ActuatorParams& p, const ActuatorState& s, double v_m_per_s) {
+  return p.cylinder.area_m2 * (s.pressure_a_pa - s.pressure_b_pa) -
+         FrictionForce_n(p.friction, s.bristle_m, v_m_per_s);
+}
+
+ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y_m) {
+  return {AirMass_kg(p.thermo, s.pressure_a_pa, s.temperature_a_k, VolumeA_m3(p.cylinder, y_m)),
+          AirMass_kg(p.thermo, s.pressure_b_pa, s.temperature_b_k, VolumeB_m3(p.cylinder, y_m))};
+}
+
+StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                   double y_m, double v_m_per_s, double dt_s) {
+  StepResult out;
+  out.state = s;
+  ActuatorState& x = out.state;
+  const int n = p.substeps;
+  const double h = dt_s / n;
+  double va = VolumeA_m3(p.cylinder, y_m);
+  double vb = VolumeB_m3(p.cylinder, y_m);
+  double mass_a_kg = 0.0;
+  double mass_b_kg = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const PortFlows f = Ports(p, x);
+    const double y_next = y_m + v_m_per_s * h * (k + 1);
+    const double va_next = VolumeA_m3(p.cylinder, y_next);
+    const double vb_next = VolumeB_m3(p.cylinder, y_next);
+    mass_a_kg += h * AdvanceChamber(p.thermo, f.a, va, (va_next - va) / h, va_next,
+                                    WallArea_m2(p.cylinder, va), h, &x.pressure_a_pa,
+                                    &x.temperature_a_k);
+    mass_b_kg += h * AdvanceChamber(p.thermo, f.b, vb, (vb_next - vb) / h, vb_next,
+                                    WallArea_m2(p.cylinder, vb), h, &x.pressure_b_pa,
+                                    &x.temperature_b_k);
+    AdvanceSpool(p.valve, command_v, h, &x.spool, &x.spool_rate_per_s);
+    x.bristle_m = AdvanceBristle(p.friction, x.bristle_m, v_m_per_s, h);
+    va = va_next;
+    vb = vb_next;
+  }
+  out.mean_flows = {mass_a_kg / dt_s, mass_b_kg / dt_s};
+  return out;
+}
+
+}  // namespace pneumarm::pneumatics

@@ -1,0 +1,152 @@
+#include "pneumarm/pneumatics/valve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "parameter_check.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+// opening of an edge past the overlap, for the spool travel toward it
+double EdgeOpening(double travel, double dead_zone) {
+  return travel > dead_zone ? (std::min(travel, 1.0) - dead_zone) / (1.0 - dead_zone) : 0.0;
+}
+
+// adds q (> 0 into the chamber) with the temperature of its upstream gas
+void AddFlow(PortFlow* out, double q, double dq_dp, double t_in_k, double t_chamber_k) {
+  const double t = q >= 0.0 ? t_in_k : t_chamber_k;
+  out->mass_flow_kg_per_s += q;
+  out->d_flow_d_p += dq_dp;
+  out->flow_temperature_kg_k_per_s += q * t;
+  out->d_flow_temperature_d_p += dq_dp * t;
+}
+
+}  // namespace
+
+void Validate(const ValveParams& p) {
+  Validate(p.iso);
+  detail::RequirePositive(p.max_command_v, "valve", "max_command_v");
+  if (!(p.dead_zone_fraction >= 0.0 && p.dead_zone_fraction < 1.0)) {
+    detail::Reject("valve", "dead_zone_fraction", "a fraction of the spool stroke in [0, 1)",
+           p.dead_zone_fraction);
+  }
+  if (p.spool_order != 1 && p.spool_order != 2) {
+    detail::Reject("valve", "spool_order", "1 or 2", p.spool_order);
+  }
+  detail::RequirePositive(p.spool_bandwidth_hz, "valve", "spool_bandwidth_hz");
+  detail::RequirePositive(p.spool_damping_ratio, "valve", "spool_damping_ratio");
+  detail::RequirePositive(p.sonic_conductance_m3_per_s_pa, "valve", "sonic_conductance_m3_per_s_pa");
+  detail::RequireNonNegative(p.leak_conductance_supply_m3_per_s_pa, "valve", "leak_conductance_supply_m3_per_s_pa");
+  detail::RequireNonNegative(p.leak_conductance_exhaust_m3_per_s_pa, "valve", "leak_conductance_exhaust_m3_per_s_pa");
+  detail::RequirePositive(p.flow_gain_kg_per_s_v, "valve", "flow_gain_kg_per_s_v");
+  if (!(p.linear_limit_band_fraction > 0.0 && p.linear_limit_band_fraction < 0.5)) {
+    detail::Reject("valve", "linear_limit_band_fraction", "a number in (0, 0.5)", p.linear_limit_band_fraction);
+  }
+  detail::RequirePositive(p.exhaust_pressure_pa, "valve", "exhaust_pressure_pa");
+  if (!(p.supply_pressure_pa > p.exhaust_pressure_pa) || !std::isfinite(p.supply_pressure_pa)) {
+    detail::Reject("valve", "supply_pressure_pa",
+           "an absolute pressure above the exhaust pressure",
+           p.supply_pressure_pa);
+  }
+}
+
+double SpoolReference(const ValveParams& p, double command_v) {
+  return std::clamp(command_v / p.max_command_v, -1.0, 1.0);
+}
+
+EdgeOpenings Openings(const ValveParams& p, double spool) {
+  EdgeOpenings o;
+  o.supply_to_a = EdgeOpening(spool, p.dead_zone_fraction);
+  o.b_to_exhaust = o.supply_to_a;
+  o.supply_to_b = EdgeOpening(-spool, p.dead_zone_fraction);
+  o.a_to_exhaust = o.supply_to_b;
+  return o;
+}
+
+PortFlow ChamberPortFlow(const ValveParams& p, double supply_opening, double exhaust_opening,
+                         double chamber_pressure_pa, double chamber_temperature_k,
+                         double supply_temperature_k) {
+  PortFlow out;
+  const double pc = chamber_pressure_pa;
+  if (p.flow_model == ValveFlowModel::kLinear) {
+    const double q0 =
+        p.flow_gain_kg_per_s_v * p.max_command_v * (supply_opening - exhaust_opening);
+    const double band = p.linear_limit_band_fraction *
+                        (p.supply_pressure_pa - p.exhaust_pressure_pa);
+    // distance to the limit the flow drives toward, faded over the band
+    const double room = q0 >= 0.0 ? p.supply_pressure_pa - pc : pc - p.exhaust_pressure_pa;
+    double fade = 1.0;
+    double d_fade_d_p = 0.0;
+    if (room <= 0.0) {
+      fade = 0.0;
+    } else if (room < band) {
+      fade = room / band;
+      d_fade_d_p = (q0 >= 0.0 ? -1.0 : 1.0) / band;
+    }
+    AddFlow(&out, q0 * fade, q0 * d_fade_d_p, supply_temperature_k, chamber_temperature_k);
+    return out;
+  }
+  const double c_supply = p.leak_conductance_supply_m3_per_s_pa +
+                          p.sonic_conductance_m3_per_s_pa * supply_opening;
+  const double c_exhaust = p.leak_conductance_exhaust_m3_per_s_pa +
+                           p.sonic_conductance_m3_per_s_pa * exhaust_opening;
+  const OrificeFlow in = MassFlow(p.iso, c_supply, p.supply_pressure_pa, pc,
+                                  supply_temperature_k, chamber_temperature_k);
+  AddFlow(&out, in.mass_flow_kg_per_s, in.d_flow_d_p2, supply_temperature_k,
+          chamber_temperature_k);
+  const OrificeFlow ex = MassFlow(p.iso, c_exhaust, pc, p.exhaust_pressure_pa,
+                                  chamber_temperature_k, supply_temperature_k);
+  AddFlow(&out, -ex.mass_flow_kg_per_s, -ex.d_flow_d_p1, supply_temperature_k,
+          chamber_temperature_k);
+  return out;
+}
+
+double SpoolRate(const ValveParams& p, double spool, double spool_rate, double command_v,
+                 double* spool_accel) {
+  const double w = kTwoPi * p.spool_bandwidth_hz;
+  const double error = SpoolReference(p, command_v) - spool;
+  if (p.spool_order == 1) {
+    if (spool_accel != nullptr) *spool_accel = 0.0;
+    return w * error;
+  }
+  if (spool_accel != nullptr) {
+    *spool_accel = w * w * error - 2.0 * p.spool_damping_ratio * w * spool_rate;
+  }
+  return spool_rate;
+}
+
+void AdvanceSpool(const ValveParams& p, double command_v, double h_s, double* spool,
+                  double* spool_rate) {
+  const double w = kTwoPi * p.spool_bandwidth_hz;
+  const double ref = SpoolReference(p, command_v);
+  if (p.spool_order == 1) {
+    *spool = ref + (*spool - ref) * std::exp(-w * h_s);
+    *spool_rate = 0.0;
+    return;
+  }
+  // velocity first with implicit damping, then position
+  *spool_rate = (*spool_rate + h_s * w * w * (ref - *spool)) /
+                (1.0 + 2.0 * p.spool_damping_ratio * w * h_s);
+  *spool += h_s * *spool_rate;
+  if (*spool > 1.0 || *spool < -1.0) {
+    *spool = std::clamp(*spool, -1.0, 1.0);
+    *spool_rate = 0.0;
+  }
+}
+
+double IsoFlowGain_kg_per_s_v(const ValveParams& p, double chamber_pressure_pa,
+                              double temperature_k) {
+  const double per_volt =
+      p.sonic_conductance_m3_per_s_pa / (p.max_command_v * (1.0 - p.dead_zone_fraction));
+  const double k = per_volt * p.iso.reference_density_kg_per_m3 *
+                   std::sqrt(p.iso.reference_temperature_k / temperature_k);
+  const double pc = chamber_pressure_pa;
+  const double supply = p.supply_pressure_pa * FlowFunction(p.iso, pc / p.supply_pressure_pa);
+  const double exhaust = pc * FlowFunction(p.iso, p.exhaust_pressure_pa / pc);
+  return k * 0.5 * (supply + exhaust);
+}
+
+}  // namespace pneumarm::pneumatics

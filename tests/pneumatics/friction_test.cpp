@@ -1,0 +1,93 @@
+#include "pneumarm/pneumatics/friction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+// a 50 kg mass pushed against the friction by a force ramped up over the first half
+// of `duration` [s] and then held; returns the displacement [m] at the end and the
+// final velocity through *velocity
+double PushMass(const FrictionParams& p, double force_n, double duration_s, double* velocity) {
+  const double mass_kg = 50.0;
+  const double h = 1e-5;
+  double x = 0.0;
+  double v = 0.0;
+  double z = 0.0;
+  const int n = static_cast<int>(duration_s / h);
+  for (int i = 0; i < n; ++i) {
+    const double f = force_n * std::min(1.0, 2.0 * i / n);
+    v += h * (f - FrictionForce_n(p, z, v)) / mass_kg;
+    z = AdvanceBristle(p, z, v, h);
+    x += h * v;
+  }
+  *velocity = v;
+  return x;
+}
+
+TEST(Friction, LuGreSticksBelowTheBreakawayForce) {
+  const FrictionParams p;
+  double v = 0.0;
+  const double x = PushMass(p, 0.9 * p.static_n, 1.0, &v);
+  // presliding only: quasi-statically dz/dx = 1 - sigma0 z / F_s, so the bristles carry
+  // F = 0.9 F_s after x = (F_s / sigma0) ln(1 / (1 - 0.9)) = 92 um; the ramp's
+  // dynamics add a little
+  const double presliding_m = p.static_n / p.bristle_stiffness_n_per_m * std::log(10.0);
+  EXPECT_GT(x, 0.8 * presliding_m);
+  EXPECT_LT(x, 1.5 * presliding_m);
+  EXPECT_LT(std::fabs(v), 1e-4);
+}
+
+TEST(Friction, LuGreSlidesAboveTheBreakawayForce) {
+  const FrictionParams p;
+  double v = 0.0;
+  const double x = PushMass(p, 1.2 * p.static_n, 1.0, &v);
+  EXPECT_GT(x, 1e-3);
+  EXPECT_GT(v, 1e-3);
+}
+
+TEST(Friction, LuGreAtConstantVelocityTracesTheStribeckCurve) {
+  const FrictionParams p;
+  for (double v : {-0.2, -0.02, -0.005, 0.001, 0.01, 0.02, 0.05, 0.3}) {
+    double z = 0.0;
+    for (int i = 0; i < 20000; ++i) z = AdvanceBristle(p, z, v, 1e-4);
+    EXPECT_NEAR(FrictionForce_n(p, z, v), SteadySlidingFriction_n(p, v), 1e-6) << v;
+  }
+  // the curve itself: F_s at rest, F_c + C_f v far above v_s
+  EXPECT_NEAR(StribeckCurve_n(p, 0.0), p.static_n, 1e-12);
+  EXPECT_NEAR(SteadySlidingFriction_n(p, 0.5), p.coulomb_n + p.viscous_n_s_per_m * 0.5, 1e-9);
+}
+
+TEST(Friction, StribeckMapMatchesTheSteadyCurveWhenSliding) {
+  FrictionParams p;
+  p.model = FrictionModel::kStribeck;
+  for (double v : {-0.1, 0.02, 0.3}) {
+    EXPECT_NEAR(FrictionForce_n(p, 0.0, v), SteadySlidingFriction_n(p, v), 1e-6) << v;
+  }
+  EXPECT_EQ(FrictionForce_n(p, 0.0, 0.0), 0.0);
+}
+
+TEST(Friction, ViscousIsTable1Cf) {
+  FrictionParams p;
+  p.model = FrictionModel::kViscous;
+  EXPECT_DOUBLE_EQ(FrictionForce_n(p, 0.0, 0.1), 26.655);
+  EXPECT_EQ(AdvanceBristle(p, 0.0, 0.1, 1e-3), 0.0);
+}
+
+TEST(Friction, RejectsStaticBelowCoulomb) {
+  FrictionParams p;
+  p.static_n = 10.0;
+  EXPECT_THROW(Validate(p), InputError);
+  p = FrictionParams{};
+  p.viscous_n_s_per_m = -1.0;
+  EXPECT_THROW(Validate(p), InputError);
+  EXPECT_NO_THROW(Validate(FrictionParams{}));
+}
+
+}  // namespace
+}  // namespace pneumarm::pneumatics

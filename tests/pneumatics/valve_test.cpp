@@ -1,0 +1,141 @@
+#include "pneumarm/pneumatics/valve.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+constexpr double kT = 293.15;  // K
+
+TEST(Valve, CommandInsideTheDeadBandOpensNoEdge) {
+  const ValveParams p;
+  // 5 % of 5 V = 0.25 V
+  for (double u : {-0.24, -0.1, 0.0, 0.1, 0.24}) {
+    const EdgeOpenings o = Openings(p, SpoolReference(p, u));
+    EXPECT_EQ(o.supply_to_a + o.a_to_exhaust + o.supply_to_b + o.b_to_exhaust, 0.0) << u;
+    // only the centre leakage flows: the same as the two leak orifices alone
+    const double pc = 2.5e5;
+    const PortFlow f = ChamberPortFlow(p, o.supply_to_a, o.a_to_exhaust, pc, kT, kT);
+    const double leak =
+        MassFlow(p.iso, p.leak_conductance_supply_m3_per_s_pa, p.supply_pressure_pa, pc, kT, kT)
+            .mass_flow_kg_per_s -
+        MassFlow(p.iso, p.leak_conductance_exhaust_m3_per_s_pa, pc, p.exhaust_pressure_pa, kT,
+                 kT)
+            .mass_flow_kg_per_s;
+    EXPECT_DOUBLE_EQ(f.mass_flow_kg_per_s, leak);
+    // small: below 1 % of the full-command flow k_q * 5 V
+    EXPECT_LT(std::fabs(leak), 0.01 * 6.7e-3 * 5.0);
+  }
+  const EdgeOpenings o = Openings(p, SpoolReference(p, 0.26));
+  EXPECT_GT(o.supply_to_a, 0.0);
+  EXPECT_EQ(o.supply_to_a, o.b_to_exhaust);
+  EXPECT_EQ(o.supply_to_b + o.a_to_exhaust, 0.0);
+}
+
+TEST(Valve, FullCommandOpensTheCrossEdgesFully) {
+  const ValveParams p;
+  const EdgeOpenings plus = Openings(p, SpoolReference(p, 5.0));
+  EXPECT_DOUBLE_EQ(plus.supply_to_a, 1.0);
+  EXPECT_DOUBLE_EQ(plus.b_to_exhaust, 1.0);
+  const EdgeOpenings minus = Openings(p, SpoolReference(p, -7.0));
+  EXPECT_DOUBLE_EQ(minus.supply_to_b, 1.0);
+  EXPECT_DOUBLE_EQ(minus.a_to_exhaust, 1.0);
+}
+
+TEST(Valve, CentredValveHoldsBothChambersAtTable1P0) {
+  const ValveParams p;
+  // bisection on the net leakage flow into a chamber with the spool centred
+  double lo = p.exhaust_pressure_pa;
+  double hi = p.supply_pressure_pa;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ChamberPortFlow(p, 0.0, 0.0, mid, kT, kT).mass_flow_kg_per_s > 0.0 ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(lo, 3.85e5, 0.002 * 3.85e5);
+}
+
+TEST(Valve, IsoFlowGainIsTable1Kq) {
+  const ValveParams p;
+  EXPECT_NEAR(IsoFlowGain_kg_per_s_v(p, 3.85e5, kT), 6.7e-3, 0.01 * 6.7e-3);
+  // and it is what the edge flows give for a command step just outside the dead band
+  const double u1 = 0.5;
+  const double u2 = 1.0;
+  const auto port_a = [&](double u) {
+    const EdgeOpenings o = Openings(p, SpoolReference(p, u));
+    return ChamberPortFlow(p, o.supply_to_a, o.a_to_exhaust, 3.85e5, kT, kT).mass_flow_kg_per_s;
+  };
+  const auto port_b = [&](double u) {
+    const EdgeOpenings o = Openings(p, SpoolReference(p, u));
+    return ChamberPortFlow(p, o.supply_to_b, o.b_to_exhaust, 3.85e5, kT, kT).mass_flow_kg_per_s;
+  };
+  const double gain =
+      0.5 * ((port_a(u2) - port_a(u1)) - (port_b(u2) - port_b(u1))) / (u2 - u1);
+  EXPECT_NEAR(gain, IsoFlowGain_kg_per_s_v(p, 3.85e5, kT), 1e-6 * 6.7e-3);
+}
+
+TEST(Valve, LinearModelIsKqTimesCommandAndStopsAtTheLimits) {
+  ValveParams p;
+  p.flow_model = ValveFlowModel::kLinear;
+  p.dead_zone_fraction = 0.0;
+  const EdgeOpenings o = Openings(p, SpoolReference(p, 2.0));
+  const PortFlow a = ChamberPortFlow(p, o.supply_to_a, o.a_to_exhaust, 3.85e5, kT, kT);
+  const PortFlow b = ChamberPortFlow(p, o.supply_to_b, o.b_to_exhaust, 3.85e5, kT, kT);
+  EXPECT_DOUBLE_EQ(a.mass_flow_kg_per_s, 6.7e-3 * 2.0);
+  EXPECT_DOUBLE_EQ(b.mass_flow_kg_per_s, -6.7e-3 * 2.0);
+  EXPECT_EQ(a.d_flow_d_p, 0.0);
+  // no filling above supply, no emptying below atmosphere
+  EXPECT_EQ(ChamberPortFlow(p, 1.0, 0.0, p.supply_pressure_pa, kT, kT).mass_flow_kg_per_s, 0.0);
+  EXPECT_EQ(ChamberPortFlow(p, 0.0, 1.0, p.exhaust_pressure_pa, kT, kT).mass_flow_kg_per_s, 0.0);
+}
+
+TEST(Valve, FirstOrderSpoolIsExactAgainstFineEuler) {
+  const ValveParams p;
+  double spool = -0.3;
+  double rate = 0.0;
+  AdvanceSpool(p, 4.0, 2e-3, &spool, &rate);
+  double x = -0.3;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) x += 2e-3 / n * SpoolRate(p, x, 0.0, 4.0, nullptr);
+  EXPECT_NEAR(spool, x, 1e-5);
+}
+
+TEST(Valve, SecondOrderSpoolSettlesWithItsDampingOvershoot) {
+  ValveParams p;
+  p.spool_order = 2;
+  p.spool_damping_ratio = 0.5;
+  double spool = 0.0;
+  double rate = 0.0;
+  double peak = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    AdvanceSpool(p, 2.5, 1e-5, &spool, &rate);
+    peak = std::max(peak, spool);
+  }
+  EXPECT_NEAR(spool, 0.5, 1e-3);
+  // overshoot exp(-pi zeta / sqrt(1 - zeta^2)) = 16.3 % for zeta = 0.5
+  EXPECT_NEAR(peak / 0.5 - 1.0, 0.163, 0.01);
+}
+
+TEST(Valve, RejectsNonPhysicalValves) {
+  ValveParams p;
+  p.supply_pressure_pa = 0.9e5;
+  EXPECT_THROW(Validate(p), InputError);
+  p = ValveParams{};
+  p.dead_zone_fraction = 1.0;
+  try {
+    Validate(p);
+    FAIL() << "dead zone of the whole stroke accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dead_zone_fraction"), std::string::npos);
+  }
+  p = ValveParams{};
+  p.spool_order = 3;
+  EXPECT_THROW(Validate(p), InputError);
+  EXPECT_NO_THROW(Validate(ValveParams{}));
+}
+
+}  // namespace
+}  // namespace pneumarm::pneumatics
