@@ -43,8 +43,8 @@ double WallHeatFlow_w(const ThermoParams& p, double temperature_k, double wall_a
 }
 
 ChamberRates ChamberDerivative(const ThermoParams& p, double pressure_pa, double temperature_k,
-                               double volume_m3, double volume_rate_m3_per_s,
-                               double wall_area_m2, const PortFlow& flow) {
+                               double volume_m3, double volume_rate_m3_per_s, double wall_area_m2,
+                               const PortFlow& flow) {
   const double k = Exponent(p);
   const double r = p.gas_constant_j_per_kg_k;
   const double heat_w = WallHeatFlow_w(p, temperature_k, wall_area_m2);
@@ -71,8 +71,8 @@ double AdvanceChamber(const ThermoParams& p, const PortFlow& flow, double volume
   const double rate = ChamberDerivative(p, *pressure_pa, *temperature_k, volume_m3,
                                         volume_rate_m3_per_s, wall_area_m2, flow)
                           .pressure_pa_per_s;
-  const double slope = k * r * flow.d_flow_temperature_d_p / volume_m3 -
-                       k * volume_rate_m3_per_s / volume_m3;
+  const double slope =
+      k * r * flow.d_flow_temperature_d_p / volume_m3 - k * volume_rate_m3_per_s / volume_m3;
   // an expanding chamber has a positive slope; never let it amplify the step
   const double dp = h_s * rate / std::max(1.0 - h_s * slope, 0.5);
   const double mass_flow = flow.mass_flow_kg_per_s + flow.d_flow_d_p * dp;

@@ -22,8 +22,7 @@ void Validate(const FrictionParams& p) {
       detail::Reject("friction", "coulomb_n", "a positive force for LuGre", p.coulomb_n);
     }
   } else {
-    detail::RequirePositive(p.smoothing_velocity_m_per_s, "friction",
-                            "smoothing_velocity_m_per_s");
+    detail::RequirePositive(p.smoothing_velocity_m_per_s, "friction", "smoothing_velocity_m_per_s");
   }
 }
 

@@ -88,15 +88,12 @@ OrificeFlow MassFlow(const Iso6358Params& p, double conductance_m3_per_s_pa, dou
   const double k0 = conductance_m3_per_s_pa * p.reference_density_kg_per_m3;
   if (p1_pa >= p2_pa) {
     if (p1_pa <= 0.0) return out;
-    const double k = t1_k == p.reference_temperature_k
-                         ? k0
-                         : k0 * std::sqrt(p.reference_temperature_k / t1_k);
-    UpstreamFlow(p, k, p1_pa, p2_pa, &out.mass_flow_kg_per_s, &out.d_flow_d_p1,
-                 &out.d_flow_d_p2);
+    const double k =
+        t1_k == p.reference_temperature_k ? k0 : k0 * std::sqrt(p.reference_temperature_k / t1_k);
+    UpstreamFlow(p, k, p1_pa, p2_pa, &out.mass_flow_kg_per_s, &out.d_flow_d_p1, &out.d_flow_d_p2);
   } else {
-    const double k = t2_k == p.reference_temperature_k
-                         ? k0
-                         : k0 * std::sqrt(p.reference_temperature_k / t2_k);
+    const double k =
+        t2_k == p.reference_temperature_k ? k0 : k0 * std::sqrt(p.reference_temperature_k / t2_k);
     double q = 0.0;
     double dq_dup = 0.0;
     double dq_ddown = 0.0;

@@ -14,8 +14,7 @@ namespace pneumarm::pneumatics::detail {
 [[noreturn]] inline void Reject(const std::string& section, const std::string& key,
                                 const std::string& expected, double got) {
   std::ostringstream text;
-  text << "pneumatics." << section << "." << key << ": expected " << expected << ", got "
-       << got;
+  text << "pneumatics." << section << "." << key << ": expected " << expected << ", got " << got;
   throw InputError(text.str());
 }
 
@@ -27,8 +26,7 @@ inline void RequirePositive(double value, const std::string& section, const std:
 }
 
 // finite and >= 0
-inline void RequireNonNegative(double value, const std::string& section,
-                               const std::string& key) {
+inline void RequireNonNegative(double value, const std::string& section, const std::string& key) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
     Reject(section, key, "a non-negative number", value);
   }

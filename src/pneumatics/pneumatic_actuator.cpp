@@ -44,8 +44,7 @@ ActuatorState InitialState(const ActuatorParams& p) {
 ActuatorRates Derivative(const ActuatorParams& p, const ActuatorState& s, double command_v,
                          double y_m, double v_m_per_s) {
   ActuatorRates r;
-  r.spool_per_s = SpoolRate(p.valve, s.spool, s.spool_rate_per_s, command_v,
-                            &r.spool_rate_per_s2);
+  r.spool_per_s = SpoolRate(p.valve, s.spool, s.spool_rate_per_s, command_v, &r.spool_rate_per_s2);
   const PortFlows f = Ports(p, s);
   const double va = VolumeA_m3(p.cylinder, y_m);
   const double vb = VolumeB_m3(p.cylinder, y_m);
@@ -53,10 +52,10 @@ ActuatorRates Derivative(const ActuatorParams& p, const ActuatorState& s, double
   // the volumes stop changing at the end stops
   const bool inside = y_m > 0.0 && y_m < stroke;
   const double dva = inside ? p.cylinder.area_m2 * v_m_per_s : 0.0;
-  const ChamberRates ra = ChamberDerivative(p.thermo, s.pressure_a_pa, s.temperature_a_k, va,
-                                            dva, WallArea_m2(p.cylinder, va), f.a);
-  const ChamberRates rb = ChamberDerivative(p.thermo, s.pressure_b_pa, s.temperature_b_k, vb,
-                                            -dva, WallArea_m2(p.cylinder, vb), f.b);
+  const ChamberRates ra = ChamberDerivative(p.thermo, s.pressure_a_pa, s.temperature_a_k, va, dva,
+                                            WallArea_m2(p.cylinder, va), f.a);
+  const ChamberRates rb = ChamberDerivative(p.thermo, s.pressure_b_pa, s.temperature_b_k, vb, -dva,
+                                            WallArea_m2(p.cylinder, vb), f.b);
   r.pressure_a_pa_per_s = ra.pressure_pa_per_s;
   r.pressure_b_pa_per_s = rb.pressure_pa_per_s;
   r.temperature_a_k_per_s = ra.temperature_k_per_s;
@@ -80,8 +79,8 @@ ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y
           AirMass_kg(p.thermo, s.pressure_b_pa, s.temperature_b_k, VolumeB_m3(p.cylinder, y_m))};
 }
 
-StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v,
-                   double y_m, double v_m_per_s, double dt_s) {
+StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,
+                   double v_m_per_s, double dt_s) {
   StepResult out;
   out.state = s;
   ActuatorState& x = out.state;
@@ -96,12 +95,12 @@ StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double comma
     const double y_next = y_m + v_m_per_s * h * (k + 1);
     const double va_next = VolumeA_m3(p.cylinder, y_next);
     const double vb_next = VolumeB_m3(p.cylinder, y_next);
-    mass_a_kg += h * AdvanceChamber(p.thermo, f.a, va, (va_next - va) / h, va_next,
-                                    WallArea_m2(p.cylinder, va), h, &x.pressure_a_pa,
-                                    &x.temperature_a_k);
-    mass_b_kg += h * AdvanceChamber(p.thermo, f.b, vb, (vb_next - vb) / h, vb_next,
-                                    WallArea_m2(p.cylinder, vb), h, &x.pressure_b_pa,
-                                    &x.temperature_b_k);
+    mass_a_kg +=
+        h * AdvanceChamber(p.thermo, f.a, va, (va_next - va) / h, va_next,
+                           WallArea_m2(p.cylinder, va), h, &x.pressure_a_pa, &x.temperature_a_k);
+    mass_b_kg +=
+        h * AdvanceChamber(p.thermo, f.b, vb, (vb_next - vb) / h, vb_next,
+                           WallArea_m2(p.cylinder, vb), h, &x.pressure_b_pa, &x.temperature_b_k);
     AdvanceSpool(p.valve, command_v, h, &x.spool, &x.spool_rate_per_s);
     x.bristle_m = AdvanceBristle(p.friction, x.bristle_m, v_m_per_s, h);
     va = va_next;

@@ -31,25 +31,28 @@ void Validate(const ValveParams& p) {
   detail::RequirePositive(p.max_command_v, "valve", "max_command_v");
   if (!(p.dead_zone_fraction >= 0.0 && p.dead_zone_fraction < 1.0)) {
     detail::Reject("valve", "dead_zone_fraction", "a fraction of the spool stroke in [0, 1)",
-           p.dead_zone_fraction);
+                   p.dead_zone_fraction);
   }
   if (p.spool_order != 1 && p.spool_order != 2) {
     detail::Reject("valve", "spool_order", "1 or 2", p.spool_order);
   }
   detail::RequirePositive(p.spool_bandwidth_hz, "valve", "spool_bandwidth_hz");
   detail::RequirePositive(p.spool_damping_ratio, "valve", "spool_damping_ratio");
-  detail::RequirePositive(p.sonic_conductance_m3_per_s_pa, "valve", "sonic_conductance_m3_per_s_pa");
-  detail::RequireNonNegative(p.leak_conductance_supply_m3_per_s_pa, "valve", "leak_conductance_supply_m3_per_s_pa");
-  detail::RequireNonNegative(p.leak_conductance_exhaust_m3_per_s_pa, "valve", "leak_conductance_exhaust_m3_per_s_pa");
+  detail::RequirePositive(p.sonic_conductance_m3_per_s_pa, "valve",
+                          "sonic_conductance_m3_per_s_pa");
+  detail::RequireNonNegative(p.leak_conductance_supply_m3_per_s_pa, "valve",
+                             "leak_conductance_supply_m3_per_s_pa");
+  detail::RequireNonNegative(p.leak_conductance_exhaust_m3_per_s_pa, "valve",
+                             "leak_conductance_exhaust_m3_per_s_pa");
   detail::RequirePositive(p.flow_gain_kg_per_s_v, "valve", "flow_gain_kg_per_s_v");
   if (!(p.linear_limit_band_fraction > 0.0 && p.linear_limit_band_fraction < 0.5)) {
-    detail::Reject("valve", "linear_limit_band_fraction", "a number in (0, 0.5)", p.linear_limit_band_fraction);
+    detail::Reject("valve", "linear_limit_band_fraction", "a number in (0, 0.5)",
+                   p.linear_limit_band_fraction);
   }
   detail::RequirePositive(p.exhaust_pressure_pa, "valve", "exhaust_pressure_pa");
   if (!(p.supply_pressure_pa > p.exhaust_pressure_pa) || !std::isfinite(p.supply_pressure_pa)) {
-    detail::Reject("valve", "supply_pressure_pa",
-           "an absolute pressure above the exhaust pressure",
-           p.supply_pressure_pa);
+    detail::Reject("valve", "supply_pressure_pa", "an absolute pressure above the exhaust pressure",
+                   p.supply_pressure_pa);
   }
 }
 
@@ -72,10 +75,9 @@ PortFlow ChamberPortFlow(const ValveParams& p, double supply_opening, double exh
   PortFlow out;
   const double pc = chamber_pressure_pa;
   if (p.flow_model == ValveFlowModel::kLinear) {
-    const double q0 =
-        p.flow_gain_kg_per_s_v * p.max_command_v * (supply_opening - exhaust_opening);
-    const double band = p.linear_limit_band_fraction *
-                        (p.supply_pressure_pa - p.exhaust_pressure_pa);
+    const double q0 = p.flow_gain_kg_per_s_v * p.max_command_v * (supply_opening - exhaust_opening);
+    const double band =
+        p.linear_limit_band_fraction * (p.supply_pressure_pa - p.exhaust_pressure_pa);
     // distance to the limit the flow drives toward, faded over the band
     const double room = q0 >= 0.0 ? p.supply_pressure_pa - pc : pc - p.exhaust_pressure_pa;
     double fade = 1.0;
@@ -89,14 +91,13 @@ PortFlow ChamberPortFlow(const ValveParams& p, double supply_opening, double exh
     AddFlow(&out, q0 * fade, q0 * d_fade_d_p, supply_temperature_k, chamber_temperature_k);
     return out;
   }
-  const double c_supply = p.leak_conductance_supply_m3_per_s_pa +
-                          p.sonic_conductance_m3_per_s_pa * supply_opening;
-  const double c_exhaust = p.leak_conductance_exhaust_m3_per_s_pa +
-                           p.sonic_conductance_m3_per_s_pa * exhaust_opening;
-  const OrificeFlow in = MassFlow(p.iso, c_supply, p.supply_pressure_pa, pc,
-                                  supply_temperature_k, chamber_temperature_k);
-  AddFlow(&out, in.mass_flow_kg_per_s, in.d_flow_d_p2, supply_temperature_k,
-          chamber_temperature_k);
+  const double c_supply =
+      p.leak_conductance_supply_m3_per_s_pa + p.sonic_conductance_m3_per_s_pa * supply_opening;
+  const double c_exhaust =
+      p.leak_conductance_exhaust_m3_per_s_pa + p.sonic_conductance_m3_per_s_pa * exhaust_opening;
+  const OrificeFlow in = MassFlow(p.iso, c_supply, p.supply_pressure_pa, pc, supply_temperature_k,
+                                  chamber_temperature_k);
+  AddFlow(&out, in.mass_flow_kg_per_s, in.d_flow_d_p2, supply_temperature_k, chamber_temperature_k);
   const OrificeFlow ex = MassFlow(p.iso, c_exhaust, pc, p.exhaust_pressure_pa,
                                   chamber_temperature_k, supply_temperature_k);
   AddFlow(&out, -ex.mass_flow_kg_per_s, -ex.d_flow_d_p1, supply_temperature_k,
@@ -128,8 +129,8 @@ void AdvanceSpool(const ValveParams& p, double command_v, double h_s, double* sp
     return;
   }
   // velocity first with implicit damping, then position
-  *spool_rate = (*spool_rate + h_s * w * w * (ref - *spool)) /
-                (1.0 + 2.0 * p.spool_damping_ratio * w * h_s);
+  *spool_rate =
+      (*spool_rate + h_s * w * w * (ref - *spool)) / (1.0 + 2.0 * p.spool_damping_ratio * w * h_s);
   *spool += h_s * *spool_rate;
   if (*spool > 1.0 || *spool < -1.0) {
     *spool = std::clamp(*spool, -1.0, 1.0);

@@ -56,7 +56,7 @@ TEST(Friction, LuGreAtConstantVelocityTracesTheStribeckCurve) {
   for (double v : {-0.2, -0.02, -0.005, 0.001, 0.01, 0.02, 0.05, 0.3}) {
     double z = 0.0;
     for (int i = 0; i < 20000; ++i) z = AdvanceBristle(p, z, v, 1e-4);
-    EXPECT_NEAR(FrictionForce_n(p, z, v), SteadySlidingFriction_n(p, v), 1e-6) << v;
+    EXPECT_NEAR(FrictionForce_n(p, z, v), SteadySlidingFriction_n(p, v), 1e-11) << v;
   }
   // the curve itself: F_s at rest, F_c + C_f v far above v_s
   EXPECT_NEAR(StribeckCurve_n(p, 0.0), p.static_n, 1e-12);

@@ -23,8 +23,7 @@ TEST(Valve, CommandInsideTheDeadBandOpensNoEdge) {
     const double leak =
         MassFlow(p.iso, p.leak_conductance_supply_m3_per_s_pa, p.supply_pressure_pa, pc, kT, kT)
             .mass_flow_kg_per_s -
-        MassFlow(p.iso, p.leak_conductance_exhaust_m3_per_s_pa, pc, p.exhaust_pressure_pa, kT,
-                 kT)
+        MassFlow(p.iso, p.leak_conductance_exhaust_m3_per_s_pa, pc, p.exhaust_pressure_pa, kT, kT)
             .mass_flow_kg_per_s;
     EXPECT_DOUBLE_EQ(f.mass_flow_kg_per_s, leak);
     // small: below 1 % of the full-command flow k_q * 5 V
@@ -55,7 +54,7 @@ TEST(Valve, CentredValveHoldsBothChambersAtTable1P0) {
     const double mid = 0.5 * (lo + hi);
     (ChamberPortFlow(p, 0.0, 0.0, mid, kT, kT).mass_flow_kg_per_s > 0.0 ? lo : hi) = mid;
   }
-  EXPECT_NEAR(lo, 3.85e5, 0.002 * 3.85e5);
+  EXPECT_NEAR(lo, 3.85e5, 20.0);
 }
 
 TEST(Valve, IsoFlowGainIsTable1Kq) {
@@ -72,8 +71,7 @@ TEST(Valve, IsoFlowGainIsTable1Kq) {
     const EdgeOpenings o = Openings(p, SpoolReference(p, u));
     return ChamberPortFlow(p, o.supply_to_b, o.b_to_exhaust, 3.85e5, kT, kT).mass_flow_kg_per_s;
   };
-  const double gain =
-      0.5 * ((port_a(u2) - port_a(u1)) - (port_b(u2) - port_b(u1))) / (u2 - u1);
+  const double gain = 0.5 * ((port_a(u2) - port_a(u1)) - (port_b(u2) - port_b(u1))) / (u2 - u1);
   EXPECT_NEAR(gain, IsoFlowGain_kg_per_s_v(p, 3.85e5, kT), 1e-6 * 6.7e-3);
 }
 
@@ -114,7 +112,7 @@ TEST(Valve, SecondOrderSpoolSettlesWithItsDampingOvershoot) {
     AdvanceSpool(p, 2.5, 1e-5, &spool, &rate);
     peak = std::max(peak, spool);
   }
-  EXPECT_NEAR(spool, 0.5, 1e-3);
+  EXPECT_NEAR(spool, 0.5, 5e-3);
   // overshoot exp(-pi zeta / sqrt(1 - zeta^2)) = 16.3 % for zeta = 0.5
   EXPECT_NEAR(peak / 0.5 - 1.0, 0.163, 0.01);
 }

@@ -57,8 +57,8 @@ double WallHeatFlow_w(const ThermoParams& p, double temperature_k, double wall_a
 
 // chamber derivatives for volume V [m^3] changing at dV/dt [m^3/s] with the port flow
 ChamberRates ChamberDerivative(const ThermoParams& p, double pressure_pa, double temperature_k,
-                               double volume_m3, double volume_rate_m3_per_s,
-                               double wall_area_m2, const PortFlow& flow);
+                               double volume_m3, double volume_rate_m3_per_s, double wall_area_m2,
+                               const PortFlow& flow);
 
 // advances one chamber over h [s]: linearly implicit Euler in the pressure (stable
 // for the stiff fill of a small dead volume), air mass from the mass balance with the

@@ -85,7 +85,7 @@ ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y
 // (1st order) or semi-implicit (2nd), chambers linearly implicit in the pressure
 // with the mass balance kept exact, bristle implicit. Stable at full valve opening
 // next to the dead volumes for sub-steps far above the fill time constant.
-StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v,
-                   double y_m, double v_m_per_s, double dt_s);
+StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,
+                   double v_m_per_s, double dt_s);
 
 }  // namespace pneumarm::pneumatics

@@ -62,8 +62,8 @@ struct EdgeOpenings {
 
 // mass flow into one chamber through its two edges, with its pressure derivative
 struct PortFlow {
-  double mass_flow_kg_per_s = 0.0;        // net flow into the chamber
-  double d_flow_d_p = 0.0;                // d(mass flow)/d(chamber pressure) [kg/(s Pa)]
+  double mass_flow_kg_per_s = 0.0;           // net flow into the chamber
+  double d_flow_d_p = 0.0;                   // d(mass flow)/d(chamber pressure) [kg/(s Pa)]
   double flow_temperature_kg_k_per_s = 0.0;  // sum of q_i * T_i (T of the upstream gas)
   double d_flow_temperature_d_p = 0.0;       // its chamber-pressure derivative
 };

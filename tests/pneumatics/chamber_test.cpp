@@ -1,0 +1,149 @@
+#include "pneumarm/pneumatics/chamber.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::pneumatics {
+namespace {
+
+constexpr double kT = 293.15;  // K
+
+// a chamber compressed from v0 to v1 [m^3] at constant rate, no flow; returns p [Pa]
+double Compress(const ThermoParams& p, double v0, double v1, double* temperature_k) {
+  const int n = 2000;
+  const double duration = 0.5;
+  const double h = duration / n;
+  const double rate = (v1 - v0) / duration;
+  double pressure = 3.85e5;
+  *temperature_k = kT;
+  for (int i = 0; i < n; ++i) {
+    const double v = v0 + rate * h * i;
+    AdvanceChamber(p, PortFlow{}, v, rate, v + rate * h, 0.0, h, &pressure, temperature_k);
+  }
+  return pressure;
+}
+
+TEST(Chamber, ClosedPolytropicChamberKeepsPVnConstant) {
+  for (double n : {1.0, 1.2, 1.4}) {
+    ThermoParams p;
+    p.polytropic_exponent = n;
+    double t = 0.0;
+    const double v0 = 2e-4;
+    const double v1 = 0.5e-4;
+    const double p1 = Compress(p, v0, v1, &t);
+    EXPECT_NEAR(p1 * std::pow(v1, n) / (3.85e5 * std::pow(v0, n)), 1.0, 3e-3) << n;
+    EXPECT_EQ(t, kT);
+  }
+}
+
+TEST(Chamber, ClosedAdiabaticEnergyChamberIsIsentropic) {
+  ThermoParams p;
+  p.model = ThermoModel::kEnergy;
+  p.wall_heat_transfer_w_per_m2_k = 0.0;
+  double t = 0.0;
+  const double v0 = 2e-4;
+  const double v1 = 0.5e-4;
+  const double p1 = Compress(p, v0, v1, &t);
+  EXPECT_NEAR(p1 * std::pow(v1, 1.4) / (3.85e5 * std::pow(v0, 1.4)), 1.0, 3e-3);
+  EXPECT_NEAR(t * std::pow(v1, 0.4) / (kT * std::pow(v0, 0.4)), 1.0, 3e-3);
+  // mass unchanged by the compression
+  EXPECT_NEAR(AirMass_kg(p, p1, t, v1) / AirMass_kg(p, 3.85e5, kT, v0), 1.0, 1e-12);
+}
+
+TEST(Chamber, EnergyModelMassBalanceIsExact) {
+  ThermoParams p;
+  p.model = ThermoModel::kEnergy;
+  ValveParams valve;
+  double pressure = 2e5;
+  double t = kT;
+  double inflow_kg = 0.0;
+  const double h = 1e-4;
+  const double v0 = 1e-4;
+  const double m0 = AirMass_kg(p, pressure, t, v0);
+  double v = v0;
+  for (int i = 0; i < 3000; ++i) {
+    // half open to supply while expanding, then exhausting
+    const bool filling = i < 1500;
+    const PortFlow f =
+        ChamberPortFlow(valve, filling ? 0.5 : 0.0, filling ? 0.0 : 0.7, pressure, t, kT);
+    const double rate = filling ? 8e-5 : -4e-5;
+    inflow_kg += h * AdvanceChamber(p, f, v, rate, v + rate * h, 0.01, h, &pressure, &t);
+    v += rate * h;
+  }
+  const double m1 = AirMass_kg(p, pressure, t, v);
+  EXPECT_NEAR(m1 - m0, inflow_kg, 1e-13 * m0);
+  EXPECT_GT(std::fabs(inflow_kg), 0.1 * m0);
+}
+
+TEST(Chamber, SubStepperAgreesWithRungeKuttaOfTheDerivative) {
+  ThermoParams p;
+  p.model = ThermoModel::kEnergy;
+  ValveParams valve;
+  const double v0 = 1.2e-4;
+  const double rate = 1e-4;
+  const double duration = 0.05;
+  // reference: RK4 of ChamberDerivative with fine steps
+  double pr = 1.5e5;
+  double tr = kT;
+  const int nr = 20000;
+  const double hr = duration / nr;
+  const auto deriv = [&](double pp, double tt, double time, double* dp, double* dt) {
+    const double v = v0 + rate * time;
+    const PortFlow f = ChamberPortFlow(valve, 0.3, 0.0, pp, tt, kT);
+    const ChamberRates r = ChamberDerivative(p, pp, tt, v, rate, 0.01, f);
+    *dp = r.pressure_pa_per_s;
+    *dt = r.temperature_k_per_s;
+  };
+  for (int i = 0; i < nr; ++i) {
+    const double time = i * hr;
+    double k1p, k1t, k2p, k2t, k3p, k3t, k4p, k4t;
+    deriv(pr, tr, time, &k1p, &k1t);
+    deriv(pr + 0.5 * hr * k1p, tr + 0.5 * hr * k1t, time + 0.5 * hr, &k2p, &k2t);
+    deriv(pr + 0.5 * hr * k2p, tr + 0.5 * hr * k2t, time + 0.5 * hr, &k3p, &k3t);
+    deriv(pr + hr * k3p, tr + hr * k3t, time + hr, &k4p, &k4t);
+    pr += hr / 6 * (k1p + 2 * k2p + 2 * k3p + k4p);
+    tr += hr / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
+  }
+  // sub-stepper at the step it is used with (about 0.1 ms)
+  double ps = 1.5e5;
+  double ts = kT;
+  const int ns = 500;
+  const double hs = duration / ns;
+  for (int i = 0; i < ns; ++i) {
+    const double v = v0 + rate * hs * i;
+    const PortFlow f = ChamberPortFlow(valve, 0.3, 0.0, ps, ts, kT);
+    AdvanceChamber(p, f, v, rate, v + rate * hs, 0.01, hs, &ps, &ts);
+  }
+  EXPECT_GT(pr, 3e5);
+  EXPECT_NEAR(ps, pr, 5e-3 * pr);
+  EXPECT_NEAR(ts, tr, 5e-4 * tr);
+}
+
+TEST(Chamber, HotGasCoolsToTheWallAtConstantVolume) {
+  ThermoParams p;
+  p.model = ThermoModel::kEnergy;
+  double pressure = 4e5;
+  double t = 350.0;
+  for (int i = 0; i < 20000; ++i) {
+    AdvanceChamber(p, PortFlow{}, 1e-4, 0.0, 1e-4, 0.05, 1e-3, &pressure, &t);
+  }
+  EXPECT_NEAR(t, p.wall_temperature_k, 0.01);
+  // closed and rigid: p / T constant
+  EXPECT_NEAR(pressure / t, 4e5 / 350.0, 1e-6 * 4e5 / 350.0);
+}
+
+TEST(Chamber, RejectsBadExponents) {
+  ThermoParams p;
+  p.polytropic_exponent = 0.9;
+  EXPECT_THROW(Validate(p), InputError);
+  p = ThermoParams{};
+  p.gas_constant_j_per_kg_k = 0.0;
+  EXPECT_THROW(Validate(p), InputError);
+  EXPECT_NO_THROW(Validate(ThermoParams{}));
+}
+
+}  // namespace
+}  // namespace pneumarm::pneumatics
