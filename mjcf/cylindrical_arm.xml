@@ -51,6 +51,7 @@
   <worldbody>
     <!-- base: aluminium profile frame housing the rodless cylinder, belt and pulleys -->
     <body name="base" childclass="arm">
+      <inertial mass="25" pos="0 -0.06 0.16" diaginertia="0.9 1.4 2.1"/>
       <geom name="base_top" class="profile" size="0.36 0.26 0.012" pos="0 -0.06 0.288"/>
       <geom name="base_rail_front" class="profile" size="0.36 0.02 0.02" pos="0 0.18 0.02"/>
       <geom name="base_rail_back" class="profile" size="0.36 0.02 0.02" pos="0 -0.30 0.02"/>

@@ -12,6 +12,8 @@ namespace pneumarm::cli {
 using Runner = std::function<int()>;
 
 void RegisterInertia(CLI::App& app, Runner& run);
+void RegisterUrdf(CLI::App& app, Runner& run);
+void RegisterGains(CLI::App& app, Runner& run);
 
 
 }  // namespace pneumarm::cli

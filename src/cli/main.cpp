@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
 
   pneumarm::cli::Runner run;
   pneumarm::cli::RegisterInertia(app, run);
+  pneumarm::cli::RegisterUrdf(app, run);
+  pneumarm::cli::RegisterGains(app, run);
 
 
   try {
