@@ -1,5 +1,7 @@
 #include "pneumarm/control/table2.hpp"
 
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace pneumarm::control {

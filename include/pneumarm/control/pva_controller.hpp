@@ -49,9 +49,12 @@ class PvaController final : public Controller {
   // for a bad spec, nominal mass, period, filter or dead-zone setting
   explicit PvaController(const PvaConfig& config);
 
+  // clears the differentiator, restores the nominal gains and the counters
   void Reset() noexcept override;
+  // eq. 6 on one sample, then the dead-zone inverse and saturation [V]; for the
   // PPVA: a mass that is not finite and > 0 keeps the previous gains (and is counted)
   double Step(const ControllerInput& input) noexcept override;
+  // the differentiator's period [s]
   double period_s() const noexcept override { return config_.differentiator.period_s; }
 
   // the settings
