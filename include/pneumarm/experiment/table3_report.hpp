@@ -1,0 +1,86 @@
+#pragma once
+// Table 3 of the paper beside ours: the paper's numbers (config/reference/
+// paper_table3.csv), our eight runs written as DIR/table3.csv and DIR/table3.json, a
+// text table "ours / paper" per column, and the paper's claims checked on our numbers.
+// Runs beyond the paper's eight (e.g. "ppva_mujoco") go to a file of their own.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/run_key.hpp"
+
+namespace pneumarm::experiment {
+
+// one row of the paper's Table 3 (experiments on the real robot) [mm]
+struct PaperTable3Row {
+  RunKey key;
+  double steady_state_max_mm = 0.0;
+  double steady_state_avg_mm = 0.0;
+  double tracking_max_mm = 0.0;
+  double tracking_avg_mm = 0.0;
+};
+
+// the paper's Table 3: the eight rows, in the file's order
+struct PaperTable3 {
+  std::vector<PaperTable3Row> rows;
+
+  // the row of `key`, or null
+  const PaperTable3Row* Find(const RunKey& key) const;
+};
+
+// reads paper_table3.csv ('#' lines are comments; header mass_case, controller,
+// steady_state_max_mm, steady_state_avg_mm, tracking_max_mm, tracking_avg_mm); throws
+// InputError naming the file and line unless it holds exactly the eight runs of
+// PaperRunKeys() with finite non-negative numbers
+PaperTable3 LoadPaperTable3(const std::filesystem::path& csv);
+
+// metrics per run
+using MetricsByRun = std::map<RunKey, RunMetrics>;
+
+// "nearly the same": every error column of two runs within this relative difference,
+// |a - b| / max(a, b) <= 0.25; the paper's own 134 kg rows differ by at most 17 %
+// (steady-state max 0.57 vs 0.69 mm) and its 180.5 kg rows, called significantly
+// different, by 58-62 % in steady state
+inline constexpr double kNearlySameRelative = 0.25;
+
+// one claim of the paper checked on a set of numbers
+struct ClaimCheck {
+  std::string claim;       // what the paper says, and where
+  std::string definition;  // how it is evaluated
+  std::optional<bool> ours;   // on our numbers; empty when a run is missing
+  std::optional<bool> paper;  // on the paper's numbers; empty when not tabulated
+  std::string detail;      // our numbers that decided it
+};
+
+// the paper's claims: PPVA steady-state error (mean) below SPVA's at 180.5 kg and with
+// variable mass (5.3); SPVA chatters more (total variation of u) than PPVA at 86.5 kg
+// (5.1) and with variable mass (5.2); at 134 kg both nearly the same (5.3, DESIGN.md)
+std::vector<ClaimCheck> CheckPaperClaims(const MetricsByRun& ours, const PaperTable3& paper);
+
+// `mass_case` as table3.json spells it: 86.5, 134, 180.5 as numbers, else the text
+nlohmann::ordered_json MassCaseJson(const std::string& mass_case);
+
+// the rows of table3.json for the paper's runs present in `ours`, in the paper's order
+nlohmann::ordered_json Table3Json(const MetricsByRun& ours);
+
+// writes DIR/table3.csv and DIR/table3.json (atomically) from the paper's runs in
+// `ours`, in the paper's order; throws std::invalid_argument for a run that is not one
+// of the paper's eight (those belong in WriteExtraRuns)
+void WriteTable3(const std::filesystem::path& dir, const MetricsByRun& ours);
+
+// the text report: one line per paper run, "ours / paper" per column, chattering and
+// u's power share above 10 Hz (ours only: the paper gives none), then PASS/MISS per
+// claim; missing runs show as "-"
+std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& paper);
+
+// writes `file` (e.g. DIR/extra_runs.json) atomically: [{"mass_case", "controller",
+// ...MetricsToJson}] for runs outside the paper's eight, sorted by key
+void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra);
+
+}  // namespace pneumarm::experiment

@@ -1,0 +1,337 @@
+#include "pneumarm/experiment/table3_report.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/atomic_file.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+const char* const kPaperHeader =
+    "mass_case,controller,steady_state_max_mm,steady_state_avg_mm,tracking_max_mm,"
+    "tracking_avg_mm";
+
+// the columns of table3.csv/json after mass_case and controller
+struct Column {
+  const char* name;
+  double RunMetrics::*ours;
+  double PaperTable3Row::*paper;  // null where the paper has no number
+};
+const Column kColumns[] = {
+    {"steady_state_max_mm", &RunMetrics::steady_state_max_mm, &PaperTable3Row::steady_state_max_mm},
+    {"steady_state_avg_mm", &RunMetrics::steady_state_avg_mm, &PaperTable3Row::steady_state_avg_mm},
+    {"tracking_max_mm", &RunMetrics::tracking_max_mm, &PaperTable3Row::tracking_max_mm},
+    {"tracking_avg_mm", &RunMetrics::tracking_avg_mm, &PaperTable3Row::tracking_avg_mm},
+    {"chattering_v_per_s", &RunMetrics::chattering_v_per_s, nullptr},
+};
+// the error columns, the ones "nearly the same" compares
+constexpr std::size_t kErrorColumns = 4;
+
+std::string Format(const char* format, double value) {
+  if (!std::isfinite(value)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+const RunMetrics* FindRun(const MetricsByRun& runs, const std::string& mass_case,
+                          const std::string& controller) {
+  const auto it = runs.find({mass_case, controller});
+  return it == runs.end() ? nullptr : &it->second;
+}
+
+// "a < b" on two figures, empty when either is undefined
+std::optional<bool> Less(double a, double b) {
+  if (!std::isfinite(a) || !std::isfinite(b)) return std::nullopt;
+  return a < b;
+}
+
+// the largest relative difference over the error columns of two rows, and its column
+template <typename Row>
+std::optional<std::pair<double, const char*>> LargestRelativeDifference(
+    const Row& a, const Row& b, double Row::*const (&members)[kErrorColumns]) {
+  std::pair<double, const char*> worst{0.0, kColumns[0].name};
+  for (std::size_t i = 0; i < kErrorColumns; ++i) {
+    const double x = a.*members[i];
+    const double y = b.*members[i];
+    if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
+    const double scale = std::max(std::abs(x), std::abs(y));
+    const double rel = scale > 0.0 ? std::abs(x - y) / scale : 0.0;
+    if (rel > worst.first) worst = {rel, kColumns[i].name};
+  }
+  return worst;
+}
+
+double RunMetrics::*const kOursError[kErrorColumns] = {
+    &RunMetrics::steady_state_max_mm, &RunMetrics::steady_state_avg_mm,
+    &RunMetrics::tracking_max_mm, &RunMetrics::tracking_avg_mm};
+double PaperTable3Row::*const kPaperError[kErrorColumns] = {
+    &PaperTable3Row::steady_state_max_mm, &PaperTable3Row::steady_state_avg_mm,
+    &PaperTable3Row::tracking_max_mm, &PaperTable3Row::tracking_avg_mm};
+
+ClaimCheck SteadyStateClaim(const MetricsByRun& ours, const PaperTable3& paper,
+                            const std::string& mass_case) {
+  ClaimCheck c;
+  const std::string where = mass_case == "variable" ? "with variable mass" : "at " + mass_case + " kg";
+  c.claim = "PPVA steady-state error below SPVA's " + where + " (5.3)";
+  c.definition = "mean |e| over the last second of the plateaus, PPVA < SPVA";
+  const RunMetrics* p = FindRun(ours, mass_case, "ppva");
+  const RunMetrics* s = FindRun(ours, mass_case, "spva");
+  if (p && s) {
+    c.ours = Less(p->steady_state_avg_mm, s->steady_state_avg_mm);
+    c.detail = "PPVA " + Format("%.3f", p->steady_state_avg_mm) + " mm vs SPVA " +
+               Format("%.3f", s->steady_state_avg_mm) + " mm (max " +
+               Format("%.3f", p->steady_state_max_mm) + " vs " +
+               Format("%.3f", s->steady_state_max_mm) + " mm)";
+  }
+  const PaperTable3Row* pp = paper.Find({mass_case, "ppva"});
+  const PaperTable3Row* ps = paper.Find({mass_case, "spva"});
+  if (pp && ps) c.paper = pp->steady_state_avg_mm < ps->steady_state_avg_mm;
+  return c;
+}
+
+ClaimCheck ChatteringClaim(const MetricsByRun& ours, const std::string& mass_case,
+                           const char* section) {
+  ClaimCheck c;
+  const std::string where = mass_case == "variable" ? "with variable mass" : "at " + mass_case + " kg";
+  c.claim = "SPVA chatters more than PPVA " + where + " (" + section + ")";
+  c.definition = "total variation of u per second, SPVA > PPVA";
+  const RunMetrics* p = FindRun(ours, mass_case, "ppva");
+  const RunMetrics* s = FindRun(ours, mass_case, "spva");
+  if (p && s) {
+    c.ours = Less(p->chattering_v_per_s, s->chattering_v_per_s);
+    c.detail = "SPVA " + Format("%.1f", s->chattering_v_per_s) + " V/s vs PPVA " +
+               Format("%.1f", p->chattering_v_per_s) + " V/s; power above 10 Hz " +
+               Format("%.3f", s->u_power_share_above_10hz) + " vs " +
+               Format("%.3f", p->u_power_share_above_10hz);
+  }
+  return c;
+}
+
+ClaimCheck NearlySameClaim(const MetricsByRun& ours, const PaperTable3& paper) {
+  ClaimCheck c;
+  c.claim = "at 134 kg both controllers give nearly the same errors (5.3)";
+  c.definition = "every error column within " + Format("%.0f", 100.0 * kNearlySameRelative) +
+                 " %: |PPVA - SPVA| / max(PPVA, SPVA)";
+  const RunMetrics* p = FindRun(ours, "134", "ppva");
+  const RunMetrics* s = FindRun(ours, "134", "spva");
+  if (p && s) {
+    if (const auto worst = LargestRelativeDifference(*p, *s, kOursError)) {
+      c.ours = worst->first <= kNearlySameRelative;
+      c.detail = "largest difference " + Format("%.0f", 100.0 * worst->first) + " % (" +
+                 worst->second + ")";
+    }
+  }
+  const PaperTable3Row* pp = paper.Find({"134", "ppva"});
+  const PaperTable3Row* ps = paper.Find({"134", "spva"});
+  if (pp && ps) {
+    if (const auto worst = LargestRelativeDifference(*pp, *ps, kPaperError)) {
+      c.paper = worst->first <= kNearlySameRelative;
+    }
+  }
+  return c;
+}
+
+const char* Verdict(const std::optional<bool>& v) {
+  if (!v) return "n/a";
+  return *v ? "PASS" : "MISS";
+}
+
+void CheckPaperKeysOnly(const MetricsByRun& ours) {
+  for (const auto& [key, metrics] : ours) {
+    if (!IsPaperRun(key)) {
+      throw std::invalid_argument("table 3: run '" + Describe(key) +
+                                  "' is not one of the paper's eight; write it with "
+                                  "WriteExtraRuns");
+    }
+  }
+}
+
+}  // namespace
+
+const PaperTable3Row* PaperTable3::Find(const RunKey& key) const {
+  for (const PaperTable3Row& row : rows) {
+    if (row.key == key) return &row;
+  }
+  return nullptr;
+}
+
+PaperTable3 LoadPaperTable3(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw InputError(csv.string() + ": cannot open the paper's Table 3");
+  PaperTable3 table;
+  std::string line;
+  int line_no = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = csv.string() + ": line " + std::to_string(line_no) + ": ";
+    if (!header_seen) {
+      if (line != kPaperHeader) {
+        throw InputError(where + "expected the header '" + std::string(kPaperHeader) + "'");
+      }
+      header_seen = true;
+      continue;
+    }
+    const auto cells = SplitCsv(line);
+    if (cells.size() != 6) {
+      throw InputError(where + "expected 6 comma-separated fields, found " +
+                       std::to_string(cells.size()));
+    }
+    PaperTable3Row row;
+    row.key = {cells[0], cells[1]};
+    if (!IsPaperRun(row.key)) {
+      throw InputError(where + "'" + cells[0] + "," + cells[1] +
+                       "' is not a run of Table 3 (mass_case 86.5, 134, 180.5 or variable; "
+                       "controller ppva or spva)");
+    }
+    if (table.Find(row.key)) throw InputError(where + "the run " + Describe(row.key) + " repeats");
+    for (std::size_t i = 0; i < kErrorColumns; ++i) {
+      const std::string& cell = cells[i + 2];
+      char* end = nullptr;
+      const double value = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+        throw InputError(where + "'" + kColumns[i].name +
+                         "' must be a non-negative number of mm, found '" + cell + "'");
+      }
+      row.*kPaperError[i] = value;
+    }
+    table.rows.push_back(row);
+  }
+  if (!header_seen) throw InputError(csv.string() + ": no header, not the paper's Table 3");
+  for (const RunKey& key : PaperRunKeys()) {
+    if (!table.Find(key)) {
+      throw InputError(csv.string() + ": the run " + Describe(key) + " is missing");
+    }
+  }
+  return table;
+}
+
+std::vector<ClaimCheck> CheckPaperClaims(const MetricsByRun& ours, const PaperTable3& paper) {
+  return {SteadyStateClaim(ours, paper, "180.5"), SteadyStateClaim(ours, paper, "variable"),
+          ChatteringClaim(ours, "86.5", "5.1"), ChatteringClaim(ours, "variable", "5.2"),
+          NearlySameClaim(ours, paper)};
+}
+
+Json MassCaseJson(const std::string& mass_case) {
+  char* end = nullptr;
+  const double value = std::strtod(mass_case.c_str(), &end);
+  if (mass_case.empty() || *end != '\0' || !std::isfinite(value)) return mass_case;
+  if (value == std::floor(value) && std::abs(value) < 1e15) {
+    return static_cast<std::int64_t>(value);
+  }
+  return value;
+}
+
+Json Table3Json(const MetricsByRun& ours) {
+  Json rows = Json::array();
+  for (const RunKey& key : PaperRunKeys()) {
+    const auto it = ours.find(key);
+    if (it == ours.end()) continue;
+    Json row;
+    row["mass_case"] = MassCaseJson(key.mass_case);
+    row["controller"] = key.controller;
+    for (const Column& col : kColumns) {
+      const double v = it->second.*col.ours;
+      row[col.name] = std::isfinite(v) ? Json(v) : Json(nullptr);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+void WriteTable3(const std::filesystem::path& dir, const MetricsByRun& ours) {
+  CheckPaperKeysOnly(ours);
+  std::string csv = "mass_case,controller";
+  for (const Column& col : kColumns) csv += std::string(",") + col.name;
+  csv += '\n';
+  for (const RunKey& key : PaperRunKeys()) {
+    const auto it = ours.find(key);
+    if (it == ours.end()) continue;
+    csv += key.mass_case + "," + key.controller;
+    for (const Column& col : kColumns) {
+      const double v = it->second.*col.ours;
+      // an undefined figure is an empty cell
+      csv += "," + (std::isfinite(v) ? Format("%.6g", v) : std::string());
+    }
+    csv += '\n';
+  }
+  WriteFileAtomically(dir / "table3.csv", csv);
+  WriteFileAtomically(dir / "table3.json", Table3Json(ours).dump(2) + "\n");
+}
+
+std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& paper) {
+  CheckPaperKeysOnly(ours);
+  std::ostringstream out;
+  out << "Table 3: ours / paper; errors [mm] (steady state: last 1 s of each plateau; "
+         "tracking: moving segments), chattering (ours only): total variation of u [V/s] "
+         "and share of u's power above 10 Hz\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %-5s %-13s %-13s %-13s %-13s %9s %7s\n", "mass",
+                "ctrl", "ss max", "ss avg", "track max", "track avg", "chat V/s", ">10 Hz");
+  out << line;
+  for (const RunKey& key : PaperRunKeys()) {
+    const RunMetrics* m = FindRun(ours, key.mass_case, key.controller);
+    const PaperTable3Row* p = paper.Find(key);
+    std::string cells[kErrorColumns];
+    for (std::size_t i = 0; i < kErrorColumns; ++i) {
+      cells[i] = (m ? Format("%.2f", m->*kOursError[i]) : "-") + " / " +
+                 (p ? Format("%.2f", p->*kPaperError[i]) : "-");
+    }
+    std::string controller = key.controller;
+    for (char& ch : controller) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    std::snprintf(line, sizeof line, "%-9s %-5s %-13s %-13s %-13s %-13s %9s %7s\n",
+                  key.mass_case.c_str(), controller.c_str(), cells[0].c_str(), cells[1].c_str(),
+                  cells[2].c_str(), cells[3].c_str(),
+                  m ? Format("%.1f", m->chattering_v_per_s).c_str() : "-",
+                  m ? Format("%.3f", m->u_power_share_above_10hz).c_str() : "-");
+    out << line;
+  }
+  out << "\nThe paper's claims on our numbers (and on the paper's own):\n";
+  for (const ClaimCheck& c : CheckPaperClaims(ours, paper)) {
+    std::snprintf(line, sizeof line, "  %-4s (paper %-4s)  ", Verdict(c.ours), Verdict(c.paper));
+    out << line << c.claim << "\n      " << c.definition;
+    if (!c.detail.empty()) out << ": " << c.detail;
+    out << "\n";
+  }
+  return out.str();
+}
+
+void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra) {
+  Json runs = Json::array();
+  for (const auto& [key, metrics] : extra) {
+    Json run;
+    run["mass_case"] = MassCaseJson(key.mass_case);
+    run["controller"] = key.controller;
+    const Json figures = MetricsToJson(metrics);
+    for (const auto& [name, value] : figures.items()) run[name] = value;
+    runs.push_back(std::move(run));
+  }
+  WriteFileAtomically(file, runs.dump(2) + "\n");
+}
+
+}  // namespace pneumarm::experiment

@@ -1,0 +1,223 @@
+#include "pneumarm/experiment/table3_report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+const fs::path kPaperCsv = fs::path(PNEUMARM_SOURCE_DIR) / "config/reference/paper_table3.csv";
+
+// a fresh folder under the test temp dir
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("pneumarm_table3_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// our metrics set to the paper's numbers (scaled), chattering given per run
+MetricsByRun FromPaper(const PaperTable3& paper, double scale) {
+  MetricsByRun runs;
+  double chattering = 10.0;
+  for (const PaperTable3Row& row : paper.rows) {
+    RunMetrics m;
+    m.steady_state_max_mm = scale * row.steady_state_max_mm;
+    m.steady_state_avg_mm = scale * row.steady_state_avg_mm;
+    m.tracking_max_mm = scale * row.tracking_max_mm;
+    m.tracking_avg_mm = scale * row.tracking_avg_mm;
+    // SPVA chatters twice as much as PPVA everywhere
+    m.chattering_v_per_s = row.key.controller == "spva" ? 2.0 * chattering : chattering;
+    chattering += 1.0;
+    runs[row.key] = m;
+  }
+  return runs;
+}
+
+TEST(Table3Report, LoadsThePapersTable) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  ASSERT_EQ(paper.rows.size(), 8u);
+  // the file's order is the paper's, which PaperRunKeys() repeats
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(paper.rows[i].key, PaperRunKeys()[i]);
+  const PaperTable3Row* row = paper.Find({"180.5", "ppva"});
+  ASSERT_NE(row, nullptr);
+  EXPECT_DOUBLE_EQ(row->steady_state_max_mm, 0.24);
+  EXPECT_DOUBLE_EQ(row->steady_state_avg_mm, 0.15);
+  EXPECT_DOUBLE_EQ(row->tracking_max_mm, 3.98);
+  EXPECT_DOUBLE_EQ(row->tracking_avg_mm, 3.37);
+  EXPECT_EQ(paper.Find({"134", "ppva_mujoco"}), nullptr);
+}
+
+TEST(Table3Report, RejectsBadTables) {
+  const fs::path dir = TempDir("bad");
+  const std::string good = ReadText(kPaperCsv);
+  auto expect_error = [&](const std::string& text, const std::string& fragment) {
+    const fs::path file = dir / "t.csv";
+    std::ofstream(file) << text;
+    try {
+      LoadPaperTable3(file);
+      ADD_FAILURE() << "no error for: " << fragment;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  expect_error(replace("0.24,0.15", "0.24,abc"), "steady_state_avg_mm");
+  expect_error(replace("0.24,0.15", "0.24,-1"), "non-negative");
+  expect_error(replace("180.5,ppva", "181,ppva"), "not a run of Table 3");
+  expect_error(replace("180.5,ppva,0.24,0.15,3.98,3.37\n", ""), "180.5 kg, PPVA is missing");
+  expect_error(replace("180.5,ppva", "180.5,spva"), "repeats");
+  expect_error(replace("tracking_avg_mm", "tracking_mean_mm"), "line 2: expected the header");
+  expect_error(replace(",3.37", ""), "expected 6");
+  EXPECT_THROW(LoadPaperTable3(dir / "missing.csv"), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Table3Report, WritesCsvAndJsonInThePapersOrder) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  MetricsByRun ours = FromPaper(paper, 0.5);
+  ours[{"134", "spva"}].steady_state_max_mm = std::nan("");
+  const fs::path dir = TempDir("write");
+  WriteTable3(dir, ours);
+
+  std::ifstream json_in(dir / "table3.json");
+  const Json json = Json::parse(json_in);
+  ASSERT_EQ(json.size(), 8u);
+  EXPECT_EQ(json[0]["mass_case"], "variable");
+  EXPECT_EQ(json[0]["controller"], "ppva");
+  EXPECT_EQ(json[2]["mass_case"], 86.5);
+  EXPECT_TRUE(json[4]["mass_case"].is_number_integer());
+  EXPECT_EQ(json[4]["mass_case"], 134);
+  EXPECT_DOUBLE_EQ(json[6]["steady_state_max_mm"].get<double>(), 0.12);
+  EXPECT_TRUE(json[5]["steady_state_max_mm"].is_null());
+  std::vector<std::string> keys;
+  for (const auto& item : json[0].items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"mass_case", "controller", "steady_state_max_mm",
+                                            "steady_state_avg_mm", "tracking_max_mm",
+                                            "tracking_avg_mm", "chattering_v_per_s"}));
+
+  std::istringstream csv(ReadText(dir / "table3.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "mass_case,controller,steady_state_max_mm,steady_state_avg_mm,tracking_max_mm,"
+            "tracking_avg_mm,chattering_v_per_s");
+  std::getline(csv, line);
+  EXPECT_EQ(line, "variable,ppva,0.365,0.105,3.975,2.625,10");
+  for (int i = 0; i < 5; ++i) std::getline(csv, line);
+  EXPECT_EQ(line, "134,spva,,0.13,2.76,2.315,30");
+  // nothing but the eight rows and the header, and no temporary left behind
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+
+  ours[{"134", "ppva_mujoco"}] = RunMetrics{};
+  EXPECT_THROW(WriteTable3(dir, ours), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+// on the paper's own numbers every tabulated claim holds: a check of the definitions
+TEST(Table3Report, ClaimsHoldOnThePapersNumbers) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  const auto claims = CheckPaperClaims(FromPaper(paper, 1.0), paper);
+  ASSERT_EQ(claims.size(), 5u);
+  for (const ClaimCheck& c : claims) {
+    ASSERT_TRUE(c.ours.has_value()) << c.claim;
+    EXPECT_TRUE(*c.ours) << c.claim << ": " << c.detail;
+    // the paper tabulates no chattering
+    const bool chattering = c.claim.find("chatters") != std::string::npos;
+    EXPECT_EQ(c.paper.has_value(), !chattering) << c.claim;
+    if (c.paper) {
+      EXPECT_TRUE(*c.paper) << c.claim;
+    }
+  }
+}
+
+TEST(Table3Report, ClaimsMissWhenTheNumbersSayOtherwise) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  MetricsByRun ours = FromPaper(paper, 1.0);
+  // PPVA worse in steady state at 180.5 kg, PPVA chattering more at 86.5 kg, and 134 kg
+  // tracking 30 % apart (beyond the 25 % of "nearly the same")
+  ours[{"180.5", "ppva"}].steady_state_avg_mm = 0.41;
+  ours[{"86.5", "ppva"}].chattering_v_per_s = 1000.0;
+  ours[{"134", "ppva"}].tracking_max_mm = 0.7 * ours[{"134", "spva"}].tracking_max_mm;
+  ours.erase({"variable", "spva"});
+  const auto claims = CheckPaperClaims(ours, paper);
+  EXPECT_EQ(claims[0].ours, false);
+  EXPECT_FALSE(claims[1].ours.has_value());  // a run is missing
+  EXPECT_EQ(claims[2].ours, false);
+  EXPECT_FALSE(claims[3].ours.has_value());
+  EXPECT_EQ(claims[4].ours, false);
+  EXPECT_NE(claims[4].detail.find("30 % (tracking_max_mm)"), std::string::npos) << claims[4].detail;
+  // 24 % apart is still "nearly the same"
+  ours[{"134", "ppva"}].tracking_max_mm = 0.76 * ours[{"134", "spva"}].tracking_max_mm;
+  EXPECT_EQ(CheckPaperClaims(ours, paper)[4].ours, true);
+}
+
+TEST(Table3Report, TextReportPutsOursBesideThePapers) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  MetricsByRun ours = FromPaper(paper, 2.0);
+  ours.erase({"86.5", "spva"});
+  ours[{"180.5", "ppva"}].steady_state_avg_mm = 1.0;
+  const std::string text = FormatTable3Report(ours, paper);
+  // 180.5 kg PPVA: ours twice the paper's
+  EXPECT_NE(text.find("0.48 / 0.24"), std::string::npos) << text;
+  EXPECT_NE(text.find("7.96 / 3.98"), std::string::npos) << text;
+  // the missing run shows the paper alone
+  EXPECT_NE(text.find("- / 6.72"), std::string::npos) << text;
+  // PPVA's 1.0 mm against SPVA's 0.8 mm at 180.5 kg; the chattering at 86.5 kg untold
+  EXPECT_NE(text.find("MISS (paper PASS)  PPVA steady-state error below SPVA's at 180.5 kg"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("n/a  (paper n/a )  SPVA chatters more than PPVA at 86.5 kg"),
+            std::string::npos) << text;
+}
+
+TEST(Table3Report, ExtraRunsCarryTheirFullMetrics) {
+  const fs::path dir = TempDir("extra");
+  RunMetrics m;
+  m.tracking_rms_mm = 1.25;
+  m.steady_state_max_mm = std::nan("");
+  WriteExtraRuns(dir / "extra_runs.json", {{{"variable", "ppva_mujoco"}, m}});
+  std::ifstream in(dir / "extra_runs.json");
+  const Json json = Json::parse(in);
+  ASSERT_EQ(json.size(), 1u);
+  EXPECT_EQ(json[0]["mass_case"], "variable");
+  EXPECT_EQ(json[0]["controller"], "ppva_mujoco");
+  EXPECT_DOUBLE_EQ(json[0]["tracking_rms_mm"].get<double>(), 1.25);
+  EXPECT_TRUE(json[0]["steady_state_max_mm"].is_null());
+  EXPECT_TRUE(json[0]["segments"].is_array());
+  fs::remove_all(dir);
+}
+
+TEST(Table3Report, MassCaseJsonSpelling) {
+  EXPECT_EQ(MassCaseJson("86.5"), 86.5);
+  EXPECT_EQ(MassCaseJson("180.5"), 180.5);
+  EXPECT_EQ(MassCaseJson("134").dump(), "134");
+  EXPECT_EQ(MassCaseJson("variable"), "variable");
+  EXPECT_EQ(MassCaseJson("134kg"), "134kg");
+}
+
+}  // namespace
+}  // namespace pneumarm::experiment
