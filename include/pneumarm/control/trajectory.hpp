@@ -5,7 +5,6 @@
 // are analytic. Units are the joint's: [m] for prismatic joints, [rad] for hinges.
 
 #include <array>
-#include <cstddef>
 #include <vector>
 
 namespace pneumarm::control {
