@@ -1,0 +1,62 @@
+#pragma once
+// The valve/sensor I/O unit over Modbus TCP (libmodbus), on the register map of
+// register_map.hpp: one read of the input registers and one write of the holding
+// registers per period, each bounded by a response timeout.
+
+#include <string>
+
+#include "pneumarm/io/plant.hpp"
+#include "pneumarm/io/register_map.hpp"
+
+// libmodbus's context, kept out of this header
+struct _modbus;
+
+namespace pneumarm::io {
+
+// how to reach the unit
+struct ModbusTcpOptions {
+  std::string host = "127.0.0.1";
+  int port = 1502;
+  // longest wait for a reply (and for the TCP connect) [s]; assumption: 10 ms, about
+  // five control periods, long enough for a loaded loopback, short enough to stop fast
+  double response_timeout_s = 0.010;
+  // the valve's command range [V]
+  double max_command_v = 5.0;
+};
+
+class ModbusTcpPlant final : public Plant {
+ public:
+  // throws std::invalid_argument for a timeout <= 0 or a range <= 0
+  explicit ModbusTcpPlant(const ModbusTcpOptions& options);
+  ~ModbusTcpPlant() override;
+
+  double max_command_v() const noexcept override { return options_.max_command_v; }
+  // the last registers read from the unit
+  const InputRegisters& inputs() const noexcept { return inputs_; }
+
+ protected:
+  // connects, reads the input registers, checks the map version, writes the safe command
+  PlantError OnConfigure() noexcept override;
+  // writes 0 V with the enable bit: the unit starts its run
+  PlantError OnActivate() noexcept override;
+  PlantError OnRead(PlantSample& sample) noexcept override;
+  PlantError OnWrite(double valve_v) noexcept override;
+  // writes 0 V without the enable bit; after a failure, flushes or reconnects once
+  PlantError OnDeactivate() noexcept override;
+
+ private:
+  PlantError Connect() noexcept;
+  void Disconnect() noexcept;
+  PlantError WriteCommand(double valve_v, bool enable, const char* what) noexcept;
+  // the PlantError for libmodbus's errno after a failed call, with its message
+  PlantError TransportError(const char* what) noexcept;
+
+  ModbusTcpOptions options_;
+  _modbus* ctx_ = nullptr;
+  bool link_ok_ = false;
+  InputRegisters inputs_{};
+  HoldingRegisters outputs_{};
+  std::uint16_t heartbeat_ = 0;
+};
+
+}  // namespace pneumarm::io

@@ -1,0 +1,90 @@
+#pragma once
+// The robot as the real-time loop sees it: a hardware component with the ros2_control
+// lifecycle (configure -> activate -> read/write every period -> deactivate). In the
+// loop nothing throws: every call returns a PlantError. Deactivate() puts the valve in
+// its safe state (0 V centres the 5/3 valve) and is attempted even after a fault.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+namespace pneumarm::io {
+
+// what a plant call can report
+enum class PlantError {
+  kOk,
+  kConnectFailed,       // the unit could not be reached
+  kConnectionLost,      // the link closed or failed mid-run
+  kTimeout,             // no reply within the response timeout
+  kProtocol,            // a malformed or unexpected reply
+  kMapVersionMismatch,  // the unit speaks another register map
+  kCommandRejected,     // NaN or outside the valve's range: not sent
+  kWrongState,          // called outside the lifecycle order
+  kDeviceFault,         // the unit reports a fault in its status word
+};
+
+// a short description of an error ("read timeout", ...)
+const char* PlantErrorMessage(PlantError error) noexcept;
+
+// where a plant is in its lifecycle
+enum class PlantState { kUnconfigured, kInactive, kActive };
+
+// one sample of the plant's sensors [SI units, pressures absolute]
+struct PlantSample {
+  double piston_position_m = 0.0;
+  double pressure_a_pa = 0.0;
+  double pressure_b_pa = 0.0;
+  double q3_m = 0.0;
+  double q4_rad = 0.0;
+  std::uint16_t heartbeat = 0;  // changes with every fresh sample
+  std::uint16_t status = 0;     // the unit's status word (register_map.hpp)
+  // known in simulation only, NaN from hardware
+  double me_mujoco_kg = std::numeric_limits<double>::quiet_NaN();
+  double y_true_m = std::numeric_limits<double>::quiet_NaN();
+  double q2_m = std::numeric_limits<double>::quiet_NaN();
+  double q5_rad = std::numeric_limits<double>::quiet_NaN();
+};
+
+// a plant: the lifecycle is enforced here, the transport in the On* hooks
+class Plant {
+ public:
+  Plant() = default;
+  virtual ~Plant() = default;
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  // unconfigured -> inactive: connect, check the unit (map version)
+  PlantError Configure() noexcept;
+  // inactive -> active: the run starts (time 0), valve centred and enabled
+  PlantError Activate() noexcept;
+  // the latest sample (active only); in simulation each read advances one period
+  PlantError Read(PlantSample& sample) noexcept;
+  // the valve command for this period [V] (active only)
+  PlantError Write(double valve_v) noexcept;
+  // active -> inactive: valve 0 V and outputs disabled; attempted in any state after
+  // Configure(), also after a fault (a lost link is reopened once for it)
+  PlantError Deactivate() noexcept;
+
+  PlantState state() const noexcept { return state_; }
+  // details of the last error (e.g. the transport's message); empty if none
+  const char* error_detail() const noexcept { return detail_.data(); }
+  // the valve's command range [V]: |valve_v| above it is rejected
+  virtual double max_command_v() const noexcept = 0;
+
+ protected:
+  virtual PlantError OnConfigure() noexcept = 0;
+  virtual PlantError OnActivate() noexcept = 0;
+  virtual PlantError OnRead(PlantSample& sample) noexcept = 0;
+  virtual PlantError OnWrite(double valve_v) noexcept = 0;
+  virtual PlantError OnDeactivate() noexcept = 0;
+
+  // records the detail text of an error (printf-style, truncated) and returns it
+  PlantError Fail(PlantError error, const char* format, ...) noexcept
+      __attribute__((format(printf, 3, 4)));
+
+ private:
+  PlantState state_ = PlantState::kUnconfigured;
+  std::array<char, 256> detail_{};
+};
+
+}  // namespace pneumarm::io

@@ -1,0 +1,152 @@
+#include "pneumarm/io/modbus_tcp_plant.hpp"
+
+#include <modbus.h>
+
+#include <cerrno>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pneumarm::io {
+namespace {
+
+// splits seconds into libmodbus's (s, us)
+void SetTimeout(modbus_t* ctx, double timeout_s) {
+  const auto total_us = static_cast<long>(std::llround(timeout_s * 1e6));
+  const auto sec = static_cast<std::uint32_t>(total_us / 1000000);
+  const auto usec = static_cast<std::uint32_t>(total_us % 1000000);
+  modbus_set_response_timeout(ctx, sec, usec);
+  // a byte may not be followed by silence longer than this within one reply
+  modbus_set_byte_timeout(ctx, sec, usec);
+}
+
+}  // namespace
+
+ModbusTcpPlant::ModbusTcpPlant(const ModbusTcpOptions& options) : options_(options) {
+  if (!(options.response_timeout_s > 0.0 && options.response_timeout_s < 60.0)) {
+    throw std::invalid_argument("modbus-tcp plant: the response timeout must be in (0, 60) s");
+  }
+  if (!(options.max_command_v > 0.0)) {
+    throw std::invalid_argument("modbus-tcp plant: the valve range must be > 0 V");
+  }
+}
+
+ModbusTcpPlant::~ModbusTcpPlant() {
+  if (state() == PlantState::kActive) Deactivate();
+  Disconnect();
+}
+
+PlantError ModbusTcpPlant::Connect() noexcept {
+  Disconnect();
+  const std::string port = std::to_string(options_.port);
+  ctx_ = modbus_new_tcp_pi(options_.host.c_str(), port.c_str());
+  if (ctx_ == nullptr) {
+    return Fail(PlantError::kConnectFailed, "modbus-tcp://%s:%d: %s", options_.host.c_str(),
+                options_.port, modbus_strerror(errno));
+  }
+  SetTimeout(ctx_, options_.response_timeout_s);
+  if (modbus_connect(ctx_) != 0) {
+    const int err = errno;
+    Disconnect();
+    return Fail(PlantError::kConnectFailed, "modbus-tcp://%s:%d: %s", options_.host.c_str(),
+                options_.port, modbus_strerror(err));
+  }
+  link_ok_ = true;
+  return PlantError::kOk;
+}
+
+void ModbusTcpPlant::Disconnect() noexcept {
+  if (ctx_ != nullptr) {
+    modbus_close(ctx_);
+    modbus_free(ctx_);
+    ctx_ = nullptr;
+  }
+  link_ok_ = false;
+}
+
+PlantError ModbusTcpPlant::TransportError(const char* what) noexcept {
+  const int err = errno;
+  PlantError kind = PlantError::kProtocol;
+  if (err == ETIMEDOUT) {
+    kind = PlantError::kTimeout;
+  } else if (err < MODBUS_ENOBASE) {
+    // a system error: the socket is gone
+    kind = PlantError::kConnectionLost;
+    link_ok_ = false;
+  }
+  return Fail(kind, "%s modbus-tcp://%s:%d: %s", what, options_.host.c_str(), options_.port,
+              modbus_strerror(err));
+}
+
+PlantError ModbusTcpPlant::OnConfigure() noexcept {
+  const PlantError e = Connect();
+  if (e != PlantError::kOk) return e;
+  if (modbus_read_input_registers(ctx_, 0, kInputRegisterCount, inputs_.data()) !=
+      kInputRegisterCount) {
+    return TransportError("reading the input registers of");
+  }
+  const std::uint16_t version = inputs_[kIrMapVersion];
+  if (version != kRegisterMapVersion) {
+    WriteCommand(0.0, false, "safe command to");
+    return Fail(PlantError::kMapVersionMismatch,
+                "modbus-tcp://%s:%d: the unit has register map version %u (input register "
+                "%d), this build speaks version %u (docs/register_map.md)",
+                options_.host.c_str(), options_.port, static_cast<unsigned>(version),
+                kIrMapVersion, static_cast<unsigned>(kRegisterMapVersion));
+  }
+  heartbeat_ = 0;
+  return WriteCommand(0.0, false, "safe command to");
+}
+
+PlantError ModbusTcpPlant::OnActivate() noexcept {
+  return WriteCommand(0.0, true, "enabling");
+}
+
+PlantError ModbusTcpPlant::OnRead(PlantSample& sample) noexcept {
+  if (modbus_read_input_registers(ctx_, 0, kInputRegisterCount, inputs_.data()) !=
+      kInputRegisterCount) {
+    return TransportError("reading");
+  }
+  const SensorFrame f = DecodeSensorFrame(inputs_);
+  if (f.map_version != kRegisterMapVersion) {
+    return Fail(PlantError::kMapVersionMismatch, "the unit's map version changed to %u",
+                static_cast<unsigned>(f.map_version));
+  }
+  sample.piston_position_m = f.piston_position_m;
+  sample.pressure_a_pa = f.pressure_a_pa;
+  sample.pressure_b_pa = f.pressure_b_pa;
+  sample.q3_m = f.q3_m;
+  sample.q4_rad = f.q4_rad;
+  sample.heartbeat = f.heartbeat;
+  sample.status = f.status;
+  return PlantError::kOk;
+}
+
+PlantError ModbusTcpPlant::OnWrite(double valve_v) noexcept {
+  return WriteCommand(valve_v, true, "writing");
+}
+
+PlantError ModbusTcpPlant::WriteCommand(double valve_v, bool enable, const char* what) noexcept {
+  if (!EncodeCommandFrame({valve_v, ++heartbeat_, enable}, outputs_)) {
+    return Fail(PlantError::kCommandRejected, "valve command %g V cannot be encoded", valve_v);
+  }
+  if (modbus_write_registers(ctx_, 0, kHoldingRegisterCount, outputs_.data()) !=
+      kHoldingRegisterCount) {
+    return TransportError(what);
+  }
+  return PlantError::kOk;
+}
+
+PlantError ModbusTcpPlant::OnDeactivate() noexcept {
+  if (ctx_ != nullptr && link_ok_) {
+    // a late reply to a timed-out request would be taken for this one's
+    modbus_flush(ctx_);
+    if (WriteCommand(0.0, false, "safe command to") == PlantError::kOk) return PlantError::kOk;
+  }
+  // the link is gone or the write failed: one fresh connection for the safe command
+  const PlantError e = Connect();
+  if (e != PlantError::kOk) return e;
+  return WriteCommand(0.0, false, "safe command to");
+}
+
+}  // namespace pneumarm::io
