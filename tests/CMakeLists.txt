@@ -12,3 +12,8 @@ pneumarm_add_tests(cli pneumarm::pneumarm)
 if(TARGET test_cli)
   add_dependencies(test_cli pneumarm_cli)
 endif()
+
+# the installed package: a consumer project builds against it with find_package(pneumarm)
+add_test(NAME install.consumer_builds_against_installed_package
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/data/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES TIMEOUT 600)
