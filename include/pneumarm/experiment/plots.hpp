@@ -1,0 +1,55 @@
+#pragma once
+// The paper's figures 4-9 from our runs, drawn by gnuplot (a subprocess found on PATH)
+// as PNG: the data and a script go to a temporary folder inside the output folder, and
+// each image is renamed into place once gnuplot has finished without error. Positions
+// and errors in mm, valve commands in V, masses in kg, time in s.
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pneumarm/experiment/run_key.hpp"
+#include "pneumarm/experiment/run_log.hpp"
+
+namespace pneumarm::experiment {
+
+// the logs of several runs by (mass case, controller)
+using RunSet = std::map<RunKey, std::vector<LogRow>>;
+
+// at most this many points per curve: longer signals are cut into buckets and keep
+// each bucket's minimum and maximum, so chattering envelopes survive decimation
+inline constexpr std::size_t kMaxPointsPerCurve = 4000;
+
+// the indices of `values` to plot, in order, at most `max_points` (>= 2): all finite
+// ones if that few, else per bucket of about 2 n / max_points samples the indices of its
+// minimum and maximum (non-finite values are skipped)
+std::vector<std::size_t> MinMaxDecimation(const std::vector<double>& values,
+                                          std::size_t max_points);
+
+// gnuplot's full path from $PATH; throws InputError naming the Debian package
+// (gnuplot-nox) when it is not there
+std::filesystem::path FindGnuplot();
+
+// writes into `dir` (created if needed) those of these figures whose runs are in
+// `runs` (a curve whose run is missing is left out, a figure with no curve at all is
+// not drawn), and returns the files written:
+//   fig4_tracking_86.5kg.png    y_d and y of SPVA and PPVA at 86.5 kg
+//   fig5_control_86.5kg.png     u of SPVA (a) and PPVA (b) at 86.5 kg
+//   fig6_equivalent_mass.png    variable case: m_E by Steiner (eq. 3) and by MuJoCo
+//   fig7_tracking_variable.png  variable case: positions (a) and errors e (b)
+//   fig8_control_variable.png   variable case: u of SPVA (a) and PPVA (b)
+//   fig9_tracking_errors.png    e of both controllers, (a) 86.5 (b) 134 (c) 180.5 kg
+//                               (d) variable
+// Throws InputError if gnuplot is missing or `dir` is not writable, std::runtime_error
+// with gnuplot's messages if it fails.
+std::vector<std::filesystem::path> WritePaperFigures(const std::filesystem::path& dir,
+                                                     const RunSet& runs);
+
+// one run on one page, written to `file` (a .png): positions, error, valve command
+// and equivalent masses over time, under `title`; throws as WritePaperFigures
+void WriteRunFigure(const std::filesystem::path& file, const std::vector<LogRow>& rows,
+                    const std::string& title);
+
+}  // namespace pneumarm::experiment
