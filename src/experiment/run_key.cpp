@@ -31,11 +31,15 @@ bool IsPaperRun(const RunKey& key) {
   return std::find(keys.begin(), keys.end(), key) != keys.end();
 }
 
+std::string ControllerLabel(const std::string& controller) {
+  std::string label = controller;
+  for (char& c : label) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return label;
+}
+
 std::string Describe(const RunKey& key) {
-  std::string controller = key.controller;
-  for (char& c : controller) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const std::string mass = key.mass_case == "variable" ? "variable mass" : key.mass_case + " kg";
-  return mass + ", " + controller;
+  return mass + ", " + ControllerLabel(key.controller);
 }
 
 }  // namespace pneumarm::experiment

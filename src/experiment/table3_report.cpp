@@ -1,7 +1,6 @@
 #include "pneumarm/experiment/table3_report.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -68,14 +67,15 @@ std::optional<bool> Less(double a, double b) {
   return a < b;
 }
 
-// the largest relative difference over the error columns of two rows, and its column
+// the largest relative difference over the error columns of two rows (ours or the
+// paper's, as `field` picks), and its column
 template <typename Row>
 std::optional<std::pair<double, const char*>> LargestRelativeDifference(
-    const Row& a, const Row& b, double Row::*const (&members)[kErrorColumns]) {
+    const Row& a, const Row& b, double Row::*Column::*field) {
   std::pair<double, const char*> worst{0.0, kColumns[0].name};
   for (std::size_t i = 0; i < kErrorColumns; ++i) {
-    const double x = a.*members[i];
-    const double y = b.*members[i];
+    const double x = a.*(kColumns[i].*field);
+    const double y = b.*(kColumns[i].*field);
     if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
     const double scale = std::max(std::abs(x), std::abs(y));
     const double rel = scale > 0.0 ? std::abs(x - y) / scale : 0.0;
@@ -83,13 +83,6 @@ std::optional<std::pair<double, const char*>> LargestRelativeDifference(
   }
   return worst;
 }
-
-double RunMetrics::*const kOursError[kErrorColumns] = {
-    &RunMetrics::steady_state_max_mm, &RunMetrics::steady_state_avg_mm,
-    &RunMetrics::tracking_max_mm, &RunMetrics::tracking_avg_mm};
-double PaperTable3Row::*const kPaperError[kErrorColumns] = {
-    &PaperTable3Row::steady_state_max_mm, &PaperTable3Row::steady_state_avg_mm,
-    &PaperTable3Row::tracking_max_mm, &PaperTable3Row::tracking_avg_mm};
 
 ClaimCheck SteadyStateClaim(const MetricsByRun& ours, const PaperTable3& paper,
                             const std::string& mass_case) {
@@ -138,7 +131,7 @@ ClaimCheck NearlySameClaim(const MetricsByRun& ours, const PaperTable3& paper) {
   const RunMetrics* p = FindRun(ours, "134", "ppva");
   const RunMetrics* s = FindRun(ours, "134", "spva");
   if (p && s) {
-    if (const auto worst = LargestRelativeDifference(*p, *s, kOursError)) {
+    if (const auto worst = LargestRelativeDifference(*p, *s, &Column::ours)) {
       c.ours = worst->first <= kNearlySameRelative;
       c.detail = "largest difference " + Format("%.0f", 100.0 * worst->first) + " % (" +
                  worst->second + ")";
@@ -147,7 +140,7 @@ ClaimCheck NearlySameClaim(const MetricsByRun& ours, const PaperTable3& paper) {
   const PaperTable3Row* pp = paper.Find({"134", "ppva"});
   const PaperTable3Row* ps = paper.Find({"134", "spva"});
   if (pp && ps) {
-    if (const auto worst = LargestRelativeDifference(*pp, *ps, kPaperError)) {
+    if (const auto worst = LargestRelativeDifference(*pp, *ps, &Column::paper)) {
       c.paper = worst->first <= kNearlySameRelative;
     }
   }
@@ -218,7 +211,7 @@ PaperTable3 LoadPaperTable3(const std::filesystem::path& csv) {
         throw InputError(where + "'" + kColumns[i].name +
                          "' must be a non-negative number of mm, found '" + cell + "'");
       }
-      row.*kPaperError[i] = value;
+      row.*kColumns[i].paper = value;
     }
     table.rows.push_back(row);
   }
@@ -299,11 +292,10 @@ std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& pape
     const PaperTable3Row* p = paper.Find(key);
     std::string cells[kErrorColumns];
     for (std::size_t i = 0; i < kErrorColumns; ++i) {
-      cells[i] = (m ? Format("%.2f", m->*kOursError[i]) : "-") + " / " +
-                 (p ? Format("%.2f", p->*kPaperError[i]) : "-");
+      cells[i] = (m ? Format("%.2f", m->*kColumns[i].ours) : "-") + " / " +
+                 (p ? Format("%.2f", p->*kColumns[i].paper) : "-");
     }
-    std::string controller = key.controller;
-    for (char& ch : controller) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    const std::string controller = ControllerLabel(key.controller);
     std::snprintf(line, sizeof line, "%-9s %-5s %-13s %-13s %-13s %-13s %9s %7s\n",
                   key.mass_case.c_str(), controller.c_str(), cells[0].c_str(), cells[1].c_str(),
                   cells[2].c_str(), cells[3].c_str(),

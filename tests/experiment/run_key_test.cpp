@@ -36,6 +36,7 @@ TEST(RunKey, OrdersByMassCaseThenController) {
 TEST(RunKey, Describe) {
   EXPECT_EQ(Describe({"86.5", "spva"}), "86.5 kg, SPVA");
   EXPECT_EQ(Describe({"variable", "ppva_mujoco"}), "variable mass, PPVA_MUJOCO");
+  EXPECT_EQ(ControllerLabel("ppva"), "PPVA");
 }
 
 }  // namespace

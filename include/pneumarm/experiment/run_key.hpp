@@ -26,6 +26,9 @@ const std::vector<RunKey>& PaperRunKeys();
 // true for one of the eight runs of Table 3
 bool IsPaperRun(const RunKey& key);
 
+// the controller as printed in tables: upper case, e.g. "SPVA"
+std::string ControllerLabel(const std::string& controller);
+
 // human-readable, e.g. "86.5 kg, SPVA" or "variable mass, PPVA"
 std::string Describe(const RunKey& key);
 
