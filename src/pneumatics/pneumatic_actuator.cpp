@@ -1,5 +1,7 @@
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 
+#include <cmath>
+
 #include "parameter_check.hpp"
 
 namespace pneumarm::pneumatics {
@@ -18,6 +20,19 @@ PortFlows Ports(const ActuatorParams& p, const ActuatorState& s) {
                           s.temperature_a_k, ts),
           ChamberPortFlow(p.valve, o.supply_to_b, o.b_to_exhaust, s.pressure_b_pa,
                           s.temperature_b_k, ts)};
+}
+
+// one chamber's (p, T) after its volume went from v_from to v_to at constant mass
+void RecompressChamber(const ThermoParams& t, double v_from, double v_to, double* pressure_pa,
+                       double* temperature_k) {
+  const double ratio = v_from / v_to;
+  if (t.model == ThermoModel::kEnergy) {
+    const double heating = std::pow(ratio, t.heat_capacity_ratio - 1.0);
+    *temperature_k *= heating;
+    *pressure_pa *= ratio * heating;
+  } else {
+    *pressure_pa *= t.polytropic_exponent == 1.0 ? ratio : std::pow(ratio, t.polytropic_exponent);
+  }
 }
 
 }  // namespace
@@ -77,6 +92,17 @@ double PistonForce_n(const ActuatorParams& p, const ActuatorState& s, double v_m
 ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y_m) {
   return {AirMass_kg(p.thermo, s.pressure_a_pa, s.temperature_a_k, VolumeA_m3(p.cylinder, y_m)),
           AirMass_kg(p.thermo, s.pressure_b_pa, s.temperature_b_k, VolumeB_m3(p.cylinder, y_m))};
+}
+
+ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double y_from_m,
+                         double y_to_m) {
+  ActuatorState out = s;
+  if (y_from_m == y_to_m) return out;
+  RecompressChamber(p.thermo, VolumeA_m3(p.cylinder, y_from_m), VolumeA_m3(p.cylinder, y_to_m),
+                    &out.pressure_a_pa, &out.temperature_a_k);
+  RecompressChamber(p.thermo, VolumeB_m3(p.cylinder, y_from_m), VolumeB_m3(p.cylinder, y_to_m),
+                    &out.pressure_b_pa, &out.temperature_b_k);
+  return out;
 }
 
 StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,

@@ -169,6 +169,28 @@ TEST(PneumaticActuator, StableAtFullOpeningNextToTheDeadVolumes) {
   }
 }
 
+TEST(PneumaticActuator, RecompressionKeepsMassAndPVk) {
+  ActuatorParams p;
+  p.thermo.model = ThermoModel::kEnergy;
+  const ActuatorState s = InitialState(p);
+  const ActuatorState r = Recompress(p, s, 0.2, 0.21);
+  const ChamberAirMass before = AirMass(p, s, 0.2);
+  const ChamberAirMass after = AirMass(p, r, 0.21);
+  EXPECT_NEAR(after.a_kg / before.a_kg, 1.0, 1e-14);
+  EXPECT_NEAR(after.b_kg / before.b_kg, 1.0, 1e-14);
+  EXPECT_GT(r.temperature_b_k, s.temperature_b_k);  // B compressed, heats up
+  const double va0 = VolumeA_m3(p.cylinder, 0.2);
+  const double va1 = VolumeA_m3(p.cylinder, 0.21);
+  EXPECT_NEAR(r.pressure_a_pa * std::pow(va1, 1.4), s.pressure_a_pa * std::pow(va0, 1.4),
+              1e-12 * s.pressure_a_pa * std::pow(va0, 1.4));
+  // and the polytropic model with n = 1 is isothermal, mass exact
+  ActuatorParams q;
+  q.thermo.polytropic_exponent = 1.0;
+  const ActuatorState t = Recompress(q, s, 0.2, 0.01);
+  EXPECT_NEAR(AirMass(q, t, 0.01).a_kg / AirMass(q, s, 0.2).a_kg, 1.0, 1e-14);
+  EXPECT_EQ(Recompress(q, s, 0.2, 0.2).pressure_a_pa, s.pressure_a_pa);
+}
+
 TEST(PneumaticActuator, ForceIsPressureDifferenceTimesAreaMinusFriction) {
   const ActuatorParams p;
   ActuatorState s = InitialState(p);

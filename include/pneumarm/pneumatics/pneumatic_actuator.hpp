@@ -80,6 +80,13 @@ double PistonForce_n(const ActuatorParams& p, const ActuatorState& s, double v_m
 // air mass in each chamber at piston position y [m]
 ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y_m);
 
+// the state after the piston moved from y_from to y_to [m] with both chambers closed:
+// constant air mass, p V^k constant (k the polytropic exponent, or the heat capacity
+// ratio with temperature states, whose T then follows T V^(k-1)); for k = 1 and for
+// the energy model the air mass is exactly unchanged
+ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double y_from_m,
+                         double y_to_m);
+
 // advances the state over dt [s] at constant command u [V], with the piston moving
 // from y [m] at constant v [m/s]; `substeps` equal sub-steps, each one: spool exact
 // (1st order) or semi-implicit (2nd), chambers linearly implicit in the pressure

@@ -1,0 +1,344 @@
+#include "pneumarm/sim/pneumatic_actuator.hpp"
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+using pneumatics::ActuatorParams;
+using pneumatics::ActuatorState;
+
+constexpr const char* kNumericName = "pneumarm_pneumatics";
+constexpr const char* kCylinderName = "cylinder";
+// the seven ActuatorState fields, then the piston position their chamber state
+// refers to (where the last step assumed the piston would end)
+constexpr int kStates = 7;
+constexpr int kHolders = kPneumaticStateHolders;
+constexpr std::array<const char*, kHolders> kHolderNames = {
+    "cylinder_spool",      "cylinder_spool_rate",     "cylinder_pressure_a",
+    "cylinder_pressure_b", "cylinder_temperature_a",  "cylinder_temperature_b",
+    "cylinder_bristle",    "cylinder_piston_position"};
+// a reference position below this means "the state refers to the current position"
+constexpr double kUnsetPosition_m = -1.0;
+// tag in block[0] marking a written block, layout version 1
+constexpr double kBlockTag = 7.0e6 + 1.0;
+// entries per actuator in mjModel.actuator_gear (nu x 6)
+constexpr int kGearSize = 6;
+
+// block layout: [0] tag, [1] cylinder actuator id, [2] act address of the first
+// holder, [3..] the parameters in the order of Pack
+constexpr int kHeader = 3;
+
+// the parameter block of a model, or nullptr when it has none written
+const mjtNum* Block(const mjModel* m) {
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
+  if (id < 0 || m->numeric_size[id] < kPneumaticBlockSize) return nullptr;
+  const mjtNum* block = m->numeric_data + m->numeric_adr[id];
+  return block[0] == kBlockTag ? block : nullptr;
+}
+
+// ordered (de)serialisation of ActuatorParams; `Io` reads or writes one number
+template <typename Params, typename Io>
+void Visit(Params& p, Io&& io) {
+  io(p.cylinder.area_m2);
+  io(p.cylinder.swept_volume_m3);
+  io(p.cylinder.dead_volume_a_m3);
+  io(p.cylinder.dead_volume_b_m3);
+  auto& v = p.valve;
+  io(v.flow_model);
+  io(v.max_command_v);
+  io(v.dead_zone_fraction);
+  io(v.spool_order);
+  io(v.spool_bandwidth_hz);
+  io(v.spool_damping_ratio);
+  io(v.sonic_conductance_m3_per_s_pa);
+  io(v.iso.critical_ratio);
+  io(v.iso.laminar_ratio);
+  io(v.iso.reference_density_kg_per_m3);
+  io(v.iso.reference_temperature_k);
+  io(v.leak_conductance_supply_m3_per_s_pa);
+  io(v.leak_conductance_exhaust_m3_per_s_pa);
+  io(v.flow_gain_kg_per_s_v);
+  io(v.linear_limit_band_fraction);
+  io(v.supply_pressure_pa);
+  io(v.exhaust_pressure_pa);
+  auto& t = p.thermo;
+  io(t.model);
+  io(t.gas_constant_j_per_kg_k);
+  io(t.heat_capacity_ratio);
+  io(t.polytropic_exponent);
+  io(t.supply_temperature_k);
+  io(t.wall_temperature_k);
+  io(t.wall_heat_transfer_w_per_m2_k);
+  io(t.initial_pressure_pa);
+  auto& f = p.friction;
+  io(f.model);
+  io(f.viscous_n_s_per_m);
+  io(f.coulomb_n);
+  io(f.static_n);
+  io(f.stribeck_velocity_m_per_s);
+  io(f.bristle_stiffness_n_per_m);
+  io(f.bristle_damping_n_s_per_m);
+  io(f.smoothing_velocity_m_per_s);
+  io(p.substeps);
+}
+
+// writes numbers, enums and ints as mjtNum
+struct Writer {
+  mjtNum* out;
+  template <typename T>
+  void operator()(const T& value) {
+    *out++ = static_cast<mjtNum>(value);
+  }
+};
+
+// reads them back
+struct Reader {
+  const mjtNum* in;
+  void operator()(double& value) { value = *in++; }
+  void operator()(int& value) { value = static_cast<int>(*in++); }
+  template <typename Enum>
+  void operator()(Enum& value) {
+    value = static_cast<Enum>(static_cast<int>(*in++));
+  }
+};
+
+ActuatorParams Unpack(const mjtNum* block) {
+  ActuatorParams p;
+  Visit(p, Reader{block + kHeader});
+  return p;
+}
+
+// the actuator layout of a model with a written block
+struct Layout {
+  int cylinder;  // actuator id
+  int act;       // act address of the first holder
+  int qpos;      // joint1's qpos address
+  int dof;       // joint1's dof address
+  double gear;   // actuator gear: piston travel per joint unit [m/rad]
+};
+
+Layout LayoutOf(const mjModel* m, const mjtNum* block) {
+  Layout l;
+  l.cylinder = static_cast<int>(block[1]);
+  l.act = static_cast<int>(block[2]);
+  const int joint = m->actuator_trnid[2 * l.cylinder];
+  l.qpos = m->jnt_qposadr[joint];
+  l.dof = m->jnt_dofadr[joint];
+  l.gear = m->actuator_gear[kGearSize * l.cylinder];
+  return l;
+}
+
+std::array<double, kHolders> AsArray(const ActuatorState& s, double reference_m) {
+  return {s.spool,           s.spool_rate_per_s, s.pressure_a_pa, s.pressure_b_pa,
+          s.temperature_a_k, s.temperature_b_k,  s.bristle_m,     reference_m};
+}
+
+double PistonPosition(const ActuatorParams& p, const Layout& l, const mjData* d) {
+  return 0.5 * pneumatics::Stroke_m(p.cylinder) + l.gear * d->qpos[l.qpos];
+}
+
+// the state as held in act, referring to the stored piston position
+ActuatorState HeldState(const mjData* d, int act) {
+  const mjtNum* a = d->act + act;
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
+}
+
+// the state at the current piston position: MuJoCo's position update uses the
+// end-of-step velocity, the pneumatic step the start one, so the chambers are
+// recompressed (at constant mass) from where the last step assumed the piston to be
+ActuatorState StateAt(const ActuatorParams& p, const Layout& l, const mjData* d) {
+  const ActuatorState held = HeldState(d, l.act);
+  const double reference_m = d->act[l.act + kStates];
+  if (reference_m < kUnsetPosition_m) return held;
+  return pneumatics::Recompress(p, held, reference_m, PistonPosition(p, l, d));
+}
+
+double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
+
+// the layout checks of WritePneumaticParams
+[[noreturn]] void LayoutError(const std::string& what) {
+  throw InputError("model: pneumatic actuator layout: " + what);
+}
+
+bool IsUserActuator(const mjModel* m, int i) {
+  return m->actuator_dyntype[i] == mjDYN_USER || m->actuator_gaintype[i] == mjGAIN_USER ||
+         m->actuator_biastype[i] == mjBIAS_USER;
+}
+
+Layout CheckLayout(const mjModel* m, const ActuatorParams& p) {
+  const int cyl = mj_name2id(m, mjOBJ_ACTUATOR, kCylinderName);
+  if (cyl < 0) LayoutError("no actuator named 'cylinder'");
+  if (m->actuator_trntype[cyl] != mjTRN_JOINT) LayoutError("'cylinder' must act on a joint");
+  if (m->actuator_dyntype[cyl] != mjDYN_NONE || m->actuator_gaintype[cyl] != mjGAIN_USER ||
+      m->actuator_biastype[cyl] != mjBIAS_USER) {
+    LayoutError("'cylinder' must be stateless with gaintype=\"user\" biastype=\"user\"");
+  }
+  const int joint = m->actuator_trnid[2 * cyl];
+  if (m->jnt_type[joint] != mjJNT_HINGE && m->jnt_type[joint] != mjJNT_SLIDE) {
+    LayoutError("'cylinder' must drive a hinge or slide joint");
+  }
+  for (int k = 0; k < kHolders; ++k) {
+    const int id = mj_name2id(m, mjOBJ_ACTUATOR, kHolderNames[k]);
+    if (id != cyl + 1 + k) {
+      LayoutError(std::string("expected actuator '") + kHolderNames[k] + "' at index " +
+                  std::to_string(cyl + 1 + k) + " (right after 'cylinder', in the order " +
+                  "spool, spool_rate, pressure_a, pressure_b, temperature_a, temperature_b, " +
+                  "bristle, piston_position)" +
+                  (id < 0 ? ", it is missing" : ", found at " + std::to_string(id)));
+    }
+    if (m->actuator_dyntype[id] != mjDYN_USER || m->actuator_gaintype[id] != mjGAIN_FIXED ||
+        m->actuator_gainprm[mjNGAIN * id] != 0.0 || m->actuator_biastype[id] != mjBIAS_NONE) {
+      LayoutError(std::string("'") + kHolderNames[k] +
+                  "' must be a state holder: dyntype=\"user\" gainprm=\"0\" biastype=\"none\"");
+    }
+  }
+  for (int i = 0; i < m->nu; ++i) {
+    if ((i < cyl || i > cyl + kHolders) && IsUserActuator(m, i)) {
+      LayoutError(std::string("actuator '") + mj_id2name(m, mjOBJ_ACTUATOR, i) +
+                  "' uses user dynamics, gain or bias; only the cylinder's may");
+    }
+  }
+  Layout l{cyl, cyl + 1 - (m->nu - m->na), m->jnt_qposadr[joint], m->jnt_dofadr[joint],
+           m->actuator_gear[kGearSize * cyl]};
+  if (!(l.gear > 0.0)) LayoutError("'cylinder' needs a positive gear (the pulley radius)");
+  const double half_stroke = 0.5 * pneumatics::Stroke_m(p.cylinder);
+  if (m->jnt_limited[joint]) {
+    const double lo = l.gear * m->jnt_range[2 * joint];
+    const double hi = l.gear * m->jnt_range[2 * joint + 1];
+    if (lo < -half_stroke - 1e-9 || hi > half_stroke + 1e-9) {
+      LayoutError("joint range times gear [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "] m leaves the cylinder's stroke of +-" + std::to_string(half_stroke) +
+                  " m about mid-stroke");
+    }
+  }
+  return l;
+}
+
+// ---- the callbacks ----
+
+void ControlCallback(const mjModel* m, mjData* d) {
+  const mjtNum* block = Block(m);
+  if (block == nullptr) return;
+  const ActuatorParams p = Unpack(block);
+  const Layout l = LayoutOf(m, block);
+  const ActuatorState s = StateAt(p, l, d);
+  const double dt = m->opt.timestep;
+  const double y = PistonPosition(p, l, d);
+  const double v = PistonVelocity(l, d);
+  const pneumatics::StepResult r = pneumatics::Advance(p, s, d->ctrl[l.cylinder], y, v, dt);
+  const std::array<double, kHolders> after = AsArray(r.state, y + v * dt);
+  for (int k = 0; k < kHolders; ++k) d->act_dot[l.act + k] = (after[k] - d->act[l.act + k]) / dt;
+}
+
+mjtNum ActDynCallback(const mjModel* m, const mjData* d, int id) {
+  const mjtNum* block = Block(m);
+  if (block == nullptr) return 0.0;
+  const int first = static_cast<int>(block[1]) + 1;
+  if (id < first || id >= first + kHolders) return 0.0;
+  return d->act_dot[id - (m->nu - m->na)];
+}
+
+mjtNum ActGainCallback(const mjModel*, const mjData*, int) { return 0.0; }
+
+mjtNum ActBiasCallback(const mjModel* m, const mjData* d, int id) {
+  const mjtNum* block = Block(m);
+  if (block == nullptr || id != static_cast<int>(block[1])) return 0.0;
+  const ActuatorParams p = Unpack(block);
+  const Layout l = LayoutOf(m, block);
+  return pneumatics::PistonForce_n(p, StateAt(p, l, d), PistonVelocity(l, d));
+}
+
+const mjtNum* RequireBlock(const mjModel* m) {
+  const mjtNum* block = Block(m);
+  if (block == nullptr) {
+    throw InputError(std::string("model: no pneumatic parameters written into the custom "
+                                 "numeric '") +
+                     kNumericName + "' (call WritePneumaticParams after loading)");
+  }
+  return block;
+}
+
+}  // namespace
+
+void WritePneumaticParams(mjModel* m, const ActuatorParams& params) {
+  pneumatics::Validate(params);
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
+  if (id < 0 || m->numeric_size[id] < kPneumaticBlockSize) {
+    LayoutError(std::string("needs <custom><numeric name=\"") + kNumericName + "\" size=\"" +
+                std::to_string(kPneumaticBlockSize) + "\"/> (or larger)");
+  }
+  const Layout l = CheckLayout(m, params);
+  mjtNum* block = m->numeric_data + m->numeric_adr[id];
+  block[0] = kBlockTag;
+  block[1] = l.cylinder;
+  block[2] = l.act;
+  ActuatorParams copy = params;
+  Visit(copy, Writer{block + kHeader});
+}
+
+pneumatics::ActuatorParams ReadPneumaticParams(const mjModel* m) { return Unpack(RequireBlock(m)); }
+
+bool HasPneumatics(const mjModel* m) { return Block(m) != nullptr; }
+
+void InstallPneumaticCallbacks() {
+  mjcb_control = ControlCallback;
+  mjcb_act_dyn = ActDynCallback;
+  mjcb_act_gain = ActGainCallback;
+  mjcb_act_bias = ActBiasCallback;
+}
+
+void InitialisePneumaticState(const mjModel* m, mjData* d) {
+  SetPneumaticState(m, d, pneumatics::InitialState(ReadPneumaticParams(m)));
+}
+
+pneumatics::ActuatorState GetPneumaticState(const mjModel* m, const mjData* d) {
+  const mjtNum* block = RequireBlock(m);
+  return StateAt(Unpack(block), LayoutOf(m, block), d);
+}
+
+void SetPneumaticState(const mjModel* m, mjData* d, const pneumatics::ActuatorState& s) {
+  const Layout l = LayoutOf(m, RequireBlock(m));
+  const std::array<double, kHolders> values = AsArray(s, 2.0 * kUnsetPosition_m);
+  for (int k = 0; k < kHolders; ++k) d->act[l.act + k] = values[k];
+}
+
+double PistonPosition_m(const mjModel* m, const mjData* d) {
+  const mjtNum* block = RequireBlock(m);
+  return PistonPosition(Unpack(block), LayoutOf(m, block), d);
+}
+
+double PistonVelocity_m_per_s(const mjModel* m, const mjData* d) {
+  return PistonVelocity(LayoutOf(m, RequireBlock(m)), d);
+}
+
+double PressureA_pa(const mjModel* m, const mjData* d) {
+  return GetPneumaticState(m, d).pressure_a_pa;
+}
+
+double PressureB_pa(const mjModel* m, const mjData* d) {
+  return GetPneumaticState(m, d).pressure_b_pa;
+}
+
+PneumaticReadout ReadPneumaticActuator(const mjModel* m, const mjData* d) {
+  const mjtNum* block = RequireBlock(m);
+  const ActuatorParams p = Unpack(block);
+  const Layout l = LayoutOf(m, block);
+  PneumaticReadout r;
+  r.state = StateAt(p, l, d);
+  r.piston_position_m = PistonPosition(p, l, d);
+  r.piston_velocity_m_per_s = PistonVelocity(l, d);
+  r.valve_command_v = d->ctrl[l.cylinder];
+  r.piston_force_n = pneumatics::PistonForce_n(p, r.state, r.piston_velocity_m_per_s);
+  r.step_flows = pneumatics::Advance(p, r.state, r.valve_command_v, r.piston_position_m,
+                                     r.piston_velocity_m_per_s, m->opt.timestep)
+                     .mean_flows;
+  r.air_mass = pneumatics::AirMass(p, r.state, r.piston_position_m);
+  return r;
+}
+
+}  // namespace pneumarm::sim

@@ -1,0 +1,268 @@
+#include "pneumarm/sim/pneumatic_actuator.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+// a single hinge with the pneumatic actuator block; R_p = 0.1 m and the armature
+// 0.99 kg m^2 (plus 0.004 of the bar) give m_E = M[0,0] / R_p^2 = 99.4 kg
+std::string ArmXml(const std::string& actuators, const std::string& range = "-2.25 2.25") {
+  return R"(<mujoco>
+  <compiler angle="radian"/>
+  <option timestep="0.00045" integrator="Euler"/>
+  <custom><numeric name="pneumarm_pneumatics" size="64"/></custom>
+  <worldbody>
+    <body>
+      <joint name="joint1" type="hinge" axis="0 0 1" range=")" +
+         range + R"(" limited="true" armature="0.99"/>
+      <geom type="box" size="0.1 0.01 0.01" pos="0.1 0 0" mass="0.3" contype="0" conaffinity="0"/>
+    </body>
+  </worldbody>
+  <actuator>)" +
+         actuators + R"(</actuator>
+</mujoco>)";
+}
+
+const char* kBlock = R"(
+    <general name="cylinder" joint="joint1" gear="0.1" gaintype="user" biastype="user"
+             ctrllimited="true" ctrlrange="-5 5"/>
+    <general name="cylinder_spool" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_spool_rate" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_pressure_a" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_pressure_b" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_temperature_a" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_temperature_b" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_bristle" joint="joint1" gear="0" dyntype="user" gainprm="0"/>
+    <general name="cylinder_piston_position" joint="joint1" gear="0" dyntype="user"
+             gainprm="0"/>)";
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// compiles an inline MJCF; fails the test on a compile error or warning
+ModelPtr Compile(const std::string& xml) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  mj_makeEmptyFileVFS(vfs.get(), "arm.xml", static_cast<int>(xml.size()));
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "arm.xml")], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* m = mj_loadXML("arm.xml", vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  EXPECT_NE(m, nullptr) << error;
+  EXPECT_STREQ(error, "");
+  return ModelPtr(m);
+}
+
+void ExpectNoWarnings(const mjData* d) {
+  for (int i = 0; i < mjNWARNING; ++i) EXPECT_EQ(d->warning[i].number, 0) << "warning " << i;
+}
+
+class PneumaticActuatorSim : public ::testing::Test {
+ protected:
+  void SetUp() override { InstallPneumaticCallbacks(); }
+
+  ModelPtr Load(const pneumatics::ActuatorParams& p = {}) {
+    ModelPtr m = Compile(ArmXml(kBlock));
+    WritePneumaticParams(m.get(), p);
+    return m;
+  }
+};
+
+std::string LayoutErrorOf(const std::string& actuators, const std::string& range = "-2.25 2.25") {
+  ModelPtr m = Compile(ArmXml(actuators, range));
+  try {
+    WritePneumaticParams(m.get(), pneumatics::ActuatorParams{});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "layout accepted:\n" << actuators;
+  return "";
+}
+
+TEST_F(PneumaticActuatorSim, RejectsWrongLayouts) {
+  std::string swapped = kBlock;
+  const std::string a = "cylinder_pressure_a";
+  const std::string b = "cylinder_pressure_b";
+  swapped.replace(swapped.find(a), a.size(), "cylinder_pressure_x");
+  swapped.replace(swapped.find(b), b.size(), a);
+  swapped.replace(swapped.find("cylinder_pressure_x"), a.size(), b);
+  EXPECT_NE(LayoutErrorOf(swapped).find("cylinder_pressure_a"), std::string::npos);
+  // the cylinder itself must be stateless
+  std::string stateful = kBlock;
+  stateful.replace(stateful.find("gaintype=\"user\""), 0, "dyntype=\"user\" ");
+  EXPECT_NE(LayoutErrorOf(stateful).find("stateless"), std::string::npos);
+  // a missing holder
+  std::string missing = kBlock;
+  const std::size_t at = missing.find("<general name=\"cylinder_bristle\"");
+  missing.erase(at, missing.find("/>", at) + 2 - at);
+  EXPECT_NE(LayoutErrorOf(missing).find("cylinder_bristle"), std::string::npos);
+  // another actuator with user callbacks
+  EXPECT_NE(LayoutErrorOf(std::string(kBlock) +
+                          R"(<general name="other" joint="joint1" dyntype="user" gainprm="1"/>)")
+                .find("other"),
+            std::string::npos);
+  // a joint range beyond the stroke (0.1 m * 2.5 rad > 0.225 m)
+  EXPECT_NE(LayoutErrorOf(kBlock, "-2.5 2.5").find("stroke"), std::string::npos);
+  // a parameter block that is not written cannot be read
+  ModelPtr m = Compile(ArmXml(kBlock));
+  EXPECT_FALSE(HasPneumatics(m.get()));
+  EXPECT_THROW(ReadPneumaticParams(m.get()), InputError);
+}
+
+TEST_F(PneumaticActuatorSim, ParametersRoundTripThroughTheModel) {
+  pneumatics::ActuatorParams p;
+  p.valve.flow_model = pneumatics::ValveFlowModel::kLinear;
+  p.valve.spool_order = 2;
+  p.thermo.model = pneumatics::ThermoModel::kEnergy;
+  p.friction.model = pneumatics::FrictionModel::kStribeck;
+  p.friction.static_n = 47.5;
+  p.substeps = 7;
+  ModelPtr m = Load(p);
+  const pneumatics::ActuatorParams q = ReadPneumaticParams(m.get());
+  EXPECT_EQ(q.valve.flow_model, p.valve.flow_model);
+  EXPECT_EQ(q.valve.spool_order, 2);
+  EXPECT_EQ(q.thermo.model, p.thermo.model);
+  EXPECT_EQ(q.friction.model, p.friction.model);
+  EXPECT_EQ(q.friction.static_n, 47.5);
+  EXPECT_EQ(q.substeps, 7);
+  EXPECT_EQ(q.valve.leak_conductance_exhaust_m3_per_s_pa,
+            p.valve.leak_conductance_exhaust_m3_per_s_pa);
+}
+
+TEST_F(PneumaticActuatorSim, OneStepIsTheSubSteppedPneumaticUpdate) {
+  const pneumatics::ActuatorParams p;
+  ModelPtr m = Load(p);
+  DataPtr d(mj_makeData(m.get()));
+  InitialisePneumaticState(m.get(), d.get());
+  d->qpos[0] = 0.3;
+  d->qvel[0] = -0.4;
+  d->ctrl[0] = 3.0;
+  mj_forward(m.get(), d.get());
+  const pneumatics::ActuatorState s0 = GetPneumaticState(m.get(), d.get());
+  const double y = 0.5 * pneumatics::Stroke_m(p.cylinder) + 0.1 * 0.3;
+  EXPECT_DOUBLE_EQ(PistonPosition_m(m.get(), d.get()), y);
+  // the cylinder's force is the piston force, its joint torque gear times it
+  const double force = pneumatics::PistonForce_n(p, s0, -0.04);
+  EXPECT_DOUBLE_EQ(d->actuator_force[0], force);
+  EXPECT_NEAR(d->qfrc_actuator[0], 0.1 * force, 1e-12);
+  for (int i = 1; i < m->nu; ++i) EXPECT_EQ(d->actuator_force[i], 0.0);
+  const double dt = m->opt.timestep;
+  const pneumatics::ActuatorState advanced = pneumatics::Advance(p, s0, 3.0, y, -0.04, dt).state;
+  mj_step(m.get(), d.get());
+  // the step assumed the piston at y + v0 dt; it is where MuJoCo's Euler put it
+  const double y1 = PistonPosition_m(m.get(), d.get());
+  EXPECT_NE(y1, y - 0.04 * dt);
+  const pneumatics::ActuatorState expected = pneumatics::Recompress(p, advanced, y - 0.04 * dt, y1);
+  const pneumatics::ActuatorState s1 = GetPneumaticState(m.get(), d.get());
+  EXPECT_NEAR(s1.spool, expected.spool, 1e-15);
+  EXPECT_NEAR(s1.pressure_a_pa, expected.pressure_a_pa, 1e-9);
+  EXPECT_NEAR(s1.pressure_b_pa, expected.pressure_b_pa, 1e-9);
+  EXPECT_NEAR(s1.bristle_m, expected.bristle_m, 1e-18);
+  EXPECT_NE(s1.pressure_a_pa, s0.pressure_a_pa);
+  ExpectNoWarnings(d.get());
+}
+
+// full valve opening back and forth over the whole stroke, from next to the dead volume
+// of chamber A to the end stop of B and back; returns the worst relative air-mass error
+double SweepTheStroke(const pneumatics::ActuatorParams& p, double* p_min, double* p_max) {
+  ModelPtr m = Compile(ArmXml(kBlock));
+  WritePneumaticParams(m.get(), p);
+  DataPtr d(mj_makeData(m.get()));
+  InitialisePneumaticState(m.get(), d.get());
+  d->qpos[0] = -2.24;  // y = 1 mm
+  *p_min = 1e9;
+  *p_max = 0.0;
+  double in_a = 0.0;
+  double in_b = 0.0;
+  mj_forward(m.get(), d.get());
+  const pneumatics::ChamberAirMass m0 = ReadPneumaticActuator(m.get(), d.get()).air_mass;
+  double y_max = 0.0;
+  double y_min = 1.0;
+  for (int i = 0; i < static_cast<int>(3.0 / m->opt.timestep); ++i) {
+    d->ctrl[0] = i * m->opt.timestep < 1.5 ? 5.0 : -5.0;
+    const PneumaticReadout r = ReadPneumaticActuator(m.get(), d.get());
+    in_a += r.step_flows.a_kg_per_s * m->opt.timestep;
+    in_b += r.step_flows.b_kg_per_s * m->opt.timestep;
+    mj_step(m.get(), d.get());
+    const pneumatics::ActuatorState s = GetPneumaticState(m.get(), d.get());
+    if (!std::isfinite(s.pressure_a_pa) || !std::isfinite(s.pressure_b_pa)) return 1.0;
+    *p_min = std::min({*p_min, s.pressure_a_pa, s.pressure_b_pa});
+    *p_max = std::max({*p_max, s.pressure_a_pa, s.pressure_b_pa});
+    y_max = std::max(y_max, PistonPosition_m(m.get(), d.get()));
+    y_min = std::min(y_min, PistonPosition_m(m.get(), d.get()));
+  }
+  EXPECT_GT(y_max, 0.44);  // reached the far end of the stroke ...
+  EXPECT_LT(y_min, 0.01);  // ... and came back
+  ExpectNoWarnings(d.get());
+  const pneumatics::ChamberAirMass m1 = ReadPneumaticActuator(m.get(), d.get()).air_mass;
+  return std::max(std::fabs(m1.a_kg - m0.a_kg - in_a) / m0.a_kg,
+                  std::fabs(m1.b_kg - m0.b_kg - in_b) / m0.b_kg);
+}
+
+TEST_F(PneumaticActuatorSim, FullOpeningOverTheWholeStrokeIsStableAndBalanced) {
+  for (auto model : {pneumatics::ThermoModel::kEnergy, pneumatics::ThermoModel::kPolytropic}) {
+    pneumatics::ActuatorParams p;
+    p.thermo.model = model;
+    if (model == pneumatics::ThermoModel::kPolytropic) p.thermo.polytropic_exponent = 1.0;
+    double p_min = 0.0;
+    double p_max = 0.0;
+    const double mass_error = SweepTheStroke(p, &p_min, &p_max);
+    EXPECT_GT(p_min, 0.99 * p.valve.exhaust_pressure_pa);
+    EXPECT_LE(p_max, p.valve.supply_pressure_pa);
+    // exact: the recompression at the step start keeps the air mass (see the header)
+    EXPECT_LT(mass_error, 3e-11);
+  }
+}
+
+TEST_F(PneumaticActuatorSim, SharedModelOnThreadsIsBitIdenticalToSequentialRuns) {
+  ModelPtr m = Load();
+  const int runs = 4;
+  const int steps = 1500;
+  const auto run = [&](int k, std::vector<double>* out) {
+    // the piston moves and hits its stops, so the recompression is exercised too
+    DataPtr d(mj_makeData(m.get()));
+    InitialisePneumaticState(m.get(), d.get());
+    for (int i = 0; i < steps; ++i) {
+      d->ctrl[0] = 4.0 * std::sin(0.01 * (k + 1) * i);
+      mj_step(m.get(), d.get());
+    }
+    out->assign(d->act, d->act + m->na);
+    out->push_back(d->qpos[0]);
+    out->push_back(d->qvel[0]);
+  };
+  std::vector<std::vector<double>> sequential(runs);
+  for (int k = 0; k < runs; ++k) run(k, &sequential[k]);
+  std::vector<std::vector<double>> parallel(runs);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < runs; ++k) threads.emplace_back(run, k, &parallel[k]);
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < runs; ++k) {
+    ASSERT_EQ(parallel[k].size(), sequential[k].size());
+    EXPECT_EQ(std::memcmp(parallel[k].data(), sequential[k].data(),
+                          sequential[k].size() * sizeof(double)),
+              0)
+        << "run " << k;
+  }
+  EXPECT_NE(sequential[0], sequential[1]);
+}
+
+}  // namespace
+}  // namespace pneumarm::sim
