@@ -18,7 +18,10 @@ void ArmFrame::Pose(mjData* d, const experiment::LogRow& row, double q1_rad) con
   for (int j = 0; j < sim::kArmJoints; ++j) d->qpos[layout_.qpos_adr[j]] = q[j];
   for (int adr : layout_.finger_qpos_adr) d->qpos[adr] = 0.0;
   for (int i = 0; i < model_->nv; ++i) d->qvel[i] = 0.0;
+  // bodies and geoms, then the cameras and lights (which mj_kinematics leaves alone)
   mj_kinematics(model_, d);
+  mj_comPos(model_, d);
+  mj_camlight(model_, d);
 }
 
 void ArmFrame::MoveTransmission(mjvScene& scene, const mjData* d) const {

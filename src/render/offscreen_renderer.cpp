@@ -88,6 +88,17 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const RendererSettings& s
   image_.width_px = settings.width_px;
   image_.height_px = settings.height_px;
   image_.rgb.resize(pixels);
+
+  // the first frame of a context comes out slightly different from every later one
+  // (GL state set up lazily, by a few bytes to a few thousand with shadows): draw it
+  // once here, so that a frame depends only on the state it shows
+  mjData* warm_up = mj_makeData(m);
+  if (warm_up == nullptr) throw std::runtime_error("mj_makeData failed");
+  mj_kinematics(m, warm_up);
+  mj_comPos(m, warm_up);
+  mj_camlight(m, warm_up);
+  Render(warm_up, {});
+  mj_deleteData(warm_up);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

@@ -21,7 +21,8 @@ class ArmFrame {
   ArmFrame(const mjModel* m, const sim::ArmLayout& layout, const std::string& origin);
 
   // sets joint 1 to q1_rad [rad], joints 2-5 to the row's q2 [m], q3 [m], q4 [rad],
-  // q5 [rad], closes the fingers, zeroes the velocities and runs mj_kinematics
+  // q5 [rad], closes the fingers, zeroes the velocities and computes the positions of
+  // bodies, geoms, cameras and lights (mj_kinematics, mj_comPos, mj_camlight)
   void Pose(mjData* d, const experiment::LogRow& row, double q1_rad) const;
 
   // moves the piston carriage and the belt clamp (static geoms of the base) in `scene`

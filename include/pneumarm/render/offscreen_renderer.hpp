@@ -61,7 +61,8 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // draws `d` as it stands (its kinematics must be current, e.g. after mj_kinematics),
+  // draws `d` as it stands (its geoms, cameras and lights must be current: after
+  // mj_forward, or mj_kinematics + mj_comPos + mj_camlight),
   // applies `edit` to the scene, draws `overlay` (if not empty) and reads the image back
   const Image& Render(mjData* d, const OverlayText& overlay, const SceneEdit& edit = {});
 
