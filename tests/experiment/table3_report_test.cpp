@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-const fs::path kPaperCsv = fs::path(PNEUMARM_SOURCE_DIR) / "config/reference/paper_table3.csv";
+const fs::path kPaperCsv = fs::path(PNEUMARM_SOURCE_DIR) / kPaperTable3RelativePath;
 
 // a fresh folder under the test temp dir
 fs::path TempDir(const std::string& name) {

@@ -34,6 +34,9 @@ struct PaperTable3 {
   const PaperTable3Row* Find(const RunKey& key) const;
 };
 
+// where the paper's Table 3 lies inside the data folder (config::DataPath)
+inline constexpr const char* kPaperTable3RelativePath = "config/reference/paper_table3.csv";
+
 // reads paper_table3.csv ('#' lines are comments; header mass_case, controller,
 // steady_state_max_mm, steady_state_avg_mm, tracking_max_mm, tracking_avg_mm); throws
 // InputError naming the file and line unless it holds exactly the eight runs of
