@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
   pneumarm::cli::Runner run;
   pneumarm::cli::RegisterInertia(app, run);
   pneumarm::cli::RegisterUrdf(app, run);
+  pneumarm::cli::RegisterRun(app, run);
   pneumarm::cli::RegisterGains(app, run);
+  pneumarm::cli::RegisterEmulate(app, run);
+  pneumarm::cli::RegisterDeploy(app, run);
 
 
   try {

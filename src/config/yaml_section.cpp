@@ -74,6 +74,10 @@ bool YamlSection::Has(const std::string& key) const {
   return node_.IsMap() && node_[key].IsDefined();
 }
 
+bool YamlSection::IsScalar(const std::string& key) const {
+  return Has(key) && node_[key].IsScalar();
+}
+
 std::string YamlSection::KeyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }

@@ -31,6 +31,8 @@ class YamlSection {
   YamlSection(YAML::Node node, std::string origin, std::string path);
 
   bool Has(const std::string& key) const;
+  // true when `key` holds a plain value (not a mapping or a list)
+  bool IsScalar(const std::string& key) const;
 
   // numbers: finite, within `range`; `expected` describes the unit, e.g. "Pa"
   double Number(const std::string& key, Range range, const std::string& unit);

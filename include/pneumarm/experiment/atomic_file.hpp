@@ -26,6 +26,27 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// an output folder that appears only when complete: files are written into
+// `<target>.tmp-<pid>`, and Commit() puts it in place of `target` (replacing an
+// earlier one); removed if never committed
+class StagingDir {
+ public:
+  // creates the staging folder; throws InputError if the parent is not writable
+  explicit StagingDir(std::filesystem::path target);
+  ~StagingDir();
+  StagingDir(const StagingDir&) = delete;
+  StagingDir& operator=(const StagingDir&) = delete;
+
+  // where to write the outputs until Commit()
+  const std::filesystem::path& path() const { return temp_; }
+  void Commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
 // writes `text` to `target` atomically
 void WriteFileAtomically(const std::filesystem::path& target, const std::string& text);
 

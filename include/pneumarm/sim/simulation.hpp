@@ -32,6 +32,7 @@ class ArmModel {
   const inertia::SteinerParams& steiner() const { return steiner_; }
   const pneumatics::ActuatorParams& pneumatics() const { return pneumatics_; }
   const std::filesystem::path& file() const { return model_.file(); }
+  int cylinder_id() const { return cylinder_id_; }  // the piston-force actuator
 
   // piston position [m] at joint-1 angle q1 [rad]: y = L/2 + R_p q1
   double PistonPosition(double q1_rad) const;
@@ -43,6 +44,7 @@ class ArmModel {
   ArmLayout layout_;
   inertia::SteinerParams steiner_;
   pneumatics::ActuatorParams pneumatics_;
+  int cylinder_id_;
 };
 
 // references of the servo-driven joints 2-5 [m, rad]

@@ -1,0 +1,15 @@
+# The paper's experiment: joint 1 on Table 2, joints 3 and 4 held at the pose of m_E = 134 kg,
+# controller spva (gains fixed at the nominal mass).
+name: mass_134_spva
+mass_case: "134"
+duration_s: 60
+control_period_s: 0.0018     # paper: dSPACE DS-1104 control cycle
+physics_timestep_s: 0.00045  # 4 physics steps per control period
+seed: 1
+controller:
+  type: spva
+  nominal_mass_kg: 134       # SPVA design mass (DESIGN.md: the intermediate case)
+trajectories:
+  joint1: table2
+  joint3: {constant: 0.25}
+  joint4: {constant: 2.817}

@@ -1,0 +1,15 @@
+# The paper's experiment: joint 1 on Table 2, joints 3 and 4 held at the pose of m_E = 86.5 kg,
+# controller ppva (gains scheduled on the Steiner equivalent mass).
+name: mass_86_5_ppva
+mass_case: "86.5"
+duration_s: 60
+control_period_s: 0.0018     # paper: dSPACE DS-1104 control cycle
+physics_timestep_s: 0.00045  # 4 physics steps per control period
+seed: 1
+controller:
+  type: ppva
+  nominal_mass_kg: 134       # SPVA design mass (DESIGN.md: the intermediate case)
+trajectories:
+  joint1: table2
+  joint3: {constant: 0.0}
+  joint4: {constant: 2.817}

@@ -1,0 +1,15 @@
+# The paper's experiment: joint 1 on Table 2, joints 3 and 4 on Table 2 too (variable equivalent mass),
+# controller spva (gains fixed at the nominal mass).
+name: variable_spva
+mass_case: "variable"
+duration_s: 60
+control_period_s: 0.0018     # paper: dSPACE DS-1104 control cycle
+physics_timestep_s: 0.00045  # 4 physics steps per control period
+seed: 1
+controller:
+  type: spva
+  nominal_mass_kg: 134       # SPVA design mass (DESIGN.md: the intermediate case)
+trajectories:
+  joint1: table2
+  joint3: table2
+  joint4: table2

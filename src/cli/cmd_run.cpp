@@ -1,0 +1,48 @@
+// pneumarm run: one experiment in simulation -> DIR/log.csv and DIR/metrics.json.
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::cli {
+
+void RegisterRun(CLI::App& app, Runner& run) {
+  struct Options {
+    std::string experiment;
+    std::string out;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run one experiment (YAML) in simulation: DIR/log.csv (one row per control period) and "
+      "DIR/metrics.json; the same file run twice gives identical output");
+  cmd->add_option("experiment", opt->experiment, "Experiment file, e.g. config/experiments/variable_ppva.yaml")
+      ->required();
+  cmd->add_option("--out", opt->out, "Output folder (created; replaced when complete)")->required();
+  cmd->callback([opt, &run] {
+    run = [opt] {
+      const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment);
+      const sim::ArmModel model = experiment::BuildArmModel(spec);
+      experiment::StagingDir out(opt->out);
+      const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec, model);
+      experiment::WriteLogCsv(out.path() / "log.csv", rows);
+      const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
+      experiment::WriteMetricsJson(out.path() / "metrics.json", metrics);
+      out.Commit();
+      std::printf("%s (%s, mass case %s): tracking max %.2f mm, mean %.2f mm; steady state max "
+                  "%.3f mm, mean %.3f mm; chattering %.1f V/s -> %s\n",
+                  spec.name.c_str(), experiment::ControllerName(spec.controller),
+                  spec.mass_case.c_str(), metrics.tracking_max_mm, metrics.tracking_avg_mm,
+                  metrics.steady_state_max_mm, metrics.steady_state_avg_mm,
+                  metrics.chattering_v_per_s, opt->out.c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace pneumarm::cli

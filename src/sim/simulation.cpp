@@ -1,0 +1,128 @@
+#include "pneumarm/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sim/pneumatic_actuator.hpp"
+#include "pneumarm/sim/steiner_from_model.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+Model CompileWithPneumatics(const std::filesystem::path& mjcf,
+                            const pneumatics::ActuatorParams& params, double timestep_s) {
+  if (!(timestep_s > 0.0) || !std::isfinite(timestep_s)) {
+    throw InputError("physics timestep must be positive, got " + std::to_string(timestep_s) +
+                     " s");
+  }
+  Model model = Model::LoadXml(mjcf);
+  model.mutable_get()->opt.timestep = timestep_s;
+  WritePneumaticParams(model.mutable_get(), params);
+  InstallPneumaticCallbacks();
+  return model;
+}
+
+}  // namespace
+
+ArmModel::ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
+                   double timestep_s)
+    : model_(CompileWithPneumatics(mjcf, pneumatics, timestep_s)),
+      layout_(ReadArmLayout(model_.get(), mjcf.string())),
+      steiner_(SteinerParamsFromModel(model_.get(), layout_, mjcf.string())),
+      pneumatics_(pneumatics),
+      cylinder_id_(RequireId(model_.get(), mjOBJ_ACTUATOR, "cylinder", mjcf.string())) {
+  // actuator_gear is nu x 6 in MuJoCo 2.2.2
+  const double gear = model_.get()->actuator_gear[6 * cylinder_id_];
+  if (std::abs(gear - layout_.pulley_radius_m) > 1e-12) {
+    throw InputError(mjcf.string() + ": actuator 'cylinder' gear " + std::to_string(gear) +
+                     " must equal the pulley radius pneumarm_pulley_radius " +
+                     std::to_string(layout_.pulley_radius_m) + " m");
+  }
+}
+
+double ArmModel::PistonPosition(double q1_rad) const {
+  return 0.5 * pneumatics::Stroke_m(pneumatics_.cylinder) + layout_.pulley_radius_m * q1_rad;
+}
+
+double ArmModel::Joint1Angle(double y_m) const {
+  return (y_m - 0.5 * pneumatics::Stroke_m(pneumatics_.cylinder)) / layout_.pulley_radius_m;
+}
+
+Simulation::Simulation(const ArmModel& model, const SensorParams& sensors, std::uint64_t seed)
+    : model_(model), data_(model.mj()), sensors_(sensors, seed) {}
+
+void Simulation::Reset(double y0_m, const ServoTargets& pose) {
+  const mjModel* m = model_.mj();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  const ArmLayout& layout = model_.layout();
+  const std::array<double, kArmJoints> q = {model_.Joint1Angle(y0_m), pose.q2_m, pose.q3_m,
+                                            pose.q4_rad, pose.q5_rad};
+  for (int j = 0; j < kArmJoints; ++j) d->qpos[layout.qpos_adr[j]] = q[j];
+  for (int adr : layout.finger_qpos_adr) d->qpos[adr] = 0.0;
+  for (int id : layout.finger_servo_id) d->ctrl[id] = 0.0;
+  SetServoTargets(pose);
+  SetValveCommand(0.0);
+  InitialisePneumaticState(m, d);
+  mj_forward(m, d);
+}
+
+void Simulation::SetValveCommand(double u_v) {
+  const double limit = model_.pneumatics().valve.max_command_v;
+  data_.get()->ctrl[model_.cylinder_id()] = std::clamp(u_v, -limit, limit);
+}
+
+void Simulation::SetServoTargets(const ServoTargets& targets) {
+  const ArmLayout& layout = model_.layout();
+  mjData* d = data_.get();
+  d->ctrl[layout.servo_id[1]] = targets.q2_m;
+  d->ctrl[layout.servo_id[2]] = targets.q3_m;
+  d->ctrl[layout.servo_id[3]] = targets.q4_rad;
+  d->ctrl[layout.servo_id[4]] = targets.q5_rad;
+}
+
+void Simulation::Step() { mj_step(model_.mj(), data_.get()); }
+
+void Simulation::AdvanceTo(double t_s) {
+  const double half_step = 0.5 * model_.mj()->opt.timestep;
+  while (data_.get()->time < t_s - half_step) Step();
+}
+
+Measurement Simulation::Measure() {
+  Measurement out;
+  out.t_s = time_s();
+  out.piston_position_m = sensors_.Position_m(piston_position_m());
+  out.pressure_a_pa = sensors_.Pressure_pa(pressure_a_pa());
+  out.pressure_b_pa = sensors_.Pressure_pa(pressure_b_pa());
+  const std::array<double, kArmJoints> q = joint_positions();
+  out.q3_m = q[2];
+  out.q4_rad = q[3];
+  return out;
+}
+
+double Simulation::piston_position_m() const {
+  return model_.PistonPosition(data_.get()->qpos[model_.layout().qpos_adr[0]]);
+}
+
+double Simulation::piston_velocity_m_per_s() const {
+  return model_.layout().pulley_radius_m * data_.get()->qvel[model_.layout().dof_adr[0]];
+}
+
+double Simulation::pressure_a_pa() const { return PressureA_pa(model_.mj(), data_.get()); }
+
+double Simulation::pressure_b_pa() const { return PressureB_pa(model_.mj(), data_.get()); }
+
+double Simulation::equivalent_mass_mujoco_kg() const {
+  return MujocoEquivalentMass(model_.mj(), data_.get(), model_.layout());
+}
+
+std::array<double, kArmJoints> Simulation::joint_positions() const {
+  std::array<double, kArmJoints> q{};
+  for (int j = 0; j < kArmJoints; ++j) q[j] = data_.get()->qpos[model_.layout().qpos_adr[j]];
+  return q;
+}
+
+double Simulation::valve_command_v() const { return data_.get()->ctrl[model_.cylinder_id()]; }
+
+}  // namespace pneumarm::sim
