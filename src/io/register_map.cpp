@@ -31,17 +31,6 @@ double DecodeInt32(const std::uint16_t* hi_lo, double lsb) noexcept {
   return raw == kInvalidInt32 ? std::nan("") : raw * lsb;
 }
 
-bool EncodeUint16(double value, double lsb, std::uint16_t* reg) noexcept {
-  long long raw = 0;
-  const bool ok = Scale(value, lsb, 0.0, kInvalidUint16 - 1.0, &raw);
-  *reg = ok ? static_cast<std::uint16_t>(raw) : kInvalidUint16;
-  return ok;
-}
-
-double DecodeUint16(std::uint16_t reg, double lsb) noexcept {
-  return reg == kInvalidUint16 ? std::nan("") : reg * lsb;
-}
-
 bool EncodeInt16(double value, double lsb, std::uint16_t* reg) noexcept {
   long long raw = 0;
   const bool ok = Scale(value, lsb, -32767.0, 32767.0, &raw);
@@ -57,8 +46,8 @@ double DecodeInt16(std::uint16_t reg, double lsb) noexcept {
 int EncodeSensorFrame(const SensorFrame& frame, InputRegisters& regs) noexcept {
   int invalid = 0;
   invalid += !EncodeInt32(frame.piston_position_m, kPositionLsb_m, &regs[kIrPistonPosition]);
-  invalid += !EncodeUint16(frame.pressure_a_pa, kPressureLsb_pa, &regs[kIrPressureA]);
-  invalid += !EncodeUint16(frame.pressure_b_pa, kPressureLsb_pa, &regs[kIrPressureB]);
+  invalid += !EncodeInt32(frame.pressure_a_pa, kPressureLsb_pa, &regs[kIrPressureA]);
+  invalid += !EncodeInt32(frame.pressure_b_pa, kPressureLsb_pa, &regs[kIrPressureB]);
   invalid += !EncodeInt32(frame.q3_m, kPositionLsb_m, &regs[kIrJoint3]);
   invalid += !EncodeInt32(frame.q4_rad, kAngleLsb_rad, &regs[kIrJoint4]);
   invalid += !EncodeInt16(frame.valve_applied_v, kVoltageLsb_v, &regs[kIrValveApplied]);
@@ -71,8 +60,8 @@ int EncodeSensorFrame(const SensorFrame& frame, InputRegisters& regs) noexcept {
 SensorFrame DecodeSensorFrame(const InputRegisters& regs) noexcept {
   SensorFrame f;
   f.piston_position_m = DecodeInt32(&regs[kIrPistonPosition], kPositionLsb_m);
-  f.pressure_a_pa = DecodeUint16(regs[kIrPressureA], kPressureLsb_pa);
-  f.pressure_b_pa = DecodeUint16(regs[kIrPressureB], kPressureLsb_pa);
+  f.pressure_a_pa = DecodeInt32(&regs[kIrPressureA], kPressureLsb_pa);
+  f.pressure_b_pa = DecodeInt32(&regs[kIrPressureB], kPressureLsb_pa);
   f.q3_m = DecodeInt32(&regs[kIrJoint3], kPositionLsb_m);
   f.q4_rad = DecodeInt32(&regs[kIrJoint4], kAngleLsb_rad);
   f.status = regs[kIrStatus];

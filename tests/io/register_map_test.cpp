@@ -45,10 +45,6 @@ TEST(RegisterMap, NanInfinityAndOutOfRangeBecomeTheInvalidCode) {
     EXPECT_TRUE(std::isnan(DecodeInt32(regs, kPositionLsb_m))) << bad;
   }
   std::uint16_t reg = 0;
-  for (double bad : {kNan, -100.0, 6553500.0, 1e9}) {
-    EXPECT_FALSE(EncodeUint16(bad, kPressureLsb_pa, &reg)) << bad;
-    EXPECT_TRUE(std::isnan(DecodeUint16(reg, kPressureLsb_pa))) << bad;
-  }
   for (double bad : {kNan, 32.768, -32.768, 100.0}) {
     EXPECT_FALSE(EncodeInt16(bad, kVoltageLsb_v, &reg)) << bad;
     EXPECT_TRUE(std::isnan(DecodeInt16(reg, kVoltageLsb_v))) << bad;
@@ -57,11 +53,6 @@ TEST(RegisterMap, NanInfinityAndOutOfRangeBecomeTheInvalidCode) {
 
 TEST(RegisterMap, RangeEdgesAreValidAndDistinctFromTheInvalidCode) {
   std::uint16_t reg = 0;
-  ASSERT_TRUE(EncodeUint16(6553400.0, kPressureLsb_pa, &reg));
-  EXPECT_EQ(reg, 0xFFFE);
-  EXPECT_DOUBLE_EQ(DecodeUint16(reg, kPressureLsb_pa), 6553400.0);
-  ASSERT_TRUE(EncodeUint16(0.0, kPressureLsb_pa, &reg));
-  EXPECT_EQ(reg, 0);
   ASSERT_TRUE(EncodeInt16(-32.767, kVoltageLsb_v, &reg));
   EXPECT_NEAR(DecodeInt16(reg, kVoltageLsb_v), -32.767, 1e-12);
   ASSERT_TRUE(EncodeInt16(5.0, kVoltageLsb_v, &reg));
@@ -78,8 +69,8 @@ TEST(RegisterMap, RangeEdgesAreValidAndDistinctFromTheInvalidCode) {
 TEST(RegisterMap, SensorFrameRoundTrip) {
   SensorFrame in;
   in.piston_position_m = 0.312345;
-  in.pressure_a_pa = 612300.0;
-  in.pressure_b_pa = 101300.0;
+  in.pressure_a_pa = 612345.0;
+  in.pressure_b_pa = 101325.0;
   in.q3_m = -0.054321;
   in.q4_rad = 1.570796;
   in.status = kStatusEnabled;
@@ -102,7 +93,7 @@ TEST(RegisterMap, SensorFrameRoundTrip) {
 TEST(RegisterMap, AnInvalidSensorFieldIsFlaggedAndDecodesAsNan) {
   SensorFrame in;
   in.piston_position_m = kNan;
-  in.pressure_b_pa = 1e7;  // beyond 6.55 MPa: not clipped
+  in.pressure_b_pa = 3e9;  // beyond 2.1 GPa: not clipped
   InputRegisters regs{};
   EXPECT_EQ(EncodeSensorFrame(in, regs), 2);
   const SensorFrame out = DecodeSensorFrame(regs);

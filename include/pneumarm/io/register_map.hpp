@@ -15,15 +15,15 @@ inline constexpr std::uint16_t kRegisterMapVersion = 1;
 
 // input registers (function 0x04), all read in one request from address 0
 inline constexpr int kIrPistonPosition = 0;  // 2 regs: int32, 1 um per count
-inline constexpr int kIrPressureA = 2;       // uint16, 100 Pa (1 mbar) per count, absolute
-inline constexpr int kIrPressureB = 3;       // uint16, 100 Pa per count, absolute
-inline constexpr int kIrJoint3 = 4;          // 2 regs: int32, 1 um per count
-inline constexpr int kIrJoint4 = 6;          // 2 regs: int32, 1 urad per count
-inline constexpr int kIrStatus = 8;          // status word, kStatus* bits
-inline constexpr int kIrHeartbeat = 9;       // uint16, +1 per sensor sample, wraps
-inline constexpr int kIrValveApplied = 10;   // int16, 1 mV per count: what the valve gets
-inline constexpr int kIrMapVersion = 11;     // uint16, kRegisterMapVersion
-inline constexpr int kInputRegisterCount = 12;
+inline constexpr int kIrPressureA = 2;       // 2 regs: int32, 1 Pa per count, absolute
+inline constexpr int kIrPressureB = 4;       // 2 regs: int32, 1 Pa per count, absolute
+inline constexpr int kIrJoint3 = 6;          // 2 regs: int32, 1 um per count
+inline constexpr int kIrJoint4 = 8;          // 2 regs: int32, 1 urad per count
+inline constexpr int kIrStatus = 10;         // status word, kStatus* bits
+inline constexpr int kIrHeartbeat = 11;      // uint16, +1 per sensor sample, wraps
+inline constexpr int kIrValveApplied = 12;   // int16, 1 mV per count: what the valve gets
+inline constexpr int kIrMapVersion = 13;     // uint16, kRegisterMapVersion
+inline constexpr int kInputRegisterCount = 14;
 
 // holding registers (functions 0x03, 0x06, 0x10), all written in one request from 0
 inline constexpr int kHrValveCommand = 0;  // int16, 1 mV per count
@@ -42,13 +42,12 @@ inline constexpr std::uint16_t kControlEnable = 1u << 0;  // drive the valve; 0:
 
 // scale of each field [SI unit per count]
 inline constexpr double kPositionLsb_m = 1e-6;
-inline constexpr double kPressureLsb_pa = 100.0;
+inline constexpr double kPressureLsb_pa = 1.0;
 inline constexpr double kAngleLsb_rad = 1e-6;
 inline constexpr double kVoltageLsb_v = 1e-3;
 
 // the invalid code of each integer type
 inline constexpr std::int32_t kInvalidInt32 = INT32_MIN;
-inline constexpr std::uint16_t kInvalidUint16 = 0xFFFF;
 inline constexpr std::int16_t kInvalidInt16 = INT16_MIN;
 
 using InputRegisters = std::array<std::uint16_t, kInputRegisterCount>;
@@ -59,10 +58,6 @@ using HoldingRegisters = std::array<std::uint16_t, kHoldingRegisterCount>;
 bool EncodeInt32(double value, double lsb, std::uint16_t* hi_lo) noexcept;
 // the value of two registers [SI], NaN for the invalid code
 double DecodeInt32(const std::uint16_t* hi_lo, double lsb) noexcept;
-// value / lsb rounded into 0..0xFFFE; otherwise the invalid code and false
-bool EncodeUint16(double value, double lsb, std::uint16_t* reg) noexcept;
-// the value of one unsigned register [SI], NaN for the invalid code
-double DecodeUint16(std::uint16_t reg, double lsb) noexcept;
 // value / lsb rounded into -32767..32767; otherwise the invalid code and false
 bool EncodeInt16(double value, double lsb, std::uint16_t* reg) noexcept;
 // the value of one signed register [SI], NaN for the invalid code

@@ -1,0 +1,82 @@
+#pragma once
+// The valve/sensor I/O unit as the device emulator serves it: the MuJoCo simulation
+// of an experiment behind the register map, advanced to the wall clock on every
+// request and tick. Joints 2-5 follow the experiment's trajectories, as the rest of
+// the robot would. The unit's own watchdog centres the valve (0 V) when the
+// controller's heartbeat stops for longer than its timeout; the trip is latched until
+// the controller enables the outputs again.
+//
+// The run starts (time 0, the simulation reset) on each rising edge of the enable bit.
+// Test hooks freeze the sensor heartbeat or publish NaN from a given run time.
+
+#include <cstdint>
+#include <limits>
+
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/watchdog.hpp"
+#include "pneumarm/sim/simulation.hpp"
+
+namespace pneumarm::io {
+
+// the unit's settings and test hooks (run times [s]; infinity: never)
+struct DeviceOptions {
+  // longest silence of the controller's heartbeat before the valve is centred [s];
+  // assumption: 50 ms, a few dozen periods, as I/O units' output watchdogs are set
+  double watchdog_timeout_s = 0.050;
+  double freeze_heartbeat_after_s = std::numeric_limits<double>::infinity();
+  double nan_after_s = std::numeric_limits<double>::infinity();  // piston position NaN
+  std::uint16_t map_version = kRegisterMapVersion;  // what the unit claims to speak
+};
+
+// what the unit saw, for the emulator's report
+struct DeviceReport {
+  bool run_started = false;
+  double run_time_s = 0.0;  // at the report
+  long reads = 0;
+  long writes = 0;
+  // the last valve command written by the controller [V] (NaN if none or invalid),
+  // at run time last_command_run_s
+  double last_command_v = std::numeric_limits<double>::quiet_NaN();
+  double last_command_run_s = std::numeric_limits<double>::quiet_NaN();
+  bool enabled = false;
+  double applied_v = 0.0;  // what the valve gets [V]
+  bool watchdog_tripped = false;
+  double watchdog_trip_run_s = std::numeric_limits<double>::quiet_NaN();
+  bool command_fault = false;
+};
+
+class DeviceModel final : public RegisterDevice {
+ public:
+  // `spec` and `model` must outlive the device; throws for invalid options
+  DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmModel& model,
+              const DeviceOptions& options);
+
+  void ReadInputs(double now_s, InputRegisters& regs) override;
+  void WriteHolding(double now_s, const HoldingRegisters& regs) override;
+  void Tick(double now_s) override;
+  double RunTime_s(double now_s) const override;
+
+  // what the unit saw up to now_s
+  DeviceReport Report(double now_s) const;
+  // the simulation behind the registers
+  const sim::Simulation& simulation() const noexcept { return sim_; }
+
+ private:
+  // physics to the run time of now_s, servos following their trajectories
+  void AdvanceTo(double now_s);
+  void ApplyValve();
+  void CheckWatchdog(double now_s);
+
+  const experiment::ExperimentSpec& spec_;
+  DeviceOptions options_;
+  sim::Simulation sim_;
+  HeartbeatWatchdog watchdog_;
+  DeviceReport report_;
+  double start_s_ = 0.0;  // wall time of the run's start
+  std::uint16_t heartbeat_ = 0;
+  double command_v_ = 0.0;  // the valid command in force
+};
+
+}  // namespace pneumarm::io

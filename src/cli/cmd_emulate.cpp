@@ -1,0 +1,54 @@
+// pneumarm emulate: the simulation served as the valve/sensor I/O unit over Modbus TCP.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "pneumarm/io/device_emulator.hpp"
+
+namespace pneumarm::cli {
+
+void RegisterEmulate(CLI::App& app, Runner& run) {
+  auto opt = std::make_shared<io::EmulatorOptions>();
+  auto watchdog_ms = std::make_shared<double>(opt->device.watchdog_timeout_s * 1e3);
+  auto delay_ms = std::make_shared<double>(0.0);
+  auto map_version = std::make_shared<int>(opt->device.map_version);
+  CLI::App* cmd = app.add_subcommand(
+      "emulate",
+      "Serve an experiment's simulation as the valve/sensor I/O unit on the Modbus TCP "
+      "register map (docs/register_map.md), in real time, until SIGINT/SIGTERM");
+  cmd->add_option("experiment", opt->experiment, "Experiment YAML")->required();
+  cmd->add_option("--listen", opt->listen,
+                  "HOST:PORT to listen on (loopback by default; port 0: any free port)")
+      ->capture_default_str();
+  cmd->add_option("--watchdog-ms", *watchdog_ms,
+                  "Centre the valve when the controller's heartbeat stops this long [ms]")
+      ->capture_default_str();
+  cmd->add_option("--report", opt->report,
+                  "Write what the unit saw (last valve command, watchdog) to this JSON file on exit");
+  cmd->add_option("--exit-after", opt->exit_after_s, "Stop by itself after S seconds");
+  cmd->add_option("--freeze-heartbeat-after", opt->device.freeze_heartbeat_after_s,
+                  "Test hook: the sensor heartbeat stops changing S seconds into the run");
+  cmd->add_option("--nan-after", opt->device.nan_after_s,
+                  "Test hook: the piston position is NaN from S seconds into the run");
+  cmd->add_option("--reply-delay-ms", *delay_ms, "Test hook: replies sent N ms late ...");
+  cmd->add_option("--delay-after", opt->faults.delay_after_s,
+                  "... from S seconds into the run (default: from the start)");
+  cmd->add_option("--drop-after", opt->faults.drop_after_s,
+                  "Test hook: every connection closed S seconds into the run");
+  cmd->add_option("--map-version", *map_version,
+                  "Test hook: the register map version the unit claims")
+      ->check(CLI::Range(0, 65535));
+  cmd->callback([opt, watchdog_ms, delay_ms, map_version, &run] {
+    opt->device.watchdog_timeout_s = *watchdog_ms * 1e-3;
+    opt->faults.reply_delay_s = *delay_ms * 1e-3;
+    if (*delay_ms > 0.0 && !std::isfinite(opt->faults.delay_after_s)) {
+      opt->faults.delay_after_s = 0.0;
+    }
+    opt->device.map_version = static_cast<std::uint16_t>(*map_version);
+    run = [opt] { return io::RunEmulator(*opt, std::cout); };
+  });
+}
+
+}  // namespace pneumarm::cli

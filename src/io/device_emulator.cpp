@@ -1,0 +1,79 @@
+#include "pneumarm/io/device_emulator.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/io/plant_url.hpp"
+#include "pneumarm/io/stop_signal.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+// a JSON number, or null for NaN
+nlohmann::ordered_json Number(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
+}
+
+void CheckOptions(const EmulatorOptions& o) {
+  const auto fail = [](const std::string& what) { throw InputError("emulate: " + what); };
+  if (!(o.device.watchdog_timeout_s > 0.0)) fail("--watchdog-ms must be > 0");
+  if (!(o.faults.reply_delay_s >= 0.0 && o.faults.reply_delay_s < 60.0)) {
+    fail("--reply-delay-ms must be in [0, 60000)");
+  }
+  const double hooks[] = {o.device.freeze_heartbeat_after_s, o.device.nan_after_s,
+                          o.faults.delay_after_s, o.faults.drop_after_s, o.exit_after_s};
+  for (double h : hooks) {
+    if (!(h >= 0.0)) fail("hook times (--*-after) must be >= 0 s");
+  }
+}
+
+}  // namespace
+
+std::string DeviceReportJson(const DeviceReport& r) {
+  nlohmann::ordered_json j;
+  j["run_started"] = r.run_started;
+  j["run_time_s"] = r.run_time_s;
+  j["reads"] = r.reads;
+  j["writes"] = r.writes;
+  j["last_command_v"] = Number(r.last_command_v);
+  j["last_command_run_s"] = Number(r.last_command_run_s);
+  j["enabled"] = r.enabled;
+  j["applied_v"] = r.applied_v;
+  j["watchdog_tripped"] = r.watchdog_tripped;
+  j["watchdog_trip_run_s"] = Number(r.watchdog_trip_run_s);
+  j["command_fault"] = r.command_fault;
+  return j.dump(2) + "\n";
+}
+
+int RunEmulator(const EmulatorOptions& options, std::ostream& out) {
+  CheckOptions(options);
+  const PlantUrl where = ParseHostPort(options.listen, "--listen", true);
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  DeviceModel device(spec, model, options.device);
+  ModbusServer server(where.host, where.port, device, options.faults, spec.control_period_s);
+
+  const StopSignalScope signals;
+  out << "pneumarm emulate: listening on " << where.host << ":" << server.port() << std::endl;
+  const double started_s = MonotonicNow_s();
+  server.Serve([&] {
+    return StopSignalScope::received() != 0 ||
+           MonotonicNow_s() - started_s >= options.exit_after_s;
+  });
+
+  const DeviceReport report = device.Report(MonotonicNow_s());
+  const std::string json = DeviceReportJson(report);
+  if (!options.report.empty()) experiment::WriteFileAtomically(options.report, json);
+  out << "pneumarm emulate: stopped; last valve command "
+      << (std::isfinite(report.last_command_v) ? std::to_string(report.last_command_v) + " V"
+                                               : std::string("none"))
+      << ", valve at " << report.applied_v << " V" << std::endl;
+  return 0;
+}
+
+}  // namespace pneumarm::io

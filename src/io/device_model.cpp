@@ -1,0 +1,107 @@
+#include "pneumarm/io/device_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "pneumarm/io/sim_plant.hpp"
+
+namespace pneumarm::io {
+
+DeviceModel::DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmModel& model,
+                         const DeviceOptions& options)
+    : spec_(spec),
+      options_(options),
+      sim_(model, spec.sensors, spec.seed),
+      watchdog_(options.watchdog_timeout_s) {
+  sim_.Reset(spec.joint1.Sample(0.0).position, ServoTargetsAt(spec, 0.0));
+}
+
+double DeviceModel::RunTime_s(double now_s) const {
+  return report_.run_started ? now_s - start_s_ : std::numeric_limits<double>::quiet_NaN();
+}
+
+void DeviceModel::AdvanceTo(double now_s) {
+  if (!report_.run_started) return;
+  const double target_s = now_s - start_s_;
+  const double period_s = spec_.control_period_s;
+  // servo targets follow their trajectories at the control period, as in `run`
+  while (sim_.time_s() < target_s - 0.5 * sim_.mj_model()->opt.timestep) {
+    const double next_s = std::min(target_s, sim_.time_s() + period_s);
+    sim_.SetServoTargets(ServoTargetsAt(spec_, sim_.time_s()));
+    sim_.AdvanceTo(next_s);
+  }
+}
+
+void DeviceModel::ApplyValve() {
+  const bool drive = report_.enabled && !report_.watchdog_tripped && !report_.command_fault;
+  report_.applied_v = drive ? command_v_ : 0.0;
+  sim_.SetValveCommand(report_.applied_v);
+}
+
+void DeviceModel::CheckWatchdog(double now_s) {
+  if (!report_.enabled || report_.watchdog_tripped || watchdog_.Alive(now_s)) return;
+  report_.watchdog_tripped = true;
+  report_.watchdog_trip_run_s = RunTime_s(now_s);
+  ApplyValve();
+}
+
+void DeviceModel::Tick(double now_s) {
+  AdvanceTo(now_s);
+  CheckWatchdog(now_s);
+}
+
+void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
+  Tick(now_s);
+  ++report_.reads;
+  const sim::Measurement m = sim_.Measure();
+  const double run_s = RunTime_s(now_s);
+  // hooks compare against run time, which is NaN (never reached) before the run
+  if (!(run_s >= options_.freeze_heartbeat_after_s)) ++heartbeat_;
+  SensorFrame f;
+  f.piston_position_m = run_s >= options_.nan_after_s ? std::nan("") : m.piston_position_m;
+  f.pressure_a_pa = m.pressure_a_pa;
+  f.pressure_b_pa = m.pressure_b_pa;
+  f.q3_m = m.q3_m;
+  f.q4_rad = m.q4_rad;
+  f.status = static_cast<std::uint16_t>((report_.enabled ? kStatusEnabled : 0) |
+                                        (report_.watchdog_tripped ? kStatusWatchdogTrip : 0) |
+                                        (report_.command_fault ? kStatusCommandFault : 0));
+  f.heartbeat = heartbeat_;
+  f.valve_applied_v = report_.applied_v;
+  f.map_version = options_.map_version;
+  EncodeSensorFrame(f, regs);
+}
+
+void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
+  const CommandFrame c = DecodeCommandFrame(regs);
+  if (c.enable && !report_.enabled) {
+    // rising edge: a new run from the experiment's initial state
+    sim_.Reset(spec_.joint1.Sample(0.0).position, ServoTargetsAt(spec_, 0.0));
+    report_ = DeviceReport{};
+    report_.run_started = true;
+    start_s_ = now_s;
+    watchdog_.Reset(c.heartbeat, now_s);
+  }
+  Tick(now_s);
+  ++report_.writes;
+  report_.enabled = c.enable;
+  report_.last_command_v = c.valve_v;
+  report_.last_command_run_s = RunTime_s(now_s);
+  if (report_.enabled) watchdog_.Update(c.heartbeat, now_s);
+  const double limit_v = spec_.pneumatics.valve.max_command_v;
+  if (std::fabs(c.valve_v) <= limit_v) {
+    command_v_ = c.valve_v;
+  } else {
+    report_.command_fault = true;
+  }
+  ApplyValve();
+}
+
+DeviceReport DeviceModel::Report(double now_s) const {
+  DeviceReport r = report_;
+  r.run_time_s = report_.run_started ? RunTime_s(now_s) : 0.0;
+  return r;
+}
+
+}  // namespace pneumarm::io

@@ -1,0 +1,61 @@
+#include "pneumarm/io/sim_plant.hpp"
+
+namespace pneumarm::io {
+
+sim::ServoTargets ServoTargetsAt(const experiment::ExperimentSpec& spec, double t_s) noexcept {
+  sim::ServoTargets targets;
+  targets.q2_m = spec.joint2.Sample(t_s).position;
+  targets.q3_m = spec.joint3.Sample(t_s).position;
+  targets.q4_rad = spec.joint4.Sample(t_s).position;
+  targets.q5_rad = spec.joint5.Sample(t_s).position;
+  return targets;
+}
+
+SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
+    : spec_(spec), sim_(model, spec.sensors, spec.seed) {}
+
+double SimPlant::max_command_v() const noexcept {
+  return spec_.pneumatics.valve.max_command_v;
+}
+
+PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
+
+PlantError SimPlant::OnActivate() noexcept {
+  sim_.Reset(spec_.joint1.Sample(0.0).position, ServoTargetsAt(spec_, 0.0));
+  period_ = 0;
+  return PlantError::kOk;
+}
+
+PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
+  const double t_s = static_cast<double>(period_) * spec_.control_period_s;
+  sim_.AdvanceTo(t_s);
+  // the servos hold their targets of this period until the next read
+  sim_.SetServoTargets(ServoTargetsAt(spec_, t_s));
+  const sim::Measurement m = sim_.Measure();
+  sample.piston_position_m = m.piston_position_m;
+  sample.pressure_a_pa = m.pressure_a_pa;
+  sample.pressure_b_pa = m.pressure_b_pa;
+  sample.q3_m = m.q3_m;
+  sample.q4_rad = m.q4_rad;
+  sample.heartbeat = static_cast<std::uint16_t>(period_);
+  sample.status = 0;
+  sample.me_mujoco_kg = sim_.equivalent_mass_mujoco_kg();
+  sample.y_true_m = sim_.piston_position_m();
+  const auto q = sim_.joint_positions();
+  sample.q2_m = q[1];
+  sample.q5_rad = q[4];
+  ++period_;
+  return PlantError::kOk;
+}
+
+PlantError SimPlant::OnWrite(double valve_v) noexcept {
+  sim_.SetValveCommand(valve_v);
+  return PlantError::kOk;
+}
+
+PlantError SimPlant::OnDeactivate() noexcept {
+  sim_.SetValveCommand(0.0);
+  return PlantError::kOk;
+}
+
+}  // namespace pneumarm::io
