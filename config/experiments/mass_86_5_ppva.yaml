@@ -9,6 +9,10 @@ seed: 1
 controller:
   type: ppva
   nominal_mass_kg: 134       # SPVA design mass (DESIGN.md: the intermediate case)
+  differentiator:
+    # the second difference of a 5 um position signal at 1.8 ms is +-1.5 m/s^2 of
+    # noise; a 25 Hz 2nd-order low-pass (5x the 4.6 Hz third pole) keeps it out of u
+    acceleration_filter: {cutoff_hz: 25, order: butterworth2}
 trajectories:
   joint1: table2
   joint3: {constant: 0.0}

@@ -10,6 +10,8 @@ seed: 1
 controller:
   type: ppva_mujoco
   nominal_mass_kg: 134
+  differentiator:
+    acceleration_filter: {cutoff_hz: 25, order: butterworth2}
 trajectories:
   joint1: table2
   joint3: table2

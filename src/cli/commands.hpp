@@ -14,9 +14,12 @@ using Runner = std::function<int()>;
 void RegisterInertia(CLI::App& app, Runner& run);
 void RegisterUrdf(CLI::App& app, Runner& run);
 void RegisterRun(CLI::App& app, Runner& run);
+void RegisterReproduce(CLI::App& app, Runner& run);
 void RegisterGains(CLI::App& app, Runner& run);
+void RegisterLinearize(CLI::App& app, Runner& run);
 void RegisterEmulate(CLI::App& app, Runner& run);
 void RegisterDeploy(CLI::App& app, Runner& run);
+void RegisterRender(CLI::App& app, Runner& run);
 
 
 }  // namespace pneumarm::cli

@@ -17,9 +17,12 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterInertia(app, run);
   pneumarm::cli::RegisterUrdf(app, run);
   pneumarm::cli::RegisterRun(app, run);
+  pneumarm::cli::RegisterReproduce(app, run);
   pneumarm::cli::RegisterGains(app, run);
+  pneumarm::cli::RegisterLinearize(app, run);
   pneumarm::cli::RegisterEmulate(app, run);
   pneumarm::cli::RegisterDeploy(app, run);
+  pneumarm::cli::RegisterRender(app, run);
 
 
   try {
