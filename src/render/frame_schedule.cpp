@@ -17,7 +17,7 @@ constexpr double kSpanTolerance_s = 1e-6;
 
 std::string Seconds(double t_s) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.4g s", t_s);
+  std::snprintf(text, sizeof text, "%.6g s", t_s);
   return text;
 }
 
@@ -39,6 +39,13 @@ RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::strin
   return {rows.front().t_s, rows.back().t_s + period_s};
 }
 
+void CheckTimeInSpan(const std::string& what, double t_s, const RunSpan& span) {
+  if (t_s < span.begin_s - kSpanTolerance_s || t_s > span.end_s + kSpanTolerance_s) {
+    throw InputError(what + " " + Seconds(t_s) + ": outside the run, which spans " +
+                     Seconds(span.begin_s) + " .. " + Seconds(span.end_s));
+  }
+}
+
 void CheckFrameTimes(const FrameTimes& times, const RunSpan& span) {
   if (times.fps < 1 || times.fps > kMaxFps) {
     throw InputError("--fps " + std::to_string(times.fps) + ": expected 1.." +
@@ -48,12 +55,8 @@ void CheckFrameTimes(const FrameTimes& times, const RunSpan& span) {
     throw InputError("--from " + Seconds(times.from_s) + " --to " + Seconds(times.to_s) +
                      ": expected from < to");
   }
-  if (times.from_s < span.begin_s - kSpanTolerance_s ||
-      times.to_s > span.end_s + kSpanTolerance_s) {
-    throw InputError("time range " + Seconds(times.from_s) + " .. " + Seconds(times.to_s) +
-                     " lies outside the run, which spans " + Seconds(span.begin_s) + " .. " +
-                     Seconds(span.end_s));
-  }
+  CheckTimeInSpan("--from", times.from_s, span);
+  CheckTimeInSpan("--to", times.to_s, span);
   if (times.count() < 1) {
     throw InputError("time range " + Seconds(times.from_s) + " .. " + Seconds(times.to_s) +
                      " is shorter than one frame at " + std::to_string(times.fps) + " fps");

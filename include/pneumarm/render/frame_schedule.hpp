@@ -34,6 +34,10 @@ struct RunSpan {
 };
 RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::string& origin);
 
+// throws InputError "<what> <t>: outside the run, which spans .." unless t_s lies
+// within `span` (to within a microsecond)
+void CheckTimeInSpan(const std::string& what, double t_s, const RunSpan& span);
+
 // throws InputError unless from < to and [from, to] lies within `span` (to within a
 // microsecond) and fps is in 1..kMaxFps
 void CheckFrameTimes(const FrameTimes& times, const RunSpan& span);
