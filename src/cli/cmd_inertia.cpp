@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/control/table2.hpp"
+#include "pneumarm/experiment/atomic_file.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -16,8 +18,30 @@ namespace {
 struct InertiaOptions {
   std::string model;
   bool json = false;
+  std::string trajectory_csv;
   sim::InertiaGrid grid;
 };
+
+// m_E by both models along Table 2's trajectories of joints 3 and 4 (the paper's
+// Fig. 6), every 10 ms over 0-60 s
+void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::ArmLayout& layout,
+                        const inertia::SteinerParams& steiner) {
+  const control::Trajectory q3 = control::Table2Joint3();
+  const control::Trajectory q4 = control::Table2Joint4();
+  sim::Data scratch(m);
+  std::string text = "t,q3,q4,mE_steiner,mE_mujoco\n";
+  char line[160];
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = 0.01 * k;
+    const double a = q3.Sample(t).position, b = q4.Sample(t).position;
+    sim::ComputeInertiaAt(m, scratch.get(), layout, {0.0, 0.0, a, b, 0.0});
+    std::snprintf(line, sizeof line, "%.2f,%.6f,%.6f,%.6f,%.6f\n", t, a, b,
+                  inertia::SteinerEquivalentMass(steiner, a, b).total_kg,
+                  sim::MujocoEquivalentMass(m, scratch.get(), layout));
+    text += line;
+  }
+  experiment::WriteFileAtomically(file, text);
+}
 
 nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
   return {{"name", p.name},
@@ -33,6 +57,9 @@ int RunInertia(const InertiaOptions& opt) {
   const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), file);
   const inertia::SteinerParams steiner = sim::SteinerParamsFromModel(model.get(), layout, file);
   const sim::InertiaComparison cmp = sim::CompareInertia(model.get(), layout, steiner, opt.grid);
+  if (!opt.trajectory_csv.empty()) {
+    WriteTrajectoryCsv(opt.trajectory_csv, model.get(), layout, steiner);
+  }
 
   if (opt.json) {
     nlohmann::ordered_json out;
@@ -83,6 +110,9 @@ void RegisterInertia(CLI::App& app, Runner& run) {
   cmd->add_flag("--json", opt->json,
                 "Print {poses: [{name, q, mE_steiner, mE_mujoco}], max_rel_error, "
                 "max_rel_error_all_joints, worst} (masses in kg, q in model order)");
+  cmd->add_option("--trajectory", opt->trajectory_csv,
+                  "Also write m_E (Steiner and MuJoCo) along Table 2's joint 3 and 4 trajectories "
+                  "of the variable-mass case (the paper's Fig. 6) to this CSV");
   cmd->add_option("--q3-points", opt->grid.q3_points, "Grid points over joint 3's range")
       ->check(CLI::Range(2, 1000));
   cmd->add_option("--q4-points", opt->grid.q4_points, "Grid points over joint 4's range")

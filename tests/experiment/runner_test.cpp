@@ -1,0 +1,125 @@
+// Runs in simulation: deterministic, sampled at the control period, and showing the
+// paper's main claim at the maximum mass.
+
+#include "pneumarm/experiment/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "pneumarm/experiment/metrics.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+const std::string kDir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
+
+ExperimentSpec Short(const std::string& file, double duration_s) {
+  ExperimentSpec spec = LoadExperiment(kDir + file);
+  spec.duration_s = duration_s;
+  return spec;
+}
+
+TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {
+  const ExperimentSpec spec = Short("variable_ppva.yaml", 12.0);
+  const sim::ArmModel model = BuildArmModel(spec);
+  const std::vector<LogRow> a = RunExperiment(spec, model);
+  const std::vector<LogRow> b = RunExperiment(spec, model);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(FormatLogRow(a[i]), FormatLogRow(b[i])) << i;
+}
+
+TEST(RunExperiment, SharedModelOnThreadsMatchesSequentialRuns) {
+  const ExperimentSpec spva = Short("mass_86_5_spva.yaml", 12.0);
+  const ExperimentSpec ppva = Short("mass_86_5_ppva.yaml", 12.0);
+  const sim::ArmModel model = BuildArmModel(spva);
+  const std::vector<LogRow> seq_a = RunExperiment(spva, model);
+  const std::vector<LogRow> seq_b = RunExperiment(ppva, model);
+  std::vector<LogRow> par_a, par_b;
+  std::thread ta([&] { par_a = RunExperiment(spva, model); });
+  std::thread tb([&] { par_b = RunExperiment(ppva, model); });
+  ta.join();
+  tb.join();
+  ASSERT_EQ(seq_a.size(), par_a.size());
+  for (std::size_t i = 0; i < seq_a.size(); ++i) {
+    ASSERT_EQ(FormatLogRow(seq_a[i]), FormatLogRow(par_a[i])) << i;
+    ASSERT_EQ(FormatLogRow(seq_b[i]), FormatLogRow(par_b[i])) << i;
+  }
+}
+
+TEST(RunExperiment, OneRowPerControlPeriodWithTheRightSignals) {
+  const ExperimentSpec spec = Short("mass_134_spva.yaml", 14.0);
+  const std::vector<LogRow> rows = RunExperiment(spec, BuildArmModel(spec));
+  ASSERT_EQ(rows.size(), std::lround(14.0 / 1.8e-3) + 1u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_NEAR(rows[i].t_s, i * 1.8e-3, 1e-9);
+    EXPECT_DOUBLE_EQ(rows[i].e_m, rows[i].y_d_m - rows[i].y_m);
+    EXPECT_LE(std::abs(rows[i].u_v), 5.0);
+    EXPECT_NEAR(rows[i].me_steiner_kg, 134.0, 0.5);
+    // the pressures stay between atmosphere and supply
+    EXPECT_GT(rows[i].p1_pa, 1.0e5);
+    EXPECT_LT(rows[i].p1_pa, 6.01e5);
+  }
+  // SPVA keeps its nominal gains (kp = a0d / b0 at 134 kg)
+  EXPECT_NEAR(rows.back().kp_v_per_m, 17.84, 0.01);
+  // the piston follows the 10-13 s move to 0.225 m within a few mm
+  EXPECT_NEAR(rows.back().y_true_m, 0.225, 2e-3);
+}
+
+TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
+  // the paper's main claim (5.3): at 180.5 kg, above the SPVA's 134 kg design mass
+  const ExperimentSpec spva = Short("mass_180_5_spva.yaml", 36.0);
+  const ExperimentSpec ppva = Short("mass_180_5_ppva.yaml", 36.0);
+  const sim::ArmModel model = BuildArmModel(spva);
+  const RunMetrics s = ComputeMetrics(RunExperiment(spva, model), spva.joint1);
+  const RunMetrics p = ComputeMetrics(RunExperiment(ppva, model), ppva.joint1);
+  EXPECT_LT(p.steady_state_avg_mm, s.steady_state_avg_mm);
+  // errors of Table 3's order: tracking maxima of a few mm, steady state below 1 mm
+  EXPECT_GT(s.tracking_max_mm, 0.5);
+  EXPECT_LT(s.tracking_max_mm, 10.0);
+  EXPECT_LT(s.steady_state_max_mm, 1.0);
+}
+
+int RunCli(const std::string& args) {
+  const std::string cmd = std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm " + args + " 2>/dev/null >/dev/null";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(RunCommand, BadInputIsExitCode2AndLeavesNoOutputFolder) {
+  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "pneumarm_bad_run";
+  std::filesystem::remove_all(out);
+  const std::string bad = ::testing::TempDir() + "/bad_period.yaml";
+  std::ofstream(bad) << "control_period_s: -1\ncontroller: {type: ppva}\n";
+  EXPECT_EQ(RunCli("run " + bad + " --out " + out.string()), 2);
+  EXPECT_EQ(RunCli("run /nonexistent.yaml --out " + out.string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().rfind("pneumarm_bad_run", 0), std::string::npos)
+        << "left behind: " << entry.path();
+  }
+}
+
+TEST(RunCommand, WritesLogAndMetrics) {
+  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "pneumarm_run";
+  const std::string spec = ::testing::TempDir() + "/short_run.yaml";
+  std::ifstream in(kDir + "mass_134_ppva.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  s.replace(s.find("duration_s: 60"), 14, "duration_s: 3");
+  std::ofstream(spec) << s;
+  ASSERT_EQ(RunCli("run " + spec + " --out " + out.string()), 0);
+  EXPECT_TRUE(std::filesystem::exists(out / "log.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "metrics.json"));
+  const std::vector<LogRow> rows = ReadLogCsv(out / "log.csv");
+  EXPECT_EQ(rows.size(), std::lround(3.0 / 1.8e-3) + 1u);
+}
+
+}  // namespace
+}  // namespace pneumarm::experiment
