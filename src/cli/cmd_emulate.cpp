@@ -37,17 +37,21 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                   "... from S seconds into the run (default: from the start)");
   cmd->add_option("--drop-after", opt->faults.drop_after_s,
                   "Test hook: every connection closed S seconds into the run");
+  auto no_realtime = std::make_shared<bool>(false);
+  cmd->add_flag("--no-realtime", *no_realtime, "Do not try mlockall and SCHED_FIFO");
+  cmd->add_option("--priority", opt->priority, "SCHED_FIFO priority")->capture_default_str();
   cmd->add_option("--map-version", *map_version,
                   "Test hook: the register map version the unit claims")
       ->check(CLI::Range(0, 65535));
-  cmd->callback([opt, watchdog_ms, delay_ms, map_version, &run] {
+  cmd->callback([opt, watchdog_ms, delay_ms, map_version, no_realtime, &run] {
+    opt->realtime = !*no_realtime;
     opt->device.watchdog_timeout_s = *watchdog_ms * 1e-3;
     opt->faults.reply_delay_s = *delay_ms * 1e-3;
     if (*delay_ms > 0.0 && !std::isfinite(opt->faults.delay_after_s)) {
       opt->faults.delay_after_s = 0.0;
     }
     opt->device.map_version = static_cast<std::uint16_t>(*map_version);
-    run = [opt] { return io::RunEmulator(*opt, std::cout); };
+    run = [opt] { return io::RunEmulator(*opt, std::cout, std::cerr); };
   });
 }
 

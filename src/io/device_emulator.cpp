@@ -9,6 +9,7 @@
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/plant_url.hpp"
+#include "pneumarm/io/realtime.hpp"
 #include "pneumarm/io/stop_signal.hpp"
 
 namespace pneumarm::io {
@@ -22,6 +23,7 @@ nlohmann::ordered_json Number(double value) {
 void CheckOptions(const EmulatorOptions& o) {
   const auto fail = [](const std::string& what) { throw InputError("emulate: " + what); };
   if (!(o.device.watchdog_timeout_s > 0.0)) fail("--watchdog-ms must be > 0");
+  if (o.priority < 1 || o.priority > 99) fail("--priority must be 1..99");
   if (!(o.faults.reply_delay_s >= 0.0 && o.faults.reply_delay_s < 60.0)) {
     fail("--reply-delay-ms must be in [0, 60000)");
   }
@@ -50,7 +52,7 @@ std::string DeviceReportJson(const DeviceReport& r) {
   return j.dump(2) + "\n";
 }
 
-int RunEmulator(const EmulatorOptions& options, std::ostream& out) {
+int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream& err) {
   CheckOptions(options);
   const PlantUrl where = ParseHostPort(options.listen, "--listen", true);
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
@@ -59,6 +61,11 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out) {
   ModbusServer server(where.host, where.port, device, options.faults, spec.control_period_s);
 
   const StopSignalScope signals;
+  RealtimeStatus realtime;
+  if (options.realtime) realtime = EnterRealtime(options.priority);
+  if (!realtime.warning.empty()) {
+    err << "pneumarm emulate: warning: not real-time: " << realtime.warning << "\n";
+  }
   out << "pneumarm emulate: listening on " << where.host << ":" << server.port() << std::endl;
   const double started_s = MonotonicNow_s();
   server.Serve([&] {
@@ -66,6 +73,7 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out) {
            MonotonicNow_s() - started_s >= options.exit_after_s;
   });
 
+  if (options.realtime) LeaveRealtime(realtime);
   const DeviceReport report = device.Report(MonotonicNow_s());
   const std::string json = DeviceReportJson(report);
   if (!options.report.empty()) experiment::WriteFileAtomically(options.report, json);

@@ -23,13 +23,18 @@ struct EmulatorOptions {
   std::filesystem::path report;        // JSON written on exit (empty: none)
   // the emulator stops by itself after this long [s] (wall clock)
   double exit_after_s = std::numeric_limits<double>::infinity();
+  // try mlockall and SCHED_FIFO, as the unit's firmware would run (warns if refused)
+  bool realtime = true;
+  // its SCHED_FIFO priority, below deploy's default 80 so the controller comes first
+  int priority = 70;
 };
 
 // the report as JSON text
 std::string DeviceReportJson(const DeviceReport& report);
 
-// serves until a stop signal or exit_after_s; prints "listening on HOST:PORT" first;
+// serves until a stop signal or exit_after_s; prints "listening on HOST:PORT" on `out`
+// once listening, warnings on `err`;
 // returns the exit code (0). Throws InputError for bad options.
-int RunEmulator(const EmulatorOptions& options, std::ostream& out);
+int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace pneumarm::io
