@@ -1,0 +1,201 @@
+// pneumarm deploy against pneumarm emulate, two processes on loopback: each injected
+// fault (emulator killed, connection dropped, heartbeat frozen, replies delayed, NaN
+// sent) ends in the safe state with its exit code, the last valve command the unit
+// received is 0 V within one period plus the timeout, and the log is complete up to
+// the fault. Bad input exits 2. End to end, the tracking figures on the variable-mass
+// trajectory agree with the in-process simulation's.
+
+#include "pneumarm/io/deploy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "process_helpers.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+using proc::Child;
+using proc::Emulator;
+using proc::ReadFile;
+using proc::TempDir;
+
+constexpr double kPeriod_s = 1.8e-3;
+constexpr double kFaultAt_s = 0.5;      // run time of every injected fault
+constexpr double kTimeout_s = 0.010;    // deploy's default reply timeout
+constexpr double kStale_s = 0.020;      // deploy's default stale-data timeout
+// scheduling slack on a shared two-core machine (observed: under 5 ms)
+constexpr double kSlack_s = 0.050;
+
+struct Outcome {
+  int code = -1;
+  std::string err;
+  nlohmann::json report;                    // the emulator's
+  std::vector<experiment::LogRow> rows;     // deploy's log
+  nlohmann::json rt;                        // deploy's rt.json
+};
+
+std::vector<std::string> DeployArgs(const std::string& url, const std::filesystem::path& out,
+                                    double duration_s) {
+  return {"deploy", "--plant", url, "--experiment", proc::kVariablePpva, "--out",
+          out.string(), "--duration", std::to_string(duration_s), "--max-overruns", "50"};
+}
+
+// runs deploy against an emulator with `emulate_flags`; `during` acts on the emulator
+// while deploy runs
+Outcome RunAgainstEmulator(const std::string& name, const std::vector<std::string>& emulate_flags,
+            const std::function<void(Emulator&)>& during = {}) {
+  const auto dir = TempDir("io-deploy-" + name);
+  Emulator emu(dir, emulate_flags);
+  Child deploy(DeployArgs(emu.url(), dir / "out", 5.0), dir, "deploy");
+  if (during) during(emu);
+  Outcome o;
+  o.code = deploy.Wait(30.0);
+  o.err = deploy.err();
+  if (emu.child().running()) {
+    EXPECT_EQ(emu.Stop(), 0);
+    o.report = nlohmann::json::parse(ReadFile(emu.report()));
+  }
+  o.rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  o.rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
+  return o;
+}
+
+// the log holds every period from 0 up to the fault and nothing after it
+void ExpectLogCompleteUpTo(const Outcome& o, double fault_s, double detect_s) {
+  ASSERT_FALSE(o.rows.empty());
+  for (std::size_t k = 0; k < o.rows.size(); ++k) {
+    ASSERT_NEAR(o.rows[k].t_s, k * kPeriod_s, 1e-9) << "row " << k;
+  }
+  const double last_s = o.rows.back().t_s;
+  EXPECT_GE(last_s, fault_s - 2 * kPeriod_s);
+  EXPECT_LE(last_s, fault_s + detect_s + kPeriod_s + kSlack_s);
+  EXPECT_EQ(o.rt["periods"].get<std::size_t>(), o.rows.size());
+}
+
+// the unit's last valve command is 0 V, received within a period plus `detect_s`
+void ExpectSafeCommandBy(const Outcome& o, double fault_s, double detect_s) {
+  ASSERT_TRUE(o.report.is_object()) << o.err;
+  EXPECT_EQ(o.report["last_command_v"].get<double>(), 0.0);
+  EXPECT_FALSE(o.report["enabled"].get<bool>());
+  EXPECT_EQ(o.report["applied_v"].get<double>(), 0.0);
+  const double received_s = o.report["last_command_run_s"].get<double>();
+  EXPECT_GE(received_s, fault_s);
+  EXPECT_LE(received_s, fault_s + kPeriod_s + detect_s + kSlack_s);
+}
+
+TEST(Deploy, FrozenHeartbeatIsStaleData) {
+  const Outcome o = RunAgainstEmulator("freeze", {"--freeze-heartbeat-after", std::to_string(kFaultAt_s)});
+  EXPECT_EQ(o.code, 6) << o.err;
+  EXPECT_EQ(o.rt["stop_reason"], "stale_data");
+  EXPECT_NE(o.err.find("stale_data"), std::string::npos) << o.err;
+  ExpectSafeCommandBy(o, kFaultAt_s, kStale_s);
+  ExpectLogCompleteUpTo(o, kFaultAt_s, kStale_s);
+}
+
+TEST(Deploy, NanFromTheUnitIsInvalidData) {
+  const Outcome o = RunAgainstEmulator("nan", {"--nan-after", std::to_string(kFaultAt_s)});
+  EXPECT_EQ(o.code, 9) << o.err;
+  EXPECT_EQ(o.rt["stop_reason"], "invalid_data");
+  ExpectSafeCommandBy(o, kFaultAt_s, 0.0);
+  ExpectLogCompleteUpTo(o, kFaultAt_s, 0.0);
+}
+
+TEST(Deploy, LateRepliesAreATimeout) {
+  const Outcome o = RunAgainstEmulator("delay", {"--reply-delay-ms", "200", "--delay-after",
+                                  std::to_string(kFaultAt_s)});
+  EXPECT_EQ(o.code, 5) << o.err;
+  EXPECT_EQ(o.rt["stop_reason"], "timeout");
+  ExpectSafeCommandBy(o, kFaultAt_s, kTimeout_s);
+  ExpectLogCompleteUpTo(o, kFaultAt_s, kTimeout_s);
+}
+
+TEST(Deploy, ADroppedConnectionIsLostAndTheSafeCommandReconnects) {
+  const Outcome o = RunAgainstEmulator("drop", {"--drop-after", std::to_string(kFaultAt_s)});
+  EXPECT_EQ(o.code, 4) << o.err;
+  EXPECT_EQ(o.rt["stop_reason"], "connection_lost");
+  EXPECT_EQ(o.rt["safe_state"], "valve 0 V");
+  ExpectSafeCommandBy(o, kFaultAt_s, kTimeout_s);
+  ExpectLogCompleteUpTo(o, kFaultAt_s, 0.0);
+}
+
+TEST(Deploy, AKilledUnitIsATimeoutOrALostConnection) {
+  const Outcome o = RunAgainstEmulator("kill", {}, [](Emulator& emu) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    emu.child().Signal(SIGKILL);
+    emu.child().Wait(5.0);
+  });
+  // the kernel closes a killed process's sockets only after releasing its (locked)
+  // memory, which can outlast the 10 ms reply timeout: either is right
+  EXPECT_TRUE(o.code == 4 || o.code == 5) << o.code << ": " << o.err;
+  EXPECT_TRUE(o.rt["stop_reason"] == "connection_lost" || o.rt["stop_reason"] == "timeout")
+      << o.rt["stop_reason"];
+  // nobody left to take the safe command: deploy says so (the unit's watchdog is the
+  // last line), and the log still holds every period up to the kill
+  EXPECT_NE(o.rt["safe_state"], "valve 0 V");
+  EXPECT_NE(o.err.find("could not confirm the safe state"), std::string::npos) << o.err;
+  ASSERT_FALSE(o.rows.empty());
+  for (std::size_t k = 0; k < o.rows.size(); ++k) {
+    ASSERT_NEAR(o.rows[k].t_s, k * kPeriod_s, 1e-9) << "row " << k;
+  }
+  EXPECT_GT(o.rows.size(), 100u);
+}
+
+TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
+  const auto dir = TempDir("io-deploy-bad");
+  {
+    Child c({"deploy", "--plant", "serial:///dev/ttyS0", "--experiment", proc::kVariablePpva,
+             "--out", (dir / "a").string()}, dir, "url");
+    EXPECT_EQ(c.Wait(30.0), 2);
+    EXPECT_NE(c.err().find("unknown plant"), std::string::npos) << c.err();
+  }
+  Emulator emu(dir, {"--map-version", "7"});
+  Child c(DeployArgs(emu.url(), dir / "b", 1.0), dir, "version");
+  EXPECT_EQ(c.Wait(30.0), 2);
+  EXPECT_NE(c.err().find("register map version 7"), std::string::npos) << c.err();
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto report = nlohmann::json::parse(ReadFile(emu.report()));
+  EXPECT_EQ(report["last_command_v"].get<double>(), 0.0);
+  EXPECT_FALSE(report["enabled"].get<bool>());
+}
+
+TEST(Deploy, EndToEndOnLoopbackTracksLikeTheInProcessSimulation) {
+  // the first 27 s of the variable-mass run: the moves at 10-13 s (joints 1 and 3) and
+  // 23-26 s (joints 1, 3 and 4), the plateaus between them
+  constexpr double kDuration_s = 27.0;
+  experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
+  spec.duration_s = kDuration_s;
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  const experiment::RunMetrics reference =
+      experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+  ASSERT_EQ(reference.moves_used, 2u);
+
+  const auto dir = TempDir("io-deploy-e2e");
+  Emulator emu(dir, {});
+  Child deploy(DeployArgs(emu.url(), dir / "out", kDuration_s), dir, "deploy");
+  ASSERT_EQ(deploy.Wait(kDuration_s + 30.0), 0) << deploy.err();
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  ASSERT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
+  const experiment::RunMetrics loopback = experiment::ComputeMetrics(rows, spec.joint1);
+  EXPECT_EQ(loopback.moves_used, 2u);
+  EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm,
+              0.2 * reference.tracking_max_mm);
+  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm,
+              0.2 * reference.tracking_avg_mm);
+  std::printf("tracking max |e| %.3f mm (in process %.3f mm), mean |e| %.3f mm (%.3f mm)\n",
+              loopback.tracking_max_mm, reference.tracking_max_mm, loopback.tracking_avg_mm,
+              reference.tracking_avg_mm);
+  const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
+  std::printf("jitter p50 %.1f us, p99 %.1f us, max %.1f us, %ld overruns\n",
+              rt["p50_us"].get<double>(), rt["p99_us"].get<double>(),
+              rt["max_us"].get<double>(), rt["overruns"].get<long>());
+}
+
+}  // namespace
+}  // namespace pneumarm::io

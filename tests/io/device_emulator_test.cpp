@@ -1,0 +1,97 @@
+// pneumarm emulate as a separate process: mbpoll (an independent Modbus client) reads
+// the documented registers and writes the valve command; the unit's watchdog centres
+// the valve when the writes stop; bad listen addresses are input errors.
+
+#include "pneumarm/io/device_emulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "pneumarm/io/register_map.hpp"
+#include "process_helpers.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+using proc::Child;
+using proc::Emulator;
+using proc::TempDir;
+
+// runs mbpoll once against the emulator (`writes` written, if any); the values it
+// prints, by reference
+std::map<int, long> Mbpoll(int port, const std::string& args, const std::string& writes = "") {
+  const std::string command = "mbpoll -m tcp -p " + std::to_string(port) + " -0 -1 -o 1 " +
+                              args + " 127.0.0.1 " + writes + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string text;
+  char buffer[256];
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) text += buffer;
+  EXPECT_EQ(pclose(pipe), 0) << command << "\n" << text;
+  std::map<int, long> values;
+  const std::regex line(R"(\[(\d+)\]:\s+(-?\d+))");
+  for (std::sregex_iterator it(text.begin(), text.end(), line), end; it != end; ++it) {
+    values[std::stoi((*it)[1])] = std::stol((*it)[2]);
+  }
+  return values;
+}
+
+TEST(DeviceEmulator, MbpollReadsTheDocumentedInputRegisters) {
+  const auto dir = TempDir("io-emulate-read");
+  Emulator emu(dir, {});
+  // int32 fields, high word first: y [um], p_a [Pa], p_b [Pa], q3 [um], q4 [urad]
+  auto v = Mbpoll(emu.port(), "-t 3:int -B -r 0 -c 5");
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_NEAR(v[0], 130000, 20);    // the experiment starts at y = 0.13 m
+  EXPECT_NEAR(v[2], 385750, 2000);  // both chambers at the initial pressure
+  EXPECT_NEAR(v[4], 385750, 2000);
+  EXPECT_EQ(v[6], 0);               // q3 = 0 m
+  EXPECT_EQ(v[8], 2817000);         // q4 = 2.817 rad (Table 2)
+  v = Mbpoll(emu.port(), "-t 3 -r 10 -c 4");
+  EXPECT_EQ(v[10], 0);  // status: not enabled, no faults
+  EXPECT_EQ(v[12], 0);  // valve at 0 mV
+  EXPECT_EQ(v[13], kRegisterMapVersion);
+  const long heartbeat = v[11];
+  v = Mbpoll(emu.port(), "-t 3 -r 11 -c 1");
+  EXPECT_NE(v[11], heartbeat);  // every sample counts
+  EXPECT_EQ(emu.Stop(), 0);
+}
+
+TEST(DeviceEmulator, MbpollWritesTheValveAndTheUnitsWatchdogCentresIt) {
+  const auto dir = TempDir("io-emulate-write");
+  Emulator emu(dir, {"--watchdog-ms", "400"});
+  // valve 1.5 V, heartbeat 1, enable: the run starts
+  Mbpoll(emu.port(), "-t 4 -r 0", "1500 1 1");
+  auto v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
+  EXPECT_EQ(v[10], kStatusEnabled);
+  EXPECT_EQ(v[12], 1500);
+  // no more heartbeats: after 400 ms the unit centres the valve and says so
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
+  EXPECT_EQ(v[10], kStatusEnabled | kStatusWatchdogTrip);
+  EXPECT_EQ(v[12], 0);
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto report = nlohmann::json::parse(proc::ReadFile(emu.report()));
+  EXPECT_TRUE(report["run_started"].get<bool>());
+  EXPECT_DOUBLE_EQ(report["last_command_v"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(report["applied_v"].get<double>(), 0.0);
+  EXPECT_TRUE(report["watchdog_tripped"].get<bool>());
+  // it trips within a tick (1.8 ms) of the timeout; 20 ms for a loaded machine
+  EXPECT_NEAR(report["watchdog_trip_run_s"].get<double>(), 0.400, 0.020);
+}
+
+TEST(DeviceEmulator, BadListenAddressesAreInputErrors) {
+  const auto dir = TempDir("io-emulate-bad");
+  for (const std::string listen : {"localhost", "127.0.0.1:99999", "256.1.1.1:1502"}) {
+    Child child({"emulate", proc::kVariablePpva, "--listen", listen, "--exit-after", "5"}, dir,
+                "bad");
+    EXPECT_EQ(child.Wait(30.0), 2) << listen << ": " << child.err();
+    EXPECT_NE(child.err().find("--listen"), std::string::npos) << child.err();
+  }
+}
+
+}  // namespace
+}  // namespace pneumarm::io

@@ -1,0 +1,137 @@
+// the emulated I/O unit in process, on a clock the test sets: the run starts on the
+// enable edge, physics follows the wall clock, the watchdog centres the valve exactly
+// after its timeout and latches, invalid commands are refused, and the hooks fire.
+
+#include "pneumarm/io/device_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
+
+class DeviceModelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    spec_ = new experiment::ExperimentSpec(experiment::LoadExperiment(kExperiment));
+    model_ = new sim::ArmModel(experiment::BuildArmModel(*spec_));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete spec_;
+  }
+
+  static HoldingRegisters Command(double valve_v, std::uint16_t heartbeat, bool enable) {
+    HoldingRegisters regs{};
+    EncodeCommandFrame({valve_v, heartbeat, enable}, regs);
+    return regs;
+  }
+  static SensorFrame Read(DeviceModel& d, double now_s) {
+    InputRegisters regs{};
+    d.ReadInputs(now_s, regs);
+    return DecodeSensorFrame(regs);
+  }
+
+  static experiment::ExperimentSpec* spec_;
+  static sim::ArmModel* model_;
+};
+
+experiment::ExperimentSpec* DeviceModelTest::spec_ = nullptr;
+sim::ArmModel* DeviceModelTest::model_ = nullptr;
+
+TEST_F(DeviceModelTest, TheRunStartsOnTheEnableEdgeAndFollowsTheClock) {
+  DeviceOptions options;
+  options.watchdog_timeout_s = 1.0;
+  DeviceModel d(*spec_, *model_, options);
+  EXPECT_TRUE(std::isnan(d.RunTime_s(100.0)));
+  d.Tick(100.5);
+  EXPECT_EQ(d.simulation().time_s(), 0.0);  // nothing moves before the run
+  d.WriteHolding(101.0, Command(0.0, 1, true));
+  EXPECT_DOUBLE_EQ(d.RunTime_s(101.25), 0.25);
+  const SensorFrame f = Read(d, 101.25);
+  EXPECT_NEAR(d.simulation().time_s(), 0.25, 0.5 * spec_->physics_timestep_s);
+  EXPECT_EQ(f.status, kStatusEnabled);
+  EXPECT_NEAR(f.piston_position_m, 0.13, 1e-3);
+}
+
+TEST_F(DeviceModelTest, TheWatchdogCentresTheValveAfterItsTimeoutAndLatches) {
+  DeviceOptions options;
+  options.watchdog_timeout_s = 0.050;
+  DeviceModel d(*spec_, *model_, options);
+  d.WriteHolding(0.0, Command(0.0, 1, true));
+  std::uint16_t hb = 1;
+  for (int k = 1; k <= 100; ++k) d.WriteHolding(k * 0.0018, Command(2.0, ++hb, true));
+  const double last_s = 100 * 0.0018;
+  EXPECT_DOUBLE_EQ(d.Report(last_s).applied_v, 2.0);
+  d.Tick(last_s + 0.0499);
+  EXPECT_DOUBLE_EQ(d.Report(last_s + 0.0499).applied_v, 2.0);
+  d.Tick(last_s + 0.0501);
+  const DeviceReport r = d.Report(last_s + 0.0501);
+  EXPECT_TRUE(r.watchdog_tripped);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
+  EXPECT_NEAR(r.watchdog_trip_run_s, last_s + 0.0501, 1e-12);
+  EXPECT_TRUE(Read(d, last_s + 0.06).status & kStatusWatchdogTrip);
+  // latched: a late heartbeat does not reopen the valve, a new enable edge does
+  d.WriteHolding(last_s + 0.07, Command(2.0, ++hb, true));
+  EXPECT_EQ(d.Report(last_s + 0.07).applied_v, 0.0);
+  d.WriteHolding(last_s + 0.08, Command(0.0, ++hb, false));
+  d.WriteHolding(last_s + 0.09, Command(1.0, ++hb, true));
+  EXPECT_EQ(d.Report(last_s + 0.09).applied_v, 1.0);
+  EXPECT_FALSE(d.Report(last_s + 0.09).watchdog_tripped);
+}
+
+TEST_F(DeviceModelTest, InvalidOrOutOfRangeCommandsCentreTheValve) {
+  DeviceModel d(*spec_, *model_, DeviceOptions{});
+  d.WriteHolding(0.0, Command(0.0, 1, true));
+  d.WriteHolding(0.001, Command(1.0, 2, true));
+  EXPECT_EQ(d.Report(0.001).applied_v, 1.0);
+  d.WriteHolding(0.002, Command(5.5, 3, true));  // beyond the valve's 5 V
+  DeviceReport r = d.Report(0.002);
+  EXPECT_TRUE(r.command_fault);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_DOUBLE_EQ(r.last_command_v, 5.5);
+  EXPECT_TRUE(Read(d, 0.003).status & kStatusCommandFault);
+  DeviceModel e(*spec_, *model_, DeviceOptions{});
+  e.WriteHolding(0.0, Command(0.0, 1, true));
+  e.WriteHolding(0.001, Command(std::nan(""), 2, true));  // the invalid code
+  EXPECT_TRUE(e.Report(0.001).command_fault);
+  EXPECT_EQ(e.Report(0.001).applied_v, 0.0);
+}
+
+TEST_F(DeviceModelTest, DisablingCentresTheValve) {
+  DeviceModel d(*spec_, *model_, DeviceOptions{});
+  d.WriteHolding(0.0, Command(3.0, 1, true));
+  EXPECT_EQ(d.Report(0.0).applied_v, 3.0);
+  d.WriteHolding(0.001, Command(3.0, 2, false));
+  EXPECT_EQ(d.Report(0.001).applied_v, 0.0);
+  EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
+}
+
+TEST_F(DeviceModelTest, HooksFreezeTheHeartbeatAndPublishNan) {
+  DeviceOptions options;
+  options.freeze_heartbeat_after_s = 0.1;
+  options.nan_after_s = 0.2;
+  options.watchdog_timeout_s = 10.0;
+  DeviceModel d(*spec_, *model_, options);
+  d.WriteHolding(0.0, Command(0.0, 1, true));
+  const SensorFrame a = Read(d, 0.05);
+  const SensorFrame b = Read(d, 0.09);
+  EXPECT_NE(a.heartbeat, b.heartbeat);
+  const SensorFrame c = Read(d, 0.11);
+  const SensorFrame e = Read(d, 0.15);
+  EXPECT_EQ(c.heartbeat, e.heartbeat);
+  EXPECT_FALSE(std::isnan(e.piston_position_m));
+  const SensorFrame f = Read(d, 0.21);
+  EXPECT_TRUE(std::isnan(f.piston_position_m));
+  EXPECT_TRUE(f.status & kStatusSensorFault);
+  EXPECT_FALSE(std::isnan(f.pressure_a_pa));
+}
+
+}  // namespace
+}  // namespace pneumarm::io

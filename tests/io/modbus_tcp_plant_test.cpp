@@ -1,0 +1,140 @@
+// the Modbus TCP plant against the Modbus server and the emulated unit in this
+// process (a server thread on a free loopback port): the lifecycle, the registers
+// across the wire, a map-version mismatch, an unreachable unit, a reply timeout and
+// the safe command that still reaches the unit after it.
+
+#include "pneumarm/io/modbus_tcp_plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/io/device_model.hpp"
+#include "pneumarm/io/modbus_server.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
+
+// the emulated unit served from a thread until destroyed
+class Unit {
+ public:
+  Unit(const DeviceOptions& device, const ServerFaults& faults)
+      : spec_(experiment::LoadExperiment(kExperiment)),
+        model_(experiment::BuildArmModel(spec_)),
+        device_(spec_, model_, device),
+        server_("127.0.0.1", 0, device_, faults, spec_.control_period_s),
+        thread_([this] { server_.Serve([this] { return stop_.load(); }); }) {}
+  ~Unit() { Stop(); }
+
+  int port() const { return server_.port(); }
+  // stops serving; afterwards the device may be inspected
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  DeviceReport Report() const { return device_.Report(MonotonicNow_s()); }
+
+ private:
+  experiment::ExperimentSpec spec_;
+  sim::ArmModel model_;
+  DeviceModel device_;
+  ModbusServer server_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+ModbusTcpOptions To(const Unit& unit) {
+  ModbusTcpOptions o;
+  o.port = unit.port();
+  o.response_timeout_s = 0.2;  // generous: this test checks function, not speed
+  return o;
+}
+
+TEST(ModbusTcpPlant, ReadsAndWritesTheUnitThroughTheLifecycle) {
+  Unit unit(DeviceOptions{}, ServerFaults{});
+  ModbusTcpPlant plant(To(unit));
+  PlantSample s;
+  EXPECT_EQ(plant.Read(s), PlantError::kWrongState);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk) << plant.error_detail();
+  EXPECT_EQ(plant.Write(1.0), PlantError::kWrongState);
+  ASSERT_EQ(plant.Activate(), PlantError::kOk) << plant.error_detail();
+  ASSERT_EQ(plant.Read(s), PlantError::kOk) << plant.error_detail();
+  EXPECT_NEAR(s.piston_position_m, 0.13, 1e-4);
+  EXPECT_NEAR(s.q4_rad, 2.817, 1e-6);
+  EXPECT_TRUE(s.status & kStatusEnabled);
+  EXPECT_TRUE(std::isnan(s.me_mujoco_kg));  // hardware knows no MuJoCo inertia
+  const std::uint16_t first = s.heartbeat;
+  ASSERT_EQ(plant.Write(-1.25), PlantError::kOk) << plant.error_detail();
+  ASSERT_EQ(plant.Read(s), PlantError::kOk);
+  EXPECT_NE(s.heartbeat, first);
+  EXPECT_DOUBLE_EQ(DecodeSensorFrame(plant.inputs()).valve_applied_v, -1.25);
+  // beyond the valve's range: refused by the plant, not sent
+  EXPECT_EQ(plant.Write(5.01), PlantError::kCommandRejected);
+  EXPECT_EQ(plant.Write(std::nan("")), PlantError::kCommandRejected);
+  ASSERT_EQ(plant.Deactivate(), PlantError::kOk);
+  unit.Stop();
+  const DeviceReport r = unit.Report();
+  EXPECT_EQ(r.last_command_v, 0.0);
+  EXPECT_FALSE(r.enabled);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_FALSE(r.command_fault);
+}
+
+TEST(ModbusTcpPlant, AnotherMapVersionIsRefusedAndTheValveLeftSafe) {
+  DeviceOptions device;
+  device.map_version = kRegisterMapVersion + 1;
+  Unit unit(device, ServerFaults{});
+  ModbusTcpPlant plant(To(unit));
+  EXPECT_EQ(plant.Configure(), PlantError::kMapVersionMismatch);
+  EXPECT_NE(std::string(plant.error_detail()).find("version 2"), std::string::npos)
+      << plant.error_detail();
+  unit.Stop();
+  EXPECT_EQ(unit.Report().last_command_v, 0.0);
+  EXPECT_FALSE(unit.Report().enabled);
+}
+
+TEST(ModbusTcpPlant, AnUnreachableUnitFailsToConnect) {
+  int port = 0;
+  {
+    Unit unit(DeviceOptions{}, ServerFaults{});
+    port = unit.port();
+  }
+  ModbusTcpOptions o;
+  o.port = port;  // nobody listens there any more
+  ModbusTcpPlant plant(o);
+  EXPECT_EQ(plant.Configure(), PlantError::kConnectFailed);
+  EXPECT_NE(std::string(plant.error_detail()).find(std::to_string(port)), std::string::npos);
+}
+
+TEST(ModbusTcpPlant, ALateReplyIsATimeoutAndTheSafeCommandStillArrives) {
+  ServerFaults faults;
+  faults.reply_delay_s = 0.5;
+  faults.delay_after_s = 0.0;
+  DeviceOptions device;
+  device.watchdog_timeout_s = 10.0;  // only the plant's safe command may centre the valve
+  Unit unit(device, faults);
+  ModbusTcpOptions o = To(unit);
+  o.response_timeout_s = 0.020;
+  ModbusTcpPlant plant(o);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk) << plant.error_detail();
+  // the enabling write reaches the unit, its reply comes too late
+  EXPECT_EQ(plant.Activate(), PlantError::kTimeout);
+  const double t0 = MonotonicNow_s();
+  plant.Deactivate();
+  const double took_s = MonotonicNow_s() - t0;
+  unit.Stop();
+  const DeviceReport r = unit.Report();
+  EXPECT_EQ(r.last_command_v, 0.0);
+  EXPECT_FALSE(r.enabled);
+  EXPECT_EQ(r.applied_v, 0.0);
+  // one timeout for the flushed write, one for the reconnection's; 0.2 s of slack
+  EXPECT_LT(took_s, 2 * o.response_timeout_s + 0.2);
+}
+
+}  // namespace
+}  // namespace pneumarm::io

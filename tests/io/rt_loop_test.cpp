@@ -1,0 +1,99 @@
+// the real-time loop, paced against the in-process simulation: periods on the
+// absolute grid with sub-period jitter, the log preallocated and complete, and each
+// loop-side safe stop (signal, soft limit, overrun streak) ending at 0 V.
+
+#include "pneumarm/io/rt_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <thread>
+
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/io/sim_plant.hpp"
+
+namespace pneumarm::io {
+namespace {
+
+const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
+
+class RtLoopTest : public ::testing::Test {
+ protected:
+  RtLoopTest()
+      : spec_(experiment::LoadExperiment(kExperiment)), model_(experiment::BuildArmModel(spec_)) {
+    options_.period_s = spec_.control_period_s;
+    options_.limits.min_position_m = 0.005;
+    options_.limits.max_position_m = 0.445;
+    options_.realtime = false;
+  }
+  RtLoopResult Run() {
+    SimPlant plant(spec_, model_);
+    EXPECT_EQ(plant.Configure(), PlantError::kOk);
+    experiment::ControlCycle cycle(spec_, model_.steiner());
+    RtLoopResult r = RunRtLoop(plant, cycle, options_);
+    EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+    EXPECT_EQ(r.safe_state_error, PlantError::kOk);
+    return r;
+  }
+
+  experiment::ExperimentSpec spec_;
+  sim::ArmModel model_;
+  RtLoopOptions options_;
+};
+
+TEST_F(RtLoopTest, PacedPeriodsAreCompleteAndOnTheGrid) {
+  options_.duration_s = 0.9;
+  options_.limits.max_overrun_streak = 1000;
+  const RtLoopResult r = Run();
+  ASSERT_EQ(r.reason, SafeStopReason::kCompleted) << r.detail;
+  ASSERT_EQ(r.rows.size(), 501u);
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    ASSERT_DOUBLE_EQ(r.rows[k].t_s, k * options_.period_s);
+  }
+  EXPECT_EQ(r.jitter.samples, 501);
+  EXPECT_EQ(r.jitter.period_us, 1800.0);
+  // wake-up lateness: the median well under a period even on a loaded machine
+  EXPECT_GE(r.jitter.p50_us, 0.0);
+  EXPECT_LT(r.jitter.p50_us, 900.0);
+  EXPECT_GE(r.jitter.max_us, r.jitter.p99_us);
+  EXPECT_GE(r.jitter.p99_us, r.jitter.p50_us);
+}
+
+TEST_F(RtLoopTest, SigtermStopsTheLoopWithTheLogUpToIt) {
+  options_.duration_s = 10.0;
+  options_.limits.max_overrun_streak = 1000;
+  std::thread killer([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::raise(SIGTERM);
+  });
+  const RtLoopResult r = Run();
+  killer.join();
+  EXPECT_EQ(r.reason, SafeStopReason::kSignal);
+  EXPECT_EQ(SafeStopExitCode(r.reason), 3);
+  // 0.3 s of 1.8 ms periods, give or take the scheduling of the thread
+  EXPECT_NEAR(r.rows.size(), 167.0, 60.0);
+  EXPECT_NEAR(r.stop_t_s, r.rows.size() * options_.period_s, 1e-9);
+}
+
+TEST_F(RtLoopTest, LeavingTheSoftLimitsStopsAtOnce) {
+  options_.duration_s = 1.0;
+  options_.limits.min_position_m = 0.14;  // the run starts at 0.13 m
+  const RtLoopResult r = Run();
+  EXPECT_EQ(r.reason, SafeStopReason::kSoftLimit);
+  EXPECT_TRUE(r.rows.empty());
+  EXPECT_NE(r.detail.find("soft limits"), std::string::npos) << r.detail;
+}
+
+TEST_F(RtLoopTest, AStreakOfOverrunsStops) {
+  // a period far shorter than one cycle's work: every period overruns
+  options_.period_s = 1e-6;
+  options_.duration_s = 2e-3;
+  options_.limits.max_overrun_streak = 5;
+  const RtLoopResult r = Run();
+  EXPECT_EQ(r.reason, SafeStopReason::kOverruns);
+  EXPECT_EQ(r.rows.size(), 5u);
+  EXPECT_EQ(r.jitter.overruns, 5);
+}
+
+}  // namespace
+}  // namespace pneumarm::io
