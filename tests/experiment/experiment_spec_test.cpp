@@ -23,7 +23,9 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 
 std::string ErrorOf(const std::string& text) {
   try {
-    LoadExperiment(WriteTemp("bad_experiment.yaml", text));
+    // one file per test: ctest runs the tests of this program in parallel processes
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    LoadExperiment(WriteTemp("bad_experiment_" + name + ".yaml", text));
   } catch (const InputError& e) {
     return e.what();
   }
