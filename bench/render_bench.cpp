@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -66,11 +67,16 @@ void BM_Render(benchmark::State& state) {
               state.range(2) != 0);
   const auto rows = Table2Rows(kClipFrames, 30);
   std::size_t k = 0;
+  // the process's CPU time, llvmpipe's rasteriser threads included: what a frame costs
+  // whatever else the machine is running
+  const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
     benchmark::DoNotOptimize(bench.renderer->RenderRow(rows[k++ % rows.size()]).rgb.data());
   }
+  const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu_s / static_cast<double>(state.iterations());
   state.SetLabel(state.range(2) ? "shadows+reflections" : "plain");
 }
 BENCHMARK(BM_Render)

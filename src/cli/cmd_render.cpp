@@ -22,7 +22,7 @@ struct RenderCommand {
   std::string experiment;
   std::string out;
   std::string camera = "overview";
-  std::string size = "1280x720";
+  std::string size = "640x480";
   int fps = 30;
   std::optional<double> from_s;
   std::optional<double> to_s;
@@ -37,7 +37,7 @@ void ParseSize(const std::string& text, render::RendererSettings& view) {
   static const std::regex pattern(R"((\d{1,5})x(\d{1,5}))");
   std::smatch match;
   if (!std::regex_match(text, match, pattern)) {
-    throw InputError("--size " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 1280x720");
+    throw InputError("--size " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480 or 1280x720");
   }
   view.width_px = std::stoi(match[1]);
   view.height_px = std::stoi(match[2]);

@@ -18,8 +18,8 @@ inline constexpr int kMaxImageSide = 8192;
 
 // what to draw and how
 struct RendererSettings {
-  int width_px = 1280;
-  int height_px = 720;
+  int width_px = 640;
+  int height_px = 480;
   std::string camera = "overview";  // a <camera> of the model
   bool shadows = true;              // mjRND_SHADOW
   bool reflections = true;          // mjRND_REFLECTION

@@ -21,8 +21,8 @@ namespace pneumarm::render {
 // encoder settings; the defaults look clean on the arm's flat shading and keep the
 // encoder well under the renderer's cost (docs/render.md has the measurements)
 struct VideoSettings {
-  int width_px = 1280;           // even (yuv420p halves the chroma)
-  int height_px = 720;           // even
+  int width_px = 640;           // even (yuv420p halves the chroma)
+  int height_px = 480;           // even
   int fps = 30;                  // frames per second, 1..kMaxFps
   int crf = 20;                  // x264 constant rate factor: 0 lossless .. 51 worst
   std::string preset = "veryfast";  // x264 speed/size trade-off
