@@ -22,16 +22,27 @@ PortFlows Ports(const ActuatorParams& p, const ActuatorState& s) {
                           s.temperature_b_k, ts)};
 }
 
+// ratio^k; for the tiny volume corrections of every physics step (|ratio - 1| < 1e-3)
+// by its series to third order (relative error below 1e-11), otherwise by pow
+double Power(double ratio, double k) {
+  const double x = ratio - 1.0;
+  if (x > -1e-3 && x < 1e-3) {
+    return 1.0 + k * x * (1.0 + 0.5 * (k - 1.0) * x * (1.0 + (k - 2.0) * x / 3.0));
+  }
+  return std::pow(ratio, k);
+}
+
 // one chamber's (p, T) after its volume went from v_from to v_to at constant mass
 void RecompressChamber(const ThermoParams& t, double v_from, double v_to, double* pressure_pa,
                        double* temperature_k) {
   const double ratio = v_from / v_to;
   if (t.model == ThermoModel::kEnergy) {
-    const double heating = std::pow(ratio, t.heat_capacity_ratio - 1.0);
+    // p / T scales with the volume ratio exactly, so the air mass is unchanged
+    const double heating = Power(ratio, t.heat_capacity_ratio - 1.0);
     *temperature_k *= heating;
     *pressure_pa *= ratio * heating;
   } else {
-    *pressure_pa *= t.polytropic_exponent == 1.0 ? ratio : std::pow(ratio, t.polytropic_exponent);
+    *pressure_pa *= t.polytropic_exponent == 1.0 ? ratio : Power(ratio, t.polytropic_exponent);
   }
 }
 

@@ -183,6 +183,17 @@ TEST(PneumaticActuator, RecompressionKeepsMassAndPVk) {
   const double va1 = VolumeA_m3(p.cylinder, 0.21);
   EXPECT_NEAR(r.pressure_a_pa * std::pow(va1, 1.4), s.pressure_a_pa * std::pow(va0, 1.4),
               1e-12 * s.pressure_a_pa * std::pow(va0, 1.4));
+  // the per-step corrections are tiny: same law (series branch)
+  for (double dy : {1e-6, -3e-5}) {
+    const ActuatorState t = Recompress(p, s, 0.2, 0.2 + dy);
+    const double v1 = VolumeA_m3(p.cylinder, 0.2 + dy);
+    EXPECT_NEAR(t.pressure_a_pa * std::pow(v1, 1.4) / (s.pressure_a_pa * std::pow(va0, 1.4)), 1.0,
+                1e-13)
+        << dy;
+    EXPECT_NEAR(t.temperature_a_k * std::pow(v1, 0.4) / (s.temperature_a_k * std::pow(va0, 0.4)),
+                1.0, 1e-13)
+        << dy;
+  }
   // and the polytropic model with n = 1 is isothermal, mass exact
   ActuatorParams q;
   q.thermo.polytropic_exponent = 1.0;
