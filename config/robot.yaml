@@ -4,8 +4,9 @@
 
 pneumatics:
   # sub-steps of the stiff pneumatic states per physics step (0.45 ms / 4 = 0.11 ms);
-  # the linearly implicit chamber update is stable far beyond this, 4 keep the
-  # pressure error against a fine Runge-Kutta reference below 0.3 %
+  # the linearly implicit chamber update is stable even with 1; 4 keep the pressures
+  # within 0.05..0.4 % of a 2000-sub-step reference after 20 ms at full opening
+  # (first-order convergence, docs/pneumatics.md)
   substeps: 4
 
   cylinder:                      # rodless double-acting cylinder of joint 1
