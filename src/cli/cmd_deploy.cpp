@@ -23,7 +23,8 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
   cmd->add_option("--plant", opt->plant, "sim | modbus-tcp://HOST:PORT")->capture_default_str();
   cmd->add_option("--experiment", opt->experiment, "Experiment YAML")->required();
   cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
-  cmd->add_option("--duration", *duration, "End the run after S seconds (default: the experiment's)")
+  cmd->add_option("--duration", *duration,
+                  "End the run after S seconds (default: the experiment's)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--timeout-ms", *timeout_ms, "Modbus reply timeout [ms]")->capture_default_str();
   cmd->add_option("--stale-ms", *stale_ms,

@@ -25,8 +25,9 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
   cmd->add_option("--watchdog-ms", *watchdog_ms,
                   "Centre the valve when the controller's heartbeat stops this long [ms]")
       ->capture_default_str();
-  cmd->add_option("--report", opt->report,
-                  "Write what the unit saw (last valve command, watchdog) to this JSON file on exit");
+  cmd->add_option(
+      "--report", opt->report,
+      "Write what the unit saw (last valve command, watchdog) to this JSON file on exit");
   cmd->add_option("--exit-after", opt->exit_after_s, "Stop by itself after S seconds");
   cmd->add_option("--freeze-heartbeat-after", opt->device.freeze_heartbeat_after_s,
                   "Test hook: the sensor heartbeat stops changing S seconds into the run");

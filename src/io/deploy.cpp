@@ -37,7 +37,8 @@ void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec
   }
   if (url.kind != PlantUrl::Kind::kSim &&
       spec.controller == experiment::ControllerKind::kPpvaMujoco) {
-    fail(spec.file.string() + ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
+    fail(spec.file.string() +
+         ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
          "only --plant sim has; use ppva or spva on hardware");
   }
   const double limit_v = spec.pneumatics.valve.max_command_v;
@@ -62,8 +63,8 @@ std::string Json(const RtLoopResult& r, const std::string& plant) {
   j["exit_code"] = SafeStopExitCode(r.reason);
   j["stop_t_s"] = r.stop_t_s;
   j["detail"] = r.detail;
-  j["safe_state"] = r.safe_state_error == PlantError::kOk ? "valve 0 V"
-                                                          : PlantErrorMessage(r.safe_state_error);
+  j["safe_state"] =
+      r.safe_state_error == PlantError::kOk ? "valve 0 V" : PlantErrorMessage(r.safe_state_error);
   j["mlockall"] = r.realtime.memory_locked;
   j["sched_fifo"] = r.realtime.sched_fifo;
   return j.dump(2) + "\n";
@@ -112,22 +113,21 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
   lo.realtime = options.realtime;
   lo.priority = options.priority;
   lo.paced = options.paced;
+  lo.on_realtime_warning = [&err](const std::string& why) {
+    err << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
+  };
 
   experiment::ControlCycle cycle(spec, model.steiner());
-  out << "pneumarm deploy: " << spec.name << " on " << options.plant << ", "
-      << lo.duration_s << " s at " << lo.period_s * 1e3 << " ms" << std::endl;
+  out << "pneumarm deploy: " << spec.name << " on " << options.plant << ", " << lo.duration_s
+      << " s at " << lo.period_s * 1e3 << " ms" << std::endl;
   const RtLoopResult result = RunRtLoop(*plant, cycle, lo);
-  if (!result.realtime.warning.empty()) {
-    err << "pneumarm deploy: warning: running without real-time guarantees: "
-        << result.realtime.warning << "\n";
-  }
 
   experiment::WriteLogCsv(options.out_dir / "log.csv", result.rows);
   experiment::WriteFileAtomically(options.out_dir / "rt.json", Json(result, options.plant));
 
   if (result.reason != SafeStopReason::kCompleted) {
-    err << "pneumarm deploy: safe stop at t = " << result.stop_t_s << " s: "
-        << SafeStopName(result.reason);
+    err << "pneumarm deploy: safe stop at t = " << result.stop_t_s
+        << " s: " << SafeStopName(result.reason);
     if (!result.detail.empty()) err << ": " << result.detail;
     err << "\n";
   }

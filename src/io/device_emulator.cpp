@@ -69,8 +69,7 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream&
   out << "pneumarm emulate: listening on " << where.host << ":" << server.port() << std::endl;
   const double started_s = MonotonicNow_s();
   server.Serve([&] {
-    return StopSignalScope::received() != 0 ||
-           MonotonicNow_s() - started_s >= options.exit_after_s;
+    return StopSignalScope::received() != 0 || MonotonicNow_s() - started_s >= options.exit_after_s;
   });
 
   if (options.realtime) LeaveRealtime(realtime);

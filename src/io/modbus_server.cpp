@@ -53,7 +53,8 @@ struct ModbusServer::Impl {
   bool dropped = false;
   std::vector<Client> clients;
 
-  Impl(RegisterDevice& d, const ServerFaults& f, double tick) : device(d), faults(f), tick_s(tick) {}
+  Impl(RegisterDevice& d, const ServerFaults& f, double tick)
+      : device(d), faults(f), tick_s(tick) {}
 
   ~Impl() {
     for (Client& c : clients) close(c.fd);

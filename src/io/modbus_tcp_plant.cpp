@@ -91,16 +91,14 @@ PlantError ModbusTcpPlant::OnConfigure() noexcept {
     return Fail(PlantError::kMapVersionMismatch,
                 "modbus-tcp://%s:%d: the unit has register map version %u (input register "
                 "%d), this build speaks version %u (docs/register_map.md)",
-                options_.host.c_str(), options_.port, static_cast<unsigned>(version),
-                kIrMapVersion, static_cast<unsigned>(kRegisterMapVersion));
+                options_.host.c_str(), options_.port, static_cast<unsigned>(version), kIrMapVersion,
+                static_cast<unsigned>(kRegisterMapVersion));
   }
   heartbeat_ = 0;
   return WriteCommand(0.0, false, "safe command to");
 }
 
-PlantError ModbusTcpPlant::OnActivate() noexcept {
-  return WriteCommand(0.0, true, "enabling");
-}
+PlantError ModbusTcpPlant::OnActivate() noexcept { return WriteCommand(0.0, true, "enabling"); }
 
 PlantError ModbusTcpPlant::OnRead(PlantSample& sample) noexcept {
   if (modbus_read_input_registers(ctx_, 0, kInputRegisterCount, inputs_.data()) !=

@@ -8,15 +8,24 @@ namespace pneumarm::io {
 
 const char* PlantErrorMessage(PlantError error) noexcept {
   switch (error) {
-    case PlantError::kOk: return "ok";
-    case PlantError::kConnectFailed: return "cannot connect to the I/O unit";
-    case PlantError::kConnectionLost: return "connection to the I/O unit lost";
-    case PlantError::kTimeout: return "no reply from the I/O unit within the timeout";
-    case PlantError::kProtocol: return "malformed reply from the I/O unit";
-    case PlantError::kMapVersionMismatch: return "register map version mismatch";
-    case PlantError::kCommandRejected: return "valve command NaN or out of range";
-    case PlantError::kWrongState: return "plant call out of lifecycle order";
-    case PlantError::kDeviceFault: return "the I/O unit reports a fault";
+    case PlantError::kOk:
+      return "ok";
+    case PlantError::kConnectFailed:
+      return "cannot connect to the I/O unit";
+    case PlantError::kConnectionLost:
+      return "connection to the I/O unit lost";
+    case PlantError::kTimeout:
+      return "no reply from the I/O unit within the timeout";
+    case PlantError::kProtocol:
+      return "malformed reply from the I/O unit";
+    case PlantError::kMapVersionMismatch:
+      return "register map version mismatch";
+    case PlantError::kCommandRejected:
+      return "valve command NaN or out of range";
+    case PlantError::kWrongState:
+      return "plant call out of lifecycle order";
+    case PlantError::kDeviceFault:
+      return "the I/O unit reports a fault";
   }
   return "unknown plant error";
 }

@@ -10,8 +10,7 @@ namespace {
 constexpr const char* kModbusScheme = "modbus-tcp://";
 
 // HOST:PORT or [ADDRESS]:PORT into `url`; the reason in `why` when it is not one
-bool SplitHostPort(const std::string& text, bool allow_port_zero, PlantUrl* url,
-                   std::string* why) {
+bool SplitHostPort(const std::string& text, bool allow_port_zero, PlantUrl* url, std::string* why) {
   std::string host;
   std::string port;
   if (!text.empty() && text.front() == '[') {
@@ -35,8 +34,8 @@ bool SplitHostPort(const std::string& text, bool allow_port_zero, PlantUrl* url,
     *why = "the host is empty";
     return false;
   }
-  const char* range = allow_port_zero ? "the port must be a number 0..65535"
-                                      : "the port must be a number 1..65535";
+  const char* range =
+      allow_port_zero ? "the port must be a number 0..65535" : "the port must be a number 1..65535";
   bool digits = !port.empty() && port.size() <= 5;
   for (char c : port) digits = digits && std::isdigit(static_cast<unsigned char>(c));
   const int number = digits ? std::stoi(port) : -1;

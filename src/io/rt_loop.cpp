@@ -95,7 +95,12 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
   JitterStats stats(periods, options.period_s * 1e6);
   const auto period_ns = static_cast<long long>(std::llround(options.period_s * 1e9));
   const StopSignalScope signals;
-  if (options.realtime) result.realtime = EnterRealtime(options.priority);
+  if (options.realtime) {
+    result.realtime = EnterRealtime(options.priority);
+    if (!result.realtime.warning.empty() && options.on_realtime_warning) {
+      options.on_realtime_warning(result.realtime.warning);
+    }
+  }
 
   std::size_t completed = 0;
   PlantSample sample;

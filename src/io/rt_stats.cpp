@@ -11,8 +11,7 @@ double Percentile(std::vector<double>& sorted_in_place, double q) {
   const std::size_t n = sorted_in_place.size();
   const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(n)));
   const std::size_t index = rank == 0 ? 0 : rank - 1;
-  std::nth_element(sorted_in_place.begin(), sorted_in_place.begin() + index,
-                   sorted_in_place.end());
+  std::nth_element(sorted_in_place.begin(), sorted_in_place.begin() + index, sorted_in_place.end());
   return sorted_in_place[index];
 }
 

@@ -37,7 +37,8 @@ SafeStopReason SafetyMonitor::CheckSample(const PlantSample& s, double now_s) no
   }
   if (s.status & (kStatusWatchdogTrip | kStatusCommandFault)) return SafeStopReason::kDeviceFault;
   if (!heartbeat_.Update(s.heartbeat, now_s)) return SafeStopReason::kStaleData;
-  if (s.piston_position_m < limits_.min_position_m || s.piston_position_m > limits_.max_position_m) {
+  if (s.piston_position_m < limits_.min_position_m ||
+      s.piston_position_m > limits_.max_position_m) {
     return SafeStopReason::kSoftLimit;
   }
   return SafeStopReason::kCompleted;
@@ -56,15 +57,21 @@ SafeStopReason SafetyMonitor::CheckTiming(bool overrun) noexcept {
 
 SafeStopReason ReasonForPlantError(PlantError error) noexcept {
   switch (error) {
-    case PlantError::kOk: return SafeStopReason::kCompleted;
-    case PlantError::kTimeout: return SafeStopReason::kTimeout;
+    case PlantError::kOk:
+      return SafeStopReason::kCompleted;
+    case PlantError::kTimeout:
+      return SafeStopReason::kTimeout;
     case PlantError::kConnectFailed:
     case PlantError::kConnectionLost:
-    case PlantError::kProtocol: return SafeStopReason::kConnectionLost;
-    case PlantError::kMapVersionMismatch: return SafeStopReason::kBadInput;
-    case PlantError::kCommandRejected: return SafeStopReason::kCommandOutOfRange;
+    case PlantError::kProtocol:
+      return SafeStopReason::kConnectionLost;
+    case PlantError::kMapVersionMismatch:
+      return SafeStopReason::kBadInput;
+    case PlantError::kCommandRejected:
+      return SafeStopReason::kCommandOutOfRange;
     case PlantError::kWrongState:
-    case PlantError::kDeviceFault: return SafeStopReason::kDeviceFault;
+    case PlantError::kDeviceFault:
+      return SafeStopReason::kDeviceFault;
   }
   return SafeStopReason::kDeviceFault;
 }

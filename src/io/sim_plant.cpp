@@ -14,9 +14,7 @@ sim::ServoTargets ServoTargetsAt(const experiment::ExperimentSpec& spec, double 
 SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
     : spec_(spec), sim_(model, spec.sensors, spec.seed) {}
 
-double SimPlant::max_command_v() const noexcept {
-  return spec_.pneumatics.valve.max_command_v;
-}
+double SimPlant::max_command_v() const noexcept { return spec_.pneumatics.valve.max_command_v; }
 
 PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
 

@@ -26,34 +26,43 @@ using proc::ReadFile;
 using proc::TempDir;
 
 constexpr double kPeriod_s = 1.8e-3;
-constexpr double kFaultAt_s = 0.5;      // run time of every injected fault
-constexpr double kTimeout_s = 0.010;    // deploy's default reply timeout
-constexpr double kStale_s = 0.020;      // deploy's default stale-data timeout
+constexpr double kFaultAt_s = 0.5;    // run time of every injected fault
+constexpr double kTimeout_s = 0.010;  // deploy's default reply timeout
+constexpr double kStale_s = 0.020;    // deploy's default stale-data timeout
 // scheduling slack on a shared two-core machine (observed: under 5 ms)
 constexpr double kSlack_s = 0.050;
 
 struct Outcome {
   int code = -1;
   std::string err;
-  nlohmann::json report;                    // the emulator's
-  std::vector<experiment::LogRow> rows;     // deploy's log
-  nlohmann::json rt;                        // deploy's rt.json
+  nlohmann::json report;                 // the emulator's
+  std::vector<experiment::LogRow> rows;  // deploy's log
+  nlohmann::json rt;                     // deploy's rt.json
 };
 
 std::vector<std::string> DeployArgs(const std::string& url, const std::filesystem::path& out,
                                     double duration_s) {
-  return {"deploy", "--plant", url, "--experiment", proc::kVariablePpva, "--out",
-          out.string(), "--duration", std::to_string(duration_s), "--max-overruns", "50"};
+  return {"deploy",
+          "--plant",
+          url,
+          "--experiment",
+          proc::kVariablePpva,
+          "--out",
+          out.string(),
+          "--duration",
+          std::to_string(duration_s),
+          "--max-overruns",
+          "50"};
 }
 
 // runs deploy against an emulator with `emulate_flags`; `during` acts on the emulator
 // while deploy runs
 Outcome RunAgainstEmulator(const std::string& name, const std::vector<std::string>& emulate_flags,
-            const std::function<void(Emulator&)>& during = {}) {
+                           const std::function<void(Emulator&, Child&)>& during = {}) {
   const auto dir = TempDir("io-deploy-" + name);
   Emulator emu(dir, emulate_flags);
   Child deploy(DeployArgs(emu.url(), dir / "out", 5.0), dir, "deploy");
-  if (during) during(emu);
+  if (during) during(emu, deploy);
   Outcome o;
   o.code = deploy.Wait(30.0);
   o.err = deploy.err();
@@ -90,7 +99,8 @@ void ExpectSafeCommandBy(const Outcome& o, double fault_s, double detect_s) {
 }
 
 TEST(Deploy, FrozenHeartbeatIsStaleData) {
-  const Outcome o = RunAgainstEmulator("freeze", {"--freeze-heartbeat-after", std::to_string(kFaultAt_s)});
+  const Outcome o =
+      RunAgainstEmulator("freeze", {"--freeze-heartbeat-after", std::to_string(kFaultAt_s)});
   EXPECT_EQ(o.code, 6) << o.err;
   EXPECT_EQ(o.rt["stop_reason"], "stale_data");
   EXPECT_NE(o.err.find("stale_data"), std::string::npos) << o.err;
@@ -107,8 +117,8 @@ TEST(Deploy, NanFromTheUnitIsInvalidData) {
 }
 
 TEST(Deploy, LateRepliesAreATimeout) {
-  const Outcome o = RunAgainstEmulator("delay", {"--reply-delay-ms", "200", "--delay-after",
-                                  std::to_string(kFaultAt_s)});
+  const Outcome o = RunAgainstEmulator(
+      "delay", {"--reply-delay-ms", "200", "--delay-after", std::to_string(kFaultAt_s)});
   EXPECT_EQ(o.code, 5) << o.err;
   EXPECT_EQ(o.rt["stop_reason"], "timeout");
   ExpectSafeCommandBy(o, kFaultAt_s, kTimeout_s);
@@ -125,8 +135,10 @@ TEST(Deploy, ADroppedConnectionIsLostAndTheSafeCommandReconnects) {
 }
 
 TEST(Deploy, AKilledUnitIsATimeoutOrALostConnection) {
-  const Outcome o = RunAgainstEmulator("kill", {}, [](Emulator& emu) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const Outcome o = RunAgainstEmulator("kill", {}, [](Emulator& emu, Child& deploy) {
+    // half a second into the loop (deploy prints its first line just before it)
+    deploy.WaitForOutput("pneumarm deploy: ", 30.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     emu.child().Signal(SIGKILL);
     emu.child().Wait(5.0);
   });
@@ -146,11 +158,31 @@ TEST(Deploy, AKilledUnitIsATimeoutOrALostConnection) {
   EXPECT_GT(o.rows.size(), 100u);
 }
 
+TEST(Deploy, SigintStopsTheSimulatedPlantWithExitThree) {
+  const auto dir = TempDir("io-deploy-sigint");
+  Child deploy({"deploy", "--plant", "sim", "--experiment", proc::kVariablePpva, "--out",
+                (dir / "out").string()},
+               dir, "deploy");
+  deploy.WaitForOutput("pneumarm deploy: ", 30.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  deploy.Signal(SIGINT);
+  EXPECT_EQ(deploy.Wait(10.0), 3) << deploy.err();
+  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  ASSERT_GT(rows.size(), 100u);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_NEAR(rows[k].t_s, k * kPeriod_s, 1e-9) << "row " << k;
+  }
+  const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
+  EXPECT_EQ(rt["stop_reason"], "signal");
+  EXPECT_EQ(rt["safe_state"], "valve 0 V");
+}
+
 TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
   const auto dir = TempDir("io-deploy-bad");
   {
     Child c({"deploy", "--plant", "serial:///dev/ttyS0", "--experiment", proc::kVariablePpva,
-             "--out", (dir / "a").string()}, dir, "url");
+             "--out", (dir / "a").string()},
+            dir, "url");
     EXPECT_EQ(c.Wait(30.0), 2);
     EXPECT_NE(c.err().find("unknown plant"), std::string::npos) << c.err();
   }
@@ -184,17 +216,15 @@ TEST(Deploy, EndToEndOnLoopbackTracksLikeTheInProcessSimulation) {
   ASSERT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
   const experiment::RunMetrics loopback = experiment::ComputeMetrics(rows, spec.joint1);
   EXPECT_EQ(loopback.moves_used, 2u);
-  EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm,
-              0.2 * reference.tracking_max_mm);
-  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm,
-              0.2 * reference.tracking_avg_mm);
+  EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm, 0.2 * reference.tracking_max_mm);
+  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm, 0.2 * reference.tracking_avg_mm);
   std::printf("tracking max |e| %.3f mm (in process %.3f mm), mean |e| %.3f mm (%.3f mm)\n",
               loopback.tracking_max_mm, reference.tracking_max_mm, loopback.tracking_avg_mm,
               reference.tracking_avg_mm);
   const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
   std::printf("jitter p50 %.1f us, p99 %.1f us, max %.1f us, %ld overruns\n",
-              rt["p50_us"].get<double>(), rt["p99_us"].get<double>(),
-              rt["max_us"].get<double>(), rt["overruns"].get<long>());
+              rt["p50_us"].get<double>(), rt["p99_us"].get<double>(), rt["max_us"].get<double>(),
+              rt["overruns"].get<long>());
 }
 
 }  // namespace

@@ -24,8 +24,8 @@ using proc::TempDir;
 // runs mbpoll once against the emulator (`writes` written, if any); the values it
 // prints, by reference
 std::map<int, long> Mbpoll(int port, const std::string& args, const std::string& writes = "") {
-  const std::string command = "mbpoll -m tcp -p " + std::to_string(port) + " -0 -1 -o 1 " +
-                              args + " 127.0.0.1 " + writes + " 2>&1";
+  const std::string command = "mbpoll -m tcp -p " + std::to_string(port) + " -0 -1 -o 1 " + args +
+                              " 127.0.0.1 " + writes + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string text;
   char buffer[256];
@@ -48,8 +48,8 @@ TEST(DeviceEmulator, MbpollReadsTheDocumentedInputRegisters) {
   EXPECT_NEAR(v[0], 130000, 20);    // the experiment starts at y = 0.13 m
   EXPECT_NEAR(v[2], 385750, 2000);  // both chambers at the initial pressure
   EXPECT_NEAR(v[4], 385750, 2000);
-  EXPECT_EQ(v[6], 0);               // q3 = 0 m
-  EXPECT_EQ(v[8], 2817000);         // q4 = 2.817 rad (Table 2)
+  EXPECT_EQ(v[6], 0);        // q3 = 0 m
+  EXPECT_EQ(v[8], 2817000);  // q4 = 2.817 rad (Table 2)
   v = Mbpoll(emu.port(), "-t 3 -r 10 -c 4");
   EXPECT_EQ(v[10], 0);  // status: not enabled, no faults
   EXPECT_EQ(v[12], 0);  // valve at 0 mV

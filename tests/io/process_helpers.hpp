@@ -94,7 +94,8 @@ class Child {
       const auto at = text.find(marker);
       if (at != std::string::npos) {
         const auto end = text.find('\n', at);
-        if (end != std::string::npos) return text.substr(at + marker.size(), end - at - marker.size());
+        if (end != std::string::npos)
+          return text.substr(at + marker.size(), end - at - marker.size());
       }
       if (!running() || Wait(0.0) != -1) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -118,7 +119,7 @@ class Emulator {
   Emulator(const std::filesystem::path& dir, std::vector<std::string> flags,
            const std::string& experiment = kVariablePpva)
       : report_(dir / "report.json") {
-    std::vector<std::string> args = {"emulate", experiment, "--listen", "127.0.0.1:0",
+    std::vector<std::string> args = {"emulate",  experiment,       "--listen",     "127.0.0.1:0",
                                      "--report", report_.string(), "--exit-after", "120"};
     args.insert(args.end(), flags.begin(), flags.end());
     child_ = std::make_unique<Child>(args, dir, "emulate");

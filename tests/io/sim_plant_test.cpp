@@ -43,13 +43,23 @@ TEST(SimPlant, TheLoopOverItReproducesTheReferenceRunExactly) {
   for (std::size_t k = 0; k < reference.size(); ++k) {
     const auto& a = result.rows[k];
     const auto& b = reference[k];
-    const double pairs[][2] = {{a.t_s, b.t_s}, {a.y_d_m, b.y_d_m}, {a.y_m, b.y_m},
-                               {a.e_m, b.e_m}, {a.u_v, b.u_v}, {a.p1_pa, b.p1_pa},
-                               {a.p2_pa, b.p2_pa}, {a.me_steiner_kg, b.me_steiner_kg},
-                               {a.me_mujoco_kg, b.me_mujoco_kg}, {a.q3_m, b.q3_m},
-                               {a.q4_rad, b.q4_rad}, {a.kp_v_per_m, b.kp_v_per_m},
-                               {a.kv_v_s_per_m, b.kv_v_s_per_m}, {a.ka_v_s2_per_m, b.ka_v_s2_per_m},
-                               {a.y_true_m, b.y_true_m}, {a.q2_m, b.q2_m}, {a.q5_rad, b.q5_rad}};
+    const double pairs[][2] = {{a.t_s, b.t_s},
+                               {a.y_d_m, b.y_d_m},
+                               {a.y_m, b.y_m},
+                               {a.e_m, b.e_m},
+                               {a.u_v, b.u_v},
+                               {a.p1_pa, b.p1_pa},
+                               {a.p2_pa, b.p2_pa},
+                               {a.me_steiner_kg, b.me_steiner_kg},
+                               {a.me_mujoco_kg, b.me_mujoco_kg},
+                               {a.q3_m, b.q3_m},
+                               {a.q4_rad, b.q4_rad},
+                               {a.kp_v_per_m, b.kp_v_per_m},
+                               {a.kv_v_s_per_m, b.kv_v_s_per_m},
+                               {a.ka_v_s2_per_m, b.ka_v_s2_per_m},
+                               {a.y_true_m, b.y_true_m},
+                               {a.q2_m, b.q2_m},
+                               {a.q5_rad, b.q5_rad}};
     for (const auto& p : pairs) {
       worst = std::max(worst, std::fabs(p[0] - p[1]) / std::max(1.0, std::fabs(p[1])));
     }

@@ -13,17 +13,17 @@ namespace pneumarm::io {
 
 // the command line of `deploy`
 struct DeployOptions {
-  std::string plant = "sim";            // "sim" or "modbus-tcp://HOST:PORT"
-  std::filesystem::path experiment;     // EXPERIMENT.yaml
-  std::filesystem::path out_dir;        // DIR
-  std::optional<double> duration_s;     // ends the run early [s] (default: the experiment's)
-  double response_timeout_s = 0.010;    // Modbus reply timeout [s]
-  double stale_timeout_s = 0.020;       // longest unchanged sensor heartbeat [s]
-  int max_overrun_streak = 10;          // missed deadlines in a row before the safe stop
-  double soft_limit_margin_m = 0.005;   // soft limits this far inside the stroke [m]
-  bool realtime = true;                 // try mlockall and SCHED_FIFO
-  int priority = 80;                    // SCHED_FIFO priority
-  bool paced = true;                    // false: periods back to back (--plant sim only)
+  std::string plant = "sim";           // "sim" or "modbus-tcp://HOST:PORT"
+  std::filesystem::path experiment;    // EXPERIMENT.yaml
+  std::filesystem::path out_dir;       // DIR
+  std::optional<double> duration_s;    // ends the run early [s] (default: the experiment's)
+  double response_timeout_s = 0.010;   // Modbus reply timeout [s]
+  double stale_timeout_s = 0.020;      // longest unchanged sensor heartbeat [s]
+  int max_overrun_streak = 10;         // missed deadlines in a row before the safe stop
+  double soft_limit_margin_m = 0.005;  // soft limits this far inside the stroke [m]
+  bool realtime = true;                // try mlockall and SCHED_FIFO
+  int priority = 80;                   // SCHED_FIFO priority
+  bool paced = true;                   // false: periods back to back (--plant sim only)
 };
 
 // runs a deployment; returns the exit code. Bad input (experiment, URL, map version,

@@ -16,11 +16,11 @@ namespace pneumarm::io {
 
 // the command line of `emulate`
 struct EmulatorOptions {
-  std::filesystem::path experiment;    // EXPERIMENT.yaml
+  std::filesystem::path experiment;       // EXPERIMENT.yaml
   std::string listen = "127.0.0.1:1502";  // HOST:PORT, port 0 for any free port
   DeviceOptions device;
   ServerFaults faults;
-  std::filesystem::path report;        // JSON written on exit (empty: none)
+  std::filesystem::path report;  // JSON written on exit (empty: none)
   // the emulator stops by itself after this long [s] (wall clock)
   double exit_after_s = std::numeric_limits<double>::infinity();
   // try mlockall and SCHED_FIFO, as the unit's firmware would run (warns if refused)

@@ -27,7 +27,7 @@ struct DeviceOptions {
   double watchdog_timeout_s = 0.050;
   double freeze_heartbeat_after_s = std::numeric_limits<double>::infinity();
   double nan_after_s = std::numeric_limits<double>::infinity();  // piston position NaN
-  std::uint16_t map_version = kRegisterMapVersion;  // what the unit claims to speak
+  std::uint16_t map_version = kRegisterMapVersion;               // what the unit claims to speak
 };
 
 // what the unit saw, for the emulator's report

@@ -12,7 +12,7 @@ struct RealtimeStatus {
   bool memory_locked = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
   bool sched_fifo = false;     // the thread runs SCHED_FIFO at `priority`
   int priority = 0;
-  std::string warning;         // why either failed; empty if both succeeded
+  std::string warning;  // why either failed; empty if both succeeded
 };
 
 // stack prefaulted once memory is locked [bytes]

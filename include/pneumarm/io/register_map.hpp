@@ -32,10 +32,10 @@ inline constexpr int kHrControl = 2;       // control word, kControl* bits
 inline constexpr int kHoldingRegisterCount = 3;
 
 // status word bits
-inline constexpr std::uint16_t kStatusEnabled = 1u << 0;        // outputs enabled
-inline constexpr std::uint16_t kStatusWatchdogTrip = 1u << 1;   // unit centred the valve
-inline constexpr std::uint16_t kStatusSensorFault = 1u << 2;    // a sensor field is invalid
-inline constexpr std::uint16_t kStatusCommandFault = 1u << 3;   // invalid command rejected
+inline constexpr std::uint16_t kStatusEnabled = 1u << 0;       // outputs enabled
+inline constexpr std::uint16_t kStatusWatchdogTrip = 1u << 1;  // unit centred the valve
+inline constexpr std::uint16_t kStatusSensorFault = 1u << 2;   // a sensor field is invalid
+inline constexpr std::uint16_t kStatusCommandFault = 1u << 3;  // invalid command rejected
 
 // control word bits
 inline constexpr std::uint16_t kControlEnable = 1u << 0;  // drive the valve; 0: centred
@@ -70,9 +70,9 @@ struct SensorFrame {
   double pressure_b_pa = 0.0;  // absolute
   double q3_m = 0.0;
   double q4_rad = 0.0;
-  std::uint16_t status = 0;       // kStatus* bits
-  std::uint16_t heartbeat = 0;    // sensor sample counter
-  double valve_applied_v = 0.0;   // after the unit's own watchdog
+  std::uint16_t status = 0;      // kStatus* bits
+  std::uint16_t heartbeat = 0;   // sensor sample counter
+  double valve_applied_v = 0.0;  // after the unit's own watchdog
   std::uint16_t map_version = kRegisterMapVersion;
 };
 

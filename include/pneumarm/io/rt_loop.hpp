@@ -6,6 +6,7 @@
 // the first period, nothing is allocated, thrown or printed inside it. Any fault, a
 // stop signal or a streak of overruns ends the loop in the safe state (Deactivate).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,23 +29,24 @@ struct RtLoopOptions {
   int priority = 80;     // SCHED_FIFO priority (1..99)
   // sleep to each deadline; false runs the periods back to back (simulation only)
   bool paced = true;
+  // told once, before the first period, why the loop runs without real-time guarantees
+  std::function<void(const std::string&)> on_realtime_warning;
 };
 
 // how the loop ended
 struct RtLoopResult {
   SafeStopReason reason = SafeStopReason::kCompleted;
-  PlantError plant_error = PlantError::kOk;   // the plant call that failed, if any
-  std::string detail;                          // what happened, for the log
-  double stop_t_s = 0.0;                       // loop time of the last period [s]
+  PlantError plant_error = PlantError::kOk;       // the plant call that failed, if any
+  std::string detail;                             // what happened, for the log
+  double stop_t_s = 0.0;                          // loop time of the last period [s]
   PlantError safe_state_error = PlantError::kOk;  // result of Deactivate()
   std::string safe_state_detail;
-  std::vector<experiment::LogRow> rows;        // one per completed period
+  std::vector<experiment::LogRow> rows;  // one per completed period
   JitterSummary jitter;
   RealtimeStatus realtime;
 };
 
 // activates `plant` (configured by the caller), runs `cycle` on it, deactivates it
-RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
-                       const RtLoopOptions& options);
+RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle, const RtLoopOptions& options);
 
 }  // namespace pneumarm::io

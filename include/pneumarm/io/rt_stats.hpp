@@ -11,10 +11,10 @@ namespace pneumarm::io {
 // the figures written to DIR/rt.json
 struct JitterSummary {
   double period_us = 0.0;
-  double p50_us = 0.0;   // median wake-up lateness
+  double p50_us = 0.0;  // median wake-up lateness
   double p99_us = 0.0;
   double max_us = 0.0;
-  long overruns = 0;     // periods whose work ended after the next deadline
+  long overruns = 0;  // periods whose work ended after the next deadline
   long samples = 0;
 };
 
