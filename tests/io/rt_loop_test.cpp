@@ -6,11 +6,35 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <new>
 #include <thread>
 
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/io/device_model.hpp"
+#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/modbus_tcp_plant.hpp"
 #include "pneumarm/io/sim_plant.hpp"
+
+// the allocations of the threads that ask for it are counted (the replaced global
+// operator new of this test program)
+namespace {
+std::atomic<long> g_allocations{0};
+thread_local bool g_count_allocations = false;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pneumarm::io {
 namespace {
@@ -29,11 +53,26 @@ class RtLoopTest : public ::testing::Test {
   RtLoopResult Run() {
     SimPlant plant(spec_, model_);
     EXPECT_EQ(plant.Configure(), PlantError::kOk);
+    RtLoopResult r = Run(plant);
+    EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+    return r;
+  }
+  RtLoopResult Run(Plant& plant) {
     experiment::ControlCycle cycle(spec_, model_.steiner());
     RtLoopResult r = RunRtLoop(plant, cycle, options_);
-    EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
     EXPECT_EQ(r.safe_state_error, PlantError::kOk);
     return r;
+  }
+  // the allocations of this thread during one RunRtLoop on `plant`
+  long AllocationsOfOneRun(Plant& plant, double duration_s) {
+    options_.duration_s = duration_s;
+    experiment::ControlCycle cycle(spec_, model_.steiner());
+    const long before = g_allocations.load();
+    g_count_allocations = true;
+    const RtLoopResult r = RunRtLoop(plant, cycle, options_);
+    g_count_allocations = false;
+    EXPECT_EQ(r.reason, SafeStopReason::kCompleted) << r.detail;
+    return g_allocations.load() - before;
   }
 
   experiment::ExperimentSpec spec_;
@@ -93,6 +132,38 @@ TEST_F(RtLoopTest, AStreakOfOverrunsStops) {
   EXPECT_EQ(r.reason, SafeStopReason::kOverruns);
   EXPECT_EQ(r.rows.size(), 5u);
   EXPECT_EQ(r.jitter.overruns, 5);
+}
+
+TEST_F(RtLoopTest, ThePeriodsAllocateNothing) {
+  // the same allocations (before and after the loop) for 11 periods and for 1001
+  options_.paced = false;
+  SimPlant plant(spec_, model_);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk);
+  const long few = AllocationsOfOneRun(plant, 0.018);
+  const long many = AllocationsOfOneRun(plant, 1.8);
+  EXPECT_EQ(many, few);
+  EXPECT_GT(few, 0);  // the counter works: the log and the statistics are allocated
+}
+
+TEST_F(RtLoopTest, ThePeriodsAllocateNothingOverModbus) {
+  // the emulated unit served from its own thread, whose allocations are not counted
+  DeviceOptions device_options;
+  device_options.watchdog_timeout_s = 10.0;
+  DeviceModel device(spec_, model_, device_options);
+  ModbusServer server("127.0.0.1", 0, device, ServerFaults{}, spec_.control_period_s);
+  std::atomic<bool> stop{false};
+  std::thread serving([&] { server.Serve([&] { return stop.load(); }); });
+  ModbusTcpOptions o;
+  o.port = server.port();
+  o.response_timeout_s = 1.0;
+  ModbusTcpPlant plant(o);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk) << plant.error_detail();
+  options_.limits.max_overrun_streak = 1000;
+  const long few = AllocationsOfOneRun(plant, 0.018);
+  const long many = AllocationsOfOneRun(plant, 0.36);
+  stop = true;
+  serving.join();
+  EXPECT_EQ(many, few);
 }
 
 }  // namespace
