@@ -113,7 +113,9 @@ void RegisterRender(CLI::App& app, Runner& run) {
       ->capture_default_str();
   sub->add_option("--size", cmd->size, "Image size WIDTHxHEIGHT [px], even for videos")
       ->capture_default_str();
-  sub->add_option("--fps", cmd->fps, "Video frame rate [frames/s]")->capture_default_str();
+  sub->add_option("--fps", cmd->fps, "Video frame rate [frames/s]")
+      ->capture_default_str()
+      ->check(CLI::Range(1, render::kMaxFps));
   auto* from = sub->add_option("--from", cmd->from_s, "First frame's time [s] (default: the run's start)");
   auto* to = sub->add_option("--to", cmd->to_s, "End of the video [s] (default: the run's end)");
   sub->add_option("--frame", cmd->frame_s, "Render one still at this time [s] to --out (.png)")
