@@ -210,8 +210,8 @@ Linearization LinearizePiston(const mjModel* source, const LinearizationOptions&
   std::vector<Complex> gu(k);
   std::vector<Complex> gf(k);
   for (int i = 0; i < k; ++i) {
-    const double w = options.band_low_rad_per_s * w0 *
-                     std::pow(options.band_high_rad_per_s / options.band_low_rad_per_s,
+    const double w = options.band_low_factor * w0 *
+                     std::pow(options.band_high_factor / options.band_low_factor,
                               k > 1 ? double(i) / (k - 1) : 0.0);
     s[i] = Complex(0.0, w);
     gu[i] = resp.At(w, bu);
@@ -243,8 +243,8 @@ Linearization LinearizePiston(const mjModel* source, const LinearizationOptions&
   }
   out.identified.b0 = b0;
   out.eq5 = eq5;
-  out.band_low_rad_per_s = options.band_low_rad_per_s * w0;
-  out.band_high_rad_per_s = options.band_high_rad_per_s * w0;
+  out.band_low_rad_per_s = options.band_low_factor * w0;
+  out.band_high_rad_per_s = options.band_high_factor * w0;
   // how well the fitted eq. 4 structure reproduces both responses
   double sum = 0.0;
   int terms = 0;

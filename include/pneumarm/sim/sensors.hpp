@@ -43,6 +43,7 @@ class SensorModel {
   // portable bit for bit)
   double StandardNormal();
 
+  // the parameters it was made with
   const SensorParams& params() const { return params_; }
 
  private:
