@@ -32,6 +32,11 @@ void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec
   if (!(o.stale_timeout_s > 0.0)) fail("--stale-ms must be > 0");
   if (o.max_overrun_streak < 1) fail("--max-overruns must be >= 1");
   if (o.priority < 1 || o.priority > 99) fail("--priority must be 1..99");
+  const double stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
+  if (!(o.soft_limit_margin_m >= 0.0 && 2.0 * o.soft_limit_margin_m < stroke_m)) {
+    fail("--soft-margin must be >= 0 m and leave part of the " + std::to_string(stroke_m) +
+         " m stroke");
+  }
   if (!o.paced && url.kind != PlantUrl::Kind::kSim) {
     fail("--unpaced runs the periods back to back and needs --plant sim");
   }
@@ -40,13 +45,6 @@ void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec
     fail(spec.file.string() +
          ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
          "only --plant sim has; use ppva or spva on hardware");
-  }
-  const double limit_v = spec.pneumatics.valve.max_command_v;
-  for (const auto& seg : spec.valve_schedule) {
-    if (std::fabs(seg.u_begin_v) > limit_v || std::fabs(seg.u_end_v) > limit_v) {
-      fail(spec.file.string() + ": the open-loop schedule asks for more than the valve's +-" +
-           std::to_string(limit_v) + " V (segment from " + std::to_string(seg.t_begin_s) + " s)");
-    }
   }
 }
 

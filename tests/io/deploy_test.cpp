@@ -186,6 +186,18 @@ TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
     EXPECT_EQ(c.Wait(30.0), 2);
     EXPECT_NE(c.err().find("unknown plant"), std::string::npos) << c.err();
   }
+  {
+    // a command beyond the valve's +-5 V: refused when the experiment is read
+    const auto yaml = dir / "open_loop_7v.yaml";
+    std::string text = ReadFile(PNEUMARM_SOURCE_DIR "/config/experiments/open_loop_steps.yaml");
+    text.replace(text.find("u_v: 1.0"), 8, "u_v: 7.0");
+    std::ofstream(yaml) << text;
+    Child c(
+        {"deploy", "--plant", "sim", "--experiment", yaml.string(), "--out", (dir / "c").string()},
+        dir, "range");
+    EXPECT_EQ(c.Wait(30.0), 2);
+    EXPECT_NE(c.err().find("valve's range"), std::string::npos) << c.err();
+  }
   Emulator emu(dir, {"--map-version", "7"});
   Child c(DeployArgs(emu.url(), dir / "b", 1.0), dir, "version");
   EXPECT_EQ(c.Wait(30.0), 2);
