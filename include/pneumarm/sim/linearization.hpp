@@ -17,10 +17,10 @@ namespace pneumarm::sim {
 
 // the operating point and fit band
 struct LinearizationOptions {
-  double mass_kg = 134.0;           // equivalent mass m_E = M[0,0] / gear^2 to set [kg]
-  double command_v = 0.0;           // valve command (spool at rest there) [V]
-  double band_low_rad_per_s = 0.3;  // fit band as multiples of eq. 5's sqrt(a1)
-  double band_high_rad_per_s = 3.0;
+  double mass_kg = 134.0;        // equivalent mass m_E = M[0,0] / gear^2 to set [kg]
+  double command_v = 0.0;        // valve command (spool at rest there) [V]
+  double band_low_factor = 0.3;  // fit band [rad/s] as multiples of eq. 5's sqrt(a1) [-]
+  double band_high_factor = 3.0;
   int frequencies = 40;  // log-spaced points in the band
 };
 
