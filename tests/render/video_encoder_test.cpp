@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -64,29 +65,56 @@ TEST(VideoEncoder, FfprobeReadsH264WithTheFramesAndDuration) {
   EXPECT_NE(info["format"]["format_name"].get<std::string>().find("mp4"), std::string::npos);
 }
 
+// frame k of the colour test: 32 px patches of four colours, shifted with k
+Image PatchFrame(int width, int height, int k) {
+  static const std::uint8_t kColours[4][3] = {
+      {200, 60, 40}, {40, 170, 80}, {50, 80, 210}, {220, 200, 120}};
+  Image image{width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* c = kColours[(x / 32 + 2 * (y / 32) + k) % 4];
+      std::copy_n(c, 3, image.rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x));
+    }
+  }
+  return image;
+}
+
 TEST(VideoEncoder, DecodedColoursMatchTheFrames) {
-  // RGB -> BT.709 yuv420p -> RGB by ffmpeg with the stream's tags: chroma subsampling
-  // and CRF 20 leave a mean error of ~1 level on this gradient; a wrong matrix or
-  // range shifts it by 5-20 levels
+  // RGB -> BT.709 limited-range yuv420p -> RGB by ffmpeg following the stream's tags,
+  // inside the patches (4 px from their edges, away from chroma subsampling): mean
+  // error 1.8 levels (8-bit rounding both ways). Decoding with the wrong matrix
+  // (BT.601) gives 6.7, with the wrong range (full) 8.1: the bound sits between.
   ScratchDir dir("encoder_colour");
   VideoSettings s;
   s.width_px = 128;
   s.height_px = 64;
   const int frames = 10;
-  WriteClip(dir / "clip.mp4", s, frames);
+  {
+    VideoEncoder encoder(dir / "clip.mp4", s);
+    for (int k = 0; k < frames; ++k) encoder.Push(PatchFrame(s.width_px, s.height_px, k));
+    encoder.Finish();
+  }
   const auto raw = RunCommand("ffmpeg -v error -i '" + (dir / "clip.mp4").string() +
                               "' -f rawvideo -pix_fmt rgb24 -");
   ASSERT_EQ(raw.exit_code, 0);
   const std::size_t frame_bytes = static_cast<std::size_t>(s.width_px) * s.height_px * 3;
   ASSERT_EQ(raw.out.size(), frame_bytes * frames);
   for (int k = 0; k < frames; ++k) {
-    const Image expected = TestFrame(s.width_px, s.height_px, k);
+    const Image expected = PatchFrame(s.width_px, s.height_px, k);
     double sum_abs = 0.0;
-    for (std::size_t i = 0; i < frame_bytes; ++i) {
-      sum_abs += std::abs(static_cast<int>(static_cast<std::uint8_t>(raw.out[k * frame_bytes + i])) -
-                          static_cast<int>(expected.rgb[i]));
+    int count = 0;
+    for (int y = 0; y < s.height_px; ++y) {
+      for (int x = 0; x < s.width_px; ++x) {
+        if (x % 32 < 4 || x % 32 >= 28 || y % 32 < 4 || y % 32 >= 28) continue;
+        for (int c = 0; c < 3; ++c) {
+          const std::size_t i = 3 * (static_cast<std::size_t>(y) * s.width_px + x) + c;
+          const auto decoded = static_cast<std::uint8_t>(raw.out[k * frame_bytes + i]);
+          sum_abs += std::abs(static_cast<int>(decoded) - static_cast<int>(expected.rgb[i]));
+          ++count;
+        }
+      }
     }
-    EXPECT_LT(sum_abs / frame_bytes, 3.0) << "frame " << k;
+    EXPECT_LT(sum_abs / count, 4.0) << "frame " << k;
   }
 }
 
