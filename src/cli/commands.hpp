@@ -17,7 +17,6 @@ void RegisterRun(CLI::App& app, Runner& run);
 void RegisterReproduce(CLI::App& app, Runner& run);
 void RegisterGains(CLI::App& app, Runner& run);
 void RegisterLinearize(CLI::App& app, Runner& run);
-void RegisterLinearize(CLI::App& app, Runner& run);
 void RegisterEmulate(CLI::App& app, Runner& run);
 void RegisterDeploy(CLI::App& app, Runner& run);
 void RegisterRender(CLI::App& app, Runner& run);

@@ -20,7 +20,6 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterReproduce(app, run);
   pneumarm::cli::RegisterGains(app, run);
   pneumarm::cli::RegisterLinearize(app, run);
-  pneumarm::cli::RegisterLinearize(app, run);
   pneumarm::cli::RegisterEmulate(app, run);
   pneumarm::cli::RegisterDeploy(app, run);
   pneumarm::cli::RegisterRender(app, run);
