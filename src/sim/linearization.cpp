@@ -9,16 +9,15 @@
 #include <vector>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
 
 namespace pneumarm::sim {
 namespace {
 
+// owns the edited copy of the model
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -28,8 +27,7 @@ using Complex = std::complex<double>;
 // is megabytes: allocated once, not per column)
 class StepDifferences {
  public:
-  StepDifferences(const mjModel* m, const mjData* d)
-      : m_(m), d_(d), plus_(mj_makeData(m)), minus_(mj_makeData(m)) {}
+  StepDifferences(const mjModel* m, const mjData* d) : m_(m), d_(d), plus_(m), minus_(m) {}
 
   // the state change per unit of what `perturb` adds (called with +eps and -eps), in
   // tangent coordinates x = (dq, dqdot, act)
@@ -74,8 +72,8 @@ class StepDifferences {
  private:
   const mjModel* m_;
   const mjData* d_;
-  std::unique_ptr<mjData, DataDeleter> plus_;
-  std::unique_ptr<mjData, DataDeleter> minus_;
+  Data plus_;
+  Data minus_;
 };
 
 // G(jw) = c (z I - A)^-1 b of the sampled system, z = exp(jw dt), with the zero-order
@@ -172,7 +170,7 @@ Linearization LinearizePiston(const mjModel* source, const LinearizationOptions&
   const pneumatics::ActuatorParams params = ReadPneumaticParams(source);
   std::unique_ptr<mjModel, ModelDeleter> model(mj_copyModel(nullptr, source));
   mjModel* m = model.get();
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  const Data data(m);
   mjData* d = data.get();
   const int cyl = mj_name2id(m, mjOBJ_ACTUATOR, "cylinder");
   const int joint = m->actuator_trnid[2 * cyl];
