@@ -44,6 +44,7 @@ std::string DeviceReportJson(const DeviceReport& r) {
   j["writes"] = r.writes;
   j["last_command_v"] = Number(r.last_command_v);
   j["last_command_run_s"] = Number(r.last_command_run_s);
+  j["safe_command_run_s"] = Number(r.safe_command_run_s);
   j["enabled"] = r.enabled;
   j["applied_v"] = r.applied_v;
   j["watchdog_tripped"] = r.watchdog_tripped;

@@ -88,6 +88,12 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
   report_.enabled = c.enable;
   report_.last_command_v = c.valve_v;
   report_.last_command_run_s = RunTime_s(now_s);
+  const bool safe = !c.enable || c.valve_v == 0.0;
+  if (!safe) {
+    report_.safe_command_run_s = std::numeric_limits<double>::quiet_NaN();
+  } else if (std::isnan(report_.safe_command_run_s)) {
+    report_.safe_command_run_s = report_.last_command_run_s;
+  }
   if (report_.enabled) watchdog_.Update(c.heartbeat, now_s);
   const double limit_v = spec_.pneumatics.valve.max_command_v;
   if (std::fabs(c.valve_v) <= limit_v) {

@@ -93,7 +93,8 @@ void ExpectSafeCommandBy(const Outcome& o, double fault_s, double detect_s) {
   EXPECT_EQ(o.report["last_command_v"].get<double>(), 0.0);
   EXPECT_FALSE(o.report["enabled"].get<bool>());
   EXPECT_EQ(o.report["applied_v"].get<double>(), 0.0);
-  const double received_s = o.report["last_command_run_s"].get<double>();
+  // the first safe write after the last one that drove the valve
+  const double received_s = o.report["safe_command_run_s"].get<double>();
   EXPECT_GE(received_s, fault_s);
   EXPECT_LE(received_s, fault_s + kPeriod_s + detect_s + kSlack_s);
 }

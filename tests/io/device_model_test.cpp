@@ -108,8 +108,12 @@ TEST_F(DeviceModelTest, DisablingCentresTheValve) {
   DeviceModel d(*spec_, *model_, DeviceOptions{});
   d.WriteHolding(0.0, Command(3.0, 1, true));
   EXPECT_EQ(d.Report(0.0).applied_v, 3.0);
+  EXPECT_TRUE(std::isnan(d.Report(0.0).safe_command_run_s));
   d.WriteHolding(0.001, Command(3.0, 2, false));
   EXPECT_EQ(d.Report(0.001).applied_v, 0.0);
+  // the first safe write is remembered, later ones do not move it
+  d.WriteHolding(0.002, Command(0.0, 3, false));
+  EXPECT_DOUBLE_EQ(d.Report(0.002).safe_command_run_s, 0.001);
   EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
 }
 

@@ -40,6 +40,9 @@ struct DeviceReport {
   // at run time last_command_run_s
   double last_command_v = std::numeric_limits<double>::quiet_NaN();
   double last_command_run_s = std::numeric_limits<double>::quiet_NaN();
+  // run time of the first safe write (0 V or outputs disabled) after the last write
+  // that drove the valve; NaN while the last write drives it
+  double safe_command_run_s = std::numeric_limits<double>::quiet_NaN();
   bool enabled = false;
   double applied_v = 0.0;  // what the valve gets [V]
   bool watchdog_tripped = false;
