@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <regex>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "pneumarm/config/input_error.hpp"

@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <memory>
-
 #include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/run_key.hpp"
 #include "pneumarm/experiment/runner.hpp"
@@ -124,8 +122,8 @@ void RenderStill(const RenderOptions& options, double t_s,
                  const std::string& controller_name) {
   CheckRenderOptions(options, model, ".png");
   CheckTimeInSpan("--frame", t_s, SpanOfRows(rows, "the log"));
-  // the one frame of a clip starting at t_s
-  const FrameTimes one{t_s, t_s + 1.0 / options.fps, options.fps};
+  // the one frame of a one-second clip at 1 fps starting at t_s
+  const FrameTimes one{t_s, t_s + 1.0, 1};
   RowRenderer renderer = MakeRowRenderer(
       options, model, one, controller_name,
       [&options](int, const Image& image) { WritePng(options.out, image); });

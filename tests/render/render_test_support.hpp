@@ -3,6 +3,7 @@
 // arm in a pose from a synthetic log row.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>

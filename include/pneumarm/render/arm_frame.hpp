@@ -13,6 +13,7 @@
 
 namespace pneumarm::render {
 
+// the arm's pose and transmission for one log row, on one model
 class ArmFrame {
  public:
   // finds the cylinder (cylinder_barrel) and the geoms that travel with the piston

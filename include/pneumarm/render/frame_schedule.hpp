@@ -26,12 +26,14 @@ struct FrameTimes {
   double time(int k) const;
 };
 
-// the rows a log spans: [first row's t, last row's t + one control period); throws
-// InputError naming `origin` if the log has fewer than two rows
+// the time a run covers [s]
 struct RunSpan {
   double begin_s = 0.0;
   double end_s = 0.0;
 };
+
+// the span of a log: [first row's t, last row's t + one control period); throws
+// InputError naming `origin` if the log has fewer than two rows
 RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::string& origin);
 
 // throws InputError "<what> <t>: outside the run, which spans .." unless t_s lies

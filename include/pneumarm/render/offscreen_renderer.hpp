@@ -66,6 +66,7 @@ class OffscreenRenderer {
   // applies `edit` to the scene, draws `overlay` (if not empty) and reads the image back
   const Image& Render(mjData* d, const OverlayText& overlay, const SceneEdit& edit = {});
 
+  // what the renderer was built with
   const RendererSettings& settings() const { return settings_; }
   // the GL renderer in use (llvmpipe when in software)
   std::string GlRenderer() { return context_.Renderer(); }

@@ -22,6 +22,7 @@ using Joint1Map = std::function<double(double y_m)>;
 // receives each rendered frame, in order; the image is valid during the call
 using FrameSink = std::function<void(int frame, const Image& image)>;
 
+// a run's rows to frames: pose, schedule, render, hand over; one thread
 class RowRenderer {
  public:
   // `m` must outlive the renderer; `origin` (the model file) names it in errors;

@@ -33,6 +33,7 @@ struct VideoSettings {
 // rate within 1..kMaxFps and the CRF within 0..51
 void CheckVideoSettings(const VideoSettings& settings);
 
+// one MP4 being written; frames go in from one thread, the encoder runs on its own
 class VideoEncoder {
  public:
   // checks the settings, opens `<target>.tmp-<pid>` and starts the encoding thread;
@@ -52,9 +53,9 @@ class VideoEncoder {
   // frames handed to Push so far
   int frames_pushed() const { return frames_pushed_; }
 
-  struct Codec;  // the libav state, private to the encoding thread
-
  private:
+  struct Codec;  // the libav state: used by the encoding thread, then by Finish()
+
   void EncodeLoop();
   void StopThread();
 
