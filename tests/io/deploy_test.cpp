@@ -26,11 +26,15 @@ using proc::ReadFile;
 using proc::TempDir;
 
 constexpr double kPeriod_s = 1.8e-3;
-constexpr double kFaultAt_s = 0.5;    // run time of every injected fault
-constexpr double kTimeout_s = 0.010;  // deploy's default reply timeout
-constexpr double kStale_s = 0.020;    // deploy's default stale-data timeout
-// scheduling slack on a shared two-core machine (observed: under 5 ms)
-constexpr double kSlack_s = 0.050;
+constexpr double kFaultAt_s = 0.5;  // run time of every injected fault
+// deploy's reply and stale-data timeouts in these tests: the defaults (10 and 20 ms)
+// are for a dedicated controller; this shared machine stalls a process for 10 ms and
+// more now and then
+constexpr double kTimeout_s = 0.050;
+constexpr double kStale_s = 0.050;
+// scheduling slack: the residual beyond a period plus the timeout is observed under
+// 1 ms, wake-up lateness under load reaches 2-10 ms
+constexpr double kSlack_s = 0.020;
 
 struct Outcome {
   int code = -1;
@@ -51,6 +55,10 @@ std::vector<std::string> DeployArgs(const std::string& url, const std::filesyste
           out.string(),
           "--duration",
           std::to_string(duration_s),
+          "--timeout-ms",
+          std::to_string(kTimeout_s * 1e3),
+          "--stale-ms",
+          std::to_string(kStale_s * 1e3),
           "--max-overruns",
           "50"};
 }
@@ -60,7 +68,10 @@ std::vector<std::string> DeployArgs(const std::string& url, const std::filesyste
 Outcome RunAgainstEmulator(const std::string& name, const std::vector<std::string>& emulate_flags,
                            const std::function<void(Emulator&, Child&)>& during = {}) {
   const auto dir = TempDir("io-deploy-" + name);
-  Emulator emu(dir, emulate_flags);
+  // the unit's watchdog beyond deploy's timeouts, so that deploy detects each fault
+  std::vector<std::string> flags = {"--watchdog-ms", "200"};
+  flags.insert(flags.end(), emulate_flags.begin(), emulate_flags.end());
+  Emulator emu(dir, flags);
   Child deploy(DeployArgs(emu.url(), dir / "out", 5.0), dir, "deploy");
   if (during) during(emu, deploy);
   Outcome o;
@@ -221,7 +232,7 @@ TEST(Deploy, EndToEndOnLoopbackTracksLikeTheInProcessSimulation) {
   ASSERT_EQ(reference.moves_used, 2u);
 
   const auto dir = TempDir("io-deploy-e2e");
-  Emulator emu(dir, {});
+  Emulator emu(dir, {"--watchdog-ms", "200"});
   Child deploy(DeployArgs(emu.url(), dir / "out", kDuration_s), dir, "deploy");
   ASSERT_EQ(deploy.Wait(kDuration_s + 30.0), 0) << deploy.err();
   EXPECT_EQ(emu.Stop(), 0);
