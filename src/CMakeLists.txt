@@ -2,7 +2,7 @@
 pneumarm_add_module(pneumatics)
 pneumarm_add_module(inertia)
 pneumarm_add_module(control)
-pneumarm_add_module(config DEPS pneumarm::pneumatics pneumarm::control yaml-cpp)
+pneumarm_add_module(config DEPS yaml-cpp)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
   PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}")

@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
-#include "pneumarm/config/robot_config.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/model.hpp"
@@ -39,7 +39,7 @@ int RunLinearize(const LinearizeOptions& opt) {
       opt.config.empty() ? config::DataPath("config/robot.yaml").string() : opt.config;
   config::YamlSection root = config::YamlSection::LoadFile(config_file);
   config::YamlSection section = root.Section("pneumatics");
-  pneumatics::ActuatorParams params = config::ReadPneumatics(section);
+  pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
   if (opt.ideal) params = sim::IdealisedParams(params);
   if (opt.viscous) params.friction.model = pneumatics::FrictionModel::kViscous;
 

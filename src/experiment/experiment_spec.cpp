@@ -7,7 +7,7 @@
 
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/config/robot_config.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
@@ -197,9 +197,9 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
 
   YamlSection robot = YamlSection::LoadFile(spec.robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
-  spec.pneumatics = config::ReadPneumatics(pneumatics);
+  spec.pneumatics = sim::ReadPneumatics(pneumatics);
   YamlSection sensors = robot.Section("sensors");
-  spec.sensors = config::ReadSensors(sensors);
+  spec.sensors = sim::ReadSensors(sensors);
   robot.Finish();
 
   ReadController(root, spec);

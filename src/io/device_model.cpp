@@ -14,7 +14,7 @@ DeviceModel::DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmM
       options_(options),
       sim_(model, spec.sensors, spec.seed),
       watchdog_(options.watchdog_timeout_s) {
-  sim_.Reset(spec.joint1.Sample(0.0).position, ServoTargetsAt(spec, 0.0));
+  sim_.Reset(spec.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec, 0.0));
 }
 
 double DeviceModel::RunTime_s(double now_s) const {
@@ -28,7 +28,7 @@ void DeviceModel::AdvanceTo(double now_s) {
   // servo targets follow their trajectories at the control period, as in `run`
   while (sim_.time_s() < target_s - 0.5 * sim_.mj_model()->opt.timestep) {
     const double next_s = std::min(target_s, sim_.time_s() + period_s);
-    sim_.SetServoTargets(ServoTargetsAt(spec_, sim_.time_s()));
+    sim_.SetServoTargets(experiment::ServoTargetsAt(spec_, sim_.time_s()));
     sim_.AdvanceTo(next_s);
   }
 }
@@ -77,7 +77,7 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
   const CommandFrame c = DecodeCommandFrame(regs);
   if (c.enable && !report_.enabled) {
     // rising edge: a new run from the experiment's initial state
-    sim_.Reset(spec_.joint1.Sample(0.0).position, ServoTargetsAt(spec_, 0.0));
+    sim_.Reset(spec_.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec_, 0.0));
     report_ = DeviceReport{};
     report_.run_started = true;
     start_s_ = now_s;

@@ -2,15 +2,6 @@
 
 namespace pneumarm::io {
 
-sim::ServoTargets ServoTargetsAt(const experiment::ExperimentSpec& spec, double t_s) noexcept {
-  sim::ServoTargets targets;
-  targets.q2_m = spec.joint2.Sample(t_s).position;
-  targets.q3_m = spec.joint3.Sample(t_s).position;
-  targets.q4_rad = spec.joint4.Sample(t_s).position;
-  targets.q5_rad = spec.joint5.Sample(t_s).position;
-  return targets;
-}
-
 SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
     : spec_(spec), sim_(model, spec.sensors, spec.seed) {}
 
@@ -19,7 +10,7 @@ double SimPlant::max_command_v() const noexcept { return spec_.pneumatics.valve.
 PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
 
 PlantError SimPlant::OnActivate() noexcept {
-  sim_.Reset(spec_.joint1.Sample(0.0).position, ServoTargetsAt(spec_, 0.0));
+  sim_.Reset(spec_.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec_, 0.0));
   period_ = 0;
   return PlantError::kOk;
 }
@@ -28,7 +19,7 @@ PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
   const double t_s = static_cast<double>(period_) * spec_.control_period_s;
   sim_.AdvanceTo(t_s);
   // the servos hold their targets of this period until the next read
-  sim_.SetServoTargets(ServoTargetsAt(spec_, t_s));
+  sim_.SetServoTargets(experiment::ServoTargetsAt(spec_, t_s));
   const sim::Measurement m = sim_.Measure();
   sample.piston_position_m = m.piston_position_m;
   sample.pressure_a_pa = m.pressure_a_pa;

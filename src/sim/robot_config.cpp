@@ -1,103 +1,103 @@
-#include "pneumarm/config/robot_config.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 
 #include <string>
 
 #include "pneumarm/config/input_error.hpp"
 
-namespace pneumarm::config {
+namespace pneumarm::sim {
 namespace {
 
 using pneumatics::FrictionModel;
 using pneumatics::ThermoModel;
 using pneumatics::ValveFlowModel;
 
-void ReadCylinder(YamlSection s, pneumatics::CylinderParams* p) {
-  p->area_m2 = s.Number("area_m2", p->area_m2, Range::kPositive, "m^2");
-  p->swept_volume_m3 = s.Number("swept_volume_m3", p->swept_volume_m3, Range::kPositive, "m^3");
-  p->dead_volume_a_m3 = s.Number("dead_volume_a_m3", p->dead_volume_a_m3, Range::kPositive, "m^3");
-  p->dead_volume_b_m3 = s.Number("dead_volume_b_m3", p->dead_volume_b_m3, Range::kPositive, "m^3");
+void ReadCylinder(config::YamlSection s, pneumatics::CylinderParams* p) {
+  p->area_m2 = s.Number("area_m2", p->area_m2, config::Range::kPositive, "m^2");
+  p->swept_volume_m3 = s.Number("swept_volume_m3", p->swept_volume_m3, config::Range::kPositive, "m^3");
+  p->dead_volume_a_m3 = s.Number("dead_volume_a_m3", p->dead_volume_a_m3, config::Range::kPositive, "m^3");
+  p->dead_volume_b_m3 = s.Number("dead_volume_b_m3", p->dead_volume_b_m3, config::Range::kPositive, "m^3");
   s.Finish();
 }
 
-void ReadValve(YamlSection s, pneumatics::ValveParams* p) {
+void ReadValve(config::YamlSection s, pneumatics::ValveParams* p) {
   const std::string flow = s.Choice("flow_model", {"iso6358", "linear"}, "iso6358");
   p->flow_model = flow == "linear" ? ValveFlowModel::kLinear : ValveFlowModel::kIso6358;
-  p->max_command_v = s.Number("max_command_v", p->max_command_v, Range::kPositive, "V");
+  p->max_command_v = s.Number("max_command_v", p->max_command_v, config::Range::kPositive, "V");
   p->dead_zone_fraction =
-      s.Number("dead_zone_fraction", p->dead_zone_fraction, Range::kFraction, "-");
+      s.Number("dead_zone_fraction", p->dead_zone_fraction, config::Range::kFraction, "-");
   p->spool_order = s.Integer("spool_order", p->spool_order, 1, 2);
   p->spool_bandwidth_hz =
-      s.Number("spool_bandwidth_hz", p->spool_bandwidth_hz, Range::kPositive, "Hz");
+      s.Number("spool_bandwidth_hz", p->spool_bandwidth_hz, config::Range::kPositive, "Hz");
   p->spool_damping_ratio =
-      s.Number("spool_damping_ratio", p->spool_damping_ratio, Range::kPositive, "-");
+      s.Number("spool_damping_ratio", p->spool_damping_ratio, config::Range::kPositive, "-");
   p->sonic_conductance_m3_per_s_pa =
-      s.Number("sonic_conductance_m3_per_s_pa", p->sonic_conductance_m3_per_s_pa, Range::kPositive,
+      s.Number("sonic_conductance_m3_per_s_pa", p->sonic_conductance_m3_per_s_pa, config::Range::kPositive,
                "m^3/(s Pa)");
   p->iso.critical_ratio =
-      s.Number("critical_pressure_ratio", p->iso.critical_ratio, Range::kFraction, "-");
+      s.Number("critical_pressure_ratio", p->iso.critical_ratio, config::Range::kFraction, "-");
   p->iso.laminar_ratio =
-      s.Number("laminar_pressure_ratio", p->iso.laminar_ratio, Range::kFraction, "-");
+      s.Number("laminar_pressure_ratio", p->iso.laminar_ratio, config::Range::kFraction, "-");
   p->leak_conductance_supply_m3_per_s_pa =
       s.Number("leak_conductance_supply_m3_per_s_pa", p->leak_conductance_supply_m3_per_s_pa,
-               Range::kNonNegative, "m^3/(s Pa)");
+               config::Range::kNonNegative, "m^3/(s Pa)");
   p->leak_conductance_exhaust_m3_per_s_pa =
       s.Number("leak_conductance_exhaust_m3_per_s_pa", p->leak_conductance_exhaust_m3_per_s_pa,
-               Range::kNonNegative, "m^3/(s Pa)");
+               config::Range::kNonNegative, "m^3/(s Pa)");
   p->flow_gain_kg_per_s_v =
-      s.Number("flow_gain_kg_per_s_v", p->flow_gain_kg_per_s_v, Range::kPositive, "kg/(s V)");
+      s.Number("flow_gain_kg_per_s_v", p->flow_gain_kg_per_s_v, config::Range::kPositive, "kg/(s V)");
   p->linear_limit_band_fraction =
-      s.Number("linear_limit_band_fraction", p->linear_limit_band_fraction, Range::kPositive, "-");
+      s.Number("linear_limit_band_fraction", p->linear_limit_band_fraction, config::Range::kPositive, "-");
   p->supply_pressure_pa =
-      s.Number("supply_pressure_pa", p->supply_pressure_pa, Range::kPositive, "Pa absolute");
+      s.Number("supply_pressure_pa", p->supply_pressure_pa, config::Range::kPositive, "Pa absolute");
   p->exhaust_pressure_pa =
-      s.Number("exhaust_pressure_pa", p->exhaust_pressure_pa, Range::kPositive, "Pa absolute");
+      s.Number("exhaust_pressure_pa", p->exhaust_pressure_pa, config::Range::kPositive, "Pa absolute");
   s.Finish();
 }
 
-void ReadThermodynamics(YamlSection s, pneumatics::ThermoParams* p) {
+void ReadThermodynamics(config::YamlSection s, pneumatics::ThermoParams* p) {
   const std::string model = s.Choice("model", {"polytropic", "energy"}, "polytropic");
   p->model = model == "energy" ? ThermoModel::kEnergy : ThermoModel::kPolytropic;
   p->gas_constant_j_per_kg_k =
-      s.Number("gas_constant_j_per_kg_k", p->gas_constant_j_per_kg_k, Range::kPositive, "J/(kg K)");
+      s.Number("gas_constant_j_per_kg_k", p->gas_constant_j_per_kg_k, config::Range::kPositive, "J/(kg K)");
   p->heat_capacity_ratio =
-      s.Number("heat_capacity_ratio", p->heat_capacity_ratio, Range::kPositive, "-");
+      s.Number("heat_capacity_ratio", p->heat_capacity_ratio, config::Range::kPositive, "-");
   p->polytropic_exponent =
-      s.Number("polytropic_exponent", p->polytropic_exponent, Range::kPositive, "-");
+      s.Number("polytropic_exponent", p->polytropic_exponent, config::Range::kPositive, "-");
   p->supply_temperature_k =
-      s.Number("supply_temperature_k", p->supply_temperature_k, Range::kPositive, "K");
+      s.Number("supply_temperature_k", p->supply_temperature_k, config::Range::kPositive, "K");
   p->wall_temperature_k =
-      s.Number("wall_temperature_k", p->wall_temperature_k, Range::kPositive, "K");
+      s.Number("wall_temperature_k", p->wall_temperature_k, config::Range::kPositive, "K");
   p->wall_heat_transfer_w_per_m2_k =
       s.Number("wall_heat_transfer_w_per_m2_k", p->wall_heat_transfer_w_per_m2_k,
-               Range::kNonNegative, "W/(m^2 K)");
+               config::Range::kNonNegative, "W/(m^2 K)");
   p->initial_pressure_pa =
-      s.Number("initial_pressure_pa", p->initial_pressure_pa, Range::kPositive, "Pa absolute");
+      s.Number("initial_pressure_pa", p->initial_pressure_pa, config::Range::kPositive, "Pa absolute");
   s.Finish();
 }
 
-void ReadFriction(YamlSection s, pneumatics::FrictionParams* p) {
+void ReadFriction(config::YamlSection s, pneumatics::FrictionParams* p) {
   const std::string model = s.Choice("model", {"viscous", "lugre", "stribeck"}, "lugre");
   p->model = model == "viscous"    ? FrictionModel::kViscous
              : model == "stribeck" ? FrictionModel::kStribeck
                                    : FrictionModel::kLuGre;
   p->viscous_n_s_per_m =
-      s.Number("viscous_n_s_per_m", p->viscous_n_s_per_m, Range::kNonNegative, "N s/m");
-  p->coulomb_n = s.Number("coulomb_n", p->coulomb_n, Range::kNonNegative, "N");
-  p->static_n = s.Number("static_n", p->static_n, Range::kNonNegative, "N");
+      s.Number("viscous_n_s_per_m", p->viscous_n_s_per_m, config::Range::kNonNegative, "N s/m");
+  p->coulomb_n = s.Number("coulomb_n", p->coulomb_n, config::Range::kNonNegative, "N");
+  p->static_n = s.Number("static_n", p->static_n, config::Range::kNonNegative, "N");
   p->stribeck_velocity_m_per_s =
-      s.Number("stribeck_velocity_m_per_s", p->stribeck_velocity_m_per_s, Range::kPositive, "m/s");
+      s.Number("stribeck_velocity_m_per_s", p->stribeck_velocity_m_per_s, config::Range::kPositive, "m/s");
   p->bristle_stiffness_n_per_m =
-      s.Number("bristle_stiffness_n_per_m", p->bristle_stiffness_n_per_m, Range::kPositive, "N/m");
+      s.Number("bristle_stiffness_n_per_m", p->bristle_stiffness_n_per_m, config::Range::kPositive, "N/m");
   p->bristle_damping_n_s_per_m = s.Number("bristle_damping_n_s_per_m", p->bristle_damping_n_s_per_m,
-                                          Range::kNonNegative, "N s/m");
+                                          config::Range::kNonNegative, "N s/m");
   p->smoothing_velocity_m_per_s = s.Number("smoothing_velocity_m_per_s",
-                                           p->smoothing_velocity_m_per_s, Range::kPositive, "m/s");
+                                           p->smoothing_velocity_m_per_s, config::Range::kPositive, "m/s");
   s.Finish();
 }
 
 }  // namespace
 
-pneumatics::ActuatorParams ReadPneumatics(YamlSection& s) {
+pneumatics::ActuatorParams ReadPneumatics(config::YamlSection& s) {
   pneumatics::ActuatorParams p;
   p.substeps = s.Integer("substeps", p.substeps, 1, 1000);
   ReadCylinder(s.OptionalSection("cylinder"), &p.cylinder);
@@ -114,19 +114,19 @@ pneumatics::ActuatorParams ReadPneumatics(YamlSection& s) {
   return p;
 }
 
-sim::SensorParams ReadSensors(YamlSection& s) {
-  sim::SensorParams p;
+SensorParams ReadSensors(config::YamlSection& s) {
+  SensorParams p;
   p.position_resolution_m =
-      s.Number("position_resolution_m", p.position_resolution_m, Range::kNonNegative, "m");
+      s.Number("position_resolution_m", p.position_resolution_m, config::Range::kNonNegative, "m");
   p.position_noise_std_m =
-      s.Number("position_noise_std_m", p.position_noise_std_m, Range::kNonNegative, "m");
+      s.Number("position_noise_std_m", p.position_noise_std_m, config::Range::kNonNegative, "m");
   p.pressure_resolution_pa =
-      s.Number("pressure_resolution_pa", p.pressure_resolution_pa, Range::kNonNegative, "Pa");
+      s.Number("pressure_resolution_pa", p.pressure_resolution_pa, config::Range::kNonNegative, "Pa");
   p.pressure_noise_std_pa =
-      s.Number("pressure_noise_std_pa", p.pressure_noise_std_pa, Range::kNonNegative, "Pa");
+      s.Number("pressure_noise_std_pa", p.pressure_noise_std_pa, config::Range::kNonNegative, "Pa");
   p.seed = static_cast<std::uint64_t>(s.Integer("seed", static_cast<int>(p.seed), 0, 2147483647));
   s.Finish();
   return p;
 }
 
-}  // namespace pneumarm::config
+}  // namespace pneumarm::sim

@@ -86,7 +86,7 @@ trajectories:
       - {t_begin_s: 10, t_end_s: 13, from: 0.14, to: 0.225}
 )");
   EXPECT_NE(msg.find("trajectories.joint1"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("bad_experiment.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad_experiment_"), std::string::npos) << msg;
 }
 
 TEST(ExperimentSpec, MassCaseOutsideTheModel) {

@@ -1,7 +1,7 @@
 // The robot.yaml readers: the shipped file gives the defaults, every bad value is an
 // InputError naming the file and the key.
 
-#include "pneumarm/config/robot_config.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,13 +9,13 @@
 
 #include "pneumarm/config/input_error.hpp"
 
-namespace pneumarm::config {
+namespace pneumarm::sim {
 namespace {
 
 std::string ErrorOf(const std::string& pneumatics_yaml) {
   try {
-    YamlSection root = YamlSection::LoadString(pneumatics_yaml, "robot_test.yaml");
-    YamlSection s = root.Section("pneumatics");
+    config::YamlSection root = config::YamlSection::LoadString(pneumatics_yaml, "robot_test.yaml");
+    config::YamlSection s = root.Section("pneumatics");
     ReadPneumatics(s);
   } catch (const InputError& e) {
     return e.what();
@@ -29,8 +29,8 @@ void ExpectMentions(const std::string& msg, std::initializer_list<const char*> w
 }
 
 TEST(RobotConfig, ShippedFileHoldsTheDocumentedDefaults) {
-  YamlSection root = YamlSection::LoadFile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
-  YamlSection pn = root.Section("pneumatics");
+  config::YamlSection root = config::YamlSection::LoadFile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  config::YamlSection pn = root.Section("pneumatics");
   const pneumatics::ActuatorParams p = ReadPneumatics(pn);
   const pneumatics::ActuatorParams d;
   EXPECT_EQ(p.cylinder.area_m2, d.cylinder.area_m2);
@@ -44,14 +44,14 @@ TEST(RobotConfig, ShippedFileHoldsTheDocumentedDefaults) {
   EXPECT_EQ(p.friction.model, pneumatics::FrictionModel::kLuGre);
   EXPECT_EQ(p.friction.viscous_n_s_per_m, 266.55);
   EXPECT_EQ(p.substeps, d.substeps);
-  YamlSection se = root.Section("sensors");
-  const sim::SensorParams s = ReadSensors(se);
-  EXPECT_EQ(s.position_resolution_m, sim::SensorParams{}.position_resolution_m);
-  EXPECT_EQ(s.pressure_noise_std_pa, sim::SensorParams{}.pressure_noise_std_pa);
+  config::YamlSection se = root.Section("sensors");
+  const SensorParams s = ReadSensors(se);
+  EXPECT_EQ(s.position_resolution_m, SensorParams{}.position_resolution_m);
+  EXPECT_EQ(s.pressure_noise_std_pa, SensorParams{}.pressure_noise_std_pa);
 }
 
 TEST(RobotConfig, ReadsChoicesAndValues) {
-  YamlSection root = YamlSection::LoadString(R"(
+  config::YamlSection root = config::YamlSection::LoadString(R"(
 pneumatics:
   substeps: 6
   valve: {flow_model: linear, dead_zone_fraction: 0.0, spool_order: 2}
@@ -60,7 +60,7 @@ pneumatics:
 sensors: {seed: 42, position_noise_std_m: 0}
 )",
                                              "t.yaml");
-  YamlSection pn = root.Section("pneumatics");
+  config::YamlSection pn = root.Section("pneumatics");
   const pneumatics::ActuatorParams p = ReadPneumatics(pn);
   EXPECT_EQ(p.substeps, 6);
   EXPECT_EQ(p.valve.flow_model, pneumatics::ValveFlowModel::kLinear);
@@ -70,8 +70,8 @@ sensors: {seed: 42, position_noise_std_m: 0}
   EXPECT_EQ(p.thermo.polytropic_exponent, 1.2);
   EXPECT_EQ(p.friction.model, pneumatics::FrictionModel::kStribeck);
   EXPECT_EQ(p.friction.static_n, 50.0);
-  YamlSection se = root.Section("sensors");
-  const sim::SensorParams s = ReadSensors(se);
+  config::YamlSection se = root.Section("sensors");
+  const SensorParams s = ReadSensors(se);
   EXPECT_EQ(s.seed, 42u);
   EXPECT_EQ(s.position_noise_std_m, 0.0);
 }
@@ -102,9 +102,9 @@ TEST(RobotConfig, EveryBadValueNamesFileAndKey) {
 }
 
 TEST(RobotConfig, BadSensorValuesNameTheKey) {
-  YamlSection root =
-      YamlSection::LoadString("sensors: {pressure_noise_std_pa: -3, bogus: 1}", "s.yaml");
-  YamlSection s = root.Section("sensors");
+  config::YamlSection root =
+      config::YamlSection::LoadString("sensors: {pressure_noise_std_pa: -3, bogus: 1}", "s.yaml");
+  config::YamlSection s = root.Section("sensors");
   try {
     ReadSensors(s);
     FAIL() << "negative noise accepted";
@@ -114,4 +114,4 @@ TEST(RobotConfig, BadSensorValuesNameTheKey) {
 }
 
 }  // namespace
-}  // namespace pneumarm::config
+}  // namespace pneumarm::sim

@@ -14,6 +14,9 @@ namespace pneumarm::experiment {
 // called once per control period with its row, after the row is complete
 using RowObserver = std::function<void(const LogRow& row, const sim::Simulation& sim)>;
 
+// the targets of the servo-driven joints 2-5 at t_s [s]: the spec's trajectories
+sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcept;
+
 // the compiled model for a spec (model file, pneumatics, physics timestep)
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec);
 

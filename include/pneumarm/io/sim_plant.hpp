@@ -5,13 +5,11 @@
 // wall clock only as far as the loop paces it.
 
 #include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/plant.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
 namespace pneumarm::io {
-
-// the targets of the servo-driven joints 2-5 at t_s [s]: the experiment's trajectories
-sim::ServoTargets ServoTargetsAt(const experiment::ExperimentSpec& spec, double t_s) noexcept;
 
 class SimPlant final : public Plant {
  public:

@@ -8,13 +8,13 @@
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 #include "pneumarm/sim/sensors.hpp"
 
-namespace pneumarm::config {
+namespace pneumarm::sim {
 
 // reads the `pneumatics:` mapping (cylinder, valve, thermodynamics, friction,
 // substeps), finishes it and validates the result
-pneumatics::ActuatorParams ReadPneumatics(YamlSection& pneumatics);
+pneumatics::ActuatorParams ReadPneumatics(config::YamlSection& pneumatics);
 
 // reads the `sensors:` mapping and finishes it
-sim::SensorParams ReadSensors(YamlSection& sensors);
+SensorParams ReadSensors(config::YamlSection& sensors);
 
-}  // namespace pneumarm::config
+}  // namespace pneumarm::sim
