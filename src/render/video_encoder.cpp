@@ -89,6 +89,9 @@ struct VideoEncoder::Codec {
     encoder->time_base = AVRational{1, s.fps};
     encoder->framerate = AVRational{s.fps, 1};
     encoder->gop_size = 2 * s.fps;  // a key frame every 2 s, for seeking
+    // one x264 thread: the encoder already runs beside the renderer, whose rasteriser
+    // threads take the other cores; more threads only contend with them
+    encoder->thread_count = 1;
     // BT.709 limited range, tagged so that players convert back with the same matrix
     encoder->color_range = AVCOL_RANGE_MPEG;
     encoder->colorspace = AVCOL_SPC_BT709;
