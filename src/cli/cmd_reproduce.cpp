@@ -7,6 +7,8 @@
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/experiment/atomic_file.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/render/run_video.hpp"
 
 namespace pneumarm::cli {
 
@@ -15,6 +17,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     std::string out = "out/reproduce";
     std::string experiments;
     unsigned jobs = 0;
+    bool video = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -28,6 +31,9 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                   "Folder of the experiment files (default: the installed config/experiments)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--jobs", opt->jobs, "Parallel runs (default: one per core)");
+  cmd->add_flag("--video", opt->video,
+                "Also render DIR/variable_ppva.mp4, the variable-mass PPVA run (overview camera, "
+                "640x480, 30 fps; see pneumarm render for other views)");
   cmd->callback([opt, &run] {
     run = [opt] {
       experiment::ReproductionOptions options;
@@ -40,6 +46,17 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       const experiment::Reproduction r = experiment::RunReproduction(options);
       experiment::StagingDir out(opt->out);
       experiment::WriteReproduction(out.path(), r, paper);
+      if (opt->video) {
+        const experiment::RunKey key{"variable", "ppva"};
+        for (const experiment::ExperimentSpec& spec : r.specs) {
+          if (spec.mass_case != key.mass_case || experiment::ControllerName(spec.controller) != key.controller) continue;
+          const sim::ArmModel model = experiment::BuildArmModel(spec);
+          render::RenderOptions video;
+          video.out = out.path() / "variable_ppva.mp4";
+          render::CheckRenderOptions(video, model, ".mp4");
+          render::RenderVideo(video, r.logs.at(key), model, key.controller);
+        }
+      }
       out.Commit();
       std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
       std::printf("\n%zu runs of %.0f s simulated in %.1f s wall time; outputs in %s\n",

@@ -34,12 +34,18 @@ void RegisterRun(CLI::App& app, Runner& run) {
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
       experiment::WriteMetricsJson(out.path() / "metrics.json", metrics);
       out.Commit();
-      std::printf("%s (%s, mass case %s): tracking max %.2f mm, mean %.2f mm; steady state max "
-                  "%.3f mm, mean %.3f mm; chattering %.1f V/s -> %s\n",
-                  spec.name.c_str(), experiment::ControllerName(spec.controller),
-                  spec.mass_case.c_str(), metrics.tracking_max_mm, metrics.tracking_avg_mm,
-                  metrics.steady_state_max_mm, metrics.steady_state_avg_mm,
-                  metrics.chattering_v_per_s, opt->out.c_str());
+      std::printf("%s (%s, mass case %s):", spec.name.c_str(),
+                  experiment::ControllerName(spec.controller), spec.mass_case.c_str());
+      // a reference without moves (or plateaus) has no tracking (or steady-state) error
+      if (metrics.moves_used > 0) {
+        std::printf(" tracking max %.2f mm, mean %.2f mm;", metrics.tracking_max_mm,
+                    metrics.tracking_avg_mm);
+      }
+      if (metrics.plateaus_used > 0) {
+        std::printf(" steady state max %.3f mm, mean %.3f mm;", metrics.steady_state_max_mm,
+                    metrics.steady_state_avg_mm);
+      }
+      std::printf(" chattering %.1f V/s -> %s\n", metrics.chattering_v_per_s, opt->out.c_str());
       return 0;
     };
   });
