@@ -129,4 +129,3 @@ BENCHMARK(BM_RenderEncodeRatio)
 
 }  // namespace
 
-BENCHMARK_MAIN();
