@@ -1,6 +1,8 @@
 // pneumarm gains: the built program's JSON against the library, and exit code 2 on bad input.
 
 #include <gtest/gtest.h>
+
+#include "../support/run_pneumarm.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -12,22 +14,8 @@
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr
-};
-
-Result RunPneumarm(const std::string& args) {
-  const std::string command = std::string(PNEUMARM_BINARY_DIR "/bin/pneumarm ") + args + " 2>&1";
-  Result result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.out += buffer;
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using Result = pneumarm::testing::CliResult;
+using pneumarm::testing::RunPneumarm;
 
 TEST(GainsCli, JsonMatchesTheDesignAt134Kg) {
   const Result r = RunPneumarm("gains --mass 134 --json");

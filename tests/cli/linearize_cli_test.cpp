@@ -1,6 +1,8 @@
 // pneumarm linearize: the built program's JSON against eq. 5, and exit code 2 on bad input.
 
 #include <gtest/gtest.h>
+
+#include "../support/run_pneumarm.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,22 +13,8 @@
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr
-};
-
-Result RunPneumarm(const std::string& args) {
-  const std::string command = std::string(PNEUMARM_BINARY_DIR "/bin/pneumarm ") + args + " 2>&1";
-  Result result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.out += buffer;
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using Result = pneumarm::testing::CliResult;
+using pneumarm::testing::RunPneumarm;
 
 TEST(LinearizeCli, IdealPlantJsonAgreesWithEq5) {
   const Result r = RunPneumarm("linearize --mass 134 --json --ideal");

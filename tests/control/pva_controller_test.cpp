@@ -14,25 +14,13 @@
 #include <new>
 #include <stdexcept>
 
+#include "../support/allocation_counter.hpp"
 #include "pneumarm/control/table2.hpp"
 
-// every allocation of this test program is counted (the replaced global operator new)
 namespace {
-std::atomic<long> g_allocations{0};
 // keeps the probe allocation observable
 void* volatile g_probe = nullptr;
 }  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pneumarm::control {
 namespace {
@@ -213,24 +201,26 @@ TEST(PvaController, StepAllocatesNothing) {
   const Trajectory j1 = Table2Joint1();
   const Trajectory j4 = Table2Joint4();
   double sink = 0.0;
-  const long before = g_allocations.load();
-  for (int k = 0; k < 40000; ++k) {
-    const double t = k * 1.8e-3;
-    const TrajectoryPoint r = j1.Sample(t);
-    const double mass = 130.0 + 40.0 * std::cos(j4.Sample(t).position);
-    for (Controller* c : controllers) {
-      sink += c->Step({t, r.position - 1e-3, r.position, r.velocity, r.acceleration, mass});
+  const long allocations = pneumarm::testing::AllocationsDuring([&] {
+    for (int k = 0; k < 40000; ++k) {
+      const double t = k * 1.8e-3;
+      const TrajectoryPoint r = j1.Sample(t);
+      const double mass = 130.0 + 40.0 * std::cos(j4.Sample(t).position);
+      for (Controller* c : controllers) {
+        sink += c->Step({t, r.position - 1e-3, r.position, r.velocity, r.acceleration, mass});
+      }
     }
-  }
-  ppva.Reset();
-  spva.Reset();
-  EXPECT_EQ(g_allocations.load() - before, 0);
+    ppva.Reset();
+    spva.Reset();
+  });
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(sink));
-  // the counter works: a vector allocates
-  const long probe = g_allocations.load();
-  g_probe = ::operator new(64);
-  ::operator delete(g_probe);
-  EXPECT_EQ(g_allocations.load(), probe + 1);
+  // the counter works: an allocation is seen
+  EXPECT_EQ(pneumarm::testing::AllocationsDuring([] {
+              g_probe = ::operator new(64);
+              ::operator delete(g_probe);
+            }),
+            1);
 }
 
 }  // namespace

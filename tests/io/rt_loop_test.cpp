@@ -12,29 +12,12 @@
 #include <new>
 #include <thread>
 
+#include "../support/allocation_counter.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/device_model.hpp"
 #include "pneumarm/io/modbus_server.hpp"
 #include "pneumarm/io/modbus_tcp_plant.hpp"
 #include "pneumarm/io/sim_plant.hpp"
-
-// the allocations of the threads that ask for it are counted (the replaced global
-// operator new of this test program)
-namespace {
-std::atomic<long> g_allocations{0};
-thread_local bool g_count_allocations = false;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pneumarm::io {
 namespace {
@@ -67,12 +50,11 @@ class RtLoopTest : public ::testing::Test {
   long AllocationsOfOneRun(Plant& plant, double duration_s) {
     options_.duration_s = duration_s;
     experiment::ControlCycle cycle(spec_, model_.steiner());
-    const long before = g_allocations.load();
-    g_count_allocations = true;
-    const RtLoopResult r = RunRtLoop(plant, cycle, options_);
-    g_count_allocations = false;
+    RtLoopResult r;
+    const long allocations = pneumarm::testing::AllocationsDuring(
+        [&] { r = RunRtLoop(plant, cycle, options_); });
     EXPECT_EQ(r.reason, SafeStopReason::kCompleted) << r.detail;
-    return g_allocations.load() - before;
+    return allocations;
   }
 
   experiment::ExperimentSpec spec_;
