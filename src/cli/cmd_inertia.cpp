@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/control/table2.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -40,7 +40,7 @@ void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::Ar
                   sim::MujocoEquivalentMass(m, scratch.get(), layout));
     text += line;
   }
-  experiment::WriteFileAtomically(file, text);
+  config::WriteFileAtomically(file, text);
 }
 
 nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {

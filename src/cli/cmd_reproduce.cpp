@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/render/run_video.hpp"
@@ -44,7 +44,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
       const experiment::Reproduction r = experiment::RunReproduction(options);
-      experiment::StagingDir out(opt->out);
+      config::StagingDir out(opt->out);
       experiment::WriteReproduction(out.path(), r, paper);
       if (opt->video) {
         const experiment::RunKey key{"variable", "ppva"};

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
@@ -28,7 +28,7 @@ void RegisterRun(CLI::App& app, Runner& run) {
     run = [opt] {
       const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment);
       const sim::ArmModel model = experiment::BuildArmModel(spec);
-      experiment::StagingDir out(opt->out);
+      config::StagingDir out(opt->out);
       const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec, model);
       experiment::WriteLogCsv(out.path() / "log.csv", rows);
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);

@@ -110,10 +110,10 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
         v.u_begin_v = seg.Number("u_begin_v", Range::kAny, "V");
         v.u_end_v = seg.Number("u_end_v", Range::kAny, "V");
       }
-      for (const char* key : {"u_v", "u_begin_v", "u_end_v"}) {
-        if (seg.Has(key) && std::abs(seg.Number(key, Range::kAny, "V")) > spec.pneumatics.valve.max_command_v) {
-          seg.Fail(key, "outside the valve's range of +-" + std::to_string(spec.pneumatics.valve.max_command_v) + " V");
-        }
+      const double limit_v = spec.pneumatics.valve.max_command_v;
+      if (std::abs(v.u_begin_v) > limit_v || std::abs(v.u_end_v) > limit_v) {
+        seg.Fail(seg.Has("u_v") ? "u_v" : (std::abs(v.u_begin_v) > limit_v ? "u_begin_v" : "u_end_v"),
+                 "outside the valve's range of +-" + std::to_string(limit_v) + " V");
       }
       seg.Finish();
       spec.valve_schedule.push_back(v);

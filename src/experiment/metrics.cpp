@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/spectrum.hpp"
 
 namespace pneumarm::experiment {
@@ -207,7 +207,7 @@ nlohmann::ordered_json MetricsToJson(const RunMetrics& m) {
 }
 
 void WriteMetricsJson(const std::filesystem::path& file, const RunMetrics& metrics) {
-  WriteFileAtomically(file, MetricsToJson(metrics).dump(2) + "\n");
+  config::WriteFileAtomically(file, MetricsToJson(metrics).dump(2) + "\n");
 }
 
 }  // namespace pneumarm::experiment

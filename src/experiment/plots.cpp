@@ -18,7 +18,7 @@
 #include <utility>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 extern char** environ;
 
@@ -294,7 +294,7 @@ std::vector<fs::path> Render(const std::vector<Figure>& all, const fs::path& dir
   if (figures.empty()) return {};
   const TempFolder temp(dir);
   const fs::path script = temp.path() / "figures.gp";
-  WriteFileAtomically(script, WriteScript(figures, temp.path()));
+  config::WriteFileAtomically(script, WriteScript(figures, temp.path()));
   RunGnuplot(gnuplot, script, temp.path());
   std::vector<fs::path> written;
   for (const Figure& f : figures) {

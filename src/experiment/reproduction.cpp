@@ -8,7 +8,7 @@
 #include <thread>
 #include <tuple>
 
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
@@ -79,7 +79,7 @@ void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
   }
   WriteTable3(dir, r.paper_runs);
   WriteExtraRuns(dir / "extra_runs.json", r.extra_runs);
-  WriteFileAtomically(dir / "report.txt", FormatTable3Report(r.paper_runs, paper));
+  config::WriteFileAtomically(dir / "report.txt", FormatTable3Report(r.paper_runs, paper));
   WritePaperFigures(dir / "figures", r.logs);
 }
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -43,7 +43,7 @@ std::string FormatLogRow(const LogRow& row) {
 }
 
 void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& rows) {
-  AtomicFile out(file);
+  config::AtomicFile out(file);
   std::string header;
   for (const auto& c : LogColumns()) header += (header.empty() ? "" : ",") + c;
   out.stream() << header << '\n';

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -273,8 +273,8 @@ void WriteTable3(const std::filesystem::path& dir, const MetricsByRun& ours) {
     }
     csv += '\n';
   }
-  WriteFileAtomically(dir / "table3.csv", csv);
-  WriteFileAtomically(dir / "table3.json", Table3Json(ours).dump(2) + "\n");
+  config::WriteFileAtomically(dir / "table3.csv", csv);
+  config::WriteFileAtomically(dir / "table3.json", Table3Json(ours).dump(2) + "\n");
 }
 
 std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& paper) {
@@ -323,7 +323,7 @@ void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra
     for (const auto& [name, value] : figures.items()) run[name] = value;
     runs.push_back(std::move(run));
   }
-  WriteFileAtomically(file, runs.dump(2) + "\n");
+  config::WriteFileAtomically(file, runs.dump(2) + "\n");
 }
 
 }  // namespace pneumarm::experiment

@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/control_cycle.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/run_log.hpp"
@@ -121,7 +121,7 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
   const RtLoopResult result = RunRtLoop(*plant, cycle, lo);
 
   experiment::WriteLogCsv(options.out_dir / "log.csv", result.rows);
-  experiment::WriteFileAtomically(options.out_dir / "rt.json", Json(result, options.plant));
+  config::WriteFileAtomically(options.out_dir / "rt.json", Json(result, options.plant));
 
   if (result.reason != SafeStopReason::kCompleted) {
     err << "pneumarm deploy: safe stop at t = " << result.stop_t_s

@@ -5,7 +5,7 @@
 #include <ostream>
 
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/plant_url.hpp"
@@ -76,7 +76,7 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream&
   if (options.realtime) LeaveRealtime(realtime);
   const DeviceReport report = device.Report(MonotonicNow_s());
   const std::string json = DeviceReportJson(report);
-  if (!options.report.empty()) experiment::WriteFileAtomically(options.report, json);
+  if (!options.report.empty()) config::WriteFileAtomically(options.report, json);
   out << "pneumarm emulate: stopped; last valve command "
       << (std::isfinite(report.last_command_v) ? std::to_string(report.last_command_v) + " V"
                                                : std::string("none"))

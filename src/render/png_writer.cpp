@@ -9,7 +9,7 @@ extern "C" {
 #include <stdexcept>
 #include <string>
 
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::render {
 namespace {
@@ -74,7 +74,7 @@ std::vector<std::uint8_t> EncodePng(const Image& image) {
 
 void WritePng(const std::filesystem::path& file, const Image& image) {
   const std::vector<std::uint8_t> bytes = EncodePng(image);
-  experiment::AtomicFile out(file);
+  config::AtomicFile out(file);
   out.stream().write(reinterpret_cast<const char*>(bytes.data()),
                      static_cast<std::streamsize>(bytes.size()));
   out.Commit();

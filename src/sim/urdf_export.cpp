@@ -2,11 +2,10 @@
 
 #include <urdf_parser/urdf_parser.h>
 
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 
-#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::sim {
 namespace {
@@ -95,20 +94,7 @@ std::string ExportUrdf(const mjModel* m, const std::string& robot_name) {
 }
 
 void WriteUrdf(const mjModel* m, const std::string& robot_name, const std::filesystem::path& file) {
-  const std::string text = ExportUrdf(m, robot_name);
-  const std::filesystem::path temp = file.string() + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    if (!out) throw InputError(file.string() + ": cannot write here");
-    out << text;
-    if (!out.flush()) throw InputError(file.string() + ": writing failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, file, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    throw InputError(file.string() + ": cannot rename the finished file into place");
-  }
+  config::WriteFileAtomically(file, ExportUrdf(m, robot_name));
 }
 
 }  // namespace pneumarm::sim

@@ -1,10 +1,10 @@
-#include "pneumarm/experiment/atomic_file.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 
 #include <unistd.h>
 
 #include "pneumarm/config/input_error.hpp"
 
-namespace pneumarm::experiment {
+namespace pneumarm::config {
 
 AtomicFile::AtomicFile(std::filesystem::path target)
     : target_(std::move(target)),
@@ -79,4 +79,4 @@ void WriteFileAtomically(const std::filesystem::path& target, const std::string&
   file.Commit();
 }
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::config

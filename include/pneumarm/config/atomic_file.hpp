@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace pneumarm::experiment {
+namespace pneumarm::config {
 
 class AtomicFile {
  public:
@@ -50,4 +50,4 @@ class StagingDir {
 // writes `text` to `target` atomically
 void WriteFileAtomically(const std::filesystem::path& target, const std::string& text);
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::config
