@@ -51,10 +51,11 @@ int RunGains(const GainsOptions& opt) {
   std::printf("  b0 = %12.5f  m/(V s^3)\n", model.b0);
   std::printf("  a1 = %12.5f  1/s^2\n", model.a1);
   std::printf("  a2 = %12.5f  1/s\n\n", model.a2);
-  std::printf("desired dynamics: zeta = %.3f, wn = %.3f rad/s (%.0f %% overshoot bound, "
-              "%.2f s settling at 2 %%, third pole x%.0f)\n",
-              pair.damping_ratio, pair.natural_frequency_rad_s, 100.0 * spec.max_overshoot,
-              spec.settling_time_s, spec.third_pole_ratio);
+  std::printf(
+      "desired dynamics: zeta = %.3f, wn = %.3f rad/s (%.0f %% overshoot bound, "
+      "%.2f s settling at 2 %%, third pole x%.0f)\n",
+      pair.damping_ratio, pair.natural_frequency_rad_s, 100.0 * spec.max_overshoot,
+      spec.settling_time_s, spec.third_pole_ratio);
   for (const auto& p : poles) std::printf("  pole %10.4f %+10.4f i  1/s\n", p.real(), p.imag());
   std::printf("\ngains, eq. 12:\n");
   std::printf("  kp = %12.5f  V/m\n", gains.kp);

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/control/table2.hpp"
-#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -44,10 +44,8 @@ void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::Ar
 }
 
 nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
-  return {{"name", p.name},
-          {"q", p.q},
-          {"mE_steiner", p.me_steiner_kg},
-          {"mE_mujoco", p.me_mujoco_kg}};
+  return {
+      {"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
 }
 
 int RunInertia(const InertiaOptions& opt) {
@@ -72,10 +70,12 @@ int RunInertia(const InertiaOptions& opt) {
     return 0;
   }
 
-  std::printf("Equivalent mass of joint 1 at the piston, m_E [kg]: Steiner (eqs. 1-3) vs MuJoCo M[0,0]/R_p^2\n");
+  std::printf(
+      "Equivalent mass of joint 1 at the piston, m_E [kg]: Steiner (eqs. 1-3) vs MuJoCo "
+      "M[0,0]/R_p^2\n");
   std::printf("model: %s (R_p = %.4f m)\n\n", file.c_str(), layout.pulley_radius_m);
-  std::printf("%-24s %8s %8s %8s %8s %8s %12s %12s %9s\n", "pose", "q1", "q2 [m]", "q3 [m]",
-              "q4", "q5", "Steiner", "MuJoCo", "rel err");
+  std::printf("%-24s %8s %8s %8s %8s %8s %12s %12s %9s\n", "pose", "q1", "q2 [m]", "q3 [m]", "q4",
+              "q5", "Steiner", "MuJoCo", "rel err");
   int shown = 0;
   for (const auto& p : cmp.poses) {
     // the keyframes, then the q3-q4 grid at the reference q2, q5, every 4th point
@@ -85,15 +85,19 @@ int RunInertia(const InertiaOptions& opt) {
                 keyframe ? p.name.c_str() : "grid", p.q[0], p.q[1], p.q[2], p.q[3], p.q[4],
                 p.me_steiner_kg, p.me_mujoco_kg, p.RelativeError());
   }
-  std::printf("\n%zu poses. Where the Steiner model's assumptions hold (q2, q5 at zero): "
-              "max relative error %.3e\n", cmp.poses.size(), cmp.max_rel_error);
-  std::printf("Across all joints: max relative error %.3e at q = [%.3f %.3f %.3f %.4f %.3f] "
-              "(Steiner %.3f kg, MuJoCo %.3f kg)\n",
-              cmp.max_rel_error_all_joints, cmp.worst.q[0], cmp.worst.q[1], cmp.worst.q[2],
-              cmp.worst.q[3], cmp.worst.q[4], cmp.worst.me_steiner_kg, cmp.worst.me_mujoco_kg);
-  std::printf("Neglected by the Steiner model: the gripper's roll q5 turns the gripper's "
-              "inertia tensor out of joint 4's plane; q2 is a translation along the axis and "
-              "changes nothing.\n");
+  std::printf(
+      "\n%zu poses. Where the Steiner model's assumptions hold (q2, q5 at zero): "
+      "max relative error %.3e\n",
+      cmp.poses.size(), cmp.max_rel_error);
+  std::printf(
+      "Across all joints: max relative error %.3e at q = [%.3f %.3f %.3f %.4f %.3f] "
+      "(Steiner %.3f kg, MuJoCo %.3f kg)\n",
+      cmp.max_rel_error_all_joints, cmp.worst.q[0], cmp.worst.q[1], cmp.worst.q[2], cmp.worst.q[3],
+      cmp.worst.q[4], cmp.worst.me_steiner_kg, cmp.worst.me_mujoco_kg);
+  std::printf(
+      "Neglected by the Steiner model: the gripper's roll q5 turns the gripper's "
+      "inertia tensor out of joint 4's plane; q2 is a translation along the axis and "
+      "changes nothing.\n");
   return 0;
 }
 

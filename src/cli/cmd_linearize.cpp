@@ -9,11 +9,11 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
-#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 
 namespace pneumarm::cli {
 namespace {

@@ -40,7 +40,8 @@ void ParseSize(const std::string& text, render::RendererSettings& view) {
   static const std::regex pattern(R"((\d{1,5})x(\d{1,5}))");
   std::smatch match;
   if (!std::regex_match(text, match, pattern)) {
-    throw InputError("--size " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480 or 1280x720");
+    throw InputError("--size " + text +
+                     ": expected WIDTHxHEIGHT in pixels, e.g. 640x480 or 1280x720");
   }
   view.width_px = std::stoi(match[1]);
   view.height_px = std::stoi(match[2]);
@@ -81,7 +82,8 @@ int RunRender(const RenderCommand& cmd) {
 
   // the rows of a replay, read before any rendering
   std::vector<experiment::LogRow> rows;
-  if (!cmd.replay.empty()) rows = experiment::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
+  if (!cmd.replay.empty())
+    rows = experiment::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
 
   if (cmd.frame_s) {
     render::CheckRenderOptions(options, model, ".png");
@@ -119,7 +121,8 @@ void RegisterRender(CLI::App& app, Runner& run) {
   sub->add_option("--fps", cmd->fps, "Video frame rate [frames/s]")
       ->capture_default_str()
       ->check(CLI::Range(1, render::kMaxFps));
-  auto* from = sub->add_option("--from", cmd->from_s, "First frame's time [s] (default: the run's start)");
+  auto* from =
+      sub->add_option("--from", cmd->from_s, "First frame's time [s] (default: the run's start)");
   auto* to = sub->add_option("--to", cmd->to_s, "End of the video [s] (default: the run's end)");
   sub->add_option("--frame", cmd->frame_s, "Render one still at this time [s] to --out (.png)")
       ->excludes(from)

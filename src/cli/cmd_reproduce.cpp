@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/render/run_video.hpp"
@@ -26,7 +26,8 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       "and variable mass) plus PPVA on MuJoCo's inertia, in parallel; prints Table 3 beside "
       "the paper's, writes DIR/table3.csv, DIR/table3.json, DIR/extra_runs.json, "
       "DIR/report.txt, DIR/runs/*/ and the figures DIR/figures/fig4..fig9 (PNG)");
-  cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")
+      ->capture_default_str();
   cmd->add_option("--experiments", opt->experiments,
                   "Folder of the experiment files (default: the installed config/experiments)")
       ->check(CLI::ExistingDirectory);
@@ -37,9 +38,8 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
   cmd->callback([opt, &run] {
     run = [opt] {
       experiment::ReproductionOptions options;
-      options.experiments_dir = opt->experiments.empty()
-                                    ? config::DataPath("config/experiments")
-                                    : std::filesystem::path(opt->experiments);
+      options.experiments_dir = opt->experiments.empty() ? config::DataPath("config/experiments")
+                                                         : std::filesystem::path(opt->experiments);
       options.jobs = opt->jobs;
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
@@ -49,7 +49,9 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       if (opt->video) {
         const experiment::RunKey key{"variable", "ppva"};
         for (const experiment::ExperimentSpec& spec : r.specs) {
-          if (spec.mass_case != key.mass_case || experiment::ControllerName(spec.controller) != key.controller) continue;
+          if (spec.mass_case != key.mass_case ||
+              experiment::ControllerName(spec.controller) != key.controller)
+            continue;
           const sim::ArmModel model = experiment::BuildArmModel(spec);
           render::RenderOptions video;
           video.out = out.path() / "variable_ppva.mp4";

@@ -21,7 +21,8 @@ void RegisterRun(CLI::App& app, Runner& run) {
       "run",
       "Run one experiment (YAML) in simulation: DIR/log.csv (one row per control period) and "
       "DIR/metrics.json; the same file run twice gives identical output");
-  cmd->add_option("experiment", opt->experiment, "Experiment file, e.g. config/experiments/variable_ppva.yaml")
+  cmd->add_option("experiment", opt->experiment,
+                  "Experiment file, e.g. config/experiments/variable_ppva.yaml")
       ->required();
   cmd->add_option("--out", opt->out, "Output folder (created; replaced when complete)")->required();
   cmd->callback([opt, &run] {

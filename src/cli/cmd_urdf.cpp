@@ -22,9 +22,8 @@ void RegisterUrdf(CLI::App& app, Runner& run) {
       ->check(CLI::ExistingFile);
   cmd->callback([opt, &run] {
     run = [opt] {
-      const std::string file = opt->model.empty()
-                                   ? config::DataPath("mjcf/cylindrical_arm.xml").string()
-                                   : opt->model;
+      const std::string file =
+          opt->model.empty() ? config::DataPath("mjcf/cylindrical_arm.xml").string() : opt->model;
       const sim::Model model = sim::Model::LoadXml(file);
       sim::WriteUrdf(model.get(), "cylindrical_arm", opt->out);
       std::cout << "wrote " << opt->out << "\n";

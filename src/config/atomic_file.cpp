@@ -39,8 +39,7 @@ void AtomicFile::Commit() {
 }
 
 StagingDir::StagingDir(std::filesystem::path target)
-    : target_(std::move(target)),
-      temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
+    : target_(std::move(target)), temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
   std::error_code ec;
   std::filesystem::remove_all(temp_, ec);
   if (!std::filesystem::create_directories(temp_, ec) || ec) {
@@ -62,7 +61,9 @@ void StagingDir::Commit() {
   const bool replacing = std::filesystem::exists(target_, ec);
   if (replacing) {
     std::filesystem::rename(target_, old, ec);
-    if (ec) throw InputError(target_.string() + ": cannot replace the existing folder (" + ec.message() + ")");
+    if (ec)
+      throw InputError(target_.string() + ": cannot replace the existing folder (" + ec.message() +
+                       ")");
   }
   std::filesystem::rename(temp_, target_, ec);
   if (ec) {

@@ -24,20 +24,28 @@ std::string Line(const YAML::Node& node) {
 
 const char* RangeText(Range range) {
   switch (range) {
-    case Range::kAny: return "a finite number";
-    case Range::kPositive: return "a positive number";
-    case Range::kNonNegative: return "a non-negative number";
-    case Range::kFraction: return "a number in [0, 1)";
+    case Range::kAny:
+      return "a finite number";
+    case Range::kPositive:
+      return "a positive number";
+    case Range::kNonNegative:
+      return "a non-negative number";
+    case Range::kFraction:
+      return "a number in [0, 1)";
   }
   return "a number";
 }
 
 bool InRange(double v, Range range) {
   switch (range) {
-    case Range::kAny: return true;
-    case Range::kPositive: return v > 0.0;
-    case Range::kNonNegative: return v >= 0.0;
-    case Range::kFraction: return v >= 0.0 && v < 1.0;
+    case Range::kAny:
+      return true;
+    case Range::kPositive:
+      return v > 0.0;
+    case Range::kNonNegative:
+      return v >= 0.0;
+    case Range::kFraction:
+      return v >= 0.0 && v < 1.0;
   }
   return false;
 }
@@ -96,7 +104,8 @@ YAML::Node YamlSection::Get(const std::string& key) {
 
 double YamlSection::Number(const std::string& key, Range range, const std::string& unit) {
   const YAML::Node node = Get(key);
-  const std::string expected = std::string(RangeText(range)) + (unit.empty() ? "" : " [" + unit + "]");
+  const std::string expected =
+      std::string(RangeText(range)) + (unit.empty() ? "" : " [" + unit + "]");
   double value = 0.0;
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
     Fail(key, "expected " + expected + ", got " + Describe(node));
@@ -113,16 +122,15 @@ double YamlSection::Number(const std::string& key, double default_value, Range r
   return Has(key) ? Number(key, range, unit) : default_value;
 }
 
-int YamlSection::Integer(const std::string& key, int default_value, int min_value,
-                         int max_value) {
+int YamlSection::Integer(const std::string& key, int default_value, int min_value, int max_value) {
   consumed_.insert(key);
   if (!Has(key)) return default_value;
   const YAML::Node node = node_[key];
   long long value = 0;
-  const std::string expected = "an integer in [" + std::to_string(min_value) + ", " +
-                               std::to_string(max_value) + "]";
-  if (!node.IsScalar() || !YAML::convert<long long>::decode(node, value) ||
-      value < min_value || value > max_value) {
+  const std::string expected =
+      "an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
+  if (!node.IsScalar() || !YAML::convert<long long>::decode(node, value) || value < min_value ||
+      value > max_value) {
     Fail(key, "expected " + expected + ", got " + Describe(node));
   }
   return static_cast<int>(value);
@@ -175,11 +183,12 @@ std::vector<double> YamlSection::Numbers(const std::string& key, Range range,
   std::vector<double> values;
   for (std::size_t i = 0; i < node.size(); ++i) {
     double v = 0.0;
-    const std::string expected = std::string(RangeText(range)) + (unit.empty() ? "" : " [" + unit + "]");
+    const std::string expected =
+        std::string(RangeText(range)) + (unit.empty() ? "" : " [" + unit + "]");
     if (!node[i].IsScalar() || !YAML::convert<double>::decode(node[i], v) || !std::isfinite(v) ||
         !InRange(v, range)) {
-      Fail(key, "item " + std::to_string(i) + ": expected " + expected + ", got " +
-                    Describe(node[i]));
+      Fail(key,
+           "item " + std::to_string(i) + ": expected " + expected + ", got " + Describe(node[i]));
     }
     values.push_back(v);
   }

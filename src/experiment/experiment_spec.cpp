@@ -7,11 +7,11 @@
 
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
 #include "pneumarm/sim/model.hpp"
+#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
 
 namespace pneumarm::experiment {
@@ -46,7 +46,8 @@ control::Trajectory ReadTrajectory(YamlSection& parent, const std::string& key,
     const double t1 = seg.Number("t_end_s", Range::kNonNegative, "s");
     if (!(t1 > t0)) seg.Fail("t_end_s", "must be after t_begin_s");
     if (seg.Has("hold")) {
-      segments.push_back(control::TrajectorySegment::Plateau(t0, t1, seg.Number("hold", Range::kAny, "")));
+      segments.push_back(
+          control::TrajectorySegment::Plateau(t0, t1, seg.Number("hold", Range::kAny, "")));
     } else {
       const double from = seg.Number("from", Range::kAny, "");
       const double to = seg.Number("to", Range::kAny, "");
@@ -84,19 +85,26 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
                                                       : control::PvaMode::kScheduled;
   pva.nominal_mass_kg = c.Number("nominal_mass_kg", pva.nominal_mass_kg, Range::kPositive, "kg");
   YamlSection poles = c.OptionalSection("poles");
-  pva.poles.max_overshoot = poles.Number("max_overshoot", pva.poles.max_overshoot, Range::kFraction, "");
-  pva.poles.settling_time_s = poles.Number("settling_time_s", pva.poles.settling_time_s, Range::kPositive, "s");
-  pva.poles.third_pole_ratio = poles.Number("third_pole_ratio", pva.poles.third_pole_ratio, Range::kPositive, "");
-  pva.poles.damping_ratio = poles.Number("damping_ratio", pva.poles.damping_ratio, Range::kFraction, "");
+  pva.poles.max_overshoot =
+      poles.Number("max_overshoot", pva.poles.max_overshoot, Range::kFraction, "");
+  pva.poles.settling_time_s =
+      poles.Number("settling_time_s", pva.poles.settling_time_s, Range::kPositive, "s");
+  pva.poles.third_pole_ratio =
+      poles.Number("third_pole_ratio", pva.poles.third_pole_ratio, Range::kPositive, "");
+  pva.poles.damping_ratio =
+      poles.Number("damping_ratio", pva.poles.damping_ratio, Range::kFraction, "");
   poles.Finish();
   YamlSection diff = c.OptionalSection("differentiator");
   pva.differentiator.velocity_filter = ReadFilter(diff, "velocity_filter");
   pva.differentiator.acceleration_filter = ReadFilter(diff, "acceleration_filter");
   diff.Finish();
   YamlSection dz = c.OptionalSection("dead_zone");
-  pva.dead_zone.dead_zone_estimate_v = dz.Number("estimate_v", pva.dead_zone.dead_zone_estimate_v, Range::kNonNegative, "V");
-  pva.dead_zone.linear_band_v = dz.Number("linear_band_v", pva.dead_zone.linear_band_v, Range::kPositive, "V");
-  pva.dead_zone.saturation_v = dz.Number("saturation_v", pva.dead_zone.saturation_v, Range::kPositive, "V");
+  pva.dead_zone.dead_zone_estimate_v =
+      dz.Number("estimate_v", pva.dead_zone.dead_zone_estimate_v, Range::kNonNegative, "V");
+  pva.dead_zone.linear_band_v =
+      dz.Number("linear_band_v", pva.dead_zone.linear_band_v, Range::kPositive, "V");
+  pva.dead_zone.saturation_v =
+      dz.Number("saturation_v", pva.dead_zone.saturation_v, Range::kPositive, "V");
   dz.Finish();
   if (spec.controller == ControllerKind::kOpenLoop) {
     for (YamlSection& seg : c.List("schedule")) {
@@ -112,8 +120,9 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
       }
       const double limit_v = spec.pneumatics.valve.max_command_v;
       if (std::abs(v.u_begin_v) > limit_v || std::abs(v.u_end_v) > limit_v) {
-        seg.Fail(seg.Has("u_v") ? "u_v" : (std::abs(v.u_begin_v) > limit_v ? "u_begin_v" : "u_end_v"),
-                 "outside the valve's range of +-" + std::to_string(limit_v) + " V");
+        seg.Fail(
+            seg.Has("u_v") ? "u_v" : (std::abs(v.u_begin_v) > limit_v ? "u_begin_v" : "u_end_v"),
+            "outside the valve's range of +-" + std::to_string(limit_v) + " V");
       }
       seg.Finish();
       spec.valve_schedule.push_back(v);
@@ -137,7 +146,8 @@ void CheckMassCase(const ExperimentSpec& spec) {
   if (end == spec.mass_case.c_str() || *end != '\0') return;  // "variable" or free text
   const std::string where = spec.file.string() + ": mass_case " + spec.mass_case + " kg: ";
   if (spec.joint3.segments().size() != 1 || spec.joint4.segments().size() != 1) {
-    throw InputError(where + "a fixed mass needs joints 3 and 4 held: trajectories.joint3 and "
+    throw InputError(where +
+                     "a fixed mass needs joints 3 and 4 held: trajectories.joint3 and "
                      "trajectories.joint4 must be {constant: value}");
   }
   const sim::Model model = sim::Model::LoadXml(spec.model_file);
@@ -161,10 +171,14 @@ void CheckMassCase(const ExperimentSpec& spec) {
 
 const char* ControllerName(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::kSpva: return "spva";
-    case ControllerKind::kPpva: return "ppva";
-    case ControllerKind::kPpvaMujoco: return "ppva_mujoco";
-    case ControllerKind::kOpenLoop: return "open_loop";
+    case ControllerKind::kSpva:
+      return "spva";
+    case ControllerKind::kPpva:
+      return "ppva";
+    case ControllerKind::kPpvaMujoco:
+      return "ppva_mujoco";
+    case ControllerKind::kOpenLoop:
+      return "open_loop";
   }
   return "unknown";
 }
@@ -185,11 +199,15 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   spec.file = file;
   spec.name = root.String("name", file.stem().string());
   spec.mass_case = root.String("mass_case", "custom");
-  spec.model_file = root.Has("model") ? root.ResolvePath("model") : config::DataPath("mjcf/scene.xml");
-  spec.robot_file = root.Has("robot") ? root.ResolvePath("robot") : config::DataPath("config/robot.yaml");
+  spec.model_file =
+      root.Has("model") ? root.ResolvePath("model") : config::DataPath("mjcf/scene.xml");
+  spec.robot_file =
+      root.Has("robot") ? root.ResolvePath("robot") : config::DataPath("config/robot.yaml");
   spec.duration_s = root.Number("duration_s", spec.duration_s, Range::kPositive, "s");
-  spec.control_period_s = root.Number("control_period_s", spec.control_period_s, Range::kPositive, "s");
-  spec.physics_timestep_s = root.Number("physics_timestep_s", spec.physics_timestep_s, Range::kPositive, "s");
+  spec.control_period_s =
+      root.Number("control_period_s", spec.control_period_s, Range::kPositive, "s");
+  spec.physics_timestep_s =
+      root.Number("physics_timestep_s", spec.physics_timestep_s, Range::kPositive, "s");
   if (spec.physics_timestep_s > spec.control_period_s) {
     root.Fail("physics_timestep_s", "must not exceed control_period_s");
   }

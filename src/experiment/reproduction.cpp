@@ -15,7 +15,9 @@
 namespace pneumarm::experiment {
 namespace {
 
-RunKey KeyOf(const ExperimentSpec& spec) { return {spec.mass_case, ControllerName(spec.controller)}; }
+RunKey KeyOf(const ExperimentSpec& spec) {
+  return {spec.mass_case, ControllerName(spec.controller)};
+}
 
 }  // namespace
 
@@ -38,8 +40,8 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
   std::vector<std::vector<LogRow>> logs(r.specs.size());
   std::vector<std::exception_ptr> errors(r.specs.size());
   std::atomic<std::size_t> next{0};
-  const unsigned jobs = options.jobs > 0 ? options.jobs
-                                         : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs =
+      options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> workers;
   for (unsigned w = 0; w < std::min<std::size_t>(jobs, r.specs.size()); ++w) {

@@ -13,9 +13,12 @@ using pneumatics::ValveFlowModel;
 
 void ReadCylinder(config::YamlSection s, pneumatics::CylinderParams* p) {
   p->area_m2 = s.Number("area_m2", p->area_m2, config::Range::kPositive, "m^2");
-  p->swept_volume_m3 = s.Number("swept_volume_m3", p->swept_volume_m3, config::Range::kPositive, "m^3");
-  p->dead_volume_a_m3 = s.Number("dead_volume_a_m3", p->dead_volume_a_m3, config::Range::kPositive, "m^3");
-  p->dead_volume_b_m3 = s.Number("dead_volume_b_m3", p->dead_volume_b_m3, config::Range::kPositive, "m^3");
+  p->swept_volume_m3 =
+      s.Number("swept_volume_m3", p->swept_volume_m3, config::Range::kPositive, "m^3");
+  p->dead_volume_a_m3 =
+      s.Number("dead_volume_a_m3", p->dead_volume_a_m3, config::Range::kPositive, "m^3");
+  p->dead_volume_b_m3 =
+      s.Number("dead_volume_b_m3", p->dead_volume_b_m3, config::Range::kPositive, "m^3");
   s.Finish();
 }
 
@@ -31,8 +34,8 @@ void ReadValve(config::YamlSection s, pneumatics::ValveParams* p) {
   p->spool_damping_ratio =
       s.Number("spool_damping_ratio", p->spool_damping_ratio, config::Range::kPositive, "-");
   p->sonic_conductance_m3_per_s_pa =
-      s.Number("sonic_conductance_m3_per_s_pa", p->sonic_conductance_m3_per_s_pa, config::Range::kPositive,
-               "m^3/(s Pa)");
+      s.Number("sonic_conductance_m3_per_s_pa", p->sonic_conductance_m3_per_s_pa,
+               config::Range::kPositive, "m^3/(s Pa)");
   p->iso.critical_ratio =
       s.Number("critical_pressure_ratio", p->iso.critical_ratio, config::Range::kFraction, "-");
   p->iso.laminar_ratio =
@@ -43,22 +46,22 @@ void ReadValve(config::YamlSection s, pneumatics::ValveParams* p) {
   p->leak_conductance_exhaust_m3_per_s_pa =
       s.Number("leak_conductance_exhaust_m3_per_s_pa", p->leak_conductance_exhaust_m3_per_s_pa,
                config::Range::kNonNegative, "m^3/(s Pa)");
-  p->flow_gain_kg_per_s_v =
-      s.Number("flow_gain_kg_per_s_v", p->flow_gain_kg_per_s_v, config::Range::kPositive, "kg/(s V)");
-  p->linear_limit_band_fraction =
-      s.Number("linear_limit_band_fraction", p->linear_limit_band_fraction, config::Range::kPositive, "-");
-  p->supply_pressure_pa =
-      s.Number("supply_pressure_pa", p->supply_pressure_pa, config::Range::kPositive, "Pa absolute");
-  p->exhaust_pressure_pa =
-      s.Number("exhaust_pressure_pa", p->exhaust_pressure_pa, config::Range::kPositive, "Pa absolute");
+  p->flow_gain_kg_per_s_v = s.Number("flow_gain_kg_per_s_v", p->flow_gain_kg_per_s_v,
+                                     config::Range::kPositive, "kg/(s V)");
+  p->linear_limit_band_fraction = s.Number(
+      "linear_limit_band_fraction", p->linear_limit_band_fraction, config::Range::kPositive, "-");
+  p->supply_pressure_pa = s.Number("supply_pressure_pa", p->supply_pressure_pa,
+                                   config::Range::kPositive, "Pa absolute");
+  p->exhaust_pressure_pa = s.Number("exhaust_pressure_pa", p->exhaust_pressure_pa,
+                                    config::Range::kPositive, "Pa absolute");
   s.Finish();
 }
 
 void ReadThermodynamics(config::YamlSection s, pneumatics::ThermoParams* p) {
   const std::string model = s.Choice("model", {"polytropic", "energy"}, "polytropic");
   p->model = model == "energy" ? ThermoModel::kEnergy : ThermoModel::kPolytropic;
-  p->gas_constant_j_per_kg_k =
-      s.Number("gas_constant_j_per_kg_k", p->gas_constant_j_per_kg_k, config::Range::kPositive, "J/(kg K)");
+  p->gas_constant_j_per_kg_k = s.Number("gas_constant_j_per_kg_k", p->gas_constant_j_per_kg_k,
+                                        config::Range::kPositive, "J/(kg K)");
   p->heat_capacity_ratio =
       s.Number("heat_capacity_ratio", p->heat_capacity_ratio, config::Range::kPositive, "-");
   p->polytropic_exponent =
@@ -70,8 +73,8 @@ void ReadThermodynamics(config::YamlSection s, pneumatics::ThermoParams* p) {
   p->wall_heat_transfer_w_per_m2_k =
       s.Number("wall_heat_transfer_w_per_m2_k", p->wall_heat_transfer_w_per_m2_k,
                config::Range::kNonNegative, "W/(m^2 K)");
-  p->initial_pressure_pa =
-      s.Number("initial_pressure_pa", p->initial_pressure_pa, config::Range::kPositive, "Pa absolute");
+  p->initial_pressure_pa = s.Number("initial_pressure_pa", p->initial_pressure_pa,
+                                    config::Range::kPositive, "Pa absolute");
   s.Finish();
 }
 
@@ -84,14 +87,14 @@ void ReadFriction(config::YamlSection s, pneumatics::FrictionParams* p) {
       s.Number("viscous_n_s_per_m", p->viscous_n_s_per_m, config::Range::kNonNegative, "N s/m");
   p->coulomb_n = s.Number("coulomb_n", p->coulomb_n, config::Range::kNonNegative, "N");
   p->static_n = s.Number("static_n", p->static_n, config::Range::kNonNegative, "N");
-  p->stribeck_velocity_m_per_s =
-      s.Number("stribeck_velocity_m_per_s", p->stribeck_velocity_m_per_s, config::Range::kPositive, "m/s");
-  p->bristle_stiffness_n_per_m =
-      s.Number("bristle_stiffness_n_per_m", p->bristle_stiffness_n_per_m, config::Range::kPositive, "N/m");
+  p->stribeck_velocity_m_per_s = s.Number("stribeck_velocity_m_per_s", p->stribeck_velocity_m_per_s,
+                                          config::Range::kPositive, "m/s");
+  p->bristle_stiffness_n_per_m = s.Number("bristle_stiffness_n_per_m", p->bristle_stiffness_n_per_m,
+                                          config::Range::kPositive, "N/m");
   p->bristle_damping_n_s_per_m = s.Number("bristle_damping_n_s_per_m", p->bristle_damping_n_s_per_m,
                                           config::Range::kNonNegative, "N s/m");
-  p->smoothing_velocity_m_per_s = s.Number("smoothing_velocity_m_per_s",
-                                           p->smoothing_velocity_m_per_s, config::Range::kPositive, "m/s");
+  p->smoothing_velocity_m_per_s = s.Number(
+      "smoothing_velocity_m_per_s", p->smoothing_velocity_m_per_s, config::Range::kPositive, "m/s");
   s.Finish();
 }
 
@@ -120,8 +123,8 @@ SensorParams ReadSensors(config::YamlSection& s) {
       s.Number("position_resolution_m", p.position_resolution_m, config::Range::kNonNegative, "m");
   p.position_noise_std_m =
       s.Number("position_noise_std_m", p.position_noise_std_m, config::Range::kNonNegative, "m");
-  p.pressure_resolution_pa =
-      s.Number("pressure_resolution_pa", p.pressure_resolution_pa, config::Range::kNonNegative, "Pa");
+  p.pressure_resolution_pa = s.Number("pressure_resolution_pa", p.pressure_resolution_pa,
+                                      config::Range::kNonNegative, "Pa");
   p.pressure_noise_std_pa =
       s.Number("pressure_noise_std_pa", p.pressure_noise_std_pa, config::Range::kNonNegative, "Pa");
   p.seed = static_cast<std::uint64_t>(s.Integer("seed", static_cast<int>(p.seed), 0, 2147483647));

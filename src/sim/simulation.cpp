@@ -13,8 +13,7 @@ namespace {
 Model CompileWithPneumatics(const std::filesystem::path& mjcf,
                             const pneumatics::ActuatorParams& params, double timestep_s) {
   if (!(timestep_s > 0.0) || !std::isfinite(timestep_s)) {
-    throw InputError("physics timestep must be positive, got " + std::to_string(timestep_s) +
-                     " s");
+    throw InputError("physics timestep must be positive, got " + std::to_string(timestep_s) + " s");
   }
   Model model = Model::LoadXml(mjcf);
   model.mutable_get()->opt.timestep = timestep_s;

@@ -68,7 +68,8 @@ std::string ExportUrdf(const mjModel* m, const std::string& robot_name) {
         throw std::invalid_argument("URDF export: joint '" + joint->name +
                                     "' is neither a hinge nor a slide");
       }
-      joint->axis = urdf::Vector3(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2]);
+      joint->axis =
+          urdf::Vector3(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2]);
       auto limits = std::make_shared<urdf::JointLimits>();
       limits->lower = m->jnt_range[2 * j];
       limits->upper = m->jnt_range[2 * j + 1];

@@ -45,8 +45,9 @@ trajectories:
 )";
 
 TEST(ExperimentSpec, ShippedExperimentsLoad) {
-  for (const char* f : {"mass_86_5_spva.yaml", "mass_134_ppva.yaml", "mass_180_5_ppva.yaml",
-                        "variable_spva.yaml", "variable_ppva_mujoco.yaml", "open_loop_steps.yaml"}) {
+  for (const char* f :
+       {"mass_86_5_spva.yaml", "mass_134_ppva.yaml", "mass_180_5_ppva.yaml", "variable_spva.yaml",
+        "variable_ppva_mujoco.yaml", "open_loop_steps.yaml"}) {
     SCOPED_TRACE(f);
     const ExperimentSpec spec = LoadExperiment(kDir + f);
     EXPECT_DOUBLE_EQ(spec.control_period_s, 1.8e-3);
@@ -96,7 +97,8 @@ controller: {type: spva}
 trajectories: {joint3: {constant: 0.3}, joint4: {constant: 0.1185}}
 )");
   EXPECT_NE(msg.find("mass_case 250"), std::string::npos) << msg;
-  const std::string moving = ErrorOf("mass_case: \"134\"\ncontroller: {type: spva}\ntrajectories: {joint3: table2}\n");
+  const std::string moving =
+      ErrorOf("mass_case: \"134\"\ncontroller: {type: spva}\ntrajectories: {joint3: table2}\n");
   EXPECT_NE(moving.find("held"), std::string::npos) << moving;
 }
 
@@ -107,7 +109,8 @@ TEST(ExperimentSpec, MissingFiles) {
 }
 
 TEST(ExperimentSpec, UnknownKeyAndOpenLoopRange) {
-  EXPECT_NE(ErrorOf("controller: {type: spva}\nduraton_s: 3\n").find("duraton_s"), std::string::npos);
+  EXPECT_NE(ErrorOf("controller: {type: spva}\nduraton_s: 3\n").find("duraton_s"),
+            std::string::npos);
   const std::string msg = ErrorOf(R"(
 controller:
   type: open_loop

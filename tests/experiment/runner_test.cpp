@@ -86,13 +86,15 @@ TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
 }
 
 int RunCli(const std::string& args) {
-  const std::string cmd = std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm " + args + " 2>/dev/null >/dev/null";
+  const std::string cmd =
+      std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm " + args + " 2>/dev/null >/dev/null";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 TEST(RunCommand, BadInputIsExitCode2AndLeavesNoOutputFolder) {
-  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "pneumarm_bad_run";
+  const std::filesystem::path out =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_bad_run";
   std::filesystem::remove_all(out);
   const std::string bad = ::testing::TempDir() + "/bad_period.yaml";
   std::ofstream(bad) << "control_period_s: -1\ncontroller: {type: ppva}\n";

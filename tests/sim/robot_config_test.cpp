@@ -29,7 +29,8 @@ void ExpectMentions(const std::string& msg, std::initializer_list<const char*> w
 }
 
 TEST(RobotConfig, ShippedFileHoldsTheDocumentedDefaults) {
-  config::YamlSection root = config::YamlSection::LoadFile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  config::YamlSection root =
+      config::YamlSection::LoadFile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
   config::YamlSection pn = root.Section("pneumatics");
   const pneumatics::ActuatorParams p = ReadPneumatics(pn);
   const pneumatics::ActuatorParams d;
@@ -59,7 +60,7 @@ pneumatics:
   friction: {model: stribeck, static_n: 50}
 sensors: {seed: 42, position_noise_std_m: 0}
 )",
-                                             "t.yaml");
+                                                             "t.yaml");
   config::YamlSection pn = root.Section("pneumatics");
   const pneumatics::ActuatorParams p = ReadPneumatics(pn);
   EXPECT_EQ(p.substeps, 6);

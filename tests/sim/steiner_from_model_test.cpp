@@ -47,7 +47,8 @@ TEST_F(ArmModelTest, EquivalentMassAtThePapersThreePoses) {
   struct Pose {
     double q3_m, q4_rad, me_kg;
   };
-  for (const Pose& p : {Pose{0.0, 2.817, 86.5}, Pose{0.25, 2.817, 134.0}, Pose{0.3, 0.1185, 180.5}}) {
+  for (const Pose& p :
+       {Pose{0.0, 2.817, 86.5}, Pose{0.25, 2.817, 134.0}, Pose{0.3, 0.1185, 180.5}}) {
     ComputeInertiaAt(model.get(), data.get(), layout, {0.0, 0.0, p.q3_m, p.q4_rad, 0.0});
     EXPECT_NEAR(MujocoEquivalentMass(model.get(), data.get(), layout), p.me_kg, 1e-3 * p.me_kg);
     EXPECT_NEAR(inertia::SteinerEquivalentMass(steiner, p.q3_m, p.q4_rad).total_kg, p.me_kg,

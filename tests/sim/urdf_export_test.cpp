@@ -53,8 +53,9 @@ TEST(UrdfExport, MassesInertiasAndAxesMatchTheMjcf) {
     EXPECT_NEAR(joint->axis.x, m->jnt_axis[3 * j], 1e-12) << name;
     EXPECT_NEAR(joint->axis.y, m->jnt_axis[3 * j + 1], 1e-12) << name;
     EXPECT_NEAR(joint->axis.z, m->jnt_axis[3 * j + 2], 1e-12) << name;
-    EXPECT_EQ(joint->type, m->jnt_type[j] == mjJNT_SLIDE ? urdf::Joint::PRISMATIC
-                                                         : urdf::Joint::REVOLUTE) << name;
+    EXPECT_EQ(joint->type,
+              m->jnt_type[j] == mjJNT_SLIDE ? urdf::Joint::PRISMATIC : urdf::Joint::REVOLUTE)
+        << name;
     EXPECT_DOUBLE_EQ(joint->limits->lower, m->jnt_range[2 * j]) << name;
     EXPECT_DOUBLE_EQ(joint->limits->upper, m->jnt_range[2 * j + 1]) << name;
   }
@@ -69,7 +70,8 @@ TEST(UrdfExport, CheckUrdfAcceptsTheCommandsOutput) {
 
 TEST(UrdfExport, UnwritablePathIsExitCode2) {
   const std::string cli = std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm";
-  const int status = std::system((cli + " urdf --out /nonexistent/dir/a.urdf 2> /dev/null").c_str());
+  const int status =
+      std::system((cli + " urdf --out /nonexistent/dir/a.urdf 2> /dev/null").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
