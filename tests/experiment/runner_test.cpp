@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -121,6 +122,18 @@ TEST(RunCommand, WritesLogAndMetrics) {
   EXPECT_TRUE(std::filesystem::exists(out / "metrics.json"));
   const std::vector<LogRow> rows = ReadLogCsv(out / "log.csv");
   EXPECT_EQ(rows.size(), std::lround(3.0 / 1.8e-3) + 1u);
+
+  // the same file run twice gives byte-identical outputs
+  const std::filesystem::path again =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_run_again";
+  ASSERT_EQ(RunCli("run " + spec + " --out " + again.string()), 0);
+  const auto bytes = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* f : {"log.csv", "metrics.json"}) {
+    EXPECT_EQ(bytes(out / f), bytes(again / f)) << f;
+  }
 }
 
 }  // namespace
