@@ -101,6 +101,12 @@ TEST(RunCommand, BadInputIsExitCode2AndLeavesNoOutputFolder) {
   std::ofstream(bad) << "control_period_s: -1\ncontroller: {type: ppva}\n";
   EXPECT_EQ(RunCli("run " + bad + " --out " + out.string()), 2);
   EXPECT_EQ(RunCli("run /nonexistent.yaml --out " + out.string()), 2);
+  // a bad pneumatic parameter in the robot file the experiment names
+  const std::string robot = ::testing::TempDir() + "/bad_robot.yaml";
+  std::ofstream(robot) << "pneumatics: {cylinder: {area_m2: -8.04e-4}}\nsensors: {}\n";
+  const std::string uses_robot = ::testing::TempDir() + "/uses_bad_robot.yaml";
+  std::ofstream(uses_robot) << "robot: " << robot << "\ncontroller: {type: ppva}\n";
+  EXPECT_EQ(RunCli("run " + uses_robot + " --out " + out.string()), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
   for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
     EXPECT_EQ(entry.path().filename().string().rfind("pneumarm_bad_run", 0), std::string::npos)
