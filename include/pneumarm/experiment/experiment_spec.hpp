@@ -51,7 +51,9 @@ struct ExperimentSpec {
   ControllerKind controller = ControllerKind::kPpva;
   control::PvaConfig pva;              // used unless open loop
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
-  // references of joints 1 (piston position y [m]) and 2-5 [m, rad]
+  // references of joints 1 (piston position y [m]) and 2-5 [m, rad]; in YAML under
+  // `trajectories:` each is `table2` (joints 1, 3, 4), `{constant: v}` or `{segments:
+  // [...]}`; an absent joint 1 follows Table 2, an absent joint 2-5 is held at 0
   control::Trajectory joint1 = control::Trajectory::Constant(0.225);
   control::Trajectory joint2 = control::Trajectory::Constant(0.0);
   control::Trajectory joint3 = control::Trajectory::Constant(0.0);
