@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../support/run_pneumarm.hpp"
 #include <sys/wait.h>
+#include "../support/run_command.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -13,7 +13,7 @@
 
 namespace {
 
-using Result = pneumarm::testing::CliResult;
+using Result = pneumarm::testing::CommandResult;
 using pneumarm::testing::RunPneumarm;
 
 TEST(LinearizeCli, IdealPlantJsonAgreesWithEq5) {

@@ -10,24 +10,17 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../support/run_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr
-};
+using Result = pneumarm::testing::CommandResult;
 
+// `command` with its stderr folded into `out`
 Result Shell(const std::string& command) {
-  Result result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.out += buffer;
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return pneumarm::testing::RunCommand(command + " 2>&1");
 }
 
 const std::string kRender = std::string(PNEUMARM_BINARY_DIR "/bin/pneumarm render ") +
@@ -48,9 +41,10 @@ class RenderCli : public ::testing::Test {
 TEST_F(RenderCli, ShortVideoAndStill) {
   const fs::path video = dir_ / "clip.mp4";
   const Result r = Shell(kRender + "--out " + video.string() +
-                       " --size 128x96 --fps 15 --from 10 --to 12 --camera top --no-shadows");
+                         " --size 128x96 --fps 15 --from 10 --to 12 --camera top --no-shadows");
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const Result probe = Shell("ffprobe -v error -show_streams -show_format -of json " + video.string());
+  const Result probe =
+      Shell("ffprobe -v error -show_streams -show_format -of json " + video.string());
   ASSERT_EQ(probe.exit_code, 0) << probe.out;
   const auto info = nlohmann::json::parse(probe.out);
   EXPECT_EQ(info["streams"][0]["codec_name"], "h264");

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/run_command.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 
 namespace pneumarm::experiment {
@@ -86,12 +87,7 @@ TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
   EXPECT_LT(s.steady_state_max_mm, 1.0);
 }
 
-int RunCli(const std::string& args) {
-  const std::string cmd =
-      std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm " + args + " 2>/dev/null >/dev/null";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int RunCli(const std::string& args) { return pneumarm::testing::RunPneumarm(args).exit_code; }
 
 TEST(RunCommand, BadInputIsExitCode2AndLeavesNoOutputFolder) {
   const std::filesystem::path out =

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "../support/run_command.hpp"
 #include "pneumarm/io/register_map.hpp"
 #include "process_helpers.hpp"
 
@@ -26,11 +27,9 @@ using proc::TempDir;
 std::map<int, long> Mbpoll(int port, const std::string& args, const std::string& writes = "") {
   const std::string command = "mbpoll -m tcp -p " + std::to_string(port) + " -0 -1 -o 1 " + args +
                               " 127.0.0.1 " + writes + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string text;
-  char buffer[256];
-  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) text += buffer;
-  EXPECT_EQ(pclose(pipe), 0) << command << "\n" << text;
+  const pneumarm::testing::CommandResult r = pneumarm::testing::RunCommand(command);
+  const std::string& text = r.out;
+  EXPECT_EQ(r.exit_code, 0) << command << "\n" << text;
   std::map<int, long> values;
   const std::regex line(R"(\[(\d+)\]:\s+(-?\d+))");
   for (std::sregex_iterator it(text.begin(), text.end(), line), end; it != end; ++it) {

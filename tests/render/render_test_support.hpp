@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_command.hpp"
 #include "pneumarm/experiment/run_log.hpp"
 
 namespace pneumarm::render::testing {
@@ -43,23 +44,8 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-// what a shell command printed on stdout, and its exit status
-struct CommandResult {
-  std::string out;
-  int exit_code = -1;
-};
-
-inline CommandResult RunCommand(const std::string& command) {
-  CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> chunk{};
-  std::size_t n = 0;
-  while ((n = std::fread(chunk.data(), 1, chunk.size(), pipe)) > 0) result.out.append(chunk.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using pneumarm::testing::CommandResult;
+using pneumarm::testing::RunCommand;
 
 // a row with the arm at piston position y [m] and joints 3, 4 at q3 [m], q4 [rad]
 inline experiment::LogRow PoseRow(double t_s, double y_m, double q3_m, double q4_rad) {

@@ -6,19 +6,16 @@
 #include <cstdio>
 #include <string>
 
+#include "../support/run_command.hpp"
+
 namespace {
 
 const std::string kScene = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/scene.xml";
 
-// exit code and output of a shell command
+// exit code and output (stdout and stderr) of a shell command
 std::pair<int, std::string> RunShell(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  char buffer[1024];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const pneumarm::testing::CommandResult r = pneumarm::testing::RunCommand(command + " 2>&1");
+  return {r.exit_code, r.out};
 }
 
 TEST(MujocoTools, CompileAcceptsTheSceneWithoutWarning) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "../support/run_command.hpp"
 #include "pneumarm/sim/model.hpp"
 
 namespace pneumarm::sim {
@@ -63,17 +64,17 @@ TEST(UrdfExport, MassesInertiasAndAxesMatchTheMjcf) {
 
 TEST(UrdfExport, CheckUrdfAcceptsTheCommandsOutput) {
   const std::string out = ::testing::TempDir() + "/pneumarm_arm.urdf";
-  const std::string cli = std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm";
-  ASSERT_EQ(std::system((cli + " urdf --out " + out + " > /dev/null").c_str()), 0);
-  EXPECT_EQ(std::system(("check_urdf " + out + " > /dev/null").c_str()), 0);
+  const pneumarm::testing::CommandResult r = pneumarm::testing::RunPneumarm("urdf --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const pneumarm::testing::CommandResult check =
+      pneumarm::testing::RunCommand("check_urdf " + out + " 2>&1");
+  EXPECT_EQ(check.exit_code, 0) << check.out;
 }
 
 TEST(UrdfExport, UnwritablePathIsExitCode2) {
-  const std::string cli = std::string(PNEUMARM_BINARY_DIR) + "/bin/pneumarm";
-  const int status =
-      std::system((cli + " urdf --out /nonexistent/dir/a.urdf 2> /dev/null").c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const pneumarm::testing::CommandResult r =
+      pneumarm::testing::RunPneumarm("urdf --out /nonexistent/dir/a.urdf");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
 }
 
 }  // namespace
