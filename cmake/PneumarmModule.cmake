@@ -37,6 +37,11 @@ function(pneumarm_add_tests name)
   target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${name} PRIVATE
     PNEUMARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PNEUMARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # suites named *RealTime* measure the scheduling they get: they run alone
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       TEST_FILTER "-*RealTime*.*"
                        DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       TEST_FILTER "*RealTime*.*"
+                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endfunction()

@@ -38,7 +38,9 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--priority", opt->priority, "SCHED_FIFO priority")->capture_default_str();
   cmd->add_flag("--no-realtime", *no_realtime, "Do not try mlockall and SCHED_FIFO");
-  cmd->add_flag("--unpaced", *unpaced, "Run the periods back to back (--plant sim only)");
+  cmd->add_flag("--unpaced", *unpaced,
+                "Run the periods back to back, not at the control period (--plant sim, or a "
+                "unit served by pneumarm emulate --lockstep)");
   cmd->callback([opt, duration, timeout_ms, stale_ms, no_realtime, unpaced, &run] {
     if (*duration >= 0.0) opt->duration_s = *duration;
     opt->response_timeout_s = *timeout_ms * 1e-3;

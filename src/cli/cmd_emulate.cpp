@@ -38,6 +38,10 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                   "... from S seconds into the run (default: from the start)");
   cmd->add_option("--drop-after", opt->faults.drop_after_s,
                   "Test hook: every connection closed S seconds into the run");
+  cmd->add_flag("--lockstep", opt->device.lockstep,
+                "Advance the simulation one control period per valve command instead of with "
+                "the wall clock: the run is the in-process run whatever the scheduling delays "
+                "(deploy may then run --unpaced); real hardware does not do this");
   auto no_realtime = std::make_shared<bool>(false);
   cmd->add_flag("--no-realtime", *no_realtime, "Do not try mlockall and SCHED_FIFO");
   cmd->add_option("--priority", opt->priority, "SCHED_FIFO priority")->capture_default_str();

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/control_cycle.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/run_log.hpp"
@@ -36,9 +36,6 @@ void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec
   if (!(o.soft_limit_margin_m >= 0.0 && 2.0 * o.soft_limit_margin_m < stroke_m)) {
     fail("--soft-margin must be >= 0 m and leave part of the " + std::to_string(stroke_m) +
          " m stroke");
-  }
-  if (!o.paced && url.kind != PlantUrl::Kind::kSim) {
-    fail("--unpaced runs the periods back to back and needs --plant sim");
   }
   if (url.kind != PlantUrl::Kind::kSim &&
       spec.controller == experiment::ControllerKind::kPpvaMujoco) {
@@ -98,6 +95,15 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
     }
     err << "pneumarm deploy: " << PlantErrorMessage(configured) << ": " << detail << "\n";
     return SafeStopExitCode(ReasonForPlantError(configured));
+  }
+  if (!options.paced && !plant->lockstep()) {
+    // Configure() left the valve at 0 V with the outputs disabled
+    throw InputError(
+        "deploy: --unpaced runs the periods back to back, which only a "
+        "simulation in lockstep follows: " +
+        options.plant +
+        " advances with the wall clock (use --plant sim or pneumarm emulate "
+        "--lockstep); the valve was left at 0 V");
   }
 
   RtLoopOptions lo;

@@ -18,12 +18,17 @@ DeviceModel::DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmM
 }
 
 double DeviceModel::RunTime_s(double now_s) const {
-  return report_.run_started ? now_s - start_s_ : std::numeric_limits<double>::quiet_NaN();
+  if (!report_.run_started) return std::numeric_limits<double>::quiet_NaN();
+  return options_.lockstep ? static_cast<double>(lockstep_periods_) * spec_.control_period_s
+                           : now_s - start_s_;
 }
 
 void DeviceModel::AdvanceTo(double now_s) {
-  if (!report_.run_started) return;
-  const double target_s = now_s - start_s_;
+  if (!report_.run_started || options_.lockstep) return;
+  AdvanceRunTo(now_s - start_s_);
+}
+
+void DeviceModel::AdvanceRunTo(double target_s) {
   const double period_s = spec_.control_period_s;
   // servo targets follow their trajectories at the control period, as in `run`
   while (sim_.time_s() < target_s - 0.5 * sim_.mj_model()->opt.timestep) {
@@ -66,7 +71,8 @@ void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   f.q4_rad = m.q4_rad;
   f.status = static_cast<std::uint16_t>((report_.enabled ? kStatusEnabled : 0) |
                                         (report_.watchdog_tripped ? kStatusWatchdogTrip : 0) |
-                                        (report_.command_fault ? kStatusCommandFault : 0));
+                                        (report_.command_fault ? kStatusCommandFault : 0) |
+                                        (options_.lockstep ? kStatusLockstep : 0));
   f.heartbeat = heartbeat_;
   f.valve_applied_v = report_.applied_v;
   f.map_version = options_.map_version;
@@ -75,12 +81,14 @@ void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
 
 void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
   const CommandFrame c = DecodeCommandFrame(regs);
-  if (c.enable && !report_.enabled) {
+  const bool run_starts = c.enable && !report_.enabled;
+  if (run_starts) {
     // rising edge: a new run from the experiment's initial state
     sim_.Reset(spec_.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec_, 0.0));
     report_ = DeviceReport{};
     report_.run_started = true;
     start_s_ = now_s;
+    lockstep_periods_ = 0;
     watchdog_.Reset(c.heartbeat, now_s);
   }
   Tick(now_s);
@@ -102,6 +110,11 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
     report_.command_fault = true;
   }
   ApplyValve();
+  // in lockstep, the command acts for one control period (zero-order hold), as in `run`
+  if (options_.lockstep && report_.run_started && !run_starts) {
+    ++lockstep_periods_;
+    AdvanceRunTo(static_cast<double>(lockstep_periods_) * spec_.control_period_s);
+  }
 }
 
 DeviceReport DeviceModel::Report(double now_s) const {

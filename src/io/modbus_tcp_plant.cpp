@@ -94,6 +94,7 @@ PlantError ModbusTcpPlant::OnConfigure() noexcept {
                 options_.host.c_str(), options_.port, static_cast<unsigned>(version), kIrMapVersion,
                 static_cast<unsigned>(kRegisterMapVersion));
   }
+  lockstep_ = (inputs_[kIrStatus] & kStatusLockstep) != 0;
   heartbeat_ = 0;
   return WriteCommand(0.0, false, "safe command to");
 }

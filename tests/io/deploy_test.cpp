@@ -2,8 +2,8 @@
 // fault (emulator killed, connection dropped, heartbeat frozen, replies delayed, NaN
 // sent) ends in the safe state with its exit code, the last valve command the unit
 // received is 0 V within one period plus the timeout, and the log is complete up to
-// the fault. Bad input exits 2. End to end, the tracking figures on the variable-mass
-// trajectory agree with the in-process simulation's.
+// the fault. Bad input exits 2. End to end, in lockstep and on the wall clock, the
+// figures of the variable-mass run agree with the in-process simulation's.
 
 #include "pneumarm/io/deploy.hpp"
 
@@ -220,15 +220,79 @@ TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
   EXPECT_FALSE(report["enabled"].get<bool>());
 }
 
-TEST(Deploy, EndToEndOnLoopbackTracksLikeTheInProcessSimulation) {
+// the in-process run of the variable-mass experiment over its first `duration_s`
+experiment::RunMetrics InProcessMetrics(double duration_s) {
+  experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
+  spec.duration_s = duration_s;
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  return experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+}
+
+experiment::RunMetrics LogMetrics(const std::vector<experiment::LogRow>& rows) {
+  return experiment::ComputeMetrics(rows, experiment::LoadExperiment(proc::kVariablePpva).joint1);
+}
+
+TEST(Deploy, EndToEndInLockstepIsTheInProcessRun) {
+  // the whole 60 s variable-mass run, unpaced: the emulator's physics advance one period
+  // per command, so neither process's scheduling delays change the run; the figures
+  // differ only by what the registers round (device_model_test: the valve command to
+  // 1 mV, which stick-slip amplifies on the plateaus)
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
+  const experiment::RunMetrics reference = InProcessMetrics(spec.duration_s);
+  const auto dir = TempDir("io-deploy-lockstep");
+  Emulator emu(dir, {"--lockstep", "--watchdog-ms", "1000"});
+  std::vector<std::string> args = DeployArgs(emu.url(), dir / "out", spec.duration_s);
+  args.push_back("--unpaced");
+  Child deploy(args, dir, "deploy");
+  ASSERT_EQ(deploy.Wait(120.0), 0) << deploy.err();
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  ASSERT_EQ(rows.size(), std::size_t(std::lround(spec.duration_s / kPeriod_s)) + 1);
+  const experiment::RunMetrics lockstep = LogMetrics(rows);
+  EXPECT_EQ(lockstep.moves_used, reference.moves_used);
+  EXPECT_EQ(lockstep.plateaus_used, reference.plateaus_used);
+  EXPECT_NEAR(lockstep.tracking_max_mm, reference.tracking_max_mm,
+              0.05 * reference.tracking_max_mm);
+  EXPECT_NEAR(lockstep.tracking_avg_mm, reference.tracking_avg_mm,
+              0.05 * reference.tracking_avg_mm);
+  EXPECT_NEAR(lockstep.steady_state_avg_mm, reference.steady_state_avg_mm,
+              0.3 * reference.steady_state_avg_mm);
+  EXPECT_NEAR(lockstep.chattering_v_per_s, reference.chattering_v_per_s,
+              0.05 * reference.chattering_v_per_s);
+  // the unit ran one period per write after the enabling one: the loop's and the safe
+  // command's
+  const auto report = nlohmann::json::parse(ReadFile(emu.report()));
+  EXPECT_NEAR(report["run_time_s"].get<double>(), (rows.size() + 1) * kPeriod_s, 1e-9);
+  EXPECT_EQ(report["writes"].get<long>(), static_cast<long>(rows.size()) + 2);
+  std::printf(
+      "tracking max |e| %.3f mm (in process %.3f), mean %.3f mm (%.3f); steady-state "
+      "mean %.3f mm (%.3f); chattering %.1f V/s (%.1f)\n",
+      lockstep.tracking_max_mm, reference.tracking_max_mm, lockstep.tracking_avg_mm,
+      reference.tracking_avg_mm, lockstep.steady_state_avg_mm, reference.steady_state_avg_mm,
+      lockstep.chattering_v_per_s, reference.chattering_v_per_s);
+}
+
+TEST(Deploy, UnpacedIsRefusedAgainstAUnitOnTheWallClock) {
+  const auto dir = TempDir("io-deploy-unpaced");
+  Emulator emu(dir, {});
+  std::vector<std::string> args = DeployArgs(emu.url(), dir / "out", 1.0);
+  args.push_back("--unpaced");
+  Child deploy(args, dir, "deploy");
+  EXPECT_EQ(deploy.Wait(30.0), 2);
+  EXPECT_NE(deploy.err().find("advances with the wall clock"), std::string::npos) << deploy.err();
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto report = nlohmann::json::parse(ReadFile(emu.report()));
+  EXPECT_FALSE(report["run_started"].get<bool>());
+  EXPECT_EQ(report["last_command_v"].get<double>(), 0.0);
+}
+
+// Suites named *RealTime* run alone (RUN_SERIAL in cmake/PneumarmModule.cmake): their
+// figures depend on the scheduling they get.
+TEST(DeployRealTime, EndToEndOnTheWallClockTracksLikeTheInProcessSimulation) {
   // the first 27 s of the variable-mass run: the moves at 10-13 s (joints 1 and 3) and
   // 23-26 s (joints 1, 3 and 4), the plateaus between them
   constexpr double kDuration_s = 27.0;
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
-  spec.duration_s = kDuration_s;
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  const experiment::RunMetrics reference =
-      experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+  const experiment::RunMetrics reference = InProcessMetrics(kDuration_s);
   ASSERT_EQ(reference.moves_used, 2u);
 
   const auto dir = TempDir("io-deploy-e2e");
@@ -238,17 +302,28 @@ TEST(Deploy, EndToEndOnLoopbackTracksLikeTheInProcessSimulation) {
   EXPECT_EQ(emu.Stop(), 0);
   const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
   ASSERT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
-  const experiment::RunMetrics loopback = experiment::ComputeMetrics(rows, spec.joint1);
-  EXPECT_EQ(loopback.moves_used, 2u);
-  EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm, 0.2 * reference.tracking_max_mm);
-  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm, 0.2 * reference.tracking_avg_mm);
+  const experiment::RunMetrics loopback = LogMetrics(rows);
+  const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
+  const double late_max_ms = rt["max_us"].get<double>() * 1e-3;
   std::printf("tracking max |e| %.3f mm (in process %.3f mm), mean |e| %.3f mm (%.3f mm)\n",
               loopback.tracking_max_mm, reference.tracking_max_mm, loopback.tracking_avg_mm,
               reference.tracking_avg_mm);
-  const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
   std::printf("jitter p50 %.1f us, p99 %.1f us, max %.1f us, %ld overruns\n",
               rt["p50_us"].get<double>(), rt["p99_us"].get<double>(), rt["max_us"].get<double>(),
               rt["overruns"].get<long>());
+  EXPECT_EQ(loopback.moves_used, 2u);
+  // the mean over the moves holds under load (measured 1.57-1.68 mm against 1.66 mm,
+  // also in a CI run with 134 overruns)
+  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm, 0.2 * reference.tracking_avg_mm);
+  // the maximum is the loop's timing: a late wake-up holds the valve command that much
+  // longer in the middle of a move (a 29 ms stall gave 5.7 mm against 3.0 mm). Where
+  // the loop kept to a few periods it agrees with the in-process run
+  if (late_max_ms < 5.0) {
+    EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm,
+                0.2 * reference.tracking_max_mm);
+  } else {
+    std::printf("a wake-up %.1f ms late: the tracking maximum is not compared\n", late_max_ms);
+  }
 }
 
 }  // namespace

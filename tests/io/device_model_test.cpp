@@ -1,6 +1,8 @@
 // the emulated I/O unit in process, on a clock the test sets: the run starts on the
 // enable edge, physics follows the wall clock, the watchdog centres the valve exactly
-// after its timeout and latches, invalid commands are refused, and the hooks fire.
+// after its timeout and latches, invalid commands are refused, and the hooks fire. In
+// lockstep the physics advance one period per command write, and a loop through the
+// registers is the in-process run up to the registers' resolution.
 
 #include "pneumarm/io/device_model.hpp"
 
@@ -8,6 +10,8 @@
 
 #include <cmath>
 
+#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
 namespace pneumarm::io {
@@ -135,6 +139,83 @@ TEST_F(DeviceModelTest, HooksFreezeTheHeartbeatAndPublishNan) {
   EXPECT_TRUE(std::isnan(f.piston_position_m));
   EXPECT_TRUE(f.status & kStatusSensorFault);
   EXPECT_FALSE(std::isnan(f.pressure_a_pa));
+}
+
+TEST_F(DeviceModelTest, InLockstepEachCommandWriteAdvancesOnePeriodAndNothingElse) {
+  DeviceOptions options;
+  options.lockstep = true;
+  options.watchdog_timeout_s = 10.0;
+  DeviceModel d(*spec_, *model_, options);
+  const double period_s = spec_->control_period_s;
+  EXPECT_TRUE(Read(d, 100.0).status & kStatusLockstep);  // known before the run
+  d.WriteHolding(100.0, Command(0.0, 1, true));          // the run starts: time 0
+  // neither the wall clock, nor reads, nor ticks move the physics
+  d.Tick(105.0);
+  const SensorFrame f = Read(d, 110.0);
+  EXPECT_EQ(d.simulation().time_s(), 0.0);
+  EXPECT_EQ(d.RunTime_s(110.0), 0.0);
+  EXPECT_EQ(f.status, kStatusEnabled | kStatusLockstep);
+  std::uint16_t hb = 1;
+  for (int k = 1; k <= 10; ++k) {
+    d.WriteHolding(110.0, Command(1.0, ++hb, true));
+    EXPECT_DOUBLE_EQ(d.RunTime_s(110.0), k * period_s);
+    EXPECT_NEAR(d.simulation().time_s(), k * period_s, 0.5 * spec_->physics_timestep_s);
+  }
+  // a new enable edge restarts the run at time 0
+  d.WriteHolding(110.0, Command(0.0, ++hb, false));
+  d.WriteHolding(110.0, Command(0.0, ++hb, true));
+  EXPECT_EQ(d.RunTime_s(110.0), 0.0);
+  EXPECT_EQ(d.simulation().time_s(), 0.0);
+}
+
+TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
+  // the first move of the variable-mass run (joints 1 and 3 at 10-13 s)
+  experiment::ExperimentSpec spec = *spec_;
+  spec.duration_s = 14.0;
+  const std::vector<experiment::LogRow> reference = experiment::RunExperiment(spec, *model_);
+
+  DeviceOptions options;
+  options.lockstep = true;
+  options.watchdog_timeout_s = 10.0;
+  DeviceModel d(spec, *model_, options);
+  experiment::ControlCycle cycle(spec, model_->steiner());
+  std::uint16_t hb = 0;
+  d.WriteHolding(0.0, Command(0.0, ++hb, true));
+  std::vector<experiment::LogRow> rows(reference.size());
+  double max_dy_m = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const SensorFrame f = Read(d, 0.0);
+    sim::Measurement m;
+    m.t_s = static_cast<double>(k) * spec.control_period_s;
+    m.piston_position_m = f.piston_position_m;
+    m.pressure_a_pa = f.pressure_a_pa;
+    m.pressure_b_pa = f.pressure_b_pa;
+    m.q3_m = f.q3_m;
+    m.q4_rad = f.q4_rad;
+    const double u_v = cycle.Step(m, std::nan(""), rows[k]);
+    rows[k].t_s = m.t_s;
+    max_dy_m = std::max(max_dy_m, std::fabs(rows[k].y_m - reference[k].y_m));
+    d.WriteHolding(0.0, Command(u_v, ++hb, true));
+  }
+  // identical until the registers' rounding shows: the valve command to 1 mV, q3 and q4
+  // to 1 um and 1 urad, the position decoded as counts * 1 um (one ulp away from the
+  // sensor's multiple of 5 um). Stick-slip then amplifies those differences into the
+  // position: measured 120 um at most, against a 3 mm tracking error
+  EXPECT_EQ(rows[1].u_v, reference[1].u_v);
+  EXPECT_LT(max_dy_m, 0.3e-3);
+  const experiment::RunMetrics a = experiment::ComputeMetrics(rows, spec.joint1);
+  const experiment::RunMetrics b = experiment::ComputeMetrics(reference, spec.joint1);
+  EXPECT_EQ(a.moves_used, 1u);
+  EXPECT_NEAR(a.tracking_max_mm, b.tracking_max_mm, 0.03 * b.tracking_max_mm);
+  EXPECT_NEAR(a.tracking_avg_mm, b.tracking_avg_mm, 0.03 * b.tracking_avg_mm);
+  // the plateaus' residual is where stick-slip decides (docs/sensitivity.md: the seed
+  // alone moves it by up to 40 %); measured 16 % apart here
+  EXPECT_NEAR(a.steady_state_avg_mm, b.steady_state_avg_mm, 0.3 * b.steady_state_avg_mm);
+  std::printf(
+      "max |y - y_in_process| %.1f um; tracking max %.4f / %.4f mm, steady-state "
+      "mean %.4f / %.4f mm\n",
+      max_dy_m * 1e6, a.tracking_max_mm, b.tracking_max_mm, a.steady_state_avg_mm,
+      b.steady_state_avg_mm);
 }
 
 }  // namespace

@@ -7,6 +7,10 @@
 // the controller enables the outputs again.
 //
 // The run starts (time 0, the simulation reset) on each rising edge of the enable bit.
+// In lockstep the unit's clock is the controller's: each command write after the
+// enabling one applies the command and then advances the physics one control period,
+// so a run is the in-process run of the experiment whatever the scheduling delays of
+// either process (the watchdog still counts wall-clock time).
 // Test hooks freeze the sensor heartbeat or publish NaN from a given run time.
 
 #include <cstdint>
@@ -28,6 +32,7 @@ struct DeviceOptions {
   double freeze_heartbeat_after_s = std::numeric_limits<double>::infinity();
   double nan_after_s = std::numeric_limits<double>::infinity();  // piston position NaN
   std::uint16_t map_version = kRegisterMapVersion;               // what the unit claims to speak
+  bool lockstep = false;  // physics clocked by the command writes instead of the wall clock
 };
 
 // what the unit saw, for the emulator's report
@@ -67,8 +72,10 @@ class DeviceModel final : public RegisterDevice {
   const sim::Simulation& simulation() const noexcept { return sim_; }
 
  private:
-  // physics to the run time of now_s, servos following their trajectories
+  // physics to the run time of now_s (wall clock only), servos following their trajectories
   void AdvanceTo(double now_s);
+  // physics to run time target_s, servo targets updated every control period
+  void AdvanceRunTo(double target_s);
   void ApplyValve();
   void CheckWatchdog(double now_s);
 
@@ -77,7 +84,8 @@ class DeviceModel final : public RegisterDevice {
   sim::Simulation sim_;
   HeartbeatWatchdog watchdog_;
   DeviceReport report_;
-  double start_s_ = 0.0;  // wall time of the run's start
+  double start_s_ = 0.0;       // wall time of the run's start
+  long lockstep_periods_ = 0;  // command writes since the run's start (lockstep only)
   std::uint16_t heartbeat_ = 0;
   double command_v_ = 0.0;  // the valid command in force
 };

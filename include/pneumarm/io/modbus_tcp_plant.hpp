@@ -31,6 +31,8 @@ class ModbusTcpPlant final : public Plant {
   ~ModbusTcpPlant() override;
 
   double max_command_v() const noexcept override { return options_.max_command_v; }
+  // the unit's status word said so at Configure() (kStatusLockstep: an emulator)
+  bool lockstep() const noexcept override { return lockstep_; }
   // the last registers read from the unit
   const InputRegisters& inputs() const noexcept { return inputs_; }
 
@@ -57,6 +59,7 @@ class ModbusTcpPlant final : public Plant {
   InputRegisters inputs_{};
   HoldingRegisters outputs_{};
   std::uint16_t heartbeat_ = 0;
+  bool lockstep_ = false;
 };
 
 }  // namespace pneumarm::io

@@ -70,6 +70,10 @@ class Plant {
   const char* error_detail() const noexcept { return detail_.data(); }
   // the valve's command range [V]: |valve_v| above it is rejected
   virtual double max_command_v() const noexcept = 0;
+  // true when the plant's time advances one control period per period of the loop, not
+  // with the wall clock (a simulation: in process, or an emulator in lockstep, known
+  // after Configure()); only such a plant may be run unpaced
+  virtual bool lockstep() const noexcept = 0;
 
  protected:
   virtual PlantError OnConfigure() noexcept = 0;

@@ -36,6 +36,9 @@ inline constexpr std::uint16_t kStatusEnabled = 1u << 0;       // outputs enable
 inline constexpr std::uint16_t kStatusWatchdogTrip = 1u << 1;  // unit centred the valve
 inline constexpr std::uint16_t kStatusSensorFault = 1u << 2;   // a sensor field is invalid
 inline constexpr std::uint16_t kStatusCommandFault = 1u << 3;  // invalid command rejected
+// a simulated unit in lockstep: its physics advance one control period per command
+// write, not with the wall clock (pneumarm emulate --lockstep)
+inline constexpr std::uint16_t kStatusLockstep = 1u << 4;
 
 // control word bits
 inline constexpr std::uint16_t kControlEnable = 1u << 0;  // drive the valve; 0: centred

@@ -17,6 +17,7 @@ class SimPlant final : public Plant {
   SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model);
 
   double max_command_v() const noexcept override;
+  bool lockstep() const noexcept override { return true; }
   // the simulation (time, true state)
   const sim::Simulation& simulation() const noexcept { return sim_; }
 
