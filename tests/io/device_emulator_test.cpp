@@ -61,14 +61,15 @@ TEST(DeviceEmulator, MbpollReadsTheDocumentedInputRegisters) {
 
 TEST(DeviceEmulator, MbpollWritesTheValveAndTheUnitsWatchdogCentresIt) {
   const auto dir = TempDir("io-emulate-write");
-  Emulator emu(dir, {"--watchdog-ms", "400"});
+  Emulator emu(dir, {"--watchdog-ms", "1000"});
   // valve 1.5 V, heartbeat 1, enable: the run starts
   Mbpoll(emu.port(), "-t 4 -r 0", "1500 1 1");
   auto v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
   EXPECT_EQ(v[10], kStatusEnabled);
   EXPECT_EQ(v[12], 1500);
-  // no more heartbeats: after 400 ms the unit centres the valve and says so
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // no more heartbeats: after 1 s the unit centres the valve and says so (1 s: more
+  // than this machine pauses between the two mbpoll calls)
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
   EXPECT_EQ(v[10], kStatusEnabled | kStatusWatchdogTrip);
   EXPECT_EQ(v[12], 0);
@@ -79,7 +80,7 @@ TEST(DeviceEmulator, MbpollWritesTheValveAndTheUnitsWatchdogCentresIt) {
   EXPECT_DOUBLE_EQ(report["applied_v"].get<double>(), 0.0);
   EXPECT_TRUE(report["watchdog_tripped"].get<bool>());
   // it trips within a tick (1.8 ms) of the timeout; 20 ms for a loaded machine
-  EXPECT_NEAR(report["watchdog_trip_run_s"].get<double>(), 0.400, 0.020);
+  EXPECT_NEAR(report["watchdog_trip_run_s"].get<double>(), 1.0, 0.020);
 }
 
 TEST(DeviceEmulator, BadListenAddressesAreInputErrors) {
