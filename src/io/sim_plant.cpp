@@ -1,5 +1,7 @@
 #include "pneumarm/io/sim_plant.hpp"
 
+#include <exception>
+
 namespace pneumarm::io {
 
 SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
@@ -17,7 +19,13 @@ PlantError SimPlant::OnActivate() noexcept {
 
 PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
   const double t_s = static_cast<double>(period_) * spec_.control_period_s;
-  sim_.AdvanceTo(t_s);
+  try {
+    sim_.AdvanceTo(t_s);
+  } catch (const std::exception& e) {
+    // the simulation diverged (sim::UnstableSimulation) or MuJoCo failed: the plant
+    // is broken, as a unit with a fault is
+    return Fail(PlantError::kDeviceFault, "%s", e.what());
+  }
   // the servos hold their targets of this period until the next read
   sim_.SetServoTargets(experiment::ServoTargetsAt(spec_, t_s));
   const sim::Measurement m = sim_.Measure();

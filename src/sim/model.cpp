@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 
 namespace pneumarm::sim {
 
@@ -12,6 +13,7 @@ Model Model::LoadXml(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(file.string() + ": no such model file");
   }
+  InstallMujocoHandlers();
   std::array<char, 1024> error{};
   mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size());
   if (m == nullptr) {

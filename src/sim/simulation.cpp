@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
 
@@ -81,7 +82,13 @@ void Simulation::SetServoTargets(const ServoTargets& targets) {
   d->ctrl[layout.servo_id[4]] = targets.q5_rad;
 }
 
-void Simulation::Step() { mj_step(model_.mj(), data_.get()); }
+void Simulation::Step() {
+  mjData* d = data_.get();
+  const int bad_before = BadStateWarnings(d);
+  const double t_s = d->time;
+  mj_step(model_.mj(), d);
+  ThrowIfDiverged(d, bad_before, t_s);
+}
 
 void Simulation::AdvanceTo(double t_s) {
   const double half_step = 0.5 * model_.mj()->opt.timestep;

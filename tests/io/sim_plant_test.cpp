@@ -96,5 +96,25 @@ TEST(SimPlant, LifecycleOrderAndTheValveRange) {
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
 }
 
+TEST(SimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  SimPlant plant(spec, model);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk);
+  ASSERT_EQ(plant.Activate(), PlantError::kOk);
+  PlantSample sample;
+  ASSERT_EQ(plant.Read(sample), PlantError::kOk);
+  ASSERT_EQ(plant.Write(0.0), PlantError::kOk);
+  // a joint-1 velocity beyond MuJoCo's mjMAXVAL: the next period's steps diverge
+  plant.simulation().mj_data()->qvel[0] = 1e11;
+  ::testing::internal::CaptureStderr();  // MuJoCo's own warning line
+  EXPECT_EQ(plant.Read(sample), PlantError::kDeviceFault);
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(std::string(plant.error_detail()).find("the simulation diverged"), std::string::npos)
+      << plant.error_detail();
+  EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
+  EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+}
+
 }  // namespace
 }  // namespace pneumarm::io

@@ -80,7 +80,8 @@ class Simulation {
   void SetValveCommand(double u_v);
   void SetServoTargets(const ServoTargets& targets);
 
-  // one physics step of the model's timestep
+  // one physics step of the model's timestep; throws UnstableSimulation when MuJoCo
+  // finds the state diverged (and resets it)
   void Step();
   // physics steps until time reaches t_s (to within half a step)
   void AdvanceTo(double t_s);

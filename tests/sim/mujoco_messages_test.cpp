@@ -1,0 +1,102 @@
+// MuJoCo's errors become exceptions and its warnings lines on stderr, with nothing
+// written to the working folder; a simulation that diverges stops with the time of
+// the step and what MuJoCo found, instead of going on from MuJoCo's silent reset.
+
+#include "pneumarm/sim/mujoco_messages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "pneumarm/sim/model.hpp"
+#include "pneumarm/sim/simulation.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+const std::string kArm = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/cylindrical_arm.xml";
+
+// runs in a fresh temporary working folder, restoring the old one after
+class InTemporaryFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    previous_ = std::filesystem::current_path();
+    folder_ = std::filesystem::temp_directory_path() /
+              ("pneumarm-mujoco-messages-" +
+               std::to_string(::testing::UnitTest::GetInstance()->current_test_info()->line()));
+    std::filesystem::remove_all(folder_);
+    std::filesystem::create_directories(folder_);
+    std::filesystem::current_path(folder_);
+    InstallMujocoHandlers();
+  }
+  void TearDown() override {
+    std::filesystem::current_path(previous_);
+    std::filesystem::remove_all(folder_);
+  }
+  bool LogWritten() const { return std::filesystem::exists(folder_ / "MUJOCO_LOG.TXT"); }
+
+  std::filesystem::path previous_;
+  std::filesystem::path folder_;
+};
+
+using MujocoMessages = InTemporaryFolder;
+
+TEST_F(MujocoMessages, AnErrorThrowsInsteadOfEndingTheProcess) {
+  try {
+    mju_error("a test error");
+    FAIL() << "mju_error returned";
+  } catch (const MujocoError& e) {
+    EXPECT_STREQ(e.what(), "MuJoCo: a test error");
+  }
+  // an error from inside MuJoCo's own code: an mjData stack overflow
+  const Model model = Model::LoadXml(kArm);
+  Data data(model.get());
+  EXPECT_THROW(mj_stackAlloc(data.get(), 1 << 30), MujocoError);
+  EXPECT_FALSE(LogWritten());
+}
+
+TEST_F(MujocoMessages, AWarningGoesToStderrOnly) {
+  ::testing::internal::CaptureStderr();
+  mju_warning("a test warning");
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "pneumarm: MuJoCo warning: a test warning\n");
+  EXPECT_FALSE(LogWritten());
+}
+
+TEST_F(MujocoMessages, AnApplicationsOwnHandlersStay) {
+  static int calls = 0;
+  void (*const previous)(const char*) = mju_user_warning;
+  mju_user_warning = [](const char*) { ++calls; };
+  InstallMujocoHandlers();
+  mju_warning("to the application");
+  EXPECT_EQ(calls, 1);
+  mju_user_warning = previous;
+}
+
+TEST_F(MujocoMessages, ADivergingSimulationStopsWithTheTimeOfTheStep) {
+  const ArmModel model(kArm, pneumatics::ActuatorParams{}, 0.45e-3);
+  Simulation sim(model, SensorParams{}, 1);
+  sim.Reset(0.225, ServoTargets{});
+  sim.AdvanceTo(0.009);  // 20 good steps
+  // a velocity beyond mjMAXVAL (1e10): MuJoCo warns and resets the state to time 0
+  sim.mj_data()->qvel[0] = 1e11;
+  ::testing::internal::CaptureStderr();
+  try {
+    sim.Step();
+    FAIL() << "no divergence reported";
+  } catch (const UnstableSimulation& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("after t = 0.009000 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("huge velocities (degree of freedom 0)"), std::string::npos) << what;
+    EXPECT_NE(what.find("physics_timestep_s"), std::string::npos) << what;
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("pneumarm: MuJoCo warning:"), std::string::npos) << err;
+  EXPECT_FALSE(LogWritten());
+  // bad input: the command line exits with 2
+  EXPECT_NO_THROW(static_cast<void>(dynamic_cast<const InputError&>(UnstableSimulation("x"))));
+}
+
+}  // namespace
+}  // namespace pneumarm::sim
