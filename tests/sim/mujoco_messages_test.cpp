@@ -7,7 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include "../support/run_command.hpp"
 
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/simulation.hpp"
@@ -96,6 +100,31 @@ TEST_F(MujocoMessages, ADivergingSimulationStopsWithTheTimeOfTheStep) {
   EXPECT_FALSE(LogWritten());
   // bad input: the command line exits with 2
   EXPECT_NO_THROW(static_cast<void>(dynamic_cast<const InputError&>(UnstableSimulation("x"))));
+}
+
+TEST_F(MujocoMessages, ARunThatDivergesExitsTwoAndLeavesNoOutput) {
+  // a viscous friction of 1e7 N s/m, explicit at 0.45 ms on ~100 kg: unstable
+  std::ifstream in(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  std::stringstream robot;
+  robot << in.rdbuf();
+  std::string text = robot.str();
+  const std::string key = "viscous_n_s_per_m: 266.55";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "viscous_n_s_per_m: 1.0e7");
+  std::ofstream(folder_ / "robot.yaml") << text;
+  std::ofstream(folder_ / "experiment.yaml")
+      << "name: diverging\nmass_case: \"variable\"\nduration_s: 1\nrobot: robot.yaml\n"
+         "model: " PNEUMARM_SOURCE_DIR
+         "/mjcf/scene.xml\n"
+         "controller: {type: spva}\n"
+         "trajectories: {joint1: table2, joint3: table2, joint4: table2}\n";
+  const auto r = testing::RunPneumarm("run " + (folder_ / "experiment.yaml").string() + " --out " +
+                                      (folder_ / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("the simulation diverged in the step after t = "), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(std::filesystem::exists(folder_ / "out"));
+  EXPECT_FALSE(LogWritten());
 }
 
 }  // namespace
