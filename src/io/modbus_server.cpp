@@ -27,9 +27,21 @@ double MonotonicNow_s() noexcept {
 
 namespace {
 
-// one client connection and the reply it waits for, if delayed
+// Modbus TCP framing (MBAP header): transaction id, protocol id (0), length of what
+// follows (unit id + PDU), unit id; the PDU is at most 253 bytes
+constexpr int kMbapLength = 7;
+constexpr int kMinFollowing = 2;    // unit id + function code
+constexpr int kMaxFollowing = 254;  // unit id + 253-byte PDU
+// the register counts a request may carry (Modbus application protocol 1.1b3)
+constexpr int kMaxReadCount = 125;
+constexpr int kMaxWriteCount = 123;
+
+// one client connection: the bytes received of its next request, and the reply it
+// waits for, if delayed
 struct Client {
   int fd = -1;
+  std::array<std::uint8_t, 2 * MODBUS_TCP_MAX_ADU_LENGTH> inbox{};
+  int inbox_length = 0;
   bool pending = false;
   double send_at_s = 0.0;
   int query_length = 0;
@@ -38,6 +50,35 @@ struct Client {
 
 std::uint16_t Word(const std::uint8_t* bytes) {
   return static_cast<std::uint16_t>((bytes[0] << 8) | bytes[1]);
+}
+
+// the Modbus exception code for a complete request (ADU of `length` bytes) this unit
+// refuses before it reaches the device, 0 when it is well formed: functions other than
+// 0x03, 0x04, 0x06, 0x10 are illegal, counts and byte counts must be consistent.
+// Register addresses are left to modbus_reply (illegal data address)
+int RefusalOf(const std::uint8_t* adu, int length) {
+  const std::uint8_t* pdu = adu + kMbapLength;
+  const int pdu_length = length - kMbapLength;
+  const int function = pdu[0];
+  switch (function) {
+    case MODBUS_FC_READ_HOLDING_REGISTERS:
+    case MODBUS_FC_READ_INPUT_REGISTERS: {
+      if (pdu_length != 5) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+      const int count = Word(pdu + 3);
+      return count >= 1 && count <= kMaxReadCount ? 0 : MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+    }
+    case MODBUS_FC_WRITE_SINGLE_REGISTER:
+      return pdu_length == 5 ? 0 : MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+    case MODBUS_FC_WRITE_MULTIPLE_REGISTERS: {
+      if (pdu_length < 6) return MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+      const int count = Word(pdu + 3);
+      const bool consistent = count >= 1 && count <= kMaxWriteCount && pdu[5] == 2 * count &&
+                              pdu_length == 6 + 2 * count;
+      return consistent ? 0 : MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE;
+    }
+    default:
+      return MODBUS_EXCEPTION_ILLEGAL_FUNCTION;
+  }
 }
 
 }  // namespace
@@ -49,7 +90,6 @@ struct ModbusServer::Impl {
   modbus_t* ctx = nullptr;
   modbus_mapping_t* mapping = nullptr;
   int listen_fd = -1;
-  int header_length = 0;
   bool dropped = false;
   std::vector<Client> clients;
 
@@ -71,7 +111,7 @@ struct ModbusServer::Impl {
 
   // applies the registers of a write request (0x06, 0x10) to the device now
   void ApplyWrite(const std::uint8_t* q, int length, double now_s) {
-    const int h = header_length;
+    const int h = kMbapLength;
     if (length < h + 5) return;
     const int function = q[h];
     const int address = Word(q + h + 1);
@@ -92,7 +132,7 @@ struct ModbusServer::Impl {
 
   // what a request does when it arrives: reads sample the device, writes reach it
   void OnArrival(const std::uint8_t* q, int length, double now_s) {
-    const int function = q[header_length];
+    const int function = q[kMbapLength];
     if (function == MODBUS_FC_READ_INPUT_REGISTERS) {
       InputRegisters regs{};
       device.ReadInputs(now_s, regs);
@@ -113,19 +153,19 @@ struct ModbusServer::Impl {
     if (modbus_reply(ctx, c.query.data(), c.query_length, mapping) < 0) Close(c);
   }
 
-  void Receive(Client& c, double now_s) {
-    modbus_set_socket(ctx, c.fd);
-    std::array<std::uint8_t, MODBUS_TCP_MAX_ADU_LENGTH> query{};
-    const int length = modbus_receive(ctx, query.data());
-    if (length < 0) {
-      Close(c);
-      return;
-    }
-    if (length == 0) return;
+  // one complete request of `c` (the ADU, `length` bytes)
+  void Handle(Client& c, const std::uint8_t* adu, int length, double now_s) {
     // a request supersedes the late reply its client gave up waiting for
     c.pending = false;
-    OnArrival(query.data(), length, now_s);
-    std::copy(query.begin(), query.begin() + length, c.query.begin());
+    modbus_set_socket(ctx, c.fd);
+    if (const int refusal = RefusalOf(adu, length)) {
+      // answered here: modbus_reply would sleep its response timeout (0.5 s) and
+      // flush, stalling every other client of this thread
+      if (modbus_reply_exception(ctx, adu, static_cast<unsigned>(refusal)) < 0) Close(c);
+      return;
+    }
+    OnArrival(adu, length, now_s);
+    std::copy(adu, adu + length, c.query.begin());
     c.query_length = length;
     const double run_s = device.RunTime_s(now_s);
     if (faults.reply_delay_s > 0.0 && run_s >= faults.delay_after_s) {
@@ -134,6 +174,36 @@ struct ModbusServer::Impl {
     } else {
       Reply(c);
     }
+  }
+
+  // reads what `c` sent without blocking and handles every complete request in it. The
+  // framing is done here, not by modbus_receive, which waits for the rest of a partial
+  // request (up to its 0.5 s byte timeout) and so would stall the other clients
+  void Receive(Client& c, double now_s) {
+    const ssize_t got =
+        recv(c.fd, c.inbox.data() + c.inbox_length,
+             c.inbox.size() - static_cast<std::size_t>(c.inbox_length), MSG_DONTWAIT);
+    if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+      Close(c);  // closed by the client, or broken
+      return;
+    }
+    if (got < 0) return;
+    c.inbox_length += static_cast<int>(got);
+    int used = 0;
+    while (c.fd >= 0 && c.inbox_length - used >= kMbapLength) {
+      const std::uint8_t* adu = c.inbox.data() + used;
+      const int following = Word(adu + 4);
+      if (Word(adu + 2) != 0 || following < kMinFollowing || following > kMaxFollowing) {
+        Close(c);  // not Modbus TCP: the stream cannot be resynchronised
+        return;
+      }
+      const int length = 6 + following;
+      if (c.inbox_length - used < length) break;  // the rest is still on its way
+      Handle(c, adu, length, now_s);
+      used += length;
+    }
+    std::copy(c.inbox.begin() + used, c.inbox.begin() + c.inbox_length, c.inbox.begin());
+    c.inbox_length -= used;
   }
 
   void Accept() {
@@ -155,7 +225,6 @@ ModbusServer::ModbusServer(const std::string& host, int port, RegisterDevice& de
   if (impl_->ctx == nullptr || impl_->mapping == nullptr) {
     throw InputError("--listen " + where + ": " + modbus_strerror(errno));
   }
-  impl_->header_length = modbus_get_header_length(impl_->ctx);
   impl_->listen_fd = modbus_tcp_pi_listen(impl_->ctx, 4);
   if (impl_->listen_fd < 0) {
     throw InputError("--listen " + where + ": cannot listen: " + modbus_strerror(errno));
