@@ -23,6 +23,10 @@ double DeviceModel::RunTime_s(double now_s) const {
                            : now_s - start_s_;
 }
 
+double DeviceModel::WatchdogClock_s(double now_s) const {
+  return options_.lockstep ? RunTime_s(now_s) : now_s;
+}
+
 void DeviceModel::AdvanceTo(double now_s) {
   if (!report_.run_started || options_.lockstep) return;
   AdvanceRunTo(now_s - start_s_);
@@ -45,7 +49,9 @@ void DeviceModel::ApplyValve() {
 }
 
 void DeviceModel::CheckWatchdog(double now_s) {
-  if (!report_.enabled || report_.watchdog_tripped || watchdog_.Alive(now_s)) return;
+  if (!report_.enabled || report_.watchdog_tripped || watchdog_.Alive(WatchdogClock_s(now_s))) {
+    return;
+  }
   report_.watchdog_tripped = true;
   report_.watchdog_trip_run_s = RunTime_s(now_s);
   ApplyValve();
@@ -89,7 +95,7 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
     report_.run_started = true;
     start_s_ = now_s;
     lockstep_periods_ = 0;
-    watchdog_.Reset(c.heartbeat, now_s);
+    watchdog_.Reset(c.heartbeat, WatchdogClock_s(now_s));
   }
   Tick(now_s);
   ++report_.writes;
@@ -102,7 +108,7 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
   } else if (std::isnan(report_.safe_command_run_s)) {
     report_.safe_command_run_s = report_.last_command_run_s;
   }
-  if (report_.enabled) watchdog_.Update(c.heartbeat, now_s);
+  if (report_.enabled) watchdog_.Update(c.heartbeat, WatchdogClock_s(now_s));
   const double limit_v = spec_.pneumatics.valve.max_command_v;
   if (std::fabs(c.valve_v) <= limit_v) {
     command_v_ = c.valve_v;

@@ -250,7 +250,7 @@ TEST(Deploy, EndToEndInLockstepIsTheInProcessRun) {
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
   const experiment::RunMetrics reference = InProcessMetrics(spec.duration_s);
   const auto dir = TempDir("io-deploy-lockstep");
-  Emulator emu(dir, {"--lockstep", "--watchdog-ms", "1000"});
+  Emulator emu(dir, {"--lockstep"});  // its watchdog counts run time: pauses do not trip it
   std::vector<std::string> args = DeployArgs(emu.url(), dir / "out", spec.duration_s);
   args.push_back("--unpaced");
   Child deploy(args, dir, "deploy");

@@ -168,6 +168,33 @@ TEST_F(DeviceModelTest, InLockstepEachCommandWriteAdvancesOnePeriodAndNothingEls
   EXPECT_EQ(d.simulation().time_s(), 0.0);
 }
 
+TEST_F(DeviceModelTest, InLockstepTheWatchdogCountsRunTime) {
+  DeviceOptions options;
+  options.lockstep = true;
+  options.watchdog_timeout_s = 0.050;
+  DeviceModel d(*spec_, *model_, options);
+  std::uint16_t hb = 1;
+  d.WriteHolding(0.0, Command(0.0, hb, true));
+  // a controller 10 s late between two commands: the physics waited, so does the unit
+  d.WriteHolding(10.0, Command(1.0, ++hb, true));
+  d.Tick(20.0);
+  EXPECT_FALSE(d.Report(20.0).watchdog_tripped);
+  EXPECT_DOUBLE_EQ(d.Report(20.0).applied_v, 1.0);
+  // commands with a frozen heartbeat (its last change at run time 0): the trip comes
+  // at the first write more than 50 ms of run time later, the 28th (28 x 1.8 ms =
+  // 50.4 ms)
+  const double period_s = spec_->control_period_s;
+  int writes = 0;
+  while (!d.Report(20.0).watchdog_tripped && writes < 100) {
+    d.WriteHolding(20.0, Command(1.0, hb, true));
+    ++writes;
+  }
+  EXPECT_EQ(writes, 28);
+  const DeviceReport r = d.Report(20.0);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_NEAR(r.watchdog_trip_run_s, 28 * period_s, 1e-12);
+}
+
 TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
   // the first move of the variable-mass run (joints 1 and 3 at 10-13 s)
   experiment::ExperimentSpec spec = *spec_;

@@ -10,7 +10,9 @@
 // In lockstep the unit's clock is the controller's: each command write after the
 // enabling one applies the command and then advances the physics one control period,
 // so a run is the in-process run of the experiment whatever the scheduling delays of
-// either process (the watchdog still counts wall-clock time).
+// either process. Its watchdog then counts run time too: it trips when the commands
+// keep coming with a frozen heartbeat, not when the controller is merely late (the
+// physics wait for it).
 // Test hooks freeze the sensor heartbeat or publish NaN from a given run time.
 
 #include <cstdint>
@@ -78,6 +80,8 @@ class DeviceModel final : public RegisterDevice {
   void AdvanceRunTo(double target_s);
   void ApplyValve();
   void CheckWatchdog(double now_s);
+  // the time the watchdog counts in [s]: wall clock, or run time in lockstep
+  double WatchdogClock_s(double now_s) const;
 
   const experiment::ExperimentSpec& spec_;
   DeviceOptions options_;
