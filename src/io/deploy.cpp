@@ -72,7 +72,9 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
   CheckOptions(options, spec, url);
   if (options.out_dir.empty()) throw InputError("deploy: --out DIR is required");
-  std::filesystem::create_directories(options.out_dir);
+  // the outputs go to a staging folder, moved into place when written: an unwritable
+  // place is refused before anything moves, and bad input leaves no folder behind
+  config::StagingDir staging(options.out_dir);
 
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   std::unique_ptr<Plant> plant;
@@ -126,8 +128,9 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
       << " s at " << lo.period_s * 1e3 << " ms" << std::endl;
   const RtLoopResult result = RunRtLoop(*plant, cycle, lo);
 
-  experiment::WriteLogCsv(options.out_dir / "log.csv", result.rows);
-  config::WriteFileAtomically(options.out_dir / "rt.json", Json(result, options.plant));
+  experiment::WriteLogCsv(staging.path() / "log.csv", result.rows);
+  config::WriteFileAtomically(staging.path() / "rt.json", Json(result, options.plant));
+  staging.Commit();
 
   if (result.reason != SafeStopReason::kCompleted) {
     err << "pneumarm deploy: safe stop at t = " << result.stop_t_s

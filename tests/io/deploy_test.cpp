@@ -209,6 +209,15 @@ TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
     EXPECT_NE(c.err().find("unknown plant"), std::string::npos) << c.err();
   }
   {
+    // an output folder that cannot be made: refused before the plant is touched
+    Child c({"deploy", "--plant", "sim", "--experiment", proc::kVariablePpva, "--out",
+             "/proc/no-such-folder/out"},
+            dir, "out");
+    EXPECT_EQ(c.Wait(30.0), 2);
+    EXPECT_NE(c.err().find("cannot create the output folder"), std::string::npos) << c.err();
+    EXPECT_EQ(c.out().find("pneumarm deploy: variable_ppva"), std::string::npos) << c.out();
+  }
+  {
     // a command beyond the valve's +-5 V: refused when the experiment is read
     const auto yaml = dir / "open_loop_7v.yaml";
     std::string text = ReadFile(PNEUMARM_SOURCE_DIR "/config/experiments/open_loop_steps.yaml");
@@ -228,6 +237,13 @@ TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
   const auto report = nlohmann::json::parse(ReadFile(emu.report()));
   EXPECT_EQ(report["last_command_v"].get<double>(), 0.0);
   EXPECT_FALSE(report["enabled"].get<bool>());
+  // bad input leaves no output folder (nor a staging one) behind
+  for (const char* name : {"a", "b", "c"}) {
+    EXPECT_FALSE(std::filesystem::exists(dir / name)) << name;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
 }
 
 // the in-process run of the variable-mass experiment over its first `duration_s`
