@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/plant_url.hpp"
@@ -55,6 +55,10 @@ std::string DeviceReportJson(const DeviceReport& r) {
 
 int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream& err) {
   CheckOptions(options);
+  if (!options.report.empty()) {
+    // a report that could not be written is refused now, not after the run
+    const config::AtomicFile probe(options.report);
+  }
   const PlantUrl where = ParseHostPort(options.listen, "--listen", true);
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);

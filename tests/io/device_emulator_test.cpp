@@ -83,7 +83,7 @@ TEST(DeviceEmulator, MbpollWritesTheValveAndTheUnitsWatchdogCentresIt) {
   EXPECT_NEAR(report["watchdog_trip_run_s"].get<double>(), 1.0, 0.020);
 }
 
-TEST(DeviceEmulator, BadListenAddressesAreInputErrors) {
+TEST(DeviceEmulator, BadListenAddressesAndReportPathsAreInputErrors) {
   const auto dir = TempDir("io-emulate-bad");
   for (const std::string listen : {"localhost", "127.0.0.1:99999", "256.1.1.1:1502"}) {
     Child child({"emulate", proc::kVariablePpva, "--listen", listen, "--exit-after", "5"}, dir,
@@ -91,6 +91,13 @@ TEST(DeviceEmulator, BadListenAddressesAreInputErrors) {
     EXPECT_EQ(child.Wait(30.0), 2) << listen << ": " << child.err();
     EXPECT_NE(child.err().find("--listen"), std::string::npos) << child.err();
   }
+  // a report that cannot be written: refused before listening, not after the run
+  Child child({"emulate", proc::kVariablePpva, "--listen", "127.0.0.1:0", "--report",
+               "/proc/no-such-folder/report.json", "--exit-after", "5"},
+              dir, "report");
+  EXPECT_EQ(child.Wait(30.0), 2) << child.err();
+  EXPECT_NE(child.err().find("/proc/no-such-folder/report.json"), std::string::npos) << child.err();
+  EXPECT_EQ(child.out().find("listening"), std::string::npos) << child.out();
 }
 
 }  // namespace
