@@ -1,0 +1,212 @@
+// The simulated robot: Reset's initial state, time stepping, the valve's range, the
+// sensor readings (quantisation, seeded noise) and the piston at rest when nothing drives
+// it.
+
+#include "pneumarm/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/pneumatics/cylinder.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+const std::string kScene = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/scene.xml";
+constexpr double kTimestep_s = 4.5e-4;  // the experiments' physics timestep
+
+// one model for the whole suite: compiling it is the expensive part
+const ArmModel& Arm() {
+  static const ArmModel model(kScene, pneumatics::ActuatorParams{}, kTimestep_s);
+  return model;
+}
+
+// the intermediate-inertia pose of the paper (m_E = 134 kg)
+ServoTargets IntermediatePose() {
+  ServoTargets pose;
+  pose.q3_m = 0.25;
+  pose.q4_rad = 2.817;
+  return pose;
+}
+
+TEST(ArmModel, PistonPositionAndJoint1AngleAreInverse) {
+  const ArmModel& model = Arm();
+  const double stroke_m = pneumatics::Stroke_m(model.pneumatics().cylinder);
+  // joint 1 at zero is the piston at mid stroke; R_p of travel per radian
+  EXPECT_DOUBLE_EQ(model.PistonPosition(0.0), 0.5 * stroke_m);
+  EXPECT_NEAR(model.PistonPosition(1.0) - model.PistonPosition(0.0), model.layout().pulley_radius_m,
+              1e-15);
+  for (double y_m : {0.01, 0.1, 0.225, 0.4}) {
+    EXPECT_NEAR(model.PistonPosition(model.Joint1Angle(y_m)), y_m, 1e-15) << y_m;
+  }
+  EXPECT_DOUBLE_EQ(model.mj()->opt.timestep, kTimestep_s);
+}
+
+TEST(ArmModel, NonPositiveTimestepIsAnInputError) {
+  EXPECT_THROW(ArmModel(kScene, pneumatics::ActuatorParams{}, 0.0), InputError);
+  EXPECT_THROW(ArmModel(kScene, pneumatics::ActuatorParams{}, -1e-4), InputError);
+  EXPECT_THROW(ArmModel(kScene, pneumatics::ActuatorParams{}, std::nan("")), InputError);
+}
+
+TEST(Simulation, ResetPutsJointsAndPistonAtThePoseAtTimeZero) {
+  Simulation sim(Arm(), SensorParams{}, 1);
+  sim.Reset(0.1, IntermediatePose());
+  // run it away from the initial state, then reset to another pose
+  sim.SetValveCommand(3.0);
+  sim.AdvanceTo(0.05);
+  ServoTargets pose;
+  pose.q2_m = 0.02;
+  pose.q3_m = 0.1;
+  pose.q4_rad = 1.0;
+  pose.q5_rad = 0.3;
+  sim.Reset(0.3, pose);
+  EXPECT_EQ(sim.time_s(), 0.0);
+  EXPECT_NEAR(sim.piston_position_m(), 0.3, 1e-15);
+  EXPECT_EQ(sim.piston_velocity_m_per_s(), 0.0);
+  EXPECT_EQ(sim.valve_command_v(), 0.0);  // valve centred
+  const std::array<double, kArmJoints> q = sim.joint_positions();
+  EXPECT_NEAR(q[0], Arm().Joint1Angle(0.3), 1e-15);
+  EXPECT_EQ(q[1], pose.q2_m);
+  EXPECT_EQ(q[2], pose.q3_m);
+  EXPECT_EQ(q[3], pose.q4_rad);
+  EXPECT_EQ(q[4], pose.q5_rad);
+  // both chambers at the same initial pressure, above the atmosphere
+  EXPECT_GT(sim.pressure_a_pa(), 0.9e5);
+  EXPECT_DOUBLE_EQ(sim.pressure_a_pa(), sim.pressure_b_pa());
+}
+
+TEST(Simulation, ResetTwiceGivesTheSameTrajectory) {
+  // Reset clears every state (pneumatic, friction bristle, servos): a second run from
+  // the same reset repeats the first bit for bit
+  Simulation sim(Arm(), SensorParams{}, 1);
+  const auto run = [&sim] {
+    sim.Reset(0.2, IntermediatePose());
+    sim.SetValveCommand(2.0);
+    sim.AdvanceTo(0.1);
+    return std::vector<double>{sim.piston_position_m(), sim.piston_velocity_m_per_s(),
+                               sim.pressure_a_pa(), sim.pressure_b_pa()};
+  };
+  const std::vector<double> first = run();
+  EXPECT_NE(first[0], 0.2);  // it did move
+  EXPECT_EQ(run(), first);
+}
+
+TEST(Simulation, AdvanceToLandsWithinHalfAStep) {
+  Simulation sim(Arm(), SensorParams{}, 1);
+  sim.Reset(0.225, IntermediatePose());
+  const double half_step_s = 0.5 * kTimestep_s;
+  for (double t_s : {0.0018, 0.0036, 0.01, 0.0123, 0.05}) {
+    sim.AdvanceTo(t_s);
+    EXPECT_LE(std::fabs(sim.time_s() - t_s), half_step_s + 1e-12) << t_s;
+  }
+  // a target in the past takes no step
+  const double now_s = sim.time_s();
+  sim.AdvanceTo(0.01);
+  EXPECT_EQ(sim.time_s(), now_s);
+  sim.Step();
+  EXPECT_NEAR(sim.time_s() - now_s, kTimestep_s, 1e-15);
+}
+
+TEST(Simulation, ValveCommandIsClampedToTheValvesRange) {
+  Simulation sim(Arm(), SensorParams{}, 1);
+  sim.Reset(0.225, IntermediatePose());
+  const double max_v = Arm().pneumatics().valve.max_command_v;
+  ASSERT_EQ(max_v, 5.0);  // the paper's -5..+5 V
+  sim.SetValveCommand(2.5);
+  EXPECT_EQ(sim.valve_command_v(), 2.5);
+  sim.SetValveCommand(12.0);
+  EXPECT_EQ(sim.valve_command_v(), max_v);
+  sim.SetValveCommand(-12.0);
+  EXPECT_EQ(sim.valve_command_v(), -max_v);
+  sim.SetValveCommand(-max_v);
+  EXPECT_EQ(sim.valve_command_v(), -max_v);
+}
+
+TEST(Simulation, MeasureQuantisesThePositionToTheSensorResolution) {
+  SensorParams sensors;
+  sensors.position_noise_std_m = 0.0;
+  sensors.pressure_noise_std_pa = 0.0;
+  Simulation sim(Arm(), sensors, 1);
+  sim.Reset(0.1234567, IntermediatePose());
+  sim.AdvanceTo(0.0036);
+  const Measurement m = sim.Measure();
+  EXPECT_EQ(m.t_s, sim.time_s());
+  const double step_m = sensors.position_resolution_m;
+  // a multiple of the 5 um resolution, the nearest one to the true position
+  EXPECT_NEAR(std::remainder(m.piston_position_m, step_m), 0.0, 1e-12);
+  EXPECT_LE(std::fabs(m.piston_position_m - sim.piston_position_m()), 0.5 * step_m + 1e-12);
+  const double step_pa = sensors.pressure_resolution_pa;
+  EXPECT_NEAR(std::remainder(m.pressure_a_pa, step_pa), 0.0, 1e-6);
+  EXPECT_LE(std::fabs(m.pressure_a_pa - sim.pressure_a_pa()), 0.5 * step_pa + 1e-6);
+  EXPECT_LE(std::fabs(m.pressure_b_pa - sim.pressure_b_pa()), 0.5 * step_pa + 1e-6);
+  // the joint 3 and 4 encoders read the joints
+  EXPECT_EQ(m.q3_m, sim.joint_positions()[2]);
+  EXPECT_EQ(m.q4_rad, sim.joint_positions()[3]);
+}
+
+// ten readings of the piston position and chamber A's pressure
+std::vector<double> Readings(std::uint64_t seed) {
+  Simulation sim(Arm(), SensorParams{}, seed);
+  sim.Reset(0.225, IntermediatePose());
+  std::vector<double> out;
+  for (int k = 0; k < 10; ++k) {
+    const Measurement m = sim.Measure();
+    out.push_back(m.piston_position_m);
+    out.push_back(m.pressure_a_pa);
+  }
+  return out;
+}
+
+TEST(Simulation, TheSameSeedGivesTheSameNoiseAnotherSeedAnother) {
+  const std::vector<double> a = Readings(7);
+  EXPECT_EQ(Readings(7), a);
+  const std::vector<double> b = Readings(8);
+  EXPECT_NE(b, a);
+  // the state is the same in both (nothing stepped): only the noise differs, and every
+  // reading is within a few standard deviations (2 um, 500 Pa) plus a quantum of it
+  for (std::size_t i = 0; i < a.size(); i += 2) {
+    EXPECT_NEAR(a[i], 0.225, 5 * 2e-6 + 5e-6);
+    EXPECT_NEAR(a[i + 1], b[i + 1], 2 * (5 * 500.0 + 250.0));
+  }
+  // the stream advances: consecutive readings of the same state differ
+  EXPECT_NE(a[1], a[3]);
+}
+
+TEST(Simulation, WithTheValveCentredAndServosHoldingThePistonStaysStill) {
+  // joint 1 turns about the vertical, so gravity does no work on it; with the spool
+  // centred (inside its overlap) no air flows, both chambers stay at the same
+  // pressure and the piston has no force to move it
+  Simulation sim(Arm(), SensorParams{}, 1);
+  sim.Reset(0.225, IntermediatePose());
+  const double p0_pa = sim.pressure_a_pa();
+  double max_speed_m_per_s = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    sim.AdvanceTo(0.025 * k);
+    max_speed_m_per_s = std::max(max_speed_m_per_s, std::fabs(sim.piston_velocity_m_per_s()));
+  }
+  EXPECT_NEAR(sim.piston_position_m(), 0.225, 1e-4);
+  EXPECT_LT(max_speed_m_per_s, 1e-3);
+  EXPECT_NEAR(sim.pressure_a_pa(), p0_pa, 1e-3 * p0_pa);
+  EXPECT_NEAR(sim.pressure_b_pa(), p0_pa, 1e-3 * p0_pa);
+  // the same 0.5 s with the valve open moves it by centimetres: the check can fail
+  Simulation driven(Arm(), SensorParams{}, 1);
+  driven.Reset(0.225, IntermediatePose());
+  driven.SetValveCommand(5.0);
+  driven.AdvanceTo(0.5);
+  EXPECT_GT(std::fabs(driven.piston_position_m() - 0.225), 1e-2);
+}
+
+TEST(Simulation, EquivalentMassIsThePosesInertia) {
+  // M[0,0] / R_p^2 at the intermediate pose of the paper: 134 kg
+  Simulation sim(Arm(), SensorParams{}, 1);
+  sim.Reset(0.225, IntermediatePose());
+  sim.Step();
+  EXPECT_NEAR(sim.equivalent_mass_mujoco_kg(), 134.0, 0.2);
+}
+
+}  // namespace
+}  // namespace pneumarm::sim
