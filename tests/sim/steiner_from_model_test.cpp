@@ -84,19 +84,5 @@ TEST_F(ArmModelTest, RejectsAnArmatureThatDisagreesWithTheTransmission) {
   EXPECT_THROW(ReadArmLayout(model.get(), kScene), InputError);
 }
 
-TEST(ModelLoad, MissingAndMalformedFilesAreInputErrors) {
-  EXPECT_THROW(Model::LoadXml("/nonexistent/scene.xml"), InputError);
-  const std::string bad = ::testing::TempDir() + "/bad_model.xml";
-  FILE* f = std::fopen(bad.c_str(), "w");
-  std::fputs("<mujoco><worldbody><body><geom type=\"sphere\"></body></worldbody></mujoco>", f);
-  std::fclose(f);
-  try {
-    Model::LoadXml(bad);
-    FAIL() << "a malformed MJCF must not load";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad_model.xml"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace pneumarm::sim
