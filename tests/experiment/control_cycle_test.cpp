@@ -1,0 +1,156 @@
+// One control period: the log row it fills from a measurement, the SPVA's fixed gains
+// against the PPVA's gains scheduled on the equivalent mass m_E (Steiner's, or MuJoCo's
+// for ppva_mujoco), and the open-loop valve schedule.
+
+#include "pneumarm/experiment/control_cycle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+const std::string kDir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// the Steiner parameters of the arm, read from the model once
+const inertia::SteinerParams& Steiner() {
+  static const sim::ArmModel model = BuildArmModel(LoadExperiment(kDir + "variable_ppva.yaml"));
+  return model.steiner();
+}
+
+// a measurement at t_s with joints 3 and 4 at q3_m, q4_rad
+sim::Measurement At(double t_s, double y_m, double q3_m, double q4_rad) {
+  sim::Measurement m;
+  m.t_s = t_s;
+  m.piston_position_m = y_m;
+  m.pressure_a_pa = 4.1e5;
+  m.pressure_b_pa = 3.9e5;
+  m.q3_m = q3_m;
+  m.q4_rad = q4_rad;
+  return m;
+}
+
+// the paper's three poses: m_E = 86.5, 134, 180.5 kg
+const sim::Measurement kLight = At(0.0, 0.225, 0.0, 2.817);
+const sim::Measurement kMedium = At(0.0, 0.225, 0.25, 2.817);
+const sim::Measurement kHeavy = At(0.0, 0.225, 0.3, 0.1185);
+
+// the gains one Step of a fresh cycle of `spec` uses at measurement `m`
+std::vector<double> GainsAt(const ExperimentSpec& spec, const sim::Measurement& m,
+                            double me_mujoco_kg = kNaN) {
+  ControlCycle cycle(spec, Steiner());
+  LogRow row;
+  cycle.Step(m, me_mujoco_kg, row);
+  return {row.kp_v_per_m, row.kv_v_s_per_m, row.ka_v_s2_per_m};
+}
+
+TEST(ControlCycle, OneStepFillsTheRowConsistently) {
+  const ExperimentSpec spec = LoadExperiment(kDir + "variable_ppva.yaml");
+  ControlCycle cycle(spec, Steiner());
+  // 11.5 s: in the middle of Table 2's first move of joint 1, joints 3 and 4 moving too
+  const sim::Measurement m = At(11.5, 0.2, 0.1, 1.5);
+  LogRow row;
+  row.y_true_m = 0.123;  // not the controller's to know: left as they are
+  row.q2_m = 0.456;
+  row.q5_rad = 0.789;
+  const double u_v = cycle.Step(m, 140.0, row);
+  EXPECT_EQ(row.t_s, 11.5);
+  EXPECT_EQ(row.y_d_m, spec.joint1.Sample(11.5).position);
+  EXPECT_EQ(row.y_m, 0.2);
+  EXPECT_EQ(row.e_m, row.y_d_m - row.y_m);
+  EXPECT_EQ(row.u_v, u_v);
+  EXPECT_LE(std::fabs(u_v), 5.0);  // within the valve's range
+  EXPECT_EQ(row.p1_pa, 4.1e5);
+  EXPECT_EQ(row.p2_pa, 3.9e5);
+  EXPECT_EQ(row.me_steiner_kg, inertia::SteinerEquivalentMass(Steiner(), 0.1, 1.5).total_kg);
+  EXPECT_EQ(row.me_mujoco_kg, 140.0);
+  EXPECT_EQ(row.q3_m, 0.1);
+  EXPECT_EQ(row.q3_d_m, spec.joint3.Sample(11.5).position);
+  EXPECT_EQ(row.q4_rad, 1.5);
+  EXPECT_EQ(row.q4_d_rad, spec.joint4.Sample(11.5).position);
+  EXPECT_GT(row.kp_v_per_m, 0.0);
+  EXPECT_GT(row.kv_v_s_per_m, 0.0);
+  EXPECT_GT(row.ka_v_s2_per_m, 0.0);
+  EXPECT_EQ(row.y_true_m, 0.123);
+  EXPECT_EQ(row.q2_m, 0.456);
+  EXPECT_EQ(row.q5_rad, 0.789);
+}
+
+TEST(ControlCycle, SpvaGainsAreTheSameAtEveryEquivalentMass) {
+  const ExperimentSpec spva = LoadExperiment(kDir + "mass_134_spva.yaml");
+  const std::vector<double> gains = GainsAt(spva, kMedium);
+  EXPECT_EQ(GainsAt(spva, kLight), gains);
+  EXPECT_EQ(GainsAt(spva, kHeavy), gains);
+}
+
+TEST(ControlCycle, PpvaGainsFollowTheSteinerEquivalentMass) {
+  const ExperimentSpec ppva = LoadExperiment(kDir + "variable_ppva.yaml");
+  ExperimentSpec spva = LoadExperiment(kDir + "mass_134_spva.yaml");
+  for (const auto& [m, me_kg] :
+       {std::pair{kLight, 86.5}, std::pair{kMedium, 134.0}, std::pair{kHeavy, 180.5}}) {
+    // the PPVA's gains at m_E are the SPVA's designed at m_E (MuJoCo's mass ignored)
+    spva.pva.nominal_mass_kg = inertia::SteinerEquivalentMass(Steiner(), m.q3_m, m.q4_rad).total_kg;
+    ASSERT_NEAR(spva.pva.nominal_mass_kg, me_kg, 0.1);
+    const std::vector<double> gains = GainsAt(ppva, m, 1000.0);
+    const std::vector<double> designed = GainsAt(spva, m);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(gains[i], designed[i], 1e-12 * designed[i]) << i;
+  }
+  // a heavier arm needs larger gains for the same closed-loop poles
+  const std::vector<double> light = GainsAt(ppva, kLight), heavy = GainsAt(ppva, kHeavy);
+  for (int i = 0; i < 3; ++i) EXPECT_NE(light[i], heavy[i]) << i;
+}
+
+TEST(ControlCycle, PpvaMujocoSchedulesOnMujocosMass) {
+  const ExperimentSpec mujoco = LoadExperiment(kDir + "variable_ppva_mujoco.yaml");
+  ASSERT_EQ(mujoco.controller, ControllerKind::kPpvaMujoco);
+  // the same measured pose, two MuJoCo masses: the Steiner mass is not what counts
+  const std::vector<double> at_90 = GainsAt(mujoco, kMedium, 90.0);
+  const std::vector<double> at_170 = GainsAt(mujoco, kMedium, 170.0);
+  EXPECT_NE(at_90, at_170);
+  EXPECT_EQ(GainsAt(mujoco, kLight, 90.0), at_90);
+}
+
+TEST(ControlCycle, ResetRepeatsTheSameCommands) {
+  // the controller's state (differentiator, filter) is cleared by Reset
+  const ExperimentSpec spec = LoadExperiment(kDir + "variable_ppva.yaml");
+  ControlCycle cycle(spec, Steiner());
+  const auto run = [&] {
+    std::vector<double> u_v;
+    LogRow row;
+    for (int k = 0; k < 50; ++k) {
+      const double t_s = 10.0 + k * spec.control_period_s;
+      u_v.push_back(cycle.Step(At(t_s, 0.2 + 1e-4 * k, 0.1, 1.5), kNaN, row));
+    }
+    return u_v;
+  };
+  const std::vector<double> first = run();
+  cycle.Reset();
+  EXPECT_EQ(run(), first);
+}
+
+TEST(ControlCycle, OpenLoopSendsTheValveSchedule) {
+  const ExperimentSpec spec = LoadExperiment(kDir + "open_loop_steps.yaml");
+  ASSERT_EQ(spec.controller, ControllerKind::kOpenLoop);
+  ControlCycle cycle(spec, Steiner());
+  bool nonzero = false;
+  for (double t_s = 0.0; t_s < spec.duration_s; t_s += 0.25) {
+    LogRow row;
+    const double u_v = cycle.Step(At(t_s, 0.225, 0.0, 0.0), kNaN, row);
+    EXPECT_EQ(u_v, ValveScheduleAt(spec.valve_schedule, t_s)) << t_s;
+    EXPECT_EQ(row.u_v, u_v);
+    nonzero = nonzero || u_v != 0.0;
+    // no feedback, no gains
+    EXPECT_EQ(row.kp_v_per_m, 0.0);
+  }
+  EXPECT_TRUE(nonzero);
+}
+
+}  // namespace
+}  // namespace pneumarm::experiment
