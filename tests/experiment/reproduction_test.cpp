@@ -1,0 +1,128 @@
+// The reproduction on a reduced set of short runs (the full one takes minutes): the
+// specs in their files' order, the parallel runs equal to the same runs made one at a
+// time, the split into Table 3's runs and the extra ones, and bad input refused.
+
+#include "pneumarm/experiment/reproduction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::experiment {
+namespace {
+
+const std::filesystem::path kDir =
+    std::filesystem::path(PNEUMARM_SOURCE_DIR) / "config/experiments";
+constexpr double kShortDuration_s = 0.5;
+
+// a folder with copies of `files` cut to kShortDuration_s
+std::filesystem::path ShortExperiments(const std::string& name,
+                                       const std::vector<std::string>& files) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const std::string& f : files) {
+    std::ifstream in(kDir / f);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const std::size_t at = s.find("duration_s: 60");
+    EXPECT_NE(at, std::string::npos) << f;
+    s.replace(at, 14, "duration_s: " + std::to_string(kShortDuration_s));
+    std::ofstream(dir / f) << s;
+  }
+  return dir;
+}
+
+const std::vector<std::string> kFiles = {"mass_134_spva.yaml", "mass_134_ppva.yaml",
+                                         "variable_ppva_mujoco.yaml"};
+
+TEST(RunReproduction, ParallelRunsEqualTheRunsOneAtATime) {
+  ReproductionOptions options;
+  options.experiments_dir = ShortExperiments("repro_short", kFiles);
+  options.experiment_files = kFiles;
+  options.jobs = 2;
+  const Reproduction r = RunReproduction(options);
+  ASSERT_EQ(r.specs.size(), 3u);
+  EXPECT_EQ(r.specs[0].name, "mass_134_spva");
+  EXPECT_EQ(r.specs[1].name, "mass_134_ppva");
+  EXPECT_EQ(r.specs[2].name, "variable_ppva_mujoco");
+  EXPECT_EQ(r.specs[0].duration_s, kShortDuration_s);
+  // the two Table 3 runs and the extra one, each in its place
+  ASSERT_EQ(r.paper_runs.size(), 2u);
+  ASSERT_EQ(r.extra_runs.size(), 1u);
+  EXPECT_EQ(r.paper_runs.count({"134", "spva"}), 1u);
+  EXPECT_EQ(r.paper_runs.count({"134", "ppva"}), 1u);
+  EXPECT_EQ(r.extra_runs.count({"variable", "ppva_mujoco"}), 1u);
+  ASSERT_EQ(r.logs.size(), 3u);
+  EXPECT_GT(r.wall_time_s, 0.0);
+  // threads and a shared model change nothing: each log is the run made alone, exactly
+  for (const ExperimentSpec& spec : r.specs) {
+    const RunKey key{spec.mass_case, ControllerName(spec.controller)};
+    const std::vector<LogRow> alone = RunExperiment(spec, BuildArmModel(spec));
+    const std::vector<LogRow>& log = r.logs.at(key);
+    ASSERT_EQ(log.size(), alone.size()) << spec.name;
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      ASSERT_EQ(FormatLogRow(log[k]), FormatLogRow(alone[k])) << spec.name << " row " << k;
+    }
+    const MetricsByRun& metrics = IsPaperRun(key) ? r.paper_runs : r.extra_runs;
+    EXPECT_EQ(metrics.at(key).rows, log.size()) << spec.name;
+  }
+}
+
+TEST(RunReproduction, ABadFileFailsBeforeAnyRun) {
+  ReproductionOptions options;
+  options.experiments_dir = ShortExperiments("repro_bad", {"mass_134_spva.yaml"});
+  std::ofstream(options.experiments_dir / "bad.yaml") << "control_period_s: -1\n";
+  options.experiment_files = {"mass_134_spva.yaml", "bad.yaml"};
+  EXPECT_THROW(RunReproduction(options), InputError);
+  options.experiment_files = {"mass_134_spva.yaml", "missing.yaml"};
+  EXPECT_THROW(RunReproduction(options), InputError);
+}
+
+TEST(RunReproduction, DefaultsAreTheNineRunsOfThePaper) {
+  // the eight of Table 3 and PPVA on MuJoCo's inertia, every file present in config/
+  const ReproductionOptions options;
+  ASSERT_EQ(options.experiment_files.size(), 9u);
+  int paper = 0;
+  for (const std::string& f : options.experiment_files) {
+    EXPECT_TRUE(std::filesystem::exists(kDir / f)) << f;
+    const ExperimentSpec spec = LoadExperiment(kDir / f);
+    paper += IsPaperRun({spec.mass_case, ControllerName(spec.controller)}) ? 1 : 0;
+  }
+  EXPECT_EQ(paper, 8);
+}
+
+TEST(WriteReproduction, WritesEveryRunsLogAndTheReports) {
+  ReproductionOptions options;
+  options.experiments_dir = ShortExperiments("repro_write", kFiles);
+  options.experiment_files = kFiles;
+  options.jobs = 1;
+  const Reproduction r = RunReproduction(options);
+  const PaperTable3 paper =
+      LoadPaperTable3(std::filesystem::path(PNEUMARM_SOURCE_DIR) / kPaperTable3RelativePath);
+  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "repro_out";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  WriteReproduction(out, r, paper);
+  for (const ExperimentSpec& spec : r.specs) {
+    const RunKey key{spec.mass_case, ControllerName(spec.controller)};
+    const std::vector<LogRow> back = ReadLogCsv(out / "runs" / spec.name / "log.csv");
+    ASSERT_EQ(back.size(), r.logs.at(key).size()) << spec.name;
+    EXPECT_EQ(FormatLogRow(back.back()), FormatLogRow(r.logs.at(key).back())) << spec.name;
+    EXPECT_TRUE(std::filesystem::exists(out / "runs" / spec.name / "metrics.json"));
+  }
+  for (const char* f : {"table3.csv", "table3.json", "extra_runs.json", "report.txt"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace pneumarm::experiment
