@@ -1,0 +1,172 @@
+// Outputs that appear only when complete: a file or a folder is written under a
+// temporary name and renamed into place at Commit(); nothing is left behind otherwise,
+// and a place that cannot be written is a clear InputError.
+
+#include "pneumarm/config/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a fresh, empty folder for one test
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// the names in `dir`, sorted, one per line
+std::string Listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  std::string out;
+  for (const std::string& n : names) out += n + "\n";
+  return out;
+}
+
+std::string TempName(const fs::path& target) {
+  return target.string() + ".tmp-" + std::to_string(::getpid());
+}
+
+TEST(AtomicFile, TheTargetAppearsOnlyCompleteAtCommit) {
+  const fs::path dir = FreshDir("atomic_commit");
+  const fs::path target = dir / "out.txt";
+  {
+    AtomicFile file(target);
+    file.stream() << "first half ";
+    file.stream().flush();
+    // while it is written, only the temporary name exists
+    EXPECT_FALSE(fs::exists(target));
+    EXPECT_TRUE(fs::exists(TempName(target)));
+    file.stream() << "second half";
+    file.Commit();
+  }
+  EXPECT_EQ(Text(target), "first half second half");
+  EXPECT_EQ(Listing(dir), "out.txt\n");  // no temporary file left
+}
+
+TEST(AtomicFile, AnUncommittedFileLeavesNothingAndKeepsTheOldTarget) {
+  const fs::path dir = FreshDir("atomic_abandon");
+  const fs::path target = dir / "out.txt";
+  std::ofstream(target) << "earlier run";
+  {
+    AtomicFile file(target);
+    file.stream() << "half of a new one";
+  }  // e.g. an exception before Commit()
+  EXPECT_EQ(Text(target), "earlier run");
+  EXPECT_EQ(Listing(dir), "out.txt\n");
+  // committed, the new content replaces the old
+  WriteFileAtomically(target, "new run");
+  EXPECT_EQ(Text(target), "new run");
+  EXPECT_EQ(Listing(dir), "out.txt\n");
+}
+
+TEST(AtomicFile, AnUnwritableFolderIsAClearInputError) {
+  // a path below a regular file cannot be created, even by root
+  const fs::path dir = FreshDir("atomic_unwritable");
+  std::ofstream(dir / "a_file") << "x";
+  const fs::path target = dir / "a_file" / "out.txt";
+  try {
+    AtomicFile file(target);
+    FAIL() << "writing below a file must fail";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), target.string() + ": cannot write here");
+  }
+  EXPECT_THROW(WriteFileAtomically("/nonexistent/folder/out.txt", "x"), InputError);
+  EXPECT_EQ(Listing(dir), "a_file\n");
+}
+
+TEST(AtomicFile, ACommitThatCannotRenameIsAnInputErrorAndLeavesNoTemporary) {
+  // the target is a non-empty folder: a file cannot be renamed over it
+  const fs::path dir = FreshDir("atomic_rename_fails");
+  const fs::path target = dir / "taken";
+  fs::create_directories(target / "inside");
+  AtomicFile file(target);
+  file.stream() << "content";
+  try {
+    file.Commit();
+    FAIL() << "renaming over a folder must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Listing(dir), "taken\n");
+  EXPECT_TRUE(fs::is_directory(target / "inside"));
+}
+
+TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
+  const fs::path dir = FreshDir("staging_commit");
+  const fs::path target = dir / "outputs";
+  StagingDir staging(target);
+  EXPECT_EQ(staging.path().string(), TempName(target));
+  EXPECT_TRUE(fs::is_directory(staging.path()));
+  std::ofstream(staging.path() / "log.csv") << "rows";
+  fs::create_directories(staging.path() / "runs");
+  EXPECT_FALSE(fs::exists(target));  // nothing at the target until complete
+  staging.Commit();
+  EXPECT_EQ(Text(target / "log.csv"), "rows");
+  EXPECT_TRUE(fs::is_directory(target / "runs"));
+  EXPECT_EQ(Listing(dir), "outputs\n");
+}
+
+TEST(StagingDir, CommitReplacesAnEarlierFolderWhole) {
+  const fs::path dir = FreshDir("staging_replace");
+  const fs::path target = dir / "outputs";
+  fs::create_directories(target);
+  std::ofstream(target / "stale.csv") << "from an earlier run";
+  {
+    StagingDir staging(target);
+    std::ofstream(staging.path() / "fresh.csv") << "this run";
+    staging.Commit();
+  }
+  EXPECT_EQ(Listing(target), "fresh.csv\n");  // the earlier run's files are gone
+  EXPECT_EQ(Listing(dir), "outputs\n");       // and so is the folder they were moved to
+}
+
+TEST(StagingDir, AnUncommittedFolderIsRemovedAndTheEarlierOneKept) {
+  const fs::path dir = FreshDir("staging_abandon");
+  const fs::path target = dir / "outputs";
+  fs::create_directories(target);
+  std::ofstream(target / "earlier.csv") << "kept";
+  {
+    StagingDir staging(target);
+    std::ofstream(staging.path() / "partial.csv") << "half";
+  }
+  EXPECT_EQ(Listing(dir), "outputs\n");
+  EXPECT_EQ(Listing(target), "earlier.csv\n");
+}
+
+TEST(StagingDir, AnUnwritableParentIsAClearInputError) {
+  const fs::path dir = FreshDir("staging_unwritable");
+  std::ofstream(dir / "a_file") << "x";
+  try {
+    StagingDir staging(dir / "a_file" / "outputs");
+    FAIL() << "a folder below a file must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pneumarm::config
