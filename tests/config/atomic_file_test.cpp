@@ -11,30 +11,17 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
+#include "../support/files.hpp"
 #include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::config {
 namespace {
 
 namespace fs = std::filesystem;
-
-// a fresh, empty folder for one test
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string Text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::FreshTempDir;
+using testing::ReadText;
 
 // the names in `dir`, sorted, one per line
 std::string Listing(const fs::path& dir) {
@@ -50,7 +37,7 @@ std::string TempName(const fs::path& target) {
 }
 
 TEST(AtomicFile, TheTargetAppearsOnlyCompleteAtCommit) {
-  const fs::path dir = FreshDir("atomic_commit");
+  const fs::path dir = FreshTempDir("atomic_commit");
   const fs::path target = dir / "out.txt";
   {
     AtomicFile file(target);
@@ -62,29 +49,29 @@ TEST(AtomicFile, TheTargetAppearsOnlyCompleteAtCommit) {
     file.stream() << "second half";
     file.Commit();
   }
-  EXPECT_EQ(Text(target), "first half second half");
+  EXPECT_EQ(ReadText(target), "first half second half");
   EXPECT_EQ(Listing(dir), "out.txt\n");  // no temporary file left
 }
 
 TEST(AtomicFile, AnUncommittedFileLeavesNothingAndKeepsTheOldTarget) {
-  const fs::path dir = FreshDir("atomic_abandon");
+  const fs::path dir = FreshTempDir("atomic_abandon");
   const fs::path target = dir / "out.txt";
   std::ofstream(target) << "earlier run";
   {
     AtomicFile file(target);
     file.stream() << "half of a new one";
   }  // e.g. an exception before Commit()
-  EXPECT_EQ(Text(target), "earlier run");
+  EXPECT_EQ(ReadText(target), "earlier run");
   EXPECT_EQ(Listing(dir), "out.txt\n");
   // committed, the new content replaces the old
   WriteFileAtomically(target, "new run");
-  EXPECT_EQ(Text(target), "new run");
+  EXPECT_EQ(ReadText(target), "new run");
   EXPECT_EQ(Listing(dir), "out.txt\n");
 }
 
 TEST(AtomicFile, AnUnwritableFolderIsAClearInputError) {
   // a path below a regular file cannot be created, even by root
-  const fs::path dir = FreshDir("atomic_unwritable");
+  const fs::path dir = FreshTempDir("atomic_unwritable");
   std::ofstream(dir / "a_file") << "x";
   const fs::path target = dir / "a_file" / "out.txt";
   try {
@@ -99,7 +86,7 @@ TEST(AtomicFile, AnUnwritableFolderIsAClearInputError) {
 
 TEST(AtomicFile, ACommitThatCannotRenameIsAnInputErrorAndLeavesNoTemporary) {
   // the target is a non-empty folder: a file cannot be renamed over it
-  const fs::path dir = FreshDir("atomic_rename_fails");
+  const fs::path dir = FreshTempDir("atomic_rename_fails");
   const fs::path target = dir / "taken";
   fs::create_directories(target / "inside");
   AtomicFile file(target);
@@ -115,7 +102,7 @@ TEST(AtomicFile, ACommitThatCannotRenameIsAnInputErrorAndLeavesNoTemporary) {
 }
 
 TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
-  const fs::path dir = FreshDir("staging_commit");
+  const fs::path dir = FreshTempDir("staging_commit");
   const fs::path target = dir / "outputs";
   StagingDir staging(target);
   EXPECT_EQ(staging.path().string(), TempName(target));
@@ -124,13 +111,13 @@ TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
   fs::create_directories(staging.path() / "runs");
   EXPECT_FALSE(fs::exists(target));  // nothing at the target until complete
   staging.Commit();
-  EXPECT_EQ(Text(target / "log.csv"), "rows");
+  EXPECT_EQ(ReadText(target / "log.csv"), "rows");
   EXPECT_TRUE(fs::is_directory(target / "runs"));
   EXPECT_EQ(Listing(dir), "outputs\n");
 }
 
 TEST(StagingDir, CommitReplacesAnEarlierFolderWhole) {
-  const fs::path dir = FreshDir("staging_replace");
+  const fs::path dir = FreshTempDir("staging_replace");
   const fs::path target = dir / "outputs";
   fs::create_directories(target);
   std::ofstream(target / "stale.csv") << "from an earlier run";
@@ -144,7 +131,7 @@ TEST(StagingDir, CommitReplacesAnEarlierFolderWhole) {
 }
 
 TEST(StagingDir, AnUncommittedFolderIsRemovedAndTheEarlierOneKept) {
-  const fs::path dir = FreshDir("staging_abandon");
+  const fs::path dir = FreshTempDir("staging_abandon");
   const fs::path target = dir / "outputs";
   fs::create_directories(target);
   std::ofstream(target / "earlier.csv") << "kept";
@@ -157,7 +144,7 @@ TEST(StagingDir, AnUncommittedFolderIsRemovedAndTheEarlierOneKept) {
 }
 
 TEST(StagingDir, AnUnwritableParentIsAClearInputError) {
-  const fs::path dir = FreshDir("staging_unwritable");
+  const fs::path dir = FreshTempDir("staging_unwritable");
   std::ofstream(dir / "a_file") << "x";
   try {
     StagingDir staging(dir / "a_file" / "outputs");

@@ -8,10 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
@@ -22,31 +22,12 @@ const std::filesystem::path kDir =
     std::filesystem::path(PNEUMARM_SOURCE_DIR) / "config/experiments";
 constexpr double kShortDuration_s = 0.5;
 
-// a folder with copies of `files` cut to kShortDuration_s
-std::filesystem::path ShortExperiments(const std::string& name,
-                                       const std::vector<std::string>& files) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  for (const std::string& f : files) {
-    std::ifstream in(kDir / f);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
-    const std::size_t at = s.find("duration_s: 60");
-    EXPECT_NE(at, std::string::npos) << f;
-    s.replace(at, 14, "duration_s: " + std::to_string(kShortDuration_s));
-    std::ofstream(dir / f) << s;
-  }
-  return dir;
-}
-
 const std::vector<std::string> kFiles = {"mass_134_spva.yaml", "mass_134_ppva.yaml",
                                          "variable_ppva_mujoco.yaml"};
 
 TEST(RunReproduction, ParallelRunsEqualTheRunsOneAtATime) {
   ReproductionOptions options;
-  options.experiments_dir = ShortExperiments("repro_short", kFiles);
+  options.experiments_dir = testing::ShortExperiments("repro_short", kFiles, kShortDuration_s);
   options.experiment_files = kFiles;
   options.jobs = 2;
   const Reproduction r = RunReproduction(options);
@@ -79,7 +60,8 @@ TEST(RunReproduction, ParallelRunsEqualTheRunsOneAtATime) {
 
 TEST(RunReproduction, ABadFileFailsBeforeAnyRun) {
   ReproductionOptions options;
-  options.experiments_dir = ShortExperiments("repro_bad", {"mass_134_spva.yaml"});
+  options.experiments_dir =
+      testing::ShortExperiments("repro_bad", {"mass_134_spva.yaml"}, kShortDuration_s);
   std::ofstream(options.experiments_dir / "bad.yaml") << "control_period_s: -1\n";
   options.experiment_files = {"mass_134_spva.yaml", "bad.yaml"};
   EXPECT_THROW(RunReproduction(options), InputError);
@@ -102,7 +84,7 @@ TEST(RunReproduction, DefaultsAreTheNineRunsOfThePaper) {
 
 TEST(WriteReproduction, WritesEveryRunsLogAndTheReports) {
   ReproductionOptions options;
-  options.experiments_dir = ShortExperiments("repro_write", kFiles);
+  options.experiments_dir = testing::ShortExperiments("repro_write", kFiles, kShortDuration_s);
   options.experiment_files = kFiles;
   options.jobs = 1;
   const Reproduction r = RunReproduction(options);

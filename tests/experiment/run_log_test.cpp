@@ -12,14 +12,16 @@
 #include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::experiment {
 namespace {
+
+using testing::ReadText;
 
 std::filesystem::path Temp(const std::string& name) {
   return std::filesystem::path(::testing::TempDir()) / name;
@@ -55,13 +57,6 @@ std::vector<LogRow> AwkwardRows() {
   return rows;
 }
 
-std::string Text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(RunLog, ColumnsAreTheDocumentedOnesInOrder) {
   // README: t, y_d, y, e, u, p1, p2, mE_steiner, mE_mujoco, q3, q3_d, q4, q4_d, kp, kv,
   // ka, then y_true, q2, q5
@@ -71,7 +66,7 @@ TEST(RunLog, ColumnsAreTheDocumentedOnesInOrder) {
   EXPECT_EQ(LogColumns(), documented);
   const std::filesystem::path file = Temp("run_log_header.csv");
   WriteLogCsv(file, {});
-  EXPECT_EQ(Text(file),
+  EXPECT_EQ(ReadText(file),
             "t,y_d,y,e,u,p1,p2,mE_steiner,mE_mujoco,q3,q3_d,q4,q4_d,kp,kv,ka,y_true,q2,q5\n");
 }
 
@@ -134,7 +129,7 @@ std::string ReadError(const std::string& name, const std::string& text) {
 TEST(RunLog, MalformedFilesAreInputErrorsNamingFileAndLine) {
   const std::filesystem::path good = Temp("run_log_good.csv");
   WriteLogCsv(good, AwkwardRows());
-  const std::string text = Text(good);
+  const std::string text = ReadText(good);
   const std::string header = text.substr(0, text.find('\n') + 1);
   const std::string first_row =
       text.substr(header.size(), text.find('\n', header.size()) + 1 - header.size());
@@ -163,7 +158,7 @@ TEST(RunLog, MalformedFilesAreInputErrorsNamingFileAndLine) {
 TEST(RunLog, BlankLinesAreSkipped) {
   const std::filesystem::path good = Temp("run_log_blank_src.csv");
   WriteLogCsv(good, AwkwardRows());
-  const std::string text = Text(good);
+  const std::string text = ReadText(good);
   const std::size_t cut = text.find('\n', text.find('\n') + 1) + 1;  // after row 1
   const std::filesystem::path file = Temp("run_log_blank.csv");
   std::ofstream(file) << text.substr(0, cut) << "\n" << text.substr(cut);

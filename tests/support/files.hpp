@@ -1,0 +1,53 @@
+#pragma once
+// Files for tests: a fresh temporary folder, a file's text, and copies of the
+// experiment files cut to a short duration (for runs that must stay cheap).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pneumarm::testing {
+
+// the whole text of `file` ("" if it cannot be read)
+inline std::string ReadText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// an empty folder `name` in gtest's temporary folder, emptied if it existed
+inline std::filesystem::path FreshTempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// a fresh folder `name` with copies of config/experiments/<files> whose 60 s duration is
+// cut to `duration_s`; a file without "duration_s: 60" fails the test
+inline std::filesystem::path ShortExperiments(const std::string& name,
+                                              const std::vector<std::string>& files,
+                                              double duration_s) {
+  const std::filesystem::path source =
+      std::filesystem::path(PNEUMARM_SOURCE_DIR) / "config" / "experiments";
+  const std::filesystem::path dir = FreshTempDir(name);
+  for (const std::string& f : files) {
+    std::string text = ReadText(source / f);
+    const std::string full = "duration_s: 60\n";
+    const std::size_t at = text.find(full);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << f << " has no '" << full << "' to shorten";
+      continue;
+    }
+    text.replace(at, full.size(), "duration_s: " + std::to_string(duration_s) + "\n");
+    std::ofstream(dir / f, std::ios::binary) << text;
+  }
+  return dir;
+}
+
+}  // namespace pneumarm::testing
