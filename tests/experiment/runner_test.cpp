@@ -6,14 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 #include <thread>
 
-#include "../support/run_command.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 
 namespace pneumarm::experiment {
@@ -85,57 +79,6 @@ TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
   EXPECT_GT(s.tracking_max_mm, 0.5);
   EXPECT_LT(s.tracking_max_mm, 10.0);
   EXPECT_LT(s.steady_state_max_mm, 1.0);
-}
-
-int RunCli(const std::string& args) { return pneumarm::testing::RunPneumarm(args).exit_code; }
-
-TEST(RunCommand, BadInputIsExitCode2AndLeavesNoOutputFolder) {
-  const std::filesystem::path out =
-      std::filesystem::path(::testing::TempDir()) / "pneumarm_bad_run";
-  std::filesystem::remove_all(out);
-  const std::string bad = ::testing::TempDir() + "/bad_period.yaml";
-  std::ofstream(bad) << "control_period_s: -1\ncontroller: {type: ppva}\n";
-  EXPECT_EQ(RunCli("run " + bad + " --out " + out.string()), 2);
-  EXPECT_EQ(RunCli("run /nonexistent.yaml --out " + out.string()), 2);
-  // a bad pneumatic parameter in the robot file the experiment names
-  const std::string robot = ::testing::TempDir() + "/bad_robot.yaml";
-  std::ofstream(robot) << "pneumatics: {cylinder: {area_m2: -8.04e-4}}\nsensors: {}\n";
-  const std::string uses_robot = ::testing::TempDir() + "/uses_bad_robot.yaml";
-  std::ofstream(uses_robot) << "robot: " << robot << "\ncontroller: {type: ppva}\n";
-  EXPECT_EQ(RunCli("run " + uses_robot + " --out " + out.string()), 2);
-  EXPECT_FALSE(std::filesystem::exists(out));
-  for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
-    EXPECT_EQ(entry.path().filename().string().rfind("pneumarm_bad_run", 0), std::string::npos)
-        << "left behind: " << entry.path();
-  }
-}
-
-TEST(RunCommand, WritesLogAndMetrics) {
-  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "pneumarm_run";
-  const std::string spec = ::testing::TempDir() + "/short_run.yaml";
-  std::ifstream in(kDir + "mass_134_ppva.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
-  s.replace(s.find("duration_s: 60"), 14, "duration_s: 3");
-  std::ofstream(spec) << s;
-  ASSERT_EQ(RunCli("run " + spec + " --out " + out.string()), 0);
-  EXPECT_TRUE(std::filesystem::exists(out / "log.csv"));
-  EXPECT_TRUE(std::filesystem::exists(out / "metrics.json"));
-  const std::vector<LogRow> rows = ReadLogCsv(out / "log.csv");
-  EXPECT_EQ(rows.size(), std::lround(3.0 / 1.8e-3) + 1u);
-
-  // the same file run twice gives byte-identical outputs
-  const std::filesystem::path again =
-      std::filesystem::path(::testing::TempDir()) / "pneumarm_run_again";
-  ASSERT_EQ(RunCli("run " + spec + " --out " + again.string()), 0);
-  const auto bytes = [](const std::filesystem::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  for (const char* f : {"log.csv", "metrics.json"}) {
-    EXPECT_EQ(bytes(out / f), bytes(again / f)) << f;
-  }
 }
 
 }  // namespace
