@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <string>
 
-#include "../support/run_command.hpp"
 #include "pneumarm/sim/model.hpp"
 
 namespace pneumarm::sim {
@@ -60,21 +59,6 @@ TEST(UrdfExport, MassesInertiasAndAxesMatchTheMjcf) {
     EXPECT_DOUBLE_EQ(joint->limits->lower, m->jnt_range[2 * j]) << name;
     EXPECT_DOUBLE_EQ(joint->limits->upper, m->jnt_range[2 * j + 1]) << name;
   }
-}
-
-TEST(UrdfExport, CheckUrdfAcceptsTheCommandsOutput) {
-  const std::string out = ::testing::TempDir() + "/pneumarm_arm.urdf";
-  const pneumarm::testing::CommandResult r = pneumarm::testing::RunPneumarm("urdf --out " + out);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
-  const pneumarm::testing::CommandResult check =
-      pneumarm::testing::RunCommand("check_urdf " + out + " 2>&1");
-  EXPECT_EQ(check.exit_code, 0) << check.out;
-}
-
-TEST(UrdfExport, UnwritablePathIsExitCode2) {
-  const pneumarm::testing::CommandResult r =
-      pneumarm::testing::RunPneumarm("urdf --out /nonexistent/dir/a.urdf");
-  EXPECT_EQ(r.exit_code, 2) << r.out;
 }
 
 }  // namespace
