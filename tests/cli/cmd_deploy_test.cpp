@@ -1,0 +1,48 @@
+// pneumarm deploy's command line: the help lists its flags and exit codes, and bad
+// input is exit code 2 with no output folder. The end-to-end runs against the
+// simulation and the emulator are in tests/io/deploy_test.cpp.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "../support/run_command.hpp"
+
+namespace {
+
+using pneumarm::testing::RunPneumarm;
+
+const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/mass_134_ppva.yaml";
+
+TEST(DeployCli, HelpListsTheFlagsAndExitCodes) {
+  const auto r = RunPneumarm("deploy --help");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* flag :
+       {"--plant", "--experiment", "--out", "--duration", "--timeout-ms", "--stale-ms",
+        "--max-overruns", "--soft-margin", "--priority", "--no-realtime", "--unpaced"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+  // docs/io.md's exit codes, in short
+  for (const char* code : {"2 bad input", "3 signal", "6 stale data", "10 unit fault"}) {
+    EXPECT_NE(r.out.find(code), std::string::npos) << code;
+  }
+}
+
+TEST(DeployCli, BadInputIsExitCode2AndWritesNothing) {
+  const std::filesystem::path out =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_deploy_cli_bad";
+  std::filesystem::remove_all(out);
+  const std::string to = " --out " + out.string();
+  EXPECT_EQ(RunPneumarm("deploy" + to).exit_code, 2);                         // no --experiment
+  EXPECT_EQ(RunPneumarm("deploy --experiment " + kExperiment).exit_code, 2);  // no --out
+  EXPECT_EQ(RunPneumarm("deploy --experiment /nonexistent.yaml" + to).exit_code, 2);
+  EXPECT_EQ(RunPneumarm("deploy --experiment " + kExperiment + to + " --duration -1").exit_code, 2);
+  const auto unknown_plant =
+      RunPneumarm("deploy --experiment " + kExperiment + to + " --plant foo://bar");
+  EXPECT_EQ(unknown_plant.exit_code, 2);
+  EXPECT_NE(unknown_plant.out.find("unknown plant"), std::string::npos) << unknown_plant.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace

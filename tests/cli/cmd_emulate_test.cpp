@@ -1,0 +1,38 @@
+// pneumarm emulate's command line: the help lists its flags and test hooks, and bad
+// input is exit code 2 before anything listens. Serving the register map is tested in
+// tests/io/device_emulator_test.cpp.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/run_command.hpp"
+
+namespace {
+
+using pneumarm::testing::RunPneumarm;
+
+const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/mass_134_ppva.yaml";
+
+TEST(EmulateCli, HelpListsTheFlagsAndTestHooks) {
+  const auto r = RunPneumarm("emulate --help");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* flag :
+       {"--listen", "--watchdog-ms", "--report", "--exit-after", "--freeze-heartbeat-after",
+        "--nan-after", "--reply-delay-ms", "--delay-after", "--drop-after", "--lockstep",
+        "--no-realtime", "--priority", "--map-version"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_NE(r.out.find("127.0.0.1:1502"), std::string::npos);  // loopback by default
+}
+
+TEST(EmulateCli, BadInputIsExitCode2) {
+  EXPECT_EQ(RunPneumarm("emulate").exit_code, 2);  // no experiment
+  EXPECT_EQ(RunPneumarm("emulate /nonexistent.yaml --exit-after 0.1").exit_code, 2);
+  EXPECT_EQ(RunPneumarm("emulate " + kExperiment + " --map-version 70000").exit_code, 2);
+  const auto listen = RunPneumarm("emulate " + kExperiment + " --listen nonsense --exit-after 0.1");
+  EXPECT_EQ(listen.exit_code, 2);
+  EXPECT_NE(listen.out.find("HOST:PORT"), std::string::npos) << listen.out;
+}
+
+}  // namespace
