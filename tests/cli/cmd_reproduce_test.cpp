@@ -1,0 +1,72 @@
+// pneumarm reproduce on the nine experiment files cut to half a second (the full
+// reproduction takes minutes): the outputs README lists, Table 3 printed, and bad input
+// exit code 2 with nothing left behind.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "../support/files.hpp"
+#include "../support/run_command.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using pneumarm::testing::RunPneumarm;
+
+const std::vector<std::string> kNineFiles = {
+    "variable_ppva.yaml",   "variable_spva.yaml",   "mass_86_5_ppva.yaml",
+    "mass_86_5_spva.yaml",  "mass_134_ppva.yaml",   "mass_134_spva.yaml",
+    "mass_180_5_ppva.yaml", "mass_180_5_spva.yaml", "variable_ppva_mujoco.yaml"};
+
+TEST(ReproduceCli, WritesTheDocumentedOutputs) {
+  const fs::path experiments =
+      pneumarm::testing::ShortExperiments("reproduce_cli_short", kNineFiles, 0.5);
+  const fs::path out = pneumarm::testing::FreshTempDir("reproduce_cli_out") / "result";
+  const auto r = RunPneumarm("reproduce --jobs 2 --experiments " + experiments.string() +
+                             " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"table3.csv", "table3.json", "extra_runs.json", "report.txt",
+                        "runs/variable_ppva/log.csv", "runs/variable_ppva_mujoco/metrics.json",
+                        "figures/fig6_equivalent_mass.png", "figures/fig9_tracking_errors.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "runs"), fs::directory_iterator{}), 9);
+  // what it prints is the report it wrote
+  const std::string report = pneumarm::testing::ReadText(out / "report.txt");
+  ASSERT_FALSE(report.empty());
+  EXPECT_NE(r.out.find(report), std::string::npos);
+  EXPECT_EQ(r.out.find("wall time"), r.out.rfind("wall time"));
+  EXPECT_NE(r.out.find("9 runs"), std::string::npos) << r.out;
+  EXPECT_EQ(std::distance(fs::directory_iterator(out.parent_path()), fs::directory_iterator{}),
+            1);  // the staging folder is gone
+}
+
+TEST(ReproduceCli, BadOutIsExitCode2AndLeavesNothing) {
+  const fs::path experiments =
+      pneumarm::testing::ShortExperiments("reproduce_cli_bad_out", kNineFiles, 0.5);
+  const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_bad_out_dir");
+  std::ofstream(dir / "a_file") << "x";
+  const auto r = RunPneumarm("reproduce --experiments " + experiments.string() + " --out " +
+                             (dir / "a_file" / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot create the output folder"), std::string::npos) << r.out;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+}
+
+TEST(ReproduceCli, BadExperimentsAreExitCode2) {
+  EXPECT_EQ(RunPneumarm("reproduce --experiments /nonexistent --out /tmp/unused").exit_code, 2);
+  // a folder without the nine files
+  const fs::path empty = pneumarm::testing::FreshTempDir("reproduce_cli_no_files");
+  const fs::path out = pneumarm::testing::FreshTempDir("reproduce_cli_no_files_out") / "r";
+  EXPECT_EQ(
+      RunPneumarm("reproduce --experiments " + empty.string() + " --out " + out.string()).exit_code,
+      2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
