@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/render/run_video.hpp"
@@ -43,25 +45,32 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       options.jobs = opt->jobs;
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
-      const experiment::Reproduction r = experiment::RunReproduction(options);
+      // bad input is refused before the runs: the output folder (staged) and the video
       config::StagingDir out(opt->out);
-      experiment::WriteReproduction(out.path(), r, paper);
+      const experiment::RunKey key{"variable", "ppva"};
+      std::optional<sim::ArmModel> video_model;
+      render::RenderOptions video;
+      video.out = out.path() / "variable_ppva.mp4";
       if (opt->video) {
-        const experiment::RunKey key{"variable", "ppva"};
-        for (const experiment::ExperimentSpec& spec : r.specs) {
-          if (spec.mass_case != key.mass_case ||
-              experiment::ControllerName(spec.controller) != key.controller)
-            continue;
-          const sim::ArmModel model = experiment::BuildArmModel(spec);
-          render::RenderOptions video;
-          video.out = out.path() / "variable_ppva.mp4";
-          render::CheckRenderOptions(video, model, ".mp4");
-          render::RenderVideo(video, r.logs.at(key), model, key.controller);
+        const std::filesystem::path file = options.experiments_dir / "variable_ppva.yaml";
+        const experiment::ExperimentSpec spec = experiment::LoadExperiment(file);
+        if (spec.mass_case != key.mass_case ||
+            experiment::ControllerName(spec.controller) != key.controller) {
+          throw InputError(file.string() +
+                           ": --video renders the variable-mass PPVA run, but "
+                           "this file holds mass case '" +
+                           spec.mass_case + "' with controller " +
+                           experiment::ControllerName(spec.controller));
         }
+        video_model.emplace(experiment::BuildArmModel(spec));
+        render::CheckRenderOptions(video, *video_model, ".mp4");
       }
+      const experiment::Reproduction r = experiment::RunReproduction(options);
+      experiment::WriteReproduction(out.path(), r, paper);
+      if (video_model) render::RenderVideo(video, r.logs.at(key), *video_model, key.controller);
       out.Commit();
       std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
-      std::printf("\n%zu runs of %.0f s simulated in %.1f s wall time; outputs in %s\n",
+      std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",
                   r.specs.size(), r.specs.front().duration_s, r.wall_time_s, opt->out.c_str());
       return 0;
     };

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -15,17 +15,18 @@ namespace {
 // the row's fields in column order
 constexpr std::size_t kColumns = 19;
 std::array<double*, kColumns> Fields(LogRow& r) {
-  return {&r.t_s,  &r.y_d_m, &r.y_m,    &r.e_m,          &r.u_v,        &r.p1_pa,       &r.p2_pa,
-          &r.me_steiner_kg,  &r.me_mujoco_kg, &r.q3_m,   &r.q3_d_m,     &r.q4_rad,      &r.q4_d_rad,
-          &r.kp_v_per_m, &r.kv_v_s_per_m, &r.ka_v_s2_per_m, &r.y_true_m, &r.q2_m,      &r.q5_rad};
+  return {&r.t_s,           &r.y_d_m,    &r.y_m,           &r.e_m,          &r.u_v,
+          &r.p1_pa,         &r.p2_pa,    &r.me_steiner_kg, &r.me_mujoco_kg, &r.q3_m,
+          &r.q3_d_m,        &r.q4_rad,   &r.q4_d_rad,      &r.kp_v_per_m,   &r.kv_v_s_per_m,
+          &r.ka_v_s2_per_m, &r.y_true_m, &r.q2_m,          &r.q5_rad};
 }
 
 }  // namespace
 
 const std::vector<std::string>& LogColumns() {
   static const std::vector<std::string> columns = {
-      "t", "y_d", "y", "e", "u", "p1", "p2", "mE_steiner", "mE_mujoco", "q3", "q3_d", "q4",
-      "q4_d", "kp", "kv", "ka", "y_true", "q2", "q5"};
+      "t",    "y_d", "y",    "e",  "u",  "p1", "p2",     "mE_steiner", "mE_mujoco", "q3",
+      "q3_d", "q4",  "q4_d", "kp", "kv", "ka", "y_true", "q2",         "q5"};
   return columns;
 }
 
@@ -79,6 +80,10 @@ std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
                          LogColumns()[i] + "' is not a number");
       }
       ++i;
+    }
+    if (std::getline(fields, cell, ',')) {
+      throw InputError(file.string() + ": line " + std::to_string(line_no) + ": more than the " +
+                       std::to_string(kColumns) + " columns of the header");
     }
     rows.push_back(row);
   }

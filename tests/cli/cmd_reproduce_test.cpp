@@ -58,6 +58,41 @@ TEST(ReproduceCli, BadOutIsExitCode2AndLeavesNothing) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
 }
 
+// the short experiments with `file` given `text` in place of `from`
+fs::path EditedExperiments(const std::string& name, const std::string& file,
+                           const std::string& from, const std::string& text) {
+  const fs::path dir = pneumarm::testing::ShortExperiments(name, kNineFiles, 0.5);
+  std::string yaml = pneumarm::testing::ReadText(dir / file);
+  const std::size_t at = yaml.find(from);
+  if (at == std::string::npos) ADD_FAILURE() << file << " has no '" << from << "'";
+  yaml.replace(at, from.size(), text);
+  std::ofstream(dir / file, std::ios::binary) << yaml;
+  return dir;
+}
+
+TEST(ReproduceCli, TheOutputFolderAndTheVideoAreCheckedBeforeTheRuns) {
+  // a run that would fail when loaded: reported only if the checks before it pass
+  const fs::path broken = EditedExperiments("reproduce_cli_order", "mass_134_spva.yaml",
+                                            "duration_s: ", "duration_s: -");
+  const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_order_dir");
+  std::ofstream(dir / "a_file") << "x";
+  auto r = RunPneumarm("reproduce --experiments " + broken.string() + " --out " +
+                       (dir / "a_file" / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot create the output folder"), std::string::npos) << r.out;
+  // --video renders the variable-mass PPVA run: a variable_ppva.yaml holding another
+  // controller is refused, before the (broken) runs and with no folder left
+  const fs::path other =
+      EditedExperiments("reproduce_cli_video", "variable_ppva.yaml", "type: ppva", "type: spva");
+  std::ofstream(other / "mass_134_spva.yaml", std::ios::app) << "unknown_key: 1\n";
+  const fs::path out = dir / "video_out";
+  r = RunPneumarm("reproduce --video --experiments " + other.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--video renders the variable-mass PPVA run"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+}
+
 TEST(ReproduceCli, BadExperimentsAreExitCode2) {
   EXPECT_EQ(RunPneumarm("reproduce --experiments /nonexistent --out /tmp/unused").exit_code, 2);
   // a folder without the nine files

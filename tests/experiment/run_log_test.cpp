@@ -151,6 +151,11 @@ TEST(RunLog, MalformedFilesAreInputErrorsNamingFileAndLine) {
   junk.insert(junk.find(','), "x");
   what = ReadError("log_junk.csv", header + junk);
   EXPECT_NE(what.find("line 2"), std::string::npos) << what;
+  // a row with cells beyond the header's 19
+  std::string longer = first_row;
+  longer.insert(longer.size() - 1, ",20,junk");
+  what = ReadError("log_long.csv", header + longer);
+  EXPECT_NE(what.find("log_long.csv: line 2: more than the 19 columns"), std::string::npos) << what;
   // a file that is not there
   EXPECT_THROW(ReadLogCsv(Temp("no_such_log.csv")), InputError);
 }
