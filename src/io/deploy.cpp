@@ -130,6 +130,7 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
 
   experiment::WriteLogCsv(staging.path() / "log.csv", result.rows);
   config::WriteFileAtomically(staging.path() / "rt.json", Json(result, options.plant));
+  WriteTimingCsv(staging.path() / "timing.csv", result.timing, lo.period_s);
   staging.Commit();
 
   if (result.reason != SafeStopReason::kCompleted) {

@@ -167,6 +167,7 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
   if (options.realtime) LeaveRealtime(result.realtime);
   result.rows.resize(completed);
   result.jitter = stats.Summary();
+  result.timing = stats.Periods();
   return result;
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -18,10 +21,14 @@ double Percentile(std::vector<double>& sorted_in_place, double q) {
 }  // namespace
 
 JitterStats::JitterStats(std::size_t capacity, double period_us)
-    : lateness_us_(capacity, 0.0), period_us_(period_us) {}
+    : lateness_us_(capacity, 0.0), overran_(capacity, 0), period_us_(period_us) {}
 
 void JitterStats::Add(double lateness_us, bool overrun) noexcept {
-  if (count_ < lateness_us_.size()) lateness_us_[count_++] = lateness_us;
+  if (count_ < lateness_us_.size()) {
+    lateness_us_[count_] = lateness_us;
+    overran_[count_] = overrun ? 1 : 0;
+    ++count_;
+  }
   max_us_ = std::max(max_us_, lateness_us);
   overruns_ += overrun ? 1 : 0;
   ++total_;
@@ -38,6 +45,25 @@ JitterSummary JitterStats::Summary() const {
   s.p50_us = Percentile(values, 0.50);
   s.p99_us = Percentile(values, 0.99);
   return s;
+}
+
+std::vector<PeriodTiming> JitterStats::Periods() const {
+  std::vector<PeriodTiming> periods(count_);
+  for (std::size_t k = 0; k < count_; ++k) periods[k] = {lateness_us_[k], overran_[k] != 0};
+  return periods;
+}
+
+void WriteTimingCsv(const std::filesystem::path& file, const std::vector<PeriodTiming>& periods,
+                    double period_s) {
+  config::AtomicFile out(file);
+  out.stream() << "t,lateness_us,overrun\n";
+  char line[96];
+  for (std::size_t k = 0; k < periods.size(); ++k) {
+    std::snprintf(line, sizeof line, "%.6f,%.3f,%d\n", static_cast<double>(k) * period_s,
+                  periods[k].lateness_us, periods[k].overran ? 1 : 0);
+    out.stream() << line;
+  }
+  out.Commit();
 }
 
 }  // namespace pneumarm::io

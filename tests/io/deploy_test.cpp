@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -196,6 +197,11 @@ TEST(Deploy, SigintStopsTheSimulatedPlantWithExitThree) {
   }
   const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
   EXPECT_EQ(rt["stop_reason"], "signal");
+  // DIR/timing.csv: a header and one line per period of the log
+  const std::string timing = ReadFile(dir / "out" / "timing.csv");
+  EXPECT_EQ(timing.rfind("t,lateness_us,overrun\n", 0), 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(timing.begin(), timing.end(), '\n')),
+            rows.size() + 1);
   EXPECT_EQ(rt["safe_state"], "valve 0 V");
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -51,8 +52,8 @@ class RtLoopTest : public ::testing::Test {
     options_.duration_s = duration_s;
     experiment::ControlCycle cycle(spec_, model_.steiner());
     RtLoopResult r;
-    const long allocations = pneumarm::testing::AllocationsDuring(
-        [&] { r = RunRtLoop(plant, cycle, options_); });
+    const long allocations =
+        pneumarm::testing::AllocationsDuring([&] { r = RunRtLoop(plant, cycle, options_); });
     EXPECT_EQ(r.reason, SafeStopReason::kCompleted) << r.detail;
     return allocations;
   }
@@ -77,6 +78,17 @@ TEST_F(RtLoopTest, PacedPeriodsAreCompleteAndOnTheGrid) {
   EXPECT_GE(r.jitter.p50_us, 0.0);
   EXPECT_LT(r.jitter.p50_us, 900.0);
   EXPECT_GE(r.jitter.max_us, r.jitter.p99_us);
+  // the per-period record: one entry per row, its maximum and overruns the summary's
+  ASSERT_EQ(r.timing.size(), r.rows.size());
+  double max_us = 0.0;
+  long overruns = 0;
+  for (const PeriodTiming& p : r.timing) {
+    EXPECT_GE(p.lateness_us, 0.0);
+    max_us = std::max(max_us, p.lateness_us);
+    overruns += p.overran ? 1 : 0;
+  }
+  EXPECT_EQ(max_us, r.jitter.max_us);
+  EXPECT_EQ(overruns, r.jitter.overruns);
   EXPECT_GE(r.jitter.p99_us, r.jitter.p50_us);
 }
 

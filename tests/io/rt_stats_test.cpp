@@ -1,5 +1,6 @@
 // jitter statistics: nearest-rank percentiles against a sorted reference, overruns
-// counted, samples beyond the capacity still reach the maximum.
+// counted, samples beyond the capacity still reach the maximum; the per-period record
+// and its timing.csv.
 
 #include "pneumarm/io/rt_stats.hpp"
 
@@ -7,8 +8,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <vector>
+
+#include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -50,6 +56,37 @@ TEST(JitterStats, EmptyIsAllZero) {
   const JitterSummary s = JitterStats(10, 1800.0).Summary();
   EXPECT_EQ(s.samples, 0);
   EXPECT_EQ(s.p99_us, 0.0);
+}
+
+TEST(JitterStats, ThePeriodsAreRecordedInOrderUpToTheCapacity) {
+  JitterStats stats(3, 1000.0);
+  stats.Add(4.0, false);
+  stats.Add(1500.0, true);
+  stats.Add(2.0, false);
+  stats.Add(9.0, true);  // beyond the capacity: counted, not recorded
+  const std::vector<PeriodTiming> periods = stats.Periods();
+  ASSERT_EQ(periods.size(), 3u);
+  EXPECT_EQ(periods[0].lateness_us, 4.0);
+  EXPECT_FALSE(periods[0].overran);
+  EXPECT_EQ(periods[1].lateness_us, 1500.0);
+  EXPECT_TRUE(periods[1].overran);
+  EXPECT_EQ(periods[2].lateness_us, 2.0);
+  EXPECT_EQ(stats.Summary().overruns, 2);
+}
+
+TEST(JitterStats, TimingCsvHasOneRowPerPeriodOnTheGrid) {
+  const std::filesystem::path file =
+      std::filesystem::path(::testing::TempDir()) / "rt_stats_timing.csv";
+  WriteTimingCsv(file, {{12.5, false}, {2100.25, true}, {0.0, false}}, 1.8e-3);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(),
+            "t,lateness_us,overrun\n"
+            "0.000000,12.500,0\n"
+            "0.001800,2100.250,1\n"
+            "0.003600,0.000,0\n");
+  EXPECT_THROW(WriteTimingCsv("/proc/no-such-folder/timing.csv", {}, 1.8e-3), InputError);
 }
 
 }  // namespace

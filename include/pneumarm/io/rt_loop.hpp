@@ -43,6 +43,7 @@ struct RtLoopResult {
   std::string safe_state_detail;
   std::vector<experiment::LogRow> rows;  // one per completed period
   JitterSummary jitter;
+  std::vector<PeriodTiming> timing;  // one per completed period (zero when unpaced)
   RealtimeStatus realtime;
 };
 

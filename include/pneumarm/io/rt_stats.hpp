@@ -1,9 +1,10 @@
 #pragma once
 // Timing statistics of the real-time loop: the wake-up lateness of every period
-// (jitter, [us]) in a buffer allocated up front, overruns counted, percentiles
-// computed once the loop is over.
+// (jitter, [us]) and whether it overran, in buffers allocated up front; percentiles
+// computed once the loop is over; the per-period record as DIR/timing.csv.
 
 #include <cstddef>
+#include <filesystem>
 #include <vector>
 
 namespace pneumarm::io {
@@ -18,6 +19,12 @@ struct JitterSummary {
   long samples = 0;
 };
 
+// one period of the loop
+struct PeriodTiming {
+  double lateness_us = 0.0;  // wake-up after the period's deadline [us]
+  bool overran = false;      // its work ended after the next deadline
+};
+
 class JitterStats {
  public:
   // room for `capacity` periods of period_us [us] each
@@ -28,14 +35,23 @@ class JitterStats {
   void Add(double lateness_us, bool overrun) noexcept;
   // percentiles by the nearest-rank method over the recorded periods
   JitterSummary Summary() const;
+  // the recorded periods (at most the capacity), in order; allocates: after the loop
+  std::vector<PeriodTiming> Periods() const;
 
  private:
   std::vector<double> lateness_us_;
+  std::vector<unsigned char> overran_;
   std::size_t count_ = 0;
   double period_us_;
   double max_us_ = 0.0;
   long overruns_ = 0;
   long total_ = 0;
 };
+
+// writes `periods` to `file` atomically: a header `t,lateness_us,overrun`, then one
+// row per period k (t = k * period_s [s], lateness [us], overrun 0 or 1); throws
+// InputError if it cannot
+void WriteTimingCsv(const std::filesystem::path& file, const std::vector<PeriodTiming>& periods,
+                    double period_s);
 
 }  // namespace pneumarm::io
