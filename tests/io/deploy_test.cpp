@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/run_log.hpp"
@@ -353,15 +355,66 @@ TEST(DeployRealTime, EndToEndOnTheWallClockTracksLikeTheInProcessSimulation) {
   // the errors are the loop's timing as much as the controller's: a late wake-up holds
   // the valve command that much longer, in the middle of a move too. This virtual
   // machine pauses at times (CI: one wake-up 29 ms late, max 5.66 mm against 3.04 mm;
-  // here 43 ms and 150 ms late, max 9.7 and 26 mm). Only a run that kept to a few
-  // periods says anything of the controller; the lockstep test above compares the
-  // same path whatever the scheduling
-  if (late_max_ms >= 5.0) {
-    GTEST_SKIP() << "the machine did not give real time: a wake-up " << late_max_ms
-                 << " ms late; the tracking figures are not compared";
+  // here 43 ms and 150 ms late, max 9.7 and 26 mm). A move says something of the
+  // controller only if the loop kept to a few periods during it and for a settling time
+  // (the design's 1.4 s) before it: those moves are compared, move by move, with the
+  // in-process run's; with none, the test reports itself skipped. The lockstep test
+  // above compares the same path whatever the scheduling
+  constexpr double kLate_us = 5000.0;
+  constexpr double kSettling_s = 1.4;
+  std::vector<double> late_t_s;  // times of the periods woken more than kLate_us late
+  {
+    std::istringstream timing(ReadFile(dir / "out" / "timing.csv"));
+    std::string line;
+    std::getline(timing, line);
+    ASSERT_EQ(line, "t,lateness_us,overrun");
+    std::size_t n = 0;
+    while (std::getline(timing, line)) {
+      double t_s = 0.0, late_us = 0.0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf", &t_s, &late_us), 2) << line;
+      if (late_us > kLate_us) late_t_s.push_back(t_s);
+      ++n;
+    }
+    ASSERT_EQ(n, rows.size());
   }
-  EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm, 0.2 * reference.tracking_max_mm);
-  EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm, 0.2 * reference.tracking_avg_mm);
+  std::vector<experiment::SegmentError> moves, reference_moves;
+  for (const auto& s : loopback.segments) {
+    if (s.moving) moves.push_back(s);
+  }
+  for (const auto& s : reference.segments) {
+    if (s.moving) reference_moves.push_back(s);
+  }
+  ASSERT_EQ(moves.size(), reference_moves.size());
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    const bool disturbed = std::any_of(late_t_s.begin(), late_t_s.end(), [&](double t_s) {
+      return t_s >= moves[i].t_begin_s - kSettling_s && t_s < moves[i].t_end_s;
+    });
+    std::printf(
+        "move %zu at %.1f-%.1f s: max |e| %.3f mm (in process %.3f), mean %.3f mm "
+        "(%.3f)%s\n",
+        i, moves[i].t_begin_s, moves[i].t_end_s, moves[i].max_abs_e_mm,
+        reference_moves[i].max_abs_e_mm, moves[i].mean_abs_e_mm, reference_moves[i].mean_abs_e_mm,
+        disturbed ? ": a wake-up more than 5 ms late in it or before it, not compared" : "");
+    if (disturbed) continue;
+    ++compared;
+    EXPECT_NEAR(moves[i].max_abs_e_mm, reference_moves[i].max_abs_e_mm,
+                0.2 * reference_moves[i].max_abs_e_mm)
+        << "move " << i;
+    EXPECT_NEAR(moves[i].mean_abs_e_mm, reference_moves[i].mean_abs_e_mm,
+                0.2 * reference_moves[i].mean_abs_e_mm)
+        << "move " << i;
+  }
+  if (compared == moves.size()) {
+    EXPECT_NEAR(loopback.tracking_max_mm, reference.tracking_max_mm,
+                0.2 * reference.tracking_max_mm);
+    EXPECT_NEAR(loopback.tracking_avg_mm, reference.tracking_avg_mm,
+                0.2 * reference.tracking_avg_mm);
+  }
+  if (compared == 0) {
+    GTEST_SKIP() << "the machine did not give real time around any move (worst wake-up "
+                 << late_max_ms << " ms late); the tracking figures are not compared";
+  }
 }
 
 }  // namespace
