@@ -21,14 +21,10 @@ double Percentile(std::vector<double>& sorted_in_place, double q) {
 }  // namespace
 
 JitterStats::JitterStats(std::size_t capacity, double period_us)
-    : lateness_us_(capacity, 0.0), overran_(capacity, 0), period_us_(period_us) {}
+    : periods_(capacity), period_us_(period_us) {}
 
 void JitterStats::Add(double lateness_us, bool overrun) noexcept {
-  if (count_ < lateness_us_.size()) {
-    lateness_us_[count_] = lateness_us;
-    overran_[count_] = overrun ? 1 : 0;
-    ++count_;
-  }
+  if (count_ < periods_.size()) periods_[count_++] = {lateness_us, overrun};
   max_us_ = std::max(max_us_, lateness_us);
   overruns_ += overrun ? 1 : 0;
   ++total_;
@@ -41,16 +37,15 @@ JitterSummary JitterStats::Summary() const {
   s.samples = total_;
   s.max_us = max_us_;
   if (count_ == 0) return s;
-  std::vector<double> values(lateness_us_.begin(), lateness_us_.begin() + count_);
+  std::vector<double> values(count_);
+  for (std::size_t k = 0; k < count_; ++k) values[k] = periods_[k].lateness_us;
   s.p50_us = Percentile(values, 0.50);
   s.p99_us = Percentile(values, 0.99);
   return s;
 }
 
 std::vector<PeriodTiming> JitterStats::Periods() const {
-  std::vector<PeriodTiming> periods(count_);
-  for (std::size_t k = 0; k < count_; ++k) periods[k] = {lateness_us_[k], overran_[k] != 0};
-  return periods;
+  return {periods_.begin(), periods_.begin() + static_cast<std::ptrdiff_t>(count_)};
 }
 
 void WriteTimingCsv(const std::filesystem::path& file, const std::vector<PeriodTiming>& periods,

@@ -39,8 +39,7 @@ class JitterStats {
   std::vector<PeriodTiming> Periods() const;
 
  private:
-  std::vector<double> lateness_us_;
-  std::vector<unsigned char> overran_;
+  std::vector<PeriodTiming> periods_;  // the first count_ are recorded
   std::size_t count_ = 0;
   double period_us_;
   double max_us_ = 0.0;
