@@ -109,10 +109,10 @@ struct ModbusServer::Impl {
     return regs;
   }
 
-  // applies the registers of a write request (0x06, 0x10) to the device now
-  void ApplyWrite(const std::uint8_t* q, int length, double now_s) {
+  // applies the registers of a write request (0x06, 0x10) to the device now; the request
+  // has passed RefusalOf, so its length matches its counts (addresses are checked here)
+  void ApplyWrite(const std::uint8_t* q, double now_s) {
     const int h = kMbapLength;
-    if (length < h + 5) return;
     const int function = q[h];
     const int address = Word(q + h + 1);
     HoldingRegisters regs = Holding();
@@ -121,7 +121,7 @@ struct ModbusServer::Impl {
       regs[address] = Word(q + h + 3);
     } else if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) {
       const int count = Word(q + h + 3);
-      if (address + count > kHoldingRegisterCount || length < h + 6 + 2 * count) return;
+      if (address + count > kHoldingRegisterCount) return;
       for (int i = 0; i < count; ++i) regs[address + i] = Word(q + h + 6 + 2 * i);
     } else {
       return;
@@ -130,15 +130,16 @@ struct ModbusServer::Impl {
     device.WriteHolding(now_s, regs);
   }
 
-  // what a request does when it arrives: reads sample the device, writes reach it
-  void OnArrival(const std::uint8_t* q, int length, double now_s) {
+  // what a well-formed request does when it arrives: reads sample the device, writes
+  // reach it
+  void OnArrival(const std::uint8_t* q, double now_s) {
     const int function = q[kMbapLength];
     if (function == MODBUS_FC_READ_INPUT_REGISTERS) {
       InputRegisters regs{};
       device.ReadInputs(now_s, regs);
       std::copy(regs.begin(), regs.end(), mapping->tab_input_registers);
     } else {
-      ApplyWrite(q, length, now_s);
+      ApplyWrite(q, now_s);
     }
   }
 
@@ -164,7 +165,7 @@ struct ModbusServer::Impl {
       if (modbus_reply_exception(ctx, adu, static_cast<unsigned>(refusal)) < 0) Close(c);
       return;
     }
-    OnArrival(adu, length, now_s);
+    OnArrival(adu, now_s);
     std::copy(adu, adu + length, c.query.begin());
     c.query_length = length;
     const double run_s = device.RunTime_s(now_s);
