@@ -152,9 +152,11 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
       }
       completed = k + 1;
 
+      // unpaced, no period has a deadline: all zero
       const long long late_ns = options.paced ? DiffNs(wake, deadline) : 0;
-      const bool overrun = options.paced && DiffNs(Now(), deadline) > period_ns;
-      stats.Add(1e-3 * static_cast<double>(late_ns), overrun);
+      const long long done_ns = options.paced ? DiffNs(Now(), deadline) : 0;
+      const bool overrun =
+          stats.Add(1e-3 * static_cast<double>(late_ns), 1e-3 * static_cast<double>(done_ns));
       result.reason = monitor.CheckTiming(overrun);
       if (result.reason != SafeStopReason::kCompleted) break;
     }

@@ -23,11 +23,13 @@ double Percentile(std::vector<double>& sorted_in_place, double q) {
 JitterStats::JitterStats(std::size_t capacity, double period_us)
     : periods_(capacity), period_us_(period_us) {}
 
-void JitterStats::Add(double lateness_us, bool overrun) noexcept {
-  if (count_ < periods_.size()) periods_[count_++] = {lateness_us, overrun};
+bool JitterStats::Add(double lateness_us, double done_us) noexcept {
+  const bool overrun = done_us > period_us_;
+  if (count_ < periods_.size()) periods_[count_++] = {lateness_us, done_us, overrun};
   max_us_ = std::max(max_us_, lateness_us);
   overruns_ += overrun ? 1 : 0;
   ++total_;
+  return overrun;
 }
 
 JitterSummary JitterStats::Summary() const {
@@ -51,11 +53,11 @@ std::vector<PeriodTiming> JitterStats::Periods() const {
 void WriteTimingCsv(const std::filesystem::path& file, const std::vector<PeriodTiming>& periods,
                     double period_s) {
   config::AtomicFile out(file);
-  out.stream() << "t,lateness_us,overrun\n";
+  out.stream() << "t,lateness_us,done_us,overrun\n";
   char line[96];
   for (std::size_t k = 0; k < periods.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.6f,%.3f,%d\n", static_cast<double>(k) * period_s,
-                  periods[k].lateness_us, periods[k].overran ? 1 : 0);
+    std::snprintf(line, sizeof line, "%.6f,%.3f,%.3f,%d\n", static_cast<double>(k) * period_s,
+                  periods[k].lateness_us, periods[k].done_us, periods[k].overran ? 1 : 0);
     out.stream() << line;
   }
   out.Commit();

@@ -201,7 +201,7 @@ TEST(Deploy, SigintStopsTheSimulatedPlantWithExitThree) {
   EXPECT_EQ(rt["stop_reason"], "signal");
   // DIR/timing.csv: a header and one line per period of the log
   const std::string timing = ReadFile(dir / "out" / "timing.csv");
-  EXPECT_EQ(timing.rfind("t,lateness_us,overrun\n", 0), 0u);
+  EXPECT_EQ(timing.rfind("t,lateness_us,done_us,overrun\n", 0), 0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(timing.begin(), timing.end(), '\n')),
             rows.size() + 1);
   EXPECT_EQ(rt["safe_state"], "valve 0 V");
@@ -362,17 +362,21 @@ TEST(DeployRealTime, EndToEndOnTheWallClockTracksLikeTheInProcessSimulation) {
   // above compares the same path whatever the scheduling
   constexpr double kLate_us = 5000.0;
   constexpr double kSettling_s = 1.4;
-  std::vector<double> late_t_s;  // times of the periods woken more than kLate_us late
+  // times of the periods whose command went out more than kLate_us after their
+  // deadline: a late wake-up, or a slow exchange with the unit when the emulator pauses
+  // (a CI run: no wake-up over 5 ms late during the first move or before it, yet 933
+  // overruns in the run and that move's errors half the in-process ones)
+  std::vector<double> late_t_s;
   {
     std::istringstream timing(ReadFile(dir / "out" / "timing.csv"));
     std::string line;
     std::getline(timing, line);
-    ASSERT_EQ(line, "t,lateness_us,overrun");
+    ASSERT_EQ(line, "t,lateness_us,done_us,overrun");
     std::size_t n = 0;
     while (std::getline(timing, line)) {
-      double t_s = 0.0, late_us = 0.0;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf", &t_s, &late_us), 2) << line;
-      if (late_us > kLate_us) late_t_s.push_back(t_s);
+      double t_s = 0.0, late_us = 0.0, done_us = 0.0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &t_s, &late_us, &done_us), 3) << line;
+      if (done_us > kLate_us) late_t_s.push_back(t_s);
       ++n;
     }
     ASSERT_EQ(n, rows.size());
@@ -395,7 +399,7 @@ TEST(DeployRealTime, EndToEndOnTheWallClockTracksLikeTheInProcessSimulation) {
         "(%.3f)%s\n",
         i, moves[i].t_begin_s, moves[i].t_end_s, moves[i].max_abs_e_mm,
         reference_moves[i].max_abs_e_mm, moves[i].mean_abs_e_mm, reference_moves[i].mean_abs_e_mm,
-        disturbed ? ": a wake-up more than 5 ms late in it or before it, not compared" : "");
+        disturbed ? ": a command more than 5 ms late in it or before it, not compared" : "");
     if (disturbed) continue;
     ++compared;
     EXPECT_NEAR(moves[i].max_abs_e_mm, reference_moves[i].max_abs_e_mm,

@@ -84,6 +84,8 @@ TEST_F(RtLoopTest, PacedPeriodsAreCompleteAndOnTheGrid) {
   long overruns = 0;
   for (const PeriodTiming& p : r.timing) {
     EXPECT_GE(p.lateness_us, 0.0);
+    EXPECT_GE(p.done_us, p.lateness_us);  // the work ends after the wake-up
+    EXPECT_EQ(p.overran, p.done_us > r.jitter.period_us);
     max_us = std::max(max_us, p.lateness_us);
     overruns += p.overran ? 1 : 0;
   }

@@ -27,7 +27,7 @@ TEST(JitterStats, PercentilesMatchASortedReference) {
   for (int i = 0; i < 5000; ++i) {
     const double x = lateness(rng);
     all.push_back(x);
-    stats.Add(x, i % 100 == 0);
+    stats.Add(x, i % 100 == 0 ? 2000.0 : x);  // 2000 us > the 1800 us period
   }
   std::sort(all.begin(), all.end());
   const JitterSummary s = stats.Summary();
@@ -41,10 +41,10 @@ TEST(JitterStats, PercentilesMatchASortedReference) {
 
 TEST(JitterStats, BeyondTheCapacityTheMaximumAndOverrunsAreStillCounted) {
   JitterStats stats(3, 1000.0);
-  stats.Add(1.0, false);
-  stats.Add(2.0, false);
-  stats.Add(3.0, false);
-  stats.Add(500.0, true);
+  stats.Add(1.0, 1.0);
+  stats.Add(2.0, 2.0);
+  stats.Add(3.0, 3.0);
+  stats.Add(500.0, 1500.0);  // done after the 1000 us period: an overrun
   const JitterSummary s = stats.Summary();
   EXPECT_EQ(s.p50_us, 2.0);
   EXPECT_EQ(s.max_us, 500.0);
@@ -60,16 +60,19 @@ TEST(JitterStats, EmptyIsAllZero) {
 
 TEST(JitterStats, ThePeriodsAreRecordedInOrderUpToTheCapacity) {
   JitterStats stats(3, 1000.0);
-  stats.Add(4.0, false);
-  stats.Add(1500.0, true);
-  stats.Add(2.0, false);
-  stats.Add(9.0, true);  // beyond the capacity: counted, not recorded
+  EXPECT_FALSE(stats.Add(4.0, 10.0));
+  EXPECT_TRUE(stats.Add(1500.0, 1600.0));  // done after the 1000 us period
+  EXPECT_FALSE(stats.Add(2.0, 1000.0));    // done exactly at the next deadline
+  EXPECT_TRUE(stats.Add(9.0, 1200.0));     // beyond the capacity: counted, not recorded
   const std::vector<PeriodTiming> periods = stats.Periods();
   ASSERT_EQ(periods.size(), 3u);
   EXPECT_EQ(periods[0].lateness_us, 4.0);
   EXPECT_FALSE(periods[0].overran);
+  EXPECT_EQ(periods[0].done_us, 10.0);
   EXPECT_EQ(periods[1].lateness_us, 1500.0);
+  EXPECT_EQ(periods[1].done_us, 1600.0);
   EXPECT_TRUE(periods[1].overran);
+  EXPECT_FALSE(periods[2].overran);
   EXPECT_EQ(periods[2].lateness_us, 2.0);
   EXPECT_EQ(stats.Summary().overruns, 2);
 }
@@ -77,15 +80,15 @@ TEST(JitterStats, ThePeriodsAreRecordedInOrderUpToTheCapacity) {
 TEST(JitterStats, TimingCsvHasOneRowPerPeriodOnTheGrid) {
   const std::filesystem::path file =
       std::filesystem::path(::testing::TempDir()) / "rt_stats_timing.csv";
-  WriteTimingCsv(file, {{12.5, false}, {2100.25, true}, {0.0, false}}, 1.8e-3);
+  WriteTimingCsv(file, {{12.5, 40.0, false}, {2100.25, 2300.5, true}, {0.0, 0.0, false}}, 1.8e-3);
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(),
-            "t,lateness_us,overrun\n"
-            "0.000000,12.500,0\n"
-            "0.001800,2100.250,1\n"
-            "0.003600,0.000,0\n");
+            "t,lateness_us,done_us,overrun\n"
+            "0.000000,12.500,40.000,0\n"
+            "0.001800,2100.250,2300.500,1\n"
+            "0.003600,0.000,0.000,0\n");
   EXPECT_THROW(WriteTimingCsv("/proc/no-such-folder/timing.csv", {}, 1.8e-3), InputError);
 }
 

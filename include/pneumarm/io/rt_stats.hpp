@@ -22,7 +22,8 @@ struct JitterSummary {
 // one period of the loop
 struct PeriodTiming {
   double lateness_us = 0.0;  // wake-up after the period's deadline [us]
-  bool overran = false;      // its work ended after the next deadline
+  double done_us = 0.0;      // end of its work (the command written) after the deadline [us]
+  bool overran = false;      // its work ended after the next deadline: done_us > period
 };
 
 class JitterStats {
@@ -30,9 +31,10 @@ class JitterStats {
   // room for `capacity` periods of period_us [us] each
   JitterStats(std::size_t capacity, double period_us);
 
-  // one period: its wake-up lateness [us] and whether it overran (no allocation;
-  // beyond the capacity only the maximum and the overruns are kept)
-  void Add(double lateness_us, bool overrun) noexcept;
+  // one period: its wake-up lateness and the end of its work after its deadline [us];
+  // returns whether it overran (done_us beyond the period). No allocation; beyond the
+  // capacity only the maximum and the overruns are kept
+  bool Add(double lateness_us, double done_us) noexcept;
   // percentiles by the nearest-rank method over the recorded periods
   JitterSummary Summary() const;
   // the recorded periods (at most the capacity), in order; allocates: after the loop
@@ -47,9 +49,9 @@ class JitterStats {
   long total_ = 0;
 };
 
-// writes `periods` to `file` atomically: a header `t,lateness_us,overrun`, then one
-// row per period k (t = k * period_s [s], lateness [us], overrun 0 or 1); throws
-// InputError if it cannot
+// writes `periods` to `file` atomically: a header `t,lateness_us,done_us,overrun`, then
+// one row per period k (t = k * period_s [s], wake-up lateness and end of the work after
+// the deadline [us], overrun 0 or 1); throws InputError if it cannot
 void WriteTimingCsv(const std::filesystem::path& file, const std::vector<PeriodTiming>& periods,
                     double period_s);
 
