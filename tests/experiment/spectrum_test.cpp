@@ -34,7 +34,7 @@ std::vector<Complex> RandomSignal(std::size_t n, unsigned seed) {
   return x;
 }
 
-// radix-2 (powers of two) and Bluestein (everything else, primes included) against
+// FFTW at powers of two, composite and prime lengths against
 // the definition
 TEST(Spectrum, FastTransformMatchesTheDefinition) {
   for (std::size_t n : {1u, 2u, 3u, 7u, 16u, 97u, 100u, 256u, 1000u}) {

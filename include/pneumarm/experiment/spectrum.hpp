@@ -7,9 +7,8 @@
 
 namespace pneumarm::experiment {
 
-// X_k = sum_n x_n exp(-2 pi i k n / N) for k = 0..N-1, any N: an iterative radix-2
-// FFT when N is a power of two, else Bluestein's chirp-z transform on a radix-2 FFT
-// of the next power of two >= 2N - 1; O(N log N) either way
+// X_k = sum_n x_n exp(-2 pi i k n / N) for k = 0..N-1, any N, by FFTW (O(N log N) for
+// every length, prime ones included); thread-safe
 std::vector<std::complex<double>> Dft(const std::vector<std::complex<double>>& x);
 
 // share in [0, 1] of the power of x - mean(x) at frequencies strictly above
