@@ -7,13 +7,13 @@
 #include <atomic>
 #include <thread>
 
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/device_model.hpp"
-#include "pneumarm/io/modbus_server.hpp"
-#include "pneumarm/io/modbus_tcp_plant.hpp"
-#include "pneumarm/io/rt_loop.hpp"
-#include "pneumarm/io/sim_plant.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/io/hw/modbus_tcp_plant.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 
 namespace {
 
@@ -40,7 +40,7 @@ void BM_ModbusPeriodRoundTrip(benchmark::State& state) {
   if (plant.Configure() != io::PlantError::kOk || plant.Activate() != io::PlantError::kOk) {
     state.SkipWithError(plant.error_detail());
   }
-  io::PlantSample sample;
+  io::PlantReading sample;
   for (auto _ : state) {
     if (plant.Read(sample) != io::PlantError::kOk || plant.Write(0.0) != io::PlantError::kOk) {
       state.SkipWithError(plant.error_detail());
@@ -67,9 +67,9 @@ void BM_RtLoopJitter(benchmark::State& state) {
   options.realtime = state.range(0) != 0;
   io::RtLoopResult result;
   for (auto _ : state) {
-    io::SimPlant plant(spec, model);
+    sim::SimPlant plant(model, experiment::SimPlantConfigOf(spec));
     plant.Configure();
-    experiment::ControlCycle cycle(spec, model.steiner());
+    control::ControlCycle cycle(experiment::CycleSpecOf(spec), model.steiner());
     result = io::RunRtLoop(plant, cycle, options);
   }
   state.counters["p50_us"] = result.jitter.p50_us;

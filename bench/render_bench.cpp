@@ -28,13 +28,13 @@ constexpr const char* kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/var
 constexpr int kClipFrames = 60;
 
 // rows along the paper's Table 2, one per video frame from t = 8 s (the arm moving)
-std::vector<experiment::LogRow> Table2Rows(int frames, int fps) {
+std::vector<io::LogRow> Table2Rows(int frames, int fps) {
   const control::Trajectory j1 = control::Table2Joint1();
   const control::Trajectory j3 = control::Table2Joint3();
   const control::Trajectory j4 = control::Table2Joint4();
-  std::vector<experiment::LogRow> rows(frames);
+  std::vector<io::LogRow> rows(frames);
   for (int k = 0; k < frames; ++k) {
-    experiment::LogRow& r = rows[k];
+    io::LogRow& r = rows[k];
     r.t_s = 8.0 + static_cast<double>(k) / fps;
     r.y_true_m = j1.Sample(r.t_s).position;
     r.q3_m = j3.Sample(r.t_s).position;

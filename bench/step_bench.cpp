@@ -65,7 +65,7 @@ void BM_Step(benchmark::State& state, bool pneumatic) {
   mjModel* m = LoadScene(pneumatic);
   if (pneumatic) {
     pneumarm::sim::WritePneumaticParams(m, pneumarm::pneumatics::ActuatorParams{});
-    pneumarm::sim::InstallPneumaticCallbacks();
+    pneumarm::sim::EnsurePneumaticCallbacks();
   } else {
     mjcb_control = nullptr;
     mjcb_act_dyn = nullptr;

@@ -1,9 +1,11 @@
-# pneumarm_add_module(NAME DEPS ...): a static library pneumarm_<NAME> from
-# src/<NAME>/*.cpp with the public headers of include/pneumarm/<NAME>/.
+# pneumarm_add_module(DIR DEPS ...): a static library pneumarm_<NAME> from
+# src/<DIR>/*.cpp with the public headers of include/pneumarm/<DIR>/; NAME is DIR with
+# "/" as "_" (io/hw -> pneumarm_io_hw, pneumarm::io_hw).
 set(PNEUMARM_WARNINGS -Wall -Wextra -Wpedantic)
-function(pneumarm_add_module name)
+function(pneumarm_add_module dir)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  string(REPLACE "/" "_" name ${dir})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
   if(sources)
     add_library(pneumarm_${name} STATIC ${sources})
     set(scope PUBLIC)
@@ -25,10 +27,12 @@ function(pneumarm_add_module name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# pneumarm_add_tests(NAME LIBS ...): one GoogleTest program test_<NAME> from
-# tests/<NAME>/*_test.cpp, registered with ctest through gtest_discover_tests.
-function(pneumarm_add_tests name)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${name}/*_test.cpp)
+# pneumarm_add_tests(DIR LIBS ...): one GoogleTest program test_<NAME> from
+# tests/<DIR>/*_test.cpp (NAME as in pneumarm_add_module), registered with ctest
+# through gtest_discover_tests.
+function(pneumarm_add_tests dir)
+  string(REPLACE "/" "_" name ${dir})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${dir}/*_test.cpp)
   if(NOT sources)
     return()
   endif()

@@ -1,25 +1,33 @@
 # Modules, listed so that each one names only what it may include (DESIGN.md).
-pneumarm_add_module(pneumatics)
-pneumarm_add_module(inertia)
-pneumarm_add_module(control)
 pneumarm_add_module(config DEPS yaml-cpp)
+pneumarm_add_module(pneumatics)
+pneumarm_add_module(inertia DEPS pneumarm::config)
+pneumarm_add_module(control DEPS pneumarm::inertia)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
   PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}")
+# the hardware side of the wire: plant interface, Modbus TCP plant, the one control
+# loop, safety, deployment, the run log. No MuJoCo (tests/data/hw_consumer checks it).
+pneumarm_add_module(io/hw DEPS pneumarm::control pneumarm::inertia pneumarm::config
+                    nlohmann_json::nlohmann_json Threads::Threads
+                    PRIVATE_DEPS PkgConfig::LIBMODBUS)
 pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control
-                    pneumarm::config mujoco::mujoco Eigen3::Eigen
+                    pneumarm::config pneumarm::io_hw mujoco::mujoco Eigen3::Eigen
                     PRIVATE_DEPS urdfdom::urdfdom_model)
-pneumarm_add_module(experiment DEPS pneumarm::sim nlohmann_json::nlohmann_json Threads::Threads)
+pneumarm_add_module(experiment DEPS pneumarm::sim pneumarm::io_hw nlohmann_json::nlohmann_json
+                    Threads::Threads PRIVATE_DEPS PkgConfig::FFTW)
 pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)
-pneumarm_add_module(io DEPS pneumarm::sim pneumarm::experiment Threads::Threads
-                   PRIVATE_DEPS PkgConfig::LIBMODBUS)
+# the device side of the wire: the simulation served as the I/O unit over Modbus TCP
+pneumarm_add_module(io/emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
+                    Threads::Threads PRIVATE_DEPS PkgConfig::LIBMODBUS)
 
 # pneumarm::pneumarm: the whole toolkit, for consumers of the installed package.
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
-  pneumarm_config pneumarm_sim pneumarm_experiment pneumarm_render pneumarm_io)
+  pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
+  pneumarm_io_emulator)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

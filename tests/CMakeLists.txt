@@ -1,12 +1,15 @@
 include(GoogleTest)
 pneumarm_add_tests(pneumatics pneumarm::pneumatics)
-pneumarm_add_tests(inertia pneumarm::inertia)
-pneumarm_add_tests(control pneumarm::control Eigen3::Eigen)
+pneumarm_add_tests(inertia pneumarm::inertia pneumarm::sim)
+# the cycle's tests run the shipped experiments' controllers (read through experiment/)
+pneumarm_add_tests(control pneumarm::control pneumarm::experiment Eigen3::Eigen)
 pneumarm_add_tests(config pneumarm::config)
-pneumarm_add_tests(sim pneumarm::sim urdfdom::urdfdom_model)
+# the simulated plant is tested under the run that uses it (experiment/)
+pneumarm_add_tests(sim pneumarm::sim pneumarm::experiment urdfdom::urdfdom_model)
 pneumarm_add_tests(experiment pneumarm::experiment)
 pneumarm_add_tests(render pneumarm::render)
-pneumarm_add_tests(io pneumarm::io)
+pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::io_emulator)
+pneumarm_add_tests(io/emulator pneumarm::io_emulator)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program
 if(TARGET test_cli)
@@ -17,3 +20,8 @@ endif()
 add_test(NAME install.consumer_builds_against_installed_package
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES TIMEOUT 600)
+
+# the hardware side alone: a consumer of pneumarm::io_hw builds and links without MuJoCo
+add_test(NAME install.hw_consumer_builds_without_mujoco
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.hw_consumer_builds_without_mujoco PROPERTIES TIMEOUT 600)

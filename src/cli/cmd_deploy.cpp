@@ -4,12 +4,102 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "pneumarm/io/deploy.hpp"
+#include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/inertia/steiner_file.hpp"
+#include "pneumarm/io/hw/deploy.hpp"
+#include "pneumarm/io/hw/modbus_tcp_plant.hpp"
+#include "pneumarm/io/hw/plant_url.hpp"
+#include "pneumarm/io/hw/safe_stop.hpp"
+#include "pneumarm/pneumatics/cylinder.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 
 namespace pneumarm::cli {
+namespace {
+
+struct DeployFlags {
+  io::DeployOptions options;
+  std::filesystem::path experiment;  // EXPERIMENT.yaml
+  std::filesystem::path steiner;     // exported Steiner parameters (hardware plants)
+};
+
+// prints how the run ended; returns its exit code
+int Report(const io::DeployOutcome& outcome) {
+  if (outcome.configure_error != io::PlantError::kOk) {
+    std::cerr << "pneumarm deploy: " << io::PlantErrorMessage(outcome.configure_error) << ": "
+              << outcome.configure_detail << "\n";
+    return outcome.exit_code;
+  }
+  const io::RtLoopResult& r = outcome.loop;
+  if (r.reason != io::SafeStopReason::kCompleted) {
+    std::cerr << "pneumarm deploy: safe stop at t = " << r.stop_t_s
+              << " s: " << io::SafeStopName(r.reason);
+    if (!r.detail.empty()) std::cerr << ": " << r.detail;
+    std::cerr << "\n";
+  }
+  if (r.safe_state_error != io::PlantError::kOk) {
+    std::cerr << "pneumarm deploy: could not confirm the safe state: "
+              << io::PlantErrorMessage(r.safe_state_error) << ": " << r.safe_state_detail
+              << " (the unit's own watchdog centres the valve)\n";
+  } else {
+    std::cout << "pneumarm deploy: valve 0 V; " << r.rows.size() << " periods, jitter p50 "
+              << r.jitter.p50_us << " us, p99 " << r.jitter.p99_us << " us, max "
+              << r.jitter.max_us << " us, " << r.jitter.overruns << " overruns" << std::endl;
+  }
+  return outcome.exit_code;
+}
+
+int Deploy(DeployFlags& flags) {
+  io::DeployOptions& o = flags.options;
+  const io::PlantUrl url = io::ParsePlantUrl(o.plant);
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(flags.experiment);
+  const bool simulated = url.kind == io::PlantUrl::Kind::kSim;
+
+  io::DeploySetup setup;
+  setup.name = spec.name;
+  setup.file = spec.file;
+  setup.cycle = experiment::CycleSpecOf(spec);
+  setup.control_period_s = spec.control_period_s;
+  setup.duration_s = spec.duration_s;
+  setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
+  o.on_warning = [](const std::string& why) {
+    std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why
+              << "\n";
+  };
+  const auto announce = [&] {
+    std::cout << "pneumarm deploy: " << spec.name << " on " << o.plant << ", "
+              << io::DeployLoopOptions(setup, o).duration_s << " s at "
+              << setup.control_period_s * 1e3 << " ms" << std::endl;
+  };
+
+  if (simulated) {
+    // the simulation in process: MuJoCo's model gives the Steiner parameters
+    const sim::ArmModel model = experiment::BuildArmModel(spec);
+    setup.steiner = model.steiner();
+    sim::SimPlant plant(model, experiment::SimPlantConfigOf(spec));
+    announce();
+    return Report(io::RunDeployment(plant, true, setup, o));
+  }
+  // hardware: no MuJoCo on this path; the Steiner parameters exported from the MJCF
+  setup.steiner = inertia::ReadSteinerFile(flags.steiner);
+  io::ModbusTcpOptions mo;
+  mo.host = url.host;
+  mo.port = url.port;
+  mo.response_timeout_s = o.response_timeout_s;
+  mo.max_command_v = spec.pneumatics.valve.max_command_v;
+  io::ModbusTcpPlant plant(mo);
+  announce();
+  return Report(io::RunDeployment(plant, false, setup, o));
+}
+
+}  // namespace
 
 void RegisterDeploy(CLI::App& app, Runner& run) {
-  auto opt = std::make_shared<io::DeployOptions>();
+  auto flags = std::make_shared<DeployFlags>();
+  flags->steiner = config::DataPath("config/steiner.yaml");
+  io::DeployOptions* opt = &flags->options;
   auto duration = std::make_shared<double>(-1.0);
   auto timeout_ms = std::make_shared<double>(opt->response_timeout_s * 1e3);
   auto stale_ms = std::make_shared<double>(opt->stale_timeout_s * 1e3);
@@ -21,7 +111,11 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
       "DIR/log.csv and DIR/rt.json. Exit codes: 0 done, 2 bad input, 3 signal, 4 link lost, "
       "5 timeout, 6 stale data, 7 overruns, 8 soft limit, 9 NaN, 10 unit fault");
   cmd->add_option("--plant", opt->plant, "sim | modbus-tcp://HOST:PORT")->capture_default_str();
-  cmd->add_option("--experiment", opt->experiment, "Experiment YAML")->required();
+  cmd->add_option("--experiment", flags->experiment, "Experiment YAML")->required();
+  cmd->add_option("--steiner", flags->steiner,
+                  "Steiner parameters exported from the MJCF (pneumarm inertia --export-steiner), "
+                  "for hardware plants")
+      ->capture_default_str();
   cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
   cmd->add_option("--duration", *duration,
                   "End the run after S seconds (default: the experiment's)")
@@ -41,13 +135,13 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
   cmd->add_flag("--unpaced", *unpaced,
                 "Run the periods back to back, not at the control period (--plant sim, or a "
                 "unit served by pneumarm emulate --lockstep)");
-  cmd->callback([opt, duration, timeout_ms, stale_ms, no_realtime, unpaced, &run] {
+  cmd->callback([flags, opt, duration, timeout_ms, stale_ms, no_realtime, unpaced, &run] {
     if (*duration >= 0.0) opt->duration_s = *duration;
     opt->response_timeout_s = *timeout_ms * 1e-3;
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;
     opt->paced = !*unpaced;
-    run = [opt] { return io::RunDeploy(*opt, std::cout, std::cerr); };
+    run = [flags] { return Deploy(*flags); };
   });
 }
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "pneumarm/io/device_emulator.hpp"
+#include "pneumarm/io/emulator/device_emulator.hpp"
 
 namespace pneumarm::cli {
 

@@ -8,6 +8,7 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/control/table2.hpp"
+#include "pneumarm/inertia/steiner_file.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -19,6 +20,7 @@ struct InertiaOptions {
   std::string model;
   bool json = false;
   std::string trajectory_csv;
+  std::string export_steiner;
   sim::InertiaGrid grid;
 };
 
@@ -57,6 +59,12 @@ int RunInertia(const InertiaOptions& opt) {
   const sim::InertiaComparison cmp = sim::CompareInertia(model.get(), layout, steiner, opt.grid);
   if (!opt.trajectory_csv.empty()) {
     WriteTrajectoryCsv(opt.trajectory_csv, model.get(), layout, steiner);
+  }
+  if (!opt.export_steiner.empty()) {
+    config::WriteFileAtomically(opt.export_steiner,
+                                inertia::SteinerYaml(steiner, std::filesystem::path(file)
+                                                                  .filename()
+                                                                  .string()));
   }
 
   if (opt.json) {
@@ -117,6 +125,9 @@ void RegisterInertia(CLI::App& app, Runner& run) {
   cmd->add_option("--trajectory", opt->trajectory_csv,
                   "Also write m_E (Steiner and MuJoCo) along Table 2's joint 3 and 4 trajectories "
                   "of the variable-mass case (the paper's Fig. 6) to this CSV");
+  cmd->add_option("--export-steiner", opt->export_steiner,
+                  "Also write the model's Steiner parameters to this YAML file, for a controller "
+                  "without MuJoCo (deploy --steiner; the shipped one is config/steiner.yaml)");
   cmd->add_option("--q3-points", opt->grid.q3_points, "Grid points over joint 3's range")
       ->check(CLI::Range(2, 1000));
   cmd->add_option("--q4-points", opt->grid.q4_points, "Grid points over joint 4's range")

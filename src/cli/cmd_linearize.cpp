@@ -45,7 +45,6 @@ int RunLinearize(const LinearizeOptions& opt) {
 
   sim::Model model = sim::Model::LoadXml(model_file);
   sim::WritePneumaticParams(model.mutable_get(), params);
-  sim::InstallPneumaticCallbacks();
   sim::LinearizationOptions lin;
   lin.mass_kg = opt.mass_kg;
   lin.command_v = opt.command_v;

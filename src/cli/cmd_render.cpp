@@ -81,9 +81,9 @@ int RunRender(const RenderCommand& cmd) {
   if (::isatty(STDERR_FILENO) && !cmd.frame_s) options.progress = ProgressBar();
 
   // the rows of a replay, read before any rendering
-  std::vector<experiment::LogRow> rows;
+  std::vector<io::LogRow> rows;
   if (!cmd.replay.empty())
-    rows = experiment::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
+    rows = io::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
 
   if (cmd.frame_s) {
     render::CheckRenderOptions(options, model, ".png");

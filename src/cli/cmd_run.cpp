@@ -30,8 +30,8 @@ void RegisterRun(CLI::App& app, Runner& run) {
       const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment);
       const sim::ArmModel model = experiment::BuildArmModel(spec);
       config::StagingDir out(opt->out);
-      const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec, model);
-      experiment::WriteLogCsv(out.path() / "log.csv", rows);
+      const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
+      io::WriteLogCsv(out.path() / "log.csv", rows);
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
       experiment::WriteMetricsJson(out.path() / "metrics.json", metrics);
       out.Commit();

@@ -1,57 +1,75 @@
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/control/control_cycle.hpp"
 
 #include <cmath>
+#include <utility>
 
-namespace pneumarm::experiment {
+namespace pneumarm::control {
 
-ControlCycle::ControlCycle(const ExperimentSpec& spec, const inertia::SteinerParams& steiner)
-    : spec_(spec), steiner_(steiner) {
-  if (spec.controller != ControllerKind::kOpenLoop) {
-    pva_ = std::make_unique<control::PvaController>(spec.pva);
+const char* ControllerName(ControllerKind kind) noexcept {
+  switch (kind) {
+    case ControllerKind::kSpva:
+      return "spva";
+    case ControllerKind::kPpva:
+      return "ppva";
+    case ControllerKind::kPpvaMujoco:
+      return "ppva_mujoco";
+    case ControllerKind::kOpenLoop:
+      return "open_loop";
+  }
+  return "unknown";
+}
+
+ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner)
+    : spec_(std::move(spec)), steiner_(steiner) {
+  if (spec_.controller != ControllerKind::kOpenLoop) {
+    controller_ = std::make_unique<PvaController>(spec_.pva);
   }
 }
 
 void ControlCycle::Reset() noexcept {
-  if (pva_) pva_->Reset();
+  if (controller_) controller_->Reset();
 }
 
-double ControlCycle::Step(const sim::Measurement& m, double me_mujoco_kg, LogRow& row) noexcept {
-  const double t = m.t_s;
-  const control::TrajectoryPoint ref = spec_.joint1.Sample(t);
-  const double me_steiner_kg = inertia::SteinerEquivalentMass(steiner_, m.q3_m, m.q4_rad).total_kg;
+double ControlCycle::Step(const Sample& sample, Telemetry& out) noexcept {
+  const double t = sample.t_s;
+  const TrajectoryPoint ref = spec_.joint1.Sample(t);
+  const double me_steiner_kg =
+      inertia::SteinerEquivalentMass(steiner_, sample.q3_m, sample.q4_rad).total_kg;
 
   double u_v = 0.0;
-  if (pva_) {
-    control::ControllerInput in;
+  out.kp_v_per_m = out.kv_v_s_per_m = out.ka_v_s2_per_m = 0.0;
+  if (controller_) {
+    ControllerInput in;
     in.t_s = t;
-    in.y_m = m.piston_position_m;
+    in.y_m = sample.piston_position_m;
     in.y_d_m = ref.position;
     in.dy_d_m_per_s = ref.velocity;
     in.ddy_d_m_per_s2 = ref.acceleration;
-    in.mass_kg = spec_.controller == ControllerKind::kPpvaMujoco ? me_mujoco_kg : me_steiner_kg;
-    u_v = pva_->Step(in);
-    const control::PvaGains& g = pva_->telemetry().gains;
-    row.kp_v_per_m = g.kp;
-    row.kv_v_s_per_m = g.kv;
-    row.ka_v_s2_per_m = g.ka;
+    in.mass_kg = spec_.controller == ControllerKind::kPpvaMujoco ? sample.external_mass_kg
+                                                                 : me_steiner_kg;
+    u_v = controller_->Step(in);
+    const FeedbackGains g = controller_->last_gains();
+    out.kp_v_per_m = g.kp_v_per_m;
+    out.kv_v_s_per_m = g.kv_v_s_per_m;
+    out.ka_v_s2_per_m = g.ka_v_s2_per_m;
   } else {
     u_v = ValveScheduleAt(spec_.valve_schedule, t);
   }
 
-  row.t_s = t;
-  row.y_d_m = ref.position;
-  row.y_m = m.piston_position_m;
-  row.e_m = ref.position - m.piston_position_m;
-  row.u_v = u_v;
-  row.p1_pa = m.pressure_a_pa;
-  row.p2_pa = m.pressure_b_pa;
-  row.me_steiner_kg = me_steiner_kg;
-  row.me_mujoco_kg = me_mujoco_kg;
-  row.q3_m = m.q3_m;
-  row.q3_d_m = spec_.joint3.Sample(t).position;
-  row.q4_rad = m.q4_rad;
-  row.q4_d_rad = spec_.joint4.Sample(t).position;
+  out.t_s = t;
+  out.y_d_m = ref.position;
+  out.y_m = sample.piston_position_m;
+  out.e_m = ref.position - sample.piston_position_m;
+  out.u_v = u_v;
+  out.p1_pa = sample.pressure_a_pa;
+  out.p2_pa = sample.pressure_b_pa;
+  out.me_steiner_kg = me_steiner_kg;
+  out.me_external_kg = sample.external_mass_kg;
+  out.q3_m = sample.q3_m;
+  out.q3_d_m = spec_.joint3.Sample(t).position;
+  out.q4_rad = sample.q4_rad;
+  out.q4_d_rad = spec_.joint4.Sample(t).position;
   return u_v;
 }
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::control

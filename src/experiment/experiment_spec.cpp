@@ -169,28 +169,15 @@ void CheckMassCase(const ExperimentSpec& spec) {
 
 }  // namespace
 
-const char* ControllerName(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kSpva:
-      return "spva";
-    case ControllerKind::kPpva:
-      return "ppva";
-    case ControllerKind::kPpvaMujoco:
-      return "ppva_mujoco";
-    case ControllerKind::kOpenLoop:
-      return "open_loop";
-  }
-  return "unknown";
-}
-
-double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double t_s) {
-  for (const ValveScheduleSegment& s : schedule) {
-    if (t_s >= s.t_begin_s && t_s < s.t_end_s) {
-      const double f = (t_s - s.t_begin_s) / (s.t_end_s - s.t_begin_s);
-      return s.u_begin_v + f * (s.u_end_v - s.u_begin_v);
-    }
-  }
-  return 0.0;
+control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {
+  control::CycleSpec c;
+  c.controller = spec.controller;
+  c.pva = spec.pva;
+  c.valve_schedule = spec.valve_schedule;
+  c.joint1 = spec.joint1;
+  c.joint3 = spec.joint3;
+  c.joint4 = spec.joint4;
+  return c;
 }
 
 ExperimentSpec LoadExperiment(const std::filesystem::path& file) {

@@ -62,9 +62,9 @@ std::vector<Interval> Split(const control::Trajectory& reference) {
 }
 
 // the rows with t in [t_begin_s, t_end_s), as an index range
-std::pair<std::size_t, std::size_t> RowsIn(const std::vector<LogRow>& rows, double t_begin_s,
+std::pair<std::size_t, std::size_t> RowsIn(const std::vector<io::LogRow>& rows, double t_begin_s,
                                            double t_end_s) {
-  auto by_time = [](const LogRow& r, double t) { return r.t_s < t; };
+  auto by_time = [](const io::LogRow& r, double t) { return r.t_s < t; };
   const auto begin = std::lower_bound(rows.begin(), rows.end(), t_begin_s, by_time);
   const auto end = std::lower_bound(begin, rows.end(), t_end_s, by_time);
   return {static_cast<std::size_t>(begin - rows.begin()),
@@ -92,7 +92,7 @@ struct ErrorPool {
 };
 
 // pools rows [first, last) into `pool` and records the window
-void AddWindow(const std::vector<LogRow>& rows, std::pair<std::size_t, std::size_t> range,
+void AddWindow(const std::vector<io::LogRow>& rows, std::pair<std::size_t, std::size_t> range,
                bool moving, double t_begin_s, double t_end_s, ErrorPool& pool,
                std::vector<SegmentError>& segments) {
   ErrorPool window;
@@ -103,13 +103,13 @@ void AddWindow(const std::vector<LogRow>& rows, std::pair<std::size_t, std::size
   segments.push_back({moving, t_begin_s, t_end_s, window.count, window.MaxMm(), window.MeanMm()});
 }
 
-void CheckLog(const std::vector<LogRow>& rows) {
+void CheckLog(const std::vector<io::LogRow>& rows) {
   if (rows.size() < 2) {
     throw InputError("run log: " + std::to_string(rows.size()) +
                      " rows, metrics need at least 2");
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const LogRow& r = rows[i];
+    const io::LogRow& r = rows[i];
     const std::string where = "run log: row " + std::to_string(i) + " (t = " +
                               std::to_string(r.t_s) + " s): ";
     if (!std::isfinite(r.t_s) || !std::isfinite(r.e_m) || !std::isfinite(r.u_v)) {
@@ -127,7 +127,7 @@ nlohmann::ordered_json Number(double value) {
 
 }  // namespace
 
-RunMetrics ComputeMetrics(const std::vector<LogRow>& rows,
+RunMetrics ComputeMetrics(const std::vector<io::LogRow>& rows,
                           const control::Trajectory& joint1_reference) {
   CheckLog(rows);
   RunMetrics m;

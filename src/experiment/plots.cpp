@@ -37,14 +37,14 @@ const char* const kStyleSteiner = "lc rgb '#1f77b4' lw 1.5";
 const char* const kStyleMujoco = "lc rgb '#ff7f0e' dt 2 lw 1.5";
 
 using Point = std::pair<double, double>;  // (t [s], value)
-using Accessor = double (*)(const LogRow&);
+using Accessor = double (*)(const io::LogRow&);
 
-double DesiredMm(const LogRow& r) { return r.y_d_m * kMmPerM; }
-double PositionMm(const LogRow& r) { return r.y_m * kMmPerM; }
-double ErrorMm(const LogRow& r) { return r.e_m * kMmPerM; }
-double ValveV(const LogRow& r) { return r.u_v; }
-double SteinerKg(const LogRow& r) { return r.me_steiner_kg; }
-double MujocoKg(const LogRow& r) { return r.me_mujoco_kg; }
+double DesiredMm(const io::LogRow& r) { return r.y_d_m * kMmPerM; }
+double PositionMm(const io::LogRow& r) { return r.y_m * kMmPerM; }
+double ErrorMm(const io::LogRow& r) { return r.e_m * kMmPerM; }
+double ValveV(const io::LogRow& r) { return r.u_v; }
+double SteinerKg(const io::LogRow& r) { return r.me_steiner_kg; }
+double MujocoKg(const io::LogRow& r) { return r.me_external_kg; }
 
 struct Curve {
   std::string label;
@@ -78,7 +78,7 @@ struct Figure {
 };
 
 // the finite samples of one signal over `rows`, decimated for plotting
-std::vector<Point> Decimate(const std::vector<LogRow>& rows, Accessor value) {
+std::vector<Point> Decimate(const std::vector<io::LogRow>& rows, Accessor value) {
   std::vector<double> values(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) values[i] = value(rows[i]);
   std::vector<Point> out;
@@ -88,14 +88,14 @@ std::vector<Point> Decimate(const std::vector<LogRow>& rows, Accessor value) {
   return out;
 }
 
-const std::vector<LogRow>* Find(const RunSet& runs, const std::string& mass_case,
+const std::vector<io::LogRow>* Find(const RunSet& runs, const std::string& mass_case,
                                 const std::string& controller) {
   const auto it = runs.find({mass_case, controller});
   return it == runs.end() ? nullptr : &it->second;
 }
 
 // adds the curve of `value` over `rows` unless the run is missing or has no finite value
-void AddCurve(Panel& panel, const std::vector<LogRow>* rows, Accessor value,
+void AddCurve(Panel& panel, const std::vector<io::LogRow>* rows, Accessor value,
               const std::string& label, const char* style) {
   if (!rows) return;
   Curve curve{label, style, Decimate(*rows, value)};
@@ -363,7 +363,7 @@ std::vector<fs::path> WritePaperFigures(const fs::path& dir, const RunSet& runs)
   return Render(PaperFigures(runs), dir);
 }
 
-void WriteRunFigure(const fs::path& file, const std::vector<LogRow>& rows,
+void WriteRunFigure(const fs::path& file, const std::vector<io::LogRow>& rows,
                     const std::string& title) {
   if (rows.empty()) throw InputError(file.string() + ": the run log is empty, nothing to plot");
   Panel position{"(a) position", "y [mm]", {}, 0.0};

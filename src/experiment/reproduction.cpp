@@ -37,7 +37,7 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
     model_of.push_back(slot.get());
   }
 
-  std::vector<std::vector<LogRow>> logs(r.specs.size());
+  std::vector<std::vector<io::LogRow>> logs(r.specs.size());
   std::vector<std::exception_ptr> errors(r.specs.size());
   std::atomic<std::size_t> next{0};
   const unsigned jobs =
@@ -75,8 +75,8 @@ void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
   for (const ExperimentSpec& spec : r.specs) {
     const std::filesystem::path run_dir = dir / "runs" / spec.name;
     std::filesystem::create_directories(run_dir);
-    const std::vector<LogRow>& rows = r.logs.at(KeyOf(spec));
-    WriteLogCsv(run_dir / "log.csv", rows);
+    const std::vector<io::LogRow>& rows = r.logs.at(KeyOf(spec));
+    io::WriteLogCsv(run_dir / "log.csv", rows);
     WriteMetricsJson(run_dir / "metrics.json", ComputeMetrics(rows, spec.joint1));
   }
   WriteTable3(dir, r.paper_runs);

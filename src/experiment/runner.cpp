@@ -1,10 +1,9 @@
 #include "pneumarm/experiment/runner.hpp"
 
-#include <cmath>
-
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::experiment {
+
 sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcept {
   return {spec.joint2.Sample(t_s).position, spec.joint3.Sample(t_s).position,
           spec.joint4.Sample(t_s).position, spec.joint5.Sample(t_s).position};
@@ -14,33 +13,42 @@ sim::ArmModel BuildArmModel(const ExperimentSpec& spec) {
   return sim::ArmModel(spec.model_file, spec.pneumatics, spec.physics_timestep_s);
 }
 
-std::vector<LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
-                                  const RowObserver& observer) {
-  sim::Simulation sim(model, spec.sensors, spec.seed);
-  sim.Reset(spec.joint1.Sample(0.0).position, ServoTargetsAt(spec, 0.0));
-  ControlCycle cycle(spec, model.steiner());
+sim::SimPlantConfig SimPlantConfigOf(const ExperimentSpec& spec) {
+  sim::SimPlantConfig c;
+  c.sensors = spec.sensors;
+  c.seed = spec.seed;
+  c.control_period_s = spec.control_period_s;
+  c.initial_position_m = spec.joint1.Sample(0.0).position;
+  c.servo_targets = [&spec](double t_s) { return ServoTargetsAt(spec, t_s); };
+  return c;
+}
 
-  const long periods = std::lround(spec.duration_s / spec.control_period_s);
-  std::vector<LogRow> rows;
-  rows.reserve(static_cast<std::size_t>(periods) + 1);
-  for (long k = 0; k <= periods; ++k) {
-    // sample at the start of period k, then hold the command for the period
-    const double t_s = k * spec.control_period_s;
-    sim.AdvanceTo(t_s);
-    sim::Measurement m = sim.Measure();
-    m.t_s = t_s;  // the nominal sample time, not MuJoCo's accumulated sum of steps
-    LogRow row;
-    const double u_v = cycle.Step(m, sim.equivalent_mass_mujoco_kg(), row);
-    const std::array<double, sim::kArmJoints> q = sim.joint_positions();
-    row.y_true_m = sim.piston_position_m();
-    row.q2_m = q[1];
-    row.q5_rad = q[4];
-    sim.SetValveCommand(u_v);
-    sim.SetServoTargets(ServoTargetsAt(spec, t_s));
-    if (observer) observer(row, sim);
-    rows.push_back(row);
+io::RtLoopOptions SimulationLoopOptions(const ExperimentSpec& spec) {
+  io::RtLoopOptions o;
+  o.period_s = spec.control_period_s;
+  o.duration_s = spec.duration_s;
+  o.realtime = false;
+  o.paced = false;
+  o.stop_on_signal = false;
+  return o;
+}
+
+std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
+                                      const std::function<void(const io::LogRow&)>& on_row) {
+  sim::SimPlant plant(model, SimPlantConfigOf(spec));
+  control::ControlCycle cycle(CycleSpecOf(spec), model.steiner());
+  io::RtLoopOptions options = SimulationLoopOptions(spec);
+  options.truth = [&plant] { return plant.truth(); };
+  options.on_row = on_row;
+  if (plant.Configure() != io::PlantError::kOk) plant.RethrowFailure();
+  io::RtLoopResult result = io::RunRtLoop(plant, cycle, options);
+  if (result.reason != io::SafeStopReason::kCompleted) {
+    plant.RethrowFailure();
+    throw InputError(spec.file.string() + ": the run stopped at t = " +
+                     std::to_string(result.stop_t_s) + " s: " + io::SafeStopName(result.reason) +
+                     (result.detail.empty() ? "" : ": " + result.detail));
   }
-  return rows;
+  return std::move(result.rows);
 }
 
 }  // namespace pneumarm::experiment

@@ -25,6 +25,14 @@ void Validate(const CylinderParams& p) {
 
 double Stroke_m(const CylinderParams& p) { return p.swept_volume_m3 / p.area_m2; }
 
+double PistonPosition_m(const CylinderParams& p, double gear_m, double q) {
+  return 0.5 * Stroke_m(p) + gear_m * q;
+}
+
+double TransmissionCoordinate(const CylinderParams& p, double gear_m, double y_m) {
+  return (y_m - 0.5 * Stroke_m(p)) / gear_m;
+}
+
 double Bore_m(const CylinderParams& p) { return 2.0 * std::sqrt(p.area_m2 / kPi); }
 
 double WallArea_m2(const CylinderParams& p, double volume_m3) {

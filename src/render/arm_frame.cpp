@@ -13,7 +13,7 @@ ArmFrame::ArmFrame(const mjModel* m, const sim::ArmLayout& layout, const std::st
       travelling_{sim::RequireId(m, mjOBJ_GEOM, "piston_carriage", origin),
                   sim::RequireId(m, mjOBJ_GEOM, "belt_clamp", origin)} {}
 
-void ArmFrame::Pose(mjData* d, const experiment::LogRow& row, double q1_rad) const {
+void ArmFrame::Pose(mjData* d, const io::LogRow& row, double q1_rad) const {
   const double q[sim::kArmJoints] = {q1_rad, row.q2_m, row.q3_m, row.q4_rad, row.q5_rad};
   for (int j = 0; j < sim::kArmJoints; ++j) d->qpos[layout_.qpos_adr[j]] = q[j];
   for (int adr : layout_.finger_qpos_adr) d->qpos[adr] = 0.0;
@@ -37,7 +37,7 @@ void ArmFrame::MoveTransmission(mjvScene& scene, const mjData* d) const {
   }
 }
 
-OverlayText RowOverlay(const experiment::LogRow& row, const std::string& controller_name) {
+OverlayText RowOverlay(const io::LogRow& row, const std::string& controller_name) {
   char values[256];
   std::snprintf(values, sizeof values, "%.2f s\n%s\n%.1f kg\n%+.2f mm\n%+.3f V", row.t_s,
                 controller_name.c_str(), row.me_steiner_kg, 1e3 * row.e_m, row.u_v);

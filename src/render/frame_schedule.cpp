@@ -30,7 +30,7 @@ int FrameTimes::count() const {
 
 double FrameTimes::time(int k) const { return from_s + static_cast<double>(k) / fps; }
 
-RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::string& origin) {
+RunSpan SpanOfRows(const std::vector<io::LogRow>& rows, const std::string& origin) {
   if (rows.size() < 2) {
     throw InputError(origin + ": the log has " + std::to_string(rows.size()) +
                      " rows; a video needs at least two");
@@ -66,7 +66,7 @@ void CheckFrameTimes(const FrameTimes& times, const RunSpan& span) {
 FrameSequencer::FrameSequencer(const FrameTimes& times, Emit emit)
     : times_(times), count_(times.count()), emit_(std::move(emit)) {}
 
-void FrameSequencer::Add(const experiment::LogRow& row) {
+void FrameSequencer::Add(const io::LogRow& row) {
   if (have_row_ && row.t_s < last_row_.t_s) {
     throw std::invalid_argument("FrameSequencer: rows must come in increasing time");
   }

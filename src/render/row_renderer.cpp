@@ -11,15 +11,15 @@ RowRenderer::RowRenderer(const mjModel* m, const sim::ArmLayout& layout, Joint1M
       data_(m),
       controller_name_(std::move(controller_name)),
       sink_(std::move(sink)),
-      sequencer_(times, [this](int frame, const experiment::LogRow& row) {
+      sequencer_(times, [this](int frame, const io::LogRow& row) {
         sink_(frame, RenderRow(row));
       }) {}
 
-void RowRenderer::Add(const experiment::LogRow& row) { sequencer_.Add(row); }
+void RowRenderer::Add(const io::LogRow& row) { sequencer_.Add(row); }
 
 void RowRenderer::Finish() { sequencer_.Finish(); }
 
-const Image& RowRenderer::RenderRow(const experiment::LogRow& row) {
+const Image& RowRenderer::RenderRow(const io::LogRow& row) {
   mjData* d = data_.get();
   arm_.Pose(d, row, joint1_(row.y_true_m));
   return renderer_.Render(d, RowOverlay(row, controller_name_),

@@ -67,18 +67,18 @@ FrameTimes FrameTimesFor(const RenderOptions& options, const RunSpan& span) {
   return times;
 }
 
-int RenderFrames(const RenderOptions& options, const std::vector<experiment::LogRow>& rows,
+int RenderFrames(const RenderOptions& options, const std::vector<io::LogRow>& rows,
                  const sim::ArmModel& model, const std::string& controller_name,
                  const FrameSink& sink) {
   const FrameTimes times = FrameTimesFor(options, SpanOfRows(rows, "the log"));
   RowRenderer renderer = MakeRowRenderer(options, model, times, controller_name,
                                          WithProgress(options, times.count(), sink));
-  for (const experiment::LogRow& row : rows) renderer.Add(row);
+  for (const io::LogRow& row : rows) renderer.Add(row);
   renderer.Finish();
   return renderer.frames();
 }
 
-std::vector<experiment::LogRow> RenderLiveFrames(const RenderOptions& options,
+std::vector<io::LogRow> RenderLiveFrames(const RenderOptions& options,
                                                  const experiment::ExperimentSpec& spec,
                                                  const sim::ArmModel& model,
                                                  const FrameSink& sink) {
@@ -87,15 +87,13 @@ std::vector<experiment::LogRow> RenderLiveFrames(const RenderOptions& options,
       MakeRowRenderer(options, model, times,
                       experiment::ControllerLabel(experiment::ControllerName(spec.controller)),
                       WithProgress(options, times.count(), sink));
-  std::vector<experiment::LogRow> rows = experiment::RunExperiment(
-      spec, model, [&renderer](const experiment::LogRow& row, const sim::Simulation&) {
-        renderer.Add(row);
-      });
+  std::vector<io::LogRow> rows = experiment::RunExperiment(
+      spec, model, [&renderer](const io::LogRow& row) { renderer.Add(row); });
   renderer.Finish();
   return rows;
 }
 
-void RenderVideo(const RenderOptions& options, const std::vector<experiment::LogRow>& rows,
+void RenderVideo(const RenderOptions& options, const std::vector<io::LogRow>& rows,
                  const sim::ArmModel& model, const std::string& controller_name) {
   CheckRenderOptions(options, model, ".mp4");
   FrameTimesFor(options, SpanOfRows(rows, "the log"));
@@ -105,20 +103,20 @@ void RenderVideo(const RenderOptions& options, const std::vector<experiment::Log
   encoder.Finish();
 }
 
-std::vector<experiment::LogRow> RenderLiveVideo(const RenderOptions& options,
+std::vector<io::LogRow> RenderLiveVideo(const RenderOptions& options,
                                                 const experiment::ExperimentSpec& spec,
                                                 const sim::ArmModel& model) {
   CheckRenderOptions(options, model, ".mp4");
   FrameTimesFor(options, RunSpan{0.0, spec.duration_s});
   VideoEncoder encoder(options.out, VideoSettingsFor(options));
-  std::vector<experiment::LogRow> rows = RenderLiveFrames(
+  std::vector<io::LogRow> rows = RenderLiveFrames(
       options, spec, model, [&encoder](int, const Image& image) { encoder.Push(image); });
   encoder.Finish();
   return rows;
 }
 
 void RenderStill(const RenderOptions& options, double t_s,
-                 const std::vector<experiment::LogRow>& rows, const sim::ArmModel& model,
+                 const std::vector<io::LogRow>& rows, const sim::ArmModel& model,
                  const std::string& controller_name) {
   CheckRenderOptions(options, model, ".png");
   CheckTimeInSpan("--frame", t_s, SpanOfRows(rows, "the log"));
@@ -127,7 +125,7 @@ void RenderStill(const RenderOptions& options, double t_s,
   RowRenderer renderer = MakeRowRenderer(
       options, model, one, controller_name,
       [&options](int, const Image& image) { WritePng(options.out, image); });
-  for (const experiment::LogRow& row : rows) renderer.Add(row);
+  for (const io::LogRow& row : rows) renderer.Add(row);
   renderer.Finish();
 }
 

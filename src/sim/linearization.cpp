@@ -168,6 +168,7 @@ Linearization LinearizePiston(const mjModel* source, const LinearizationOptions&
   if (!(options.mass_kg > 0.0))
     throw InputError("linearize: expected a positive equivalent mass in kg");
   const pneumatics::ActuatorParams params = ReadPneumaticParams(source);
+  EnsurePneumaticCallbacks();  // the piston force comes from them
   std::unique_ptr<mjModel, ModelDeleter> model(mj_copyModel(nullptr, source));
   mjModel* m = model.get();
   const Data data(m);

@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cmath>
+#include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "pneumarm/config/input_error.hpp"
@@ -43,7 +45,7 @@ const mjtNum* Block(const mjModel* m) {
 
 // ordered (de)serialisation of ActuatorParams; `Io` reads or writes one number
 template <typename Params, typename Io>
-void Visit(Params& p, Io&& io) {
+constexpr void Visit(Params& p, Io&& io) {
   io(p.cylinder.area_m2);
   io(p.cylinder.swept_volume_m3);
   io(p.cylinder.dead_volume_a_m3);
@@ -86,6 +88,24 @@ void Visit(Params& p, Io&& io) {
   io(f.smoothing_velocity_m_per_s);
   io(p.substeps);
 }
+
+// counts the numbers Visit hands on
+struct Counter {
+  int count = 0;
+  template <typename T>
+  constexpr void operator()(const T&) {
+    ++count;
+  }
+};
+
+constexpr int PackedSize() {
+  ActuatorParams p{};
+  Counter c;
+  Visit(p, c);
+  return kHeader + c.count;
+}
+static_assert(PackedSize() == kPneumaticBlockSize,
+              "kPneumaticBlockSize must be the header plus every field Visit packs");
 
 // writes numbers, enums and ints as mjtNum
 struct Writer {
@@ -139,7 +159,7 @@ std::array<double, kHolders> AsArray(const ActuatorState& s, double reference_m)
 }
 
 double PistonPosition(const ActuatorParams& p, const Layout& l, const mjData* d) {
-  return 0.5 * pneumatics::Stroke_m(p.cylinder) + l.gear * d->qpos[l.qpos];
+  return pneumatics::PistonPosition_m(p.cylinder, l.gear, d->qpos[l.qpos]);
 }
 
 // the state as held in act, referring to the stored piston position
@@ -285,7 +305,25 @@ pneumatics::ActuatorParams ReadPneumaticParams(const mjModel* m) { return Unpack
 
 bool HasPneumatics(const mjModel* m) { return Block(m) != nullptr; }
 
-void InstallPneumaticCallbacks() {
+void EnsurePneumaticCallbacks() {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const bool ours = mjcb_control == ControlCallback && mjcb_act_dyn == ActDynCallback &&
+                    mjcb_act_gain == ActGainCallback && mjcb_act_bias == ActBiasCallback;
+  if (ours) return;
+  const char* foreign = mjcb_control != nullptr && mjcb_control != ControlCallback ? "mjcb_control"
+                        : mjcb_act_dyn != nullptr && mjcb_act_dyn != ActDynCallback ? "mjcb_act_dyn"
+                        : mjcb_act_gain != nullptr && mjcb_act_gain != ActGainCallback
+                            ? "mjcb_act_gain"
+                        : mjcb_act_bias != nullptr && mjcb_act_bias != ActBiasCallback
+                            ? "mjcb_act_bias"
+                            : nullptr;
+  if (foreign != nullptr) {
+    throw std::logic_error(std::string("MuJoCo's ") + foreign +
+                           " is already set by the application; the pneumatic actuator needs "
+                           "mjcb_control, mjcb_act_dyn, mjcb_act_gain and mjcb_act_bias and "
+                           "will not replace callbacks it did not install");
+  }
   mjcb_control = ControlCallback;
   mjcb_act_dyn = ActDynCallback;
   mjcb_act_gain = ActGainCallback;

@@ -1,58 +1,78 @@
-#include "pneumarm/io/sim_plant.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 
-#include <exception>
+#include <stdexcept>
+#include <utility>
 
-namespace pneumarm::io {
+namespace pneumarm::sim {
 
-SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
-    : spec_(spec), sim_(model, spec.sensors, spec.seed) {}
+using io::PlantError;
 
-double SimPlant::max_command_v() const noexcept { return spec_.pneumatics.valve.max_command_v; }
+SimPlant::SimPlant(const ArmModel& model, SimPlantConfig config)
+    : model_(model),
+      config_(std::move(config)),
+      sim_(model, config_.sensors, config_.seed) {
+  if (!config_.servo_targets) {
+    throw std::invalid_argument("simulated plant: no servo references for joints 2-5");
+  }
+}
+
+double SimPlant::max_command_v() const noexcept {
+  return model_.pneumatics().valve.max_command_v;
+}
+
+void SimPlant::RethrowFailure() const {
+  if (failure_) std::rethrow_exception(failure_);
+}
+
+template <typename Step>
+PlantError SimPlant::Guarded(const Step& step) noexcept {
+  try {
+    step();
+    return PlantError::kOk;
+  } catch (const std::exception& e) {
+    // the simulation diverged (UnstableSimulation) or MuJoCo failed: the plant is
+    // broken, as a unit with a fault is
+    failure_ = std::current_exception();
+    return Fail(PlantError::kDeviceFault, "%s", e.what());
+  } catch (...) {
+    failure_ = std::current_exception();
+    return Fail(PlantError::kDeviceFault, "unknown error in the simulation");
+  }
+}
 
 PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
 
 PlantError SimPlant::OnActivate() noexcept {
-  sim_.Reset(spec_.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec_, 0.0));
   period_ = 0;
-  return PlantError::kOk;
+  truth_ = io::PlantTruth{};
+  return Guarded([this] { sim_.Reset(config_.initial_position_m, config_.servo_targets(0.0)); });
 }
 
-PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
-  const double t_s = static_cast<double>(period_) * spec_.control_period_s;
-  try {
+PlantError SimPlant::OnRead(io::PlantReading& reading) noexcept {
+  const double t_s = static_cast<double>(period_) * config_.control_period_s;
+  const PlantError error = Guarded([this, t_s] {
     sim_.AdvanceTo(t_s);
-  } catch (const std::exception& e) {
-    // the simulation diverged (sim::UnstableSimulation) or MuJoCo failed: the plant
-    // is broken, as a unit with a fault is
-    return Fail(PlantError::kDeviceFault, "%s", e.what());
-  }
-  // the servos hold their targets of this period until the next read
-  sim_.SetServoTargets(experiment::ServoTargetsAt(spec_, t_s));
-  const sim::Measurement m = sim_.Measure();
-  sample.piston_position_m = m.piston_position_m;
-  sample.pressure_a_pa = m.pressure_a_pa;
-  sample.pressure_b_pa = m.pressure_b_pa;
-  sample.q3_m = m.q3_m;
-  sample.q4_rad = m.q4_rad;
-  sample.heartbeat = static_cast<std::uint16_t>(period_);
-  sample.status = 0;
-  sample.me_mujoco_kg = sim_.equivalent_mass_mujoco_kg();
-  sample.y_true_m = sim_.piston_position_m();
+    // the servos hold their targets of this period until the next read
+    sim_.SetServoTargets(config_.servo_targets(t_s));
+  });
+  if (error != PlantError::kOk) return error;
+  reading.sample = sim_.Measure();
+  reading.heartbeat = static_cast<std::uint16_t>(period_);
+  reading.status = 0;
   const auto q = sim_.joint_positions();
-  sample.q2_m = q[1];
-  sample.q5_rad = q[4];
+  truth_.y_true_m = sim_.piston_position_m();
+  truth_.q2_m = q[1];
+  truth_.q5_rad = q[4];
   ++period_;
   return PlantError::kOk;
 }
 
 PlantError SimPlant::OnWrite(double valve_v) noexcept {
-  sim_.SetValveCommand(valve_v);
-  return PlantError::kOk;
+  return Guarded([this, valve_v] { sim_.SetValveCommand(valve_v); });
 }
 
 PlantError SimPlant::OnDeactivate() noexcept {
-  sim_.SetValveCommand(0.0);
-  return PlantError::kOk;
+  return Guarded([this] { sim_.SetValveCommand(0.0); });
 }
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::sim

@@ -19,7 +19,7 @@ Model CompileWithPneumatics(const std::filesystem::path& mjcf,
   Model model = Model::LoadXml(mjcf);
   model.mutable_get()->opt.timestep = timestep_s;
   WritePneumaticParams(model.mutable_get(), params);
-  InstallPneumaticCallbacks();
+  EnsurePneumaticCallbacks();
   return model;
 }
 
@@ -42,11 +42,11 @@ ArmModel::ArmModel(const std::filesystem::path& mjcf, const pneumatics::Actuator
 }
 
 double ArmModel::PistonPosition(double q1_rad) const {
-  return 0.5 * pneumatics::Stroke_m(pneumatics_.cylinder) + layout_.pulley_radius_m * q1_rad;
+  return pneumatics::PistonPosition_m(pneumatics_.cylinder, layout_.pulley_radius_m, q1_rad);
 }
 
 double ArmModel::Joint1Angle(double y_m) const {
-  return (y_m - 0.5 * pneumatics::Stroke_m(pneumatics_.cylinder)) / layout_.pulley_radius_m;
+  return pneumatics::TransmissionCoordinate(pneumatics_.cylinder, layout_.pulley_radius_m, y_m);
 }
 
 Simulation::Simulation(const ArmModel& model, const SensorParams& sensors, std::uint64_t seed)
@@ -95,8 +95,8 @@ void Simulation::AdvanceTo(double t_s) {
   while (data_.get()->time < t_s - half_step) Step();
 }
 
-Measurement Simulation::Measure() {
-  Measurement out;
+control::Sample Simulation::Measure() {
+  control::Sample out;
   out.t_s = time_s();
   out.piston_position_m = sensors_.Position_m(piston_position_m());
   out.pressure_a_pa = sensors_.Pressure_pa(pressure_a_pa());
@@ -104,6 +104,7 @@ Measurement Simulation::Measure() {
   const std::array<double, kArmJoints> q = joint_positions();
   out.q3_m = q[2];
   out.q4_rad = q[3];
+  out.external_mass_kg = equivalent_mass_mujoco_kg();
   return out;
 }
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../support/run_command.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -54,7 +54,7 @@ TEST(RunCli, WritesLogAndMetrics) {
   ASSERT_EQ(ExitCodeOf("run " + spec + " --out " + out.string()), 0);
   EXPECT_TRUE(std::filesystem::exists(out / "log.csv"));
   EXPECT_TRUE(std::filesystem::exists(out / "metrics.json"));
-  const std::vector<LogRow> rows = ReadLogCsv(out / "log.csv");
+  const std::vector<io::LogRow> rows = io::ReadLogCsv(out / "log.csv");
   EXPECT_EQ(rows.size(), std::lround(3.0 / 1.8e-3) + 1u);
 
   // the same file run twice gives byte-identical outputs

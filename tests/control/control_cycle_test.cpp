@@ -1,8 +1,9 @@
-// One control period: the log row it fills from a measurement, the SPVA's fixed gains
-// against the PPVA's gains scheduled on the equivalent mass m_E (Steiner's, or MuJoCo's
-// for ppva_mujoco), and the open-loop valve schedule.
+// One control period: the telemetry it fills from a sample, the SPVA's fixed gains
+// against the PPVA's gains scheduled on the equivalent mass m_E (Steiner's, or the
+// sample's external mass for ppva_mujoco), and the open-loop valve schedule. The cycles
+// are those of the shipped experiments, the Steiner parameters the exported ones.
 
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/control/control_cycle.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,23 +12,30 @@
 #include <string>
 #include <vector>
 
-#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/inertia/steiner_file.hpp"
 
-namespace pneumarm::experiment {
+namespace pneumarm::control {
 namespace {
+
+using experiment::CycleSpecOf;
+using experiment::ExperimentSpec;
+using experiment::LoadExperiment;
 
 const std::string kDir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// the Steiner parameters of the arm, read from the model once
+// the Steiner parameters of the arm, as exported from the model
 const inertia::SteinerParams& Steiner() {
-  static const sim::ArmModel model = BuildArmModel(LoadExperiment(kDir + "variable_ppva.yaml"));
-  return model.steiner();
+  static const inertia::SteinerParams steiner =
+      inertia::ReadSteinerFile(std::string(PNEUMARM_SOURCE_DIR) + "/config/steiner.yaml");
+  return steiner;
 }
 
-// a measurement at t_s with joints 3 and 4 at q3_m, q4_rad
-sim::Measurement At(double t_s, double y_m, double q3_m, double q4_rad) {
-  sim::Measurement m;
+// a sample at t_s with joints 3 and 4 at q3_m, q4_rad
+Sample At(double t_s, double y_m, double q3_m, double q4_rad, double external_kg = kNaN) {
+  Sample m;
+  m.external_mass_kg = external_kg;
   m.t_s = t_s;
   m.piston_position_m = y_m;
   m.pressure_a_pa = 4.1e5;
@@ -38,29 +46,28 @@ sim::Measurement At(double t_s, double y_m, double q3_m, double q4_rad) {
 }
 
 // the paper's three poses: m_E = 86.5, 134, 180.5 kg
-const sim::Measurement kLight = At(0.0, 0.225, 0.0, 2.817);
-const sim::Measurement kMedium = At(0.0, 0.225, 0.25, 2.817);
-const sim::Measurement kHeavy = At(0.0, 0.225, 0.3, 0.1185);
+const Sample kLight = At(0.0, 0.225, 0.0, 2.817);
+const Sample kMedium = At(0.0, 0.225, 0.25, 2.817);
+const Sample kHeavy = At(0.0, 0.225, 0.3, 0.1185);
 
 // the gains one Step of a fresh cycle of `spec` uses at measurement `m`
-std::vector<double> GainsAt(const ExperimentSpec& spec, const sim::Measurement& m,
-                            double me_mujoco_kg = kNaN) {
-  ControlCycle cycle(spec, Steiner());
-  LogRow row;
-  cycle.Step(m, me_mujoco_kg, row);
+std::vector<double> GainsAt(const ExperimentSpec& spec, Sample m, double external_kg = kNaN) {
+  ControlCycle cycle(CycleSpecOf(spec), Steiner());
+  Telemetry row;
+  m.external_mass_kg = external_kg;
+  cycle.Step(m, row);
   return {row.kp_v_per_m, row.kv_v_s_per_m, row.ka_v_s2_per_m};
 }
 
-TEST(ControlCycle, OneStepFillsTheRowConsistently) {
+TEST(ControlCycle, OneStepFillsTheTelemetryConsistently) {
   const ExperimentSpec spec = LoadExperiment(kDir + "variable_ppva.yaml");
-  ControlCycle cycle(spec, Steiner());
+  ControlCycle cycle(CycleSpecOf(spec), Steiner());
+  ASSERT_NE(cycle.controller(), nullptr);
+  EXPECT_EQ(cycle.controller()->period_s(), spec.control_period_s);
   // 11.5 s: in the middle of Table 2's first move of joint 1, joints 3 and 4 moving too
-  const sim::Measurement m = At(11.5, 0.2, 0.1, 1.5);
-  LogRow row;
-  row.y_true_m = 0.123;  // not the controller's to know: left as they are
-  row.q2_m = 0.456;
-  row.q5_rad = 0.789;
-  const double u_v = cycle.Step(m, 140.0, row);
+  const Sample m = At(11.5, 0.2, 0.1, 1.5, 140.0);
+  Telemetry row;
+  const double u_v = cycle.Step(m, row);
   EXPECT_EQ(row.t_s, 11.5);
   EXPECT_EQ(row.y_d_m, spec.joint1.Sample(11.5).position);
   EXPECT_EQ(row.y_m, 0.2);
@@ -70,7 +77,7 @@ TEST(ControlCycle, OneStepFillsTheRowConsistently) {
   EXPECT_EQ(row.p1_pa, 4.1e5);
   EXPECT_EQ(row.p2_pa, 3.9e5);
   EXPECT_EQ(row.me_steiner_kg, inertia::SteinerEquivalentMass(Steiner(), 0.1, 1.5).total_kg);
-  EXPECT_EQ(row.me_mujoco_kg, 140.0);
+  EXPECT_EQ(row.me_external_kg, 140.0);
   EXPECT_EQ(row.q3_m, 0.1);
   EXPECT_EQ(row.q3_d_m, spec.joint3.Sample(11.5).position);
   EXPECT_EQ(row.q4_rad, 1.5);
@@ -78,9 +85,6 @@ TEST(ControlCycle, OneStepFillsTheRowConsistently) {
   EXPECT_GT(row.kp_v_per_m, 0.0);
   EXPECT_GT(row.kv_v_s_per_m, 0.0);
   EXPECT_GT(row.ka_v_s2_per_m, 0.0);
-  EXPECT_EQ(row.y_true_m, 0.123);
-  EXPECT_EQ(row.q2_m, 0.456);
-  EXPECT_EQ(row.q5_rad, 0.789);
 }
 
 TEST(ControlCycle, SpvaGainsAreTheSameAtEveryEquivalentMass) {
@@ -120,13 +124,13 @@ TEST(ControlCycle, PpvaMujocoSchedulesOnMujocosMass) {
 TEST(ControlCycle, ResetRepeatsTheSameCommands) {
   // the controller's state (differentiator, filter) is cleared by Reset
   const ExperimentSpec spec = LoadExperiment(kDir + "variable_ppva.yaml");
-  ControlCycle cycle(spec, Steiner());
+  ControlCycle cycle(CycleSpecOf(spec), Steiner());
   const auto run = [&] {
     std::vector<double> u_v;
-    LogRow row;
+    Telemetry row;
     for (int k = 0; k < 50; ++k) {
       const double t_s = 10.0 + k * spec.control_period_s;
-      u_v.push_back(cycle.Step(At(t_s, 0.2 + 1e-4 * k, 0.1, 1.5), kNaN, row));
+      u_v.push_back(cycle.Step(At(t_s, 0.2 + 1e-4 * k, 0.1, 1.5), row));
     }
     return u_v;
   };
@@ -138,11 +142,12 @@ TEST(ControlCycle, ResetRepeatsTheSameCommands) {
 TEST(ControlCycle, OpenLoopSendsTheValveSchedule) {
   const ExperimentSpec spec = LoadExperiment(kDir + "open_loop_steps.yaml");
   ASSERT_EQ(spec.controller, ControllerKind::kOpenLoop);
-  ControlCycle cycle(spec, Steiner());
+  ControlCycle cycle(CycleSpecOf(spec), Steiner());
+  EXPECT_EQ(cycle.controller(), nullptr);
   bool nonzero = false;
   for (double t_s = 0.0; t_s < spec.duration_s; t_s += 0.25) {
-    LogRow row;
-    const double u_v = cycle.Step(At(t_s, 0.225, 0.0, 0.0), kNaN, row);
+    Telemetry row;
+    const double u_v = cycle.Step(At(t_s, 0.225, 0.0, 0.0), row);
     EXPECT_EQ(u_v, ValveScheduleAt(spec.valve_schedule, t_s)) << t_s;
     EXPECT_EQ(row.u_v, u_v);
     nonzero = nonzero || u_v != 0.0;
@@ -153,4 +158,4 @@ TEST(ControlCycle, OpenLoopSendsTheValveSchedule) {
 }
 
 }  // namespace
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::control

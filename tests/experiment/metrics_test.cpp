@@ -22,11 +22,11 @@ using control::TrajectorySegment;
 
 // rows every kDt_s over [0, duration_s), e and u given as functions of t
 template <typename ErrorFn, typename ValveFn>
-std::vector<LogRow> Synthetic(const Trajectory& ref, double duration_s, ErrorFn e_m, ValveFn u_v) {
-  std::vector<LogRow> rows;
+std::vector<io::LogRow> Synthetic(const Trajectory& ref, double duration_s, ErrorFn e_m, ValveFn u_v) {
+  std::vector<io::LogRow> rows;
   const auto n = static_cast<std::size_t>(std::llround(duration_s / kDt_s));
   for (std::size_t k = 0; k < n; ++k) {
-    LogRow r;
+    io::LogRow r;
     r.t_s = static_cast<double>(k) * kDt_s;
     r.y_d_m = ref.Sample(r.t_s).position;
     r.e_m = e_m(r.t_s);
@@ -186,8 +186,8 @@ TEST(Metrics, UndefinedFiguresAreNullInJson) {
 
 TEST(Metrics, RejectsBrokenLogs) {
   const Trajectory ref = Trajectory::Constant(0.0);
-  EXPECT_THROW(ComputeMetrics({LogRow{}}, ref), InputError);
-  std::vector<LogRow> rows(3);
+  EXPECT_THROW(ComputeMetrics({io::LogRow{}}, ref), InputError);
+  std::vector<io::LogRow> rows(3);
   rows[1].t_s = 1.0;
   rows[2].t_s = 1.0;
   EXPECT_THROW(ComputeMetrics(rows, ref), InputError);

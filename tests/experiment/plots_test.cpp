@@ -27,13 +27,13 @@ fs::path TempDir(const std::string& name) {
 
 // a 60 s run at 1.8 ms on Table 2's joint 1: an error proportional to the reference
 // velocity, a valve command with (seeded) chattering, a slowly varying mass
-std::vector<LogRow> SyntheticRun(double chatter_v, unsigned seed) {
+std::vector<io::LogRow> SyntheticRun(double chatter_v, unsigned seed) {
   const auto ref = control::Table2Joint1();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> noise(-1.0, 1.0);
-  std::vector<LogRow> rows;
+  std::vector<io::LogRow> rows;
   for (int k = 0; k < 33334; ++k) {
-    LogRow r;
+    io::LogRow r;
     r.t_s = k * 1.8e-3;
     const auto point = ref.Sample(r.t_s);
     r.y_d_m = point.position;
@@ -41,7 +41,7 @@ std::vector<LogRow> SyntheticRun(double chatter_v, unsigned seed) {
     r.y_m = r.y_d_m - r.e_m;
     r.u_v = 40.0 * point.velocity + chatter_v * noise(rng);
     r.me_steiner_kg = 134.0 + 46.0 * std::sin(2.0 * kPi * r.t_s / 60.0);
-    r.me_mujoco_kg = r.me_steiner_kg + 1.5;
+    r.me_external_kg = r.me_steiner_kg + 1.5;
     rows.push_back(r);
   }
   return rows;

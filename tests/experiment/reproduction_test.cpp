@@ -47,11 +47,11 @@ TEST(RunReproduction, ParallelRunsEqualTheRunsOneAtATime) {
   // threads and a shared model change nothing: each log is the run made alone, exactly
   for (const ExperimentSpec& spec : r.specs) {
     const RunKey key{spec.mass_case, ControllerName(spec.controller)};
-    const std::vector<LogRow> alone = RunExperiment(spec, BuildArmModel(spec));
-    const std::vector<LogRow>& log = r.logs.at(key);
+    const std::vector<io::LogRow> alone = RunExperiment(spec, BuildArmModel(spec));
+    const std::vector<io::LogRow>& log = r.logs.at(key);
     ASSERT_EQ(log.size(), alone.size()) << spec.name;
     for (std::size_t k = 0; k < log.size(); ++k) {
-      ASSERT_EQ(FormatLogRow(log[k]), FormatLogRow(alone[k])) << spec.name << " row " << k;
+      ASSERT_EQ(io::FormatLogRow(log[k]), io::FormatLogRow(alone[k])) << spec.name << " row " << k;
     }
     const MetricsByRun& metrics = IsPaperRun(key) ? r.paper_runs : r.extra_runs;
     EXPECT_EQ(metrics.at(key).rows, log.size()) << spec.name;
@@ -96,9 +96,9 @@ TEST(WriteReproduction, WritesEveryRunsLogAndTheReports) {
   WriteReproduction(out, r, paper);
   for (const ExperimentSpec& spec : r.specs) {
     const RunKey key{spec.mass_case, ControllerName(spec.controller)};
-    const std::vector<LogRow> back = ReadLogCsv(out / "runs" / spec.name / "log.csv");
+    const std::vector<io::LogRow> back = io::ReadLogCsv(out / "runs" / spec.name / "log.csv");
     ASSERT_EQ(back.size(), r.logs.at(key).size()) << spec.name;
-    EXPECT_EQ(FormatLogRow(back.back()), FormatLogRow(r.logs.at(key).back())) << spec.name;
+    EXPECT_EQ(io::FormatLogRow(back.back()), io::FormatLogRow(r.logs.at(key).back())) << spec.name;
     EXPECT_TRUE(std::filesystem::exists(out / "runs" / spec.name / "metrics.json"));
   }
   for (const char* f : {"table3.csv", "table3.json", "extra_runs.json", "report.txt"}) {

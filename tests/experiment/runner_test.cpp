@@ -24,33 +24,33 @@ ExperimentSpec Short(const std::string& file, double duration_s) {
 TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {
   const ExperimentSpec spec = Short("variable_ppva.yaml", 12.0);
   const sim::ArmModel model = BuildArmModel(spec);
-  const std::vector<LogRow> a = RunExperiment(spec, model);
-  const std::vector<LogRow> b = RunExperiment(spec, model);
+  const std::vector<io::LogRow> a = RunExperiment(spec, model);
+  const std::vector<io::LogRow> b = RunExperiment(spec, model);
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(FormatLogRow(a[i]), FormatLogRow(b[i])) << i;
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
 }
 
 TEST(RunExperiment, SharedModelOnThreadsMatchesSequentialRuns) {
   const ExperimentSpec spva = Short("mass_86_5_spva.yaml", 12.0);
   const ExperimentSpec ppva = Short("mass_86_5_ppva.yaml", 12.0);
   const sim::ArmModel model = BuildArmModel(spva);
-  const std::vector<LogRow> seq_a = RunExperiment(spva, model);
-  const std::vector<LogRow> seq_b = RunExperiment(ppva, model);
-  std::vector<LogRow> par_a, par_b;
+  const std::vector<io::LogRow> seq_a = RunExperiment(spva, model);
+  const std::vector<io::LogRow> seq_b = RunExperiment(ppva, model);
+  std::vector<io::LogRow> par_a, par_b;
   std::thread ta([&] { par_a = RunExperiment(spva, model); });
   std::thread tb([&] { par_b = RunExperiment(ppva, model); });
   ta.join();
   tb.join();
   ASSERT_EQ(seq_a.size(), par_a.size());
   for (std::size_t i = 0; i < seq_a.size(); ++i) {
-    ASSERT_EQ(FormatLogRow(seq_a[i]), FormatLogRow(par_a[i])) << i;
-    ASSERT_EQ(FormatLogRow(seq_b[i]), FormatLogRow(par_b[i])) << i;
+    ASSERT_EQ(io::FormatLogRow(seq_a[i]), io::FormatLogRow(par_a[i])) << i;
+    ASSERT_EQ(io::FormatLogRow(seq_b[i]), io::FormatLogRow(par_b[i])) << i;
   }
 }
 
 TEST(RunExperiment, OneRowPerControlPeriodWithTheRightSignals) {
   const ExperimentSpec spec = Short("mass_134_spva.yaml", 14.0);
-  const std::vector<LogRow> rows = RunExperiment(spec, BuildArmModel(spec));
+  const std::vector<io::LogRow> rows = RunExperiment(spec, BuildArmModel(spec));
   ASSERT_EQ(rows.size(), std::lround(14.0 / 1.8e-3) + 1u);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EXPECT_NEAR(rows[i].t_s, i * 1.8e-3, 1e-9);

@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/device_model.hpp"
-#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
 
 namespace pneumarm::io {
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "pneumarm/config/input_error.hpp"
 
 namespace pneumarm::pneumatics {
@@ -46,6 +48,21 @@ TEST(Cylinder, RejectsNonPhysicalGeometry) {
     EXPECT_NE(std::string(e.what()).find("dead_volume_b_m3"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(Validate(CylinderParams{}));
+}
+
+TEST(Cylinder, PistonPositionIsMidStrokePlusTheBeltTravel) {
+  const CylinderParams p;
+  const double r_m = 0.1;  // pulley radius R_p
+  EXPECT_DOUBLE_EQ(PistonPosition_m(p, r_m, 0.0), 0.5 * Stroke_m(p));
+  // a quarter turn of the pulley moves the belt, and the piston, by R_p pi / 2
+  EXPECT_NEAR(PistonPosition_m(p, r_m, 0.5 * M_PI) - PistonPosition_m(p, r_m, 0.0),
+              r_m * 0.5 * M_PI, 1e-15);
+  for (double y_m : {0.0, 0.1, 0.225, 0.449}) {
+    EXPECT_NEAR(PistonPosition_m(p, r_m, TransmissionCoordinate(p, r_m, y_m)), y_m, 1e-15);
+  }
+  // the chamber volumes see the same y: A grows by A dy as the piston advances
+  const double y_m = PistonPosition_m(p, r_m, 0.3);
+  EXPECT_NEAR(VolumeA_m3(p, y_m) - VolumeA_m3(p, 0.5 * Stroke_m(p)), p.area_m2 * r_m * 0.3, 1e-15);
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ TEST_F(ArmFrameTest, MissingGeomIsAnInputError) {
 }
 
 TEST(RowOverlay, ShowsTimeControllerMassErrorAndVoltage) {
-  experiment::LogRow row;
+  io::LogRow row;
   row.t_s = 12.3456;
   row.me_steiner_kg = 180.49;
   row.e_m = -1.234e-3;

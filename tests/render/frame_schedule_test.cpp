@@ -16,8 +16,8 @@ namespace {
 
 // rows every `period_s` from 0, with t_s accumulated as a running sum (as a
 // simulation's clock is) and y_true_m numbering them
-std::vector<experiment::LogRow> Rows(int n, double period_s) {
-  std::vector<experiment::LogRow> rows(n);
+std::vector<io::LogRow> Rows(int n, double period_s) {
+  std::vector<io::LogRow> rows(n);
   double t = 0.0;
   for (int i = 0; i < n; ++i) {
     rows[i].t_s = t;
@@ -28,15 +28,15 @@ std::vector<experiment::LogRow> Rows(int n, double period_s) {
 }
 
 // the row at or just before t (to within the sequencer's tolerance), by binary search
-int RowAtOrBefore(const std::vector<experiment::LogRow>& rows, double t_s) {
+int RowAtOrBefore(const std::vector<io::LogRow>& rows, double t_s) {
   const auto after = std::upper_bound(rows.begin(), rows.end(), t_s + 1e-9,
-                                      [](double t, const experiment::LogRow& r) { return t < r.t_s; });
+                                      [](double t, const io::LogRow& r) { return t < r.t_s; });
   return std::max(0, static_cast<int>(after - rows.begin()) - 1);
 }
 
-std::vector<int> Sequence(const std::vector<experiment::LogRow>& rows, const FrameTimes& times) {
+std::vector<int> Sequence(const std::vector<io::LogRow>& rows, const FrameTimes& times) {
   std::vector<int> shown;
-  FrameSequencer sequencer(times, [&](int frame, const experiment::LogRow& row) {
+  FrameSequencer sequencer(times, [&](int frame, const io::LogRow& row) {
     EXPECT_EQ(frame, static_cast<int>(shown.size()));
     shown.push_back(static_cast<int>(row.y_true_m));
   });
@@ -86,8 +86,8 @@ TEST(FrameSequencer, TheLastRowStandsUntilTheEnd) {
 }
 
 TEST(FrameSequencer, RefusesRowsOutOfOrder) {
-  FrameSequencer sequencer(FrameTimes{0.0, 1.0, 10}, [](int, const experiment::LogRow&) {});
-  experiment::LogRow row;
+  FrameSequencer sequencer(FrameTimes{0.0, 1.0, 10}, [](int, const io::LogRow&) {});
+  io::LogRow row;
   row.t_s = 0.5;
   sequencer.Add(row);
   row.t_s = 0.4;

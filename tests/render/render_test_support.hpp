@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../support/run_command.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::render::testing {
 
@@ -48,8 +48,8 @@ using pneumarm::testing::CommandResult;
 using pneumarm::testing::RunCommand;
 
 // a row with the arm at piston position y [m] and joints 3, 4 at q3 [m], q4 [rad]
-inline experiment::LogRow PoseRow(double t_s, double y_m, double q3_m, double q4_rad) {
-  experiment::LogRow row;
+inline io::LogRow PoseRow(double t_s, double y_m, double q3_m, double q4_rad) {
+  io::LogRow row;
   row.t_s = t_s;
   row.y_true_m = y_m;
   row.y_m = y_m;

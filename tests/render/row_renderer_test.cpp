@@ -30,8 +30,8 @@ RendererSettings Tiny() {
 }
 
 // the rows of a run: every 0.05 s from 0 to 0.5 s, the arm sweeping joint 1
-std::vector<experiment::LogRow> SweepRows() {
-  std::vector<experiment::LogRow> rows;
+std::vector<io::LogRow> SweepRows() {
+  std::vector<io::LogRow> rows;
   for (int k = 0; k <= 10; ++k) {
     rows.push_back(testing::PoseRow(0.05 * k, 0.05 + 0.035 * k, 0.1, 1.5));
   }
@@ -61,11 +61,11 @@ TEST_F(RowRendererTest, EachFrameIsTheRowAtOrJustBeforeItsTime) {
                        [&](int frame, const Image& image) {
                          frames.push_back({frame, image});
                        });
-  for (const experiment::LogRow& row : SweepRows()) renderer.Add(row);
+  for (const io::LogRow& row : SweepRows()) renderer.Add(row);
   renderer.Finish();
   ASSERT_EQ(frames.size(), 4u);
   EXPECT_EQ(renderer.frames(), 4);
-  const std::vector<experiment::LogRow> rows = SweepRows();
+  const std::vector<io::LogRow> rows = SweepRows();
   // the row at or just before each frame time: t = 0, 0.1, 0.25, 0.35 s
   const int row_of_frame[] = {0, 2, 5, 7};
   for (int k = 0; k < 4; ++k) {
@@ -88,7 +88,7 @@ TEST_F(RowRendererTest, FinishRendersTheFramesStillDueWithTheLastRow) {
   times.fps = 4;  // 0, 0.25, 0.5, 0.75 s; the rows end at 0.5 s
   RowRenderer renderer(model_.get(), layout_, Joint1Angle_rad, kScene, Tiny(), times, "spva",
                        [&](int frame, const Image&) { indices.push_back(frame); });
-  for (const experiment::LogRow& row : SweepRows()) renderer.Add(row);
+  for (const io::LogRow& row : SweepRows()) renderer.Add(row);
   const int before_finish = renderer.frames();
   renderer.Finish();
   EXPECT_LT(before_finish, 4);

@@ -48,13 +48,13 @@ TEST_F(RunVideoTest, LiveAndReplayedFramesAreTheSameBytes) {
   ScratchDir dir("live_replay");
   const RenderOptions options = SmallOptions(dir / "unused.mp4");
   std::vector<std::vector<std::uint8_t>> live;
-  const std::vector<experiment::LogRow> rows = RenderLiveFrames(
+  const std::vector<io::LogRow> rows = RenderLiveFrames(
       options, spec_, model_, [&live](int, const Image& image) { live.push_back(image.rgb); });
   ASSERT_EQ(live.size(), 20u);  // 2 s at 10 fps
 
-  experiment::WriteLogCsv(dir / "log.csv", rows);
+  io::WriteLogCsv(dir / "log.csv", rows);
   std::vector<std::vector<std::uint8_t>> replay;
-  const int frames = RenderFrames(options, experiment::ReadLogCsv(dir / "log.csv"), model_, "PPVA",
+  const int frames = RenderFrames(options, io::ReadLogCsv(dir / "log.csv"), model_, "PPVA",
                                   [&replay](int, const Image& image) { replay.push_back(image.rgb); });
   EXPECT_EQ(frames, 20);
   ASSERT_EQ(replay.size(), live.size());
@@ -65,7 +65,7 @@ TEST_F(RunVideoTest, LiveAndReplayedFramesAreTheSameBytes) {
 
 TEST_F(RunVideoTest, VideoOfARunHasTheFramesAndDurationAskedFor) {
   ScratchDir dir("run_probe");
-  const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec_, model_);
+  const std::vector<io::LogRow> rows = experiment::RunExperiment(spec_, model_);
   RenderOptions options = SmallOptions(dir / "run.mp4");
   options.from_s = 0.5;
   options.to_s = 2.0;
@@ -92,7 +92,7 @@ TEST_F(RunVideoTest, VideoOfARunHasTheFramesAndDurationAskedFor) {
 
 TEST_F(RunVideoTest, StillIsTheFrameOfItsTime) {
   ScratchDir dir("still");
-  const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec_, model_);
+  const std::vector<io::LogRow> rows = experiment::RunExperiment(spec_, model_);
   RenderOptions options = SmallOptions(dir / "still.png");
   RenderStill(options, 1.2, rows, model_, "PPVA");
   // the same frame as the video's at 1.2 s (from 0 at 10 fps: frame 12)
@@ -109,7 +109,7 @@ TEST_F(RunVideoTest, StillIsTheFrameOfItsTime) {
 
 TEST_F(RunVideoTest, BadOptionsAreRefusedBeforeWriting) {
   ScratchDir dir("run_bad");
-  std::vector<experiment::LogRow> rows(50);
+  std::vector<io::LogRow> rows(50);
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].t_s = 0.01 * i;  // 0 .. 0.5 s
   auto expect_refused = [&](RenderOptions options, const std::string& message_part) {
     try {

@@ -16,7 +16,7 @@ namespace {
 Model ArmWith(const pneumatics::ActuatorParams& p) {
   Model model = Model::LoadXml(std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/scene.xml");
   WritePneumaticParams(model.mutable_get(), p);
-  InstallPneumaticCallbacks();
+  EnsurePneumaticCallbacks();
   return model;
 }
 

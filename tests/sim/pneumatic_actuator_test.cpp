@@ -77,7 +77,7 @@ void ExpectNoWarnings(const mjData* d) {
 
 class PneumaticActuatorSim : public ::testing::Test {
  protected:
-  void SetUp() override { InstallPneumaticCallbacks(); }
+  void SetUp() override { EnsurePneumaticCallbacks(); }
 
   ModelPtr Load(const pneumatics::ActuatorParams& p = {}) {
     ModelPtr m = Compile(ArmXml(kBlock));

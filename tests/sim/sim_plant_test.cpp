@@ -1,20 +1,27 @@
-// the in-process simulation as a Plant: the real-time loop over it (unpaced) gives
-// exactly the rows of experiment::RunExperiment, the reference run, and the lifecycle
-// rules hold.
+// the in-process simulation as a Plant: the one loop over it (unpaced, what `run` does)
+// gives exactly the rows of a loop written directly against the Simulation (sample,
+// control cycle, zero-order hold), the side channel carries the true state, and the
+// lifecycle rules hold.
 
-#include "pneumarm/io/sim_plant.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/rt_loop.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::sim {
 namespace {
+
+using io::PlantError;
+using io::PlantReading;
+using io::PlantState;
 
 const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
 
@@ -22,26 +29,33 @@ TEST(SimPlant, TheLoopOverItReproducesTheReferenceRunExactly) {
   experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   spec.duration_s = 12.0;  // the first move (10-13 s) with joint 3 moving too
   const sim::ArmModel model = experiment::BuildArmModel(spec);
-  const std::vector<experiment::LogRow> reference = experiment::RunExperiment(spec, model);
+  // the reference: the loop written out against the Simulation itself
+  std::vector<io::LogRow> reference;
+  {
+    Simulation direct(model, spec.sensors, spec.seed);
+    direct.Reset(spec.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec, 0.0));
+    control::ControlCycle cycle(experiment::CycleSpecOf(spec), model.steiner());
+    const long periods = std::lround(spec.duration_s / spec.control_period_s);
+    for (long k = 0; k <= periods; ++k) {
+      const double t_s = k * spec.control_period_s;
+      direct.AdvanceTo(t_s);
+      control::Sample m = direct.Measure();
+      m.t_s = t_s;
+      control::Telemetry telemetry;
+      const double u_v = cycle.Step(m, telemetry);
+      const auto q = direct.joint_positions();
+      reference.push_back(io::MakeLogRow(telemetry, {direct.piston_position_m(), q[1], q[4]}));
+      direct.SetValveCommand(u_v);
+      direct.SetServoTargets(experiment::ServoTargetsAt(spec, t_s));
+    }
+  }
 
-  SimPlant plant(spec, model);
-  ASSERT_EQ(plant.Configure(), PlantError::kOk);
-  experiment::ControlCycle cycle(spec, model.steiner());
-  RtLoopOptions options;
-  options.period_s = spec.control_period_s;
-  options.duration_s = spec.duration_s;
-  options.limits.min_position_m = 0.0;
-  options.limits.max_position_m = 0.45;
-  options.realtime = false;
-  options.paced = false;
-  const RtLoopResult result = RunRtLoop(plant, cycle, options);
-  ASSERT_EQ(result.reason, SafeStopReason::kCompleted) << result.detail;
-  ASSERT_EQ(result.rows.size(), reference.size());
-  // same code, same order of operations, same noise stream: equal up to the time
-  // stamps, k * period here and MuJoCo's accumulated time there (ulps apart)
+  const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
+  ASSERT_EQ(rows.size(), reference.size());
+  // same code, same order of operations, same noise stream: equal to the last bit
   double worst = 0.0;
   for (std::size_t k = 0; k < reference.size(); ++k) {
-    const auto& a = result.rows[k];
+    const auto& a = rows[k];
     const auto& b = reference[k];
     const double pairs[][2] = {{a.t_s, b.t_s},
                                {a.y_d_m, b.y_d_m},
@@ -51,7 +65,7 @@ TEST(SimPlant, TheLoopOverItReproducesTheReferenceRunExactly) {
                                {a.p1_pa, b.p1_pa},
                                {a.p2_pa, b.p2_pa},
                                {a.me_steiner_kg, b.me_steiner_kg},
-                               {a.me_mujoco_kg, b.me_mujoco_kg},
+                               {a.me_external_kg, b.me_external_kg},
                                {a.q3_m, b.q3_m},
                                {a.q4_rad, b.q4_rad},
                                {a.kp_v_per_m, b.kp_v_per_m},
@@ -64,16 +78,14 @@ TEST(SimPlant, TheLoopOverItReproducesTheReferenceRunExactly) {
       worst = std::max(worst, std::fabs(p[0] - p[1]) / std::max(1.0, std::fabs(p[1])));
     }
   }
-  // observed: 7.5e-11 (the ulps of time, carried through 12 s of closed loop)
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);  // deactivated: safe state
+  EXPECT_EQ(worst, 0.0);
 }
 
 TEST(SimPlant, LifecycleOrderAndTheValveRange) {
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
-  SimPlant plant(spec, model);
-  PlantSample s;
+  SimPlant plant(model, experiment::SimPlantConfigOf(spec));
+  PlantReading s;
   EXPECT_EQ(plant.Activate(), PlantError::kWrongState);
   EXPECT_EQ(plant.Deactivate(), PlantError::kWrongState);
   ASSERT_EQ(plant.Configure(), PlantError::kOk);
@@ -83,7 +95,11 @@ TEST(SimPlant, LifecycleOrderAndTheValveRange) {
   EXPECT_EQ(plant.state(), PlantState::kActive);
   ASSERT_EQ(plant.Read(s), PlantError::kOk);
   EXPECT_EQ(plant.simulation().time_s(), 0.0);
-  EXPECT_FALSE(std::isnan(s.me_mujoco_kg));
+  // MuJoCo's equivalent mass comes as the sample's external mass; the true state by
+  // the side channel
+  EXPECT_EQ(s.sample.external_mass_kg, plant.simulation().equivalent_mass_mujoco_kg());
+  EXPECT_EQ(plant.truth().y_true_m, plant.simulation().piston_position_m());
+  EXPECT_EQ(plant.truth().q2_m, plant.simulation().joint_positions()[1]);
   EXPECT_EQ(plant.Write(4.0), PlantError::kOk);
   EXPECT_EQ(plant.simulation().valve_command_v(), 4.0);
   EXPECT_EQ(plant.Write(-5.2), PlantError::kCommandRejected);
@@ -99,10 +115,10 @@ TEST(SimPlant, LifecycleOrderAndTheValveRange) {
 TEST(SimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
-  SimPlant plant(spec, model);
+  SimPlant plant(model, experiment::SimPlantConfigOf(spec));
   ASSERT_EQ(plant.Configure(), PlantError::kOk);
   ASSERT_EQ(plant.Activate(), PlantError::kOk);
-  PlantSample sample;
+  PlantReading sample;
   ASSERT_EQ(plant.Read(sample), PlantError::kOk);
   ASSERT_EQ(plant.Write(0.0), PlantError::kOk);
   // a joint-1 velocity beyond MuJoCo's mjMAXVAL: the next period's steps diverge
@@ -114,7 +130,19 @@ TEST(SimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
       << plant.error_detail();
   EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+  // the cause is kept for a caller that wants the exception itself (run: exit 2)
+  EXPECT_THROW(plant.RethrowFailure(), UnstableSimulation);
+}
+
+TEST(SimPlant, ARunThatStopsRethrowsWhatStoppedIt) {
+  experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
+  spec.duration_s = 0.1;
+  spec.pneumatics.friction.viscous_n_s_per_m = 1e7;  // diverges within milliseconds
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  ::testing::internal::CaptureStderr();
+  EXPECT_THROW(experiment::RunExperiment(spec, model), UnstableSimulation);
+  ::testing::internal::GetCapturedStderr();
 }
 
 }  // namespace
-}  // namespace pneumarm::io
+}  // namespace pneumarm::sim

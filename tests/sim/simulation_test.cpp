@@ -133,7 +133,7 @@ TEST(Simulation, MeasureQuantisesThePositionToTheSensorResolution) {
   Simulation sim(Arm(), sensors, 1);
   sim.Reset(0.1234567, IntermediatePose());
   sim.AdvanceTo(0.0036);
-  const Measurement m = sim.Measure();
+  const control::Sample m = sim.Measure();
   EXPECT_EQ(m.t_s, sim.time_s());
   const double step_m = sensors.position_resolution_m;
   // a multiple of the 5 um resolution, the nearest one to the true position
@@ -154,7 +154,7 @@ std::vector<double> Readings(std::uint64_t seed) {
   sim.Reset(0.225, IntermediatePose());
   std::vector<double> out;
   for (int k = 0; k < 10; ++k) {
-    const Measurement m = sim.Measure();
+    const control::Sample m = sim.Measure();
     out.push_back(m.piston_position_m);
     out.push_back(m.pressure_a_pa);
   }

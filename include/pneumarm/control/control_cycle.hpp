@@ -1,34 +1,81 @@
 #pragma once
-// One control period, the same code in simulation and on hardware: measurement ->
-// scheduling mass (Steiner at the measured q3, q4, or MuJoCo's) -> controller ->
-// valve command, and the log row of that period. Real-time safe after construction.
+// One control period, the same code in simulation and on hardware: a Sample in ->
+// scheduling mass (the Steiner law at the sampled q3, q4, or a mass supplied with the
+// sample) -> controller -> valve command out, with the period's Telemetry. Pure C++,
+// real-time safe after construction: Step() allocates nothing, throws nothing.
 
 #include <memory>
+#include <vector>
 
+#include "pneumarm/control/controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
-#include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/control/sample.hpp"
+#include "pneumarm/control/trajectory.hpp"
+#include "pneumarm/control/valve_schedule.hpp"
 #include "pneumarm/inertia/steiner_model.hpp"
-#include "pneumarm/sim/simulation.hpp"
 
-namespace pneumarm::experiment {
+namespace pneumarm::control {
+
+// which controller drives the valve
+enum class ControllerKind {
+  kSpva,        // fixed gains at the nominal mass
+  kPpva,        // gains scheduled on the Steiner equivalent mass of the sampled q3, q4
+  kPpvaMujoco,  // gains scheduled on the sample's external mass (the simulation's own)
+  kOpenLoop,    // a valve-voltage schedule, no feedback
+};
+
+// "spva", "ppva", "ppva_mujoco", "open_loop"
+const char* ControllerName(ControllerKind kind) noexcept;
+
+// what the cycle runs: the controller and the references it follows
+struct CycleSpec {
+  ControllerKind controller = ControllerKind::kPpva;
+  PvaConfig pva;                                  // unless open loop
+  std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
+  Trajectory joint1 = Trajectory::Constant(0.225);   // piston position reference [m]
+  Trajectory joint3 = Trajectory::Constant(0.0);     // logged beside the sample [m]
+  Trajectory joint4 = Trajectory::Constant(0.0);     // [rad]
+};
+
+// what one period computed, beside what it was given
+struct Telemetry {
+  double t_s = 0.0;
+  double y_d_m = 0.0;          // desired piston position
+  double y_m = 0.0;            // sampled piston position (what the controller saw)
+  double e_m = 0.0;            // y_d - y
+  double u_v = 0.0;            // valve command for this period
+  double p1_pa = 0.0;          // sampled chamber A pressure (absolute)
+  double p2_pa = 0.0;          // sampled chamber B pressure (absolute)
+  double me_steiner_kg = 0.0;  // Steiner-law equivalent mass at the sampled q3, q4
+  double me_external_kg = 0.0;  // the sample's external mass (NaN when none)
+  double q3_m = 0.0;
+  double q3_d_m = 0.0;
+  double q4_rad = 0.0;
+  double q4_d_rad = 0.0;
+  double kp_v_per_m = 0.0;  // gains in use this period (zero in open loop)
+  double kv_v_s_per_m = 0.0;
+  double ka_v_s2_per_m = 0.0;
+};
 
 class ControlCycle {
  public:
-  // `spec` and `steiner` must outlive the cycle
-  ControlCycle(const ExperimentSpec& spec, const inertia::SteinerParams& steiner);
+  // throws std::invalid_argument for a controller the PvaController refuses
+  ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner);
 
+  // forgets the controller's history, as at construction
   void Reset() noexcept;
 
-  // the valve command [V] for this period from measurement `m`; `me_mujoco_kg` is
-  // MuJoCo's equivalent mass (simulation) or NaN (hardware, where only Steiner exists);
-  // fills every field of `row` that the controller knows
-  double Step(const sim::Measurement& m, double me_mujoco_kg, LogRow& row) noexcept;
+  // the valve command [V] for the period that starts at `sample.t_s`; fills `out`
+  double Step(const Sample& sample, Telemetry& out) noexcept;
+
+  const CycleSpec& spec() const noexcept { return spec_; }
+  // the feedback controller (null in open loop)
+  const Controller* controller() const noexcept { return controller_.get(); }
 
  private:
-  const ExperimentSpec& spec_;
-  const inertia::SteinerParams& steiner_;
-  std::unique_ptr<control::PvaController> pva_;  // null in open loop
+  CycleSpec spec_;
+  inertia::SteinerParams steiner_;
+  std::unique_ptr<Controller> controller_;  // null in open loop
 };
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::control

@@ -17,6 +17,13 @@ struct ControllerInput {
   double mass_kg = 0.0;
 };
 
+// the state-feedback gains a controller used in its last step (zeros for one without)
+struct FeedbackGains {
+  double kp_v_per_m = 0.0;
+  double kv_v_s_per_m = 0.0;
+  double ka_v_s2_per_m = 0.0;
+};
+
 // a sampled controller returning the valve command
 class Controller {
  public:
@@ -28,6 +35,8 @@ class Controller {
   virtual double Step(const ControllerInput& input) noexcept = 0;
   // the period the controller expects Step() to be called at [s]
   virtual double period_s() const noexcept = 0;
+  // the gains of the last Step(), for the telemetry
+  virtual FeedbackGains last_gains() const noexcept { return {}; }
 };
 
 }  // namespace pneumarm::control

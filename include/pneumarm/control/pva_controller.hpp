@@ -56,6 +56,10 @@ class PvaController final : public Controller {
   double Step(const ControllerInput& input) noexcept override;
   // the differentiator's period [s]
   double period_s() const noexcept override { return config_.differentiator.period_s; }
+  // kp, kv, ka of the last Step()
+  FeedbackGains last_gains() const noexcept override {
+    return {telemetry_.gains.kp, telemetry_.gains.kv, telemetry_.gains.ka};
+  }
 
   // the settings
   const PvaConfig& config() const noexcept { return config_; }

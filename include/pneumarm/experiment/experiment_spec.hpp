@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/trajectory.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
@@ -16,25 +17,11 @@
 
 namespace pneumarm::experiment {
 
-// which controller drives the valve
-enum class ControllerKind {
-  kSpva,         // fixed gains at the nominal mass
-  kPpva,         // gains scheduled on the Steiner equivalent mass of the measured q3, q4
-  kPpvaMujoco,   // gains scheduled on MuJoCo's own equivalent mass (what Steiner costs)
-  kOpenLoop,     // a valve-voltage schedule, no feedback
-};
-
-// "spva", "ppva", "ppva_mujoco", "open_loop"
-const char* ControllerName(ControllerKind kind);
-
-// one piece of an open-loop valve schedule: from t_begin_s the voltage ramps
-// linearly from u_begin_v to u_end_v until t_end_s (a step when they are equal)
-struct ValveScheduleSegment {
-  double t_begin_s = 0.0;
-  double t_end_s = 0.0;
-  double u_begin_v = 0.0;
-  double u_end_v = 0.0;
-};
+// the controller kinds and the open-loop schedule are the control cycle's
+using control::ControllerKind;
+using control::ControllerName;
+using control::ValveScheduleAt;
+using control::ValveScheduleSegment;
 
 struct ExperimentSpec {
   std::string name;               // the file's stem unless `name:` is given
@@ -64,7 +51,7 @@ struct ExperimentSpec {
 // reads and validates an experiment file (relative paths inside it are relative to it)
 ExperimentSpec LoadExperiment(const std::filesystem::path& file);
 
-// the valve voltage of an open-loop schedule at t_s [V] (0 outside every segment)
-double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double t_s);
+// what the control cycle of `spec` runs: controller, schedule, references
+control::CycleSpec CycleSpecOf(const ExperimentSpec& spec);
 
 }  // namespace pneumarm::experiment

@@ -22,7 +22,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "pneumarm/control/trajectory.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::experiment {
 
@@ -60,7 +60,7 @@ struct RunMetrics {
 
 // the metrics of `rows` (at least 2, times strictly increasing) against the reference
 // of joint 1 they tracked; throws InputError for a log that breaks those conditions
-RunMetrics ComputeMetrics(const std::vector<LogRow>& rows,
+RunMetrics ComputeMetrics(const std::vector<io::LogRow>& rows,
                           const control::Trajectory& joint1_reference);
 
 // the metrics as JSON (figures first, then "segments"), NaN as null

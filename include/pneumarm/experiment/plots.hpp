@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "pneumarm/experiment/run_key.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::experiment {
 
 // the logs of several runs by (mass case, controller)
-using RunSet = std::map<RunKey, std::vector<LogRow>>;
+using RunSet = std::map<RunKey, std::vector<io::LogRow>>;
 
 // at most this many points per curve: longer signals are cut into buckets and keep
 // each bucket's minimum and maximum, so chattering envelopes survive decimation
@@ -49,7 +49,7 @@ std::vector<std::filesystem::path> WritePaperFigures(const std::filesystem::path
 
 // one run on one page, written to `file` (a .png): positions, error, valve command
 // and equivalent masses over time, under `title`; throws as WritePaperFigures
-void WriteRunFigure(const std::filesystem::path& file, const std::vector<LogRow>& rows,
+void WriteRunFigure(const std::filesystem::path& file, const std::vector<io::LogRow>& rows,
                     const std::string& title);
 
 }  // namespace pneumarm::experiment

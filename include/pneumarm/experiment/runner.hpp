@@ -1,18 +1,19 @@
 #pragma once
-// A headless run of an experiment in simulation: the physics stepped at its
-// timestep, the ControlCycle sampled every control period with zero-order hold.
+// A headless run of an experiment in simulation: the one control loop (io/hw/rt_loop)
+// over the simulated plant, unpaced; the physics stepped at its timestep, the control
+// cycle sampled every control period with zero-order hold.
 
 #include <functional>
 #include <vector>
 
+#include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
 namespace pneumarm::experiment {
-
-// called once per control period with its row, after the row is complete
-using RowObserver = std::function<void(const LogRow& row, const sim::Simulation& sim)>;
 
 // the targets of the servo-driven joints 2-5 at t_s [s]: the spec's trajectories
 sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcept;
@@ -20,9 +21,17 @@ sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcep
 // the compiled model for a spec (model file, pneumatics, physics timestep)
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec);
 
+// the simulated plant's settings for a spec (`spec` must outlive the plant)
+sim::SimPlantConfig SimPlantConfigOf(const ExperimentSpec& spec);
+
+// the loop's settings for a run of `spec` in simulation: unpaced, no real-time
+// scheduling, no signal handling, no soft limits (the end stops are the physics')
+io::RtLoopOptions SimulationLoopOptions(const ExperimentSpec& spec);
+
 // runs `spec` on `model` (from BuildArmModel; may be shared by concurrent runs) and
-// returns one row per control period
-std::vector<LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
-                                  const RowObserver& observer = {});
+// returns one row per control period, each also told to `on_row` when complete;
+// rethrows what stopped the simulation (UnstableSimulation, MujocoError)
+std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
+                                      const std::function<void(const io::LogRow&)>& on_row = {});
 
 }  // namespace pneumarm::experiment

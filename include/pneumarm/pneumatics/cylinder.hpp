@@ -23,6 +23,13 @@ void Validate(const CylinderParams& p);
 // stroke L = V / A [m] (0.450 m with Table 1)
 double Stroke_m(const CylinderParams& p);
 
+// the piston position [m] at the transmission's coordinate q (joint 1's angle [rad])
+// through a gear of `gear_m` metres per unit of q (the pulley radius R_p): mid-stroke at
+// q = 0, y = L/2 + R_p q. The one place this mapping is written.
+double PistonPosition_m(const CylinderParams& p, double gear_m, double q);
+// its inverse: q at piston position y [m]
+double TransmissionCoordinate(const CylinderParams& p, double gear_m, double y_m);
+
 // bore diameter from the area [m]
 double Bore_m(const CylinderParams& p);
 

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/render/offscreen_renderer.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
 
@@ -24,7 +24,7 @@ class ArmFrame {
   // sets joint 1 to q1_rad [rad], joints 2-5 to the row's q2 [m], q3 [m], q4 [rad],
   // q5 [rad], closes the fingers, zeroes the velocities and computes the positions of
   // bodies, geoms, cameras and lights (mj_kinematics, mj_comPos, mj_camlight)
-  void Pose(mjData* d, const experiment::LogRow& row, double q1_rad) const;
+  void Pose(mjData* d, const io::LogRow& row, double q1_rad) const;
 
   // moves the piston carriage and the belt clamp (static geoms of the base) in `scene`
   // along the cylinder's axis by the piston's travel from mid-stroke, R_p q1 [m]
@@ -38,6 +38,6 @@ class ArmFrame {
 };
 
 // the overlay of one row: time, controller, equivalent mass, tracking error, valve voltage
-OverlayText RowOverlay(const experiment::LogRow& row, const std::string& controller_name);
+OverlayText RowOverlay(const io::LogRow& row, const std::string& controller_name);
 
 }  // namespace pneumarm::render

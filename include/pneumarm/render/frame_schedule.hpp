@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::render {
 
@@ -34,7 +34,7 @@ struct RunSpan {
 
 // the span of a log: [first row's t, last row's t + one control period); throws
 // InputError naming `origin` if the log has fewer than two rows
-RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::string& origin);
+RunSpan SpanOfRows(const std::vector<io::LogRow>& rows, const std::string& origin);
 
 // throws InputError "<what> <t>: outside the run, which spans .." unless t_s lies
 // within `span` (to within a microsecond)
@@ -48,12 +48,12 @@ void CheckFrameTimes(const FrameTimes& times, const RunSpan& span);
 class FrameSequencer {
  public:
   // called once per frame, in frame order, with the frame's index and row
-  using Emit = std::function<void(int frame, const experiment::LogRow& row)>;
+  using Emit = std::function<void(int frame, const io::LogRow& row)>;
 
   FrameSequencer(const FrameTimes& times, Emit emit);
 
   // the next row; rows must come in increasing time
-  void Add(const experiment::LogRow& row);
+  void Add(const io::LogRow& row);
   // emits the frames still due (the last row stands until the clip's end)
   void Finish();
 
@@ -66,7 +66,7 @@ class FrameSequencer {
   Emit emit_;
   int next_frame_ = 0;
   bool have_row_ = false;
-  experiment::LogRow last_row_;
+  io::LogRow last_row_;
 };
 
 }  // namespace pneumarm::render

@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/render/arm_frame.hpp"
 #include "pneumarm/render/frame_schedule.hpp"
 #include "pneumarm/render/offscreen_renderer.hpp"
@@ -33,12 +33,12 @@ class RowRenderer {
               std::string controller_name, FrameSink sink);
 
   // the next row of the run (increasing time); renders the frames it completes
-  void Add(const experiment::LogRow& row);
+  void Add(const io::LogRow& row);
   // renders the frames still due
   void Finish();
 
   // renders `row` now, outside the frame schedule (stills)
-  const Image& RenderRow(const experiment::LogRow& row);
+  const Image& RenderRow(const io::LogRow& row);
 
   // frames handed to the sink so far
   int frames() const { return sequencer_.emitted(); }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/render/offscreen_renderer.hpp"
 #include "pneumarm/render/row_renderer.hpp"
 #include "pneumarm/render/video_encoder.hpp"
@@ -46,30 +46,30 @@ VideoSettings VideoSettingsFor(const RenderOptions& options);
 FrameTimes FrameTimesFor(const RenderOptions& options, const RunSpan& span);
 
 // renders the frames of logged rows, handing each to `sink`; returns the frame count
-int RenderFrames(const RenderOptions& options, const std::vector<experiment::LogRow>& rows,
+int RenderFrames(const RenderOptions& options, const std::vector<io::LogRow>& rows,
                  const sim::ArmModel& model, const std::string& controller_name,
                  const FrameSink& sink);
 
 // runs `spec` on `model` and renders its frames while it runs; returns the run's rows
-std::vector<experiment::LogRow> RenderLiveFrames(const RenderOptions& options,
+std::vector<io::LogRow> RenderLiveFrames(const RenderOptions& options,
                                                  const experiment::ExperimentSpec& spec,
                                                  const sim::ArmModel& model,
                                                  const FrameSink& sink);
 
 // an H.264 MP4 of logged rows at options.out (written under a temporary name,
 // renamed when complete). Bad options throw InputError before anything is written.
-void RenderVideo(const RenderOptions& options, const std::vector<experiment::LogRow>& rows,
+void RenderVideo(const RenderOptions& options, const std::vector<io::LogRow>& rows,
                  const sim::ArmModel& model, const std::string& controller_name);
 
 // the same, rendered while `spec` runs on `model`; returns the run's rows
-std::vector<experiment::LogRow> RenderLiveVideo(const RenderOptions& options,
+std::vector<io::LogRow> RenderLiveVideo(const RenderOptions& options,
                                                 const experiment::ExperimentSpec& spec,
                                                 const sim::ArmModel& model);
 
 // a PNG at options.out of the row at or just before t_s; throws InputError if t_s
 // lies outside the rows
 void RenderStill(const RenderOptions& options, double t_s,
-                 const std::vector<experiment::LogRow>& rows, const sim::ArmModel& model,
+                 const std::vector<io::LogRow>& rows, const sim::ArmModel& model,
                  const std::string& controller_name);
 
 }  // namespace pneumarm::render

@@ -27,8 +27,9 @@
 
 namespace pneumarm::sim {
 
-// number of mjtNum the parameter block needs in `pneumarm_pneumatics`
-inline constexpr int kPneumaticBlockSize = 42;
+// number of mjtNum the parameter block needs in `pneumarm_pneumatics`: 3 header slots
+// and the ActuatorParams fields (checked against the packing code at compile time)
+inline constexpr int kPneumaticBlockSize = 41;
 
 // number of state-holder actuators after `cylinder`
 inline constexpr int kPneumaticStateHolders = 8;
@@ -44,9 +45,13 @@ pneumatics::ActuatorParams ReadPneumaticParams(const mjModel* m);
 // true when the model carries written pneumatic parameters
 bool HasPneumatics(const mjModel* m);
 
-// sets mjcb_control, mjcb_act_dyn, mjcb_act_gain and mjcb_act_bias (process-wide;
-// models without the pneumatic block are left exactly as MuJoCo computes them)
-void InstallPneumaticCallbacks();
+// makes sure mjcb_control, mjcb_act_dyn, mjcb_act_gain and mjcb_act_bias are the
+// pneumatic actuator's (process-wide; models without the pneumatic block are left
+// exactly as MuJoCo computes them): installs them where none are set, does nothing
+// when they are already ours, and throws std::logic_error, changing nothing, when an
+// application has set any of them (they cannot be shared). Thread-safe; every entry
+// point that steps a pneumatic model calls it.
+void EnsurePneumaticCallbacks();
 
 // spool centred, both chambers at P0 and the supply temperature, bristle relaxed,
 // referring to wherever the piston is at the next step

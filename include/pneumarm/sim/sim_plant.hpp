@@ -1,38 +1,64 @@
 #pragma once
 // The MuJoCo simulation in process as a Plant: each read advances the physics by one
 // control period (under the command written in the previous one, zero-order hold),
-// so a loop over a SimPlant is the in-process run of the experiment, in step with the
-// wall clock only as far as the loop paces it.
+// so the one loop over a SimPlant is the in-process run of an experiment, in step
+// with the wall clock only as far as the loop paces it. What only a simulation knows
+// (the true piston position, joints 2 and 5) is its side channel, truth(), not part
+// of the Plant interface; MuJoCo's equivalent mass comes as the sample's external mass.
 
-#include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/plant.hpp"
+#include <cstdint>
+#include <exception>
+#include <functional>
+
+#include "pneumarm/io/hw/plant.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::sim {
 
-class SimPlant final : public Plant {
+// what the simulated plant needs beyond the model
+struct SimPlantConfig {
+  SensorParams sensors;
+  std::uint64_t seed = 1;          // sensor noise
+  double control_period_s = 1.8e-3;  // each read advances this much [s]
+  double initial_position_m = 0.225;  // piston at activation [m]
+  // the servo references of joints 2-5 at a time [s] (held for the period after it)
+  std::function<ServoTargets(double t_s)> servo_targets;
+};
+
+class SimPlant final : public io::Plant {
  public:
-  // `spec` and `model` (experiment::BuildArmModel(spec)) must outlive the plant
-  SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model);
+  // `model` must outlive the plant; throws std::invalid_argument without servo_targets
+  SimPlant(const ArmModel& model, SimPlantConfig config);
 
   double max_command_v() const noexcept override;
   bool lockstep() const noexcept override { return true; }
   // the simulation (time, true state)
-  const sim::Simulation& simulation() const noexcept { return sim_; }
+  const Simulation& simulation() const noexcept { return sim_; }
+  // the true state at the last read, NaN before the first
+  io::PlantTruth truth() const noexcept { return truth_; }
+  // rethrows what made the last call fail (MuJoCo's error, the divergence), if any
+  void RethrowFailure() const;
 
  protected:
-  PlantError OnConfigure() noexcept override;
-  // resets the simulation to the experiment's initial state, time 0
-  PlantError OnActivate() noexcept override;
-  PlantError OnRead(PlantSample& sample) noexcept override;
-  PlantError OnWrite(double valve_v) noexcept override;
-  PlantError OnDeactivate() noexcept override;
+  io::PlantError OnConfigure() noexcept override;
+  // resets the simulation to the initial state, time 0
+  io::PlantError OnActivate() noexcept override;
+  io::PlantError OnRead(io::PlantReading& reading) noexcept override;
+  io::PlantError OnWrite(double valve_v) noexcept override;
+  io::PlantError OnDeactivate() noexcept override;
 
  private:
-  const experiment::ExperimentSpec& spec_;
-  sim::Simulation sim_;
+  // runs `step`, turning an exception into a device fault (kept for RethrowFailure)
+  template <typename Step>
+  io::PlantError Guarded(const Step& step) noexcept;
+
+  const ArmModel& model_;
+  SimPlantConfig config_;
+  Simulation sim_;
+  io::PlantTruth truth_;
   long period_ = 0;  // reads since activation
+  std::exception_ptr failure_;
 };
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::sim

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <random>
 
+#include "pneumarm/control/sample.hpp"
 #include "pneumarm/inertia/steiner_model.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
@@ -55,15 +56,6 @@ struct ServoTargets {
   double q5_rad = 0.0;
 };
 
-// what the sensors report at one sample (with quantisation and noise)
-struct Measurement {
-  double t_s = 0.0;
-  double piston_position_m = 0.0;  // magnetostrictive sensor
-  double pressure_a_pa = 0.0;      // absolute
-  double pressure_b_pa = 0.0;
-  double q3_m = 0.0;               // joint 3 and 4 encoders
-  double q4_rad = 0.0;
-};
 
 class Simulation {
  public:
@@ -86,8 +78,10 @@ class Simulation {
   // physics steps until time reaches t_s (to within half a step)
   void AdvanceTo(double t_s);
 
-  // samples the sensors (advances the noise stream)
-  Measurement Measure();
+  // samples the sensors (advances the noise stream): time, quantised and noisy piston
+  // position and pressures, joints 3 and 4, and MuJoCo's equivalent mass as the
+  // sample's external mass
+  control::Sample Measure();
 
   double time_s() const { return data_.get()->time; }
   double piston_position_m() const;      // true

@@ -1,4 +1,4 @@
-#include "pneumarm/io/device_emulator.hpp"
+#include "pneumarm/io/emulator/device_emulator.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -8,9 +8,9 @@
 #include "pneumarm/config/input_error.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/plant_url.hpp"
-#include "pneumarm/io/realtime.hpp"
-#include "pneumarm/io/stop_signal.hpp"
+#include "pneumarm/io/hw/plant_url.hpp"
+#include "pneumarm/io/hw/realtime.hpp"
+#include "pneumarm/io/hw/stop_signal.hpp"
 
 namespace pneumarm::io {
 namespace {

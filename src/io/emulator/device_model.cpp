@@ -1,10 +1,10 @@
-#include "pneumarm/io/device_model.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "pneumarm/io/sim_plant.hpp"
+#include "pneumarm/experiment/runner.hpp"
 
 namespace pneumarm::io {
 
@@ -65,7 +65,7 @@ void DeviceModel::Tick(double now_s) {
 void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   Tick(now_s);
   ++report_.reads;
-  const sim::Measurement m = sim_.Measure();
+  const control::Sample m = sim_.Measure();
   const double run_s = RunTime_s(now_s);
   // hooks compare against run time, which is NaN (never reached) before the run
   if (!(run_s >= options_.freeze_heartbeat_after_s)) ++heartbeat_;

@@ -1,4 +1,4 @@
-#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
 
 #include <arpa/inet.h>
 #include <modbus.h>

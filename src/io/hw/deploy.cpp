@@ -1,27 +1,17 @@
-#include "pneumarm/io/deploy.hpp"
+#include "pneumarm/io/hw/deploy.hpp"
 
 #include <cmath>
-#include <memory>
 #include <nlohmann/json.hpp>
-#include <ostream>
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/input_error.hpp"
-#include "pneumarm/experiment/control_cycle.hpp"
-#include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/run_log.hpp"
-#include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/modbus_tcp_plant.hpp"
-#include "pneumarm/io/plant_url.hpp"
-#include "pneumarm/io/rt_loop.hpp"
-#include "pneumarm/io/sim_plant.hpp"
-#include "pneumarm/pneumatics/cylinder.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
+#include "pneumarm/io/hw/safe_stop.hpp"
 
 namespace pneumarm::io {
 namespace {
 
-void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec,
-                  const PlantUrl& url) {
+void CheckOptions(const DeployOptions& o, const DeploySetup& setup, bool simulated) {
   const auto fail = [](const std::string& what) { throw InputError("deploy: " + what); };
   if (o.duration_s && !(std::isfinite(*o.duration_s) && *o.duration_s >= 0.0)) {
     fail("--duration must be a number of seconds >= 0");
@@ -32,17 +22,16 @@ void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec
   if (!(o.stale_timeout_s > 0.0)) fail("--stale-ms must be > 0");
   if (o.max_overrun_streak < 1) fail("--max-overruns must be >= 1");
   if (o.priority < 1 || o.priority > 99) fail("--priority must be 1..99");
-  const double stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
-  if (!(o.soft_limit_margin_m >= 0.0 && 2.0 * o.soft_limit_margin_m < stroke_m)) {
-    fail("--soft-margin must be >= 0 m and leave part of the " + std::to_string(stroke_m) +
+  if (!(o.soft_limit_margin_m >= 0.0 && 2.0 * o.soft_limit_margin_m < setup.stroke_m)) {
+    fail("--soft-margin must be >= 0 m and leave part of the " + std::to_string(setup.stroke_m) +
          " m stroke");
   }
-  if (url.kind != PlantUrl::Kind::kSim &&
-      spec.controller == experiment::ControllerKind::kPpvaMujoco) {
-    fail(spec.file.string() +
+  if (!simulated && setup.cycle.controller == control::ControllerKind::kPpvaMujoco) {
+    fail(setup.file.string() +
          ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
          "only --plant sim has; use ppva or spva on hardware");
   }
+  if (o.out_dir.empty()) fail("--out DIR is required");
 }
 
 std::string Json(const RtLoopResult& r, const std::string& plant) {
@@ -67,38 +56,41 @@ std::string Json(const RtLoopResult& r, const std::string& plant) {
 
 }  // namespace
 
-int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err) {
-  const PlantUrl url = ParsePlantUrl(options.plant);
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
-  CheckOptions(options, spec, url);
-  if (options.out_dir.empty()) throw InputError("deploy: --out DIR is required");
+RtLoopOptions DeployLoopOptions(const DeploySetup& setup, const DeployOptions& options) {
+  RtLoopOptions lo;
+  lo.period_s = setup.control_period_s;
+  lo.duration_s = options.duration_s.value_or(setup.duration_s);
+  lo.limits.min_position_m = options.soft_limit_margin_m;
+  lo.limits.max_position_m = setup.stroke_m - options.soft_limit_margin_m;
+  lo.limits.stale_timeout_s = options.stale_timeout_s;
+  lo.limits.max_overrun_streak = options.max_overrun_streak;
+  lo.realtime = options.realtime;
+  lo.priority = options.priority;
+  lo.paced = options.paced;
+  lo.on_realtime_warning = options.on_warning;
+  return lo;
+}
+
+DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& setup,
+                            const DeployOptions& options) {
+  CheckOptions(options, setup, simulated);
+  const RtLoopOptions lo = DeployLoopOptions(setup, options);
+  control::ControlCycle cycle(setup.cycle, setup.steiner);
   // the outputs go to a staging folder, moved into place when written: an unwritable
   // place is refused before anything moves, and bad input leaves no folder behind
   config::StagingDir staging(options.out_dir);
 
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  std::unique_ptr<Plant> plant;
-  if (url.kind == PlantUrl::Kind::kSim) {
-    plant = std::make_unique<SimPlant>(spec, model);
-  } else {
-    ModbusTcpOptions mo;
-    mo.host = url.host;
-    mo.port = url.port;
-    mo.response_timeout_s = options.response_timeout_s;
-    mo.max_command_v = spec.pneumatics.valve.max_command_v;
-    plant = std::make_unique<ModbusTcpPlant>(mo);
-  }
-
-  const PlantError configured = plant->Configure();
-  if (configured != PlantError::kOk) {
-    const std::string detail = plant->error_detail();
-    if (configured == PlantError::kMapVersionMismatch) {
-      throw InputError(detail + "; the valve was left at 0 V");
+  DeployOutcome outcome;
+  outcome.configure_error = plant.Configure();
+  if (outcome.configure_error != PlantError::kOk) {
+    outcome.configure_detail = plant.error_detail();
+    if (outcome.configure_error == PlantError::kMapVersionMismatch) {
+      throw InputError(outcome.configure_detail + "; the valve was left at 0 V");
     }
-    err << "pneumarm deploy: " << PlantErrorMessage(configured) << ": " << detail << "\n";
-    return SafeStopExitCode(ReasonForPlantError(configured));
+    outcome.exit_code = SafeStopExitCode(ReasonForPlantError(outcome.configure_error));
+    return outcome;
   }
-  if (!options.paced && !plant->lockstep()) {
+  if (!options.paced && !plant.lockstep()) {
     // Configure() left the valve at 0 V with the outputs disabled
     throw InputError(
         "deploy: --unpaced runs the periods back to back, which only a "
@@ -108,47 +100,13 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
         "--lockstep); the valve was left at 0 V");
   }
 
-  RtLoopOptions lo;
-  lo.period_s = spec.control_period_s;
-  lo.duration_s = options.duration_s.value_or(spec.duration_s);
-  const double stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
-  lo.limits.min_position_m = options.soft_limit_margin_m;
-  lo.limits.max_position_m = stroke_m - options.soft_limit_margin_m;
-  lo.limits.stale_timeout_s = options.stale_timeout_s;
-  lo.limits.max_overrun_streak = options.max_overrun_streak;
-  lo.realtime = options.realtime;
-  lo.priority = options.priority;
-  lo.paced = options.paced;
-  lo.on_realtime_warning = [&err](const std::string& why) {
-    err << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
-  };
-
-  experiment::ControlCycle cycle(spec, model.steiner());
-  out << "pneumarm deploy: " << spec.name << " on " << options.plant << ", " << lo.duration_s
-      << " s at " << lo.period_s * 1e3 << " ms" << std::endl;
-  const RtLoopResult result = RunRtLoop(*plant, cycle, lo);
-
-  experiment::WriteLogCsv(staging.path() / "log.csv", result.rows);
-  config::WriteFileAtomically(staging.path() / "rt.json", Json(result, options.plant));
-  WriteTimingCsv(staging.path() / "timing.csv", result.timing, lo.period_s);
+  outcome.loop = RunRtLoop(plant, cycle, lo);
+  WriteLogCsv(staging.path() / "log.csv", outcome.loop.rows);
+  config::WriteFileAtomically(staging.path() / "rt.json", Json(outcome.loop, options.plant));
+  WriteTimingCsv(staging.path() / "timing.csv", outcome.loop.timing, lo.period_s);
   staging.Commit();
-
-  if (result.reason != SafeStopReason::kCompleted) {
-    err << "pneumarm deploy: safe stop at t = " << result.stop_t_s
-        << " s: " << SafeStopName(result.reason);
-    if (!result.detail.empty()) err << ": " << result.detail;
-    err << "\n";
-  }
-  if (result.safe_state_error != PlantError::kOk) {
-    err << "pneumarm deploy: could not confirm the safe state: "
-        << PlantErrorMessage(result.safe_state_error) << ": " << result.safe_state_detail
-        << " (the unit's own watchdog centres the valve)\n";
-  } else {
-    out << "pneumarm deploy: valve 0 V; " << result.rows.size() << " periods, jitter p50 "
-        << result.jitter.p50_us << " us, p99 " << result.jitter.p99_us << " us, max "
-        << result.jitter.max_us << " us, " << result.jitter.overruns << " overruns" << std::endl;
-  }
-  return SafeStopExitCode(result.reason);
+  outcome.exit_code = SafeStopExitCode(outcome.loop.reason);
+  return outcome;
 }
 
 }  // namespace pneumarm::io

@@ -1,4 +1,5 @@
-#include "pneumarm/io/modbus_tcp_plant.hpp"
+#include "pneumarm/io/hw/modbus_tcp_plant.hpp"
+
 
 #include <modbus.h>
 
@@ -101,7 +102,7 @@ PlantError ModbusTcpPlant::OnConfigure() noexcept {
 
 PlantError ModbusTcpPlant::OnActivate() noexcept { return WriteCommand(0.0, true, "enabling"); }
 
-PlantError ModbusTcpPlant::OnRead(PlantSample& sample) noexcept {
+PlantError ModbusTcpPlant::OnRead(PlantReading& reading) noexcept {
   if (modbus_read_input_registers(ctx_, 0, kInputRegisterCount, inputs_.data()) !=
       kInputRegisterCount) {
     return TransportError("reading");
@@ -111,13 +112,7 @@ PlantError ModbusTcpPlant::OnRead(PlantSample& sample) noexcept {
     return Fail(PlantError::kMapVersionMismatch, "the unit's map version changed to %u",
                 static_cast<unsigned>(f.map_version));
   }
-  sample.piston_position_m = f.piston_position_m;
-  sample.pressure_a_pa = f.pressure_a_pa;
-  sample.pressure_b_pa = f.pressure_b_pa;
-  sample.q3_m = f.q3_m;
-  sample.q4_rad = f.q4_rad;
-  sample.heartbeat = f.heartbeat;
-  sample.status = f.status;
+  reading = ReadingOfFrame(f);
   return PlantError::kOk;
 }
 

@@ -1,4 +1,4 @@
-#include "pneumarm/io/plant.hpp"
+#include "pneumarm/io/hw/plant.hpp"
 
 #include <cmath>
 #include <cstdarg>
@@ -49,9 +49,9 @@ PlantError Plant::Activate() noexcept {
   return e;
 }
 
-PlantError Plant::Read(PlantSample& sample) noexcept {
+PlantError Plant::Read(PlantReading& reading) noexcept {
   if (state_ != PlantState::kActive) return Fail(PlantError::kWrongState, "read: not active");
-  return OnRead(sample);
+  return OnRead(reading);
 }
 
 PlantError Plant::Write(double valve_v) noexcept {

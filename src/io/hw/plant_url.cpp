@@ -1,4 +1,4 @@
-#include "pneumarm/io/plant_url.hpp"
+#include "pneumarm/io/hw/plant_url.hpp"
 
 #include <cctype>
 

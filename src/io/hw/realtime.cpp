@@ -1,4 +1,4 @@
-#include "pneumarm/io/realtime.hpp"
+#include "pneumarm/io/hw/realtime.hpp"
 
 #include <pthread.h>
 #include <sched.h>

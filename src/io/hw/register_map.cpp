@@ -1,6 +1,7 @@
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace pneumarm::io {
 namespace {
@@ -84,6 +85,19 @@ CommandFrame DecodeCommandFrame(const HoldingRegisters& regs) noexcept {
   f.heartbeat = regs[kHrHeartbeat];
   f.enable = (regs[kHrControl] & kControlEnable) != 0;
   return f;
+}
+
+PlantReading ReadingOfFrame(const SensorFrame& f) noexcept {
+  PlantReading r;
+  r.sample.piston_position_m = f.piston_position_m;
+  r.sample.pressure_a_pa = f.pressure_a_pa;
+  r.sample.pressure_b_pa = f.pressure_b_pa;
+  r.sample.q3_m = f.q3_m;
+  r.sample.q4_rad = f.q4_rad;
+  r.sample.external_mass_kg = std::numeric_limits<double>::quiet_NaN();  // hardware has none
+  r.heartbeat = f.heartbeat;
+  r.status = f.status;
+  return r;
 }
 
 }  // namespace pneumarm::io

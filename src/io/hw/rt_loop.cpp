@@ -1,12 +1,13 @@
-#include "pneumarm/io/rt_loop.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 #include <stdexcept>
 
-#include "pneumarm/io/stop_signal.hpp"
+#include "pneumarm/io/hw/stop_signal.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -35,17 +36,19 @@ double Seconds(const timespec& t) {
 }
 
 // sleeps to an absolute deadline; returns early (false) when a stop signal arrives
-bool SleepUntil(const timespec& deadline) {
+template <typename StopSignal>
+bool SleepUntil(const timespec& deadline, const StopSignal& stop_signal) {
   while (true) {
     const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     if (rc == 0) return true;
-    if (rc != EINTR || StopSignalScope::received() != 0) return rc == 0;
+    if (rc != EINTR || stop_signal() != 0) return rc == 0;
   }
 }
 
 // what the monitor saw when it stopped the loop
-std::string Describe(SafeStopReason reason, const PlantSample& s, const SafetyLimits& limits) {
+std::string Describe(SafeStopReason reason, const PlantReading& r, const SafetyLimits& limits) {
   char text[256];
+  const control::Sample& s = r.sample;
   switch (reason) {
     case SafeStopReason::kSoftLimit:
       std::snprintf(text, sizeof(text), "piston at %.6f m, soft limits [%.4f, %.4f] m",
@@ -53,18 +56,18 @@ std::string Describe(SafeStopReason reason, const PlantSample& s, const SafetyLi
       return text;
     case SafeStopReason::kStaleData:
       std::snprintf(text, sizeof(text), "the unit's heartbeat stayed at %u for more than %.1f ms",
-                    static_cast<unsigned>(s.heartbeat), limits.stale_timeout_s * 1e3);
+                    static_cast<unsigned>(r.heartbeat), limits.stale_timeout_s * 1e3);
       return text;
     case SafeStopReason::kInvalidData:
       std::snprintf(text, sizeof(text),
                     "measurement y = %g m, p_a = %g Pa, p_b = %g Pa, q3 = %g m, q4 = %g rad, "
                     "status 0x%04x",
                     s.piston_position_m, s.pressure_a_pa, s.pressure_b_pa, s.q3_m, s.q4_rad,
-                    static_cast<unsigned>(s.status));
+                    static_cast<unsigned>(r.status));
       return text;
     case SafeStopReason::kDeviceFault:
       std::snprintf(text, sizeof(text), "the unit's status word is 0x%04x",
-                    static_cast<unsigned>(s.status));
+                    static_cast<unsigned>(r.status));
       return text;
     case SafeStopReason::kOverruns:
       std::snprintf(text, sizeof(text), "%d deadlines missed in a row", limits.max_overrun_streak);
@@ -81,20 +84,24 @@ std::string Describe(SafeStopReason reason, const PlantSample& s, const SafetyLi
 
 }  // namespace
 
-RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
+RtLoopResult RunRtLoop(Plant& plant, control::ControlCycle& cycle,
                        const RtLoopOptions& options) {
   if (!(options.period_s > 0.0 && options.duration_s >= 0.0)) {
     throw std::invalid_argument("real-time loop: the period must be > 0 and the duration >= 0");
   }
   RtLoopResult result;
   SafetyMonitor monitor(options.limits);
-  // as experiment::RunExperiment: periods 0 .. round(duration / period)
+  // periods 0 .. round(duration / period): the sample at the start of each
   const auto periods =
       static_cast<std::size_t>(std::lround(options.duration_s / options.period_s)) + 1;
   result.rows.resize(periods);
   JitterStats stats(periods, options.period_s * 1e6);
   const auto period_ns = static_cast<long long>(std::llround(options.period_s * 1e9));
-  const StopSignalScope signals;
+  std::optional<StopSignalScope> signals;
+  if (options.stop_on_signal) signals.emplace();
+  const auto stop_signal = [&options] {
+    return options.stop_on_signal ? StopSignalScope::received() : 0;
+  };
   if (options.realtime) {
     result.realtime = EnterRealtime(options.priority);
     if (!result.realtime.warning.empty() && options.on_realtime_warning) {
@@ -103,7 +110,7 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
   }
 
   std::size_t completed = 0;
-  PlantSample sample;
+  PlantReading reading;
   PlantError error = plant.Activate();
   if (error != PlantError::kOk) {
     result.reason = ReasonForPlantError(error);
@@ -112,37 +119,29 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
     const timespec start = Now();
     for (std::size_t k = 0; k < periods; ++k) {
       const timespec deadline = AddNs(start, static_cast<long long>(k) * period_ns);
-      if (options.paced) SleepUntil(deadline);
+      if (options.paced) SleepUntil(deadline, stop_signal);
       const timespec wake = Now();
       const double wake_s = Seconds(wake);
       const double t_s = static_cast<double>(k) * options.period_s;
       result.stop_t_s = t_s;
-      if (StopSignalScope::received() != 0) {
+      if (stop_signal() != 0) {
         result.reason = SafeStopReason::kSignal;
         break;
       }
-      error = plant.Read(sample);
+      error = plant.Read(reading);
       if (error != PlantError::kOk) {
         result.reason = ReasonForPlantError(error);
         break;
       }
-      if (k == 0) monitor.Reset(sample, wake_s);
-      result.reason = monitor.CheckSample(sample, wake_s);
+      if (k == 0) monitor.Reset(reading, wake_s);
+      result.reason = monitor.CheckSample(reading, wake_s);
       if (result.reason != SafeStopReason::kCompleted) break;
 
-      sim::Measurement m;
-      m.t_s = t_s;
-      m.piston_position_m = sample.piston_position_m;
-      m.pressure_a_pa = sample.pressure_a_pa;
-      m.pressure_b_pa = sample.pressure_b_pa;
-      m.q3_m = sample.q3_m;
-      m.q4_rad = sample.q4_rad;
-      experiment::LogRow& row = result.rows[k];
-      const double u_v = cycle.Step(m, sample.me_mujoco_kg, row);
-      row.t_s = t_s;
-      row.y_true_m = sample.y_true_m;
-      row.q2_m = sample.q2_m;
-      row.q5_rad = sample.q5_rad;
+      // the loop's nominal time, not the plant's own clock
+      reading.sample.t_s = t_s;
+      control::Telemetry telemetry;
+      const double u_v = cycle.Step(reading.sample, telemetry);
+      result.rows[k] = MakeLogRow(telemetry, options.truth ? options.truth() : PlantTruth{});
       result.reason = monitor.CheckCommand(u_v, plant.max_command_v());
       if (result.reason != SafeStopReason::kCompleted) break;
       error = plant.Write(u_v);
@@ -151,6 +150,7 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
         break;
       }
       completed = k + 1;
+      if (options.on_row) options.on_row(result.rows[k]);
 
       // unpaced, no period has a deadline: all zero
       const long long late_ns = options.paced ? DiffNs(wake, deadline) : 0;
@@ -163,7 +163,7 @@ RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle,
   }
   result.plant_error = error;
   result.detail = error != PlantError::kOk ? std::string(plant.error_detail())
-                                           : Describe(result.reason, sample, options.limits);
+                                           : Describe(result.reason, reading, options.limits);
   result.safe_state_error = plant.Deactivate();
   if (result.safe_state_error != PlantError::kOk) result.safe_state_detail = plant.error_detail();
   if (options.realtime) LeaveRealtime(result.realtime);

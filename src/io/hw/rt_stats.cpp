@@ -1,4 +1,4 @@
-#include "pneumarm/io/rt_stats.hpp"
+#include "pneumarm/io/hw/rt_stats.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 #include <array>
 #include <cstdio>
@@ -9,19 +9,26 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/input_error.hpp"
 
-namespace pneumarm::experiment {
+namespace pneumarm::io {
 namespace {
 
 // the row's fields in column order
 constexpr std::size_t kColumns = 19;
 std::array<double*, kColumns> Fields(LogRow& r) {
   return {&r.t_s,           &r.y_d_m,    &r.y_m,           &r.e_m,          &r.u_v,
-          &r.p1_pa,         &r.p2_pa,    &r.me_steiner_kg, &r.me_mujoco_kg, &r.q3_m,
+          &r.p1_pa,         &r.p2_pa,    &r.me_steiner_kg, &r.me_external_kg, &r.q3_m,
           &r.q3_d_m,        &r.q4_rad,   &r.q4_d_rad,      &r.kp_v_per_m,   &r.kv_v_s_per_m,
           &r.ka_v_s2_per_m, &r.y_true_m, &r.q2_m,          &r.q5_rad};
 }
 
 }  // namespace
+
+LogRow MakeLogRow(const control::Telemetry& telemetry, const PlantTruth& truth) noexcept {
+  LogRow row;
+  static_cast<control::Telemetry&>(row) = telemetry;
+  static_cast<PlantTruth&>(row) = truth;
+  return row;
+}
 
 const std::vector<std::string>& LogColumns() {
   static const std::vector<std::string> columns = {
@@ -90,4 +97,4 @@ std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
   return rows;
 }
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::io

@@ -1,4 +1,4 @@
-#include "pneumarm/io/safe_stop.hpp"
+#include "pneumarm/io/hw/safe_stop.hpp"
 
 #include "pneumarm/config/input_error.hpp"
 

@@ -1,17 +1,17 @@
-#include "pneumarm/io/safety_monitor.hpp"
+#include "pneumarm/io/hw/safety_monitor.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 namespace pneumarm::io {
 namespace {
 
 const SafetyLimits& Checked(const SafetyLimits& limits) {
-  if (!(std::isfinite(limits.min_position_m) && std::isfinite(limits.max_position_m) &&
-        limits.min_position_m < limits.max_position_m)) {
-    throw std::invalid_argument("safety limits: the soft limits must be finite with min < max");
+  // infinite limits switch the check off (a simulation's end stops are its physics)
+  if (!(limits.min_position_m < limits.max_position_m)) {
+    throw std::invalid_argument("safety limits: the soft limits must be numbers with min < max");
   }
   if (limits.max_overrun_streak < 1) {
     throw std::invalid_argument("safety limits: the overrun streak must be >= 1");
@@ -24,19 +24,20 @@ const SafetyLimits& Checked(const SafetyLimits& limits) {
 SafetyMonitor::SafetyMonitor(const SafetyLimits& limits)
     : limits_(Checked(limits)), heartbeat_(limits.stale_timeout_s) {}
 
-void SafetyMonitor::Reset(const PlantSample& first, double now_s) noexcept {
+void SafetyMonitor::Reset(const PlantReading& first, double now_s) noexcept {
   heartbeat_.Reset(first.heartbeat, now_s);
   overrun_streak_ = 0;
 }
 
-SafeStopReason SafetyMonitor::CheckSample(const PlantSample& s, double now_s) noexcept {
+SafeStopReason SafetyMonitor::CheckSample(const PlantReading& r, double now_s) noexcept {
+  const control::Sample& s = r.sample;
   if (!(std::isfinite(s.piston_position_m) && std::isfinite(s.pressure_a_pa) &&
         std::isfinite(s.pressure_b_pa) && std::isfinite(s.q3_m) && std::isfinite(s.q4_rad)) ||
-      (s.status & kStatusSensorFault)) {
+      (r.status & kStatusSensorFault)) {
     return SafeStopReason::kInvalidData;
   }
-  if (s.status & (kStatusWatchdogTrip | kStatusCommandFault)) return SafeStopReason::kDeviceFault;
-  if (!heartbeat_.Update(s.heartbeat, now_s)) return SafeStopReason::kStaleData;
+  if (r.status & (kStatusWatchdogTrip | kStatusCommandFault)) return SafeStopReason::kDeviceFault;
+  if (!heartbeat_.Update(r.heartbeat, now_s)) return SafeStopReason::kStaleData;
   if (s.piston_position_m < limits_.min_position_m ||
       s.piston_position_m > limits_.max_position_m) {
     return SafeStopReason::kSoftLimit;

@@ -1,4 +1,4 @@
-#include "pneumarm/io/stop_signal.hpp"
+#include "pneumarm/io/hw/stop_signal.hpp"
 
 namespace pneumarm::io {
 namespace {

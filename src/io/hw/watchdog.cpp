@@ -1,4 +1,4 @@
-#include "pneumarm/io/watchdog.hpp"
+#include "pneumarm/io/hw/watchdog.hpp"
 
 #include <cmath>
 #include <stdexcept>

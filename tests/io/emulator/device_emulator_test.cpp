@@ -2,7 +2,7 @@
 // the documented registers and writes the valve command; the unit's watchdog centres
 // the valve when the writes stop; bad listen addresses are input errors.
 
-#include "pneumarm/io/device_emulator.hpp"
+#include "pneumarm/io/emulator/device_emulator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "../support/run_command.hpp"
-#include "pneumarm/io/register_map.hpp"
-#include "process_helpers.hpp"
+#include "../../support/run_command.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
+#include "../process_helpers.hpp"
 
 namespace pneumarm::io {
 namespace {

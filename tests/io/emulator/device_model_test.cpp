@@ -4,13 +4,13 @@
 // lockstep the physics advance one period per command write, and a loop through the
 // registers is the in-process run up to the registers' resolution.
 
-#include "pneumarm/io/device_model.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "pneumarm/experiment/control_cycle.hpp"
+#include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
@@ -199,28 +199,24 @@ TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
   // the first move of the variable-mass run (joints 1 and 3 at 10-13 s)
   experiment::ExperimentSpec spec = *spec_;
   spec.duration_s = 14.0;
-  const std::vector<experiment::LogRow> reference = experiment::RunExperiment(spec, *model_);
+  const std::vector<io::LogRow> reference = experiment::RunExperiment(spec, *model_);
 
   DeviceOptions options;
   options.lockstep = true;
   options.watchdog_timeout_s = 10.0;
   DeviceModel d(spec, *model_, options);
-  experiment::ControlCycle cycle(spec, model_->steiner());
+  control::ControlCycle cycle(experiment::CycleSpecOf(spec), model_->steiner());
   std::uint16_t hb = 0;
   d.WriteHolding(0.0, Command(0.0, ++hb, true));
-  std::vector<experiment::LogRow> rows(reference.size());
+  std::vector<io::LogRow> rows(reference.size());
   double max_dy_m = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const SensorFrame f = Read(d, 0.0);
-    sim::Measurement m;
+    control::Sample m = io::ReadingOfFrame(f).sample;
     m.t_s = static_cast<double>(k) * spec.control_period_s;
-    m.piston_position_m = f.piston_position_m;
-    m.pressure_a_pa = f.pressure_a_pa;
-    m.pressure_b_pa = f.pressure_b_pa;
-    m.q3_m = f.q3_m;
-    m.q4_rad = f.q4_rad;
-    const double u_v = cycle.Step(m, std::nan(""), rows[k]);
-    rows[k].t_s = m.t_s;
+    control::Telemetry telemetry;
+    const double u_v = cycle.Step(m, telemetry);
+    rows[k] = io::MakeLogRow(telemetry, {});
     max_dy_m = std::max(max_dy_m, std::fabs(rows[k].y_m - reference[k].y_m));
     d.WriteHolding(0.0, Command(u_v, ++hb, true));
   }

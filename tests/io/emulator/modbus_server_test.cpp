@@ -8,7 +8,7 @@
 // receive would block the thread for its 0.5 s byte timeout, and its exception path
 // sleeps as long), and the latter loses its connection.
 
-#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "pneumarm/config/input_error.hpp"
-#include "served_unit.hpp"
+#include "../served_unit.hpp"
 
 namespace pneumarm::io {
 namespace {

@@ -5,7 +5,7 @@
 // the fault. Bad input exits 2. End to end, in lockstep and on the wall clock, the
 // figures of the variable-mass run agree with the in-process simulation's.
 
-#include "pneumarm/io/deploy.hpp"
+#include "pneumarm/io/hw/deploy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,9 +16,9 @@
 #include <sstream>
 
 #include "pneumarm/experiment/metrics.hpp"
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "process_helpers.hpp"
+#include "../process_helpers.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -45,7 +45,7 @@ struct Outcome {
   int code = -1;
   std::string err;
   nlohmann::json report;                 // the emulator's
-  std::vector<experiment::LogRow> rows;  // deploy's log
+  std::vector<io::LogRow> rows;  // deploy's log
   nlohmann::json rt;                     // deploy's rt.json
 };
 
@@ -87,7 +87,7 @@ Outcome RunAgainstEmulator(const std::string& name, const std::vector<std::strin
     EXPECT_EQ(emu.Stop(), 0);
     o.report = nlohmann::json::parse(ReadFile(emu.report()));
   }
-  o.rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  o.rows = io::ReadLogCsv(dir / "out" / "log.csv");
   o.rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));
   return o;
 }
@@ -192,7 +192,7 @@ TEST(Deploy, SigintStopsTheSimulatedPlantWithExitThree) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   deploy.Signal(SIGINT);
   EXPECT_EQ(deploy.Wait(10.0), 3) << deploy.err();
-  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  const auto rows = io::ReadLogCsv(dir / "out" / "log.csv");
   ASSERT_GT(rows.size(), 100u);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     ASSERT_NEAR(rows[k].t_s, k * kPeriod_s, 1e-9) << "row " << k;
@@ -262,7 +262,7 @@ experiment::RunMetrics InProcessMetrics(double duration_s) {
   return experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
 }
 
-experiment::RunMetrics LogMetrics(const std::vector<experiment::LogRow>& rows) {
+experiment::RunMetrics LogMetrics(const std::vector<io::LogRow>& rows) {
   return experiment::ComputeMetrics(rows, experiment::LoadExperiment(proc::kVariablePpva).joint1);
 }
 
@@ -280,7 +280,7 @@ TEST(Deploy, EndToEndInLockstepIsTheInProcessRun) {
   Child deploy(args, dir, "deploy");
   ASSERT_EQ(deploy.Wait(120.0), 0) << deploy.err();
   EXPECT_EQ(emu.Stop(), 0);
-  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  const auto rows = io::ReadLogCsv(dir / "out" / "log.csv");
   ASSERT_EQ(rows.size(), std::size_t(std::lround(spec.duration_s / kPeriod_s)) + 1);
   const experiment::RunMetrics lockstep = LogMetrics(rows);
   EXPECT_EQ(lockstep.moves_used, reference.moves_used);
@@ -338,7 +338,7 @@ TEST(DeployRealTime, EndToEndOnTheWallClockTracksLikeTheInProcessSimulation) {
   Child deploy(DeployArgs(emu.url(), dir / "out", kDuration_s, 0.5, 0.5, 100000), dir, "deploy");
   ASSERT_EQ(deploy.Wait(kDuration_s + 30.0), 0) << deploy.err();
   EXPECT_EQ(emu.Stop(), 0);
-  const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");
+  const auto rows = io::ReadLogCsv(dir / "out" / "log.csv");
   ASSERT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
   const experiment::RunMetrics loopback = LogMetrics(rows);
   const auto rt = nlohmann::json::parse(ReadFile(dir / "out" / "rt.json"));

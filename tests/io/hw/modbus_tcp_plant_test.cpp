@@ -3,13 +3,13 @@
 // across the wire, a map-version mismatch, an unreachable unit, a reply timeout and
 // the safe command that still reaches the unit after it.
 
-#include "pneumarm/io/modbus_tcp_plant.hpp"
+#include "pneumarm/io/hw/modbus_tcp_plant.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "served_unit.hpp"
+#include "../served_unit.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -24,16 +24,16 @@ ModbusTcpOptions To(const Unit& unit) {
 TEST(ModbusTcpPlant, ReadsAndWritesTheUnitThroughTheLifecycle) {
   Unit unit(DeviceOptions{}, ServerFaults{});
   ModbusTcpPlant plant(To(unit));
-  PlantSample s;
+  PlantReading s;
   EXPECT_EQ(plant.Read(s), PlantError::kWrongState);
   ASSERT_EQ(plant.Configure(), PlantError::kOk) << plant.error_detail();
   EXPECT_EQ(plant.Write(1.0), PlantError::kWrongState);
   ASSERT_EQ(plant.Activate(), PlantError::kOk) << plant.error_detail();
   ASSERT_EQ(plant.Read(s), PlantError::kOk) << plant.error_detail();
-  EXPECT_NEAR(s.piston_position_m, 0.13, 1e-4);
-  EXPECT_NEAR(s.q4_rad, 2.817, 1e-4);  // held by its servo (observed sag: 9e-6 rad)
+  EXPECT_NEAR(s.sample.piston_position_m, 0.13, 1e-4);
+  EXPECT_NEAR(s.sample.q4_rad, 2.817, 1e-4);  // held by its servo (observed sag: 9e-6 rad)
   EXPECT_TRUE(s.status & kStatusEnabled);
-  EXPECT_TRUE(std::isnan(s.me_mujoco_kg));  // hardware knows no MuJoCo inertia
+  EXPECT_TRUE(std::isnan(s.sample.external_mass_kg));  // hardware knows no MuJoCo inertia
   const std::uint16_t first = s.heartbeat;
   ASSERT_EQ(plant.Write(-1.25), PlantError::kOk) << plant.error_detail();
   ASSERT_EQ(plant.Read(s), PlantError::kOk);

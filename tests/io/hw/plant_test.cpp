@@ -2,7 +2,7 @@
 // enforced by the base class before any transport hook runs, and the valve range
 // checked before a command is sent. A recording fake stands for the transport.
 
-#include "pneumarm/io/plant.hpp"
+#include "pneumarm/io/hw/plant.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,8 +34,8 @@ class FakePlant final : public Plant {
  protected:
   PlantError OnConfigure() noexcept override { return Record("configure", configure_result); }
   PlantError OnActivate() noexcept override { return Record("activate", activate_result); }
-  PlantError OnRead(PlantSample& sample) noexcept override {
-    sample.piston_position_m = 0.225;
+  PlantError OnRead(PlantReading& reading) noexcept override {
+    reading.sample.piston_position_m = 0.225;
     return Record("read", PlantError::kOk);
   }
   PlantError OnWrite(double valve_v) noexcept override {
@@ -53,7 +53,7 @@ class FakePlant final : public Plant {
 
 TEST(Plant, CallsOutOfLifecycleOrderAreWrongStateAndReachNoHook) {
   FakePlant plant;
-  PlantSample sample;
+  PlantReading sample;
   EXPECT_EQ(plant.state(), PlantState::kUnconfigured);
   EXPECT_EQ(plant.Read(sample), PlantError::kWrongState);
   EXPECT_NE(std::string(plant.error_detail()).find("read"), std::string::npos);
@@ -73,7 +73,7 @@ TEST(Plant, CallsOutOfLifecycleOrderAreWrongStateAndReachNoHook) {
   EXPECT_EQ(plant.state(), PlantState::kActive);
   EXPECT_EQ(plant.Activate(), PlantError::kWrongState);
   EXPECT_EQ(plant.Read(sample), PlantError::kOk);
-  EXPECT_EQ(sample.piston_position_m, 0.225);
+  EXPECT_EQ(sample.sample.piston_position_m, 0.225);
   EXPECT_EQ(plant.Write(1.0), PlantError::kOk);
   EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
   EXPECT_EQ(plant.state(), PlantState::kInactive);

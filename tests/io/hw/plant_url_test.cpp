@@ -1,7 +1,7 @@
 // plant URLs: the accepted forms parse, everything else is an InputError that names
 // the URL.
 
-#include "pneumarm/io/plant_url.hpp"
+#include "pneumarm/io/hw/plant_url.hpp"
 
 #include <gtest/gtest.h>
 

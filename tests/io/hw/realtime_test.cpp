@@ -2,7 +2,7 @@
 // the thread's policy is SCHED_FIFO exactly when it says so, the warning names what
 // failed, and LeaveRealtime puts the thread back to SCHED_OTHER.
 
-#include "pneumarm/io/realtime.hpp"
+#include "pneumarm/io/hw/realtime.hpp"
 
 #include <pthread.h>
 #include <sched.h>

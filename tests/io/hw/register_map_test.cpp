@@ -1,7 +1,7 @@
 // register map: round trips at the resolution, range edges, NaN and out-of-range as
 // faults, the documented word order, and whole frames.
 
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 #include <gtest/gtest.h>
 

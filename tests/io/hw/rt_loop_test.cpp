@@ -2,7 +2,7 @@
 // absolute grid with sub-period jitter, the log preallocated and complete, and each
 // loop-side safe stop (signal, soft limit, overrun streak) ending at 0 V.
 
-#include "pneumarm/io/rt_loop.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +13,12 @@
 #include <new>
 #include <thread>
 
-#include "../support/allocation_counter.hpp"
+#include "../../support/allocation_counter.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/device_model.hpp"
-#include "pneumarm/io/modbus_server.hpp"
-#include "pneumarm/io/modbus_tcp_plant.hpp"
-#include "pneumarm/io/sim_plant.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/io/hw/modbus_tcp_plant.hpp"
+#include "pneumarm/sim/sim_plant.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -35,14 +35,14 @@ class RtLoopTest : public ::testing::Test {
     options_.realtime = false;
   }
   RtLoopResult Run() {
-    SimPlant plant(spec_, model_);
+    sim::SimPlant plant(model_, experiment::SimPlantConfigOf(spec_));
     EXPECT_EQ(plant.Configure(), PlantError::kOk);
     RtLoopResult r = Run(plant);
     EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
     return r;
   }
   RtLoopResult Run(Plant& plant) {
-    experiment::ControlCycle cycle(spec_, model_.steiner());
+    control::ControlCycle cycle(experiment::CycleSpecOf(spec_), model_.steiner());
     RtLoopResult r = RunRtLoop(plant, cycle, options_);
     EXPECT_EQ(r.safe_state_error, PlantError::kOk);
     return r;
@@ -50,7 +50,7 @@ class RtLoopTest : public ::testing::Test {
   // the allocations of this thread during one RunRtLoop on `plant`
   long AllocationsOfOneRun(Plant& plant, double duration_s) {
     options_.duration_s = duration_s;
-    experiment::ControlCycle cycle(spec_, model_.steiner());
+    control::ControlCycle cycle(experiment::CycleSpecOf(spec_), model_.steiner());
     RtLoopResult r;
     const long allocations =
         pneumarm::testing::AllocationsDuring([&] { r = RunRtLoop(plant, cycle, options_); });
@@ -133,7 +133,7 @@ TEST_F(RtLoopTest, AStreakOfOverrunsStops) {
 TEST_F(RtLoopTest, ThePeriodsAllocateNothing) {
   // the same allocations (before and after the loop) for 11 periods and for 1001
   options_.paced = false;
-  SimPlant plant(spec_, model_);
+  sim::SimPlant plant(model_, experiment::SimPlantConfigOf(spec_));
   ASSERT_EQ(plant.Configure(), PlantError::kOk);
   const long few = AllocationsOfOneRun(plant, 0.018);
   const long many = AllocationsOfOneRun(plant, 1.8);

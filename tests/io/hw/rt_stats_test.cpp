@@ -2,7 +2,7 @@
 // counted, samples beyond the capacity still reach the maximum; the per-period record
 // and its timing.csv.
 
-#include "pneumarm/io/rt_stats.hpp"
+#include "pneumarm/io/hw/rt_stats.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // ReadLogCsv (17 significant digits), the atomic write, and malformed files refused
 // with the file and line named.
 
-#include "pneumarm/experiment/run_log.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "../support/files.hpp"
+#include "../../support/files.hpp"
 #include "pneumarm/config/input_error.hpp"
 
-namespace pneumarm::experiment {
+namespace pneumarm::io {
 namespace {
 
 using testing::ReadText;
@@ -30,7 +30,7 @@ std::filesystem::path Temp(const std::string& name) {
 // the fields of a row in column order, read through its members one by one
 std::vector<double> Values(const LogRow& r) {
   return {r.t_s,           r.y_d_m,    r.y_m,           r.e_m,          r.u_v,
-          r.p1_pa,         r.p2_pa,    r.me_steiner_kg, r.me_mujoco_kg, r.q3_m,
+          r.p1_pa,         r.p2_pa,    r.me_steiner_kg, r.me_external_kg, r.q3_m,
           r.q3_d_m,        r.q4_rad,   r.q4_d_rad,      r.kp_v_per_m,   r.kv_v_s_per_m,
           r.ka_v_s2_per_m, r.y_true_m, r.q2_m,          r.q5_rad};
 }
@@ -44,7 +44,7 @@ std::vector<LogRow> AwkwardRows() {
     LogRow& r = rows[k];
     double* fields[] = {&r.t_s,          &r.y_d_m,      &r.y_m,          &r.e_m,
                         &r.u_v,          &r.p1_pa,      &r.p2_pa,        &r.me_steiner_kg,
-                        &r.me_mujoco_kg, &r.q3_m,       &r.q3_d_m,       &r.q4_rad,
+                        &r.me_external_kg, &r.q3_m,       &r.q3_d_m,       &r.q4_rad,
                         &r.q4_d_rad,     &r.kp_v_per_m, &r.kv_v_s_per_m, &r.ka_v_s2_per_m,
                         &r.y_true_m,     &r.q2_m,       &r.q5_rad};
     int i = 0;
@@ -103,13 +103,13 @@ TEST(RunLog, WriteThenReadIsExact) {
 TEST(RunLog, NanFieldsOfHardwareRunsReadBackAsNan) {
   // docs/io.md: on hardware mE_mujoco, y_true, q2, q5 are nan
   LogRow row;
-  row.me_mujoco_kg = std::numeric_limits<double>::quiet_NaN();
-  row.y_true_m = row.me_mujoco_kg;
+  row.me_external_kg = std::numeric_limits<double>::quiet_NaN();
+  row.y_true_m = row.me_external_kg;
   const std::filesystem::path file = Temp("run_log_nan.csv");
   WriteLogCsv(file, {row});
   const std::vector<LogRow> back = ReadLogCsv(file);
   ASSERT_EQ(back.size(), 1u);
-  EXPECT_TRUE(std::isnan(back[0].me_mujoco_kg));
+  EXPECT_TRUE(std::isnan(back[0].me_external_kg));
   EXPECT_TRUE(std::isnan(back[0].y_true_m));
   EXPECT_EQ(back[0].q2_m, 0.0);
 }
@@ -175,4 +175,4 @@ TEST(RunLog, WritingIntoAMissingFolderIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::io

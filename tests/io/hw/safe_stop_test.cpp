@@ -1,7 +1,7 @@
 // Stop reasons and the exit codes of `pneumarm deploy`: every reason has the exit code
 // docs/io.md's table gives its name, and the names written to rt.json are unique.
 
-#include "pneumarm/io/safe_stop.hpp"
+#include "pneumarm/io/hw/safe_stop.hpp"
 
 #include <gtest/gtest.h>
 

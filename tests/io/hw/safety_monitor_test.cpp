@@ -1,7 +1,7 @@
 // safety monitor: each check trips on its own fault and only on it; stop reasons map
 // to the documented exit codes.
 
-#include "pneumarm/io/safety_monitor.hpp"
+#include "pneumarm/io/hw/safety_monitor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -26,13 +26,13 @@ SafetyLimits Limits() {
   return l;
 }
 
-PlantSample Good(std::uint16_t heartbeat) {
-  PlantSample s;
-  s.piston_position_m = 0.225;
-  s.pressure_a_pa = 4e5;
-  s.pressure_b_pa = 4e5;
-  s.q3_m = 0.1;
-  s.q4_rad = 0.2;
+PlantReading Good(std::uint16_t heartbeat) {
+  PlantReading s;
+  s.sample.piston_position_m = 0.225;
+  s.sample.pressure_a_pa = 4e5;
+  s.sample.pressure_b_pa = 4e5;
+  s.sample.q3_m = 0.1;
+  s.sample.q4_rad = 0.2;
   s.heartbeat = heartbeat;
   return s;
 }
@@ -47,19 +47,19 @@ TEST(SafetyMonitor, AGoodSampleStreamPasses) {
 }
 
 TEST(SafetyMonitor, NanInAnyFieldOrTheSensorFaultBitIsInvalidData) {
-  double PlantSample::*fields[] = {&PlantSample::piston_position_m, &PlantSample::pressure_a_pa,
-                                   &PlantSample::pressure_b_pa, &PlantSample::q3_m,
-                                   &PlantSample::q4_rad};
+  double control::Sample::*fields[] = {
+      &control::Sample::piston_position_m, &control::Sample::pressure_a_pa,
+      &control::Sample::pressure_b_pa, &control::Sample::q3_m, &control::Sample::q4_rad};
   for (auto field : fields) {
     SafetyMonitor m(Limits());
     m.Reset(Good(0), 0.0);
-    PlantSample s = Good(1);
-    s.*field = kNan;
+    PlantReading s = Good(1);
+    s.sample.*field = kNan;
     EXPECT_EQ(m.CheckSample(s, 0.0018), SafeStopReason::kInvalidData);
   }
   SafetyMonitor m(Limits());
   m.Reset(Good(0), 0.0);
-  PlantSample s = Good(1);
+  PlantReading s = Good(1);
   s.status = kStatusSensorFault;
   EXPECT_EQ(m.CheckSample(s, 0.0018), SafeStopReason::kInvalidData);
   s.status = kStatusWatchdogTrip;
@@ -77,14 +77,14 @@ TEST(SafetyMonitor, AFrozenHeartbeatIsStaleAfterTheTimeout) {
 TEST(SafetyMonitor, SoftLimitsAreInclusive) {
   SafetyMonitor m(Limits());
   m.Reset(Good(0), 0.0);
-  PlantSample s = Good(1);
-  s.piston_position_m = 0.445;
+  PlantReading s = Good(1);
+  s.sample.piston_position_m = 0.445;
   EXPECT_EQ(m.CheckSample(s, 0.001), SafeStopReason::kCompleted);
   s.heartbeat = 2;
-  s.piston_position_m = 0.4451;
+  s.sample.piston_position_m = 0.4451;
   EXPECT_EQ(m.CheckSample(s, 0.002), SafeStopReason::kSoftLimit);
   s.heartbeat = 3;
-  s.piston_position_m = 0.0049;
+  s.sample.piston_position_m = 0.0049;
   EXPECT_EQ(m.CheckSample(s, 0.003), SafeStopReason::kSoftLimit);
 }
 

@@ -2,7 +2,7 @@
 // the flag instead of ending the process, a new scope clears it, and the previous
 // handlers come back when the scope ends.
 
-#include "pneumarm/io/stop_signal.hpp"
+#include "pneumarm/io/hw/stop_signal.hpp"
 
 #include <gtest/gtest.h>
 

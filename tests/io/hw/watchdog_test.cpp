@@ -1,7 +1,7 @@
 // heartbeat watchdog: alive while the counter changes, expired exactly after the
 // timeout of silence, wrap-around is a change, bad timeouts rejected.
 
-#include "pneumarm/io/watchdog.hpp"
+#include "pneumarm/io/hw/watchdog.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,8 +10,8 @@
 #include <limits>
 #include <string>
 
-#include "pneumarm/io/device_model.hpp"
-#include "pneumarm/io/modbus_server.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
 
 namespace pneumarm::io {
 

@@ -19,9 +19,9 @@
 #include <limits>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/io/modbus_server.hpp"
-#include "pneumarm/io/register_map.hpp"
-#include "pneumarm/io/watchdog.hpp"
+#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
+#include "pneumarm/io/hw/watchdog.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
 namespace pneumarm::io {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 namespace pneumarm::io {
 

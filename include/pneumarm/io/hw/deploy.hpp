@@ -1,23 +1,28 @@
 #pragma once
-// `pneumarm deploy`: the experiment's controller, unchanged, in the real-time loop
+// A deployment: a control cycle, unchanged from simulation, in the real-time loop
 // against a plant (the in-process simulation or a Modbus TCP I/O unit). Writes
-// DIR/log.csv (the columns of `run`) and DIR/rt.json (jitter, overruns, why it
-// stopped); the exit code tells why it stopped (safe_stop.hpp, docs/io.md).
+// DIR/log.csv (the columns of `run`), DIR/rt.json (jitter, overruns, why it stopped)
+// and DIR/timing.csv; the outcome's exit code tells why it stopped (safe_stop.hpp,
+// docs/io.md). Needs no MuJoCo: the Steiner parameters come with the setup.
 
 #include <filesystem>
-#include <iosfwd>
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "pneumarm/control/control_cycle.hpp"
+#include "pneumarm/inertia/steiner_model.hpp"
+#include "pneumarm/io/hw/plant.hpp"
+#include "pneumarm/io/hw/rt_loop.hpp"
+
 namespace pneumarm::io {
 
-// the command line of `deploy`; the defaults of the limits are assumptions (not from
-// the paper), chosen as stated
+// how to deploy; the defaults of the limits are assumptions (not from the paper),
+// chosen as stated
 struct DeployOptions {
-  std::string plant = "sim";         // "sim" or "modbus-tcp://HOST:PORT"
-  std::filesystem::path experiment;  // EXPERIMENT.yaml
+  std::string plant = "sim";         // "sim" or "modbus-tcp://HOST:PORT" (for the report)
   std::filesystem::path out_dir;     // DIR
-  std::optional<double> duration_s;  // ends the run early [s] (default: the experiment's)
+  std::optional<double> duration_s;  // ends the run early [s] (default: the setup's)
   // Modbus reply timeout [s]: about five periods (ModbusTcpOptions)
   double response_timeout_s = 0.010;
   // longest unchanged sensor heartbeat [s]: eleven periods, twice the reply timeout
@@ -29,12 +34,38 @@ struct DeployOptions {
   double soft_limit_margin_m = 0.005;
   bool realtime = true;  // try mlockall and SCHED_FIFO
   int priority = 80;     // SCHED_FIFO priority, above the emulator's 70
-  bool paced = true;     // false: periods back to back (--plant sim only)
+  bool paced = true;     // false: periods back to back (a plant in lockstep only)
+  // told why the loop runs without real-time guarantees
+  std::function<void(const std::string&)> on_warning;
 };
 
-// runs a deployment; returns the exit code. Bad input (experiment, URL, map version,
-// a controller that needs the simulation on hardware) throws InputError with the
-// valve left at 0 V.
-int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err);
+// what is deployed
+struct DeploySetup {
+  std::string name;                // the experiment's name
+  std::filesystem::path file;      // the experiment file (messages)
+  control::CycleSpec cycle;        // controller and references
+  inertia::SteinerParams steiner;  // the PPVA's schedule
+  double control_period_s = 1.8e-3;
+  double duration_s = 60.0;  // [s]
+  double stroke_m = 0.45;    // the cylinder's stroke [m] (soft limits)
+};
+
+// how it ended
+struct DeployOutcome {
+  PlantError configure_error = PlantError::kOk;  // Configure() failed: nothing ran
+  std::string configure_detail;
+  RtLoopResult loop;  // the run (empty if configuring failed)
+  int exit_code = 0;  // SafeStopExitCode of the reason
+};
+
+// the loop's settings for `setup` under `options`; throws InputError for bad options
+RtLoopOptions DeployLoopOptions(const DeploySetup& setup, const DeployOptions& options);
+
+// configures `plant`, runs the cycle on it, writes the outputs, returns the outcome.
+// Bad input (options, a map-version mismatch, --unpaced against a wall-clock unit, a
+// controller that needs the simulation on hardware) throws InputError before the run,
+// with the valve left at 0 V and no output folder.
+DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& setup,
+                            const DeployOptions& options);
 
 }  // namespace pneumarm::io

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "pneumarm/io/plant.hpp"
-#include "pneumarm/io/register_map.hpp"
+#include "pneumarm/io/hw/plant.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
 
 // libmodbus's context, kept out of this header
 struct _modbus;
@@ -41,7 +41,7 @@ class ModbusTcpPlant final : public Plant {
   PlantError OnConfigure() noexcept override;
   // writes 0 V with the enable bit: the unit starts its run
   PlantError OnActivate() noexcept override;
-  PlantError OnRead(PlantSample& sample) noexcept override;
+  PlantError OnRead(PlantReading& reading) noexcept override;
   PlantError OnWrite(double valve_v) noexcept override;
   // writes 0 V without the enable bit; after a failure, flushes or reconnects once
   PlantError OnDeactivate() noexcept override;

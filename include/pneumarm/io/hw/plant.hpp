@@ -6,7 +6,8 @@
 
 #include <array>
 #include <cstdint>
-#include <limits>
+
+#include "pneumarm/control/sample.hpp"
 
 namespace pneumarm::io {
 
@@ -29,21 +30,14 @@ const char* PlantErrorMessage(PlantError error) noexcept;
 // where a plant is in its lifecycle
 enum class PlantState { kUnconfigured, kInactive, kActive };
 
-// one sample of the plant's sensors [SI units, pressures absolute]
-struct PlantSample {
-  double piston_position_m = 0.0;
-  double pressure_a_pa = 0.0;
-  double pressure_b_pa = 0.0;
-  double q3_m = 0.0;
-  double q4_rad = 0.0;
+// one read of the plant: the sample the control cycle takes, and the health of the
+// link it came over (the safety monitor watches both)
+struct PlantReading {
+  control::Sample sample;       // t_s is the loop's; the plant fills the rest
   std::uint16_t heartbeat = 0;  // changes with every fresh sample
   std::uint16_t status = 0;     // the unit's status word (register_map.hpp)
-  // known in simulation only, NaN from hardware
-  double me_mujoco_kg = std::numeric_limits<double>::quiet_NaN();
-  double y_true_m = std::numeric_limits<double>::quiet_NaN();
-  double q2_m = std::numeric_limits<double>::quiet_NaN();
-  double q5_rad = std::numeric_limits<double>::quiet_NaN();
 };
+
 
 // a plant: the lifecycle is enforced here, the transport in the On* hooks
 class Plant {
@@ -58,7 +52,7 @@ class Plant {
   // inactive -> active: the run starts (time 0), valve centred and enabled
   PlantError Activate() noexcept;
   // the latest sample (active only); in simulation each read advances one period
-  PlantError Read(PlantSample& sample) noexcept;
+  PlantError Read(PlantReading& reading) noexcept;
   // the valve command for this period [V] (active only)
   PlantError Write(double valve_v) noexcept;
   // active -> inactive: valve 0 V and outputs disabled; attempted in any state after
@@ -78,7 +72,7 @@ class Plant {
  protected:
   virtual PlantError OnConfigure() noexcept = 0;
   virtual PlantError OnActivate() noexcept = 0;
-  virtual PlantError OnRead(PlantSample& sample) noexcept = 0;
+  virtual PlantError OnRead(PlantReading& reading) noexcept = 0;
   virtual PlantError OnWrite(double valve_v) noexcept = 0;
   virtual PlantError OnDeactivate() noexcept = 0;
 

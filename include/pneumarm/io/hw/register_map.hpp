@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdint>
 
+#include "pneumarm/io/hw/plant.hpp"
+
 namespace pneumarm::io {
 
 // the map version this build speaks; the unit publishes its own in kIrMapVersion
@@ -84,6 +86,8 @@ struct SensorFrame {
 int EncodeSensorFrame(const SensorFrame& frame, InputRegisters& regs) noexcept;
 // decodes a frame (invalid fields become NaN)
 SensorFrame DecodeSensorFrame(const InputRegisters& regs) noexcept;
+// the reading a frame carries: its sample (no external mass: NaN), heartbeat, status
+PlantReading ReadingOfFrame(const SensorFrame& frame) noexcept;
 
 // what the controller writes every period
 struct CommandFrame {

@@ -1,5 +1,6 @@
 #pragma once
-// The real-time loop: every period, at an absolute deadline (clock_nanosleep on
+// The one control loop, for `run` (a simulated plant, unpaced) and `deploy` (any plant,
+// paced): every period, at an absolute deadline when paced (clock_nanosleep on
 // CLOCK_MONOTONIC, TIMER_ABSTIME): read the plant, check it, run the ControlCycle,
 // write the command, log the row. Memory is locked and SCHED_FIFO requested when
 // permitted (a warning otherwise); the log and the jitter buffer are allocated before
@@ -10,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "pneumarm/experiment/control_cycle.hpp"
-#include "pneumarm/experiment/run_log.hpp"
-#include "pneumarm/io/plant.hpp"
-#include "pneumarm/io/realtime.hpp"
-#include "pneumarm/io/rt_stats.hpp"
-#include "pneumarm/io/safe_stop.hpp"
-#include "pneumarm/io/safety_monitor.hpp"
+#include "pneumarm/control/control_cycle.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
+#include "pneumarm/io/hw/plant.hpp"
+#include "pneumarm/io/hw/realtime.hpp"
+#include "pneumarm/io/hw/rt_stats.hpp"
+#include "pneumarm/io/hw/safe_stop.hpp"
+#include "pneumarm/io/hw/safety_monitor.hpp"
 
 namespace pneumarm::io {
 
@@ -29,6 +30,14 @@ struct RtLoopOptions {
   int priority = 80;     // SCHED_FIFO priority (1..99)
   // sleep to each deadline; false runs the periods back to back (simulation only)
   bool paced = true;
+  // end the run on SIGINT or SIGTERM (the loop installs the handlers for its duration);
+  // false leaves signals to the caller (runs on threads of a batch)
+  bool stop_on_signal = true;
+  // the plant's truth beside each row (a simulated plant's side channel), read after
+  // each read of the plant; empty: NaN, as from hardware
+  std::function<PlantTruth()> truth;
+  // told each completed period's row (live rendering, streaming); must not block
+  std::function<void(const LogRow&)> on_row;
   // told once, before the first period, why the loop runs without real-time guarantees
   std::function<void(const std::string&)> on_realtime_warning;
 };
@@ -41,13 +50,13 @@ struct RtLoopResult {
   double stop_t_s = 0.0;                          // loop time of the last period [s]
   PlantError safe_state_error = PlantError::kOk;  // result of Deactivate()
   std::string safe_state_detail;
-  std::vector<experiment::LogRow> rows;  // one per completed period
+  std::vector<LogRow> rows;  // one per completed period
   JitterSummary jitter;
   std::vector<PeriodTiming> timing;  // one per completed period (zero when unpaced)
   RealtimeStatus realtime;
 };
 
 // activates `plant` (configured by the caller), runs `cycle` on it, deactivates it
-RtLoopResult RunRtLoop(Plant& plant, experiment::ControlCycle& cycle, const RtLoopOptions& options);
+RtLoopResult RunRtLoop(Plant& plant, control::ControlCycle& cycle, const RtLoopOptions& options);
 
 }  // namespace pneumarm::io

@@ -1,36 +1,30 @@
 #pragma once
-// The log of a run: one row per control period, written as DIR/log.csv and read back
-// (for replays and reports).
+// The log of a run, the same for `run` and `deploy`: one row per control period, the
+// control cycle's Telemetry beside what only a simulated plant knows (its true state),
+// written as DIR/log.csv and read back (for replays, reports and identification).
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
-namespace pneumarm::experiment {
+#include "pneumarm/control/control_cycle.hpp"
 
-// one control period, sampled at its start
-struct LogRow {
-  double t_s = 0.0;
-  double y_d_m = 0.0;        // desired piston position
-  double y_m = 0.0;          // measured piston position (what the controller saw)
-  double e_m = 0.0;          // y_d - y
-  double u_v = 0.0;          // valve command sent for this period
-  double p1_pa = 0.0;        // measured chamber A pressure (absolute)
-  double p2_pa = 0.0;        // measured chamber B pressure (absolute)
-  double me_steiner_kg = 0.0;  // Steiner-law equivalent mass at the measured q3, q4
-  double me_mujoco_kg = 0.0;   // MuJoCo's M[0,0] / R_p^2
-  double q3_m = 0.0;
-  double q3_d_m = 0.0;
-  double q4_rad = 0.0;
-  double q4_d_rad = 0.0;
-  double kp_v_per_m = 0.0;     // gains in use this period
-  double kv_v_s_per_m = 0.0;
-  double ka_v_s2_per_m = 0.0;
-  // beyond the paper's signals: the true state, for replays and diagnostics
-  double y_true_m = 0.0;
-  double q2_m = 0.0;
-  double q5_rad = 0.0;
+namespace pneumarm::io {
+
+// what a simulated plant knows beyond its sensors (NaN from hardware)
+struct PlantTruth {
+  double y_true_m = std::numeric_limits<double>::quiet_NaN();  // true piston position
+  double q2_m = std::numeric_limits<double>::quiet_NaN();      // joint 2 (vertical slide)
+  double q5_rad = std::numeric_limits<double>::quiet_NaN();    // joint 5 (gripper roll)
 };
+
+// one control period, sampled at its start: the cycle's telemetry and the plant's truth
+// (columns in docs/metrics.md; `me_external_kg` is the log's mE_mujoco)
+struct LogRow : control::Telemetry, PlantTruth {};
+
+// the log row of one period: the only place a row is built
+LogRow MakeLogRow(const control::Telemetry& telemetry, const PlantTruth& truth) noexcept;
 
 // the CSV header, in column order
 const std::vector<std::string>& LogColumns();
@@ -44,4 +38,4 @@ std::string FormatLogRow(const LogRow& row);
 // reads a log written by WriteLogCsv; throws InputError naming the file and line
 std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file);
 
-}  // namespace pneumarm::experiment
+}  // namespace pneumarm::io
