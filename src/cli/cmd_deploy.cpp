@@ -68,10 +68,9 @@ int Deploy(DeployFlags& flags) {
     std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why
               << "\n";
   };
-  const auto announce = [&] {
-    std::cout << "pneumarm deploy: " << spec.name << " on " << o.plant << ", "
-              << io::DeployLoopOptions(setup, o).duration_s << " s at "
-              << setup.control_period_s * 1e3 << " ms" << std::endl;
+  o.on_start = [&spec, &o](const io::RtLoopOptions& lo) {
+    std::cout << "pneumarm deploy: " << spec.name << " on " << o.plant << ", " << lo.duration_s
+              << " s at " << lo.period_s * 1e3 << " ms" << std::endl;
   };
 
   if (simulated) {
@@ -79,7 +78,6 @@ int Deploy(DeployFlags& flags) {
     const sim::ArmModel model = experiment::BuildArmModel(spec);
     setup.steiner = model.steiner();
     sim::SimPlant plant(model, experiment::SimPlantConfigOf(spec));
-    announce();
     return Report(io::RunDeployment(plant, true, setup, o));
   }
   // hardware: no MuJoCo on this path; the Steiner parameters exported from the MJCF
@@ -90,7 +88,6 @@ int Deploy(DeployFlags& flags) {
   mo.response_timeout_s = o.response_timeout_s;
   mo.max_command_v = spec.pneumatics.valve.max_command_v;
   io::ModbusTcpPlant plant(mo);
-  announce();
   return Report(io::RunDeployment(plant, false, setup, o));
 }
 

@@ -1,5 +1,6 @@
 #include "pneumarm/render/arm_frame.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "pneumarm/sim/model.hpp"
@@ -14,7 +15,10 @@ ArmFrame::ArmFrame(const mjModel* m, const sim::ArmLayout& layout, const std::st
                   sim::RequireId(m, mjOBJ_GEOM, "belt_clamp", origin)} {}
 
 void ArmFrame::Pose(mjData* d, const io::LogRow& row, double q1_rad) const {
-  const double q[sim::kArmJoints] = {q1_rad, row.q2_m, row.q3_m, row.q4_rad, row.q5_rad};
+  // a log from hardware has no q2, q5 (NaN): they are drawn at their zero
+  const auto known = [](double q) { return std::isfinite(q) ? q : 0.0; };
+  const double q[sim::kArmJoints] = {q1_rad, known(row.q2_m), row.q3_m, row.q4_rad,
+                                     known(row.q5_rad)};
   for (int j = 0; j < sim::kArmJoints; ++j) d->qpos[layout_.qpos_adr[j]] = q[j];
   for (int adr : layout_.finger_qpos_adr) d->qpos[adr] = 0.0;
   for (int i = 0; i < model_->nv; ++i) d->qvel[i] = 0.0;

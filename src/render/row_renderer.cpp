@@ -1,5 +1,7 @@
 #include "pneumarm/render/row_renderer.hpp"
 
+#include <cmath>
+
 namespace pneumarm::render {
 
 RowRenderer::RowRenderer(const mjModel* m, const sim::ArmLayout& layout, Joint1Map joint1,
@@ -21,7 +23,8 @@ void RowRenderer::Finish() { sequencer_.Finish(); }
 
 const Image& RowRenderer::RenderRow(const io::LogRow& row) {
   mjData* d = data_.get();
-  arm_.Pose(d, row, joint1_(row.y_true_m));
+  // the true piston position where the log has it (simulation), else the measured one
+  arm_.Pose(d, row, joint1_(std::isfinite(row.y_true_m) ? row.y_true_m : row.y_m));
   return renderer_.Render(d, RowOverlay(row, controller_name_),
                           [this, d](mjvScene& scene) { arm_.MoveTransmission(scene, d); });
 }

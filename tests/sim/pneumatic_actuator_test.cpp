@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -262,6 +263,63 @@ TEST_F(PneumaticActuatorSim, SharedModelOnThreadsIsBitIdenticalToSequentialRuns)
         << "run " << k;
   }
   EXPECT_NE(sequential[0], sequential[1]);
+}
+
+// an application's own control callback (does nothing)
+void ForeignControl(const mjModel*, mjData*) {}
+
+// 100 steps of the pneumatic arm from the same state, under full valve: the piston's
+// position after them (the force path works only with the callbacks in place)
+double PistonAfterSteps(const mjModel* m) {
+  DataPtr d(mj_makeData(m));
+  InitialisePneumaticState(m, d.get());
+  d->ctrl[0] = 3.0;
+  for (int k = 0; k < 100; ++k) mj_step(m, d.get());
+  return PistonPosition_m(m, d.get());
+}
+
+TEST(PneumaticCallbacks, TwoThreadsEnsuringWhileAThirdStepsAgree) {
+  EnsurePneumaticCallbacks();
+  ModelPtr m = Compile(ArmXml(kBlock));
+  WritePneumaticParams(m.get(), pneumatics::ActuatorParams{});
+  const double reference = PistonAfterSteps(m.get());
+  ASSERT_GT(std::fabs(reference - 0.5 * pneumatics::Stroke_m(pneumatics::CylinderParams{})), 1e-4)
+      << "the valve moved nothing: no piston force";
+  // two threads build models and ensure the callbacks over and over while a third steps:
+  // the callbacks never change under the stepping thread, every run gives the same bits
+  std::vector<double> stepped(20, 0.0);
+  std::thread stepper([&] {
+    for (double& y : stepped) y = PistonAfterSteps(m.get());
+  });
+  const auto ensure = [] {
+    for (int k = 0; k < 200; ++k) EnsurePneumaticCallbacks();
+  };
+  std::thread a(ensure), b(ensure);
+  a.join();
+  b.join();
+  stepper.join();
+  for (double y : stepped) EXPECT_EQ(y, reference);
+}
+
+TEST(PneumaticCallbacks, AnApplicationsCallbacksAreNotReplaced) {
+  EnsurePneumaticCallbacks();
+  mjfGeneric ours = mjcb_control;
+  mjcb_control = ForeignControl;
+  try {
+    EnsurePneumaticCallbacks();
+    ADD_FAILURE() << "an application's mjcb_control was replaced without a word";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("mjcb_control"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(mjcb_control, ForeignControl);  // left as the application set it
+  // with none set at all they are installed
+  mjcb_control = nullptr;
+  mjcb_act_dyn = nullptr;
+  mjcb_act_gain = nullptr;
+  mjcb_act_bias = nullptr;
+  EnsurePneumaticCallbacks();
+  EXPECT_EQ(mjcb_control, ours);
+  EXPECT_NE(mjcb_act_bias, nullptr);
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ class ArmFrame {
   ArmFrame(const mjModel* m, const sim::ArmLayout& layout, const std::string& origin);
 
   // sets joint 1 to q1_rad [rad], joints 2-5 to the row's q2 [m], q3 [m], q4 [rad],
-  // q5 [rad], closes the fingers, zeroes the velocities and computes the positions of
+  // q5 [rad] (q2, q5 at 0 where the log has none: NaN from hardware), closes the fingers,
+  // zeroes the velocities and computes the positions of
   // bodies, geoms, cameras and lights (mj_kinematics, mj_comPos, mj_camlight)
   void Pose(mjData* d, const io::LogRow& row, double q1_rad) const;
 

@@ -100,6 +100,7 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
         "--lockstep); the valve was left at 0 V");
   }
 
+  if (options.on_start) options.on_start(lo);
   outcome.loop = RunRtLoop(plant, cycle, lo);
   WriteLogCsv(staging.path() / "log.csv", outcome.loop.rows);
   config::WriteFileAtomically(staging.path() / "rt.json", Json(outcome.loop, options.plant));

@@ -76,7 +76,8 @@ TEST(RunLog, FormatLogRowWritesTheFieldsInColumnOrder) {
   row.y_d_m = 2.0;
   row.q5_rad = 19.0;
   row.kp_v_per_m = 14.0;
-  EXPECT_EQ(FormatLogRow(row), "1,2,0,0,0,0,0,0,0,0,0,0,0,14,0,0,0,0,19");
+  // the plant's truth is unknown (nan) unless a simulated plant gave it
+  EXPECT_EQ(FormatLogRow(row), "1,2,0,0,0,0,0,0,0,0,0,0,0,14,0,0,nan,nan,19");
 }
 
 TEST(RunLog, WriteThenReadIsExact) {
@@ -105,13 +106,15 @@ TEST(RunLog, NanFieldsOfHardwareRunsReadBackAsNan) {
   LogRow row;
   row.me_external_kg = std::numeric_limits<double>::quiet_NaN();
   row.y_true_m = row.me_external_kg;
+  row.q2_m = 0.5;
   const std::filesystem::path file = Temp("run_log_nan.csv");
   WriteLogCsv(file, {row});
   const std::vector<LogRow> back = ReadLogCsv(file);
   ASSERT_EQ(back.size(), 1u);
   EXPECT_TRUE(std::isnan(back[0].me_external_kg));
   EXPECT_TRUE(std::isnan(back[0].y_true_m));
-  EXPECT_EQ(back[0].q2_m, 0.0);
+  EXPECT_EQ(back[0].q2_m, 0.5);
+  EXPECT_TRUE(std::isnan(back[0].q5_rad));  // never set: a hardware row's default
 }
 
 // the InputError text of reading `text` as a log, or "" if it reads

@@ -37,6 +37,9 @@ struct DeployOptions {
   bool paced = true;     // false: periods back to back (a plant in lockstep only)
   // told why the loop runs without real-time guarantees
   std::function<void(const std::string&)> on_warning;
+  // told the loop's settings once the outputs' place is made and the plant configured,
+  // just before the first period
+  std::function<void(const RtLoopOptions&)> on_start;
 };
 
 // what is deployed
