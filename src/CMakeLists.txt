@@ -5,7 +5,8 @@ pneumarm_add_module(control)
 pneumarm_add_module(config DEPS yaml-cpp)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
-  PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}")
+  PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}"
+  PNEUMARM_VERSION="${PROJECT_VERSION}")
 pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control
                     pneumarm::config mujoco::mujoco Eigen3::Eigen
                     PRIVATE_DEPS urdfdom::urdfdom_model)

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/io/deploy.hpp"
 
 namespace pneumarm::cli {
@@ -47,7 +48,11 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;
     opt->paced = !*unpaced;
-    run = [opt] { return io::RunDeploy(*opt, std::cout, std::cerr); };
+    run = [opt] {
+      // a stop signal before the loop begins is kept for it: a safe stop, exit 3
+      const config::InterruptionScope signals;
+      return io::RunDeploy(*opt, std::cout, std::cerr);
+    };
   });
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/io/device_emulator.hpp"
 
 namespace pneumarm::cli {
@@ -56,7 +57,11 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
       opt->faults.delay_after_s = 0.0;
     }
     opt->device.map_version = static_cast<std::uint16_t>(*map_version);
-    run = [opt] { return io::RunEmulator(*opt, std::cout, std::cerr); };
+    run = [opt] {
+      // a stop signal while the unit starts is kept: it stops as soon as it serves
+      const config::InterruptionScope signals;
+      return io::RunEmulator(*opt, std::cout, std::cerr);
+    };
   });
 }
 

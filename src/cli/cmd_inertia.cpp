@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
@@ -22,6 +23,11 @@ struct InertiaOptions {
   sim::InertiaGrid grid;
 };
 
+// the first line of the trajectory CSV, by which an earlier one is recognised
+const std::string kTrajectoryHeader = "t,q3,q4,mE_steiner,mE_mujoco\n";
+const config::OutputFileKind kTrajectoryCsv{"a trajectory CSV of pneumarm inertia", 0,
+                                            kTrajectoryHeader};
+
 // m_E by both models along Table 2's trajectories of joints 3 and 4 (the paper's
 // Fig. 6), every 10 ms over 0-60 s
 void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::ArmLayout& layout,
@@ -29,7 +35,7 @@ void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::Ar
   const control::Trajectory q3 = control::Table2Joint3();
   const control::Trajectory q4 = control::Table2Joint4();
   sim::Data scratch(m);
-  std::string text = "t,q3,q4,mE_steiner,mE_mujoco\n";
+  std::string text = kTrajectoryHeader;
   char line[160];
   for (int k = 0; k <= 6000; ++k) {
     const double t = 0.01 * k;
@@ -49,6 +55,9 @@ nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
 }
 
 int RunInertia(const InertiaOptions& opt) {
+  if (!opt.trajectory_csv.empty()) {
+    config::CheckOutputFile("--trajectory", opt.trajectory_csv, kTrajectoryCsv);
+  }
   const std::string file =
       opt.model.empty() ? config::DataPath("mjcf/scene.xml").string() : opt.model;
   const sim::Model model = sim::Model::LoadXml(file);

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/run_key.hpp"
 #include "pneumarm/experiment/runner.hpp"
@@ -64,6 +65,8 @@ render::ProgressReport ProgressBar() {
 }
 
 int RunRender(const RenderCommand& cmd) {
+  // SIGINT / SIGTERM stop the run and the frames; the temporary video goes
+  const config::InterruptionScope signals;
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(cmd.experiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   const std::string controller =

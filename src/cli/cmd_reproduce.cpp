@@ -8,6 +8,7 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/render/run_video.hpp"
@@ -39,14 +40,17 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                 "640x480, 30 fps; see pneumarm render for other views)");
   cmd->callback([opt, &run] {
     run = [opt] {
+      // SIGINT / SIGTERM stop the runs, the writing and gnuplot; the staging folder goes
+      const config::InterruptionScope signals;
       experiment::ReproductionOptions options;
       options.experiments_dir = opt->experiments.empty() ? config::DataPath("config/experiments")
                                                          : std::filesystem::path(opt->experiments);
       options.jobs = opt->jobs;
-      const experiment::PaperTable3 paper =
-          experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
+      const std::filesystem::path paper_file =
+          config::DataPath(experiment::kPaperTable3RelativePath);
+      const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
       // bad input is refused before the runs: the output folder (staged) and the video
-      config::StagingDir out(opt->out);
+      config::StagingDir out(opt->out, "reproduce", {options.experiments_dir, paper_file});
       const experiment::RunKey key{"variable", "ppva"};
       std::optional<sim::ArmModel> video_model;
       render::RenderOptions video;
@@ -68,6 +72,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       const experiment::Reproduction r = experiment::RunReproduction(options);
       experiment::WriteReproduction(out.path(), r, paper);
       if (video_model) render::RenderVideo(video, r.logs.at(key), *video_model, key.controller);
+      config::ThrowIfInterrupted();
       out.Commit();
       std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
       std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",

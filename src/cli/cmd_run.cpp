@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
@@ -27,13 +28,17 @@ void RegisterRun(CLI::App& app, Runner& run) {
   cmd->add_option("--out", opt->out, "Output folder (created; replaced when complete)")->required();
   cmd->callback([opt, &run] {
     run = [opt] {
+      // SIGINT / SIGTERM end the run with config::Interrupted; the staging folder goes
+      const config::InterruptionScope signals;
       const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment);
+      // --out is checked (and staged) before the model is built or anything runs
+      config::StagingDir out(opt->out, "run", {spec.file, spec.robot_file, spec.model_file});
       const sim::ArmModel model = experiment::BuildArmModel(spec);
-      config::StagingDir out(opt->out);
       const std::vector<experiment::LogRow> rows = experiment::RunExperiment(spec, model);
       experiment::WriteLogCsv(out.path() / "log.csv", rows);
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
       experiment::WriteMetricsJson(out.path() / "metrics.json", metrics);
+      config::ThrowIfInterrupted();
       out.Commit();
       std::printf("%s (%s, mass case %s):", spec.name.c_str(),
                   experiment::ControllerName(spec.controller), spec.mass_case.c_str());

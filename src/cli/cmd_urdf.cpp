@@ -4,10 +4,18 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/urdf_export.hpp"
 
 namespace pneumarm::cli {
+namespace {
+
+// what --out may replace: a URDF as sim::ExportUrdf writes it (an earlier export)
+const config::OutputFileKind kUrdf{"a URDF written by pneumarm urdf", 0,
+                                   "<?xml version=\"1.0\"?>\n<robot"};
+
+}  // namespace
 
 void RegisterUrdf(CLI::App& app, Runner& run) {
   struct Options {
@@ -22,6 +30,7 @@ void RegisterUrdf(CLI::App& app, Runner& run) {
       ->check(CLI::ExistingFile);
   cmd->callback([opt, &run] {
     run = [opt] {
+      config::CheckOutputFile("--out", opt->out, kUrdf);
       const std::string file =
           opt->model.empty() ? config::DataPath("mjcf/cylindrical_arm.xml").string() : opt->model;
       const sim::Model model = sim::Model::LoadXml(file);

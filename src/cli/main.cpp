@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -40,6 +41,10 @@ int main(int argc, char** argv) {
 
   try {
     return run ? run() : 0;
+  } catch (const pneumarm::config::Interrupted& e) {
+    // the staging objects removed the temporary outputs while the stack unwound
+    std::cerr << "pneumarm: " << e.what() << "; nothing was written\n";
+    return e.exit_code();
   } catch (const pneumarm::InputError& e) {
     std::cerr << "pneumarm: error: " << e.what() << "\n";
     return pneumarm::kInputErrorExitCode;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/output_target.hpp"
 
 namespace pneumarm::config {
 
@@ -30,6 +31,13 @@ void AtomicFile::Commit() {
     std::filesystem::remove(temp_, ec);
     throw InputError(target_.string() + ": writing failed (disk full?)");
   }
+  const std::filesystem::file_type there = std::filesystem::symlink_status(target_, ec).type();
+  if (there != std::filesystem::file_type::not_found &&
+      there != std::filesystem::file_type::regular) {
+    std::filesystem::remove(temp_, ec);
+    throw InputError(target_.string() +
+                     ": is a folder, a link or a special file; a file is not put in its place");
+  }
   std::filesystem::rename(temp_, target_, ec);
   if (ec) {
     std::filesystem::remove(temp_, ec);
@@ -38,13 +46,24 @@ void AtomicFile::Commit() {
   committed_ = true;
 }
 
-StagingDir::StagingDir(std::filesystem::path target)
+StagingDir::StagingDir(std::filesystem::path target, const std::string& command,
+                       const std::vector<std::filesystem::path>& inputs)
     : target_(std::move(target)), temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
+  CheckOutputFolder("--out", target_, inputs);
+  // a staging folder left by an earlier process of the same id goes only if it is ours
+  CheckReplaceableFolder("--out", temp_);
   std::error_code ec;
   std::filesystem::remove_all(temp_, ec);
   if (!std::filesystem::create_directories(temp_, ec) || ec) {
     throw InputError(target_.string() + ": cannot create the output folder here" +
                      (ec ? " (" + ec.message() + ")" : ""));
+  }
+  std::ofstream marker(temp_ / kOutputMarkerName, std::ios::binary | std::ios::trunc);
+  marker << OutputMarkerText(command);
+  marker.close();
+  if (!marker) {
+    std::filesystem::remove_all(temp_, ec);
+    throw InputError(target_.string() + ": cannot write the output folder's marker here");
   }
 }
 
@@ -56,6 +75,8 @@ StagingDir::~StagingDir() {
 }
 
 void StagingDir::Commit() {
+  // what appeared at the target since the start is not replaced unless it is ours
+  CheckReplaceableFolder("--out", target_);
   std::error_code ec;
   const std::filesystem::path old = target_.string() + ".old-" + std::to_string(::getpid());
   const bool replacing = std::filesystem::exists(target_, ec);

@@ -9,9 +9,11 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +21,7 @@
 
 #include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/interruption.hpp"
 
 extern char** environ;
 
@@ -246,8 +249,28 @@ std::string WriteScript(const std::vector<Figure>& figures, const fs::path& fold
   return gp.str();
 }
 
-// runs gnuplot on `script` in `folder`; throws std::runtime_error with its messages
-// unless it exits with status 0
+// waits for the child `pid` to end, polling for a stop signal: on one, kills the
+// child's process group, reaps it and throws config::Interrupted; returns the status
+int WaitForChild(pid_t pid) {
+  const timespec poll_interval{0, 10'000'000};  // 10 ms
+  while (true) {
+    int status = 0;
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) return status;
+    if (done < 0 && errno != EINTR) throw std::runtime_error("waiting for gnuplot failed");
+    if (const int signal_number = config::ReceivedStopSignal(); signal_number != 0) {
+      ::kill(-pid, SIGKILL);  // its own group: gnuplot and anything it started
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      throw config::Interrupted(signal_number);
+    }
+    ::nanosleep(&poll_interval, nullptr);
+  }
+}
+
+// runs gnuplot on `script` in `folder`, in a process group of its own (a terminal's
+// Ctrl-C reaches pneumarm, which ends gnuplot itself); throws std::runtime_error with
+// its messages unless it exits with status 0, config::Interrupted on a stop signal
 void RunGnuplot(const fs::path& gnuplot, const fs::path& script, const fs::path& folder) {
   const fs::path log = folder / "gnuplot.log";
   posix_spawn_file_actions_t actions;
@@ -259,16 +282,19 @@ void RunGnuplot(const fs::path& gnuplot, const fs::path& script, const fs::path&
   std::string program = gnuplot.string();
   std::string argument = script.string();
   char* argv[] = {program.data(), argument.data(), nullptr};
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int spawn_error = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  const int spawn_error =
+      posix_spawn(&pid, program.c_str(), &actions, &attributes, argv, environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_error != 0) {
     throw std::runtime_error("cannot start " + program + ": " + std::strerror(spawn_error));
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error("waiting for gnuplot failed");
-  }
+  const int status = WaitForChild(pid);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::ifstream in(log);
     std::stringstream messages;

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
@@ -73,6 +74,7 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
 void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
                        const PaperTable3& paper) {
   for (const ExperimentSpec& spec : r.specs) {
+    config::ThrowIfInterrupted();  // the logs are large: a stop signal is honoured between them
     const std::filesystem::path run_dir = dir / "runs" / spec.name;
     std::filesystem::create_directories(run_dir);
     const std::vector<LogRow>& rows = r.logs.at(KeyOf(spec));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/control_cycle.hpp"
 
 namespace pneumarm::experiment {
@@ -24,6 +25,7 @@ std::vector<LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmMode
   std::vector<LogRow> rows;
   rows.reserve(static_cast<std::size_t>(periods) + 1);
   for (long k = 0; k <= periods; ++k) {
+    config::ThrowIfInterrupted();  // a stop signal ends the run here, once per period
     // sample at the start of period k, then hold the command for the period
     const double t_s = k * spec.control_period_s;
     sim.AdvanceTo(t_s);

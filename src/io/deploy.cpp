@@ -71,10 +71,10 @@ int RunDeploy(const DeployOptions& options, std::ostream& out, std::ostream& err
   const PlantUrl url = ParsePlantUrl(options.plant);
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
   CheckOptions(options, spec, url);
-  if (options.out_dir.empty()) throw InputError("deploy: --out DIR is required");
   // the outputs go to a staging folder, moved into place when written: an unwritable
   // place is refused before anything moves, and bad input leaves no folder behind
-  config::StagingDir staging(options.out_dir);
+  config::StagingDir staging(options.out_dir, "deploy",
+                             {spec.file, spec.robot_file, spec.model_file});
 
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   std::unique_ptr<Plant> plant;

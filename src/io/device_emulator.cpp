@@ -6,6 +6,7 @@
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/io/plant_url.hpp"
@@ -34,6 +35,9 @@ void CheckOptions(const EmulatorOptions& o) {
   }
 }
 
+// what --report may replace: a report of an earlier emulator (DeviceReportJson's start)
+const config::OutputFileKind kReport{"a report of pneumarm emulate", 0, "{\n  \"run_started\":"};
+
 }  // namespace
 
 std::string DeviceReportJson(const DeviceReport& r) {
@@ -57,6 +61,7 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream&
   CheckOptions(options);
   if (!options.report.empty()) {
     // a report that could not be written is refused now, not after the run
+    config::CheckOutputFile("--report", options.report, kReport);
     const config::AtomicFile probe(options.report);
   }
   const PlantUrl where = ParseHostPort(options.listen, "--listen", true);

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/experiment/run_key.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/render/png_writer.hpp"
@@ -29,6 +31,18 @@ FrameSink WithProgress(const RenderOptions& options, int total, FrameSink sink) 
   };
 }
 
+// what --out may replace: a video or a still of an earlier render (or any MP4 / PNG)
+const config::OutputFileKind kMp4Video{"an MP4 video", 4, "ftyp"};
+const config::OutputFileKind kPngImage{"a PNG image", 0, "\x89PNG\r\n\x1a\n"};
+
+// feeds logged rows to `renderer`, stopping with config::Interrupted on a stop signal
+void AddRows(RowRenderer& renderer, const std::vector<experiment::LogRow>& rows) {
+  for (const experiment::LogRow& row : rows) {
+    config::ThrowIfInterrupted();
+    renderer.Add(row);
+  }
+}
+
 }  // namespace
 
 void CheckRenderOptions(const RenderOptions& options, const sim::ArmModel& model,
@@ -38,6 +52,7 @@ void CheckRenderOptions(const RenderOptions& options, const sim::ArmModel& model
     throw InputError("--out " + options.out.string() + ": " + what + " is written as " +
                      extension);
   }
+  config::CheckOutputFile("--out", options.out, extension == ".png" ? kPngImage : kMp4Video);
   const std::filesystem::path folder =
       options.out.parent_path().empty() ? std::filesystem::path(".") : options.out.parent_path();
   std::error_code ec;
@@ -73,7 +88,7 @@ int RenderFrames(const RenderOptions& options, const std::vector<experiment::Log
   const FrameTimes times = FrameTimesFor(options, SpanOfRows(rows, "the log"));
   RowRenderer renderer = MakeRowRenderer(options, model, times, controller_name,
                                          WithProgress(options, times.count(), sink));
-  for (const experiment::LogRow& row : rows) renderer.Add(row);
+  AddRows(renderer, rows);
   renderer.Finish();
   return renderer.frames();
 }
@@ -102,6 +117,7 @@ void RenderVideo(const RenderOptions& options, const std::vector<experiment::Log
   VideoEncoder encoder(options.out, VideoSettingsFor(options));
   RenderFrames(options, rows, model, controller_name,
                [&encoder](int, const Image& image) { encoder.Push(image); });
+  config::ThrowIfInterrupted();
   encoder.Finish();
 }
 
@@ -113,6 +129,7 @@ std::vector<experiment::LogRow> RenderLiveVideo(const RenderOptions& options,
   VideoEncoder encoder(options.out, VideoSettingsFor(options));
   std::vector<experiment::LogRow> rows = RenderLiveFrames(
       options, spec, model, [&encoder](int, const Image& image) { encoder.Push(image); });
+  config::ThrowIfInterrupted();
   encoder.Finish();
   return rows;
 }
@@ -127,7 +144,7 @@ void RenderStill(const RenderOptions& options, double t_s,
   RowRenderer renderer = MakeRowRenderer(
       options, model, one, controller_name,
       [&options](int, const Image& image) { WritePng(options.out, image); });
-  for (const experiment::LogRow& row : rows) renderer.Add(row);
+  AddRows(renderer, rows);
   renderer.Finish();
 }
 

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace pneumarm::config {
 
@@ -16,7 +18,8 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ofstream& stream() { return out_; }
-  // flushes, checks the write, renames to the target; throws InputError on failure
+  // flushes, checks the write, renames to the target; throws InputError on failure, and
+  // when the target has become a folder, a link or a special file (never replaced)
   void Commit();
 
  private:
@@ -28,17 +31,23 @@ class AtomicFile {
 
 // an output folder that appears only when complete: files are written into
 // `<target>.tmp-<pid>`, and Commit() puts it in place of `target` (replacing an
-// earlier one); removed if never committed
+// earlier output folder of pneumarm's); removed if never committed. The folder holds
+// the marker of output_target.hpp naming `command`.
 class StagingDir {
  public:
-  // creates the staging folder; throws InputError if the parent is not writable
-  explicit StagingDir(std::filesystem::path target);
+  // checks `target` by CheckOutputFolder("--out", target, inputs), creates the staging
+  // folder with the marker in it; throws InputError if refused or the parent is not
+  // writable
+  StagingDir(std::filesystem::path target, const std::string& command,
+             const std::vector<std::filesystem::path>& inputs);
   ~StagingDir();
   StagingDir(const StagingDir&) = delete;
   StagingDir& operator=(const StagingDir&) = delete;
 
   // where to write the outputs until Commit()
   const std::filesystem::path& path() const { return temp_; }
+  // replaces `target` by the staging folder, after checking again that what is there
+  // may be replaced; throws InputError if not
   void Commit();
 
  private:

@@ -21,7 +21,8 @@ sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcep
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec);
 
 // runs `spec` on `model` (from BuildArmModel; may be shared by concurrent runs) and
-// returns one row per control period
+// returns one row per control period; a stop signal received while a
+// config::InterruptionScope lives ends it with config::Interrupted
 std::vector<LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
                                   const RowObserver& observer = {});
 
