@@ -4,6 +4,7 @@
 
 #include "pneumarm/config/atomic_file.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 
 #include "../support/files.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/output_target.hpp"
 
 namespace pneumarm::config {
 namespace {
@@ -101,10 +103,23 @@ TEST(AtomicFile, ACommitThatCannotRenameIsAnInputErrorAndLeavesNoTemporary) {
   EXPECT_TRUE(fs::is_directory(target / "inside"));
 }
 
+TEST(AtomicFile, ASpecialFileIsNeverReplaced) {
+  const fs::path dir = FreshTempDir("atomic_special");
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  {
+    AtomicFile file(fifo);
+    file.stream() << "content";
+    EXPECT_THROW(file.Commit(), InputError);
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(Listing(dir), "pipe\n");
+}
+
 TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
   const fs::path dir = FreshTempDir("staging_commit");
   const fs::path target = dir / "outputs";
-  StagingDir staging(target);
+  StagingDir staging(target, "run", {});
   EXPECT_EQ(staging.path().string(), TempName(target));
   EXPECT_TRUE(fs::is_directory(staging.path()));
   std::ofstream(staging.path() / "log.csv") << "rows";
@@ -114,19 +129,25 @@ TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
   EXPECT_EQ(ReadText(target / "log.csv"), "rows");
   EXPECT_TRUE(fs::is_directory(target / "runs"));
   EXPECT_EQ(Listing(dir), "outputs\n");
+  // the marker names the command that wrote the folder
+  EXPECT_EQ(ReadText(target / kOutputMarkerName), OutputMarkerText("run"));
 }
 
-TEST(StagingDir, CommitReplacesAnEarlierFolderWhole) {
+TEST(StagingDir, CommitReplacesAnEarlierOutputFolderWhole) {
   const fs::path dir = FreshTempDir("staging_replace");
   const fs::path target = dir / "outputs";
-  fs::create_directories(target);
-  std::ofstream(target / "stale.csv") << "from an earlier run";
   {
-    StagingDir staging(target);
+    StagingDir earlier(target, "run", {});
+    std::ofstream(earlier.path() / "stale.csv") << "from an earlier run";
+    earlier.Commit();
+  }
+  {
+    StagingDir staging(target, "reproduce", {});
     std::ofstream(staging.path() / "fresh.csv") << "this run";
     staging.Commit();
   }
-  EXPECT_EQ(Listing(target), "fresh.csv\n");  // the earlier run's files are gone
+  // the earlier run's files are gone
+  EXPECT_EQ(Listing(target), std::string(kOutputMarkerName) + "\nfresh.csv\n");
   EXPECT_EQ(Listing(dir), "outputs\n");       // and so is the folder they were moved to
 }
 
@@ -134,20 +155,49 @@ TEST(StagingDir, AnUncommittedFolderIsRemovedAndTheEarlierOneKept) {
   const fs::path dir = FreshTempDir("staging_abandon");
   const fs::path target = dir / "outputs";
   fs::create_directories(target);
+  std::ofstream(target / kOutputMarkerName) << OutputMarkerText("run");
   std::ofstream(target / "earlier.csv") << "kept";
   {
-    StagingDir staging(target);
+    StagingDir staging(target, "run", {});
     std::ofstream(staging.path() / "partial.csv") << "half";
   }
   EXPECT_EQ(Listing(dir), "outputs\n");
-  EXPECT_EQ(Listing(target), "earlier.csv\n");
+  EXPECT_EQ(Listing(target), std::string(kOutputMarkerName) + "\nearlier.csv\n");
+}
+
+TEST(StagingDir, WhatPneumarmDidNotWriteIsRefusedBeforeAnythingIsMade) {
+  const fs::path dir = FreshTempDir("staging_refused");
+  std::ofstream(dir / "victim") << "a user's file";
+  fs::create_directories(dir / "theirs");
+  std::ofstream(dir / "theirs" / "experiment.yaml") << "duration_s: 60\n";
+  EXPECT_THROW(StagingDir(dir / "victim", "run", {}), InputError);
+  EXPECT_THROW(StagingDir(dir / "theirs", "run", {}), InputError);
+  // an output folder around an input's folder
+  EXPECT_THROW(StagingDir(dir, "run", {dir / "theirs" / "experiment.yaml"}), InputError);
+  EXPECT_EQ(Listing(dir), "theirs\nvictim\n");  // no staging folder either
+  EXPECT_EQ(ReadText(dir / "victim"), "a user's file");
+  EXPECT_EQ(Listing(dir / "theirs"), "experiment.yaml\n");
+}
+
+TEST(StagingDir, AFolderSomeoneFilledWhileTheWorkRanIsNotReplaced) {
+  const fs::path dir = FreshTempDir("staging_taken_meanwhile");
+  const fs::path target = dir / "outputs";
+  {
+    StagingDir staging(target, "run", {});
+    std::ofstream(staging.path() / "log.csv") << "rows";
+    fs::create_directories(target);
+    std::ofstream(target / "notes.txt") << "put here while pneumarm ran";
+    EXPECT_THROW(staging.Commit(), InputError);
+  }
+  EXPECT_EQ(Listing(dir), "outputs\n");
+  EXPECT_EQ(Listing(target), "notes.txt\n");
 }
 
 TEST(StagingDir, AnUnwritableParentIsAClearInputError) {
   const fs::path dir = FreshTempDir("staging_unwritable");
   std::ofstream(dir / "a_file") << "x";
   try {
-    StagingDir staging(dir / "a_file" / "outputs");
+    StagingDir staging(dir / "a_file" / "outputs", "run", {});
     FAIL() << "a folder below a file must fail";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos)

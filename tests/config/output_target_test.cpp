@@ -1,0 +1,159 @@
+// What an output flag may replace: only pneumarm's own output folders (holding the
+// marker) or empty ones, only files of the output's own kind (or empty ones); the
+// spellings that name a folder around the work (".", "..", "", a trailing slash), the
+// working folder and the folders of the inputs are refused, each naming the path.
+
+#include "pneumarm/config/output_target.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../support/files.hpp"
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::config {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::FreshTempDir;
+
+// the message of the InputError CheckOutputFolder throws, or "" if it accepts
+std::string FolderRefusal(const fs::path& target, const std::vector<fs::path>& inputs = {}) {
+  try {
+    CheckOutputFolder("--out", target, inputs);
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+std::string FileRefusal(const fs::path& target, const OutputFileKind& kind) {
+  try {
+    CheckOutputFile("--out", target, kind);
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+const OutputFileKind kCsv{"a test CSV", 0, "t,x\n"};
+const OutputFileKind kMp4{"an MP4 video", 4, "ftyp"};
+
+TEST(OutputFolder, NothingThereOrAnEmptyFolderOrOneWithTheMarkerMayBeReplaced) {
+  const fs::path dir = FreshTempDir("output_folder_ok");
+  EXPECT_EQ(FolderRefusal(dir / "new"), "");
+  fs::create_directories(dir / "empty");
+  EXPECT_EQ(FolderRefusal(dir / "empty"), "");
+  fs::create_directories(dir / "earlier_run");
+  std::ofstream(dir / "earlier_run" / kOutputMarkerName) << OutputMarkerText("run");
+  std::ofstream(dir / "earlier_run" / "log.csv") << "rows";
+  EXPECT_EQ(FolderRefusal(dir / "earlier_run"), "");
+}
+
+TEST(OutputFolder, WhatPneumarmDidNotWriteIsRefusedNamingThePath) {
+  const fs::path dir = FreshTempDir("output_folder_refused");
+  // a user's file
+  std::ofstream(dir / "victim") << "a user's notes";
+  std::string why = FolderRefusal(dir / "victim");
+  EXPECT_NE(why.find("--out '" + (dir / "victim").string() + "'"), std::string::npos) << why;
+  EXPECT_NE(why.find("is a file"), std::string::npos) << why;
+  // a folder someone filled, without the marker
+  fs::create_directories(dir / "theirs");
+  std::ofstream(dir / "theirs" / "experiment.yaml") << "duration_s: 60\n";
+  why = FolderRefusal(dir / "theirs");
+  EXPECT_NE(why.find((dir / "theirs").string()), std::string::npos) << why;
+  EXPECT_NE(why.find("did not write"), std::string::npos) << why;
+  // a marker someone else's file happens to be named like, without pneumarm's text
+  fs::create_directories(dir / "lookalike");
+  std::ofstream(dir / "lookalike" / kOutputMarkerName) << "something else";
+  std::ofstream(dir / "lookalike" / "data") << "x";
+  EXPECT_NE(FolderRefusal(dir / "lookalike"), "");
+  // a symbolic link, even to an output folder of pneumarm's
+  fs::create_directories(dir / "real");
+  std::ofstream(dir / "real" / kOutputMarkerName) << OutputMarkerText("run");
+  fs::create_directory_symlink(dir / "real", dir / "link");
+  EXPECT_NE(FolderRefusal(dir / "link").find("symbolic link"), std::string::npos);
+  // a special file
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  EXPECT_NE(FolderRefusal(dir / "fifo").find("special file"), std::string::npos);
+}
+
+TEST(OutputFolder, SpellingsThatNameAFolderAroundTheWorkAreRefused) {
+  const fs::path dir = FreshTempDir("output_folder_spelling");
+  EXPECT_NE(FolderRefusal("").find("empty path"), std::string::npos);
+  EXPECT_NE(FolderRefusal(".").find("'.'"), std::string::npos);
+  EXPECT_NE(FolderRefusal("..").find("'..'"), std::string::npos);
+  EXPECT_NE(FolderRefusal(dir / "sub" / "..").find("'..'"), std::string::npos);
+  EXPECT_NE(FolderRefusal((dir / "out").string() + "/").find("slash"), std::string::npos);
+  EXPECT_NE(FolderRefusal("/").find("slash"), std::string::npos);
+}
+
+TEST(OutputFolder, TheWorkingFolderAndTheInputsFoldersAreRefused) {
+  const fs::path dir = FreshTempDir("output_folder_inputs");
+  fs::create_directories(dir / "experiments");
+  const fs::path input = dir / "experiments" / "run.yaml";
+  std::ofstream(input) << "duration_s: 60\n";
+  // is, or contains, the input's folder; also when spelled through "sub/.."
+  std::string why = FolderRefusal(dir / "experiments", {input});
+  EXPECT_NE(why.find("input " + input.string()), std::string::npos) << why;
+  EXPECT_NE(FolderRefusal(dir, {input}), "");
+  EXPECT_NE(FolderRefusal(dir / "experiments" / "x" / ".." / "..", {input}), "");
+  // an input that is a folder: the folder itself
+  EXPECT_NE(FolderRefusal(dir / "experiments", {dir / "experiments"}), "");
+  // beside or inside the input's folder is fine
+  EXPECT_EQ(FolderRefusal(dir / "out", {input}), "");
+  EXPECT_EQ(FolderRefusal(dir / "experiments" / "out", {input}), "");
+  // the working folder or a folder around it
+  const fs::path before = fs::current_path();
+  fs::create_directories(dir / "work" / "here");
+  fs::current_path(dir / "work" / "here");
+  why = FolderRefusal(dir / "work");
+  fs::current_path(before);
+  EXPECT_NE(why.find("working folder"), std::string::npos) << why;
+}
+
+TEST(OutputFile, NothingThereAnEmptyFileOrOneOfTheKindMayBeReplaced) {
+  const fs::path dir = FreshTempDir("output_file_ok");
+  EXPECT_EQ(FileRefusal(dir / "new.csv", kCsv), "");
+  std::ofstream(dir / "empty.csv");
+  EXPECT_EQ(FileRefusal(dir / "empty.csv", kCsv), "");
+  std::ofstream(dir / "earlier.csv") << "t,x\n0,1\n";
+  EXPECT_EQ(FileRefusal(dir / "earlier.csv", kCsv), "");
+  std::ofstream(dir / "clip.mp4", std::ios::binary) << std::string("\0\0\0\x20", 4) << "ftypisom";
+  EXPECT_EQ(FileRefusal(dir / "clip.mp4", kMp4), "");
+}
+
+TEST(OutputFile, AnotherFileAFolderALinkOrASpecialFileIsRefused) {
+  const fs::path dir = FreshTempDir("output_file_refused");
+  std::ofstream(dir / "budget.csv") << "month,amount\n";
+  std::string why = FileRefusal(dir / "budget.csv", kCsv);
+  EXPECT_NE(why.find((dir / "budget.csv").string()), std::string::npos) << why;
+  EXPECT_NE(why.find("not a test CSV"), std::string::npos) << why;
+  std::ofstream(dir / "short.mp4") << "ft";  // shorter than the signature
+  EXPECT_NE(FileRefusal(dir / "short.mp4", kMp4), "");
+  fs::create_directories(dir / "folder.csv");
+  EXPECT_NE(FileRefusal(dir / "folder.csv", kCsv).find("is a folder"), std::string::npos);
+  std::ofstream(dir / "real.csv") << "t,x\n";
+  fs::create_symlink(dir / "real.csv", dir / "link.csv");
+  EXPECT_NE(FileRefusal(dir / "link.csv", kCsv).find("symbolic link"), std::string::npos);
+  EXPECT_NE(FileRefusal("/dev/null", kCsv).find("special file"), std::string::npos);
+  EXPECT_NE(FileRefusal("", kCsv).find("empty path"), std::string::npos);
+  EXPECT_NE(FileRefusal((dir / "x").string() + "/", kCsv).find("slash"), std::string::npos);
+  EXPECT_NE(FileRefusal(dir / "..", kCsv), "");
+}
+
+TEST(OutputFolder, TheMarkerNamesTheCommandAndTheVersion) {
+  const std::string text = OutputMarkerText("reproduce");
+  EXPECT_EQ(text.rfind("pneumarm 0.", 0), 0u) << text;
+  EXPECT_EQ(text.substr(text.size() - 11), " reproduce\n") << text;
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
+}
+
+}  // namespace
+}  // namespace pneumarm::config
