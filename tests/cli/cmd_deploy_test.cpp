@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "../support/run_command.hpp"
@@ -43,6 +44,23 @@ TEST(DeployCli, BadInputIsExitCode2AndWritesNothing) {
   EXPECT_EQ(unknown_plant.exit_code, 2);
   EXPECT_NE(unknown_plant.out.find("unknown plant"), std::string::npos) << unknown_plant.out;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(DeployCli, OutRefusesWhatPneumarmDidNotWriteBeforeThePlantIsTouched) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_deploy_cli_victim";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "experiment.yaml") << "a user's file";
+  const auto r = RunPneumarm("deploy --plant sim --no-realtime --experiment " + kExperiment +
+                             " --duration 0.1 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--out '" + dir.string() + "'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("pneumarm deploy: variable"), std::string::npos) << r.out;
+  std::ifstream in(dir / "experiment.yaml");
+  std::string kept;
+  std::getline(in, kept);
+  EXPECT_EQ(kept, "a user's file");
 }
 
 }  // namespace

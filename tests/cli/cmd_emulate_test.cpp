@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
 namespace {
@@ -33,6 +36,22 @@ TEST(EmulateCli, BadInputIsExitCode2) {
   const auto listen = RunPneumarm("emulate " + kExperiment + " --listen nonsense --exit-after 0.1");
   EXPECT_EQ(listen.exit_code, 2);
   EXPECT_NE(listen.out.find("HOST:PORT"), std::string::npos) << listen.out;
+}
+
+TEST(EmulateCli, ReportReplacesAnEarlierReportButNotAnotherFile) {
+  const auto dir = pneumarm::testing::FreshTempDir("emulate_cli_report_out");
+  const auto theirs = dir / "notes.json";
+  std::ofstream(theirs) << "{\"mine\": 1}\n";
+  const std::string run = "emulate " + kExperiment + " --listen 127.0.0.1:0 --exit-after 0.05 --report ";
+  const auto r = RunPneumarm(run + theirs.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--report '" + theirs.string() + "'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("listening"), std::string::npos) << "refused after starting: " << r.out;
+  EXPECT_EQ(pneumarm::testing::ReadText(theirs), "{\"mine\": 1}\n");
+  const auto ours = dir / "report.json";
+  ASSERT_EQ(RunPneumarm(run + ours.string() + " --no-realtime").exit_code, 0);
+  const auto again = RunPneumarm(run + ours.string() + " --no-realtime");
+  EXPECT_EQ(again.exit_code, 0) << again.out;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -76,6 +77,20 @@ TEST(InertiaCli, BadInputIsExitCode2) {
   EXPECT_EQ(RunPneumarm("inertia --q4-points 5000").exit_code, 2);
   EXPECT_EQ(RunPneumarm("inertia --model /nonexistent/scene.xml").exit_code, 2);
   EXPECT_EQ(RunPneumarm("inertia --trajectory /nonexistent/dir/m.csv").exit_code, 2);
+}
+
+TEST(InertiaCli, TrajectoryReplacesAnEarlierOneButNotAnotherFile) {
+  const auto dir = pneumarm::testing::FreshTempDir("inertia_cli_trajectory_out");
+  const auto theirs = dir / "budget.csv";
+  std::ofstream(theirs) << "month,amount\n";
+  const auto r = RunPneumarm("inertia --q3-points 2 --q4-points 2 --trajectory " + theirs.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--trajectory '" + theirs.string() + "'"), std::string::npos) << r.out;
+  EXPECT_EQ(pneumarm::testing::ReadText(theirs), "month,amount\n");
+  const auto ours = dir / "fig6.csv";
+  const std::string args = "inertia --q3-points 2 --q4-points 2 --trajectory " + ours.string();
+  ASSERT_EQ(RunPneumarm(args).exit_code, 0);
+  EXPECT_EQ(RunPneumarm(args).exit_code, 0);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // bad input ending with exit code 2, one message and no file left behind.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../support/child_process.hpp"
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
 namespace {
@@ -85,6 +88,50 @@ TEST_F(RenderCli, BadInputIsExitCode2WithNoFileLeft) {
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;
     EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
     EXPECT_TRUE(Empty()) << c.args;
+  }
+}
+
+TEST_F(RenderCli, OutReplacesOnlyAVideoOrAStillAndNoFolderOrOtherFile) {
+  // a user's file named like a video, a folder, a FIFO: refused before the run
+  std::ofstream(dir_ / "notes.mp4") << "not a video";
+  fs::create_directories(dir_ / "folder.mp4");
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.mp4").c_str(), 0644), 0);
+  const struct {
+    std::string out;
+    std::string message;
+  } cases[] = {{(dir_ / "notes.mp4").string(), "is a file that is not an MP4 video"},
+               {(dir_ / "folder.mp4").string(), "is a folder"},
+               {(dir_ / "pipe.mp4").string(), "special file"}};
+  for (const auto& c : cases) {
+    const Result r = Shell(kRender + "--out " + c.out + " --size 64x48");
+    EXPECT_EQ(r.exit_code, 2) << c.out << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.out << "\n" << r.out;
+  }
+  EXPECT_EQ(pneumarm::testing::ReadText(dir_ / "notes.mp4"), "not a video");
+  // a still of an earlier render is replaced by the next
+  const fs::path still = dir_ / "still.png";
+  ASSERT_EQ(Shell(kRender + "--out " + still.string() + " --size 32x24 --frame 1").exit_code, 0);
+  const Result again = Shell(kRender + "--out " + still.string() + " --size 40x30 --frame 2");
+  EXPECT_EQ(again.exit_code, 0) << again.out;
+  std::ofstream(dir_ / "photo.png") << "a user's picture, not PNG";
+  const Result refused =
+      Shell(kRender + "--out " + (dir_ / "photo.png").string() + " --size 32x24 --frame 1");
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("not a PNG image"), std::string::npos) << refused.out;
+}
+
+TEST_F(RenderCli, SigintAndSigtermRemoveTheTemporaryVideoAndExit130And143) {
+  for (int signal_number : {SIGINT, SIGTERM}) {
+    const fs::path dir = pneumarm::testing::FreshTempDir("render_cli_signal_" +
+                                                         std::to_string(signal_number));
+    const fs::path video = dir / "clip.mp4";
+    pneumarm::testing::ExpectASignalLeavesNothing(
+        {"render", PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml", "--out",
+         video.string(), "--size", "64x48", "--fps", "10", "--no-shadows"},
+        dir,
+        [&] { return !pneumarm::testing::EntriesContaining(dir, "clip.mp4.tmp-").empty(); },
+        signal_number);
+    EXPECT_FALSE(fs::exists(video));
   }
 }
 

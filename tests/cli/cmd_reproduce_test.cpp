@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/child_process.hpp"
 #include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
@@ -102,6 +103,38 @@ TEST(ReproduceCli, BadExperimentsAreExitCode2) {
       RunPneumarm("reproduce --experiments " + empty.string() + " --out " + out.string()).exit_code,
       2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ReproduceCli, OutRefusesAFolderPneumarmDidNotWriteAndKeepsItsFiles) {
+  const fs::path experiments =
+      pneumarm::testing::ShortExperiments("reproduce_cli_victim_exp", kNineFiles, 0.5);
+  const fs::path victim = pneumarm::testing::FreshTempDir("reproduce_cli_victim");
+  std::ofstream(victim / "experiment.yaml") << "a user's experiment";
+  const auto r =
+      RunPneumarm("reproduce --experiments " + experiments.string() + " --out " + victim.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--out '" + victim.string() + "'"), std::string::npos) << r.out;
+  EXPECT_EQ(pneumarm::testing::ReadText(victim / "experiment.yaml"), "a user's experiment");
+  // the folder of the experiments, or one around it
+  for (const fs::path& out : {experiments, experiments.parent_path()}) {
+    const auto inside =
+        RunPneumarm("reproduce --experiments " + experiments.string() + " --out " + out.string());
+    EXPECT_EQ(inside.exit_code, 2) << inside.out;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(experiments), fs::directory_iterator{}), 9);
+}
+
+TEST(ReproduceCli, SigintAndSigtermRemoveTheStagingFolderEndGnuplotAndExit130And143) {
+  for (int signal_number : {SIGINT, SIGTERM}) {
+    const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_signal_" +
+                                                         std::to_string(signal_number));
+    // the nine full 60 s runs: seconds of work after the staging folder appears
+    pneumarm::testing::ExpectASignalLeavesNothing(
+        {"reproduce", "--out", (dir / "out").string()}, dir,
+        [&] { return !pneumarm::testing::EntriesContaining(dir, "out.tmp-").empty(); },
+        signal_number);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/child_process.hpp"
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 #include "pneumarm/experiment/run_log.hpp"
 
@@ -67,6 +69,73 @@ TEST(RunCli, WritesLogAndMetrics) {
   };
   for (const char* f : {"log.csv", "metrics.json"}) {
     EXPECT_EQ(bytes(out / f), bytes(again / f)) << f;
+  }
+}
+
+// a copy of mass_134_ppva.yaml in `dir` lasting `duration_s`
+std::string ShortSpec(const std::filesystem::path& dir, double duration_s) {
+  const auto copy =
+      pneumarm::testing::ShortExperiments(dir.filename().string() + "_spec", {"mass_134_ppva.yaml"},
+                                          duration_s);
+  return (copy / "mass_134_ppva.yaml").string();
+}
+
+TEST(RunCli, OutReplacesOnlyWhatPneumarmWroteAndRefusesTheRestBeforeTheRun) {
+  namespace fs = std::filesystem;
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_run_out_rules");
+  const std::string spec = ShortSpec(dir, 0.2);
+  const auto run = [&spec](const std::string& out) {
+    return pneumarm::testing::RunPneumarm("run " + spec + " --out '" + out + "'");
+  };
+  // a user's file, a folder someone filled: refused, naming the path, left as they were
+  std::ofstream(dir / "victim") << "a user's notes";
+  fs::create_directories(dir / "theirs");
+  std::ofstream(dir / "theirs" / "experiment.yaml") << "kept";
+  for (const char* name : {"victim", "theirs"}) {
+    const auto r = run((dir / name).string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--out '" + (dir / name).string() + "'"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("tracking"), std::string::npos) << "refused after the run: " << r.out;
+  }
+  EXPECT_EQ(pneumarm::testing::ReadText(dir / "victim"), "a user's notes");
+  EXPECT_EQ(pneumarm::testing::ReadText(dir / "theirs" / "experiment.yaml"), "kept");
+  // spellings naming a folder around the work, and the input's own folder
+  for (const std::string& out : {std::string("."), std::string(".."), std::string(""),
+                                 (dir / "out").string() + "/",
+                                 fs::path(spec).parent_path().string(), dir.string()}) {
+    const auto r = run(out);
+    EXPECT_EQ(r.exit_code, 2) << "--out '" << out << "': " << r.out;
+    EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  // an empty folder, then its own earlier output: written, and written again
+  fs::create_directories(dir / "empty");
+  ASSERT_EQ(run((dir / "empty").string()).exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir / "empty" / "log.csv"));
+  const auto again = run((dir / "empty").string());
+  EXPECT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_EQ(pneumarm::testing::ReadText(dir / "empty" / ".pneumarm-output").rfind(
+                "pneumarm 0.", 0),
+            0u);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".old-"), std::string::npos) << e.path();
+  }
+}
+
+TEST(RunCli, SigintAndSigtermRemoveTheStagingFolderAndExit130And143) {
+  namespace fs = std::filesystem;
+  for (int signal_number : {SIGINT, SIGTERM}) {
+    const fs::path dir =
+        pneumarm::testing::FreshTempDir("pneumarm_run_signal_" + std::to_string(signal_number));
+    // long enough that the signal lands in the run, whatever the machine's load
+    const std::string spec = ShortSpec(dir, 600.0);
+    const fs::path out = dir / "out";
+    pneumarm::testing::ExpectASignalLeavesNothing(
+        {"run", spec, "--out", out.string()}, dir,
+        [&] { return !pneumarm::testing::EntriesContaining(dir, "out.tmp-").empty(); },
+        signal_number);
+    EXPECT_FALSE(fs::exists(out));
   }
 }
 

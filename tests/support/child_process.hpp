@@ -1,10 +1,11 @@
 #pragma once
 // The built pneumarm program as a child process the test can signal: started with
 // SIGINT and SIGTERM at their defaults, its output to a file, waited for with a
-// deadline; and the conditions the signal tests wait on (a path appearing, no process
-// left that the command started).
+// deadline; the conditions the signal tests wait on (a path appearing, no process
+// left that the command started); and the signal test itself.
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -131,5 +132,25 @@ class PneumarmProcess {
   pid_t pid_ = -1;
   int code_ = kRunning;
 };
+
+// sends `signal_number` to `pneumarm args` once `staged` exists, then checks the exit
+// code 128 + signal, that no temporary output is left in `dir` and no process it
+// started remains
+inline void ExpectASignalLeavesNothing(const std::vector<std::string>& args,
+                                const std::filesystem::path& dir,
+                                const std::function<bool()>& staged, int signal_number) {
+  PneumarmProcess p(args, dir.parent_path() / (dir.filename().string() + ".log"));
+  ASSERT_TRUE(WaitUntil([&] { return staged() || !p.running(); }, 120.0));
+  ASSERT_TRUE(p.running()) << "ended before its temporary output appeared: " << p.output();
+  p.Signal(signal_number);
+  EXPECT_EQ(p.Wait(120.0), 128 + signal_number) << p.output();
+  EXPECT_NE(p.output().find(signal_number == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"),
+            std::string::npos)
+      << p.output();
+  EXPECT_TRUE(EntriesContaining(dir, ".tmp-").empty());
+  const std::vector<pid_t> left = ChildrenOf(::getpid());
+  EXPECT_TRUE(left.empty()) << left.size() << " processes left, the first " << left.front();
+  for (pid_t pid : left) ::kill(pid, SIGKILL);
+}
 
 }  // namespace pneumarm::testing
