@@ -23,7 +23,9 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
       "5 timeout, 6 stale data, 7 overruns, 8 soft limit, 9 NaN, 10 unit fault");
   cmd->add_option("--plant", opt->plant, "sim | modbus-tcp://HOST:PORT")->capture_default_str();
   cmd->add_option("--experiment", opt->experiment, "Experiment YAML")->required();
-  cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
+  cmd->add_option("--out", opt->out_dir,
+                  "Output folder DIR: new, empty, or an earlier pneumarm output folder")
+      ->required();
   cmd->add_option("--duration", *duration,
                   "End the run after S seconds (default: the experiment's)")
       ->check(CLI::NonNegativeNumber);

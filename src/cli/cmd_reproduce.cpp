@@ -29,7 +29,9 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       "and variable mass) plus PPVA on MuJoCo's inertia, in parallel; prints Table 3 beside "
       "the paper's, writes DIR/table3.csv, DIR/table3.json, DIR/extra_runs.json, "
       "DIR/report.txt, DIR/runs/*/ and the figures DIR/figures/fig4..fig9 (PNG)");
-  cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")
+  cmd->add_option("--out", opt->out,
+                  "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
+                  "when complete)")
       ->capture_default_str();
   cmd->add_option("--experiments", opt->experiments,
                   "Folder of the experiment files (default: the installed config/experiments)")

@@ -25,7 +25,10 @@ void RegisterRun(CLI::App& app, Runner& run) {
   cmd->add_option("experiment", opt->experiment,
                   "Experiment file, e.g. config/experiments/variable_ppva.yaml")
       ->required();
-  cmd->add_option("--out", opt->out, "Output folder (created; replaced when complete)")->required();
+  cmd->add_option("--out", opt->out,
+                  "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
+                  "when complete)")
+      ->required();
   cmd->callback([opt, &run] {
     run = [opt] {
       // SIGINT / SIGTERM end the run with config::Interrupted; the staging folder goes

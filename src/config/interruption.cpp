@@ -39,6 +39,7 @@ InterruptionScope::~InterruptionScope() {
   if (--g_depth > 0) return;
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
+  g_received.store(0);
 }
 
 int ReceivedStopSignal() noexcept { return g_received.load(std::memory_order_relaxed); }

@@ -124,7 +124,7 @@ TEST(ReproduceCli, OutRefusesAFolderPneumarmDidNotWriteAndKeepsItsFiles) {
   EXPECT_EQ(std::distance(fs::directory_iterator(experiments), fs::directory_iterator{}), 9);
 }
 
-TEST(ReproduceCli, SigintAndSigtermRemoveTheStagingFolderEndGnuplotAndExit130And143) {
+TEST(ReproduceCli, SigintAndSigtermRemoveTheStagingFolderLeaveNoChildAndExit130And143) {
   for (int signal_number : {SIGINT, SIGTERM}) {
     const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_signal_" +
                                                          std::to_string(signal_number));

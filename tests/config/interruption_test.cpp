@@ -67,6 +67,7 @@ TEST(InterruptionScope, TheOutermostScopeClearsTheRecordAndRestoresTheHandlers) 
     ASSERT_EQ(std::raise(SIGINT), 0);
     EXPECT_EQ(g_previous_calls, 0);
   }
+  EXPECT_EQ(ReceivedStopSignal(), 0);  // the signal belonged to the ended scope
   {
     const InterruptionScope again;
     EXPECT_EQ(ReceivedStopSignal(), 0);

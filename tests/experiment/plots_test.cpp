@@ -8,7 +8,15 @@
 #include <fstream>
 #include <random>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cerrno>
+
+#include "../support/child_process.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/control/table2.hpp"
 
 namespace pneumarm::experiment {
@@ -124,6 +132,28 @@ TEST(Plots, RunFigureWithAnAwkwardTitle) {
   ExpectPng(file);
   EXPECT_EQ(Listing(dir), std::vector<std::string>{"run.png"});
   EXPECT_THROW(WriteRunFigure(file, {}, "empty"), InputError);
+  fs::remove_all(dir);
+}
+
+// a stop signal while gnuplot draws: gnuplot (in its own process group) is killed and
+// reaped, nothing is left in the folder, and the signal comes out as Interrupted
+TEST(Plots, AStopSignalEndsGnuplotAndLeavesNothing) {
+  RunSet runs;
+  runs[{"86.5", "spva"}] = SyntheticRun(1.5, 5);
+  const fs::path dir = TempDir("interrupted");
+  const config::InterruptionScope scope;
+  ASSERT_EQ(std::raise(SIGTERM), 0);  // received before gnuplot could finish
+  try {
+    WritePaperFigures(dir, runs);
+    FAIL() << "a stop signal must end the plotting";
+  } catch (const config::Interrupted& e) {
+    EXPECT_EQ(e.exit_code(), 143);
+  }
+  EXPECT_TRUE(Listing(dir).empty());
+  EXPECT_TRUE(pneumarm::testing::ChildrenOf(::getpid()).empty());
+  errno = 0;
+  EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);  // no child, not even an unreaped one
+  EXPECT_EQ(errno, ECHILD);
   fs::remove_all(dir);
 }
 

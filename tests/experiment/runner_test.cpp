@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <thread>
+
+#include "pneumarm/config/interruption.hpp"
 
 #include "pneumarm/experiment/metrics.hpp"
 
@@ -19,6 +22,23 @@ ExperimentSpec Short(const std::string& file, double duration_s) {
   ExperimentSpec spec = LoadExperiment(kDir + file);
   spec.duration_s = duration_s;
   return spec;
+}
+
+// a stop signal ends a run at the next control period: the observer saw `k` rows
+TEST(RunExperiment, AStopSignalEndsTheRunAtTheNextPeriod) {
+  const ExperimentSpec spec = Short("variable_ppva.yaml", 60.0);
+  const sim::ArmModel model = BuildArmModel(spec);
+  const config::InterruptionScope scope;
+  int rows_seen = 0;
+  try {
+    RunExperiment(spec, model, [&rows_seen](const LogRow&, const sim::Simulation&) {
+      if (++rows_seen == 100) std::raise(SIGINT);
+    });
+    FAIL() << "a stop signal must end the run";
+  } catch (const config::Interrupted& e) {
+    EXPECT_EQ(e.signal_number(), SIGINT);
+  }
+  EXPECT_EQ(rows_seen, 100);
 }
 
 TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {

@@ -17,13 +17,14 @@ class InterruptionScope {
   // the outermost scope installs the handlers and clears the record; scopes inside it
   // share both (a signal that came before an inner scope began still counts)
   InterruptionScope();
-  // the outermost scope restores the handlers it found
+  // the outermost scope restores the handlers it found and clears the record
   ~InterruptionScope();
   InterruptionScope(const InterruptionScope&) = delete;
   InterruptionScope& operator=(const InterruptionScope&) = delete;
 };
 
-// the number of the latest stop signal received while a scope lives, or 0
+// the number of the latest stop signal received while the scopes live, or 0 (also
+// once the outermost has ended)
 int ReceivedStopSignal() noexcept;
 
 // the work stopped by a stop signal
