@@ -45,7 +45,9 @@ TEST(RunCli, BadInputIsExitCode2AndLeavesNoOutputFolder) {
 }
 
 TEST(RunCli, WritesLogAndMetrics) {
-  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "pneumarm_run";
+  // a fresh parent: a folder left at the same path by another program is not replaced
+  const std::filesystem::path base = pneumarm::testing::FreshTempDir("pneumarm_run_cli");
+  const std::filesystem::path out = base / "out";
   const std::string spec = ::testing::TempDir() + "/short_run.yaml";
   std::ifstream in(kDir + "mass_134_ppva.yaml");
   std::stringstream text;
@@ -60,8 +62,7 @@ TEST(RunCli, WritesLogAndMetrics) {
   EXPECT_EQ(rows.size(), std::lround(3.0 / 1.8e-3) + 1u);
 
   // the same file run twice gives byte-identical outputs
-  const std::filesystem::path again =
-      std::filesystem::path(::testing::TempDir()) / "pneumarm_run_again";
+  const std::filesystem::path again = base / "again";
   ASSERT_EQ(ExitCodeOf("run " + spec + " --out " + again.string()), 0);
   const auto bytes = [](const std::filesystem::path& f) {
     std::ifstream in(f, std::ios::binary);
