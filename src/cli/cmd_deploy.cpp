@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/io/deploy.hpp"
 
 namespace pneumarm::cli {
@@ -22,7 +23,9 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
       "5 timeout, 6 stale data, 7 overruns, 8 soft limit, 9 NaN, 10 unit fault");
   cmd->add_option("--plant", opt->plant, "sim | modbus-tcp://HOST:PORT")->capture_default_str();
   cmd->add_option("--experiment", opt->experiment, "Experiment YAML")->required();
-  cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
+  cmd->add_option("--out", opt->out_dir,
+                  "Output folder DIR: new, empty, or an earlier pneumarm output folder")
+      ->required();
   cmd->add_option("--duration", *duration,
                   "End the run after S seconds (default: the experiment's)")
       ->check(CLI::NonNegativeNumber);
@@ -47,7 +50,11 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;
     opt->paced = !*unpaced;
-    run = [opt] { return io::RunDeploy(*opt, std::cout, std::cerr); };
+    run = [opt] {
+      // a stop signal before the loop begins is kept for it: a safe stop, exit 3
+      const config::InterruptionScope signals;
+      return io::RunDeploy(*opt, std::cout, std::cerr);
+    };
   });
 }
 
