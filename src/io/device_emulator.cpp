@@ -42,6 +42,7 @@ std::string DeviceReportJson(const DeviceReport& r) {
   j["run_time_s"] = r.run_time_s;
   j["reads"] = r.reads;
   j["writes"] = r.writes;
+  j["refused_writes"] = r.refused_writes;
   j["last_command_v"] = Number(r.last_command_v);
   j["last_command_run_s"] = Number(r.last_command_run_s);
   j["safe_command_run_s"] = Number(r.safe_command_run_s);
@@ -71,12 +72,22 @@ int RunEmulator(const EmulatorOptions& options, std::ostream& out, std::ostream&
   if (!realtime.warning.empty()) {
     err << "pneumarm emulate: warning: not real-time: " << realtime.warning << "\n";
   }
+  if (!server.loopback()) {
+    err << "pneumarm emulate: warning: --listen " << options.listen
+        << " is reachable from other machines, and Modbus TCP has no authentication: anyone "
+           "who reaches this port can read the unit, and the first to enable the outputs "
+           "drives the valve; keep the unit on a dedicated network (docs/io.md)\n";
+  }
+  // the physics and the watchdog on their own clock, whatever the clients do (started
+  // after EnterRealtime, so the thread inherits its scheduling)
+  device.StartClock(spec.control_period_s);
   out << "pneumarm emulate: listening on " << where.host << ":" << server.port() << std::endl;
   const double started_s = MonotonicNow_s();
   server.Serve([&] {
     return StopSignalScope::received() != 0 || MonotonicNow_s() - started_s >= options.exit_after_s;
   });
 
+  device.StopClock();
   if (options.realtime) LeaveRealtime(realtime);
   const DeviceReport report = device.Report(MonotonicNow_s());
   const std::string json = DeviceReportJson(report);

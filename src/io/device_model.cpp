@@ -1,6 +1,7 @@
 #include "pneumarm/io/device_model.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,14 +18,49 @@ DeviceModel::DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmM
   sim_.Reset(spec.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec, 0.0));
 }
 
+DeviceModel::~DeviceModel() { StopClock(); }
+
+void DeviceModel::StartClock(double tick_s) {
+  if (!(tick_s > 0.0)) throw std::invalid_argument("DeviceModel::StartClock: tick must be > 0 s");
+  if (clock_.joinable()) throw std::logic_error("DeviceModel::StartClock: already started");
+  clock_stop_ = false;
+  clock_ = std::thread([this, tick_s] {
+    using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC, as MonotonicNow_s
+    const auto tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(tick_s));
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto next = Clock::now();
+    while (!clock_stop_) {
+      next += tick;
+      if (clock_wake_.wait_until(lock, next, [this] { return clock_stop_; })) break;
+      TickLocked(MonotonicNow_s());
+      // ticks missed while the thread was not scheduled are not made up
+      next = std::max(next, Clock::now());
+    }
+  });
+}
+
+void DeviceModel::StopClock() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    clock_stop_ = true;
+  }
+  clock_wake_.notify_all();
+  if (clock_.joinable()) clock_.join();
+}
+
 double DeviceModel::RunTime_s(double now_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return RunTimeLocked_s(now_s);
+}
+
+double DeviceModel::RunTimeLocked_s(double now_s) const {
   if (!report_.run_started) return std::numeric_limits<double>::quiet_NaN();
   return options_.lockstep ? static_cast<double>(lockstep_periods_) * spec_.control_period_s
                            : now_s - start_s_;
 }
 
 double DeviceModel::WatchdogClock_s(double now_s) const {
-  return options_.lockstep ? RunTime_s(now_s) : now_s;
+  return options_.lockstep ? RunTimeLocked_s(now_s) : now_s;
 }
 
 void DeviceModel::AdvanceTo(double now_s) {
@@ -53,20 +89,26 @@ void DeviceModel::CheckWatchdog(double now_s) {
     return;
   }
   report_.watchdog_tripped = true;
-  report_.watchdog_trip_run_s = RunTime_s(now_s);
+  report_.watchdog_trip_run_s = RunTimeLocked_s(now_s);
   ApplyValve();
 }
 
 void DeviceModel::Tick(double now_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  TickLocked(now_s);
+}
+
+void DeviceModel::TickLocked(double now_s) {
   AdvanceTo(now_s);
   CheckWatchdog(now_s);
 }
 
 void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
-  Tick(now_s);
+  std::lock_guard<std::mutex> lock(mutex_);
+  TickLocked(now_s);
   ++report_.reads;
   const sim::Measurement m = sim_.Measure();
-  const double run_s = RunTime_s(now_s);
+  const double run_s = RunTimeLocked_s(now_s);
   // hooks compare against run time, which is NaN (never reached) before the run
   if (!(run_s >= options_.freeze_heartbeat_after_s)) ++heartbeat_;
   SensorFrame f;
@@ -85,7 +127,12 @@ void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   EncodeSensorFrame(f, regs);
 }
 
-void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
+bool DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (owner_ != 0 && from != owner_) {
+    ++report_.refused_writes;
+    return false;
+  }
   const CommandFrame c = DecodeCommandFrame(regs);
   const bool run_starts = c.enable && !report_.enabled;
   if (run_starts) {
@@ -97,11 +144,12 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
     lockstep_periods_ = 0;
     watchdog_.Reset(c.heartbeat, WatchdogClock_s(now_s));
   }
-  Tick(now_s);
+  TickLocked(now_s);
   ++report_.writes;
   report_.enabled = c.enable;
+  owner_ = c.enable ? from : 0;
   report_.last_command_v = c.valve_v;
-  report_.last_command_run_s = RunTime_s(now_s);
+  report_.last_command_run_s = RunTimeLocked_s(now_s);
   const bool safe = !c.enable || c.valve_v == 0.0;
   if (!safe) {
     report_.safe_command_run_s = std::numeric_limits<double>::quiet_NaN();
@@ -121,11 +169,22 @@ void DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs) {
     ++lockstep_periods_;
     AdvanceRunTo(static_cast<double>(lockstep_periods_) * spec_.control_period_s);
   }
+  return true;
+}
+
+void DeviceModel::Disconnected(double now_s, ConnectionId who) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (who == 0 || who != owner_) return;
+  TickLocked(now_s);
+  owner_ = 0;
+  report_.enabled = false;
+  ApplyValve();
 }
 
 DeviceReport DeviceModel::Report(double now_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   DeviceReport r = report_;
-  r.run_time_s = report_.run_started ? RunTime_s(now_s) : 0.0;
+  r.run_time_s = report_.run_started ? RunTimeLocked_s(now_s) : 0.0;
   return r;
 }
 

@@ -1,6 +1,7 @@
 #include "pneumarm/io/modbus_server.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <modbus.h>
 #include <netinet/in.h>
 #include <sys/select.h>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -36,10 +38,12 @@ constexpr int kMaxFollowing = 254;  // unit id + 253-byte PDU
 constexpr int kMaxReadCount = 125;
 constexpr int kMaxWriteCount = 123;
 
-// one client connection: the bytes received of its next request, and the reply it
-// waits for, if delayed
+// one client connection: the bytes received of its next request, the reply it
+// waits for, if delayed, and the reply bytes not yet sent
 struct Client {
   int fd = -1;
+  ConnectionId id = 0;
+  std::vector<std::uint8_t> outbox;
   std::array<std::uint8_t, 2 * MODBUS_TCP_MAX_ADU_LENGTH> inbox{};
   int inbox_length = 0;
   bool pending = false;
@@ -90,15 +94,24 @@ struct ModbusServer::Impl {
   modbus_t* ctx = nullptr;
   modbus_mapping_t* mapping = nullptr;
   int listen_fd = -1;
+  // libmodbus writes each reply into one end, the server takes it from the other
+  // into the client's outbox: libmodbus's own send would block on a full socket
+  int reply_fds[2] = {-1, -1};
   bool dropped = false;
+  ConnectionId last_id = 0;
   std::vector<Client> clients;
 
   Impl(RegisterDevice& d, const ServerFaults& f, double tick)
       : device(d), faults(f), tick_s(tick) {}
 
   ~Impl() {
-    for (Client& c : clients) close(c.fd);
+    for (Client& c : clients) {
+      if (c.fd >= 0) close(c.fd);
+    }
     if (listen_fd >= 0) close(listen_fd);
+    for (const int fd : reply_fds) {
+      if (fd >= 0) close(fd);
+    }
     if (mapping != nullptr) modbus_mapping_free(mapping);
     if (ctx != nullptr) modbus_free(ctx);
   }
@@ -109,63 +122,107 @@ struct ModbusServer::Impl {
     return regs;
   }
 
-  // applies the registers of a write request (0x06, 0x10) to the device now; the request
-  // has passed RefusalOf, so its length matches its counts (addresses are checked here)
-  void ApplyWrite(const std::uint8_t* q, double now_s) {
+  // applies the registers of a write request (0x06, 0x10) of connection `from` to the
+  // device now; the request has passed RefusalOf, so its length matches its counts
+  // (addresses are checked here, and left to modbus_reply's exception). False: the
+  // device refused the write
+  bool ApplyWrite(const std::uint8_t* q, ConnectionId from, double now_s) {
     const int h = kMbapLength;
     const int function = q[h];
     const int address = Word(q + h + 1);
     HoldingRegisters regs = Holding();
     if (function == MODBUS_FC_WRITE_SINGLE_REGISTER) {
-      if (address >= kHoldingRegisterCount) return;
+      if (address >= kHoldingRegisterCount) return true;
       regs[address] = Word(q + h + 3);
     } else if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) {
       const int count = Word(q + h + 3);
-      if (address + count > kHoldingRegisterCount) return;
+      if (address + count > kHoldingRegisterCount) return true;
       for (int i = 0; i < count; ++i) regs[address + i] = Word(q + h + 6 + 2 * i);
     } else {
-      return;
+      return true;
     }
+    if (!device.WriteHolding(now_s, regs, from)) return false;
     std::copy(regs.begin(), regs.end(), mapping->tab_registers);
-    device.WriteHolding(now_s, regs);
+    return true;
   }
 
-  // what a well-formed request does when it arrives: reads sample the device, writes
-  // reach it
-  void OnArrival(const std::uint8_t* q, double now_s) {
+  // what a well-formed request of connection `from` does when it arrives: reads sample
+  // the device, writes reach it. The exception code when the device refused it, else 0
+  int OnArrival(const std::uint8_t* q, ConnectionId from, double now_s) {
     const int function = q[kMbapLength];
     if (function == MODBUS_FC_READ_INPUT_REGISTERS) {
       InputRegisters regs{};
       device.ReadInputs(now_s, regs);
       std::copy(regs.begin(), regs.end(), mapping->tab_input_registers);
-    } else {
-      ApplyWrite(q, now_s);
+    } else if (!ApplyWrite(q, from, now_s)) {
+      return MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY;
+    }
+    return 0;
+  }
+
+  void Close(Client& c, double now_s) {
+    if (c.fd < 0) return;
+    close(c.fd);
+    c.fd = -1;
+    c.outbox.clear();
+    device.Disconnected(now_s, c.id);
+  }
+
+  // sends what `c`'s outbox holds as far as its socket takes it, without waiting;
+  // a client that lets more than kMaxUnsentReplyBytes pile up loses its connection
+  void Flush(Client& c, double now_s) {
+    while (c.fd >= 0 && !c.outbox.empty()) {
+      const ssize_t sent = send(c.fd, c.outbox.data(), c.outbox.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (sent < 0) {
+        if (errno == EINTR) continue;
+        if (errno != EAGAIN && errno != EWOULDBLOCK) Close(c, now_s);  // broken
+        break;
+      }
+      c.outbox.erase(c.outbox.begin(), c.outbox.begin() + sent);
+    }
+    if (c.fd >= 0 && c.outbox.size() > static_cast<std::size_t>(kMaxUnsentReplyBytes)) {
+      Close(c, now_s);  // it does not read its replies
     }
   }
 
-  void Close(Client& c) {
-    close(c.fd);
-    c.fd = -1;
+  // moves the reply libmodbus wrote (rc: its return) into `c`'s outbox and sends it
+  void Queue(Client& c, int rc, double now_s) {
+    std::array<std::uint8_t, MODBUS_TCP_MAX_ADU_LENGTH> reply{};
+    for (;;) {
+      const ssize_t got = recv(reply_fds[1], reply.data(), reply.size(), MSG_DONTWAIT);
+      if (got <= 0) break;
+      c.outbox.insert(c.outbox.end(), reply.begin(), reply.begin() + got);
+    }
+    if (rc < 0) {
+      Close(c, now_s);
+      return;
+    }
+    Flush(c, now_s);
   }
 
-  void Reply(Client& c) {
+  void Reply(Client& c, double now_s) {
     c.pending = false;
-    modbus_set_socket(ctx, c.fd);
-    if (modbus_reply(ctx, c.query.data(), c.query_length, mapping) < 0) Close(c);
+    Queue(c, modbus_reply(ctx, c.query.data(), c.query_length, mapping), now_s);
+  }
+
+  void ReplyException(Client& c, const std::uint8_t* adu, int code, double now_s) {
+    Queue(c, modbus_reply_exception(ctx, adu, static_cast<unsigned>(code)), now_s);
   }
 
   // one complete request of `c` (the ADU, `length` bytes)
   void Handle(Client& c, const std::uint8_t* adu, int length, double now_s) {
     // a request supersedes the late reply its client gave up waiting for
     c.pending = false;
-    modbus_set_socket(ctx, c.fd);
     if (const int refusal = RefusalOf(adu, length)) {
       // answered here: modbus_reply would sleep its response timeout (0.5 s) and
       // flush, stalling every other client of this thread
-      if (modbus_reply_exception(ctx, adu, static_cast<unsigned>(refusal)) < 0) Close(c);
+      ReplyException(c, adu, refusal, now_s);
       return;
     }
-    OnArrival(adu, now_s);
+    if (const int refusal = OnArrival(adu, c.id, now_s)) {
+      ReplyException(c, adu, refusal, now_s);
+      return;
+    }
     std::copy(adu, adu + length, c.query.begin());
     c.query_length = length;
     const double run_s = device.RunTime_s(now_s);
@@ -173,7 +230,7 @@ struct ModbusServer::Impl {
       c.pending = true;
       c.send_at_s = now_s + faults.reply_delay_s;
     } else {
-      Reply(c);
+      Reply(c, now_s);
     }
   }
 
@@ -185,7 +242,7 @@ struct ModbusServer::Impl {
         recv(c.fd, c.inbox.data() + c.inbox_length,
              c.inbox.size() - static_cast<std::size_t>(c.inbox_length), MSG_DONTWAIT);
     if (got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
-      Close(c);  // closed by the client, or broken
+      Close(c, now_s);  // closed by the client, or broken
       return;
     }
     if (got < 0) return;
@@ -195,7 +252,7 @@ struct ModbusServer::Impl {
       const std::uint8_t* adu = c.inbox.data() + used;
       const int following = Word(adu + 4);
       if (Word(adu + 2) != 0 || following < kMinFollowing || following > kMaxFollowing) {
-        Close(c);  // not Modbus TCP: the stream cannot be resynchronised
+        Close(c, now_s);  // not Modbus TCP: the stream cannot be resynchronised
         return;
       }
       const int length = 6 + following;
@@ -207,12 +264,27 @@ struct ModbusServer::Impl {
     c.inbox_length -= used;
   }
 
+  // takes every connection waiting; beyond kMaxModbusClients, closes it at once
+  // (the client sees the connection closed before any reply)
   void Accept() {
-    const int fd = accept(listen_fd, nullptr, nullptr);
-    if (fd < 0) return;
-    Client c;
-    c.fd = fd;
-    clients.push_back(c);
+    for (;;) {
+      const int fd = accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (fd < 0) return;
+      const auto open = std::count_if(clients.begin(), clients.end(),
+                                      [](const Client& c) { return c.fd >= 0; });
+      if (open >= kMaxModbusClients) {
+        close(fd);
+        continue;
+      }
+      // the kernel's share of the unsent replies bounded too (it doubles the value),
+      // so that a client that does not read shows within a few kilobytes
+      const int send_buffer_bytes = kMaxUnsentReplyBytes;
+      setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &send_buffer_bytes, sizeof(send_buffer_bytes));
+      Client c;
+      c.fd = fd;
+      c.id = ++last_id;
+      clients.push_back(std::move(c));
+    }
   }
 };
 
@@ -226,15 +298,31 @@ ModbusServer::ModbusServer(const std::string& host, int port, RegisterDevice& de
   if (impl_->ctx == nullptr || impl_->mapping == nullptr) {
     throw InputError("--listen " + where + ": " + modbus_strerror(errno));
   }
-  impl_->listen_fd = modbus_tcp_pi_listen(impl_->ctx, 4);
+  impl_->listen_fd = modbus_tcp_pi_listen(impl_->ctx, kListenBacklog);
   if (impl_->listen_fd < 0) {
     throw InputError("--listen " + where + ": cannot listen: " + modbus_strerror(errno));
   }
+  // accept() must not wait for a connection that was reset before it was taken
+  fcntl(impl_->listen_fd, F_SETFL, fcntl(impl_->listen_fd, F_GETFL) | O_NONBLOCK);
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, impl_->reply_fds) != 0) {
+    throw InputError("--listen " + where + ": " + std::strerror(errno));
+  }
+  modbus_set_socket(impl_->ctx, impl_->reply_fds[0]);
   sockaddr_storage addr{};
   socklen_t len = sizeof(addr);
   getsockname(impl_->listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  port_ = addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                                     : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
+  if (addr.ss_family == AF_INET6) {
+    const auto* a6 = reinterpret_cast<const sockaddr_in6*>(&addr);
+    port_ = ntohs(a6->sin6_port);
+    const std::uint8_t* b = a6->sin6_addr.s6_addr;
+    // ::1, or 127.0.0.0/8 mapped to IPv6
+    loopback_ = IN6_IS_ADDR_LOOPBACK(&a6->sin6_addr) ||
+                (IN6_IS_ADDR_V4MAPPED(&a6->sin6_addr) && b[12] == 127);
+  } else {
+    const auto* a4 = reinterpret_cast<const sockaddr_in*>(&addr);
+    port_ = ntohs(a4->sin_port);
+    loopback_ = (ntohl(a4->sin_addr.s_addr) >> 24) == 127;
+  }
   InputRegisters regs{};
   device.ReadInputs(MonotonicNow_s(), regs);
   std::copy(regs.begin(), regs.end(), impl_->mapping->tab_input_registers);
@@ -252,23 +340,26 @@ void ModbusServer::Serve(const std::function<bool()>& stop) {
       next_tick_s = std::max(next_tick_s + s.tick_s, now_s);
       if (!s.dropped && s.device.RunTime_s(now_s) >= s.faults.drop_after_s) {
         s.dropped = true;
-        for (Client& c : s.clients) s.Close(c);
+        for (Client& c : s.clients) s.Close(c, now_s);
       }
     }
     for (Client& c : s.clients) {
-      if (c.fd >= 0 && c.pending && now_s >= c.send_at_s) s.Reply(c);
+      if (c.fd >= 0 && c.pending && now_s >= c.send_at_s) s.Reply(c, now_s);
     }
     s.clients.erase(std::remove_if(s.clients.begin(), s.clients.end(),
                                    [](const Client& c) { return c.fd < 0; }),
                     s.clients.end());
 
     fd_set readable;
+    fd_set writable;
     FD_ZERO(&readable);
+    FD_ZERO(&writable);
     FD_SET(s.listen_fd, &readable);
     int max_fd = s.listen_fd;
     double wake_s = next_tick_s;
     for (const Client& c : s.clients) {
       FD_SET(c.fd, &readable);
+      if (!c.outbox.empty()) FD_SET(c.fd, &writable);
       max_fd = std::max(max_fd, c.fd);
       if (c.pending) wake_s = std::min(wake_s, c.send_at_s);
     }
@@ -276,11 +367,15 @@ void ModbusServer::Serve(const std::function<bool()>& stop) {
     timeval timeout{};
     timeout.tv_sec = static_cast<time_t>(wait_s);
     timeout.tv_usec = static_cast<suseconds_t>((wait_s - std::floor(wait_s)) * 1e6);
-    const int ready = select(max_fd + 1, &readable, nullptr, nullptr, &timeout);
+    const int ready = select(max_fd + 1, &readable, &writable, nullptr, &timeout);
     if (ready <= 0) continue;
     now_s = MonotonicNow_s();
+    // the clients of this round's select, not those Accept adds
+    const std::size_t polled = s.clients.size();
     if (FD_ISSET(s.listen_fd, &readable)) s.Accept();
-    for (Client& c : s.clients) {
+    for (std::size_t i = 0; i < polled; ++i) {
+      Client& c = s.clients[i];
+      if (c.fd >= 0 && FD_ISSET(c.fd, &writable)) s.Flush(c, now_s);
       if (c.fd >= 0 && FD_ISSET(c.fd, &readable)) s.Receive(c, now_s);
     }
   }

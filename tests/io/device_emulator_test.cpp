@@ -1,15 +1,21 @@
 // pneumarm emulate as a separate process: mbpoll (an independent Modbus client) reads
-// the documented registers and writes the valve command; the unit's watchdog centres
-// the valve when the writes stop; bad listen addresses are input errors.
+// the documented registers and writes the valve command, which lasts as long as its
+// connection; while another controller owns the outputs mbpoll may read, its write is
+// refused; the unit's watchdog centres the valve when the heartbeat stops; listening
+// beyond loopback warns; bad listen addresses are input errors.
 
 #include "pneumarm/io/device_emulator.hpp"
 
 #include <gtest/gtest.h>
 
+#include <modbus/modbus.h>
+
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <thread>
 
 #include "../support/run_command.hpp"
 #include "pneumarm/io/register_map.hpp"
@@ -59,28 +65,72 @@ TEST(DeviceEmulator, MbpollReadsTheDocumentedInputRegisters) {
   EXPECT_EQ(emu.Stop(), 0);
 }
 
+// true once the emulator's status register has `bits`, read by mbpoll until a generous
+// deadline: the unit's clock acts on its own, the test waits for the condition
+bool StatusEventually(int port, int bits) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < until) {
+    if ((Mbpoll(port, "-t 3 -r 10 -c 1")[10] & bits) == bits) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 TEST(DeviceEmulator, MbpollWritesTheValveAndTheUnitsWatchdogCentresIt) {
   const auto dir = TempDir("io-emulate-write");
   Emulator emu(dir, {"--watchdog-ms", "1000"});
-  // valve 1.5 V, heartbeat 1, enable: the run starts
+  // mbpoll writes and leaves: the outputs go with the connection that enabled them
   Mbpoll(emu.port(), "-t 4 -r 0", "1500 1 1");
   auto v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
+  EXPECT_EQ(v[10], 0);  // not enabled any more
+  EXPECT_EQ(v[12], 0);  // valve centred
+  // a controller that keeps its connection: valve 1.5 V, heartbeat 1, enable
+  modbus_t* controller = modbus_new_tcp("127.0.0.1", emu.port());
+  modbus_set_response_timeout(controller, 5, 0);
+  ASSERT_EQ(modbus_connect(controller), 0);
+  HoldingRegisters command{};
+  EncodeCommandFrame({1.5, 1, true}, command);
+  ASSERT_EQ(modbus_write_registers(controller, 0, kHoldingRegisterCount, command.data()),
+            kHoldingRegisterCount);
+  v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");  // another client may read
   EXPECT_EQ(v[10], kStatusEnabled);
   EXPECT_EQ(v[12], 1500);
-  // no more heartbeats: after 1 s the unit centres the valve and says so (1 s: more
-  // than this machine pauses between the two mbpoll calls)
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // but not write: mbpoll's write is refused (exception 06, server device busy)
+  const auto refused = pneumarm::testing::RunCommand(
+      "mbpoll -m tcp -p " + std::to_string(emu.port()) + " -0 -1 -o 1 -t 4 -r 0 127.0.0.1 2500 2>&1");
+  EXPECT_NE(refused.exit_code, 0) << refused.out;
+  EXPECT_NE(refused.out.find("busy"), std::string::npos) << refused.out;
+  // no more heartbeats: after 1 s the unit centres the valve and says so
+  EXPECT_TRUE(StatusEventually(emu.port(), kStatusEnabled | kStatusWatchdogTrip));
   v = Mbpoll(emu.port(), "-t 3 -r 10 -c 3");
-  EXPECT_EQ(v[10], kStatusEnabled | kStatusWatchdogTrip);
   EXPECT_EQ(v[12], 0);
+  modbus_close(controller);
+  modbus_free(controller);
   EXPECT_EQ(emu.Stop(), 0);
   const auto report = nlohmann::json::parse(proc::ReadFile(emu.report()));
   EXPECT_TRUE(report["run_started"].get<bool>());
   EXPECT_DOUBLE_EQ(report["last_command_v"].get<double>(), 1.5);
   EXPECT_DOUBLE_EQ(report["applied_v"].get<double>(), 0.0);
+  EXPECT_EQ(report["refused_writes"].get<long>(), 1);
   EXPECT_TRUE(report["watchdog_tripped"].get<bool>());
-  // it trips within a tick (1.8 ms) of the timeout; 20 ms for a loaded machine
-  EXPECT_NEAR(report["watchdog_trip_run_s"].get<double>(), 1.0, 0.020);
+  // never before its timeout (when after it depends on this machine's scheduling; the
+  // exact trip is DeviceModelTest's, on a clock the test sets)
+  EXPECT_GE(report["watchdog_trip_run_s"].get<double>(), 1.0);
+}
+
+TEST(DeviceEmulator, ListeningBeyondLoopbackWarnsThatModbusHasNoAuthentication) {
+  const auto dir = TempDir("io-emulate-open");
+  for (const std::string listen : {"0.0.0.0:0", "127.0.0.1:0"}) {
+    Child child({"emulate", proc::kVariablePpva, "--listen", listen, "--exit-after", "0.2",
+                 "--no-realtime"},
+                dir, "open");
+    EXPECT_EQ(child.Wait(60.0), 0) << child.err();
+    const bool warned = child.err().find("no authentication") != std::string::npos;
+    EXPECT_EQ(warned, listen[0] == '0') << listen << ": " << child.err();
+    if (warned) {
+      EXPECT_NE(child.err().find("dedicated network"), std::string::npos);
+    }
+  }
 }
 
 TEST(DeviceEmulator, BadListenAddressesAndReportPathsAreInputErrors) {

@@ -1,6 +1,8 @@
 // the emulated I/O unit in process, on a clock the test sets: the run starts on the
 // enable edge, physics follows the wall clock, the watchdog centres the valve exactly
-// after its timeout and latches, invalid commands are refused, and the hooks fire. In
+// after its timeout and latches, invalid commands are refused, the hooks fire, and the
+// connection that enabled the outputs owns them. On its own clock thread, the watchdog
+// trips with nobody calling the unit. In
 // lockstep the physics advance one period per command write, and a loop through the
 // registers is the in-process run up to the registers' resolution.
 
@@ -8,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "pneumarm/experiment/control_cycle.hpp"
 #include "pneumarm/experiment/metrics.hpp"
@@ -18,6 +22,8 @@ namespace pneumarm::io {
 namespace {
 
 const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
+// the connection the controller's writes come from
+constexpr ConnectionId kController = 1;
 
 class DeviceModelTest : public ::testing::Test {
  protected:
@@ -55,7 +61,7 @@ TEST_F(DeviceModelTest, TheRunStartsOnTheEnableEdgeAndFollowsTheClock) {
   EXPECT_TRUE(std::isnan(d.RunTime_s(100.0)));
   d.Tick(100.5);
   EXPECT_EQ(d.simulation().time_s(), 0.0);  // nothing moves before the run
-  d.WriteHolding(101.0, Command(0.0, 1, true));
+  d.WriteHolding(101.0, Command(0.0, 1, true), kController);
   EXPECT_DOUBLE_EQ(d.RunTime_s(101.25), 0.25);
   const SensorFrame f = Read(d, 101.25);
   EXPECT_NEAR(d.simulation().time_s(), 0.25, 0.5 * spec_->physics_timestep_s);
@@ -67,9 +73,9 @@ TEST_F(DeviceModelTest, TheWatchdogCentresTheValveAfterItsTimeoutAndLatches) {
   DeviceOptions options;
   options.watchdog_timeout_s = 0.050;
   DeviceModel d(*spec_, *model_, options);
-  d.WriteHolding(0.0, Command(0.0, 1, true));
+  d.WriteHolding(0.0, Command(0.0, 1, true), kController);
   std::uint16_t hb = 1;
-  for (int k = 1; k <= 100; ++k) d.WriteHolding(k * 0.0018, Command(2.0, ++hb, true));
+  for (int k = 1; k <= 100; ++k) d.WriteHolding(k * 0.0018, Command(2.0, ++hb, true), kController);
   const double last_s = 100 * 0.0018;
   EXPECT_DOUBLE_EQ(d.Report(last_s).applied_v, 2.0);
   d.Tick(last_s + 0.0499);
@@ -82,43 +88,100 @@ TEST_F(DeviceModelTest, TheWatchdogCentresTheValveAfterItsTimeoutAndLatches) {
   EXPECT_NEAR(r.watchdog_trip_run_s, last_s + 0.0501, 1e-12);
   EXPECT_TRUE(Read(d, last_s + 0.06).status & kStatusWatchdogTrip);
   // latched: a late heartbeat does not reopen the valve, a new enable edge does
-  d.WriteHolding(last_s + 0.07, Command(2.0, ++hb, true));
+  d.WriteHolding(last_s + 0.07, Command(2.0, ++hb, true), kController);
   EXPECT_EQ(d.Report(last_s + 0.07).applied_v, 0.0);
-  d.WriteHolding(last_s + 0.08, Command(0.0, ++hb, false));
-  d.WriteHolding(last_s + 0.09, Command(1.0, ++hb, true));
+  d.WriteHolding(last_s + 0.08, Command(0.0, ++hb, false), kController);
+  d.WriteHolding(last_s + 0.09, Command(1.0, ++hb, true), kController);
   EXPECT_EQ(d.Report(last_s + 0.09).applied_v, 1.0);
   EXPECT_FALSE(d.Report(last_s + 0.09).watchdog_tripped);
 }
 
 TEST_F(DeviceModelTest, InvalidOrOutOfRangeCommandsCentreTheValve) {
   DeviceModel d(*spec_, *model_, DeviceOptions{});
-  d.WriteHolding(0.0, Command(0.0, 1, true));
-  d.WriteHolding(0.001, Command(1.0, 2, true));
+  d.WriteHolding(0.0, Command(0.0, 1, true), kController);
+  d.WriteHolding(0.001, Command(1.0, 2, true), kController);
   EXPECT_EQ(d.Report(0.001).applied_v, 1.0);
-  d.WriteHolding(0.002, Command(5.5, 3, true));  // beyond the valve's 5 V
+  d.WriteHolding(0.002, Command(5.5, 3, true), kController);  // beyond the valve's 5 V
   DeviceReport r = d.Report(0.002);
   EXPECT_TRUE(r.command_fault);
   EXPECT_EQ(r.applied_v, 0.0);
   EXPECT_DOUBLE_EQ(r.last_command_v, 5.5);
   EXPECT_TRUE(Read(d, 0.003).status & kStatusCommandFault);
   DeviceModel e(*spec_, *model_, DeviceOptions{});
-  e.WriteHolding(0.0, Command(0.0, 1, true));
-  e.WriteHolding(0.001, Command(std::nan(""), 2, true));  // the invalid code
+  e.WriteHolding(0.0, Command(0.0, 1, true), kController);
+  e.WriteHolding(0.001, Command(std::nan(""), 2, true), kController);  // the invalid code
   EXPECT_TRUE(e.Report(0.001).command_fault);
   EXPECT_EQ(e.Report(0.001).applied_v, 0.0);
 }
 
 TEST_F(DeviceModelTest, DisablingCentresTheValve) {
   DeviceModel d(*spec_, *model_, DeviceOptions{});
-  d.WriteHolding(0.0, Command(3.0, 1, true));
+  d.WriteHolding(0.0, Command(3.0, 1, true), kController);
   EXPECT_EQ(d.Report(0.0).applied_v, 3.0);
   EXPECT_TRUE(std::isnan(d.Report(0.0).safe_command_run_s));
-  d.WriteHolding(0.001, Command(3.0, 2, false));
+  d.WriteHolding(0.001, Command(3.0, 2, false), kController);
   EXPECT_EQ(d.Report(0.001).applied_v, 0.0);
   // the first safe write is remembered, later ones do not move it
-  d.WriteHolding(0.002, Command(0.0, 3, false));
+  d.WriteHolding(0.002, Command(0.0, 3, false), kController);
   EXPECT_DOUBLE_EQ(d.Report(0.002).safe_command_run_s, 0.001);
   EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
+}
+
+TEST_F(DeviceModelTest, TheConnectionThatEnabledTheOutputsOwnsThemUntilItLetsGo) {
+  constexpr ConnectionId kOther = 2;
+  DeviceOptions options;
+  options.watchdog_timeout_s = 10.0;
+  DeviceModel d(*spec_, *model_, options);
+  // before anyone enables the outputs, anyone may write the safe command
+  EXPECT_TRUE(d.WriteHolding(0.0, Command(0.0, 1, false), kOther));
+  EXPECT_TRUE(d.WriteHolding(0.001, Command(1.0, 1, true), kController));
+  // while the controller owns them, another connection's writes are refused and
+  // counted, the valve keeps the owner's command
+  EXPECT_FALSE(d.WriteHolding(0.002, Command(2.0, 5, true), kOther));
+  EXPECT_FALSE(d.WriteHolding(0.003, Command(0.0, 6, false), kOther));
+  DeviceReport r = d.Report(0.003);
+  EXPECT_EQ(r.refused_writes, 2);
+  EXPECT_EQ(r.writes, 1);  // the enabling one (the run's report starts at its edge)
+  EXPECT_EQ(r.applied_v, 1.0);
+  EXPECT_TRUE(r.enabled);
+  // another connection closing changes nothing
+  d.Disconnected(0.004, kOther);
+  EXPECT_EQ(d.Report(0.004).applied_v, 1.0);
+  // the owner disables: the outputs are free for the next one
+  EXPECT_TRUE(d.WriteHolding(0.005, Command(0.0, 2, false), kController));
+  EXPECT_TRUE(d.WriteHolding(0.006, Command(1.5, 7, true), kOther));
+  EXPECT_FALSE(d.WriteHolding(0.007, Command(0.0, 3, true), kController));
+  EXPECT_EQ(d.Report(0.007).applied_v, 1.5);
+  // the owner's connection drops: outputs disabled, valve centred, free again
+  d.Disconnected(0.008, kOther);
+  r = d.Report(0.008);
+  EXPECT_FALSE(r.enabled);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
+  EXPECT_TRUE(d.WriteHolding(0.009, Command(0.5, 4, true), kController));
+  EXPECT_EQ(d.Report(0.009).applied_v, 0.5);
+}
+
+TEST_F(DeviceModelTest, OnItsOwnClockTheWatchdogTripsWithNobodyCallingIt) {
+  // the unit as a stalled server leaves it: enabled at 2 V, then no call at all
+  DeviceOptions options;
+  options.watchdog_timeout_s = 0.050;
+  DeviceModel d(*spec_, *model_, options);
+  d.StartClock(spec_->control_period_s);
+  d.WriteHolding(MonotonicNow_s(), Command(2.0, 1, true), kController);
+  // a condition with a generous deadline, not a time: the clock thread trips it
+  const double deadline_s = MonotonicNow_s() + 10.0;
+  while (!d.Report(MonotonicNow_s()).watchdog_tripped && MonotonicNow_s() < deadline_s) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  d.StopClock();
+  const DeviceReport r = d.Report(MonotonicNow_s());
+  ASSERT_TRUE(r.watchdog_tripped);
+  EXPECT_EQ(r.applied_v, 0.0);
+  EXPECT_EQ(d.simulation().valve_command_v(), 0.0);
+  EXPECT_GE(r.watchdog_trip_run_s, options.watchdog_timeout_s);
+  // and the physics moved with it: the simulation reached the trip's run time
+  EXPECT_GE(d.simulation().time_s(), r.watchdog_trip_run_s - spec_->control_period_s);
 }
 
 TEST_F(DeviceModelTest, HooksFreezeTheHeartbeatAndPublishNan) {
@@ -127,7 +190,7 @@ TEST_F(DeviceModelTest, HooksFreezeTheHeartbeatAndPublishNan) {
   options.nan_after_s = 0.2;
   options.watchdog_timeout_s = 10.0;
   DeviceModel d(*spec_, *model_, options);
-  d.WriteHolding(0.0, Command(0.0, 1, true));
+  d.WriteHolding(0.0, Command(0.0, 1, true), kController);
   const SensorFrame a = Read(d, 0.05);
   const SensorFrame b = Read(d, 0.09);
   EXPECT_NE(a.heartbeat, b.heartbeat);
@@ -148,7 +211,7 @@ TEST_F(DeviceModelTest, InLockstepEachCommandWriteAdvancesOnePeriodAndNothingEls
   DeviceModel d(*spec_, *model_, options);
   const double period_s = spec_->control_period_s;
   EXPECT_TRUE(Read(d, 100.0).status & kStatusLockstep);  // known before the run
-  d.WriteHolding(100.0, Command(0.0, 1, true));          // the run starts: time 0
+  d.WriteHolding(100.0, Command(0.0, 1, true), kController);          // the run starts: time 0
   // neither the wall clock, nor reads, nor ticks move the physics
   d.Tick(105.0);
   const SensorFrame f = Read(d, 110.0);
@@ -157,13 +220,13 @@ TEST_F(DeviceModelTest, InLockstepEachCommandWriteAdvancesOnePeriodAndNothingEls
   EXPECT_EQ(f.status, kStatusEnabled | kStatusLockstep);
   std::uint16_t hb = 1;
   for (int k = 1; k <= 10; ++k) {
-    d.WriteHolding(110.0, Command(1.0, ++hb, true));
+    d.WriteHolding(110.0, Command(1.0, ++hb, true), kController);
     EXPECT_DOUBLE_EQ(d.RunTime_s(110.0), k * period_s);
     EXPECT_NEAR(d.simulation().time_s(), k * period_s, 0.5 * spec_->physics_timestep_s);
   }
   // a new enable edge restarts the run at time 0
-  d.WriteHolding(110.0, Command(0.0, ++hb, false));
-  d.WriteHolding(110.0, Command(0.0, ++hb, true));
+  d.WriteHolding(110.0, Command(0.0, ++hb, false), kController);
+  d.WriteHolding(110.0, Command(0.0, ++hb, true), kController);
   EXPECT_EQ(d.RunTime_s(110.0), 0.0);
   EXPECT_EQ(d.simulation().time_s(), 0.0);
 }
@@ -174,9 +237,9 @@ TEST_F(DeviceModelTest, InLockstepTheWatchdogCountsRunTime) {
   options.watchdog_timeout_s = 0.050;
   DeviceModel d(*spec_, *model_, options);
   std::uint16_t hb = 1;
-  d.WriteHolding(0.0, Command(0.0, hb, true));
+  d.WriteHolding(0.0, Command(0.0, hb, true), kController);
   // a controller 10 s late between two commands: the physics waited, so does the unit
-  d.WriteHolding(10.0, Command(1.0, ++hb, true));
+  d.WriteHolding(10.0, Command(1.0, ++hb, true), kController);
   d.Tick(20.0);
   EXPECT_FALSE(d.Report(20.0).watchdog_tripped);
   EXPECT_DOUBLE_EQ(d.Report(20.0).applied_v, 1.0);
@@ -186,7 +249,7 @@ TEST_F(DeviceModelTest, InLockstepTheWatchdogCountsRunTime) {
   const double period_s = spec_->control_period_s;
   int writes = 0;
   while (!d.Report(20.0).watchdog_tripped && writes < 100) {
-    d.WriteHolding(20.0, Command(1.0, hb, true));
+    d.WriteHolding(20.0, Command(1.0, hb, true), kController);
     ++writes;
   }
   EXPECT_EQ(writes, 28);
@@ -207,7 +270,7 @@ TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
   DeviceModel d(spec, *model_, options);
   experiment::ControlCycle cycle(spec, model_->steiner());
   std::uint16_t hb = 0;
-  d.WriteHolding(0.0, Command(0.0, ++hb, true));
+  d.WriteHolding(0.0, Command(0.0, ++hb, true), kController);
   std::vector<experiment::LogRow> rows(reference.size());
   double max_dy_m = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -222,7 +285,7 @@ TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
     const double u_v = cycle.Step(m, std::nan(""), rows[k]);
     rows[k].t_s = m.t_s;
     max_dy_m = std::max(max_dy_m, std::fabs(rows[k].y_m - reference[k].y_m));
-    d.WriteHolding(0.0, Command(u_v, ++hb, true));
+    d.WriteHolding(0.0, Command(u_v, ++hb, true), kController);
   }
   // identical until the registers' rounding shows: the valve command to 1 mV, q3 and q4
   // to 1 um and 1 urad, the position decoded as counts * 1 um (one ulp away from the

@@ -6,23 +6,31 @@
 // malformed ones get their Modbus exception code at once; a client that sends half a
 // request or bytes that are not Modbus TCP holds up nobody else (libmodbus's own
 // receive would block the thread for its 0.5 s byte timeout, and its exception path
-// sleeps as long), and the latter loses its connection.
+// sleeps as long), and the latter loses its connection. A client that never reads its
+// replies is disconnected while the others are answered and the unit's watchdog runs;
+// clients beyond the cap are closed at once; the connection that enabled the outputs
+// owns them, the others' writes get exception 06 and are counted.
 
 #include "pneumarm/io/modbus_server.hpp"
 
 #include <arpa/inet.h>
+#include <errno.h>
 #include <gtest/gtest.h>
 #include <modbus/modbus.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <iostream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -43,11 +51,13 @@ class FakeDevice final : public RegisterDevice {
     for (int i = 0; i < kInputRegisterCount; ++i) regs[i] = static_cast<std::uint16_t>(100 + i);
     regs[kIrHeartbeat] = static_cast<std::uint16_t>(reads_);
   }
-  void WriteHolding(double, const HoldingRegisters& regs) override {
+  bool WriteHolding(double, const HoldingRegisters& regs, ConnectionId) override {
     std::lock_guard<std::mutex> lock(mutex_);
     last_write_ = regs;
     ++writes_;
+    return true;
   }
+  void Disconnected(double, ConnectionId) override {}
   void Tick(double) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (started_) {
@@ -232,7 +242,12 @@ Bytes Read(std::uint16_t transaction, std::uint8_t function, std::uint16_t addre
 // a raw TCP connection to the unit; every receive waits at most `timeout_s`
 class RawClient {
  public:
-  RawClient(int port, double timeout_s) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+  // receive_buffer_bytes > 0: that SO_RCVBUF (so that unread replies back up soon)
+  RawClient(int port, double timeout_s, int receive_buffer_bytes = 0)
+      : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    if (receive_buffer_bytes > 0) {
+      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof(receive_buffer_bytes));
+    }
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -266,6 +281,12 @@ class RawClient {
     std::uint8_t byte = 0;
     return recv(fd_, &byte, 1, 0) == 0;
   }
+  // sends what the socket takes now, without waiting: the bytes sent, or -errno
+  long SendSome(const Bytes& bytes) const {
+    const ssize_t sent = send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    return sent >= 0 ? static_cast<long>(sent) : -static_cast<long>(errno);
+  }
+  int fd() const { return fd_; }
 
  private:
   Bytes Exactly(int n) const {
@@ -370,6 +391,169 @@ TEST(ModbusServer, AHalfRequestOrGarbageHoldsUpNoOtherClient) {
   // the half request still completes when its rest arrives
   half.Send(Bytes(read.begin() + 8, read.end()));
   EXPECT_EQ(TransactionOf(half.Receive()), 1);
+}
+
+// a libmodbus client's write of the command frame; -1 and errno when refused
+int WriteCommand(modbus_t* ctx, double valve_v, std::uint16_t heartbeat, bool enable) {
+  HoldingRegisters regs{};
+  EncodeCommandFrame({valve_v, heartbeat, enable}, regs);
+  return modbus_write_registers(ctx, 0, kHoldingRegisterCount, regs.data());
+}
+
+// waits for `condition` with a generous deadline; its last value
+template <typename F>
+bool Eventually(F condition, double deadline_s = 10.0) {
+  const double until_s = MonotonicNow_s() + deadline_s;
+  while (!condition()) {
+    if (MonotonicNow_s() > until_s) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+TEST(ModbusServer, AClientThatNeverReadsIsDroppedWhileOthersAreServed) {
+  Unit unit(DeviceOptions{}, ServerFaults{});
+  Client controller(unit.port());
+  ASSERT_TRUE(controller.Connect());
+  // a client that pipelines reads and never reads a reply, with a small receive
+  // buffer so that its replies back up at once
+  RawClient flooder(unit.port(), kGenerous_s, 4096);
+  RawClient good(unit.port(), kGenerous_s);
+  ASSERT_TRUE(flooder.connected() && good.connected());
+  Bytes burst;
+  for (std::uint16_t k = 0; k < 200; ++k) {
+    const Bytes one = Read(k, kReadInput, 0, kInputRegisterCount);
+    burst.insert(burst.end(), one.begin(), one.end());
+  }
+  long sent_bytes = 0;
+  long flood_error = 0;
+  double worst_s = 0.0;
+  std::uint16_t transaction = 0;
+  const double deadline_s = MonotonicNow_s() + 20.0;
+  // the flood until its connection is closed under it (or the deadline)
+  while (flood_error == 0 && MonotonicNow_s() < deadline_s) {
+    const long r = flooder.SendSome(burst);
+    if (r > 0) sent_bytes += r;
+    if (r < 0 && r != -EAGAIN && r != -EWOULDBLOCK) flood_error = -r;
+    // meanwhile, the good client asks and is answered
+    const double asked_s = MonotonicNow_s();
+    good.Send(Read(++transaction, kReadInput, 0, kInputRegisterCount));
+    const Bytes reply = good.Receive();
+    ASSERT_EQ(reply.size(), 9u + 2 * kInputRegisterCount)
+        << "request " << transaction << " after " << sent_bytes << " bytes of flood";
+    ASSERT_EQ(TransactionOf(reply), transaction);
+    worst_s = std::max(worst_s, MonotonicNow_s() - asked_s);
+  }
+  // the unit cut the flooder off: its next sends find the connection reset
+  EXPECT_TRUE(flood_error == ECONNRESET || flood_error == EPIPE)
+      << "flood error " << flood_error << " after " << sent_bytes << " bytes";
+  std::cout << "[          ] flood of " << sent_bytes << " bytes, the good client's worst reply "
+            << worst_s * 1e3 << " ms over " << transaction << " requests\n";
+  // and a libmodbus client is served as before
+  InputRegisters in{};
+  EXPECT_EQ(controller.ReadInputs(in), kInputRegisterCount);
+}
+
+TEST(ModbusServer, AStalledServerStillCentresTheValveWithinTheWatchdogTime) {
+  DeviceOptions device;
+  device.watchdog_timeout_s = 0.050;
+  Unit unit(device, ServerFaults{});
+  modbus_t* ctx = modbus_new_tcp("127.0.0.1", unit.port());
+  modbus_set_response_timeout(ctx, 2, 0);
+  ASSERT_EQ(modbus_connect(ctx), 0);
+  ASSERT_EQ(WriteCommand(ctx, 2.0, 1, true), kHoldingRegisterCount);
+  // no more commands; a flooder keeps the server as busy as it can
+  RawClient flooder(unit.port(), kGenerous_s, 4096);
+  Bytes burst;
+  for (std::uint16_t k = 0; k < 200; ++k) {
+    const Bytes one = Read(k, kReadInput, 0, kInputRegisterCount);
+    burst.insert(burst.end(), one.begin(), one.end());
+  }
+  const bool tripped = Eventually([&] {
+    flooder.SendSome(burst);
+    return unit.Report().watchdog_tripped;
+  });
+  modbus_close(ctx);
+  modbus_free(ctx);
+  ASSERT_TRUE(tripped);
+  const DeviceReport r = unit.Report();
+  EXPECT_EQ(r.applied_v, 0.0);
+  // at the first tick after the timeout (run time; the clock ticks every 1.8 ms and a
+  // busy machine may be late: this is the order of magnitude, not a latency figure)
+  EXPECT_GE(r.watchdog_trip_run_s, device.watchdog_timeout_s);
+  EXPECT_LT(r.watchdog_trip_run_s, 1.0);
+}
+
+TEST(ModbusServer, ClientsBeyondTheCapAreRefusedCleanly) {
+  Unit unit(DeviceOptions{}, ServerFaults{});
+  std::vector<std::unique_ptr<RawClient>> clients;
+  for (int k = 0; k < kMaxModbusClients; ++k) {
+    clients.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
+    ASSERT_TRUE(clients.back()->connected());
+  }
+  for (std::uint16_t k = 0; k < kMaxModbusClients; ++k) {
+    clients[k]->Send(Read(k, kReadInput, 0, 1));
+    EXPECT_EQ(TransactionOf(clients[k]->Receive()), k) << "client " << k;
+  }
+  // one more: the TCP connection opens (the listen queue holds it), the unit closes it
+  RawClient excess(unit.port(), kGenerous_s);
+  ASSERT_TRUE(excess.connected());
+  EXPECT_TRUE(excess.ClosedByPeer());
+  // one leaves: a newcomer is served
+  clients.pop_back();
+  ASSERT_TRUE(Eventually([&] {
+    RawClient newcomer(unit.port(), kGenerous_s);
+    newcomer.Send(Read(77, kReadInput, 0, 1));
+    const Bytes r = newcomer.Receive();
+    return r.size() >= 2 && TransactionOf(r) == 77;
+  }));
+  // the others are still served
+  clients[0]->Send(Read(5, kReadInput, 0, 1));
+  EXPECT_EQ(TransactionOf(clients[0]->Receive()), 5);
+}
+
+TEST(ModbusServer, OneControllerOwnsTheValveOthersMayOnlyRead) {
+  DeviceOptions device;
+  device.watchdog_timeout_s = 10.0;  // only ownership may stop the valve here
+  Unit unit(device, ServerFaults{});
+  modbus_t* a = modbus_new_tcp("127.0.0.1", unit.port());
+  modbus_t* b = modbus_new_tcp("127.0.0.1", unit.port());
+  for (modbus_t* ctx : {a, b}) {
+    modbus_set_response_timeout(ctx, 2, 0);
+    ASSERT_EQ(modbus_connect(ctx), 0);
+  }
+  ASSERT_EQ(WriteCommand(a, 1.0, 1, true), kHoldingRegisterCount);
+  // B writes 2 V while A holds the outputs: refused with "server device busy"
+  errno = 0;
+  EXPECT_EQ(WriteCommand(b, 2.0, 9, true), -1);
+  EXPECT_EQ(errno, EMBXSBUSY) << modbus_strerror(errno);
+  EXPECT_EQ(modbus_write_register(b, kHrValveCommand, 2000), -1);
+  EXPECT_EQ(errno, EMBXSBUSY);
+  // B reads what the valve gets: still A's 1 V, and the holding registers are A's
+  std::array<std::uint16_t, kInputRegisterCount> in{};
+  ASSERT_EQ(modbus_read_input_registers(b, 0, kInputRegisterCount, in.data()), kInputRegisterCount);
+  EXPECT_EQ(in[kIrValveApplied], 1000);
+  std::array<std::uint16_t, kHoldingRegisterCount> held{};
+  ASSERT_EQ(modbus_read_registers(b, 0, kHoldingRegisterCount, held.data()), kHoldingRegisterCount);
+  EXPECT_EQ(held[kHrValveCommand], 1000);
+  DeviceReport r = unit.Report();
+  EXPECT_EQ(r.refused_writes, 2);
+  EXPECT_EQ(r.applied_v, 1.0);
+  // A's connection drops: the valve centres and the outputs are free
+  modbus_close(a);
+  ASSERT_TRUE(Eventually([&] { return !unit.Report().enabled; }));
+  EXPECT_EQ(unit.Report().applied_v, 0.0);
+  EXPECT_EQ(WriteCommand(b, 0.5, 1, true), kHoldingRegisterCount);
+  EXPECT_EQ(unit.Report().applied_v, 0.5);
+  // and B, now the owner, lets go by disabling: A (reconnected) may take over
+  ASSERT_EQ(modbus_connect(a), 0);
+  EXPECT_EQ(WriteCommand(a, 0.0, 2, true), -1);
+  EXPECT_EQ(WriteCommand(b, 0.0, 2, false), kHoldingRegisterCount);
+  EXPECT_EQ(WriteCommand(a, 0.0, 3, true), kHoldingRegisterCount);
+  for (modbus_t* ctx : {a, b}) {
+    modbus_close(ctx);
+    modbus_free(ctx);
+  }
 }
 
 }  // namespace

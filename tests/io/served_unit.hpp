@@ -1,7 +1,8 @@
 #pragma once
 // The emulated I/O unit (DeviceModel on the variable-mass experiment) served by a
 // ModbusServer from a thread of the test process on a free loopback port, until
-// destroyed.
+// destroyed; the unit's physics and watchdog on their own clock thread, as in
+// `pneumarm emulate`.
 
 #include <atomic>
 #include <string>
@@ -24,7 +25,9 @@ class Unit {
         model_(experiment::BuildArmModel(spec_)),
         device_(spec_, model_, device),
         server_("127.0.0.1", 0, device_, faults, spec_.control_period_s),
-        thread_([this] { server_.Serve([this] { return stop_.load(); }); }) {}
+        thread_([this] { server_.Serve([this] { return stop_.load(); }); }) {
+    device_.StartClock(spec_.control_period_s);
+  }
   ~Unit() { Stop(); }
 
   int port() const { return server_.port(); }
@@ -32,6 +35,7 @@ class Unit {
   void Stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+    device_.StopClock();
   }
   DeviceReport Report() const { return device_.Report(MonotonicNow_s()); }
 

@@ -2,7 +2,8 @@
 // `pneumarm emulate`: the MuJoCo simulation of an experiment served as the valve/sensor
 // I/O unit on the Modbus TCP register map, in real time (or in lockstep with the
 // controller's commands, DeviceOptions::lockstep), so that `deploy` runs end to end on
-// loopback. Until SIGINT or SIGTERM (or --exit-after); on exit it prints what it
+// loopback; the physics and the unit's watchdog run on a clock thread of their own.
+// Until SIGINT or SIGTERM (or --exit-after); on exit it prints what it
 // saw and writes it to --report FILE as JSON.
 
 #include <filesystem>

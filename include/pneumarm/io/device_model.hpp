@@ -13,10 +13,24 @@
 // either process. Its watchdog then counts run time too: it trips when the commands
 // keep coming with a frozen heartbeat, not when the controller is merely late (the
 // physics wait for it).
+//
+// One controller owns the valve: the connection whose write enabled the outputs, until
+// it disables them or its connection closes (then the outputs are disabled and the
+// valve centred). Meanwhile the writes of every other connection are refused (the
+// server answers them with exception 06) and counted; anyone may read.
+//
+// The unit's clock: StartClock runs the physics and the watchdog on a thread of their
+// own at a fixed tick, so that no client (one that floods, stalls or holds up the
+// server) can keep the watchdog from centring the valve. Without it, the device moves
+// only when called (the tests of this class set the clock by hand).
 // Test hooks freeze the sensor heartbeat or publish NaN from a given run time.
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/io/modbus_server.hpp"
@@ -29,8 +43,10 @@ namespace pneumarm::io {
 // the unit's settings and test hooks (run times [s]; infinity: never)
 struct DeviceOptions {
   // longest silence of the controller's heartbeat before the valve is centred [s];
-  // assumption: 50 ms, a few dozen periods, as I/O units' output watchdogs are set
-  double watchdog_timeout_s = 0.050;
+  // assumption: 200 ms, as I/O units' output watchdogs are set (tens to hundreds of
+  // ms), and beyond the longest silence deploy's default limits allow (100 ms of stale
+  // data, 90 ms of overruns), so that the unit trips only when the controller is gone
+  double watchdog_timeout_s = 0.200;
   double freeze_heartbeat_after_s = std::numeric_limits<double>::infinity();
   double nan_after_s = std::numeric_limits<double>::infinity();  // piston position NaN
   std::uint16_t map_version = kRegisterMapVersion;               // what the unit claims to speak
@@ -43,6 +59,8 @@ struct DeviceReport {
   double run_time_s = 0.0;  // at the report
   long reads = 0;
   long writes = 0;
+  // writes refused because another connection owned the outputs
+  long refused_writes = 0;
   // the last valve command written by the controller [V] (NaN if none or invalid),
   // at run time last_command_run_s
   double last_command_v = std::numeric_limits<double>::quiet_NaN();
@@ -62,18 +80,34 @@ class DeviceModel final : public RegisterDevice {
   // `spec` and `model` must outlive the device; throws for invalid options
   DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmModel& model,
               const DeviceOptions& options);
+  // stops the clock thread, if started
+  ~DeviceModel() override;
+  DeviceModel(const DeviceModel&) = delete;
+  DeviceModel& operator=(const DeviceModel&) = delete;
 
+  // every call below may come from any thread (one lock)
   void ReadInputs(double now_s, InputRegisters& regs) override;
-  void WriteHolding(double now_s, const HoldingRegisters& regs) override;
+  // false when another connection owns the outputs (counted in refused_writes)
+  bool WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) override;
+  // the owner's connection gone: outputs disabled, valve centred
+  void Disconnected(double now_s, ConnectionId who) override;
   void Tick(double now_s) override;
   double RunTime_s(double now_s) const override;
 
+  // ticks the device at MonotonicNow_s() every tick_s [s] from a thread of its own
+  // until StopClock or destruction (call once; a thread started after EnterRealtime
+  // inherits its scheduling)
+  void StartClock(double tick_s);
+  void StopClock();
+
   // what the unit saw up to now_s
   DeviceReport Report(double now_s) const;
-  // the simulation behind the registers
+  // the simulation behind the registers (not while the clock runs)
   const sim::Simulation& simulation() const noexcept { return sim_; }
 
  private:
+  void TickLocked(double now_s);
+  double RunTimeLocked_s(double now_s) const;
   // physics to the run time of now_s (wall clock only), servos following their trajectories
   void AdvanceTo(double now_s);
   // physics to run time target_s, servo targets updated every control period
@@ -92,6 +126,13 @@ class DeviceModel final : public RegisterDevice {
   long lockstep_periods_ = 0;  // command writes since the run's start (lockstep only)
   std::uint16_t heartbeat_ = 0;
   double command_v_ = 0.0;  // the valid command in force
+  // the connection that enabled the outputs (0: none)
+  ConnectionId owner_ = 0;
+
+  mutable std::mutex mutex_;  // everything above
+  std::condition_variable clock_wake_;
+  bool clock_stop_ = false;  // under mutex_
+  std::thread clock_;
 };
 
 }  // namespace pneumarm::io
