@@ -1,7 +1,10 @@
 // the Modbus TCP plant against the Modbus server and the emulated unit in this
 // process (a server thread on a free loopback port): the lifecycle, the registers
 // across the wire, a map-version mismatch, an unreachable unit, a reply timeout and
-// the safe command that still reaches the unit after it.
+// the safe command that still reaches the unit after it. Nothing here depends on how
+// fast either side is scheduled: the lifecycle runs against the lockstep unit (whose
+// state moves only with the commands), timeouts are judged against replies held back
+// far longer than any deadline the test sets.
 
 #include "pneumarm/io/modbus_tcp_plant.hpp"
 
@@ -22,7 +25,11 @@ ModbusTcpOptions To(const Unit& unit) {
 }
 
 TEST(ModbusTcpPlant, ReadsAndWritesTheUnitThroughTheLifecycle) {
-  Unit unit(DeviceOptions{}, ServerFaults{});
+  // in lockstep: on the wall clock the unit's physics (and its valve_applied_v after a
+  // write) depend on when the server thread runs, which a busy machine delays
+  DeviceOptions device;
+  device.lockstep = true;
+  Unit unit(device, ServerFaults{});
   ModbusTcpPlant plant(To(unit));
   PlantSample s;
   EXPECT_EQ(plant.Read(s), PlantError::kWrongState);
@@ -33,6 +40,7 @@ TEST(ModbusTcpPlant, ReadsAndWritesTheUnitThroughTheLifecycle) {
   EXPECT_NEAR(s.piston_position_m, 0.13, 1e-4);
   EXPECT_NEAR(s.q4_rad, 2.817, 1e-4);  // held by its servo (observed sag: 9e-6 rad)
   EXPECT_TRUE(s.status & kStatusEnabled);
+  EXPECT_TRUE(plant.lockstep());
   EXPECT_TRUE(std::isnan(s.me_mujoco_kg));  // hardware knows no MuJoCo inertia
   const std::uint16_t first = s.heartbeat;
   ASSERT_EQ(plant.Write(-1.25), PlantError::kOk) << plant.error_detail();
@@ -79,7 +87,7 @@ TEST(ModbusTcpPlant, AnUnreachableUnitFailsToConnect) {
 
 TEST(ModbusTcpPlant, ALateReplyIsATimeoutAndTheSafeCommandStillArrives) {
   ServerFaults faults;
-  faults.reply_delay_s = 0.5;
+  faults.reply_delay_s = 30.0;  // never within this test
   faults.delay_after_s = 0.0;
   DeviceOptions device;
   device.watchdog_timeout_s = 10.0;  // only the plant's safe command may centre the valve
@@ -98,8 +106,9 @@ TEST(ModbusTcpPlant, ALateReplyIsATimeoutAndTheSafeCommandStillArrives) {
   EXPECT_EQ(r.last_command_v, 0.0);
   EXPECT_FALSE(r.enabled);
   EXPECT_EQ(r.applied_v, 0.0);
-  // one timeout for the flushed write, one for the reconnection's; 0.2 s of slack
-  EXPECT_LT(took_s, 2 * o.response_timeout_s + 0.2);
+  // one timeout for the flushed write, one for the reconnection's: it never waited for
+  // a held-back reply (a generous bound, far below the 30 s delay)
+  EXPECT_LT(took_s, 10.0);
 }
 
 }  // namespace
