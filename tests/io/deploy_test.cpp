@@ -161,9 +161,11 @@ TEST(Deploy, ADroppedConnectionIsLostAndTheSafeCommandReconnects) {
 
 TEST(Deploy, AKilledUnitIsATimeoutOrALostConnection) {
   const Outcome o = RunAgainstEmulator("kill", {}, [](Emulator& emu, Child& deploy) {
-    // half a second into the loop (deploy prints its first line just before it)
+    // well into the loop: a condition, not a time (deploy prints its first line before
+    // mlockall, which a busy machine may take seconds over); each period sleeps at
+    // least once, in clock_nanosleep (and may again waiting for a reply)
     deploy.WaitForOutput("pneumarm deploy: ", 30.0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_TRUE(deploy.WaitForSleeps(400));
     emu.child().Signal(SIGKILL);
     emu.child().Wait(5.0);
   });
@@ -189,7 +191,8 @@ TEST(Deploy, SigintStopsTheSimulatedPlantWithExitThree) {
                 (dir / "out").string()},
                dir, "deploy");
   deploy.WaitForOutput("pneumarm deploy: ", 30.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // well into the loop (at least 200 paced periods): a condition, not a time
+  EXPECT_TRUE(deploy.WaitForSleeps(200));
   deploy.Signal(SIGINT);
   EXPECT_EQ(deploy.Wait(10.0), 3) << deploy.err();
   const auto rows = experiment::ReadLogCsv(dir / "out" / "log.csv");

@@ -104,6 +104,30 @@ class Child {
   }
   std::string out() const { return ReadFile(out_); }
   std::string err() const { return ReadFile(err_); }
+  // how often its main thread has gone to sleep by itself (voluntary context switches,
+  // /proc/PID/status; 0 once it has ended): a paced loop sleeps once per period, so
+  // this counts its periods from below
+  long Sleeps() const {
+    std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+    std::string key;
+    while (status >> key) {
+      if (key == "voluntary_ctxt_switches:") {
+        long n = 0;
+        status >> n;
+        return n;
+      }
+    }
+    return 0;
+  }
+  // waits until the child has slept at least `n` times (deadline: 60 s, or its end)
+  bool WaitForSleeps(long n) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (running() && Wait(0.0) == -1 && std::chrono::steady_clock::now() < until) {
+      if (Sleeps() >= n) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
 
  private:
   static constexpr int kRunning = -1000;
