@@ -20,7 +20,9 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
       "register map (docs/register_map.md), in real time, until SIGINT/SIGTERM");
   cmd->add_option("experiment", opt->experiment, "Experiment YAML")->required();
   cmd->add_option("--listen", opt->listen,
-                  "HOST:PORT to listen on (loopback by default; port 0: any free port)")
+                  "HOST:PORT to listen on (loopback by default; port 0: any free port). "
+                  "Modbus TCP has no authentication: beyond loopback, a dedicated network only "
+                  "(it warns on start)")
       ->capture_default_str();
   cmd->add_option("--watchdog-ms", *watchdog_ms,
                   "Centre the valve when the controller's heartbeat stops this long [ms]")
