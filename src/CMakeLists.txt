@@ -5,7 +5,8 @@ pneumarm_add_module(inertia DEPS pneumarm::config)
 pneumarm_add_module(control DEPS pneumarm::inertia)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
-  PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}")
+  PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}"
+  PNEUMARM_VERSION="${PROJECT_VERSION}")
 # the hardware side of the wire: plant interface, Modbus TCP plant, the one control
 # loop, safety, deployment, the run log. No MuJoCo (tests/data/hw_consumer checks it).
 pneumarm_add_module(io/hw DEPS pneumarm::control pneumarm::inertia pneumarm::config

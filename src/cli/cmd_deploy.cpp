@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/inertia/steiner_file.hpp"
@@ -64,6 +65,7 @@ int Deploy(DeployFlags& flags) {
   setup.control_period_s = spec.control_period_s;
   setup.duration_s = spec.duration_s;
   setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
+  setup.inputs = {spec.file, spec.robot_file, spec.model_file};
   o.on_warning = [](const std::string& why) {
     std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why
               << "\n";
@@ -82,6 +84,7 @@ int Deploy(DeployFlags& flags) {
   }
   // hardware: no MuJoCo on this path; the Steiner parameters exported from the MJCF
   setup.steiner = inertia::ReadSteinerFile(flags.steiner);
+  setup.inputs.push_back(flags.steiner);
   io::ModbusTcpOptions mo;
   mo.host = url.host;
   mo.port = url.port;
@@ -113,7 +116,9 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
                   "Steiner parameters exported from the MJCF (pneumarm inertia --export-steiner), "
                   "for hardware plants")
       ->capture_default_str();
-  cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
+  cmd->add_option("--out", opt->out_dir,
+                  "Output folder DIR: new, empty, or an earlier pneumarm output folder")
+      ->required();
   cmd->add_option("--duration", *duration,
                   "End the run after S seconds (default: the experiment's)")
       ->check(CLI::NonNegativeNumber);
@@ -138,7 +143,11 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;
     opt->paced = !*unpaced;
-    run = [flags] { return Deploy(*flags); };
+    run = [flags] {
+      // a stop signal before the loop begins is kept for it: a safe stop, exit 3
+      const config::InterruptionScope signals;
+      return Deploy(*flags);
+    };
   });
 }
 

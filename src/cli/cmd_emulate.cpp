@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/io/emulator/device_emulator.hpp"
 
 namespace pneumarm::cli {
@@ -20,7 +21,9 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
       "register map (docs/register_map.md), in real time, until SIGINT/SIGTERM");
   cmd->add_option("experiment", opt->experiment, "Experiment YAML")->required();
   cmd->add_option("--listen", opt->listen,
-                  "HOST:PORT to listen on (loopback by default; port 0: any free port)")
+                  "HOST:PORT to listen on (loopback by default; port 0: any free port). "
+                  "Modbus TCP has no authentication: beyond loopback, a dedicated network only "
+                  "(it warns on start)")
       ->capture_default_str();
   cmd->add_option("--watchdog-ms", *watchdog_ms,
                   "Centre the valve when the controller's heartbeat stops this long [ms]")
@@ -56,7 +59,11 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
       opt->faults.delay_after_s = 0.0;
     }
     opt->device.map_version = static_cast<std::uint16_t>(*map_version);
-    run = [opt] { return io::RunEmulator(*opt, std::cout, std::cerr); };
+    run = [opt] {
+      // a stop signal while the unit starts is kept: it stops as soon as it serves
+      const config::InterruptionScope signals;
+      return io::RunEmulator(*opt, std::cout, std::cerr);
+    };
   });
 }
 

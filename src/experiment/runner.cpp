@@ -1,6 +1,7 @@
 #include "pneumarm/experiment/runner.hpp"
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 
 namespace pneumarm::experiment {
 
@@ -42,6 +43,9 @@ std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::Arm
   options.on_row = on_row;
   if (plant.Configure() != io::PlantError::kOk) plant.RethrowFailure();
   io::RtLoopResult result = io::RunRtLoop(plant, cycle, options);
+  if (result.reason == io::SafeStopReason::kSignal) {
+    throw config::Interrupted(config::ReceivedStopSignal());
+  }
   if (result.reason != io::SafeStopReason::kCompleted) {
     plant.RethrowFailure();
     throw InputError(spec.file.string() + ": the run stopped at t = " +

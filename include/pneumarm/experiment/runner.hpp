@@ -30,7 +30,9 @@ io::RtLoopOptions SimulationLoopOptions(const ExperimentSpec& spec);
 
 // runs `spec` on `model` (from BuildArmModel; may be shared by concurrent runs) and
 // returns one row per control period, each also told to `on_row` when complete;
-// rethrows what stopped the simulation (UnstableSimulation, MujocoError)
+// rethrows what stopped the simulation (UnstableSimulation, MujocoError); a stop
+// signal received while a config::InterruptionScope lives ends it with
+// config::Interrupted
 std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
                                       const std::function<void(const io::LogRow&)>& on_row = {});
 

@@ -31,7 +31,6 @@ void CheckOptions(const DeployOptions& o, const DeploySetup& setup, bool simulat
          ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
          "only --plant sim has; use ppva or spva on hardware");
   }
-  if (o.out_dir.empty()) fail("--out DIR is required");
 }
 
 std::string Json(const RtLoopResult& r, const std::string& plant) {
@@ -78,7 +77,7 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
   control::ControlCycle cycle(setup.cycle, setup.steiner);
   // the outputs go to a staging folder, moved into place when written: an unwritable
   // place is refused before anything moves, and bad input leaves no folder behind
-  config::StagingDir staging(options.out_dir);
+  config::StagingDir staging(options.out_dir, "deploy", setup.inputs);
 
   DeployOutcome outcome;
   outcome.configure_error = plant.Configure();

@@ -97,11 +97,11 @@ RtLoopResult RunRtLoop(Plant& plant, control::ControlCycle& cycle,
   result.rows.resize(periods);
   JitterStats stats(periods, options.period_s * 1e6);
   const auto period_ns = static_cast<long long>(std::llround(options.period_s * 1e9));
+  // the loop's own handlers when asked; a signal caught by a scope around it (a
+  // command's config::InterruptionScope) ends it just the same
   std::optional<StopSignalScope> signals;
   if (options.stop_on_signal) signals.emplace();
-  const auto stop_signal = [&options] {
-    return options.stop_on_signal ? StopSignalScope::received() : 0;
-  };
+  const auto stop_signal = [] { return StopSignalScope::received(); };
   if (options.realtime) {
     result.realtime = EnterRealtime(options.priority);
     if (!result.realtime.warning.empty() && options.on_realtime_warning) {

@@ -30,8 +30,9 @@ struct RtLoopOptions {
   int priority = 80;     // SCHED_FIFO priority (1..99)
   // sleep to each deadline; false runs the periods back to back (simulation only)
   bool paced = true;
-  // end the run on SIGINT or SIGTERM (the loop installs the handlers for its duration);
-  // false leaves signals to the caller (runs on threads of a batch)
+  // install SIGINT / SIGTERM handlers for the run's duration (a signal then ends it in
+  // the safe state); false leaves the handlers to the caller: a signal that a scope of
+  // the caller's catches still ends the loop (runs on threads of a batch)
   bool stop_on_signal = true;
   // the plant's truth beside each row (a simulated plant's side channel), read after
   // each read of the plant; empty: NaN, as from hardware
