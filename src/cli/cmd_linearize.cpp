@@ -1,6 +1,7 @@
 // pneumarm linearize: the small-signal model from valve voltage to piston position,
 // identified on the MuJoCo model with the pneumatic actuator, beside eq. 5.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/model.hpp"
@@ -42,9 +44,19 @@ int RunLinearize(const LinearizeOptions& opt) {
   pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
   if (opt.ideal) params = sim::IdealisedParams(params);
   if (opt.viscous) params.friction.model = pneumatics::FrictionModel::kViscous;
+  if (!(std::fabs(opt.command_v) <= params.valve.max_command_v)) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "--command: %g V is outside the valve's range of +-%g V (%s)",
+                  opt.command_v, params.valve.max_command_v, config_file.c_str());
+    throw InputError(msg);
+  }
 
   sim::Model model = sim::Model::LoadXml(model_file);
-  sim::WritePneumaticParams(model.mutable_get(), params);
+  try {
+    sim::WritePneumaticParams(model.mutable_get(), params);
+  } catch (const InputError& e) {
+    throw InputError(model_file + ": " + e.what());
+  }
   sim::InstallPneumaticCallbacks();
   sim::LinearizationOptions lin;
   lin.mass_kg = opt.mass_kg;
@@ -97,9 +109,10 @@ void RegisterLinearize(CLI::App& app, Runner& run) {
                   "Equivalent mass m_E of joint 1 at the piston [kg], set through joint 1's "
                   "armature")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(Bounded(kMinMass_kg, kMaxMass_kg, "kg"));
   cmd->add_option("--command", opt->command_v,
-                  "Valve command at the operating point [V] (0: centred, inside the dead zone)");
+                  "Valve command at the operating point [V] (0: centred, inside the dead zone; "
+                  "within the valve's range, +-5 V in config/robot.yaml)");
   cmd->add_flag("--ideal", opt->ideal,
                 "Use the plant eq. 5 describes: linear flow with k_q, no dead zone or leakage, "
                 "negligible dead volumes, viscous friction, fast spool");

@@ -1,5 +1,6 @@
 #include "pneumarm/sim/pneumatic_actuator.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -22,8 +23,6 @@ constexpr std::array<const char*, kHolders> kHolderNames = {
     "cylinder_spool",      "cylinder_spool_rate",     "cylinder_pressure_a",
     "cylinder_pressure_b", "cylinder_temperature_a",  "cylinder_temperature_b",
     "cylinder_bristle",    "cylinder_piston_position"};
-// a reference position below this means "the state refers to the current position"
-constexpr double kUnsetPosition_m = -1.0;
 // tag in block[0] marking a written block, layout version 1
 constexpr double kBlockTag = 7.0e6 + 1.0;
 // entries per actuator in mjModel.actuator_gear (nu x 6)
@@ -152,10 +151,19 @@ ActuatorState HeldState(const mjData* d, int act) {
 // end-of-step velocity, the pneumatic step the start one, so the chambers are
 // recompressed (at constant mass) from where the last step assumed the piston to be
 ActuatorState StateAt(const ActuatorParams& p, const Layout& l, const mjData* d) {
-  const ActuatorState held = HeldState(d, l.act);
-  const double reference_m = d->act[l.act + kStates];
-  if (reference_m < kUnsetPosition_m) return held;
-  return pneumatics::Recompress(p, held, reference_m, PistonPosition(p, l, d));
+  return pneumatics::Recompress(p, HeldState(d, l.act), d->act[l.act + kStates],
+                                PistonPosition(p, l, d));
+}
+
+// the valve command the pneumatics see [V]: d->ctrl clamped as MuJoCo clamps it for
+// its own actuators (ctrlrange when ctrllimited), then to the valve's range
+double ValveCommand(const mjModel* m, const ActuatorParams& p, const Layout& l, const mjData* d) {
+  double u_v = d->ctrl[l.cylinder];
+  if (m->actuator_ctrllimited[l.cylinder]) {
+    u_v = std::clamp(u_v, m->actuator_ctrlrange[2 * l.cylinder],
+                     m->actuator_ctrlrange[2 * l.cylinder + 1]);
+  }
+  return std::clamp(u_v, -p.valve.max_command_v, p.valve.max_command_v);
 }
 
 double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
@@ -171,6 +179,15 @@ bool IsUserActuator(const mjModel* m, int i) {
 }
 
 Layout CheckLayout(const mjModel* m, const ActuatorParams& p) {
+  // the callbacks hand MuJoCo the act change of one whole semi-implicit Euler step:
+  // RK4's stages would evaluate and blend them at intermediate states, and the implicit
+  // integrator's velocity update breaks the recompression's air-mass balance
+  if (m->opt.integrator != mjINT_EULER) {
+    throw InputError(std::string("model: integrator \"") +
+                     (m->opt.integrator == mjINT_RK4 ? "RK4" : "implicit") +
+                     "\" is not supported by the pneumatic actuator (use integrator=\"Euler\" "
+                     "in <option>)");
+  }
   const int cyl = mj_name2id(m, mjOBJ_ACTUATOR, kCylinderName);
   if (cyl < 0) LayoutError("no actuator named 'cylinder'");
   if (m->actuator_trntype[cyl] != mjTRN_JOINT) LayoutError("'cylinder' must act on a joint");
@@ -230,7 +247,7 @@ void ControlCallback(const mjModel* m, mjData* d) {
   const double dt = m->opt.timestep;
   const double y = PistonPosition(p, l, d);
   const double v = PistonVelocity(l, d);
-  const pneumatics::StepResult r = pneumatics::Advance(p, s, d->ctrl[l.cylinder], y, v, dt);
+  const pneumatics::StepResult r = pneumatics::Advance(p, s, ValveCommand(m, p, l, d), y, v, dt);
   const std::array<double, kHolders> after = AsArray(r.state, y + v * dt);
   for (int k = 0; k < kHolders; ++k) d->act_dot[l.act + k] = (after[k] - d->act[l.act + k]) / dt;
 }
@@ -243,7 +260,12 @@ mjtNum ActDynCallback(const mjModel* m, const mjData* d, int id) {
   return d->act_dot[id - (m->nu - m->na)];
 }
 
-mjtNum ActGainCallback(const mjModel*, const mjData*, int) { return 0.0; }
+// the cylinder's force is all bias (gain 0); any other user-gain actuator, which only a
+// model without the pneumatic block may have, gets MuJoCo's own default gain of 1
+mjtNum ActGainCallback(const mjModel* m, const mjData*, int id) {
+  const mjtNum* block = Block(m);
+  return block != nullptr && id == static_cast<int>(block[1]) ? 0.0 : 1.0;
+}
 
 mjtNum ActBiasCallback(const mjModel* m, const mjData* d, int id) {
   const mjtNum* block = Block(m);
@@ -302,8 +324,9 @@ pneumatics::ActuatorState GetPneumaticState(const mjModel* m, const mjData* d) {
 }
 
 void SetPneumaticState(const mjModel* m, mjData* d, const pneumatics::ActuatorState& s) {
-  const Layout l = LayoutOf(m, RequireBlock(m));
-  const std::array<double, kHolders> values = AsArray(s, 2.0 * kUnsetPosition_m);
+  const mjtNum* block = RequireBlock(m);
+  const Layout l = LayoutOf(m, block);
+  const std::array<double, kHolders> values = AsArray(s, PistonPosition(Unpack(block), l, d));
   for (int k = 0; k < kHolders; ++k) d->act[l.act + k] = values[k];
 }
 
@@ -332,7 +355,7 @@ PneumaticReadout ReadPneumaticActuator(const mjModel* m, const mjData* d) {
   r.state = StateAt(p, l, d);
   r.piston_position_m = PistonPosition(p, l, d);
   r.piston_velocity_m_per_s = PistonVelocity(l, d);
-  r.valve_command_v = d->ctrl[l.cylinder];
+  r.valve_command_v = ValveCommand(m, p, l, d);
   r.piston_force_n = pneumatics::PistonForce_n(p, r.state, r.piston_velocity_m_per_s);
   r.step_flows = pneumatics::Advance(p, r.state, r.valve_command_v, r.piston_position_m,
                                      r.piston_velocity_m_per_s, m->opt.timestep)

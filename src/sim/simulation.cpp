@@ -18,7 +18,11 @@ Model CompileWithPneumatics(const std::filesystem::path& mjcf,
   }
   Model model = Model::LoadXml(mjcf);
   model.mutable_get()->opt.timestep = timestep_s;
-  WritePneumaticParams(model.mutable_get(), params);
+  try {
+    WritePneumaticParams(model.mutable_get(), params);
+  } catch (const InputError& e) {
+    throw InputError(mjcf.string() + ": " + e.what());
+  }
   InstallPneumaticCallbacks();
   return model;
 }

@@ -18,10 +18,12 @@ namespace {
 
 // a single hinge with the pneumatic actuator block; R_p = 0.1 m and the armature
 // 0.99 kg m^2 (plus 0.004 of the bar) give m_E = M[0,0] / R_p^2 = 99.4 kg
-std::string ArmXml(const std::string& actuators, const std::string& range = "-2.25 2.25") {
+std::string ArmXml(const std::string& actuators, const std::string& range = "-2.25 2.25",
+                   const std::string& integrator = "Euler") {
   return R"(<mujoco>
   <compiler angle="radian"/>
-  <option timestep="0.00045" integrator="Euler"/>
+  <option timestep="0.00045" integrator=")" +
+         integrator + R"("/>
   <custom><numeric name="pneumarm_pneumatics" size="64"/></custom>
   <worldbody>
     <body>
@@ -151,8 +153,8 @@ TEST_F(PneumaticActuatorSim, OneStepIsTheSubSteppedPneumaticUpdate) {
   const pneumatics::ActuatorParams p;
   ModelPtr m = Load(p);
   DataPtr d(mj_makeData(m.get()));
-  InitialisePneumaticState(m.get(), d.get());
   d->qpos[0] = 0.3;
+  InitialisePneumaticState(m.get(), d.get());
   d->qvel[0] = -0.4;
   d->ctrl[0] = 3.0;
   mj_forward(m.get(), d.get());
@@ -182,12 +184,13 @@ TEST_F(PneumaticActuatorSim, OneStepIsTheSubSteppedPneumaticUpdate) {
 
 // full valve opening back and forth over the whole stroke, from next to the dead volume
 // of chamber A to the end stop of B and back; returns the worst relative air-mass error
-double SweepTheStroke(const pneumatics::ActuatorParams& p, double* p_min, double* p_max) {
-  ModelPtr m = Compile(ArmXml(kBlock));
+double SweepTheStroke(const pneumatics::ActuatorParams& p, double* p_min, double* p_max,
+                      const std::string& integrator = "Euler") {
+  ModelPtr m = Compile(ArmXml(kBlock, "-2.25 2.25", integrator));
   WritePneumaticParams(m.get(), p);
   DataPtr d(mj_makeData(m.get()));
-  InitialisePneumaticState(m.get(), d.get());
   d->qpos[0] = -2.24;  // y = 1 mm
+  InitialisePneumaticState(m.get(), d.get());
   *p_min = 1e9;
   *p_max = 0.0;
   double in_a = 0.0;
@@ -230,6 +233,83 @@ TEST_F(PneumaticActuatorSim, FullOpeningOverTheWholeStrokeIsStableAndBalanced) {
     // exact: the recompression at the step start keeps the air mass (see the header)
     EXPECT_LT(mass_error, 3e-11);
   }
+}
+
+TEST_F(PneumaticActuatorSim, RefusesIntegratorsOtherThanEuler) {
+  // RK4 blends the callbacks' per-step act change over its stages; the implicit
+  // integrator breaks the recompression's air-mass balance (a relative error of 8.5,
+  // not 3e-11, on the sweep of FullOpeningOverTheWholeStrokeIsStableAndBalanced)
+  for (const char* integrator : {"RK4", "implicit"}) {
+    ModelPtr m = Compile(ArmXml(kBlock, "-2.25 2.25", integrator));
+    try {
+      WritePneumaticParams(m.get(), pneumatics::ActuatorParams{});
+      ADD_FAILURE() << integrator << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("integrator \"") + integrator + "\""),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(HasPneumatics(m.get()));
+  }
+}
+
+TEST_F(PneumaticActuatorSim, StateSlotsHoldOnlyPhysicalValues) {
+  pneumatics::ActuatorParams p;
+  p.thermo.model = pneumatics::ThermoModel::kEnergy;
+  ModelPtr m = Load(p);
+  DataPtr d(mj_makeData(m.get()));
+  d->qpos[0] = -1.0;
+  InitialisePneumaticState(m.get(), d.get());
+  // the last holder is the piston position the chamber state refers to [m], no marker
+  EXPECT_DOUBLE_EQ(d->act[m->na - 1], PistonPosition_m(m.get(), d.get()));
+  for (int i = 0; i < m->na; ++i) EXPECT_GE(d->act[i], 0.0) << "act " << i;
+  EXPECT_EQ(PressureA_pa(m.get(), d.get()), p.thermo.initial_pressure_pa);
+  // moving joint1 after setting the state recompresses the chambers at constant mass:
+  // the piston moves towards B, A expands
+  const pneumatics::ChamberAirMass before = ReadPneumaticActuator(m.get(), d.get()).air_mass;
+  d->qpos[0] = 1.0;
+  const pneumatics::ChamberAirMass after = ReadPneumaticActuator(m.get(), d.get()).air_mass;
+  EXPECT_NEAR(after.a_kg, before.a_kg, 1e-12 * before.a_kg);
+  EXPECT_NEAR(after.b_kg, before.b_kg, 1e-12 * before.b_kg);
+  EXPECT_LT(PressureA_pa(m.get(), d.get()), p.thermo.initial_pressure_pa);
+  EXPECT_GT(PressureB_pa(m.get(), d.get()), p.thermo.initial_pressure_pa);
+}
+
+TEST_F(PneumaticActuatorSim, ValveSeesTheCommandClampedToItsRange) {
+  ModelPtr m = Load();
+  const auto step_with = [&](double ctrl) {
+    DataPtr d(mj_makeData(m.get()));
+    InitialisePneumaticState(m.get(), d.get());
+    d->ctrl[0] = ctrl;
+    EXPECT_EQ(ReadPneumaticActuator(m.get(), d.get()).valve_command_v, std::clamp(ctrl, -5.0, 5.0));
+    for (int i = 0; i < 20; ++i) mj_step(m.get(), d.get());
+    return std::vector<double>(d->act, d->act + m->na);
+  };
+  EXPECT_EQ(step_with(100.0), step_with(5.0));
+  EXPECT_EQ(step_with(-1e9), step_with(-5.0));
+  EXPECT_NE(step_with(4.0), step_with(5.0));
+  // without ctrllimited the valve's own +-max_command_v bounds it
+  std::string unlimited = kBlock;
+  const std::string limits = R"(ctrllimited="true" ctrlrange="-5 5")";
+  unlimited.erase(unlimited.find(limits), limits.size());
+  ModelPtr u = Compile(ArmXml(unlimited));
+  WritePneumaticParams(u.get(), pneumatics::ActuatorParams{});
+  DataPtr d(mj_makeData(u.get()));
+  InitialisePneumaticState(u.get(), d.get());
+  d->ctrl[0] = 100.0;
+  EXPECT_EQ(ReadPneumaticActuator(u.get(), d.get()).valve_command_v,
+            pneumatics::ActuatorParams{}.valve.max_command_v);
+}
+
+TEST_F(PneumaticActuatorSim, OtherModelsKeepMujocosUserDefaults) {
+  // a model without the pneumatic block: a user-gain actuator gets MuJoCo's gain 1
+  ModelPtr m = Compile(ArmXml(R"(<general name="motor" joint="joint1" gaintype="user"/>)"));
+  ASSERT_FALSE(HasPneumatics(m.get()));
+  DataPtr d(mj_makeData(m.get()));
+  d->ctrl[0] = 2.5;
+  mj_forward(m.get(), d.get());
+  EXPECT_DOUBLE_EQ(d->actuator_force[0], 2.5);
+  ExpectNoWarnings(d.get());
 }
 
 TEST_F(PneumaticActuatorSim, SharedModelOnThreadsIsBitIdenticalToSequentialRuns) {

@@ -10,6 +10,9 @@
 //   cylinder_piston_position  the piston position [m] the chamber state refers to
 // and the custom numeric `pneumarm_pneumatics` holding the ActuatorParams.
 //
+// Only MuJoCo's semi-implicit Euler integrator is supported (the coupling below relies
+// on its one update per step); RK4 and implicit are refused when the parameters are
+// written.
 // The callbacks are pure functions of (m, d): mjcb_control advances the pneumatic
 // state over one physics step (sub-stepped, pneumatics::Advance) and stores
 // (new - old) / timestep in d->act_dot, which mjcb_act_dyn hands back, so MuJoCo's
@@ -33,8 +36,8 @@ inline constexpr int kPneumaticBlockSize = 42;
 // number of state-holder actuators after `cylinder`
 inline constexpr int kPneumaticStateHolders = 8;
 
-// checks the model's actuator layout (names, order, types, joint1's range within the
-// stroke, no other user actuator) and writes `params` into `pneumarm_pneumatics`;
+// checks the model's integrator (Euler) and actuator layout (names, order, types,
+// joint1's range within the stroke, no other user actuator) and writes `params` into `pneumarm_pneumatics`;
 // throws InputError naming what is wrong
 void WritePneumaticParams(mjModel* m, const pneumatics::ActuatorParams& params);
 
@@ -45,18 +48,20 @@ pneumatics::ActuatorParams ReadPneumaticParams(const mjModel* m);
 bool HasPneumatics(const mjModel* m);
 
 // sets mjcb_control, mjcb_act_dyn, mjcb_act_gain and mjcb_act_bias (process-wide;
-// models without the pneumatic block are left exactly as MuJoCo computes them)
+// models without the pneumatic block are left exactly as MuJoCo computes them: user
+// gain 1, user dynamics and bias 0). The valve sees d->ctrl clamped to the cylinder's
+// ctrlrange (when ctrllimited) and to the valve's +-max_command_v
 void InstallPneumaticCallbacks();
 
-// spool centred, both chambers at P0 and the supply temperature, bristle relaxed,
-// referring to wherever the piston is at the next step
+// spool centred, both chambers at P0 and the supply temperature, bristle relaxed, at
+// the piston position d->qpos holds now (set joint1 first)
 void InitialisePneumaticState(const mjModel* m, mjData* d);
 
 // the pneumatic state in d->act, at the current piston position
 pneumatics::ActuatorState GetPneumaticState(const mjModel* m, const mjData* d);
 
-// overwrites the pneumatic state in d->act (taken as the state at the piston position
-// of the next step)
+// overwrites the pneumatic state in d->act, as the state at the piston position
+// d->qpos holds now (a later change of joint1 recompresses the chambers)
 void SetPneumaticState(const mjModel* m, mjData* d, const pneumatics::ActuatorState& s);
 
 // piston position y = L/2 + gear * q1 [m] from d->qpos

@@ -23,7 +23,8 @@ class ArmModel {
  public:
   // compiles `mjcf`, writes `pneumatics` into it (validated against the model's
   // cylinder: joint 1's range must lie within the stroke), sets the physics timestep
-  // [s], and reads the arm layout and the Steiner parameters; throws InputError
+  // [s], and reads the arm layout and the Steiner parameters; throws InputError naming
+  // the file
   ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
            double timestep_s);
 
