@@ -2,9 +2,11 @@
 // library and prints; bad input ends with one message on stderr and exit code 2.
 
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -43,8 +45,20 @@ int main(int argc, char** argv) {
   } catch (const pneumarm::InputError& e) {
     std::cerr << "pneumarm: error: " << e.what() << "\n";
     return pneumarm::kInputErrorExitCode;
+  } catch (const pneumarm::sim::MujocoError& e) {
+    // MuJoCo refusing a validated model mid-run follows from the model (its <size>
+    // limits), as a diverging simulation does: bad input
+    std::cerr << "pneumarm: error: " << e.what()
+              << " (for a stack overflow: raise the model's <size nstack> or remove it)\n";
+    return pneumarm::kInputErrorExitCode;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "pneumarm: error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "pneumarm: internal error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "pneumarm: internal error: unknown exception\n";
     return 1;
   }
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <exception>
 
 namespace pneumarm::io {
 
@@ -30,12 +31,23 @@ const char* PlantErrorMessage(PlantError error) noexcept {
   return "unknown plant error";
 }
 
+template <typename Hook>
+PlantError Plant::Guarded(const char* step, Hook&& hook) noexcept {
+  try {
+    return hook();
+  } catch (const std::exception& e) {
+    return Fail(PlantError::kDeviceFault, "%s: %s", step, e.what());
+  } catch (...) {
+    return Fail(PlantError::kDeviceFault, "%s: unknown exception", step);
+  }
+}
+
 PlantError Plant::Configure() noexcept {
   if (state_ != PlantState::kUnconfigured) {
     return Fail(PlantError::kWrongState, "configure: already configured");
   }
   detail_[0] = '\0';
-  const PlantError e = OnConfigure();
+  const PlantError e = Guarded("configure", [&] { return OnConfigure(); });
   if (e == PlantError::kOk) state_ = PlantState::kInactive;
   return e;
 }
@@ -44,14 +56,14 @@ PlantError Plant::Activate() noexcept {
   if (state_ != PlantState::kInactive) {
     return Fail(PlantError::kWrongState, "activate: plant is not configured and inactive");
   }
-  const PlantError e = OnActivate();
+  const PlantError e = Guarded("activate", [&] { return OnActivate(); });
   if (e == PlantError::kOk) state_ = PlantState::kActive;
   return e;
 }
 
 PlantError Plant::Read(PlantSample& sample) noexcept {
   if (state_ != PlantState::kActive) return Fail(PlantError::kWrongState, "read: not active");
-  return OnRead(sample);
+  return Guarded("read", [&] { return OnRead(sample); });
 }
 
 PlantError Plant::Write(double valve_v) noexcept {
@@ -60,7 +72,7 @@ PlantError Plant::Write(double valve_v) noexcept {
     return Fail(PlantError::kCommandRejected, "valve command %g V outside +-%g V", valve_v,
                 max_command_v());
   }
-  return OnWrite(valve_v);
+  return Guarded("write", [&] { return OnWrite(valve_v); });
 }
 
 PlantError Plant::Deactivate() noexcept {
@@ -68,7 +80,7 @@ PlantError Plant::Deactivate() noexcept {
     return Fail(PlantError::kWrongState, "deactivate: never configured");
   }
   state_ = PlantState::kInactive;
-  return OnDeactivate();
+  return Guarded("deactivate", [&] { return OnDeactivate(); });
 }
 
 PlantError Plant::Fail(PlantError error, const char* format, ...) noexcept {

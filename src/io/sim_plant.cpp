@@ -1,7 +1,5 @@
 #include "pneumarm/io/sim_plant.hpp"
 
-#include <exception>
-
 namespace pneumarm::io {
 
 SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& model)
@@ -9,23 +7,19 @@ SimPlant::SimPlant(const experiment::ExperimentSpec& spec, const sim::ArmModel& 
 
 double SimPlant::max_command_v() const noexcept { return spec_.pneumatics.valve.max_command_v; }
 
-PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
+PlantError SimPlant::OnConfigure() { return PlantError::kOk; }
 
-PlantError SimPlant::OnActivate() noexcept {
+PlantError SimPlant::OnActivate() {
   sim_.Reset(spec_.joint1.Sample(0.0).position, experiment::ServoTargetsAt(spec_, 0.0));
   period_ = 0;
   return PlantError::kOk;
 }
 
-PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
+PlantError SimPlant::OnRead(PlantSample& sample) {
   const double t_s = static_cast<double>(period_) * spec_.control_period_s;
-  try {
-    sim_.AdvanceTo(t_s);
-  } catch (const std::exception& e) {
-    // the simulation diverged (sim::UnstableSimulation) or MuJoCo failed: the plant
-    // is broken, as a unit with a fault is
-    return Fail(PlantError::kDeviceFault, "%s", e.what());
-  }
+  // the simulation diverging (sim::UnstableSimulation) or MuJoCo failing throws: the
+  // plant is broken, as a unit with a fault is (Plant::Read reports kDeviceFault)
+  sim_.AdvanceTo(t_s);
   // the servos hold their targets of this period until the next read
   sim_.SetServoTargets(experiment::ServoTargetsAt(spec_, t_s));
   const sim::Measurement m = sim_.Measure();
@@ -45,12 +39,12 @@ PlantError SimPlant::OnRead(PlantSample& sample) noexcept {
   return PlantError::kOk;
 }
 
-PlantError SimPlant::OnWrite(double valve_v) noexcept {
+PlantError SimPlant::OnWrite(double valve_v) {
   sim_.SetValveCommand(valve_v);
   return PlantError::kOk;
 }
 
-PlantError SimPlant::OnDeactivate() noexcept {
+PlantError SimPlant::OnDeactivate() {
   sim_.SetValveCommand(0.0);
   return PlantError::kOk;
 }

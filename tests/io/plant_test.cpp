@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -147,6 +149,91 @@ TEST(PlantErrorMessage, EveryErrorHasItsOwnMessage) {
   }
   EXPECT_EQ(messages.size(), 9u);
   EXPECT_STREQ(PlantErrorMessage(PlantError::kOk), "ok");
+}
+
+// a plant whose hook of one lifecycle step throws what the test chooses, as MuJoCo's
+// error handler (a C++ exception out of mj_forward) or an allocation can
+class ThrowingPlant final : public Plant {
+ public:
+  enum class What { kRuntimeError, kBadAlloc, kNotAnException };
+  ThrowingPlant(std::string step, What what) : step_(std::move(step)), what_(what) {}
+  double max_command_v() const noexcept override { return 5.0; }
+  bool lockstep() const noexcept override { return true; }
+  std::vector<std::string> calls;
+
+ protected:
+  PlantError OnConfigure() override { return Hook("configure"); }
+  PlantError OnActivate() override { return Hook("activate"); }
+  PlantError OnRead(PlantSample&) override { return Hook("read"); }
+  PlantError OnWrite(double) override { return Hook("write"); }
+  PlantError OnDeactivate() override { return Hook("deactivate"); }
+
+ private:
+  PlantError Hook(const std::string& step) {
+    calls.push_back(step);
+    if (step != step_) return PlantError::kOk;
+    switch (what_) {
+      case What::kRuntimeError:
+        throw std::runtime_error("MuJoCo: mj_stackAlloc: insufficient memory");
+      case What::kBadAlloc:
+        throw std::bad_alloc();
+      case What::kNotAnException:
+        throw 42;
+    }
+    return PlantError::kOk;
+  }
+  std::string step_;
+  What what_;
+};
+
+// one lifecycle step's result and the detail text right after it
+struct StepOutcome {
+  PlantError error;
+  std::string detail;
+};
+
+// runs the whole lifecycle; returns each step's outcome in order
+std::vector<StepOutcome> RunLifecycle(Plant& plant) {
+  PlantSample sample;
+  std::vector<StepOutcome> out;
+  const auto record = [&](PlantError e) { out.push_back({e, plant.error_detail()}); };
+  record(plant.Configure());
+  record(plant.Activate());
+  record(plant.Read(sample));
+  record(plant.Write(1.0));
+  record(plant.Deactivate());
+  return out;
+}
+
+TEST(Plant, AnExceptionInAnyLifecycleStepIsADeviceFaultNamingIt) {
+  const std::vector<std::string> steps = {"configure", "activate", "read", "write", "deactivate"};
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    for (auto what : {ThrowingPlant::What::kRuntimeError, ThrowingPlant::What::kBadAlloc,
+                      ThrowingPlant::What::kNotAnException}) {
+      SCOPED_TRACE(steps[i] + " throws kind " + std::to_string(static_cast<int>(what)));
+      ThrowingPlant plant(steps[i], what);
+      const std::vector<StepOutcome> outcomes = RunLifecycle(plant);
+      EXPECT_EQ(outcomes[i].error, PlantError::kDeviceFault);
+      const std::string& detail = outcomes[i].detail;
+      EXPECT_EQ(detail.rfind(steps[i] + ": ", 0), 0u) << detail;
+      const char* expected = what == ThrowingPlant::What::kRuntimeError ? "mj_stackAlloc"
+                             : what == ThrowingPlant::What::kBadAlloc   ? "bad_alloc"
+                                                                        : "unknown exception";
+      EXPECT_NE(detail.find(expected), std::string::npos) << detail;
+      // the steps before succeeded; a failed configure or activate leaves the plant
+      // where it was, so the later steps are out of order, but the safe state is still
+      // reached by deactivate whenever the plant was configured
+      for (std::size_t k = 0; k < i; ++k) {
+        EXPECT_EQ(outcomes[k].error, PlantError::kOk) << steps[k];
+      }
+      if (i == 0) {
+        EXPECT_EQ(plant.state(), PlantState::kUnconfigured);
+      } else {
+        EXPECT_EQ(plant.state(), PlantState::kInactive);
+        EXPECT_EQ(plant.calls.back(), "deactivate");
+      }
+    }
+  }
 }
 
 }  // namespace

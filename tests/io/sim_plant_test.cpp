@@ -116,5 +116,39 @@ TEST(SimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
 }
 
+// a MuJoCo error (mju_error, thrown as sim::MujocoError) inside a lifecycle step: the
+// mjData stack cut to 10 numbers, too small for one mj_forward of the arm (and 200, too
+// small for the steps of a period)
+TEST(SimPlant, AMujocoErrorInActivationIsADeviceFaultNotAnAbort) {
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  SimPlant plant(spec, model);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk);
+  plant.simulation().mj_data()->nstack = 10;
+  EXPECT_EQ(plant.Activate(), PlantError::kDeviceFault);
+  const std::string detail = plant.error_detail();
+  EXPECT_EQ(detail.rfind("activate: MuJoCo: Stack overflow", 0), 0u) << detail;
+  EXPECT_EQ(plant.state(), PlantState::kInactive);
+  EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
+  EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+}
+
+TEST(SimPlant, AMujocoErrorInAReadIsADeviceFaultNotAnAbort) {
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  SimPlant plant(spec, model);
+  ASSERT_EQ(plant.Configure(), PlantError::kOk);
+  ASSERT_EQ(plant.Activate(), PlantError::kOk);
+  PlantSample sample;
+  ASSERT_EQ(plant.Read(sample), PlantError::kOk);
+  ASSERT_EQ(plant.Write(1.0), PlantError::kOk);
+  plant.simulation().mj_data()->nstack = 200;
+  EXPECT_EQ(plant.Read(sample), PlantError::kDeviceFault);
+  EXPECT_EQ(std::string(plant.error_detail()).rfind("read: MuJoCo: Stack overflow", 0), 0u)
+      << plant.error_detail();
+  EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
+  EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+}
+
 }  // namespace
 }  // namespace pneumarm::io

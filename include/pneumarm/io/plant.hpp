@@ -1,8 +1,10 @@
 #pragma once
 // The robot as the real-time loop sees it: a hardware component with the ros2_control
 // lifecycle (configure -> activate -> read/write every period -> deactivate). In the
-// loop nothing throws: every call returns a PlantError. Deactivate() puts the valve in
-// its safe state (0 V centres the 5/3 valve) and is attempted even after a fault.
+// loop nothing throws: every call returns a PlantError. A hook that throws (MuJoCo's
+// error in a simulation, an allocation failure) is a kDeviceFault whose detail names
+// the step and the exception's message. Deactivate() puts the valve in its safe state
+// (0 V centres the 5/3 valve) and is attempted even after a fault.
 
 #include <array>
 #include <cstdint>
@@ -76,17 +78,22 @@ class Plant {
   virtual bool lockstep() const noexcept = 0;
 
  protected:
-  virtual PlantError OnConfigure() noexcept = 0;
-  virtual PlantError OnActivate() noexcept = 0;
-  virtual PlantError OnRead(PlantSample& sample) noexcept = 0;
-  virtual PlantError OnWrite(double valve_v) noexcept = 0;
-  virtual PlantError OnDeactivate() noexcept = 0;
+  // the transport; each may throw, the lifecycle call above catches it
+  virtual PlantError OnConfigure() = 0;
+  virtual PlantError OnActivate() = 0;
+  virtual PlantError OnRead(PlantSample& sample) = 0;
+  virtual PlantError OnWrite(double valve_v) = 0;
+  virtual PlantError OnDeactivate() = 0;
 
   // records the detail text of an error (printf-style, truncated) and returns it
   PlantError Fail(PlantError error, const char* format, ...) noexcept
       __attribute__((format(printf, 3, 4)));
 
  private:
+  // calls a hook, turning what it throws into kDeviceFault named after `step`
+  template <typename Hook>
+  PlantError Guarded(const char* step, Hook&& hook) noexcept;
+
   PlantState state_ = PlantState::kUnconfigured;
   std::array<char, 256> detail_{};
 };

@@ -22,12 +22,13 @@ class SimPlant final : public Plant {
   const sim::Simulation& simulation() const noexcept { return sim_; }
 
  protected:
-  PlantError OnConfigure() noexcept override;
-  // resets the simulation to the experiment's initial state, time 0
-  PlantError OnActivate() noexcept override;
-  PlantError OnRead(PlantSample& sample) noexcept override;
-  PlantError OnWrite(double valve_v) noexcept override;
-  PlantError OnDeactivate() noexcept override;
+  PlantError OnConfigure() override;
+  // resets the simulation to the experiment's initial state, time 0 (MuJoCo's errors
+  // propagate as exceptions, which Plant turns into kDeviceFault)
+  PlantError OnActivate() override;
+  PlantError OnRead(PlantSample& sample) override;
+  PlantError OnWrite(double valve_v) override;
+  PlantError OnDeactivate() override;
 
  private:
   const experiment::ExperimentSpec& spec_;
