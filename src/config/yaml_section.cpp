@@ -1,17 +1,18 @@
 #include "pneumarm/config/yaml_section.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <map>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/input_file.hpp"
+#include "pneumarm/config/printable_text.hpp"
 
 namespace pneumarm::config {
 namespace {
 
 std::string Describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + PrintableText(node.Scalar()) + "'";
   if (node.IsSequence()) return "a list";
   return "a mapping";
 }
@@ -50,14 +51,55 @@ bool InRange(double v, Range range) {
   return false;
 }
 
+std::string Child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// what yaml-cpp parses but a configuration must not hold, refused with the key path
+// and line: keys that are not plain strings (`? [a, b]`), merge keys (`<<`, which
+// yaml-cpp keeps as an ordinary key), a key given twice (yaml-cpp would keep the
+// first), control characters in keys or values
+void CheckStructure(const YAML::Node& node, const std::string& origin, const std::string& path) {
+  const auto fail = [&](const std::string& where, const std::string& what, const YAML::Node& at) {
+    throw InputError(origin + ": " + (where.empty() ? "" : where + ": ") + what + Line(at));
+  };
+  if (node.IsScalar()) {
+    if (HasControlCharacters(node.Scalar())) {
+      fail(path, "control characters in the value '" + PrintableText(node.Scalar()) + "'", node);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      CheckStructure(node[i], origin, path + "[" + std::to_string(i) + "]");
+    }
+  } else if (node.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        fail(path, "a key must be a plain name, got " + Describe(kv.first) + " (a complex key)",
+             kv.first);
+      }
+      const std::string& key = kv.first.Scalar();
+      if (HasControlCharacters(key)) {
+        fail(path, "control characters in the key '" + PrintableText(key) + "'", kv.first);
+      }
+      if (key == "<<" && kv.first.Tag() != "!") {
+        fail(Child(path, key),
+             "YAML merge keys are not supported: write the merged keys out in full", kv.first);
+      }
+      const auto [seen, inserted] = first_line.emplace(key, kv.first.Mark().line + 1);
+      if (!inserted) {
+        fail(Child(path, key),
+             "key given twice (first on line " + std::to_string(seen->second) + ")", kv.first);
+      }
+      CheckStructure(kv.second, origin, Child(path, key));
+    }
+  }
+}
+
 }  // namespace
 
 YamlSection YamlSection::LoadFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadString(text.str(), file.string());
+  return LoadString(ReadInputFile(file, "YAML file"), PrintableText(file.string()));
 }
 
 YamlSection YamlSection::LoadString(const std::string& text, const std::string& origin) {
@@ -72,6 +114,7 @@ YamlSection YamlSection::LoadString(const std::string& text, const std::string& 
     throw InputError(origin + ": expected a mapping of keys at the top level, got " +
                      Describe(root));
   }
+  CheckStructure(root, origin, "");
   return YamlSection(root, origin, "");
 }
 

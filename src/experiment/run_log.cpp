@@ -8,6 +8,7 @@
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/input_file.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -53,8 +54,7 @@ void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& r
 }
 
 std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the log");
+  std::stringstream in(config::ReadInputFile(file, "log"));
   std::string line;
   std::getline(in, line);
   std::string header;

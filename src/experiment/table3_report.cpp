@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 
 namespace pneumarm::experiment {
@@ -172,8 +173,7 @@ const PaperTable3Row* PaperTable3::Find(const RunKey& key) const {
 }
 
 PaperTable3 LoadPaperTable3(const std::filesystem::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw InputError(csv.string() + ": cannot open the paper's Table 3");
+  std::stringstream in(config::ReadInputFile(csv, "paper's Table 3"));
   PaperTable3 table;
   std::string line;
   int line_no = 0;

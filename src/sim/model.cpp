@@ -4,15 +4,13 @@
 #include <stdexcept>
 
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/input_file.hpp"
 #include "pneumarm/sim/mujoco_messages.hpp"
 
 namespace pneumarm::sim {
 
 Model Model::LoadXml(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file.string() + ": no such model file");
-  }
+  config::CheckInputFile(file, "model file");
   InstallMujocoHandlers();
   std::array<char, 1024> error{};
   mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size());

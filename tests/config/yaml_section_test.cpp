@@ -95,9 +95,37 @@ TEST(YamlSection, MalformedAndMissingFiles) {
   ExpectMentions(ErrorOf([] { YamlSection::LoadString("a: [1, 2\n", "bad.yaml"); }),
                  {"bad.yaml", "not valid YAML"});
   ExpectMentions(ErrorOf([] { YamlSection::LoadFile("/nonexistent/robot.yaml"); }),
-                 {"/nonexistent/robot.yaml", "cannot open"});
+                 {"/nonexistent/robot.yaml", "no such YAML file"});
   ExpectMentions(ErrorOf([] { YamlSection::LoadString("- 1\n- 2\n", "list.yaml"); }),
                  {"list.yaml", "mapping"});
+}
+
+TEST(YamlSection, RefusesWhatYamlCppWouldSilentlyAccept) {
+  // yaml-cpp keeps the first of two equal keys
+  ExpectMentions(ErrorOf([] { YamlSection::LoadString("a:\n  b: 1\n  b: 2\n", "dup.yaml"); }),
+                 {"dup.yaml", "a.b", "key given twice", "first on line 2", "line 3"});
+  ExpectMentions(ErrorOf([] { YamlSection::LoadString("base: &b {x: 1}\nc:\n  <<: *b\n", "m.yaml"); }),
+                 {"m.yaml", "c.<<", "merge keys are not supported", "line 3"});
+  ExpectMentions(ErrorOf([] { YamlSection::LoadString("? [a, b]\n: 1\n", "k.yaml"); }),
+                 {"k.yaml", "complex key", "line 1"});
+  ExpectMentions(ErrorOf([] { YamlSection::LoadString("list:\n  - {k: 1, k: 2}\n", "l.yaml"); }),
+                 {"list[0].k", "key given twice"});
+  // control characters are refused, and the message shows them escaped, never raw
+  const std::string escape =
+      ErrorOf([] { YamlSection::LoadString("name: \"run\\e[2J\"\n", "c.yaml"); });
+  ExpectMentions(escape, {"c.yaml", "name", "control characters", "run\\x1b[2J"});
+  EXPECT_EQ(escape.find('\x1b'), std::string::npos);
+  ExpectMentions(ErrorOf([] { YamlSection::LoadString("\"a\\tb\": 1\n", "t.yaml"); }),
+                 {"control characters in the key", "a\\x09b"});
+  // a quoted '<<' is an ordinary key
+  YamlSection quoted = YamlSection::LoadString("'<<': 1\n", "q.yaml");
+  EXPECT_EQ(quoted.Number("<<", Range::kAny, ""), 1.0);
+}
+
+TEST(YamlSection, RefusesFilesThatAreNotRegularOrTooLarge) {
+  ExpectMentions(ErrorOf([] { YamlSection::LoadFile("/dev/zero"); }),
+                 {"/dev/zero", "not a regular file"});
+  ExpectMentions(ErrorOf([] { YamlSection::LoadFile(::testing::TempDir()); }), {"is a folder"});
 }
 
 TEST(YamlSection, IntegerRange) {

@@ -35,7 +35,19 @@ TEST(ModelLoad, AFolderIsNotAModelFile) {
     Model::LoadXml(PNEUMARM_SOURCE_DIR "/mjcf");
     FAIL() << "a folder must not load";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no such model file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the model file is a folder"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ModelLoad, ADeviceIsNotReadAsAModelFile) {
+  try {
+    Model::LoadXml("/dev/zero");
+    FAIL() << "/dev/zero must not be read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: the model file is not a regular file"),
+              std::string::npos)
+        << e.what();
   }
 }
 
