@@ -10,7 +10,7 @@ namespace pneumarm::cli {
 
 void RegisterDeploy(CLI::App& app, Runner& run) {
   auto opt = std::make_shared<io::DeployOptions>();
-  auto duration = std::make_shared<double>(-1.0);
+  auto duration = std::make_shared<double>(0.0);
   auto timeout_ms = std::make_shared<double>(opt->response_timeout_s * 1e3);
   auto stale_ms = std::make_shared<double>(opt->stale_timeout_s * 1e3);
   auto no_realtime = std::make_shared<bool>(false);
@@ -24,8 +24,8 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
   cmd->add_option("--experiment", opt->experiment, "Experiment YAML")->required();
   cmd->add_option("--out", opt->out_dir, "Output folder DIR")->required();
   cmd->add_option("--duration", *duration,
-                  "End the run after S seconds (default: the experiment's)")
-      ->check(CLI::NonNegativeNumber);
+                  "End the run after S seconds (default: the experiment's; at least one "
+                  "control period, at most what the log's memory allows, see docs/errors.md)");
   cmd->add_option("--timeout-ms", *timeout_ms, "Modbus reply timeout [ms]")->capture_default_str();
   cmd->add_option("--stale-ms", *stale_ms,
                   "Safe stop when the unit's heartbeat stays unchanged this long [ms]")
@@ -41,8 +41,9 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
   cmd->add_flag("--unpaced", *unpaced,
                 "Run the periods back to back, not at the control period (--plant sim, or a "
                 "unit served by pneumarm emulate --lockstep)");
-  cmd->callback([opt, duration, timeout_ms, stale_ms, no_realtime, unpaced, &run] {
-    if (*duration >= 0.0) opt->duration_s = *duration;
+  cmd->callback([cmd, opt, duration, timeout_ms, stale_ms, no_realtime, unpaced, &run] {
+    // given, it is checked against the experiment (NaN and negatives refused there)
+    if (cmd->count("--duration") > 0) opt->duration_s = *duration;
     opt->response_timeout_s = *timeout_ms * 1e-3;
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;

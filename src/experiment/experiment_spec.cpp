@@ -9,6 +9,7 @@
 #include "pneumarm/config/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/control/table2.hpp"
+#include "pneumarm/experiment/run_log.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/robot_config.hpp"
@@ -138,9 +139,97 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
   }
 }
 
+// why `duration_s` cannot be run at `period_s`, or "" when it can
+std::string DurationProblem(double duration_s, double period_s) {
+  char msg[320];
+  if (!std::isfinite(duration_s)) return "expected a finite number of seconds";
+  if (!(duration_s >= period_s)) {
+    std::snprintf(msg, sizeof msg, "%.6g s is shorter than one control period (%.6g s)",
+                  duration_s, period_s);
+    return msg;
+  }
+  const double max_s = MaxDuration_s(period_s);
+  if (!(duration_s <= max_s)) {
+    std::snprintf(msg, sizeof msg,
+                  "%.6g s is longer than %.6g s (%.1f min), the most whose log (%zu bytes per "
+                  "%.6g s period) fits in the %.0f MiB a run may keep in memory",
+                  duration_s, max_s, max_s / 60.0, sizeof(LogRow), period_s,
+                  kMaxLogBytes / (1024.0 * 1024.0));
+    return msg;
+  }
+  return "";
+}
+
+// physics_timestep_s divides control_period_s into whole steps, at most kMaxStepsPerPeriod
+void CheckTimestep(YamlSection& root, const ExperimentSpec& spec) {
+  const double ratio = spec.control_period_s / spec.physics_timestep_s;
+  if (!(ratio >= 1.0 - 1e-9)) root.Fail("physics_timestep_s", "must not exceed control_period_s");
+  if (ratio > kMaxStepsPerPeriod + 0.5) {
+    root.Fail("physics_timestep_s", "must be at least control_period_s / " +
+                                        std::to_string(kMaxStepsPerPeriod) +
+                                        " (at most " + std::to_string(kMaxStepsPerPeriod) +
+                                        " physics steps per control period)");
+  }
+  const double steps = std::round(ratio);
+  if (std::abs(ratio - steps) > 1e-9 * steps) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg,
+                  "must divide control_period_s (%.6g s) into a whole number of steps, "
+                  "not %.6g",
+                  spec.control_period_s, ratio);
+    root.Fail("physics_timestep_s", msg);
+  }
+}
+
+// what a trajectory reaches: each segment's polynomial at 64 points of its span, and
+// its two ends (minimum-jerk transitions and plateaus have their extremes there)
+void CheckTrajectoryRange(const ExperimentSpec& spec, const control::Trajectory& trajectory,
+                          const std::string& joint, double lo, double hi, const char* unit) {
+  constexpr int kSamples = 64;
+  for (const control::TrajectorySegment& seg : trajectory.segments()) {
+    for (int i = 0; i <= kSamples; ++i) {
+      const double t_s = seg.t_begin_s + (seg.t_end_s - seg.t_begin_s) * i / kSamples;
+      const double q = trajectory.Sample(t_s).position;
+      if (q < lo - 1e-12 || q > hi + 1e-12) {
+        char msg[320];
+        std::snprintf(msg, sizeof msg,
+                      ": trajectories.%s: reaches %.6g %s at t = %.6g s, outside the range "
+                      "[%.6g, %.6g] %s of %s in %s",
+                      joint.c_str(), q, unit, t_s, lo, hi, unit,
+                      joint == "joint1" ? "the piston's stroke (joint1 times the pulley radius)"
+                                        : joint.c_str(),
+                      spec.model_file.string().c_str());
+        throw InputError(spec.file.string() + msg);
+      }
+    }
+  }
+}
+
+// every trajectory stays within its joint's range in the model (a joint without
+// limits takes any value); joint 1's reference is the piston position [m]
+void CheckTrajectoryRanges(const ExperimentSpec& spec, const mjModel* m,
+                           const sim::ArmLayout& layout) {
+  const control::Trajectory* joints[] = {&spec.joint1, &spec.joint2, &spec.joint3,
+                                         &spec.joint4, &spec.joint5};
+  const double stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
+  for (int j = 0; j < sim::kArmJoints; ++j) {
+    const int id = layout.joint_id[j];
+    const bool limited = m->jnt_limited[id] != 0;
+    double lo = limited ? m->jnt_range[2 * id] : -INFINITY;
+    double hi = limited ? m->jnt_range[2 * id + 1] : INFINITY;
+    const char* unit = m->jnt_type[id] == mjJNT_SLIDE ? "m" : "rad";
+    if (j == 0) {
+      lo = limited ? 0.5 * stroke_m + layout.pulley_radius_m * lo : 0.0;
+      hi = limited ? 0.5 * stroke_m + layout.pulley_radius_m * hi : stroke_m;
+      unit = "m";
+    }
+    CheckTrajectoryRange(spec, *joints[j], "joint" + std::to_string(j + 1), lo, hi, unit);
+  }
+}
+
 // a numeric mass case names the equivalent mass [kg] of a fixed pose: joints 3 and 4
 // must be held, and the model's Steiner mass there must be that mass
-void CheckMassCase(const ExperimentSpec& spec) {
+void CheckMassCase(const ExperimentSpec& spec, const mjModel* m, const sim::ArmLayout& layout) {
   char* end = nullptr;
   const double mass_kg = std::strtod(spec.mass_case.c_str(), &end);
   if (end == spec.mass_case.c_str() || *end != '\0') return;  // "variable" or free text
@@ -150,10 +239,8 @@ void CheckMassCase(const ExperimentSpec& spec) {
                      "a fixed mass needs joints 3 and 4 held: trajectories.joint3 and "
                      "trajectories.joint4 must be {constant: value}");
   }
-  const sim::Model model = sim::Model::LoadXml(spec.model_file);
-  const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), spec.model_file.string());
   const inertia::SteinerParams steiner =
-      sim::SteinerParamsFromModel(model.get(), layout, spec.model_file.string());
+      sim::SteinerParamsFromModel(m, layout, spec.model_file.string());
   const double q3 = spec.joint3.Sample(0.0).position;
   const double q4 = spec.joint4.Sample(0.0).position;
   const double at_pose_kg = inertia::SteinerEquivalentMass(steiner, q3, q4).total_kg;
@@ -168,6 +255,15 @@ void CheckMassCase(const ExperimentSpec& spec) {
 }
 
 }  // namespace
+
+double MaxDuration_s(double period_s) {
+  return std::floor(kMaxLogBytes / sizeof(LogRow) - 1.0) * period_s;
+}
+
+void CheckDuration(double duration_s, double period_s, const std::string& where) {
+  const std::string problem = DurationProblem(duration_s, period_s);
+  if (!problem.empty()) throw InputError(where + ": " + problem);
+}
 
 const char* ControllerName(ControllerKind kind) {
   switch (kind) {
@@ -208,9 +304,9 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
       root.Number("control_period_s", spec.control_period_s, Range::kPositive, "s");
   spec.physics_timestep_s =
       root.Number("physics_timestep_s", spec.physics_timestep_s, Range::kPositive, "s");
-  if (spec.physics_timestep_s > spec.control_period_s) {
-    root.Fail("physics_timestep_s", "must not exceed control_period_s");
-  }
+  CheckTimestep(root, spec);
+  const std::string duration_problem = DurationProblem(spec.duration_s, spec.control_period_s);
+  if (!duration_problem.empty()) root.Fail("duration_s", duration_problem);
   spec.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1 << 30));
 
   YamlSection robot = YamlSection::LoadFile(spec.robot_file);
@@ -231,7 +327,10 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   spec.joint5 = ReadTrajectory(traj, "joint5", nullptr);
   traj.Finish();
   root.Finish();
-  CheckMassCase(spec);
+  const sim::Model model = sim::Model::LoadXml(spec.model_file);
+  const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), spec.model_file.string());
+  CheckTrajectoryRanges(spec, model.get(), layout);
+  CheckMassCase(spec, model.get(), layout);
   return spec;
 }
 

@@ -23,8 +23,8 @@ namespace {
 void CheckOptions(const DeployOptions& o, const experiment::ExperimentSpec& spec,
                   const PlantUrl& url) {
   const auto fail = [](const std::string& what) { throw InputError("deploy: " + what); };
-  if (o.duration_s && !(std::isfinite(*o.duration_s) && *o.duration_s >= 0.0)) {
-    fail("--duration must be a number of seconds >= 0");
+  if (o.duration_s) {
+    experiment::CheckDuration(*o.duration_s, spec.control_period_s, "deploy: --duration");
   }
   if (!(o.response_timeout_s > 0.0 && o.response_timeout_s < 10.0)) {
     fail("--timeout-ms must be in (0, 10000) ms");

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -117,6 +118,56 @@ controller:
   schedule: [{t_begin_s: 0, t_end_s: 1, u_v: 7}]
 )");
   EXPECT_NE(msg.find("u_v"), std::string::npos) << msg;
+}
+
+// every message names the key; `words` must all be in it
+void ExpectRefused(const std::string& text, std::initializer_list<const char*> words) {
+  const std::string msg = ErrorOf(text);
+  for (const char* w : words) EXPECT_NE(msg.find(w), std::string::npos) << msg << " lacks " << w;
+}
+
+TEST(ExperimentSpec, PhysicsTimestepMustDivideTheControlPeriod) {
+  const std::string c = "controller: {type: spva}\n";
+  // 1e-300 s would take 1e297 steps per period: it ran forever
+  ExpectRefused(c + "physics_timestep_s: 1e-300\n",
+                {"physics_timestep_s", "at most 10000 physics steps per control period", "line 2"});
+  ExpectRefused(c + "physics_timestep_s: 0.0007\n",
+                {"physics_timestep_s", "must divide control_period_s", "2.57143"});
+  ExpectRefused(c + "physics_timestep_s: 0.0036\n",
+                {"physics_timestep_s", "must not exceed control_period_s"});
+  // 0.0018 / 0.0009 and the shipped 0.0018 / 0.00045 (4.000000000000001) are whole
+  EXPECT_NO_THROW(LoadExperiment(WriteTemp("ts_ok.yaml", kValid + "physics_timestep_s: 0.0009\n")));
+}
+
+TEST(ExperimentSpec, DurationIsBoundedByOnePeriodAndTheLogsMemory) {
+  const std::string c = "controller: {type: spva}\n";
+  // 1e9 s was a std::bad_alloc ("internal error"), 1e308 a vector::reserve error
+  for (const char* d : {"1e9", "1e308", "3200"}) {
+    ExpectRefused(c + "duration_s: " + d + "\n",
+                  {"duration_s", "longer than 3178.84 s (53.0 min)", "256 MiB", "152 bytes"});
+  }
+  ExpectRefused(c + "duration_s: 1e-9\n", {"duration_s", "shorter than one control period"});
+  EXPECT_NEAR(MaxDuration_s(1.8e-3), 3178.84, 0.01);
+  EXPECT_NO_THROW(CheckDuration(3178.0, 1.8e-3, "deploy: --duration"));
+  EXPECT_THROW(CheckDuration(std::nan(""), 1.8e-3, "deploy: --duration"), InputError);
+}
+
+TEST(ExperimentSpec, TrajectoriesStayWithinTheJointRangesOfTheModel) {
+  const std::string c = "controller: {type: spva}\n";
+  // joint3 is the vertical slide, [-0.01, 0.31] m in mjcf/cylindrical_arm.xml
+  ExpectRefused(c + "trajectories: {joint3: {constant: 100}}\n",
+                {"trajectories.joint3", "reaches 100 m", "[-0.01, 0.31] m", "scene.xml"});
+  ExpectRefused(c +
+                    "trajectories:\n  joint4:\n    segments:\n"
+                    "      - {t_begin_s: 0, t_end_s: 1, from: 0, to: 9}\n",
+                {"trajectories.joint4", "rad", "outside the range"});
+  // joint 1's reference is the piston position, within the 0.45 m stroke
+  ExpectRefused(c + "trajectories: {joint1: {constant: 0.5}}\n",
+                {"trajectories.joint1", "0.5 m", "stroke"});
+}
+
+TEST(ExperimentSpec, DuplicateKeysAreRefusedNotFirstWins) {
+  ExpectRefused(kValid + "duration_s: 3\n", {"duration_s", "key given twice", "first on line 4"});
 }
 
 TEST(ValveSchedule, StepsAndRamps) {

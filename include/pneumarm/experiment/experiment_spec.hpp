@@ -61,7 +61,26 @@ struct ExperimentSpec {
   control::Trajectory joint5 = control::Trajectory::Constant(0.0);
 };
 
-// reads and validates an experiment file (relative paths inside it are relative to it)
+// the memory a run's log may take [bytes]: 256 MiB, one LogRow per control period
+// (an assumption sized for an ordinary PC running several runs at once: 53 min at
+// 1.8 ms per run); it bounds duration_s and deploy --duration
+inline constexpr double kMaxLogBytes = 256.0 * 1024.0 * 1024.0;
+
+// the most physics steps one control period may take: control_period_s /
+// physics_timestep_s is a whole number in [1, kMaxStepsPerPeriod]
+inline constexpr int kMaxStepsPerPeriod = 10000;
+
+// the longest run [s] whose log fits in kMaxLogBytes at control period `period_s` [s]
+double MaxDuration_s(double period_s);
+
+// throws InputError "<where>: ..." unless `duration_s` [s] is at least one control
+// period and at most MaxDuration_s(period_s), saying why
+void CheckDuration(double duration_s, double period_s, const std::string& where);
+
+// reads and validates an experiment file (relative paths inside it are relative to
+// it): every key's type and range, the timestep dividing the control period, the
+// duration within the log's memory, each trajectory within its joint's range in the
+// model (joint 1: the piston's stroke)
 ExperimentSpec LoadExperiment(const std::filesystem::path& file);
 
 // the valve voltage of an open-loop schedule at t_s [V] (0 outside every segment)
