@@ -1,14 +1,11 @@
 // pneumarm gains: the linear model (eq. 5) and the PVA gains (eq. 12) at one mass.
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.hpp"
-#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/control/pole_placement.hpp"
 
@@ -21,11 +18,6 @@ struct GainsOptions {
 };
 
 int RunGains(const GainsOptions& opt) {
-  if (!(opt.mass_kg > 0.0) || !std::isfinite(opt.mass_kg)) {
-    std::ostringstream message;
-    message << "--mass: expected a positive equivalent mass in kg, got " << opt.mass_kg;
-    throw InputError(message.str());
-  }
   const control::PoleSpec spec;
   const control::DominantPair pair = control::DesignDominantPair(spec);
   const control::Poles poles = control::DesiredPoles(pair, spec.third_pole_ratio);
@@ -72,8 +64,9 @@ void RegisterGains(CLI::App& app, Runner& run) {
       "gains",
       "Print the linear model (eq. 5) and the PVA gains (eq. 12) that place the paper's "
       "closed-loop poles at one equivalent mass");
-  cmd->add_option("--mass", opt->mass_kg, "Equivalent mass m_E of joint 1 at the piston [kg], > 0")
-      ->required();
+  cmd->add_option("--mass", opt->mass_kg, "Equivalent mass m_E of joint 1 at the piston [kg]")
+      ->required()
+      ->check(Bounded(kMinMass_kg, kMaxMass_kg, "kg"));
   cmd->add_flag("--json", opt->json,
                 "Print {b0, a1, a2, kp, kv, ka, poles: [[re, im], ...]} in SI units "
                 "(b0 m/(V s^3), a1 1/s^2, a2 1/s, kp V/m, kv V s/m, ka V s^2/m, poles 1/s)");

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
@@ -48,7 +49,16 @@ nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
       {"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
 }
 
+// the most q3 x q4 grid points: with the 4 x 6 values of q2 and q5 they make 240 000
+// poses, a few seconds (13 x 13, the default, takes well under one)
+constexpr int kMaxGridPoints = 10000;
+
 int RunInertia(const InertiaOptions& opt) {
+  if (opt.grid.q3_points * opt.grid.q4_points > kMaxGridPoints) {
+    throw InputError("--q3-points " + std::to_string(opt.grid.q3_points) + " --q4-points " +
+                     std::to_string(opt.grid.q4_points) + ": the grid may have at most " +
+                     std::to_string(kMaxGridPoints) + " points (e.g. 100 x 100)");
+  }
   const std::string file =
       opt.model.empty() ? config::DataPath("mjcf/scene.xml").string() : opt.model;
   const sim::Model model = sim::Model::LoadXml(file);
@@ -117,7 +127,8 @@ void RegisterInertia(CLI::App& app, Runner& run) {
   cmd->add_option("--trajectory", opt->trajectory_csv,
                   "Also write m_E (Steiner and MuJoCo) along Table 2's joint 3 and 4 trajectories "
                   "of the variable-mass case (the paper's Fig. 6) to this CSV");
-  cmd->add_option("--q3-points", opt->grid.q3_points, "Grid points over joint 3's range")
+  cmd->add_option("--q3-points", opt->grid.q3_points,
+                  "Grid points over joint 3's range (q3 x q4 points at most 10000)")
       ->check(CLI::Range(2, 1000));
   cmd->add_option("--q4-points", opt->grid.q4_points, "Grid points over joint 4's range")
       ->check(CLI::Range(2, 1000));

@@ -5,11 +5,37 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <functional>
+#include <string>
 
 namespace pneumarm::cli {
 
 using Runner = std::function<int()>;
+
+// the equivalent masses gains and linearize accept [kg]: 1 kg to 10 t, two decades
+// around the paper's 86.5-180.5 kg either way (beyond, eq. 5's gains lose meaning)
+inline constexpr double kMinMass_kg = 1.0;
+inline constexpr double kMaxMass_kg = 10000.0;
+
+// a flag's number: finite and within [lo, hi] `unit`; the help and the message state
+// the limits as written (CLI11's own ranges print 309-digit bounds)
+inline CLI::Validator Bounded(double lo, double hi, const std::string& unit) {
+  char limits[96];
+  std::snprintf(limits, sizeof limits, "%g to %g%s%s", lo, hi, unit.empty() ? "" : " ",
+                unit.c_str());
+  const std::string text = limits;
+  return CLI::Validator(
+      [lo, hi, text](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(value, v) || !std::isfinite(v) || v < lo || v > hi) {
+          return "expected a number from " + text + ", got '" + value + "'";
+        }
+        return "";
+      },
+      text);
+}
 
 void RegisterInertia(CLI::App& app, Runner& run);
 void RegisterUrdf(CLI::App& app, Runner& run);

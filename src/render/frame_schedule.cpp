@@ -40,7 +40,8 @@ RunSpan SpanOfRows(const std::vector<experiment::LogRow>& rows, const std::strin
 }
 
 void CheckTimeInSpan(const std::string& what, double t_s, const RunSpan& span) {
-  if (t_s < span.begin_s - kSpanTolerance_s || t_s > span.end_s + kSpanTolerance_s) {
+  // written so that NaN is outside too
+  if (!(t_s >= span.begin_s - kSpanTolerance_s && t_s <= span.end_s + kSpanTolerance_s)) {
     throw InputError(what + " " + Seconds(t_s) + ": outside the run, which spans " +
                      Seconds(span.begin_s) + " .. " + Seconds(span.end_s));
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
 namespace {
@@ -38,11 +39,40 @@ TEST(DeployCli, BadInputIsExitCode2AndWritesNothing) {
   EXPECT_EQ(RunPneumarm("deploy --experiment " + kExperiment).exit_code, 2);  // no --out
   EXPECT_EQ(RunPneumarm("deploy --experiment /nonexistent.yaml" + to).exit_code, 2);
   EXPECT_EQ(RunPneumarm("deploy --experiment " + kExperiment + to + " --duration -1").exit_code, 2);
+  // NaN fell back to the experiment's duration; 1e9 s was an allocation failure
+  for (const std::string d : {"nan", "1e9", "0"}) {
+    const auto r = RunPneumarm("deploy --experiment " + kExperiment + to + " --duration " + d);
+    EXPECT_EQ(r.exit_code, 2) << d << "\n" << r.out;
+    EXPECT_NE(r.out.find("deploy: --duration: "), std::string::npos) << r.out;
+  }
+  const auto device = RunPneumarm("deploy --experiment /dev/zero" + to);
+  EXPECT_EQ(device.exit_code, 2);
+  EXPECT_NE(device.out.find("not a regular file"), std::string::npos) << device.out;
   const auto unknown_plant =
       RunPneumarm("deploy --experiment " + kExperiment + to + " --plant foo://bar");
   EXPECT_EQ(unknown_plant.exit_code, 2);
   EXPECT_NE(unknown_plant.out.find("unknown plant"), std::string::npos) << unknown_plant.out;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// a MuJoCo error inside the plant's lifecycle (here the stack of <size nstack="200">,
+// enough to compile the model, overflowing in the first periods) is the documented
+// device fault: exit code 10, the safe-state line, rt.json written, no staging folder
+TEST(DeployCli, AMujocoErrorInThePlantIsADeviceFaultNotAnAbort) {
+  const std::filesystem::path experiment = pneumarm::testing::ExperimentWithEditedModel(
+      "pneumarm_deploy_nstack", "variable_ppva.yaml", "scene.xml", "<statistic",
+      "<size nstack=\"200\"/>\n  <statistic");
+  const std::filesystem::path out = experiment.parent_path() / "out";
+  const auto r = RunPneumarm("deploy --plant sim --unpaced --no-realtime --experiment " +
+                             experiment.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 10) << r.out;
+  EXPECT_NE(r.out.find("device_fault: read: MuJoCo: Stack overflow"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("valve 0 V"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "rt.json"));
+  for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
+        << entry.path();
+  }
 }
 
 }  // namespace

@@ -49,13 +49,20 @@ TEST(GainsCli, TableNamesTheUnits) {
   }
 }
 
-TEST(GainsCli, NonPositiveMassIsAnInputError) {
-  for (const char* mass : {"-1", "0"}) {
+TEST(GainsCli, AMassOutside1To10000KgIsAnInputError) {
+  // 1e-308 kg printed inf and NaN gains with exit code 0; the limits are stated as
+  // such, not as CLI11's 309-digit bounds
+  for (const char* mass : {"-1", "0", "1e-308", "0.5", "1e308", "nan", "inf"}) {
     const Result r = RunPneumarm(std::string("gains --json --mass ") + mass);
-    EXPECT_EQ(r.exit_code, 2) << r.out;
-    EXPECT_NE(r.out.find("--mass"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("positive"), std::string::npos) << r.out;
+    EXPECT_EQ(r.exit_code, 2) << mass << "\n" << r.out;
+    EXPECT_NE(r.out.find("--mass: expected a number from 1 to 10000 kg, got '" +
+                         std::string(mass) + "'"),
+              std::string::npos)
+        << r.out;
+    EXPECT_LT(r.out.size(), 200u) << r.out;
   }
+  EXPECT_EQ(RunPneumarm("gains --json --mass 1").exit_code, 0);
+  EXPECT_EQ(RunPneumarm("gains --json --mass 10000").exit_code, 0);
   EXPECT_EQ(RunPneumarm("gains").exit_code, 2);
   EXPECT_EQ(RunPneumarm("gains --mass heavy").exit_code, 2);
 }

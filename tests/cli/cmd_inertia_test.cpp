@@ -74,6 +74,10 @@ TEST(InertiaCli, TrajectoryCsvHasASampleEvery10MsOver60S) {
 TEST(InertiaCli, BadInputIsExitCode2) {
   EXPECT_EQ(RunPneumarm("inertia --q3-points 1").exit_code, 2);
   EXPECT_EQ(RunPneumarm("inertia --q4-points 5000").exit_code, 2);
+  // 1000 x 1000 points took minutes; the grid is bounded and the message says so
+  const auto big = RunPneumarm("inertia --q3-points 1000 --q4-points 1000");
+  EXPECT_EQ(big.exit_code, 2) << big.out;
+  EXPECT_NE(big.out.find("at most 10000 points"), std::string::npos) << big.out;
   EXPECT_EQ(RunPneumarm("inertia --model /nonexistent/scene.xml").exit_code, 2);
   EXPECT_EQ(RunPneumarm("inertia --trajectory /nonexistent/dir/m.csv").exit_code, 2);
 }

@@ -30,6 +30,22 @@ TEST(LinearizeCli, IdealPlantJsonAgreesWithEq5) {
   EXPECT_NEAR(j.at("identified").at("a2").get<double>() / eq5.a2, 1.0, 3e-2);
 }
 
+TEST(LinearizeCli, MassAndCommandOutsideTheirRangesAreRefused) {
+  for (const char* mass : {"1e308", "1e-308", "nan"}) {
+    const Result r = RunPneumarm(std::string("linearize --json --mass ") + mass);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--mass: expected a number from 1 to 10000 kg"), std::string::npos)
+        << r.out;
+  }
+  // the valve's range is +-5 V (config/robot.yaml)
+  for (const char* command : {"99", "-5.5", "nan"}) {
+    const Result r = RunPneumarm(std::string("linearize --json --mass 134 --command ") + command);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--command: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("outside the valve's range of +-5 V"), std::string::npos) << r.out;
+  }
+}
+
 TEST(LinearizeCli, BadInputIsExitCode2) {
   EXPECT_EQ(RunPneumarm("linearize --mass 5 --json").exit_code, 2);
   EXPECT_EQ(RunPneumarm("linearize --json").exit_code, 2);

@@ -76,6 +76,8 @@ TEST_F(RenderCli, BadInputIsExitCode2WithNoFileLeft) {
       {out + " --from 5 --to 4", "from < to"},
       {out + " --fps 0", "--fps"},
       {" --out " + (dir_ / "s.png").string() + " --frame -1", "outside the run"},
+      // NaN printed the path and wrote nothing, with exit code 0
+      {" --out " + (dir_ / "s.png").string() + " --frame nan", "--frame nan s: outside the run"},
       {" --out " + (dir_ / "s.mp4").string() + " --frame 3", "written as .png"},
       {" --out " + (dir_ / "missing" / "v.mp4").string(), "not writable"},
       {out + " --replay " + (dir_ / "no-run").string(), "log.csv"},

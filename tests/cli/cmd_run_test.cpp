@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 #include "pneumarm/experiment/run_log.hpp"
 
@@ -40,6 +41,46 @@ TEST(RunCli, BadInputIsExitCode2AndLeavesNoOutputFolder) {
     EXPECT_EQ(entry.path().filename().string().rfind("pneumarm_bad_run", 0), std::string::npos)
         << "left behind: " << entry.path();
   }
+}
+
+// what is left in the folder of `out` with a name starting like it
+std::vector<std::string> LeftBehind(const std::filesystem::path& out) {
+  std::vector<std::string> left;
+  for (const auto& entry : std::filesystem::directory_iterator(out.parent_path())) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(out.filename().string(), 0) == 0) left.push_back(name);
+  }
+  return left;
+}
+
+TEST(RunCli, RefusesTheRk4IntegratorNamingItAndTheModel) {
+  // RK4 blended the pneumatic states silently: p2 173 bar, the piston past its stop
+  const std::filesystem::path experiment = pneumarm::testing::ExperimentWithEditedModel(
+      "pneumarm_run_rk4", "mass_134_ppva.yaml", "cylindrical_arm.xml", "integrator=\"Euler\"",
+      "integrator=\"RK4\"");
+  const std::filesystem::path out = experiment.parent_path() / "out";
+  const auto r = pneumarm::testing::RunPneumarm("run " + experiment.string() + " --out " +
+                                                out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("scene.xml: model: integrator \"RK4\" is not supported"),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(LeftBehind(out).empty());
+}
+
+TEST(RunCli, AMujocoErrorMidRunIsExitCode2AndLeavesNothing) {
+  // a stack MuJoCo compiles the model with but overflows in the first periods: it was
+  // "internal error" with exit code 1
+  const std::filesystem::path experiment = pneumarm::testing::ExperimentWithEditedModel(
+      "pneumarm_run_nstack", "variable_ppva.yaml", "scene.xml", "<statistic",
+      "<size nstack=\"200\"/>\n  <statistic");
+  const std::filesystem::path out = experiment.parent_path() / "out";
+  const auto r = pneumarm::testing::RunPneumarm("run " + experiment.string() + " --out " +
+                                                out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("pneumarm: error: MuJoCo: Stack overflow"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("<size nstack>"), std::string::npos) << r.out;
+  EXPECT_TRUE(LeftBehind(out).empty());
 }
 
 TEST(RunCli, WritesLogAndMetrics) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "pneumarm/config/input_error.hpp"
@@ -112,6 +113,14 @@ TEST(CheckFrameTimes, RefusesRangesOutsideTheRun) {
   EXPECT_THROW(CheckFrameTimes({3.0, 3.01, 30}, span), InputError);  // under one frame
   EXPECT_THROW(CheckFrameTimes({0.0, 2.0, 0}, span), InputError);
   EXPECT_THROW(SpanOfRows(Rows(1, 1e-2), "log.csv"), InputError);
+}
+
+TEST(CheckTimeInSpan, RefusesNanAndInfinity) {
+  const RunSpan span{0.0, 10.0};
+  EXPECT_NO_THROW(CheckTimeInSpan("--frame", 5.0, span));
+  EXPECT_THROW(CheckTimeInSpan("--frame", std::nan(""), span), InputError);
+  EXPECT_THROW(CheckTimeInSpan("--frame", INFINITY, span), InputError);
+  EXPECT_THROW(CheckTimeInSpan("--frame", -INFINITY, span), InputError);
 }
 
 }  // namespace

@@ -50,4 +50,31 @@ inline std::filesystem::path ShortExperiments(const std::string& name,
   return dir;
 }
 
+// a fresh folder `name` with a copy of mjcf/ in which the first `find` in `file` is
+// replaced by `replace`, and a copy of config/experiments/<experiment> that uses it
+// (`model: scene.xml` beside it); returns the experiment file. A `find` that is not
+// there fails the test
+inline std::filesystem::path ExperimentWithEditedModel(const std::string& name,
+                                                       const std::string& experiment,
+                                                       const std::string& file,
+                                                       const std::string& find,
+                                                       const std::string& replace) {
+  const std::filesystem::path source(PNEUMARM_SOURCE_DIR);
+  const std::filesystem::path dir = FreshTempDir(name);
+  for (const auto& entry : std::filesystem::directory_iterator(source / "mjcf")) {
+    std::filesystem::copy_file(entry.path(), dir / entry.path().filename());
+  }
+  std::string text = ReadText(dir / file);
+  const std::size_t at = text.find(find);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << file << " has no '" << find << "'";
+  } else {
+    text.replace(at, find.size(), replace);
+  }
+  std::ofstream(dir / file, std::ios::binary | std::ios::trunc) << text;
+  std::ofstream(dir / experiment, std::ios::binary)
+      << ReadText(source / "config" / "experiments" / experiment) << "model: scene.xml\n";
+  return dir / experiment;
+}
+
 }  // namespace pneumarm::testing
