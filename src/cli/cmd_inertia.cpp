@@ -50,7 +50,8 @@ nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
 }
 
 // the most q3 x q4 grid points: with the 4 x 6 values of q2 and q5 they make 240 000
-// poses, a few seconds (13 x 13, the default, takes well under one)
+// poses, 2.3 s of CPU time (13 x 13, the default, 0.23 s; 1000 x 1000 would take about
+// 100 times the limit's)
 constexpr int kMaxGridPoints = 10000;
 
 int RunInertia(const InertiaOptions& opt) {
