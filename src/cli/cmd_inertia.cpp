@@ -8,6 +8,7 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/output_target.hpp"
+#include "pneumarm/config/input_error.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/inertia/steiner_file.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
@@ -56,7 +57,17 @@ nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
       {"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
 }
 
+// the most q3 x q4 grid points: with the 4 x 6 values of q2 and q5 they make 240 000
+// poses, 2.3 s of CPU time (13 x 13, the default, 0.23 s; 1000 x 1000 would take about
+// 100 times the limit's)
+constexpr int kMaxGridPoints = 10000;
+
 int RunInertia(const InertiaOptions& opt) {
+  if (opt.grid.q3_points * opt.grid.q4_points > kMaxGridPoints) {
+    throw InputError("--q3-points " + std::to_string(opt.grid.q3_points) + " --q4-points " +
+                     std::to_string(opt.grid.q4_points) + ": the grid may have at most " +
+                     std::to_string(kMaxGridPoints) + " points (e.g. 100 x 100)");
+  }
   if (!opt.trajectory_csv.empty()) {
     config::CheckOutputFile("--trajectory", opt.trajectory_csv, kTrajectoryCsv);
   }
@@ -137,7 +148,8 @@ void RegisterInertia(CLI::App& app, Runner& run) {
   cmd->add_option("--export-steiner", opt->export_steiner,
                   "Also write the model's Steiner parameters to this YAML file, for a controller "
                   "without MuJoCo (deploy --steiner; the shipped one is config/steiner.yaml)");
-  cmd->add_option("--q3-points", opt->grid.q3_points, "Grid points over joint 3's range")
+  cmd->add_option("--q3-points", opt->grid.q3_points,
+                  "Grid points over joint 3's range (q3 x q4 points at most 10000)")
       ->check(CLI::Range(2, 1000));
   cmd->add_option("--q4-points", opt->grid.q4_points, "Grid points over joint 4's range")
       ->check(CLI::Range(2, 1000));

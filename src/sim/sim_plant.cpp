@@ -20,42 +20,20 @@ double SimPlant::max_command_v() const noexcept {
   return model_.pneumatics().valve.max_command_v;
 }
 
-void SimPlant::RethrowFailure() const {
-  if (failure_) std::rethrow_exception(failure_);
-}
+PlantError SimPlant::OnConfigure() { return PlantError::kOk; }
 
-template <typename Step>
-PlantError SimPlant::Guarded(const Step& step) noexcept {
-  try {
-    step();
-    return PlantError::kOk;
-  } catch (const std::exception& e) {
-    // the simulation diverged (UnstableSimulation) or MuJoCo failed: the plant is
-    // broken, as a unit with a fault is
-    failure_ = std::current_exception();
-    return Fail(PlantError::kDeviceFault, "%s", e.what());
-  } catch (...) {
-    failure_ = std::current_exception();
-    return Fail(PlantError::kDeviceFault, "unknown error in the simulation");
-  }
-}
-
-PlantError SimPlant::OnConfigure() noexcept { return PlantError::kOk; }
-
-PlantError SimPlant::OnActivate() noexcept {
+PlantError SimPlant::OnActivate() {
   period_ = 0;
   truth_ = io::PlantTruth{};
-  return Guarded([this] { sim_.Reset(config_.initial_position_m, config_.servo_targets(0.0)); });
+  sim_.Reset(config_.initial_position_m, config_.servo_targets(0.0));
+  return PlantError::kOk;
 }
 
-PlantError SimPlant::OnRead(io::PlantReading& reading) noexcept {
+PlantError SimPlant::OnRead(io::PlantReading& reading) {
   const double t_s = static_cast<double>(period_) * config_.control_period_s;
-  const PlantError error = Guarded([this, t_s] {
-    sim_.AdvanceTo(t_s);
-    // the servos hold their targets of this period until the next read
-    sim_.SetServoTargets(config_.servo_targets(t_s));
-  });
-  if (error != PlantError::kOk) return error;
+  sim_.AdvanceTo(t_s);
+  // the servos hold their targets of this period until the next read
+  sim_.SetServoTargets(config_.servo_targets(t_s));
   reading.sample = sim_.Measure();
   reading.heartbeat = static_cast<std::uint16_t>(period_);
   reading.status = 0;
@@ -67,12 +45,14 @@ PlantError SimPlant::OnRead(io::PlantReading& reading) noexcept {
   return PlantError::kOk;
 }
 
-PlantError SimPlant::OnWrite(double valve_v) noexcept {
-  return Guarded([this, valve_v] { sim_.SetValveCommand(valve_v); });
+PlantError SimPlant::OnWrite(double valve_v) {
+  sim_.SetValveCommand(valve_v);
+  return PlantError::kOk;
 }
 
-PlantError SimPlant::OnDeactivate() noexcept {
-  return Guarded([this] { sim_.SetValveCommand(0.0); });
+PlantError SimPlant::OnDeactivate() {
+  sim_.SetValveCommand(0.0);
+  return PlantError::kOk;
 }
 
 }  // namespace pneumarm::sim

@@ -48,7 +48,15 @@ struct ExperimentSpec {
   control::Trajectory joint5 = control::Trajectory::Constant(0.0);
 };
 
-// reads and validates an experiment file (relative paths inside it are relative to it)
+// the most physics steps one control period may take: control_period_s /
+// physics_timestep_s is a whole number in [1, kMaxStepsPerPeriod]
+inline constexpr int kMaxStepsPerPeriod = 10000;
+
+
+// reads and validates an experiment file (relative paths inside it are relative to
+// it): every key's type and range, the timestep dividing the control period, the
+// duration within the log's memory, each trajectory within its joint's range in the
+// model (joint 1: the piston's stroke)
 ExperimentSpec LoadExperiment(const std::filesystem::path& file);
 
 // what the control cycle of `spec` runs: controller, schedule, references

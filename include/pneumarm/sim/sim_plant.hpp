@@ -7,7 +7,6 @@
 // of the Plant interface; MuJoCo's equivalent mass comes as the sample's external mass.
 
 #include <cstdint>
-#include <exception>
 #include <functional>
 
 #include "pneumarm/io/hw/plant.hpp"
@@ -37,28 +36,23 @@ class SimPlant final : public io::Plant {
   const Simulation& simulation() const noexcept { return sim_; }
   // the true state at the last read, NaN before the first
   io::PlantTruth truth() const noexcept { return truth_; }
-  // rethrows what made the last call fail (MuJoCo's error, the divergence), if any
-  void RethrowFailure() const;
 
  protected:
-  io::PlantError OnConfigure() noexcept override;
+  // MuJoCo's errors and a diverging simulation propagate as exceptions, which Plant
+  // turns into kDeviceFault (and keeps for RethrowFailure)
+  io::PlantError OnConfigure() override;
   // resets the simulation to the initial state, time 0
-  io::PlantError OnActivate() noexcept override;
-  io::PlantError OnRead(io::PlantReading& reading) noexcept override;
-  io::PlantError OnWrite(double valve_v) noexcept override;
-  io::PlantError OnDeactivate() noexcept override;
+  io::PlantError OnActivate() override;
+  io::PlantError OnRead(io::PlantReading& reading) override;
+  io::PlantError OnWrite(double valve_v) override;
+  io::PlantError OnDeactivate() override;
 
  private:
-  // runs `step`, turning an exception into a device fault (kept for RethrowFailure)
-  template <typename Step>
-  io::PlantError Guarded(const Step& step) noexcept;
-
   const ArmModel& model_;
   SimPlantConfig config_;
   Simulation sim_;
   io::PlantTruth truth_;
   long period_ = 0;  // reads since activation
-  std::exception_ptr failure_;
 };
 
 }  // namespace pneumarm::sim

@@ -13,8 +13,9 @@ namespace {
 
 void CheckOptions(const DeployOptions& o, const DeploySetup& setup, bool simulated) {
   const auto fail = [](const std::string& what) { throw InputError("deploy: " + what); };
-  if (o.duration_s && !(std::isfinite(*o.duration_s) && *o.duration_s >= 0.0)) {
-    fail("--duration must be a number of seconds >= 0");
+  if (o.duration_s) {
+    const std::string problem = LogDurationProblem(*o.duration_s, setup.control_period_s);
+    if (!problem.empty()) fail("--duration: " + problem);
   }
   if (!(o.response_timeout_s > 0.0 && o.response_timeout_s < 10.0)) {
     fail("--timeout-ms must be in (0, 10000) ms");

@@ -1,6 +1,7 @@
 #include "pneumarm/io/hw/run_log.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -8,6 +9,7 @@
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/input_error.hpp"
+#include "pneumarm/config/input_file.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -28,6 +30,30 @@ LogRow MakeLogRow(const control::Telemetry& telemetry, const PlantTruth& truth) 
   static_cast<control::Telemetry&>(row) = telemetry;
   static_cast<PlantTruth&>(row) = truth;
   return row;
+}
+
+double MaxLogDuration_s(double period_s) {
+  return std::floor(kMaxLogBytes / sizeof(LogRow) - 1.0) * period_s;
+}
+
+std::string LogDurationProblem(double duration_s, double period_s) {
+  char msg[320];
+  if (!std::isfinite(duration_s)) return "expected a finite number of seconds";
+  if (!(duration_s >= period_s)) {
+    std::snprintf(msg, sizeof msg, "%.6g s is shorter than one control period (%.6g s)",
+                  duration_s, period_s);
+    return msg;
+  }
+  const double max_s = MaxLogDuration_s(period_s);
+  if (!(duration_s <= max_s)) {
+    std::snprintf(msg, sizeof msg,
+                  "%.6g s is longer than %.6g s (%.1f min), the most whose log (%zu bytes per "
+                  "%.6g s period) fits in the %.0f MiB a run may keep in memory",
+                  duration_s, max_s, max_s / 60.0, sizeof(LogRow), period_s,
+                  kMaxLogBytes / (1024.0 * 1024.0));
+    return msg;
+  }
+  return "";
 }
 
 const std::vector<std::string>& LogColumns() {
@@ -60,8 +86,7 @@ void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& r
 }
 
 std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the log");
+  std::stringstream in(config::ReadInputFile(file, "log"));
   std::string line;
   std::getline(in, line);
   std::string header;

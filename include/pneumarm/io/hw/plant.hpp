@@ -1,11 +1,14 @@
 #pragma once
 // The robot as the real-time loop sees it: a hardware component with the ros2_control
 // lifecycle (configure -> activate -> read/write every period -> deactivate). In the
-// loop nothing throws: every call returns a PlantError. Deactivate() puts the valve in
-// its safe state (0 V centres the 5/3 valve) and is attempted even after a fault.
+// loop nothing throws: every call returns a PlantError. A hook that throws (MuJoCo's
+// error in a simulation, an allocation failure) is a kDeviceFault whose detail names
+// the step and the exception's message. Deactivate() puts the valve in its safe state
+// (0 V centres the 5/3 valve) and is attempted even after a fault.
 
 #include <array>
 #include <cstdint>
+#include <exception>
 
 #include "pneumarm/control/sample.hpp"
 
@@ -62,6 +65,10 @@ class Plant {
   PlantState state() const noexcept { return state_; }
   // details of the last error (e.g. the transport's message); empty if none
   const char* error_detail() const noexcept { return detail_.data(); }
+  // rethrows the exception a hook threw, kept when it became kDeviceFault (a caller
+  // outside the loop may want it: `run` reports a diverging simulation as bad input);
+  // does nothing if none was thrown
+  void RethrowFailure() const;
   // the valve's command range [V]: |valve_v| above it is rejected
   virtual double max_command_v() const noexcept = 0;
   // true when the plant's time advances one control period per period of the loop, not
@@ -70,19 +77,25 @@ class Plant {
   virtual bool lockstep() const noexcept = 0;
 
  protected:
-  virtual PlantError OnConfigure() noexcept = 0;
-  virtual PlantError OnActivate() noexcept = 0;
-  virtual PlantError OnRead(PlantReading& reading) noexcept = 0;
-  virtual PlantError OnWrite(double valve_v) noexcept = 0;
-  virtual PlantError OnDeactivate() noexcept = 0;
+  // the transport; each may throw, the lifecycle call above catches it
+  virtual PlantError OnConfigure() = 0;
+  virtual PlantError OnActivate() = 0;
+  virtual PlantError OnRead(PlantReading& reading) = 0;
+  virtual PlantError OnWrite(double valve_v) = 0;
+  virtual PlantError OnDeactivate() = 0;
 
   // records the detail text of an error (printf-style, truncated) and returns it
   PlantError Fail(PlantError error, const char* format, ...) noexcept
       __attribute__((format(printf, 3, 4)));
 
  private:
+  // calls a hook, turning what it throws into kDeviceFault named after `step`
+  template <typename Hook>
+  PlantError Guarded(const char* step, Hook&& hook) noexcept;
+
   PlantState state_ = PlantState::kUnconfigured;
   std::array<char, 256> detail_{};
+  std::exception_ptr failure_;
 };
 
 }  // namespace pneumarm::io

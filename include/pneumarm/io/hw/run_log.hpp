@@ -26,6 +26,18 @@ struct LogRow : control::Telemetry, PlantTruth {};
 // the log row of one period: the only place a row is built
 LogRow MakeLogRow(const control::Telemetry& telemetry, const PlantTruth& truth) noexcept;
 
+// the memory a run's log may take [bytes]: 256 MiB, one LogRow per control period
+// (an assumption sized for an ordinary PC running several runs at once: 53 min at
+// 1.8 ms per run); it bounds an experiment's duration_s and deploy --duration
+inline constexpr double kMaxLogBytes = 256.0 * 1024.0 * 1024.0;
+
+// the longest run [s] whose log fits in kMaxLogBytes at control period `period_s` [s]
+double MaxLogDuration_s(double period_s);
+
+// why a run of `duration_s` [s] cannot be logged at `period_s` (shorter than one
+// period, not finite, or beyond MaxLogDuration_s), or "" when it can
+std::string LogDurationProblem(double duration_s, double period_s);
+
 // the CSV header, in column order
 const std::vector<std::string>& LogColumns();
 
