@@ -1,5 +1,6 @@
 #include "pneumarm/experiment/control_cycle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pneumarm::experiment {
@@ -35,7 +36,10 @@ double ControlCycle::Step(const sim::Measurement& m, double me_mujoco_kg, LogRow
     row.kv_v_s_per_m = g.kv;
     row.ka_v_s2_per_m = g.ka;
   } else {
-    u_v = ValveScheduleAt(spec_.valve_schedule, t);
+    u_v = ValveScheduleAt(spec_.valve_schedule, t) +
+          spec_.position_hold_gain_v_per_m * (ref.position - m.piston_position_m);
+    const double limit_v = spec_.pneumatics.valve.max_command_v;
+    u_v = std::clamp(u_v, -limit_v, limit_v);
   }
 
   row.t_s = t;

@@ -1,8 +1,10 @@
 #include "pneumarm/experiment/experiment_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <stdexcept>
 
 #include "pneumarm/config/data_paths.hpp"
@@ -107,22 +109,48 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
       dz.Number("saturation_v", pva.dead_zone.saturation_v, Range::kPositive, "V");
   dz.Finish();
   if (spec.controller == ControllerKind::kOpenLoop) {
+    const double limit_v = spec.pneumatics.valve.max_command_v;
+    const std::string range = "outside the valve's range of +-" + std::to_string(limit_v) + " V";
+    spec.position_hold_gain_v_per_m =
+        c.Number("position_hold_gain_v_per_m", 0.0, Range::kNonNegative, "V/m");
     for (YamlSection& seg : c.List("schedule")) {
+      const double t_begin_s = seg.Number("t_begin_s", Range::kNonNegative, "s");
+      const double t_end_s = seg.Number("t_end_s", Range::kNonNegative, "s");
+      if (!(t_end_s > t_begin_s)) seg.Fail("t_end_s", "must be after t_begin_s");
+      if (seg.Has("prbs")) {
+        YamlSection ps = seg.Section("prbs");
+        PrbsExcitation prbs;
+        prbs.t_begin_s = t_begin_s;
+        prbs.t_end_s = t_end_s;
+        prbs.amplitude_v = ps.Number("amplitude_v", Range::kPositive, "V");
+        prbs.offset_v = ps.Number("offset_v", 0.0, Range::kAny, "V");
+        prbs.bit_period_s = ps.Number("bit_period_s", Range::kPositive, "s");
+        prbs.seed = static_cast<std::uint64_t>(ps.Integer("seed", 1, 0, 1 << 30));
+        prbs.doublet = ps.Boolean("doublet", false);
+        if (std::abs(prbs.offset_v) + prbs.amplitude_v > limit_v) {
+          ps.Fail("amplitude_v", "offset_v +- amplitude_v is " + range);
+        }
+        if (prbs.bit_period_s < spec.control_period_s) {
+          ps.Fail("bit_period_s", "must be at least control_period_s");
+        }
+        ps.Finish();
+        seg.Finish();
+        for (const ValveScheduleSegment& v : PrbsSegments(prbs)) spec.valve_schedule.push_back(v);
+        continue;
+      }
       ValveScheduleSegment v;
-      v.t_begin_s = seg.Number("t_begin_s", Range::kNonNegative, "s");
-      v.t_end_s = seg.Number("t_end_s", Range::kNonNegative, "s");
-      if (!(v.t_end_s > v.t_begin_s)) seg.Fail("t_end_s", "must be after t_begin_s");
+      v.t_begin_s = t_begin_s;
+      v.t_end_s = t_end_s;
       if (seg.Has("u_v")) {
         v.u_begin_v = v.u_end_v = seg.Number("u_v", Range::kAny, "V");
       } else {
         v.u_begin_v = seg.Number("u_begin_v", Range::kAny, "V");
         v.u_end_v = seg.Number("u_end_v", Range::kAny, "V");
       }
-      const double limit_v = spec.pneumatics.valve.max_command_v;
       if (std::abs(v.u_begin_v) > limit_v || std::abs(v.u_end_v) > limit_v) {
         seg.Fail(
             seg.Has("u_v") ? "u_v" : (std::abs(v.u_begin_v) > limit_v ? "u_begin_v" : "u_end_v"),
-            "outside the valve's range of +-" + std::to_string(limit_v) + " V");
+            range);
       }
       seg.Finish();
       spec.valve_schedule.push_back(v);
@@ -181,6 +209,25 @@ const char* ControllerName(ControllerKind kind) {
       return "open_loop";
   }
   return "unknown";
+}
+
+std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
+  std::vector<ValveScheduleSegment> segments;
+  std::mt19937_64 bits(prbs.seed);
+  double sign = 1.0;
+  for (long k = 0;; ++k) {
+    const double t0 = prbs.t_begin_s + k * prbs.bit_period_s;
+    if (t0 >= prbs.t_end_s - 1e-12) break;
+    const double t1 = std::min(prbs.t_end_s, t0 + prbs.bit_period_s);
+    if (!prbs.doublet || k % 2 == 0) {
+      sign = (bits() >> 63) != 0 ? 1.0 : -1.0;
+    } else {
+      sign = -sign;
+    }
+    const double u_v = prbs.offset_v + sign * prbs.amplitude_v;
+    segments.push_back({t0, t1, u_v, u_v});
+  }
+  return segments;
 }
 
 double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double t_s) {

@@ -152,5 +152,19 @@ TEST(ControlCycle, OpenLoopSendsTheValveSchedule) {
   EXPECT_TRUE(nonzero);
 }
 
+TEST(ControlCycle, PositionHoldAddsASlowLoopWithinTheValveRange) {
+  ExperimentSpec spec = LoadExperiment(kDir + "open_loop_steps.yaml");
+  spec.position_hold_gain_v_per_m = 2.0;
+  ControlCycle cycle(spec, Steiner());
+  LogRow row;
+  // 0.75 s: schedule 1 V; the piston 0.1 m short of the 0.225 m reference adds 0.2 V
+  EXPECT_NEAR(cycle.Step(At(0.75, 0.125, 0.0, 0.0), kNaN, row), 1.2, 1e-12);
+  EXPECT_NEAR(row.u_v, 1.2, 1e-12);
+  // outside the schedule only the loop acts; far away it saturates at the valve range
+  EXPECT_NEAR(cycle.Step(At(0.25, 0.325, 0.0, 0.0), kNaN, row), -0.2, 1e-12);
+  spec.position_hold_gain_v_per_m = 100.0;
+  EXPECT_DOUBLE_EQ(cycle.Step(At(0.25, 0.0, 0.0, 0.0), kNaN, row), 5.0);
+}
+
 }  // namespace
 }  // namespace pneumarm::experiment

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -47,7 +48,8 @@ trajectories:
 TEST(ExperimentSpec, ShippedExperimentsLoad) {
   for (const char* f :
        {"mass_86_5_spva.yaml", "mass_134_ppva.yaml", "mass_180_5_ppva.yaml", "variable_spva.yaml",
-        "variable_ppva_mujoco.yaml", "open_loop_steps.yaml"}) {
+        "variable_ppva_mujoco.yaml", "open_loop_steps.yaml", "excitation_prbs_134.yaml",
+        "excitation_steps_134.yaml"}) {
     SCOPED_TRACE(f);
     const ExperimentSpec spec = LoadExperiment(kDir + f);
     EXPECT_DOUBLE_EQ(spec.control_period_s, 1.8e-3);
@@ -125,6 +127,76 @@ TEST(ValveSchedule, StepsAndRamps) {
   EXPECT_DOUBLE_EQ(ValveScheduleAt(s, 1.5), 1.0);
   EXPECT_DOUBLE_EQ(ValveScheduleAt(s, 4.0), -0.5);
   EXPECT_DOUBLE_EQ(ValveScheduleAt(s, 5.0), 0.0);
+}
+
+TEST(Prbs, SeededBitsOfTheAmplitudeAroundTheOffset) {
+  PrbsExcitation p;
+  p.t_begin_s = 1.0;
+  p.t_end_s = 3.01;
+  p.amplitude_v = 0.5;
+  p.offset_v = 0.1;
+  p.bit_period_s = 0.02;
+  p.seed = 7;
+  const std::vector<ValveScheduleSegment> a = PrbsSegments(p);
+  ASSERT_EQ(a.size(), 101u);  // 100 whole bits and a cut one
+  EXPECT_DOUBLE_EQ(a.front().t_begin_s, 1.0);
+  EXPECT_DOUBLE_EQ(a.back().t_end_s, 3.01);
+  int high = 0;
+  for (const ValveScheduleSegment& s : a) {
+    EXPECT_EQ(s.u_begin_v, s.u_end_v);
+    EXPECT_TRUE(std::abs(s.u_begin_v - 0.6) < 1e-12 || std::abs(s.u_begin_v + 0.4) < 1e-12);
+    high += s.u_begin_v > 0.1;
+  }
+  // both levels appear about equally often; the same seed gives the same bits
+  EXPECT_GT(high, 30);
+  EXPECT_LT(high, 71);
+  const std::vector<ValveScheduleSegment> again = PrbsSegments(p);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].u_begin_v, again[i].u_begin_v);
+  p.seed = 8;
+  int differ = 0;
+  const std::vector<ValveScheduleSegment> other = PrbsSegments(p);
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i].u_begin_v != other[i].u_begin_v;
+  EXPECT_GT(differ, 20);
+}
+
+TEST(Prbs, DoubletsCancelPairByPair) {
+  PrbsExcitation p;
+  p.t_end_s = 2.0;
+  p.amplitude_v = 1.0;
+  p.bit_period_s = 0.05;
+  p.doublet = true;
+  const std::vector<ValveScheduleSegment> a = PrbsSegments(p);
+  ASSERT_EQ(a.size(), 40u);
+  for (std::size_t i = 0; i + 1 < a.size(); i += 2) {
+    EXPECT_EQ(a[i].u_begin_v, -a[i + 1].u_begin_v) << i;
+  }
+}
+
+TEST(ExperimentSpec, PrbsScheduleLoadsAndIsChecked) {
+  const ExperimentSpec spec = LoadExperiment(kDir + "excitation_prbs_134.yaml");
+  EXPECT_EQ(spec.controller, ControllerKind::kOpenLoop);
+  EXPECT_DOUBLE_EQ(spec.position_hold_gain_v_per_m, 2.0);
+  ASSERT_GT(spec.valve_schedule.size(), 700u);
+  EXPECT_DOUBLE_EQ(std::abs(ValveScheduleAt(spec.valve_schedule, 10.0)), 0.6);
+  const std::string over = ErrorOf(R"(
+controller:
+  type: open_loop
+  schedule: [{t_begin_s: 0, t_end_s: 1, prbs: {amplitude_v: 4, offset_v: 2, bit_period_s: 0.05}}]
+)");
+  EXPECT_NE(over.find("amplitude_v"), std::string::npos) << over;
+  const std::string fast = ErrorOf(R"(
+controller:
+  type: open_loop
+  schedule: [{t_begin_s: 0, t_end_s: 1, prbs: {amplitude_v: 1, bit_period_s: 0.001}}]
+)");
+  EXPECT_NE(fast.find("bit_period_s"), std::string::npos) << fast;
+  const std::string gain = ErrorOf(R"(
+controller:
+  type: open_loop
+  position_hold_gain_v_per_m: -1
+  schedule: [{t_begin_s: 0, t_end_s: 1, u_v: 1}]
+)");
+  EXPECT_NE(gain.find("position_hold_gain_v_per_m"), std::string::npos) << gain;
 }
 
 }  // namespace

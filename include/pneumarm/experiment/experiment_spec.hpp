@@ -36,6 +36,24 @@ struct ValveScheduleSegment {
   double u_end_v = 0.0;
 };
 
+// a pseudo-random binary excitation: from t_begin_s to t_end_s the voltage is
+// offset_v +- amplitude_v, each sign held for bit_period_s and drawn from a seeded
+// generator (mt19937_64, the top bit of each draw, so the same seed gives the same
+// sequence on every platform); with `doublet` every bit is followed by its negative,
+// so a pure integrator comes back to where it started after each pair
+struct PrbsExcitation {
+  double t_begin_s = 0.0;
+  double t_end_s = 0.0;
+  double amplitude_v = 0.0;
+  double offset_v = 0.0;
+  double bit_period_s = 0.0;
+  std::uint64_t seed = 1;
+  bool doublet = false;
+};
+
+// the PRBS as step segments of one bit each (the last bit cut at t_end_s)
+std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs);
+
 struct ExperimentSpec {
   std::string name;               // the file's stem unless `name:` is given
   std::filesystem::path file;     // where it was read from
@@ -51,6 +69,10 @@ struct ExperimentSpec {
   ControllerKind controller = ControllerKind::kPpva;
   control::PvaConfig pva;              // used unless open loop
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
+  // open loop only: a slow position loop added to the schedule, u = schedule +
+  // gain (y_d - y), clamped to the valve's range, that keeps an excitation near the
+  // joint 1 reference [V/m] (0: none)
+  double position_hold_gain_v_per_m = 0.0;
   // references of joints 1 (piston position y [m]) and 2-5 [m, rad]; in YAML under
   // `trajectories:` each is `table2` (joints 1, 3, 4), `{constant: v}` or `{segments:
   // [...]}`; an absent joint 1 follows Table 2, an absent joint 2-5 is held at 0
