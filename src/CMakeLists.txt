@@ -14,12 +14,13 @@ pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Thre
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)
 pneumarm_add_module(io DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                    PRIVATE_DEPS PkgConfig::LIBMODBUS)
+pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim PRIVATE_DEPS Ceres::ceres)
 
 # pneumarm::pneumarm: the whole toolkit, for consumers of the installed package.
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
-  pneumarm_config pneumarm_sim pneumarm_experiment pneumarm_render pneumarm_io)
+  pneumarm_config pneumarm_sim pneumarm_experiment pneumarm_render pneumarm_io pneumarm_identify)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

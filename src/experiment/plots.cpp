@@ -382,4 +382,33 @@ void WriteRunFigure(const fs::path& file, const std::vector<LogRow>& rows,
   Render({figure}, dir);
 }
 
+void WriteSignalFigure(const fs::path& file, const std::string& title,
+                       const std::vector<SignalPanel>& panels) {
+  const char* const styles[] = {kStyleDesired, kStylePpva, kStyleSpva, kStyleMujoco};
+  std::vector<Panel> drawn;
+  for (const SignalPanel& sp : panels) {
+    Panel p{sp.title, sp.ylabel, {}, 0.0};
+    for (std::size_t c = 0; c < sp.curves.size(); ++c) {
+      const SignalCurve& sc = sp.curves[c];
+      if (sc.t_s.size() != sc.values.size()) {
+        throw std::invalid_argument("WriteSignalFigure: curve '" + sc.label +
+                                    "' has times and values of different lengths");
+      }
+      Curve curve{sc.label, styles[std::min<std::size_t>(c, 3)], {}};
+      for (std::size_t i : MinMaxDecimation(sc.values, kMaxPointsPerCurve)) {
+        curve.points.emplace_back(sc.t_s[i], sc.values[i]);
+      }
+      if (!curve.points.empty()) p.curves.push_back(std::move(curve));
+    }
+    drawn.push_back(std::move(p));
+  }
+  if (drawn.empty()) throw InputError(file.string() + ": no panel to plot");
+  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  const int rows = static_cast<int>(drawn.size());
+  const Figure figure{file.filename().string(), title, false, rows, 1, 1200, 350 + 350 * rows,
+                      std::move(drawn)};
+  if (!figure.HasData()) throw InputError(file.string() + ": no finite value to plot");
+  Render({figure}, dir);
+}
+
 }  // namespace pneumarm::experiment

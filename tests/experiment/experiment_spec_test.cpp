@@ -175,7 +175,7 @@ TEST(Prbs, DoubletsCancelPairByPair) {
 TEST(ExperimentSpec, PrbsScheduleLoadsAndIsChecked) {
   const ExperimentSpec spec = LoadExperiment(kDir + "excitation_prbs_134.yaml");
   EXPECT_EQ(spec.controller, ControllerKind::kOpenLoop);
-  EXPECT_DOUBLE_EQ(spec.position_hold_gain_v_per_m, 2.0);
+  EXPECT_DOUBLE_EQ(spec.position_hold_gain_v_per_m, 0.5);
   ASSERT_GT(spec.valve_schedule.size(), 700u);
   EXPECT_DOUBLE_EQ(std::abs(ValveScheduleAt(spec.valve_schedule, 10.0)), 0.6);
   const std::string over = ErrorOf(R"(

@@ -52,4 +52,23 @@ std::vector<std::filesystem::path> WritePaperFigures(const std::filesystem::path
 void WriteRunFigure(const std::filesystem::path& file, const std::vector<LogRow>& rows,
                     const std::string& title);
 
+// one signal over time for WriteSignalFigure (t_s and values of the same length)
+struct SignalCurve {
+  std::string label;
+  std::vector<double> t_s;
+  std::vector<double> values;
+};
+
+// one panel of WriteSignalFigure: its curves share the axes
+struct SignalPanel {
+  std::string title;
+  std::string ylabel;
+  std::vector<SignalCurve> curves;
+};
+
+// `panels` stacked on one page written to `file` (a .png) under `title`; the first
+// curve of a panel is drawn black, the next ones in colour; throws as WritePaperFigures
+void WriteSignalFigure(const std::filesystem::path& file, const std::string& title,
+                       const std::vector<SignalPanel>& panels);
+
 }  // namespace pneumarm::experiment
