@@ -1,0 +1,98 @@
+// pneumarm identify: a log made from a known third-order model gives the model back in
+// the JSON, the profile fragment and the output folder; bad logs are exit code 2 with
+// the reason, and leave no output behind.
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../support/run_command.hpp"
+#include "pneumarm/identify/linear_fit.hpp"
+
+namespace pneumarm::identify {
+namespace {
+
+namespace fs = std::filesystem;
+
+const control::LinearModel kModel{52.3, 28.7, 1.99};
+
+// a 6 s log of kModel's response to a square-ish command, quantised to 5 um
+std::string WriteModelLog(const std::string& name) {
+  std::vector<double> u;
+  for (int k = 0; k < 3334; ++k) u.push_back((k / 25) % 3 == 0 ? 0.08 : -0.04);
+  const std::vector<double> y = SimulateLinearModel(kModel, 0.0, {0.225, 0.0, 0.0}, u, 1.8e-3);
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream out(path);
+  out << "t,y_d,y,e,u\n";
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    out << k * 1.8e-3 << ",0.225," << std::round(y[k] / 5e-6) * 5e-6 << ",0," << u[k] << "\n";
+  }
+  return path;
+}
+
+TEST(IdentifyCli, RecoversAKnownModelIntoJsonFragmentAndFolder) {
+  const std::string log = WriteModelLog("identify_model_log.csv");
+  const fs::path out = fs::path(::testing::TempDir()) / "identify_out";
+  const fs::path fragment = fs::path(::testing::TempDir()) / "identify_fragment.yaml";
+  fs::remove_all(out);
+  fs::remove(fragment);
+  const auto r = pneumarm::testing::RunCommand(std::string(PNEUMARM_BINARY_DIR "/bin/pneumarm ") +
+                                               "identify " + log + " --json --out " + out.string() +
+                                               " --robot-out " + fragment.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["linear_model"]["b0_m_per_v_s3"].get<double>(), kModel.b0, 0.01 * kModel.b0);
+  EXPECT_NEAR(j["linear_model"]["a1_per_s2"].get<double>(), kModel.a1, 0.01 * kModel.a1);
+  EXPECT_NEAR(j["linear_model"]["a2_per_s"].get<double>(), kModel.a2, 0.01 * kModel.a2);
+  EXPECT_LT(j["nrmse_validation"].get<double>(), 0.1);
+  // eq. 5 at Table 1 gives 52.3, 28.7, 1.99 at m_E = 134 kg
+  EXPECT_NEAR(j["implied"]["equivalent_mass_kg"].get<double>(), 134.0, 2.0);
+  EXPECT_GT(j["pva_gains"]["kp_v_per_m"].get<double>(), 0.0);
+  for (const char* f : {"report.json", "report.txt", "robot_fragment.yaml", "fit.csv", "fit.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const YAML::Node y = YAML::LoadFile(fragment.string());
+  const double kq = y["pneumatics"]["valve"]["flow_gain_kg_per_s_v"].as<double>();
+  const double cf = y["pneumatics"]["friction"]["viscous_n_s_per_m"].as<double>();
+  EXPECT_NEAR(kq, 6.7e-3, 0.02 * 6.7e-3);
+  EXPECT_NEAR(cf, 266.55, 0.02 * 266.55);
+  std::ifstream in(fragment);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("# log: " + log), std::string::npos) << text;
+  EXPECT_NE(text.find("# method: output-error"), std::string::npos) << text;
+  EXPECT_NE(text.find("# fit: NRMSE"), std::string::npos) << text;
+}
+
+TEST(IdentifyCli, BadLogsAreExitCode2WithTheReasonAndNoOutput) {
+  const fs::path out = fs::path(::testing::TempDir()) / "identify_bad_out";
+  fs::remove_all(out);
+  const std::string nocol = ::testing::TempDir() + "/identify_nocol.csv";
+  std::ofstream(nocol) << "t,y\n0,0.2\n0.0018,0.2\n";
+  auto r = pneumarm::testing::RunPneumarm("identify " + nocol + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("no column 'u'"), std::string::npos) << r.out;
+  const std::string still = ::testing::TempDir() + "/identify_still.csv";
+  {
+    std::ofstream s(still);
+    s << "t,u,y\n";
+    for (int k = 0; k < 3000; ++k) s << k * 1.8e-3 << ",0,0.225\n";
+  }
+  r = pneumarm::testing::RunPneumarm("identify " + still + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("no excitation"), std::string::npos) << r.out;
+  r = pneumarm::testing::RunPneumarm("identify /nonexistent/log.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("/nonexistent/log.csv"), std::string::npos) << r.out;
+  const std::string log = WriteModelLog("identify_model_log_bad_out.csv");
+  r = pneumarm::testing::RunPneumarm("identify " + log + " --robot-out /nonexistent/dir/f.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--robot-out"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace pneumarm::identify
