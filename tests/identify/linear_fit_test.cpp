@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "pneumarm/config/input_error.hpp"
@@ -80,6 +81,10 @@ TEST_P(IdealPlant, RecoversEq5AtThePerturbedValues) {
                                     << ", C_f x" << f.cf << ": b0 " << fit.model.b0 << " / "
                                     << truth.b0 << ", a1 " << fit.model.a1 << " / " << truth.a1
                                     << ", a2 " << fit.model.a2 << " / " << truth.a2);
+  // the round-trip table of docs/identify.md
+  std::printf("| %.1f | %.1f | %.1f | %.2f / %.2f | %.2f / %.2f | %.3f / %.3f | %.4f |\n",
+              pose.mass_kg, f.kq, f.cf, fit.model.b0, truth.b0, fit.model.a1, truth.a1,
+              fit.model.a2, truth.a2, fit.nrmse_validation);
   EXPECT_NEAR(fit.model.b0 / truth.b0, 1.0, 0.05);
   EXPECT_NEAR(fit.model.a1 / truth.a1, 1.0, 0.05);
   EXPECT_NEAR(fit.model.a2 / truth.a2, 1.0, 0.05);
