@@ -127,6 +127,25 @@ TEST(Plots, RunFigureWithAnAwkwardTitle) {
   fs::remove_all(dir);
 }
 
+TEST(Plots, SignalFigureOfPanelsAndCurves) {
+  const std::filesystem::path png = std::filesystem::path(::testing::TempDir()) / "signals.png";
+  std::filesystem::remove(png);
+  std::vector<double> t, a, b;
+  for (int k = 0; k < 500; ++k) {
+    t.push_back(k * 0.01);
+    a.push_back(std::sin(k * 0.05));
+    b.push_back(std::cos(k * 0.05));
+  }
+  WriteSignalFigure(png, "two panels", {{"(a) both", "v [-]", {{"sin", t, a}, {"cos", t, b}}},
+                                        {"(b) one", "v [-]", {{"sin", t, a}}}});
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+  // curves whose times and values differ in length, or nothing to draw, are refused
+  EXPECT_THROW(WriteSignalFigure(png, "bad", {{"p", "v", {{"c", t, {1.0, 2.0}}}}}),
+               std::invalid_argument);
+  EXPECT_THROW(WriteSignalFigure(png, "empty", {{"p", "v", {}}}), InputError);
+}
+
 TEST(Plots, MissingGnuplotIsAClearError) {
   const fs::path dir = TempDir("no_gnuplot");
   const fs::path empty_bin = TempDir("empty_bin");
