@@ -53,6 +53,8 @@ nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   j["linear_model_std_error"] = ModelJson(r.linear.std_error);
   j["start_estimate"] = ModelJson(r.linear.initial);
   j["input_offset_v"] = r.linear.input_offset_v;
+  j["input_delay_periods"] = r.linear.input_delay_periods;
+  j["input_delay_s"] = r.linear.input_delay_periods * r.period_s;
   j["fit_rows"] = r.linear.fit_samples;
   j["nrmse_fit"] = r.linear.nrmse_fit;
   j["nrmse_validation"] = r.linear.nrmse_validation;
@@ -77,9 +79,10 @@ std::string ReportText(const IdentifyReport& r) {
   s += Printf("  b0 = %.5g +- %.2g m/(V s^3)\n", f.model.b0, 1.96 * f.std_error.b0);
   s += Printf("  a1 = %.5g +- %.2g 1/s^2\n", f.model.a1, 1.96 * f.std_error.a1);
   s += Printf("  a2 = %.5g +- %.2g 1/s\n", f.model.a2, 1.96 * f.std_error.a2);
-  s += Printf("  (95 %% intervals from the covariance; input offset %.4g V; %s after %d "
-              "iterations)\n",
-              f.input_offset_v, f.converged ? "converged" : "NOT converged", f.iterations);
+  s += Printf("  (95 %% intervals from the covariance; input offset %.4g V; input delay %d "
+              "periods, %.4g ms; %s after %d iterations)\n",
+              f.input_offset_v, f.input_delay_periods, f.input_delay_periods * r.period_s * 1e3,
+              f.converged ? "converged" : "NOT converged", f.iterations);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f\n", f.nrmse_fit, f.nrmse_validation);
   if (f.nrmse_validation > kPoorFitNrmse) {
     s += Printf("  warning: validation NRMSE above %.2f: the linear model explains this log poorly "
@@ -111,7 +114,9 @@ std::string RobotFragment(const IdentifyReport& r) {
               1.96 * f.std_error.a2);
   s += Printf("# fit: NRMSE %.4f on the first %zu rows, %.4f on the %zu held-out rows\n",
               f.nrmse_fit, f.fit_samples, f.nrmse_validation, r.rows - f.fit_samples);
-  s += Printf("# implied equivalent mass m_E = %.2f kg (eq. 5's a1)\n", r.implied.mass_kg);
+  s += Printf("# implied equivalent mass m_E = %.2f kg (eq. 5's a1); input delay %d periods "
+              "(%.4g ms) beyond the zero-order hold\n",
+              r.implied.mass_kg, f.input_delay_periods, f.input_delay_periods * r.period_s * 1e3);
   s += "pneumatics:\n";
   s += "  valve:\n";
   s += Printf("    flow_gain_kg_per_s_v: %.6g   # k_q = b0 m_E V / (4 A r R T)\n",

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -109,17 +110,28 @@ control::LinearModel FilterEstimate(const LogSignals& log, std::size_t n, double
   return {x(0), x(1), x(2)};
 }
 
+// u(t - d period), zero before the log starts
+std::vector<double> Delayed(const std::vector<double>& u, int d) {
+  std::vector<double> out(u.size(), 0.0);
+  for (std::size_t k = static_cast<std::size_t>(d); k < u.size(); ++k) {
+    out[k] = u[k - static_cast<std::size_t>(d)];
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<double> SimulateLinearModel(const control::LinearModel& model, double input_offset_v,
                                         const std::array<double, 3>& state0,
-                                        const std::vector<double>& u_v, double period_s) {
+                                        const std::vector<double>& u_v, double period_s,
+                                        int delay_periods) {
+  const std::vector<double> u = Delayed(u_v, delay_periods);
   const double theta[3] = {model.b0, model.a1, model.a2};
   double x[3] = {state0[0], state0[1], state0[2]};
-  std::vector<double> y(u_v.size());
-  for (std::size_t k = 0; k < u_v.size(); ++k) {
+  std::vector<double> y(u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) {
     y[k] = x[0];
-    Rk4Step(theta, u_v[k] + input_offset_v, period_s, x);
+    Rk4Step(theta, u[k] + input_offset_v, period_s, x);
   }
   return y;
 }
@@ -169,19 +181,10 @@ LinearFit FitLinearModel(const LogSignals& log, const LinearFitOptions& options)
     throw InputError(where + msg);
   }
 
-  double theta[3] = {fit.initial.b0, fit.initial.a1, fit.initial.a2};
-  double offset[1] = {0.0};
-  double state0[3] = {log.y_m.front(), 0.0, 0.0};
   // scale the residuals to the spread of y so the cost is of order one
   double lo = log.y_m.front(), hi = lo;
   for (double y : log.y_m) lo = std::min(lo, y), hi = std::max(hi, y);
   const double scale_m = std::max(hi - lo, 1e-6);
-  ceres::Problem problem;
-  auto* cost = new ceres::AutoDiffCostFunction<OutputError, ceres::DYNAMIC, 3, 1, 3>(
-      new OutputError{&log.u_v, &log.y_m, fit.fit_samples, log.period_s, scale_m},
-      static_cast<int>(fit.fit_samples));
-  problem.AddResidualBlock(cost, nullptr, theta, offset, state0);
-  for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(theta, i, 1e-9);
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
@@ -189,9 +192,41 @@ LinearFit FitLinearModel(const LogSignals& log, const LinearFitOptions& options)
   so.parameter_tolerance = 1e-12;
   so.gradient_tolerance = 1e-14;
   so.num_threads = 1;
+
+  // one fit per input delay; the one with the least cost is kept
+  double theta[3], offset[1], state0[3];
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<double> delayed_u;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  fit.iterations = static_cast<int>(summary.iterations.size());
+  for (int d = 0; d <= std::max(0, options.max_delay_periods); ++d) {
+    auto u = std::make_unique<std::vector<double>>(Delayed(log.u_v, d));
+    double th[3] = {fit.initial.b0, fit.initial.a1, fit.initial.a2};
+    double off[1] = {0.0};
+    double x0[3] = {log.y_m.front(), 0.0, 0.0};
+    auto p = std::make_unique<ceres::Problem>();
+    auto* cost = new ceres::AutoDiffCostFunction<OutputError, ceres::DYNAMIC, 3, 1, 3>(
+        new OutputError{u.get(), &log.y_m, fit.fit_samples, log.period_s, scale_m},
+        static_cast<int>(fit.fit_samples));
+    p->AddResidualBlock(cost, nullptr, th, off, x0);
+    for (int i = 0; i < 3; ++i) p->SetParameterLowerBound(th, i, 1e-9);
+    ceres::Solver::Summary s;
+    ceres::Solve(so, p.get(), &s);
+    fit.iterations += static_cast<int>(s.iterations.size());
+    if (d > 0 && !(s.final_cost < summary.final_cost)) continue;
+    summary = s;
+    fit.input_delay_periods = d;
+    std::copy(th, th + 3, theta);
+    offset[0] = off[0];
+    std::copy(x0, x0 + 3, state0);
+    // the covariance needs the problem at the solution, whose residuals read this u
+    delayed_u = std::move(*u);
+    p = std::make_unique<ceres::Problem>();
+    auto* kept = new ceres::AutoDiffCostFunction<OutputError, ceres::DYNAMIC, 3, 1, 3>(
+        new OutputError{&delayed_u, &log.y_m, fit.fit_samples, log.period_s, scale_m},
+        static_cast<int>(fit.fit_samples));
+    p->AddResidualBlock(kept, nullptr, theta, offset, state0);
+    problem = std::move(p);
+  }
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   fit.model = {theta[0], theta[1], theta[2]};
   fit.input_offset_v = offset[0];
@@ -203,7 +238,7 @@ LinearFit FitLinearModel(const LogSignals& log, const LinearFitOptions& options)
   co.null_space_rank = -1;
   ceres::Covariance covariance(co);
   const std::vector<std::pair<const double*, const double*>> blocks = {{theta, theta}};
-  if (covariance.Compute(blocks, &problem)) {
+  if (covariance.Compute(blocks, problem.get())) {
     double cov[9];
     covariance.GetCovarianceBlock(theta, theta, cov);
     const double dof = static_cast<double>(fit.fit_samples) - 7.0;
@@ -215,7 +250,7 @@ LinearFit FitLinearModel(const LogSignals& log, const LinearFitOptions& options)
   }
 
   fit.predicted_y_m = SimulateLinearModel(fit.model, fit.input_offset_v, fit.initial_state,
-                                          log.u_v, log.period_s);
+                                          log.u_v, log.period_s, fit.input_delay_periods);
   fit.nrmse_fit = Nrmse(log.y_m, fit.predicted_y_m, 0, fit.fit_samples);
   fit.nrmse_validation = Nrmse(log.y_m, fit.predicted_y_m, fit.fit_samples, n);
   return fit;

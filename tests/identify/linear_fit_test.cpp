@@ -88,6 +88,8 @@ TEST_P(IdealPlant, RecoversEq5AtThePerturbedValues) {
   EXPECT_NEAR(fit.model.b0 / truth.b0, 1.0, 0.05);
   EXPECT_NEAR(fit.model.a1 / truth.a1, 1.0, 0.05);
   EXPECT_NEAR(fit.model.a2 / truth.a2, 1.0, 0.05);
+  // the simulator applies each command at its sample: no delay beyond the hold
+  EXPECT_EQ(fit.input_delay_periods, 0);
   // the held-out part is predicted by the model alone, from the start of the log
   EXPECT_LT(fit.nrmse_validation, 0.1);
   // the standard errors are small but not zero
@@ -117,6 +119,23 @@ TEST(LinearFit, SimulationOfAKnownModelIsFitExactly) {
   EXPECT_NEAR(fit.model.a1, model.a1, 1e-4 * model.a1);
   EXPECT_NEAR(fit.model.a2, model.a2, 1e-3 * model.a2);
   EXPECT_NEAR(fit.input_offset_v, 0.0, 1e-5);
+  EXPECT_LT(fit.nrmse_validation, 1e-4);
+}
+
+TEST(LinearFit, AnInputDelayIsFound) {
+  const control::LinearModel model{52.3, 28.7, 1.99};
+  LogSignals log;
+  log.file = "delayed";
+  log.period_s = 1.8e-3;
+  for (int k = 0; k < 2000; ++k) {
+    log.t_s.push_back(k * log.period_s);
+    log.u_v.push_back((k / 20) % 3 == 0 ? 0.1 : -0.05);
+  }
+  log.y_m = SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s, 3);
+  const LinearFit fit = FitLinearModel(log);
+  EXPECT_EQ(fit.input_delay_periods, 3);
+  EXPECT_NEAR(fit.model.a1, model.a1, 1e-4 * model.a1);
+  EXPECT_NEAR(fit.model.b0, model.b0, 1e-4 * model.b0);
   EXPECT_LT(fit.nrmse_validation, 1e-4);
 }
 

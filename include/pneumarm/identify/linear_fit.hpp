@@ -23,6 +23,7 @@ struct LinearFitOptions {
   double validation_fraction = 0.25;     // last part of the log kept out of the fit [-]
   double filter_bandwidth_rad_s = 20.0;  // l of the state-variable filter [rad/s]
   int max_iterations = 200;              // Levenberg-Marquardt iterations
+  int max_delay_periods = 5;  // input delays 0..this many sample periods are tried [-]
 };
 
 // the fitted model and how well it predicts
@@ -33,6 +34,8 @@ struct LinearFit {
                                    // scaled by the residual variance; white-noise
                                    // assumption, so optimistic for coloured residuals)
   double input_offset_v = 0.0;   // u0: the model is driven by u + u0 [V]
+  int input_delay_periods = 0;   // d: the model is driven by u(t - d period) (the loop's
+                                 // delay beyond the zero-order hold), the best of those tried
   std::array<double, 3> initial_state{};  // y [m], dy/dt [m/s], d2y/dt2 [m/s^2] at t0
   std::vector<double> predicted_y_m;  // the model's y over the whole log [m]
   std::size_t fit_samples = 0;   // rows [0, fit_samples) were fitted
@@ -47,10 +50,12 @@ struct LinearFit {
 LinearFit FitLinearModel(const LogSignals& log, const LinearFitOptions& options = {});
 
 // the model's y for command u (held per sample of period_s) from `state0`, with the
-// input offset: the simulation the fit uses
+// input offset and u delayed by `delay_periods` samples (0 before the log starts): the
+// simulation the fit uses
 std::vector<double> SimulateLinearModel(const control::LinearModel& model, double input_offset_v,
                                         const std::array<double, 3>& state0,
-                                        const std::vector<double>& u_v, double period_s);
+                                        const std::vector<double>& u_v, double period_s,
+                                        int delay_periods = 0);
 
 // what eq. 5 says a model means physically, given the other Table 1 quantities
 struct ImpliedParameters {
