@@ -41,7 +41,7 @@ struct LinearFit {
   std::size_t fit_samples = 0;   // rows [0, fit_samples) were fitted
   double nrmse_fit = 0.0;        // |y - y_model| / |y - mean y| over the fitted rows [-]
   double nrmse_validation = 0.0; // the same over the held-out rows [-]
-  int iterations = 0;
+  int iterations = 0;            // Levenberg-Marquardt iterations, summed over the delays tried
   bool converged = false;
 };
 
