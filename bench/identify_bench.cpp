@@ -1,6 +1,6 @@
 // Cost of identifying eq. 4 from a 60 s log (target: under 30 s): the output-error
-// fit of `pneumarm identify` (input delays 0..5 periods tried) on the 60 s PRBS run of the ideal plant at 134 kg, the
-// log simulated once before timing.
+// fit of `pneumarm identify` (input delays 0..5 periods tried) on the 60 s PRBS run
+// of the ideal plant at 134 kg, the log simulated once before timing.
 
 #include <benchmark/benchmark.h>
 
