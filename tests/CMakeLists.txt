@@ -10,6 +10,7 @@ pneumarm_add_tests(experiment pneumarm::experiment)
 pneumarm_add_tests(render pneumarm::render)
 pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::io_emulator)
 pneumarm_add_tests(io/emulator pneumarm::io_emulator)
+pneumarm_add_tests(identify pneumarm::identify)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program
 if(TARGET test_cli)

@@ -1,5 +1,6 @@
 #include "pneumarm/control/control_cycle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -53,7 +54,9 @@ double ControlCycle::Step(const Sample& sample, Telemetry& out) noexcept {
     out.kv_v_s_per_m = g.kv_v_s_per_m;
     out.ka_v_s2_per_m = g.ka_v_s2_per_m;
   } else {
-    u_v = ValveScheduleAt(spec_.valve_schedule, t);
+    u_v = ValveScheduleAt(spec_.valve_schedule, t) +
+          spec_.position_hold_gain_v_per_m * (ref.position - sample.piston_position_m);
+    u_v = std::clamp(u_v, -spec_.max_command_v, spec_.max_command_v);
   }
 
   out.t_s = t;

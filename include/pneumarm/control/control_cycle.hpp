@@ -32,6 +32,11 @@ struct CycleSpec {
   ControllerKind controller = ControllerKind::kPpva;
   PvaConfig pva;                                  // unless open loop
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
+  // open loop only: a slow position loop added to the schedule, u = schedule +
+  // gain (y_d - y), clamped to +-max_command_v, that keeps an excitation near the
+  // joint 1 reference [V/m] (0: none)
+  double position_hold_gain_v_per_m = 0.0;
+  double max_command_v = 5.0;  // the valve's range [V]
   Trajectory joint1 = Trajectory::Constant(0.225);   // piston position reference [m]
   Trajectory joint3 = Trajectory::Constant(0.0);     // logged beside the sample [m]
   Trajectory joint4 = Trajectory::Constant(0.0);     // [rad]
