@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <stdexcept>
 
 #include "pneumarm/config/data_paths.hpp"
@@ -193,8 +194,12 @@ double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double
   return 0.0;
 }
 
-ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
-  YamlSection root = YamlSection::LoadFile(file);
+namespace {
+
+// the one reading of an experiment, from its top-level section and its robot file's
+ExperimentSpec ReadExperiment(
+    YamlSection root, const std::filesystem::path& file,
+    const std::function<YamlSection(const std::filesystem::path&)>& load_robot) {
   ExperimentSpec spec;
   spec.file = file;
   spec.name = root.String("name", file.stem().string());
@@ -213,7 +218,7 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   }
   spec.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1 << 30));
 
-  YamlSection robot = YamlSection::LoadFile(spec.robot_file);
+  YamlSection robot = load_robot(spec.robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
   spec.pneumatics = sim::ReadPneumatics(pneumatics);
   YamlSection sensors = robot.Section("sensors");
@@ -233,6 +238,26 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   root.Finish();
   CheckMassCase(spec);
   return spec;
+}
+
+}  // namespace
+
+ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
+  return ReadExperiment(YamlSection::LoadFile(file), file, &YamlSection::LoadFile);
+}
+
+ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Node& experiment,
+                              const RobotTreeSource& robot_tree) {
+  if (!experiment.IsMap()) throw InputError(file.string() + ": expected a mapping at the top level");
+  return ReadExperiment(YamlSection(experiment, file.string(), ""), file,
+                        [&robot_tree](const std::filesystem::path& robot_file) {
+                          const YAML::Node robot = robot_tree(robot_file);
+                          if (!robot.IsMap()) {
+                            throw InputError(robot_file.string() +
+                                             ": expected a mapping at the top level");
+                          }
+                          return YamlSection(robot, robot_file.string(), "");
+                        });
 }
 
 }  // namespace pneumarm::experiment

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -117,6 +118,52 @@ controller:
   schedule: [{t_begin_s: 0, t_end_s: 1, u_v: 7}]
 )");
   EXPECT_NE(msg.find("u_v"), std::string::npos) << msg;
+}
+
+// parsed trees load as the files they stand for, and edited values are checked the same
+TEST(ExperimentSpec, TreesLoadLikeTheirFiles) {
+  const std::string file = kDir + "mass_134_spva.yaml";
+  const std::string robot_file = std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml";
+  const ExperimentSpec from_file = LoadExperiment(file);
+  YAML::Node experiment = YAML::LoadFile(file);
+  YAML::Node robot = YAML::LoadFile(robot_file);
+  std::string asked;
+  const auto source = [&](const std::filesystem::path& p) {
+    asked = p.string();
+    return robot;
+  };
+  const ExperimentSpec from_trees = LoadExperiment(file, experiment, source);
+  EXPECT_EQ(std::filesystem::path(asked), std::filesystem::path(robot_file).lexically_normal());
+  EXPECT_EQ(from_trees.name, from_file.name);
+  EXPECT_EQ(from_trees.pva.nominal_mass_kg, from_file.pva.nominal_mass_kg);
+  EXPECT_EQ(from_trees.pneumatics.valve.flow_gain_kg_per_s_v,
+            from_file.pneumatics.valve.flow_gain_kg_per_s_v);
+
+  experiment["controller"]["nominal_mass_kg"] = 150;
+  robot["pneumatics"]["valve"]["flow_gain_kg_per_s_v"] = 5e-3;
+  const ExperimentSpec edited = LoadExperiment(file, experiment, source);
+  EXPECT_EQ(edited.pva.nominal_mass_kg, 150.0);
+  EXPECT_EQ(edited.pneumatics.valve.flow_gain_kg_per_s_v, 5e-3);
+
+  robot["pneumatics"]["valve"]["flow_gain_kg_per_s_v"] = -1;
+  try {
+    LoadExperiment(file, experiment, source);
+    ADD_FAILURE() << "a negative flow gain was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.yaml: pneumatics.valve.flow_gain_kg_per_s_v"),
+              std::string::npos)
+        << e.what();
+  }
+  robot["pneumatics"]["valve"]["flow_gain_kg_per_s_v"] = 5e-3;
+  experiment["controller"]["nominal_mass_gk"] = 1;
+  try {
+    LoadExperiment(file, experiment, source);
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.nominal_mass_gk: unknown key"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ValveSchedule, StepsAndRamps) {

@@ -5,9 +5,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/trajectory.hpp"
@@ -63,6 +66,15 @@ struct ExperimentSpec {
 
 // reads and validates an experiment file (relative paths inside it are relative to it)
 ExperimentSpec LoadExperiment(const std::filesystem::path& file);
+
+// the content of the robot file an experiment names, given its resolved path
+using RobotTreeSource = std::function<YAML::Node(const std::filesystem::path& robot_file)>;
+
+// the same from YAML already parsed (e.g. edited copies of the files): `experiment` is
+// the content of `file`, which names it in messages and resolves its relative paths;
+// `robot_tree` gives the content of the robot file; validated exactly as from files
+ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Node& experiment,
+                              const RobotTreeSource& robot_tree);
 
 // the valve voltage of an open-loop schedule at t_s [V] (0 outside every segment)
 double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double t_s);
