@@ -207,6 +207,21 @@ YamlSection YamlSection::OptionalSection(const std::string& key) {
   return Section(key);
 }
 
+std::vector<std::string> YamlSection::Strings(const std::string& key) {
+  const YAML::Node node = Get(key);
+  if (!node.IsSequence() || node.size() == 0) {
+    Fail(key, "expected a non-empty list of values, got " + Describe(node));
+  }
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    if (!node[i].IsScalar() || node[i].Scalar().empty()) {
+      Fail(key, "item " + std::to_string(i) + ": expected a plain value, got " + Describe(node[i]));
+    }
+    values.push_back(node[i].Scalar());
+  }
+  return values;
+}
+
 std::vector<YamlSection> YamlSection::List(const std::string& key) {
   const YAML::Node node = Get(key);
   if (!node.IsSequence()) Fail(key, "expected a list, got " + Describe(node));

@@ -100,6 +100,13 @@ TEST(YamlSection, MalformedAndMissingFiles) {
                  {"list.yaml", "mapping"});
 }
 
+TEST(YamlSection, StringsKeepTheTextAsWritten) {
+  YamlSection s = YamlSection::LoadString("v: [spva, 0.10, 2e-3]\nempty: []\nnested: [[1]]\n", "x.yaml");
+  EXPECT_EQ(s.Strings("v"), (std::vector<std::string>{"spva", "0.10", "2e-3"}));
+  ExpectMentions(ErrorOf([&] { s.Strings("empty"); }), {"x.yaml", "empty", "non-empty list"});
+  ExpectMentions(ErrorOf([&] { s.Strings("nested"); }), {"x.yaml", "nested", "item 0"});
+}
+
 TEST(YamlSection, IntegerRange) {
   YamlSection root = YamlSection::LoadString("n: 12\nm: 1.5\n", "x.yaml");
   ExpectMentions(ErrorOf([&] { root.Integer("n", 1, 0, 10); }), {"n", "integer in [0, 10]"});

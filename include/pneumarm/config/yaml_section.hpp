@@ -47,6 +47,8 @@ class YamlSection {
   std::string Choice(const std::string& key, const std::vector<std::string>& choices,
                      const std::string& default_value);
   std::vector<double> Numbers(const std::string& key, Range range, const std::string& unit);
+  // a list of plain values (numbers or names) as written, e.g. values a caller passes on
+  std::vector<std::string> Strings(const std::string& key);
 
   // a nested mapping (required, or empty when absent)
   YamlSection Section(const std::string& key);
