@@ -7,6 +7,7 @@ pneumarm_add_tests(sim pneumarm::sim urdfdom::urdfdom_model)
 pneumarm_add_tests(experiment pneumarm::experiment)
 pneumarm_add_tests(render pneumarm::render)
 pneumarm_add_tests(io pneumarm::io)
+pneumarm_add_tests(sweep pneumarm::sweep)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program
 if(TARGET test_cli)

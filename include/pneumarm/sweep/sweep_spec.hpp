@@ -1,0 +1,68 @@
+#pragma once
+// A sweep described in YAML (config/sweeps/*.yaml): a base experiment and the
+// parameters to vary, each named by its YAML path (`controller.nominal_mass_kg`,
+// `seed`, `robot.pneumatics.valve.flow_gain_kg_per_s_v`: a `robot.` path edits the
+// robot file the experiment names). The cases are a full grid of listed values, or
+// N seeded samples over ranges (Latin hypercube or Monte Carlo). A case's experiment
+// is the base files' YAML with its values written in, read by the normal validated
+// loader, so every value is checked as in a normal run.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pneumarm/experiment/experiment_spec.hpp"
+
+namespace pneumarm::sweep {
+
+// how the cases are made
+enum class Design {
+  kGrid,            // every combination of the `values` lists, the last path fastest
+  kLatinHypercube,  // `cases` samples, each range cut into `cases` strata hit once
+  kMonteCarlo,      // `cases` independent uniform samples
+};
+
+// one varied (or fixed) parameter
+struct Parameter {
+  std::string path;                 // dotted YAML path, e.g. controller.nominal_mass_kg
+  std::vector<std::string> values;  // grid: the values as written; a single one is fixed
+  double min = 0.0;                 // sampled designs: the range [min, max]
+  double max = 0.0;
+  bool integer = false;             // sampled designs: rounded to an integer (e.g. seed)
+  bool sampled = false;             // a range (sampled designs), else `values`
+};
+
+struct SweepSpec {
+  std::string name;                   // the file's stem unless `name:` is given
+  std::filesystem::path file;         // where it was read from
+  std::filesystem::path base_file;    // the base experiment
+  Design design = Design::kGrid;
+  std::uint64_t sampling_seed = 1;    // sampled designs
+  std::vector<Parameter> parameters;  // in the file's order: the CSV's columns
+  // cases[i][j]: the text of parameter j in case i, as written into the YAML
+  std::vector<std::vector<std::string>> cases;
+  std::string hash;                   // 16 hex digits over the sweep, base and robot files
+  std::string base_yaml;              // the base experiment file's text
+};
+
+// one case ready to run
+struct CaseExperiment {
+  experiment::ExperimentSpec spec;
+  // equal for cases whose compiled model is the same (model file, timestep, pneumatics)
+  std::string model_key;
+};
+
+// "grid", "latin_hypercube", "monte_carlo"
+const char* DesignName(Design design);
+
+// reads and validates a sweep file: the base experiment must load, every path must be
+// one its loader reads (else an InputError naming the sweep file and the path); the
+// case values themselves are checked only when a case is built
+SweepSpec LoadSweep(const std::filesystem::path& file);
+
+// the experiment of case `index`: the base with that case's values written in;
+// throws InputError (naming the file and key) for a value the loader refuses
+CaseExperiment BuildCase(const SweepSpec& sweep, std::size_t index);
+
+}  // namespace pneumarm::sweep

@@ -1,0 +1,161 @@
+// Sweep files: the cases of each design, values written into the experiment and its
+// robot file and checked by their loaders, unknown paths refused before any run.
+
+#include "pneumarm/sweep/sweep_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
+
+// a sweep file in the test's own temporary file, based on the smoke base
+std::filesystem::path WriteSweep(const std::string& body) {
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) /
+                                     ("sweep_" + name + "_" + std::to_string(std::rand()) + ".yaml");
+  std::ofstream(file) << "base: " << kSweeps << "smoke_base.yaml\n" << body;
+  return file;
+}
+
+std::string ErrorOf(const std::string& body) {
+  try {
+    LoadSweep(WriteSweep(body));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << body;
+  return "";
+}
+
+TEST(SweepSpec, SmokeIsAGridOfEightCasesLastPathFastest) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  EXPECT_EQ(s.name, "smoke");
+  EXPECT_EQ(s.design, Design::kGrid);
+  ASSERT_EQ(s.parameters.size(), 4u);
+  ASSERT_EQ(s.cases.size(), 8u);
+  EXPECT_EQ(s.cases[0], (std::vector<std::string>{"spva", "0.04", "0.2", "3"}));
+  EXPECT_EQ(s.cases[1], (std::vector<std::string>{"spva", "0.04", "0.25", "3"}));
+  EXPECT_EQ(s.cases[7], (std::vector<std::string>{"ppva", "0.06", "0.25", "3"}));
+  EXPECT_EQ(s.hash.size(), 16u);
+  EXPECT_EQ(LoadSweep(kSweeps + "smoke.yaml").hash, s.hash);
+}
+
+TEST(SweepSpec, CaseValuesReachTheExperimentAndTheRobot) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const CaseExperiment first = BuildCase(s, 0);
+  const CaseExperiment last = BuildCase(s, 7);
+  EXPECT_EQ(first.spec.controller, experiment::ControllerKind::kSpva);
+  EXPECT_EQ(last.spec.controller, experiment::ControllerKind::kPpva);
+  EXPECT_EQ(first.spec.pneumatics.valve.dead_zone_fraction, 0.04);
+  EXPECT_EQ(last.spec.pneumatics.valve.dead_zone_fraction, 0.06);
+  EXPECT_EQ(first.spec.pva.dead_zone.dead_zone_estimate_v, 0.2);
+  EXPECT_EQ(last.spec.pva.dead_zone.dead_zone_estimate_v, 0.25);
+  EXPECT_EQ(last.spec.seed, 3u);
+  // the controller does not change the compiled model; the true dead zone does
+  EXPECT_EQ(BuildCase(s, 4).model_key, first.model_key);
+  EXPECT_NE(BuildCase(s, 2).model_key, first.model_key);
+}
+
+TEST(SweepSpec, UnknownPathsAreRefusedByName) {
+  const std::string experiment = ErrorOf(
+      "parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n");
+  EXPECT_NE(experiment.find("parameters[0].path: 'controller.nominal_mass_gk'"), std::string::npos)
+      << experiment;
+  EXPECT_NE(experiment.find("not a parameter"), std::string::npos) << experiment;
+  const std::string robot = ErrorOf(
+      "parameters:\n  - {path: robot.pneumatics.valve.flow_gain, values: [1e-3]}\n");
+  EXPECT_NE(robot.find("'robot.pneumatics.valve.flow_gain'"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("robot.yaml"), std::string::npos) << robot;
+  const std::string no_prefix = ErrorOf(
+      "parameters:\n  - {path: pneumatics.valve.flow_gain_kg_per_s_v, values: [1e-3]}\n");
+  EXPECT_NE(no_prefix.find("start with 'robot.'"), std::string::npos) << no_prefix;
+  const std::string through_value =
+      ErrorOf("parameters:\n  - {path: duration_s.x, values: [1]}\n");
+  EXPECT_NE(through_value.find("duration_s: holds a value"), std::string::npos) << through_value;
+}
+
+TEST(SweepSpec, BadSweepFilesAreRefused) {
+  EXPECT_NE(ErrorOf("parameters:\n  - {path: seed, range: [1, 5]}\n").find("sampled designs"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("design: monte_carlo\nparameters:\n  - {path: seed, range: [1, 5]}\n")
+                .find("cases"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("parameters:\n  - {path: seed, values: [1]}\n  - {path: seed, value: 2}\n")
+                .find("listed twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("design: latin_hypercube\ncases: 4\nparameters:\n"
+                    "  - {path: seed, range: [5, 1]}\n")
+                .find("max > min"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("parameters: []\n").find("at least one"), std::string::npos);
+  EXPECT_NE(ErrorOf("parametres: []\n").find("parameters"), std::string::npos);
+}
+
+// a value the loader refuses is the case's error, found when the case is built
+TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
+  const SweepSpec s =
+      LoadSweep(WriteSweep("parameters:\n  - {path: controller.nominal_mass_kg, values: [-1, 134]}\n"));
+  ASSERT_EQ(s.cases.size(), 2u);
+  try {
+    BuildCase(s, 0);
+    ADD_FAILURE() << "a negative mass was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("smoke_base.yaml: controller.nominal_mass_kg"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(BuildCase(s, 1).spec.pva.nominal_mass_kg, 134.0);
+}
+
+TEST(SweepSpec, LatinHypercubeHitsEveryStratumOnceAndRepeats) {
+  const std::string body =
+      "design: latin_hypercube\ncases: 10\nseed: 7\nparameters:\n"
+      "  - {path: controller.nominal_mass_kg, range: [85, 185]}\n"
+      "  - {path: seed, range: [1, 10], integer: true}\n";
+  const SweepSpec s = LoadSweep(WriteSweep(body));
+  ASSERT_EQ(s.cases.size(), 10u);
+  std::set<int> mass_strata;
+  std::set<std::string> seeds;
+  for (const auto& c : s.cases) {
+    const double m = std::stod(c[0]);
+    EXPECT_GE(m, 85.0);
+    EXPECT_LT(m, 185.0);
+    mass_strata.insert(static_cast<int>((m - 85.0) / 10.0));
+    seeds.insert(c[1]);
+  }
+  EXPECT_EQ(mass_strata.size(), 10u);  // one case in each tenth of the range
+  EXPECT_EQ(seeds.size(), 10u);        // the integers 1..10, each once
+  EXPECT_EQ(LoadSweep(WriteSweep(body)).cases, s.cases);
+  std::string other = body;
+  other.replace(other.find("seed: 7"), 7, "seed: 8");
+  EXPECT_NE(LoadSweep(WriteSweep(other)).cases, s.cases);
+}
+
+TEST(SweepSpec, MonteCarloStaysInItsRanges) {
+  const SweepSpec s = LoadSweep(WriteSweep(
+      "design: monte_carlo\ncases: 50\nparameters:\n"
+      "  - {path: robot.pneumatics.valve.flow_gain_kg_per_s_v, range: [3e-3, 9e-3]}\n"
+      "  - {path: controller.type, value: spva}\n"));
+  ASSERT_EQ(s.cases.size(), 50u);
+  std::set<std::string> distinct;
+  for (const auto& c : s.cases) {
+    EXPECT_GE(std::stod(c[0]), 3e-3);
+    EXPECT_LE(std::stod(c[0]), 9e-3);
+    EXPECT_EQ(c[1], "spva");
+    distinct.insert(c[0]);
+  }
+  EXPECT_EQ(distinct.size(), 50u);
+  EXPECT_EQ(BuildCase(s, 3).spec.pneumatics.valve.flow_gain_kg_per_s_v, std::stod(s.cases[3][0]));
+}
+
+}  // namespace
+}  // namespace pneumarm::sweep
