@@ -259,6 +259,13 @@ SweepSpec LoadSweep(const std::filesystem::path& file) {
         ps.Fail("range", "an integer parameter needs integer bounds");
       }
     }
+    for (const std::string& v : p.values) {
+      // results.csv holds the values as written, unquoted
+      if (v.find_first_of(",\"\n\r") != std::string::npos) {
+        ps.Fail(ps.Has("value") ? "value" : "values",
+                "'" + v + "': a value may not hold commas, quotes or line breaks");
+      }
+    }
     ps.Finish();
     s.parameters.push_back(std::move(p));
   }

@@ -1,0 +1,70 @@
+#include "pneumarm/sweep/gather.hpp"
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+std::string SliceName(const Shard& s) {
+  return std::to_string(s.index) + "/" + std::to_string(s.count);
+}
+
+}  // namespace
+
+ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
+  if (dirs.empty()) throw InputError("gather: no shard folders given");
+  std::vector<ResultsTable> shards;
+  for (const std::filesystem::path& dir : dirs) shards.push_back(ReadTable(dir));
+  const ResultsTable& first = shards.front();
+  std::map<std::size_t, std::size_t> by_slice;  // K -> position in dirs
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const ResultsTable& s = shards[i];
+    const std::string where = dirs[i].string() + ": shard " + SliceName(s.shard) + " of '" +
+                              s.sweep + "' (spec hash " + s.hash + ")";
+    if (s.hash != first.hash || s.header != first.header || s.total_cases != first.total_cases ||
+        s.sweep != first.sweep || s.design != first.design) {
+      throw InputError(where + " is not of the same sweep as " + dirs[0].string() + " ('" +
+                       first.sweep + "', spec hash " + first.hash + ")");
+    }
+    if (s.shard.count != first.shard.count) {
+      throw InputError(where + " cuts the sweep into other slices than " + dirs[0].string() +
+                       " (" + SliceName(first.shard) + ")");
+    }
+    const auto [it, fresh] = by_slice.emplace(s.shard.index, i);
+    if (!fresh) {
+      throw InputError(where + " is the same slice as " + dirs[it->second].string());
+    }
+    if (s.indices != ShardCases(s.total_cases, s.shard)) {
+      throw InputError(where + ": its results.csv does not hold exactly the cases of its slice");
+    }
+  }
+  std::string missing;
+  for (std::size_t k = 1; k <= first.shard.count; ++k) {
+    if (by_slice.count(k) == 0) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  }
+  if (!missing.empty()) {
+    throw InputError("gather: shards " + missing + " of " + std::to_string(first.shard.count) +
+                     " of '" + first.sweep + "' are missing");
+  }
+  ResultsTable all = first;
+  all.shard = Shard{};
+  all.indices.clear();
+  all.lines.clear();
+  std::vector<std::pair<std::size_t, const std::string*>> rows;
+  for (const ResultsTable& s : shards) {
+    for (std::size_t r = 0; r < s.lines.size(); ++r) rows.emplace_back(s.indices[r], &s.lines[r]);
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [index, line] : rows) {
+    all.indices.push_back(index);
+    all.lines.push_back(*line);
+  }
+  return all;
+}
+
+}  // namespace pneumarm::sweep

@@ -1,0 +1,194 @@
+#include "pneumarm/sweep/results_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+std::string FormatMetric(double value) {
+  if (!std::isfinite(value)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+std::vector<double> MetricValues(const experiment::RunMetrics& m) {
+  return {m.steady_state_max_mm, m.steady_state_avg_mm, m.tracking_max_mm,
+          m.tracking_avg_mm,     m.tracking_rms_mm,     m.chattering_v_per_s,
+          m.u_power_share_above_10hz, m.u_max_abs_v};
+}
+
+std::string Quote(const std::string& text) {
+  std::string q = "\"";
+  for (const char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string ReadText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// the first `n` comma-separated cells of a line (the rest is the quoted error)
+std::vector<std::string> LeadingCells(const std::string& line, std::size_t n) {
+  std::vector<std::string> cells;
+  std::size_t begin = 0;
+  while (cells.size() < n) {
+    const std::size_t comma = line.find(',', begin);
+    if (comma == std::string::npos) break;
+    cells.push_back(line.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+  return cells;
+}
+
+std::string JoinCsv(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
+  return line;
+}
+
+}  // namespace
+
+const std::vector<std::string>& MetricColumns() {
+  static const std::vector<std::string> columns = {
+      "steady_state_max_mm", "steady_state_avg_mm", "tracking_max_mm",
+      "tracking_avg_mm",     "tracking_rms_mm",     "chattering_v_per_s",
+      "u_power_share_above_10hz", "u_max_abs_v"};
+  return columns;
+}
+
+ResultsTable MakeTable(const SweepSpec& sweep, const Shard& shard,
+                       const std::vector<CaseResult>& results) {
+  ResultsTable t;
+  t.sweep = sweep.name;
+  t.hash = sweep.hash;
+  t.design = DesignName(sweep.design);
+  t.total_cases = sweep.cases.size();
+  t.shard = shard;
+  t.header.push_back("index");
+  for (const Parameter& p : sweep.parameters) t.header.push_back(p.path);
+  for (const std::string& m : MetricColumns()) t.header.push_back(m);
+  t.header.push_back("error");
+  for (const CaseResult& r : results) {
+    std::vector<std::string> cells{std::to_string(r.index)};
+    for (const std::string& v : sweep.cases.at(r.index)) cells.push_back(v);
+    const std::vector<double> metrics = MetricValues(r.metrics);
+    for (const double m : metrics) cells.push_back(r.ok ? FormatMetric(m) : "");
+    cells.push_back(r.ok ? "" : Quote(r.error));
+    t.indices.push_back(r.index);
+    t.lines.push_back(JoinCsv(cells));
+  }
+  return t;
+}
+
+nlohmann::ordered_json Summary(const ResultsTable& t) {
+  nlohmann::ordered_json j;
+  j["sweep"] = t.sweep;
+  j["spec_hash"] = t.hash;
+  j["design"] = t.design;
+  j["cases_total"] = t.total_cases;
+  j["shard"] = {{"index", t.shard.index}, {"count", t.shard.count}};
+  const std::size_t metric_begin = t.header.size() - 1 - MetricColumns().size();
+  std::vector<std::vector<double>> values(MetricColumns().size());
+  std::vector<std::size_t> failed;
+  for (std::size_t r = 0; r < t.lines.size(); ++r) {
+    const std::vector<std::string> cells = LeadingCells(t.lines[r], t.header.size() - 1);
+    if (t.lines[r].back() == '"') failed.push_back(t.indices[r]);
+    for (std::size_t m = 0; m < values.size(); ++m) {
+      const std::string& cell = cells.at(metric_begin + m);
+      if (!cell.empty()) values[m].push_back(std::strtod(cell.c_str(), nullptr));
+    }
+  }
+  j["cases"] = t.lines.size();
+  j["completed"] = t.lines.size() - failed.size();
+  j["failed"] = failed.size();
+  j["failed_indices"] = failed;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  for (std::size_t m = 0; m < values.size(); ++m) {
+    nlohmann::ordered_json s;
+    s["cases"] = values[m].size();
+    if (values[m].empty()) {
+      s["min"] = s["mean"] = s["max"] = nullptr;
+    } else {
+      double lo = values[m][0], hi = values[m][0], sum = 0.0;
+      for (const double v : values[m]) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        sum += v;
+      }
+      s["min"] = lo;
+      s["mean"] = sum / static_cast<double>(values[m].size());
+      s["max"] = hi;
+    }
+    metrics[MetricColumns()[m]] = s;
+  }
+  j["metrics"] = metrics;
+  return j;
+}
+
+void WriteTable(const std::filesystem::path& dir, const ResultsTable& t) {
+  std::string csv = JoinCsv(t.header) + "\n";
+  for (const std::string& line : t.lines) csv += line + "\n";
+  config::WriteFileAtomically(dir / "results.csv", csv);
+  config::WriteFileAtomically(dir / "summary.json", Summary(t).dump(2) + "\n");
+}
+
+ResultsTable ReadTable(const std::filesystem::path& dir) {
+  const std::filesystem::path summary_file = dir / "summary.json";
+  const std::filesystem::path csv_file = dir / "results.csv";
+  ResultsTable t;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadText(summary_file));
+    t.sweep = j.at("sweep").get<std::string>();
+    t.hash = j.at("spec_hash").get<std::string>();
+    t.design = j.at("design").get<std::string>();
+    t.total_cases = j.at("cases_total").get<std::size_t>();
+    t.shard.index = j.at("shard").at("index").get<std::size_t>();
+    t.shard.count = j.at("shard").at("count").get<std::size_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(summary_file.string() + ": not a sweep summary: " + e.what());
+  }
+  const std::vector<std::string> lines = SplitLines(ReadText(csv_file));
+  if (lines.empty()) throw InputError(csv_file.string() + ": empty, expected a header");
+  std::istringstream header(lines[0]);
+  for (std::string cell; std::getline(header, cell, ',');) t.header.push_back(cell);
+  if (t.header.size() < 2 + MetricColumns().size() || t.header.front() != "index" ||
+      t.header.back() != "error") {
+    throw InputError(csv_file.string() + ": line 1: not the header of a sweep's results");
+  }
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> cells = LeadingCells(lines[i], t.header.size() - 1);
+    char* end = nullptr;
+    const std::string& index = cells.empty() ? lines[i] : cells[0];
+    const unsigned long value = std::strtoul(index.c_str(), &end, 10);
+    if (cells.size() != t.header.size() - 1 || index.empty() || *end != '\0') {
+      throw InputError(csv_file.string() + ": line " + std::to_string(i + 1) +
+                       ": expected " + std::to_string(t.header.size()) + " cells starting "
+                       "with the case index");
+    }
+    t.indices.push_back(value);
+    t.lines.push_back(lines[i]);
+  }
+  return t;
+}
+
+}  // namespace pneumarm::sweep

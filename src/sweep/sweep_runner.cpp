@@ -1,0 +1,116 @@
+#include "pneumarm/sweep/sweep_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+// compiled models by CaseExperiment::model_key; a bounded number are kept (sampled
+// pneumatic parameters make every case's model its own)
+class ModelCache {
+ public:
+  std::shared_ptr<const sim::ArmModel> Get(const CaseExperiment& c) {
+    auto it = models_.find(c.model_key);
+    if (it != models_.end()) return it->second;
+    if (models_.size() >= kMaxModels) models_.clear();  // running cases keep theirs
+    auto model = std::make_shared<const sim::ArmModel>(experiment::BuildArmModel(c.spec));
+    models_.emplace(c.model_key, model);
+    return model;
+  }
+
+ private:
+  static constexpr std::size_t kMaxModels = 32;
+  std::map<std::string, std::shared_ptr<const sim::ArmModel>> models_;
+};
+
+std::string OneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return text;
+}
+
+}  // namespace
+
+Shard ParseShard(const std::string& text, const std::string& flag) {
+  const std::size_t slash = text.find('/');
+  const auto number = [&](const std::string& part, std::size_t& value) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos ||
+        part.size() > 9) {
+      return false;
+    }
+    value = std::strtoul(part.c_str(), nullptr, 10);
+    return true;
+  };
+  Shard s;
+  if (slash == std::string::npos || !number(text.substr(0, slash), s.index) ||
+      !number(text.substr(slash + 1), s.count) || s.count < 1 || s.index < 1 ||
+      s.index > s.count) {
+    throw InputError(flag + ": expected K/N with 1 <= K <= N, got '" + text + "'");
+  }
+  return s;
+}
+
+std::vector<std::size_t> ShardCases(std::size_t total, const Shard& shard) {
+  std::vector<std::size_t> indices;
+  for (std::size_t i = shard.index - 1; i < total; i += shard.count) indices.push_back(i);
+  return indices;
+}
+
+std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::size_t>& indices,
+                                 int jobs, const Progress& progress) {
+  std::vector<CaseResult> results(indices.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex build_mutex;  // yaml and MJCF loading, the model cache
+  ModelCache cache;
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  std::size_t failed = 0;
+
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < indices.size(); k = next++) {
+      CaseResult& r = results[k];
+      r.index = indices[k];
+      try {
+        std::shared_ptr<const sim::ArmModel> model;
+        std::unique_ptr<CaseExperiment> c;
+        {
+          const std::lock_guard<std::mutex> lock(build_mutex);
+          c = std::make_unique<CaseExperiment>(BuildCase(sweep, r.index));
+          model = cache.Get(*c);
+        }
+        const std::vector<experiment::LogRow> rows = experiment::RunExperiment(c->spec, *model);
+        r.metrics = experiment::ComputeMetrics(rows, c->spec.joint1);
+        r.metrics.segments.clear();  // per-window figures are not part of a sweep's row
+        r.ok = true;
+      } catch (const InputError& e) {
+        r.error = OneLine(e.what());
+      } catch (const std::exception& e) {
+        r.error = OneLine(std::string("internal error: ") + e.what());
+      }
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        if (!r.ok) ++failed;
+        progress(done, indices.size(), failed);
+      }
+    }
+  };
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), indices.size());
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+}  // namespace pneumarm::sweep

@@ -1,0 +1,97 @@
+// Running the cases of a sweep: the same figures on any number of threads, a failing
+// case as its error, shards that cut the cases into disjoint slices.
+
+#include "pneumarm/sweep/sweep_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
+
+TEST(Shard, SlicesAreDisjointAndCoverTheCases) {
+  std::vector<int> seen(10, 0);
+  for (std::size_t k = 1; k <= 3; ++k) {
+    for (const std::size_t i : ShardCases(10, Shard{k, 3})) ++seen.at(i);
+  }
+  EXPECT_EQ(seen, std::vector<int>(10, 1));
+  EXPECT_EQ(ShardCases(10, Shard{2, 3}), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(ShardCases(2, Shard{4, 4}), std::vector<std::size_t>{});
+}
+
+TEST(Shard, ParsesKOverN) {
+  const Shard s = ParseShard("2/5", "--shard");
+  EXPECT_EQ(s.index, 2u);
+  EXPECT_EQ(s.count, 5u);
+  for (const char* bad : {"0/2", "3/2", "a/b", "2", "1/0", "-1/2", "1/2/3"}) {
+    try {
+      ParseShard(bad, "--shard");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--shard"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SweepRunner, SmokeGivesTheSameFiguresOnOneAndTwoThreads) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  std::vector<std::size_t> all(s.cases.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::size_t calls = 0, last_done = 0;
+  const std::vector<CaseResult> one = RunCases(s, all, 1, [&](std::size_t done, std::size_t total,
+                                                              std::size_t failed) {
+    ++calls;
+    EXPECT_EQ(done, last_done + 1);
+    EXPECT_EQ(total, 8u);
+    EXPECT_EQ(failed, 0u);
+    last_done = done;
+  });
+  EXPECT_EQ(calls, 8u);
+  const std::vector<CaseResult> two = RunCases(s, all, 2);
+  ASSERT_EQ(one.size(), 8u);
+  ASSERT_EQ(two.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    ASSERT_TRUE(one[i].ok) << one[i].error;
+    EXPECT_EQ(one[i].index, i);
+    EXPECT_EQ(two[i].index, i);
+    EXPECT_EQ(one[i].metrics.tracking_max_mm, two[i].metrics.tracking_max_mm);
+    EXPECT_EQ(one[i].metrics.steady_state_avg_mm, two[i].metrics.steady_state_avg_mm);
+    EXPECT_EQ(one[i].metrics.chattering_v_per_s, two[i].metrics.chattering_v_per_s);
+    // a 70 mm move tracked within a few mm, every figure defined
+    EXPECT_EQ(one[i].metrics.moves_used, 1u);
+    EXPECT_EQ(one[i].metrics.plateaus_used, 1u);
+    EXPECT_GT(one[i].metrics.tracking_max_mm, 0.0);
+    EXPECT_LT(one[i].metrics.tracking_max_mm, 20.0);
+  }
+  // the cases differ where their parameters do: each value changes the run
+  EXPECT_NE(one[0].metrics.chattering_v_per_s, one[4].metrics.chattering_v_per_s);  // controller
+  EXPECT_NE(one[0].metrics.chattering_v_per_s, one[2].metrics.chattering_v_per_s);  // dead zone
+  EXPECT_NE(one[0].metrics.chattering_v_per_s, one[1].metrics.chattering_v_per_s);  // estimate
+}
+
+TEST(SweepRunner, AFailingCaseIsItsErrorAndTheOthersRun) {
+  const std::filesystem::path file =
+      std::filesystem::path(::testing::TempDir()) / "sweep_runner_failing.yaml";
+  std::ofstream(file) << "base: " << kSweeps << "smoke_base.yaml\n"
+                      << "parameters:\n"
+                      << "  - {path: controller.nominal_mass_kg, values: [-1, 134]}\n"
+                      << "  - {path: duration_s, value: 0.5}\n";
+  const SweepSpec s = LoadSweep(file);
+  const std::vector<CaseResult> r = RunCases(s, {0, 1}, 2);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_FALSE(r[0].ok);
+  EXPECT_NE(r[0].error.find("controller.nominal_mass_kg"), std::string::npos) << r[0].error;
+  EXPECT_EQ(r[0].error.find('\n'), std::string::npos);
+  EXPECT_TRUE(r[1].ok) << r[1].error;
+}
+
+}  // namespace
+}  // namespace pneumarm::sweep
