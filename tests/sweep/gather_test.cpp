@@ -1,0 +1,107 @@
+// Gathering shards: the merged table is the unsharded one byte for byte; shards of
+// another sweep, repeated or missing slices are refused by folder.
+
+#include "pneumarm/sweep/gather.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "pneumarm/config/input_error.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
+
+std::string Text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path FreshDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// made-up results (gathering does not look at the physics): case i ran, odd ones
+// with tracking error i mm, multiples of 5 failed
+std::vector<CaseResult> Results(const std::vector<std::size_t>& indices) {
+  std::vector<CaseResult> r;
+  for (const std::size_t i : indices) {
+    CaseResult c;
+    c.index = i;
+    c.ok = i % 5 != 0;
+    c.metrics.tracking_max_mm = static_cast<double>(i) + 0.1;
+    if (!c.ok) c.error = "case " + std::to_string(i) + " failed";
+    r.push_back(c);
+  }
+  return r;
+}
+
+// writes shard k/n of `sweep` into a fresh folder
+std::filesystem::path WriteShard(const SweepSpec& sweep, std::size_t k, std::size_t n,
+                                 const std::string& tag) {
+  const std::filesystem::path dir = FreshDir("gather_" + tag + std::to_string(k) + "of" +
+                                             std::to_string(n));
+  WriteTable(dir, MakeTable(sweep, Shard{k, n}, Results(ShardCases(sweep.cases.size(), {k, n}))));
+  return dir;
+}
+
+std::string ErrorOf(const std::vector<std::filesystem::path>& dirs) {
+  try {
+    GatherShards(dirs);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "gathered";
+  return "";
+}
+
+TEST(Gather, ShardsMergeIntoTheUnshardedTable) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const std::filesystem::path whole = FreshDir("gather_whole");
+  WriteTable(whole, MakeTable(s, Shard{}, Results(ShardCases(8, Shard{}))));
+  const std::filesystem::path merged = FreshDir("gather_merged");
+  // given in any order
+  WriteTable(merged, GatherShards({WriteShard(s, 3, 3, "m"), WriteShard(s, 1, 3, "m"),
+                                   WriteShard(s, 2, 3, "m")}));
+  EXPECT_EQ(Text(merged / "results.csv"), Text(whole / "results.csv"));
+  EXPECT_EQ(Text(merged / "summary.json"), Text(whole / "summary.json"));
+  EXPECT_NE(Text(merged / "results.csv").find("\n5,"), std::string::npos);
+}
+
+TEST(Gather, RefusesMissingRepeatedAndForeignShards) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const auto one = WriteShard(s, 1, 3, "r");
+  const auto two = WriteShard(s, 2, 3, "r");
+  const auto three = WriteShard(s, 3, 3, "r");
+  EXPECT_NE(ErrorOf({one, three}).find("shards 2 of 3"), std::string::npos) << ErrorOf({one, three});
+  const std::string repeated = ErrorOf({one, two, three, two});
+  EXPECT_NE(repeated.find("same slice"), std::string::npos) << repeated;
+  EXPECT_NE(ErrorOf({one, WriteShard(s, 2, 4, "r")}).find("other slices"), std::string::npos);
+
+  // another sweep: the same base with other values
+  const std::filesystem::path other_file =
+      std::filesystem::path(::testing::TempDir()) / "gather_other.yaml";
+  std::ofstream(other_file) << "name: smoke\nbase: " << kSweeps << "smoke_base.yaml\n"
+                            << "parameters:\n  - {path: controller.type, values: [spva, ppva]}\n"
+                            << "  - {path: seed, values: [1, 2, 3, 4]}\n";
+  const SweepSpec other = LoadSweep(other_file);
+  ASSERT_NE(other.hash, s.hash);
+  const std::string foreign = ErrorOf({one, two, WriteShard(other, 3, 3, "o")});
+  EXPECT_NE(foreign.find("not of the same sweep"), std::string::npos) << foreign;
+  EXPECT_NE(foreign.find("gather_o3of3"), std::string::npos) << foreign;
+
+  // a slice whose rows are not its cases
+  WriteTable(two, MakeTable(s, Shard{2, 3}, Results({1, 4})));
+  EXPECT_NE(ErrorOf({one, two, three}).find("exactly the cases"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pneumarm::sweep
