@@ -1,0 +1,171 @@
+// pneumarm sweep: the cases of a sweep file on threads -> DIR/results.csv and
+// DIR/summary.json; --shard K/N for one slice, `sweep gather` to merge slices, and
+// --slurm for a Slurm job array that does both.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/sweep/gather.hpp"
+#include "pneumarm/sweep/results_table.hpp"
+#include "pneumarm/sweep/slurm_job.hpp"
+#include "pneumarm/sweep/sweep_runner.hpp"
+#include "pneumarm/sweep/sweep_spec.hpp"
+
+namespace pneumarm::cli {
+namespace {
+
+struct Options {
+  std::string sweep_file;
+  std::string out;
+  int jobs = 0;
+  std::string shard;
+  bool slurm = false;
+  std::size_t array = 0;
+  bool submit = false;
+  bool wait = false;
+  double wait_timeout_s = 86400.0;
+  std::vector<std::string> gather_dirs;
+  std::string gather_out;
+};
+
+// a bar on stderr when it is a terminal: [#####.....] done/total cases, failed
+sweep::Progress ProgressBar() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](std::size_t done, std::size_t total, std::size_t failed) {
+    constexpr std::size_t kWidth = 40;
+    const std::size_t filled = total ? done * kWidth / total : kWidth;
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu cases, %zu failed", std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, '.').c_str(), done, total, failed);
+    if (done == total) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  };
+}
+
+int DefaultJobs() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
+  sweep::SlurmJob job;
+  job.program = std::filesystem::canonical("/proc/self/exe");
+  job.sweep_file = std::filesystem::absolute(o.sweep_file).lexically_normal();
+  job.dir = std::filesystem::absolute(o.out).lexically_normal();
+  job.name = s.name;
+  job.hash = s.hash;
+  job.array = o.array ? o.array : std::min<std::size_t>(s.cases.size(), 64);
+  if (job.array > s.cases.size()) {
+    throw InputError("--array " + std::to_string(job.array) + ": more tasks than the " +
+                     std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
+  }
+  job.jobs_per_task = o.jobs ? o.jobs : 1;
+  sweep::WriteSlurmScripts(job);
+  std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, then %s/gather.sbatch -> %s\n",
+              s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(), job.dir.c_str(),
+              sweep::ResultDir(job.dir).c_str());
+  if (!o.submit) return 0;
+  const sweep::SubmittedJobs ids = sweep::SubmitSlurm(job.dir);
+  std::printf("submitted: array job %s, gather job %s (afterok:%s)\n", ids.array_job.c_str(),
+              ids.gather_job.c_str(), ids.array_job.c_str());
+  std::fflush(stdout);
+  if (!o.wait) return 0;
+  sweep::WaitForGather(ids, 1.0, o.wait_timeout_s);
+  std::printf("gathered: %s\n", sweep::ResultDir(job.dir).c_str());
+  return 0;
+}
+
+int RunLocal(const Options& o, const sweep::SweepSpec& s) {
+  const sweep::Shard shard = o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
+  const std::vector<std::size_t> indices = sweep::ShardCases(s.cases.size(), shard);
+  config::StagingDir out(o.out);
+  const std::vector<sweep::CaseResult> results =
+      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar());
+  const sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
+  sweep::WriteTable(out.path(), table);
+  out.Commit();
+  std::size_t failed = 0;
+  for (const sweep::CaseResult& r : results) failed += r.ok ? 0 : 1;
+  std::printf("%s: %zu of %zu cases (shard %zu/%zu), %zu failed -> %s\n", s.name.c_str(),
+              indices.size(), s.cases.size(), shard.index, shard.count, failed, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app, Runner& run) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run the cases of a sweep file (config/sweeps/*.yaml): DIR/results.csv (one row per case: "
+      "its values, its metrics or its error) and DIR/summary.json; the same sweep twice gives "
+      "identical output");
+  cmd->add_option("sweep", opt->sweep_file, "Sweep file, e.g. config/sweeps/smoke.yaml")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out, "Output folder (replaced when complete; with --slurm the "
+                                     "job's folder)");
+  cmd->add_option("--jobs", opt->jobs, "Parallel cases (default: one per core; with --slurm "
+                                       "the threads of each task, default 1)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--shard", opt->shard, "Run only slice K of N (K/N, 1 <= K <= N)");
+  cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) and its "
+                                       "gather job (DIR/gather.sbatch) instead of running");
+  cmd->add_option("--array", opt->array, "With --slurm: array tasks, one shard each "
+                                         "(default: the cases, at most 64)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--submit", opt->submit, "With --slurm: submit both jobs and print their ids");
+  cmd->add_flag("--wait", opt->wait, "With --submit: wait until the gather job completed");
+  cmd->add_option("--wait-timeout", opt->wait_timeout_s,
+                  "With --wait: give up after this many seconds (default 86400)")
+      ->check(CLI::PositiveNumber);
+
+  CLI::App* gather = cmd->add_subcommand(
+      "gather", "Merge the shard folders of one sweep into the unsharded DIR/results.csv and "
+                "DIR/summary.json (refuses shards of another sweep, missing or repeated ones)");
+  gather->add_option("shards", opt->gather_dirs, "Shard folders (--out of sweep --shard K/N)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  gather->add_option("--out", opt->gather_out, "Output folder (replaced when complete)")
+      ->required();
+  cmd->require_subcommand(0, 1);
+
+  cmd->callback([opt, gather, &run] {
+    run = [opt, gather] {
+      if (gather->parsed()) {
+        if (!opt->sweep_file.empty()) {
+          throw InputError("sweep gather: takes shard folders, not a sweep file ('" +
+                           opt->sweep_file + "')");
+        }
+        const sweep::ResultsTable table = sweep::GatherShards(
+            std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
+        config::StagingDir out(opt->gather_out);
+        sweep::WriteTable(out.path(), table);
+        out.Commit();
+        std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
+                    table.lines.size(), opt->gather_dirs.size(), opt->gather_out.c_str());
+        return 0;
+      }
+      if (opt->sweep_file.empty()) throw InputError("sweep: a sweep file is required");
+      if (opt->out.empty()) throw InputError("sweep: --out is required");
+      if (!opt->slurm && (opt->array || opt->submit)) {
+        throw InputError(std::string(opt->array ? "--array" : "--submit") + " needs --slurm");
+      }
+      if (opt->wait && !opt->submit) throw InputError("--wait needs --submit");
+      if (opt->slurm && !opt->shard.empty()) {
+        throw InputError("--shard and --slurm: the job array runs every shard");
+      }
+      const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file);
+      return opt->slurm ? RunSlurm(*opt, s) : RunLocal(*opt, s);
+    };
+  });
+}
+
+}  // namespace pneumarm::cli
