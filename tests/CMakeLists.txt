@@ -13,6 +13,10 @@ pneumarm_add_tests(cli pneumarm::pneumarm)
 if(TARGET test_cli)
   add_dependencies(test_cli pneumarm_cli)
 endif()
+# the Slurm tests submit jobs that run the built program
+if(TARGET test_sweep)
+  add_dependencies(test_sweep pneumarm_cli)
+endif()
 
 # the installed package: a consumer project builds against it with find_package(pneumarm)
 add_test(NAME install.consumer_builds_against_installed_package

@@ -1,0 +1,115 @@
+// Slurm job arrays: the scripts, and a real single-node cluster on this machine that
+// runs the smoke sweep as an array plus its gather job, which must equal the local run
+// byte for byte; a failed task leaves the gather job unrunnable and the wait says so.
+
+#include "pneumarm/sweep/slurm_job.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "../support/run_command.hpp"
+#include "pneumarm/config/input_error.hpp"
+#include "slurm_cluster.hpp"
+
+namespace pneumarm::sweep {
+namespace {
+
+const std::string kSmoke = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/smoke.yaml";
+
+std::string Text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path FreshDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+SlurmJob Job(const std::filesystem::path& dir) {
+  SlurmJob job;
+  job.program = PNEUMARM_BINARY_DIR "/bin/pneumarm";
+  job.sweep_file = kSmoke;
+  job.dir = dir;
+  job.name = "smoke";
+  job.hash = "0123456789abcdef";
+  job.array = 3;
+  job.jobs_per_task = 2;
+  return job;
+}
+
+TEST(SlurmScripts, ArrayTasksRunTheirShardAndTheGatherJobAllShards) {
+  const std::filesystem::path dir = FreshDir("slurm_scripts");
+  WriteSlurmScripts(Job(dir));
+  const std::string array = Text(dir / "sweep.sbatch");
+  EXPECT_NE(array.find("#SBATCH --array=1-3\n"), std::string::npos) << array;
+  EXPECT_NE(array.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << array;
+  EXPECT_NE(array.find("--shard \"$SLURM_ARRAY_TASK_ID/3\" --jobs 2"), std::string::npos) << array;
+  EXPECT_NE(array.find("spec hash 0123456789abcdef"), std::string::npos);
+  const std::string gather = Text(dir / "gather.sbatch");
+  for (const char* shard : {"/shards/1'", "/shards/2'", "/shards/3'"}) {
+    EXPECT_NE(gather.find(shard), std::string::npos) << gather;
+  }
+  EXPECT_EQ(gather.find("/shards/4'"), std::string::npos);
+  EXPECT_NE(gather.find("--out '" + (dir / "result").string() + "'"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "logs"));
+
+  SlurmJob blank = Job(FreshDir("slurm scripts"));
+  try {
+    WriteSlurmScripts(blank);
+    ADD_FAILURE() << "a folder with a blank was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskStopsTheGather) {
+  testing::SlurmCluster cluster;
+  const std::string why = cluster.Start();
+  if (!why.empty()) GTEST_SKIP() << "no single-node Slurm cluster here: " << why;
+
+  const std::filesystem::path root = FreshDir("slurm_cluster_sweep");
+  const testing::CommandResult local =
+      testing::RunPneumarm("sweep " + kSmoke + " --out " + (root / "local").string() + " --jobs 2");
+  ASSERT_EQ(local.exit_code, 0) << local.out;
+  const testing::CommandResult slurm = testing::RunPneumarm(
+      "sweep " + kSmoke + " --slurm --array 3 --submit --wait --wait-timeout 900 --out " +
+      (root / "slurm").string());
+  ASSERT_EQ(slurm.exit_code, 0) << slurm.out << Text(root / "slurm" / "logs" / "gather.out");
+  EXPECT_NE(slurm.out.find("submitted: array job "), std::string::npos) << slurm.out;
+  const std::filesystem::path result = ResultDir(root / "slurm");
+  EXPECT_EQ(Text(result / "results.csv"), Text(root / "local" / "results.csv"));
+  EXPECT_EQ(Text(result / "summary.json"), Text(root / "local" / "summary.json"));
+  EXPECT_EQ(Text(root / "slurm" / "shards" / "2" / "results.csv").find("\n0,"), std::string::npos);
+
+  // a task that fails (its sweep file gone) never lets the gather job run
+  const std::filesystem::path gone = root / "gone.yaml";
+  std::filesystem::copy_file(kSmoke, gone);
+  SlurmJob job = Job(root / "failing");
+  job.sweep_file = gone;
+  job.array = 2;
+  job.jobs_per_task = 1;
+  // the smoke base is found next to the original
+  std::ofstream(gone) << "base: " << PNEUMARM_SOURCE_DIR << "/config/sweeps/smoke_base.yaml\n"
+                      << "parameters:\n  - {path: seed, values: [1, 2]}\n";
+  WriteSlurmScripts(job);
+  std::filesystem::remove(gone);
+  const SubmittedJobs ids = SubmitSlurm(job.dir);
+  EXPECT_NE(ids.array_job, ids.gather_job);
+  try {
+    WaitForGather(ids, 0.5, 900.0);
+    ADD_FAILURE() << "the gather job ran after its tasks failed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("failed"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(ResultDir(job.dir)));
+}
+
+}  // namespace
+}  // namespace pneumarm::sweep
