@@ -15,7 +15,7 @@ TEST(MainCli, HelpListsEverySubcommand) {
   const auto r = RunPneumarm("--help");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   for (const char* cmd : {"inertia", "urdf", "run", "reproduce", "gains", "linearize", "emulate",
-                          "deploy", "render"}) {
+                          "deploy", "render", "sweep"}) {
     EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
   }
 }

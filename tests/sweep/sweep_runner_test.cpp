@@ -71,6 +71,11 @@ TEST(SweepRunner, SmokeGivesTheSameFiguresOnOneAndTwoThreads) {
     EXPECT_GT(one[i].metrics.tracking_max_mm, 0.0);
     EXPECT_LT(one[i].metrics.tracking_max_mm, 20.0);
   }
+  // a true dead zone of 0.3 V (6 %) left 0.1 V uncompensated by a 0.2 V estimate holds
+  // the piston millimetres off; matched (4 %, 0.2 V) it settles within a fraction of one
+  EXPECT_GT(one[2].metrics.steady_state_avg_mm, 10.0 * one[0].metrics.steady_state_avg_mm);
+  EXPECT_GT(one[2].metrics.steady_state_avg_mm, 1.0);
+  EXPECT_LT(one[0].metrics.steady_state_avg_mm, 0.5);
   // the cases differ where their parameters do: each value changes the run
   EXPECT_NE(one[0].metrics.chattering_v_per_s, one[4].metrics.chattering_v_per_s);  // controller
   EXPECT_NE(one[0].metrics.chattering_v_per_s, one[2].metrics.chattering_v_per_s);  // dead zone
