@@ -85,6 +85,8 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
   pva.mode = spec.controller == ControllerKind::kSpva ? control::PvaMode::kFixed
                                                       : control::PvaMode::kScheduled;
   pva.nominal_mass_kg = c.Number("nominal_mass_kg", pva.nominal_mass_kg, Range::kPositive, "kg");
+  pva.mass_estimate_scale =
+      c.Number("mass_estimate_scale", pva.mass_estimate_scale, Range::kPositive, "");
   YamlSection poles = c.OptionalSection("poles");
   pva.poles.max_overshoot =
       poles.Number("max_overshoot", pva.poles.max_overshoot, Range::kFraction, "");

@@ -65,6 +65,18 @@ TEST(SweepSpec, CaseValuesReachTheExperimentAndTheRobot) {
   EXPECT_NE(BuildCase(s, 2).model_key, first.model_key);
 }
 
+// the shipped study sweeps load, and their parameters reach the experiment
+TEST(SweepSpec, StudySweepsLoadAndTheMassEstimateErrorReachesTheController) {
+  const SweepSpec s = LoadSweep(kSweeps + "ppva_uncertainty_lhs.yaml");
+  EXPECT_EQ(s.design, Design::kLatinHypercube);
+  ASSERT_EQ(s.cases.size(), 1000u);
+  const CaseExperiment c = BuildCase(s, 0);
+  EXPECT_EQ(c.spec.pva.mass_estimate_scale, std::stod(s.cases[0][0]));
+  EXPECT_NE(c.spec.pva.mass_estimate_scale, 1.0);
+  EXPECT_EQ(c.spec.pneumatics.friction.coulomb_n, std::stod(s.cases[0][3]));
+  EXPECT_EQ(c.spec.duration_s, 60.0);
+}
+
 TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   const std::string experiment = ErrorOf(
       "parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n");
