@@ -79,7 +79,7 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskStopsTheGather) {
       testing::RunPneumarm("sweep " + kSmoke + " --out " + (root / "local").string() + " --jobs 2");
   ASSERT_EQ(local.exit_code, 0) << local.out;
   const testing::CommandResult slurm = testing::RunPneumarm(
-      "sweep " + kSmoke + " --slurm --array 3 --submit --wait --wait-timeout 900 --out " +
+      "sweep " + kSmoke + " --slurm --array 3 --submit --wait --wait-timeout 240 --out " +
       (root / "slurm").string());
   ASSERT_EQ(slurm.exit_code, 0) << slurm.out << Text(root / "slurm" / "logs" / "gather.out");
   EXPECT_NE(slurm.out.find("submitted: array job "), std::string::npos) << slurm.out;
@@ -103,7 +103,7 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskStopsTheGather) {
   const SubmittedJobs ids = SubmitSlurm(job.dir);
   EXPECT_NE(ids.array_job, ids.gather_job);
   try {
-    WaitForGather(ids, 0.5, 900.0);
+    WaitForGather(ids, 0.5, 240.0);
     ADD_FAILURE() << "the gather job ran after its tasks failed";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("failed"), std::string::npos) << e.what();
