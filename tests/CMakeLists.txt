@@ -11,10 +11,15 @@ pneumarm_add_tests(render pneumarm::render)
 pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::io_emulator)
 pneumarm_add_tests(io/emulator pneumarm::io_emulator)
 pneumarm_add_tests(identify pneumarm::identify)
+pneumarm_add_tests(sweep pneumarm::sweep)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program
 if(TARGET test_cli)
   add_dependencies(test_cli pneumarm_cli)
+endif()
+# the Slurm tests submit jobs that run the built program
+if(TARGET test_sweep)
+  add_dependencies(test_sweep pneumarm_cli)
 endif()
 
 # the installed package: a consumer project builds against it with find_package(pneumarm)

@@ -47,6 +47,7 @@ void RegisterEmulate(CLI::App& app, Runner& run);
 void RegisterDeploy(CLI::App& app, Runner& run);
 void RegisterRender(CLI::App& app, Runner& run);
 void RegisterIdentify(CLI::App& app, Runner& run);
+void RegisterSweep(CLI::App& app, Runner& run);
 
 
 }  // namespace pneumarm::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterDeploy(app, run);
   pneumarm::cli::RegisterRender(app, run);
   pneumarm::cli::RegisterIdentify(app, run);
+  pneumarm::cli::RegisterSweep(app, run);
 
 
   try {

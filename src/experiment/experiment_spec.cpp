@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -87,6 +88,8 @@ void ReadController(YamlSection& root, ExperimentSpec& spec) {
   pva.mode = spec.controller == ControllerKind::kSpva ? control::PvaMode::kFixed
                                                       : control::PvaMode::kScheduled;
   pva.nominal_mass_kg = c.Number("nominal_mass_kg", pva.nominal_mass_kg, Range::kPositive, "kg");
+  pva.mass_estimate_scale =
+      c.Number("mass_estimate_scale", pva.mass_estimate_scale, Range::kPositive, "");
   YamlSection poles = c.OptionalSection("poles");
   pva.poles.max_overshoot =
       poles.Number("max_overshoot", pva.poles.max_overshoot, Range::kFraction, "");
@@ -295,8 +298,12 @@ std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
   return segments;
 }
 
-ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
-  YamlSection root = YamlSection::LoadFile(file);
+namespace {
+
+// the one reading of an experiment, from its top-level section and its robot file's
+ExperimentSpec ReadExperiment(
+    YamlSection root, const std::filesystem::path& file,
+    const std::function<YamlSection(const std::filesystem::path&)>& load_robot) {
   ExperimentSpec spec;
   spec.file = file;
   spec.name = root.String("name", file.stem().string());
@@ -316,7 +323,7 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   if (!duration_problem.empty()) root.Fail("duration_s", duration_problem);
   spec.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1 << 30));
 
-  YamlSection robot = YamlSection::LoadFile(spec.robot_file);
+  YamlSection robot = load_robot(spec.robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
   spec.pneumatics = sim::ReadPneumatics(pneumatics);
   YamlSection sensors = robot.Section("sensors");
@@ -339,6 +346,26 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   CheckTrajectoryRanges(spec, model.get(), layout);
   CheckMassCase(spec, model.get(), layout);
   return spec;
+}
+
+}  // namespace
+
+ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
+  return ReadExperiment(YamlSection::LoadFile(file), file, &YamlSection::LoadFile);
+}
+
+ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Node& experiment,
+                              const RobotTreeSource& robot_tree) {
+  if (!experiment.IsMap()) throw InputError(file.string() + ": expected a mapping at the top level");
+  return ReadExperiment(YamlSection(experiment, file.string(), ""), file,
+                        [&robot_tree](const std::filesystem::path& robot_file) {
+                          const YAML::Node robot = robot_tree(robot_file);
+                          if (!robot.IsMap()) {
+                            throw InputError(robot_file.string() +
+                                             ": expected a mapping at the top level");
+                          }
+                          return YamlSection(robot, robot_file.string(), "");
+                        });
 }
 
 }  // namespace pneumarm::experiment

@@ -5,9 +5,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/control/pva_controller.hpp"
@@ -83,5 +86,14 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file);
 
 // what the control cycle of `spec` runs: controller, schedule, references
 control::CycleSpec CycleSpecOf(const ExperimentSpec& spec);
+
+// the content of the robot file an experiment names, given its resolved path
+using RobotTreeSource = std::function<YAML::Node(const std::filesystem::path& robot_file)>;
+
+// the same from YAML already parsed (e.g. edited copies of the files): `experiment` is
+// the content of `file`, which names it in messages and resolves its relative paths;
+// `robot_tree` gives the content of the robot file; validated exactly as from files
+ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Node& experiment,
+                              const RobotTreeSource& robot_tree);
 
 }  // namespace pneumarm::experiment
