@@ -56,6 +56,9 @@ void Validate(const ActuatorParams& p) {
   if (p.substeps < 1 || p.substeps > 1000) {
     detail::Reject("actuator", "substeps", "an integer in [1, 1000]", p.substeps);
   }
+  if (!(p.loop_delay_s >= 0.0 && p.loop_delay_s <= 0.1)) {
+    detail::Reject("loop_delay", "valve_command_s", "a delay in [0, 0.1] s", p.loop_delay_s);
+  }
 }
 
 ActuatorState InitialState(const ActuatorParams& p) {

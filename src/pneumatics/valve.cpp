@@ -33,6 +33,15 @@ void Validate(const ValveParams& p) {
     detail::Reject("valve", "dead_zone_fraction", "a fraction of the spool stroke in [0, 1)",
                    p.dead_zone_fraction);
   }
+  if (!(p.dead_zone_negative_fraction >= 0.0 && p.dead_zone_negative_fraction < 1.0)) {
+    detail::Reject("valve", "dead_zone_negative_fraction",
+                   "a fraction of the spool stroke in [0, 1)", p.dead_zone_negative_fraction);
+  }
+  if (!(std::fabs(p.null_offset_v) < p.max_command_v)) {
+    detail::Reject("valve", "null_offset_v", "a voltage inside the command range",
+                   p.null_offset_v);
+  }
+  detail::RequireNonNegative(p.spool_max_rate_per_s, "valve", "spool_max_rate_per_s");
   if (p.spool_order != 1 && p.spool_order != 2) {
     detail::Reject("valve", "spool_order", "1 or 2", p.spool_order);
   }
@@ -57,14 +66,14 @@ void Validate(const ValveParams& p) {
 }
 
 double SpoolReference(const ValveParams& p, double command_v) {
-  return std::clamp(command_v / p.max_command_v, -1.0, 1.0);
+  return std::clamp((command_v - p.null_offset_v) / p.max_command_v, -1.0, 1.0);
 }
 
 EdgeOpenings Openings(const ValveParams& p, double spool) {
   EdgeOpenings o;
   o.supply_to_a = EdgeOpening(spool, p.dead_zone_fraction);
   o.b_to_exhaust = o.supply_to_a;
-  o.supply_to_b = EdgeOpening(-spool, p.dead_zone_fraction);
+  o.supply_to_b = EdgeOpening(-spool, p.dead_zone_negative_fraction);
   o.a_to_exhaust = o.supply_to_b;
   return o;
 }
@@ -109,9 +118,10 @@ double SpoolRate(const ValveParams& p, double spool, double spool_rate, double c
                  double* spool_accel) {
   const double w = kTwoPi * p.spool_bandwidth_hz;
   const double error = SpoolReference(p, command_v) - spool;
+  const double limit = p.spool_max_rate_per_s;
   if (p.spool_order == 1) {
     if (spool_accel != nullptr) *spool_accel = 0.0;
-    return w * error;
+    return limit > 0.0 ? std::clamp(w * error, -limit, limit) : w * error;
   }
   if (spool_accel != nullptr) {
     *spool_accel = w * w * error - 2.0 * p.spool_damping_ratio * w * spool_rate;
@@ -123,14 +133,30 @@ void AdvanceSpool(const ValveParams& p, double command_v, double h_s, double* sp
                   double* spool_rate) {
   const double w = kTwoPi * p.spool_bandwidth_hz;
   const double ref = SpoolReference(p, command_v);
+  const double limit = p.spool_max_rate_per_s;
   if (p.spool_order == 1) {
-    *spool = ref + (*spool - ref) * std::exp(-w * h_s);
+    double h = h_s;
+    const double error = ref - *spool;
+    if (limit > 0.0 && w * std::fabs(error) > limit) {
+      // slew at the limit until the linear law's rate falls to it, |error| = limit / w
+      const double slew_s = (std::fabs(error) - limit / w) / limit;
+      const double direction = error > 0.0 ? 1.0 : -1.0;
+      if (slew_s >= h) {
+        *spool += direction * limit * h;
+        *spool_rate = 0.0;
+        return;
+      }
+      *spool = ref - direction * limit / w;
+      h -= slew_s;
+    }
+    *spool = ref + (*spool - ref) * std::exp(-w * h);
     *spool_rate = 0.0;
     return;
   }
   // velocity first with implicit damping, then position
   *spool_rate =
       (*spool_rate + h_s * w * w * (ref - *spool)) / (1.0 + 2.0 * p.spool_damping_ratio * w * h_s);
+  if (limit > 0.0) *spool_rate = std::clamp(*spool_rate, -limit, limit);
   *spool += h_s * *spool_rate;
   if (*spool > 1.0 || *spool < -1.0) {
     *spool = std::clamp(*spool, -1.0, 1.0);

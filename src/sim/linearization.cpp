@@ -154,6 +154,7 @@ pneumatics::ActuatorParams IdealisedParams(const pneumatics::ActuatorParams& p) 
   pneumatics::ActuatorParams q = p;
   q.valve.flow_model = pneumatics::ValveFlowModel::kLinear;
   q.valve.dead_zone_fraction = 0.0;
+  q.valve.dead_zone_negative_fraction = 0.0;
   q.valve.leak_conductance_supply_m3_per_s_pa = 0.0;
   q.valve.leak_conductance_exhaust_m3_per_s_pa = 0.0;
   q.valve.spool_order = 1;

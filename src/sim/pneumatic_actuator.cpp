@@ -66,6 +66,10 @@ void Visit(Params& p, Io&& io) {
   io(v.linear_limit_band_fraction);
   io(v.supply_pressure_pa);
   io(v.exhaust_pressure_pa);
+  io(v.dead_zone_negative_fraction);
+  io(v.null_offset_v);
+  io(v.spool_max_rate_per_s);
+  io(p.loop_delay_s);
   auto& t = p.thermo;
   io(t.model);
   io(t.gas_constant_j_per_kg_k);

@@ -28,6 +28,11 @@ void ReadValve(config::YamlSection s, pneumatics::ValveParams* p) {
   p->max_command_v = s.Number("max_command_v", p->max_command_v, config::Range::kPositive, "V");
   p->dead_zone_fraction =
       s.Number("dead_zone_fraction", p->dead_zone_fraction, config::Range::kFraction, "-");
+  p->dead_zone_negative_fraction = s.Number("dead_zone_negative_fraction", p->dead_zone_fraction,
+                                            config::Range::kFraction, "-");
+  p->null_offset_v = s.Number("null_offset_v", p->null_offset_v, config::Range::kAny, "V");
+  p->spool_max_rate_per_s = s.Number("spool_max_rate_per_s", p->spool_max_rate_per_s,
+                                     config::Range::kNonNegative, "1/s");
   p->spool_order = s.Integer("spool_order", p->spool_order, 1, 2);
   p->spool_bandwidth_hz =
       s.Number("spool_bandwidth_hz", p->spool_bandwidth_hz, config::Range::kPositive, "Hz");
@@ -107,6 +112,10 @@ pneumatics::ActuatorParams ReadPneumatics(config::YamlSection& s) {
   ReadValve(s.OptionalSection("valve"), &p.valve);
   ReadThermodynamics(s.OptionalSection("thermodynamics"), &p.thermo);
   ReadFriction(s.OptionalSection("friction"), &p.friction);
+  config::YamlSection delay = s.OptionalSection("loop_delay");
+  p.loop_delay_s =
+      delay.Number("valve_command_s", p.loop_delay_s, config::Range::kNonNegative, "s");
+  delay.Finish();
   s.Finish();
   // the cross-parameter checks (supply above exhaust, F_s >= F_c, ...)
   try {

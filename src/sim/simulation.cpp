@@ -63,14 +63,21 @@ void Simulation::Reset(double y0_m, const ServoTargets& pose) {
   for (int adr : layout.finger_qpos_adr) d->qpos[adr] = 0.0;
   for (int id : layout.finger_servo_id) d->ctrl[id] = 0.0;
   SetServoTargets(pose);
-  SetValveCommand(0.0);
+  pending_commands_.clear();
+  d->ctrl[model_.cylinder_id()] = 0.0;
   InitialisePneumaticState(m, d);
   mj_forward(m, d);
 }
 
 void Simulation::SetValveCommand(double u_v) {
   const double limit = model_.pneumatics().valve.max_command_v;
-  data_.get()->ctrl[model_.cylinder_id()] = std::clamp(u_v, -limit, limit);
+  const double u = std::clamp(u_v, -limit, limit);
+  const double delay_s = model_.pneumatics().loop_delay_s;
+  if (delay_s > 0.0) {
+    pending_commands_.emplace_back(data_.get()->time + delay_s, u);
+  } else {
+    data_.get()->ctrl[model_.cylinder_id()] = u;
+  }
 }
 
 void Simulation::SetServoTargets(const ServoTargets& targets) {
@@ -86,6 +93,11 @@ void Simulation::Step() {
   mjData* d = data_.get();
   const int bad_before = BadStateWarnings(d);
   const double t_s = d->time;
+  const double half_step = 0.5 * model_.mj()->opt.timestep;
+  while (!pending_commands_.empty() && pending_commands_.front().first <= t_s + half_step) {
+    d->ctrl[model_.cylinder_id()] = pending_commands_.front().second;
+    pending_commands_.pop_front();
+  }
   mj_step(model_.mj(), d);
   ThrowIfDiverged(d, bad_before, t_s);
 }

@@ -79,6 +79,7 @@ TEST(Valve, LinearModelIsKqTimesCommandAndStopsAtTheLimits) {
   ValveParams p;
   p.flow_model = ValveFlowModel::kLinear;
   p.dead_zone_fraction = 0.0;
+  p.dead_zone_negative_fraction = 0.0;
   const EdgeOpenings o = Openings(p, SpoolReference(p, 2.0));
   const PortFlow a = ChamberPortFlow(p, o.supply_to_a, o.a_to_exhaust, 3.85e5, kT, kT);
   const PortFlow b = ChamberPortFlow(p, o.supply_to_b, o.b_to_exhaust, 3.85e5, kT, kT);
@@ -115,6 +116,75 @@ TEST(Valve, SecondOrderSpoolSettlesWithItsDampingOvershoot) {
   EXPECT_NEAR(spool, 0.5, 5e-3);
   // overshoot exp(-pi zeta / sqrt(1 - zeta^2)) = 16.3 % for zeta = 0.5
   EXPECT_NEAR(peak / 0.5 - 1.0, 0.163, 0.01);
+}
+
+TEST(Valve, AsymmetricDeadZoneOpensEachSideAtItsOwnOverlap) {
+  ValveParams p;
+  p.dead_zone_fraction = 0.04;           // 0.20 V toward P->A
+  p.dead_zone_negative_fraction = 0.08;  // 0.40 V toward P->B
+  EXPECT_GT(Openings(p, SpoolReference(p, 0.21)).supply_to_a, 0.0);
+  EXPECT_EQ(Openings(p, SpoolReference(p, 0.19)).supply_to_a, 0.0);
+  EXPECT_EQ(Openings(p, SpoolReference(p, -0.39)).supply_to_b, 0.0);
+  EXPECT_GT(Openings(p, SpoolReference(p, -0.41)).supply_to_b, 0.0);
+  // both sides still open fully at the end of the stroke
+  EXPECT_DOUBLE_EQ(Openings(p, 1.0).supply_to_a, 1.0);
+  EXPECT_DOUBLE_EQ(Openings(p, -1.0).supply_to_b, 1.0);
+  EXPECT_DOUBLE_EQ(Openings(p, -1.0).a_to_exhaust, 1.0);
+}
+
+TEST(Valve, NullOffsetShiftsTheCentreOfTheSpool) {
+  ValveParams p;
+  p.null_offset_v = 0.1;
+  EXPECT_DOUBLE_EQ(SpoolReference(p, 0.1), 0.0);
+  // 0 V now drives the spool 0.1 V toward B: inside the 0.25 V overlap, no edge opens
+  EXPECT_DOUBLE_EQ(SpoolReference(p, 0.0), -0.02);
+  // the dead band is shifted: opens toward A above 0.35 V, toward B below -0.15 V
+  EXPECT_EQ(Openings(p, SpoolReference(p, 0.34)).supply_to_a, 0.0);
+  EXPECT_GT(Openings(p, SpoolReference(p, 0.36)).supply_to_a, 0.0);
+  EXPECT_EQ(Openings(p, SpoolReference(p, -0.14)).supply_to_b, 0.0);
+  EXPECT_GT(Openings(p, SpoolReference(p, -0.16)).supply_to_b, 0.0);
+  p.null_offset_v = 5.0;
+  EXPECT_THROW(Validate(p), InputError);
+}
+
+TEST(Valve, RateLimitedSpoolSlewsThenApproachesExponentially) {
+  ValveParams p;
+  p.spool_max_rate_per_s = 20.0;  // a full half stroke in 50 ms
+  const double w = 2.0 * 3.14159265358979323846 * p.spool_bandwidth_hz;
+  // a step to full command: the linear law asks for w = 628 1/s, the limit gives 20
+  double spool = 0.0;
+  double rate = 0.0;
+  AdvanceSpool(p, 5.0, 0.01, &spool, &rate);
+  EXPECT_NEAR(spool, 0.2, 1e-12);
+  // one long step and many short ones agree (the update is exact)
+  double fine = 0.0;
+  for (int i = 0; i < 1000; ++i) AdvanceSpool(p, 5.0, 5e-5, &fine, &rate);
+  double coarse = 0.0;
+  AdvanceSpool(p, 5.0, 0.05, &coarse, &rate);
+  EXPECT_NEAR(fine, coarse, 1e-12);
+  // the slew ends where w |error| = limit, then the approach is the linear one's
+  const double slew_s = (1.0 - 20.0 / w) / 20.0;
+  double x = 0.0;
+  AdvanceSpool(p, 5.0, slew_s + 1e-3, &x, &rate);
+  EXPECT_NEAR(1.0 - x, (20.0 / w) * std::exp(-w * 1e-3), 1e-12);
+  // the rate never exceeds the limit
+  EXPECT_DOUBLE_EQ(SpoolRate(p, 0.0, 0.0, 5.0, nullptr), 20.0);
+  EXPECT_NEAR(SpoolRate(p, 0.999, 0.0, 5.0, nullptr), w * 0.001, 1e-12);
+  // without a limit, the same step is the plain exponential
+  p.spool_max_rate_per_s = 0.0;
+  double free = 0.0;
+  AdvanceSpool(p, 5.0, 0.01, &free, &rate);
+  EXPECT_NEAR(free, 1.0 - std::exp(-w * 0.01), 1e-12);
+  // 2nd order: the spool velocity is clipped
+  p.spool_order = 2;
+  p.spool_max_rate_per_s = 20.0;
+  double x2 = 0.0;
+  double v2 = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    AdvanceSpool(p, 5.0, 1e-4, &x2, &v2);
+    EXPECT_LE(v2, 20.0);
+  }
+  EXPECT_NEAR(x2, 0.2, 0.01);
 }
 
 TEST(Valve, RejectsNonPhysicalValves) {

@@ -41,6 +41,8 @@ TEST(RobotConfig, ShippedFileHoldsTheDocumentedDefaults) {
             d.valve.leak_conductance_exhaust_m3_per_s_pa);
   EXPECT_EQ(p.valve.iso.critical_ratio, d.valve.iso.critical_ratio);
   EXPECT_EQ(p.valve.dead_zone_fraction, 0.05);
+  EXPECT_EQ(p.valve.dead_zone_negative_fraction, 0.05);  // symmetric unless given
+  EXPECT_EQ(p.loop_delay_s, 0.0);
   EXPECT_EQ(p.thermo.initial_pressure_pa, 3.85e5);
   EXPECT_EQ(p.friction.model, pneumatics::FrictionModel::kLuGre);
   EXPECT_EQ(p.friction.viscous_n_s_per_m, 266.55);
@@ -55,7 +57,9 @@ TEST(RobotConfig, ReadsChoicesAndValues) {
   config::YamlSection root = config::YamlSection::LoadString(R"(
 pneumatics:
   substeps: 6
-  valve: {flow_model: linear, dead_zone_fraction: 0.0, spool_order: 2}
+  valve: {flow_model: linear, dead_zone_fraction: 0.0, spool_order: 2,
+          dead_zone_negative_fraction: 0.07, null_offset_v: -0.03, spool_max_rate_per_s: 30}
+  loop_delay: {valve_command_s: 0.0054}
   thermodynamics: {model: energy, polytropic_exponent: 1.2}
   friction: {model: stribeck, static_n: 50}
 sensors: {seed: 42, position_noise_std_m: 0}
@@ -67,6 +71,10 @@ sensors: {seed: 42, position_noise_std_m: 0}
   EXPECT_EQ(p.valve.flow_model, pneumatics::ValveFlowModel::kLinear);
   EXPECT_EQ(p.valve.dead_zone_fraction, 0.0);
   EXPECT_EQ(p.valve.spool_order, 2);
+  EXPECT_EQ(p.valve.dead_zone_negative_fraction, 0.07);
+  EXPECT_EQ(p.valve.null_offset_v, -0.03);
+  EXPECT_EQ(p.valve.spool_max_rate_per_s, 30.0);
+  EXPECT_EQ(p.loop_delay_s, 0.0054);
   EXPECT_EQ(p.thermo.model, pneumatics::ThermoModel::kEnergy);
   EXPECT_EQ(p.thermo.polytropic_exponent, 1.2);
   EXPECT_EQ(p.friction.model, pneumatics::FrictionModel::kStribeck);
@@ -86,6 +94,12 @@ TEST(RobotConfig, EveryBadValueNamesFileAndKey) {
                  {"robot_test.yaml", "pneumatics.valve.supply_pressure_pa", "exhaust"});
   ExpectMentions(ErrorOf("pneumatics: {valve: {dead_zone_fraction: 1.0}}"),
                  {"robot_test.yaml", "pneumatics.valve.dead_zone_fraction"});
+  ExpectMentions(ErrorOf("pneumatics: {loop_delay: {valve_command_s: 0.5}}"),
+                 {"robot_test.yaml", "valve_command_s"});
+  ExpectMentions(ErrorOf("pneumatics: {loop_delay: {valve_command: 0.005}}"),
+                 {"robot_test.yaml", "valve_command"});
+  ExpectMentions(ErrorOf("pneumatics: {valve: {null_offset_v: 6}}"),
+                 {"robot_test.yaml", "null_offset_v"});
   ExpectMentions(ErrorOf("pneumatics: {friction: {model: coulomb}}"),
                  {"robot_test.yaml", "pneumatics.friction.model", "lugre"});
   ExpectMentions(ErrorOf("pneumatics: {friction: {static_n: 10}}"),

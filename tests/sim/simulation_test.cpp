@@ -126,6 +126,44 @@ TEST(Simulation, ValveCommandIsClampedToTheValvesRange) {
   EXPECT_EQ(sim.valve_command_v(), -max_v);
 }
 
+TEST(Simulation, LoopDelayHoldsTheCommandBackAndShiftsTheResponse) {
+  pneumatics::ActuatorParams delayed_params;
+  delayed_params.loop_delay_s = 10 * kTimestep_s;  // 4.5 ms
+  const ArmModel delayed_arm(kScene, delayed_params, kTimestep_s);
+  Simulation prompt(Arm(), SensorParams{}, 1);
+  Simulation delayed(delayed_arm, SensorParams{}, 1);
+  prompt.Reset(0.225, IntermediatePose());
+  delayed.Reset(0.225, IntermediatePose());
+  prompt.SetValveCommand(2.0);
+  delayed.SetValveCommand(2.0);
+  // the valve sees 0 V for exactly ten physics steps, then the command
+  for (int k = 0; k < 10; ++k) {
+    delayed.Step();
+    EXPECT_EQ(delayed.valve_command_v(), 0.0) << k;
+  }
+  delayed.Step();
+  EXPECT_EQ(delayed.valve_command_v(), 2.0);
+  // the plant at rest is (nearly) stationary, so the delayed response is the prompt
+  // one shifted by the delay: chamber A fills the same way 4.5 ms later
+  std::vector<double> prompt_pa;
+  for (int k = 0; k < 60; ++k) {
+    prompt.Step();
+    prompt_pa.push_back(prompt.pressure_a_pa());
+  }
+  for (int k = 0; k < 49; ++k) delayed.Step();
+  EXPECT_NEAR(delayed.pressure_a_pa(), prompt_pa[49], 50.0);
+  EXPECT_GT(prompt_pa[49] - prompt_pa[0], 1.0e4);  // it did fill, by far more than 50 Pa
+  // a later command is queued behind the earlier one, each after its own delay
+  delayed.SetValveCommand(-1.0);
+  delayed.Step();
+  EXPECT_EQ(delayed.valve_command_v(), 2.0);
+  // Reset drops what is queued
+  delayed.SetValveCommand(3.0);
+  delayed.Reset(0.225, IntermediatePose());
+  for (int k = 0; k < 20; ++k) delayed.Step();
+  EXPECT_EQ(delayed.valve_command_v(), 0.0);
+}
+
 TEST(Simulation, MeasureQuantisesThePositionToTheSensorResolution) {
   SensorParams sensors;
   sensors.position_noise_std_m = 0.0;

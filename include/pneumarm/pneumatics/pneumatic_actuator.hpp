@@ -19,6 +19,12 @@ struct ActuatorParams {
   FrictionParams friction;
   // sub-steps of the pneumatic states per physics step (see Advance)
   int substeps = 4;
+  // the rig's loop delay [s] (A/D conversion, computation, D/A conversion and the
+  // position sensor's own latency), lumped into a transport delay of the valve
+  // command: the plant applies each command this long after it was given (to the
+  // physics step; sim::Simulation holds the queue). Nominal 0: the design model
+  // applies u at the instant it samples y.
+  double loop_delay_s = 0.0;
 };
 
 // the actuator's state

@@ -19,8 +19,20 @@ struct ValveParams {
   ValveFlowModel flow_model = ValveFlowModel::kIso6358;
   // command for full spool stroke [V] (paper: -5..+5 V)
   double max_command_v = 5.0;
-  // dead zone (overlap) as a fraction of the spool half stroke [-] (paper 5.3: 5 %)
+  // dead zone (overlap) as a fraction of the spool half stroke [-] (paper 5.3: 5 %);
+  // the overlap toward the P->A edges (spool > 0)
   double dead_zone_fraction = 0.05;
+  // the overlap toward the P->B edges (spool < 0) [-]; equal to dead_zone_fraction
+  // for a symmetric valve (the nominal assumption), different for a real spool whose
+  // lands are ground unevenly
+  double dead_zone_negative_fraction = 0.05;
+  // null offset: the command [V] at which the spool sits centred; a real valve's
+  // electrical zero drifts by a few 10 mV (nominal: 0, an ideal valve)
+  double null_offset_v = 0.0;
+  // spool velocity limit [half strokes per s] (the driver's current limit and the
+  // solenoid's force bound the spool acceleration into a slew rate); 0: no limit
+  // (nominal: the linear spool of the datasheet bandwidth)
+  double spool_max_rate_per_s = 0.0;
   // spool dynamics order, 1 or 2
   int spool_order = 1;
   // spool bandwidth [Hz] (assumption: 100 Hz, the -3 dB frequency of Festo MPYE
@@ -71,7 +83,7 @@ struct PortFlow {
 // throws InputError for a non-physical valve (supply below exhaust, dead zone >= 1, ...)
 void Validate(const ValveParams& p);
 
-// spool reference position x_ref = clamp(u / u_max, -1, 1) [-]
+// spool reference position x_ref = clamp((u - u_null) / u_max, -1, 1) [-]
 double SpoolReference(const ValveParams& p, double command_v);
 
 // edge openings at normalised spool position x in [-1, 1] [-]
@@ -88,8 +100,9 @@ PortFlow ChamberPortFlow(const ValveParams& p, double supply_opening, double exh
 double SpoolRate(const ValveParams& p, double spool, double spool_rate, double command_v,
                  double* spool_accel);
 
-// advances the spool over h [s] at constant command: exact for order 1,
-// semi-implicit Euler for order 2; the spool stays within [-1, 1]
+// advances the spool over h [s] at constant command: exact for order 1 (with the rate
+// limit too: a slew at the limit, then the exponential approach), semi-implicit Euler
+// for order 2 (its velocity clipped to the limit); the spool stays within [-1, 1]
 void AdvanceSpool(const ValveParams& p, double command_v, double h_s, double* spool,
                   double* spool_rate);
 

@@ -28,7 +28,7 @@
 namespace pneumarm::sim {
 
 // number of mjtNum the parameter block needs in `pneumarm_pneumatics`
-inline constexpr int kPneumaticBlockSize = 42;
+inline constexpr int kPneumaticBlockSize = 46;
 
 // number of state-holder actuators after `cylinder`
 inline constexpr int kPneumaticStateHolders = 8;

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <random>
 
@@ -76,7 +77,9 @@ class Simulation {
   // centred, chambers at the pneumatic initial state
   void Reset(double y0_m, const ServoTargets& pose);
 
-  // the valve voltage held until the next call [V] (clamped to the valve's range)
+  // the valve voltage held until the next call [V] (clamped to the valve's range);
+  // with a loop delay (pneumatics.loop_delay) it reaches the valve at the first
+  // physics step starting at or after now + delay (to within half a step)
   void SetValveCommand(double u_v);
   void SetServoTargets(const ServoTargets& targets);
 
@@ -96,6 +99,7 @@ class Simulation {
   double pressure_b_pa() const;
   double equivalent_mass_mujoco_kg() const;  // M[0,0] / R_p^2 at the last step
   std::array<double, kArmJoints> joint_positions() const;
+  // the command the valve is driven with now [V] (the delayed one, with a loop delay)
   double valve_command_v() const;
 
   const ArmModel& model() const { return model_; }
@@ -106,6 +110,8 @@ class Simulation {
   const ArmModel& model_;
   Data data_;
   SensorModel sensors_;
+  // commands given but not yet at the valve: (time to apply [s], command [V])
+  std::deque<std::pair<double, double>> pending_commands_;
 };
 
 }  // namespace pneumarm::sim
