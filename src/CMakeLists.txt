@@ -12,6 +12,8 @@ pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::co
 pneumarm_add_module(experiment DEPS pneumarm::sim nlohmann_json::nlohmann_json Threads::Threads)
 pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)
+pneumarm_add_module(identify DEPS pneumarm::experiment Threads::Threads
+                    PRIVATE_DEPS PkgConfig::NLOPT)
 pneumarm_add_module(io DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                    PRIVATE_DEPS PkgConfig::LIBMODBUS)
 
@@ -19,7 +21,7 @@ pneumarm_add_module(io DEPS pneumarm::sim pneumarm::experiment Threads::Threads
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
-  pneumarm_config pneumarm_sim pneumarm_experiment pneumarm_render pneumarm_io)
+  pneumarm_config pneumarm_sim pneumarm_experiment pneumarm_identify pneumarm_render pneumarm_io)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

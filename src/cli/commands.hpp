@@ -20,6 +20,7 @@ void RegisterLinearize(CLI::App& app, Runner& run);
 void RegisterEmulate(CLI::App& app, Runner& run);
 void RegisterDeploy(CLI::App& app, Runner& run);
 void RegisterRender(CLI::App& app, Runner& run);
+void RegisterCalibrate(CLI::App& app, Runner& run);
 
 
 }  // namespace pneumarm::cli

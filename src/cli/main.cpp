@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterEmulate(app, run);
   pneumarm::cli::RegisterDeploy(app, run);
   pneumarm::cli::RegisterRender(app, run);
+  pneumarm::cli::RegisterCalibrate(app, run);
 
 
   try {

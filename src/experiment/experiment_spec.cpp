@@ -193,6 +193,16 @@ double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double
   return 0.0;
 }
 
+void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec) {
+  YamlSection robot = YamlSection::LoadFile(robot_file);
+  YamlSection pneumatics = robot.Section("pneumatics");
+  spec->pneumatics = sim::ReadPneumatics(pneumatics);
+  YamlSection sensors = robot.Section("sensors");
+  spec->sensors = sim::ReadSensors(sensors);
+  robot.Finish();
+  spec->robot_file = robot_file;
+}
+
 ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   YamlSection root = YamlSection::LoadFile(file);
   ExperimentSpec spec;
@@ -213,12 +223,7 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file) {
   }
   spec.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1 << 30));
 
-  YamlSection robot = YamlSection::LoadFile(spec.robot_file);
-  YamlSection pneumatics = robot.Section("pneumatics");
-  spec.pneumatics = sim::ReadPneumatics(pneumatics);
-  YamlSection sensors = robot.Section("sensors");
-  spec.sensors = sim::ReadSensors(sensors);
-  robot.Finish();
+  ApplyRobotProfile(spec.robot_file, &spec);
 
   ReadController(root, spec);
 

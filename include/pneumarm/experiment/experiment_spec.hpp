@@ -64,6 +64,10 @@ struct ExperimentSpec {
 // reads and validates an experiment file (relative paths inside it are relative to it)
 ExperimentSpec LoadExperiment(const std::filesystem::path& file);
 
+// replaces the spec's robot parameters (pneumatics, sensors) with those of another
+// robot profile (e.g. config/robot_rig.yaml); throws InputError naming file and key
+void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec);
+
 // the valve voltage of an open-loop schedule at t_s [V] (0 outside every segment)
 double ValveScheduleAt(const std::vector<ValveScheduleSegment>& schedule, double t_s);
 

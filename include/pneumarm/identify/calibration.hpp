@@ -1,0 +1,87 @@
+#pragma once
+// The rig profile: at most five physical unknowns of the plant fitted with NLopt
+// (bounded, derivative-free) so that the two 134 kg runs of Table 3 match the paper's
+// figures; the other six rows are left to be predicted. `pneumarm calibrate` drives it
+// and writes config/robot_rig.yaml.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/table3_report.hpp"
+#include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+
+namespace pneumarm::identify {
+
+// one fitted unknown, with its physical bounds and where they come from
+struct CalibrationUnknown {
+  std::string name;    // e.g. "flow_gain_scale"
+  std::string unit;    // "-", "N", "s"
+  double lower = 0.0;  // bounds [unit]
+  double upper = 0.0;
+  double start = 0.0;  // the nominal (or first-guess) value the search starts from
+  std::string bounds_source;  // why these bounds
+};
+
+// the five unknowns: effective flow gain (scale of every valve conductance), Coulomb
+// friction, static-to-Coulomb ratio, loop delay, the valve's true dead zone (the
+// driver's dead-zone inverse keeps its 0.25 V estimate)
+std::vector<CalibrationUnknown> RigUnknowns();
+
+// `nominal` with the unknowns at `values` (same order as RigUnknowns()); throws
+// std::invalid_argument for a count mismatch or a value outside its bounds
+pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nominal,
+                                         const std::vector<CalibrationUnknown>& unknowns,
+                                         const std::vector<double>& values);
+
+// the objective: sum over `rows` and the four Table 3 columns of ln(ours / paper)^2
+// (scale-free, each column weighs the same); a missing run or a zero figure is +inf
+double Table3Objective(const experiment::MetricsByRun& ours,
+                       const experiment::PaperTable3& paper,
+                       const std::vector<experiment::RunKey>& rows);
+
+// one evaluation of the objective
+struct Evaluation {
+  int index = 0;                      // 1-based
+  std::vector<double> values;         // the unknowns [their units]
+  double objective = 0.0;
+  experiment::MetricsByRun metrics;   // of the runs
+  double wall_s = 0.0;                // wall time of the runs
+};
+
+// runs every spec with the unknowns at `values` applied to its pneumatics, one thread
+// per spec, and scores the runs against `paper`
+Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
+                    const std::vector<CalibrationUnknown>& unknowns,
+                    const std::vector<double>& values, const experiment::PaperTable3& paper);
+
+struct CalibrationOptions {
+  int max_evaluations = 60;        // NLopt's budget
+  double relative_tolerance = 1e-3;  // on the scaled unknowns
+  // called after each evaluation with it and the best so far
+  std::function<void(const Evaluation& e, const Evaluation& best)> progress;
+};
+
+struct CalibrationResult {
+  Evaluation best;
+  int evaluations = 0;
+  std::string stop_reason;  // NLopt's result code, spelled out
+};
+
+// BOBYQA (NLopt LN_BOBYQA) over the unknowns scaled to [0, 1], from their starts
+CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs,
+                            const std::vector<CalibrationUnknown>& unknowns,
+                            const experiment::PaperTable3& paper,
+                            const CalibrationOptions& options);
+
+// the rig profile: `base_text` (the nominal robot.yaml) with the fitted keys set (each
+// marked as fitted) and a header recording what was fitted, the bounds, the
+// objective, the result and `command`; throws InputError if a key to set is not
+// found exactly once in the base
+std::string RigProfileText(const std::string& base_text,
+                           const std::vector<CalibrationUnknown>& unknowns,
+                           const pneumatics::ActuatorParams& fitted,
+                           const CalibrationResult& result, const std::string& command);
+
+}  // namespace pneumarm::identify

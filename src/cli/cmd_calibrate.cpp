@@ -1,0 +1,98 @@
+// pneumarm calibrate: fits the rig profile's unknowns to the two 134 kg rows of Table 3
+// and writes it (config/robot_rig.yaml).
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/identify/calibration.hpp"
+
+namespace pneumarm::cli {
+
+void RegisterCalibrate(CLI::App& app, Runner& run) {
+  struct Options {
+    std::string out = "config/robot_rig.yaml";
+    std::string robot;
+    std::string experiments;
+    int max_evaluations = 60;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit the rig profile: five physical unknowns (flow gain scale, Coulomb friction, "
+      "static/Coulomb ratio, loop delay, true valve dead zone) within their bounds to the two "
+      "134 kg rows of Table 3 only (NLopt BOBYQA, the two runs of each evaluation in "
+      "parallel), and write the profile with comments recording the fit");
+  cmd->add_option("--out", opt->out, "Profile to write (replaced when complete)")
+      ->capture_default_str();
+  cmd->add_option("--robot", opt->robot,
+                  "Base profile the unknowns are applied to (default: the installed "
+                  "config/robot.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--experiments", opt->experiments,
+                  "Folder holding mass_134_ppva.yaml and mass_134_spva.yaml (default: the "
+                  "installed config/experiments)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--max-evaluations", opt->max_evaluations,
+                  "NLopt's budget of objective evaluations (two 60 s runs each)")
+      ->check(CLI::Range(12, 1000))
+      ->capture_default_str();
+  cmd->callback([opt, &run] {
+    run = [opt] {
+      const std::filesystem::path base =
+          opt->robot.empty() ? config::DataPath("config/robot.yaml") : std::filesystem::path(opt->robot);
+      const std::filesystem::path dir = opt->experiments.empty()
+                                            ? config::DataPath("config/experiments")
+                                            : std::filesystem::path(opt->experiments);
+      std::vector<experiment::ExperimentSpec> specs;
+      for (const char* name : {"mass_134_ppva.yaml", "mass_134_spva.yaml"}) {
+        specs.push_back(experiment::LoadExperiment(dir / name));
+        experiment::ApplyRobotProfile(base, &specs.back());
+        if (specs.back().mass_case != "134") {
+          throw InputError((dir / name).string() + ": calibration needs mass case 134, found '" +
+                           specs.back().mass_case + "'");
+        }
+      }
+      std::ifstream in(base);
+      std::stringstream base_text;
+      base_text << in.rdbuf();
+      const experiment::PaperTable3 paper =
+          experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
+      const std::vector<identify::CalibrationUnknown> unknowns = identify::RigUnknowns();
+      // the output is checked before the work starts
+      { config::AtomicFile probe(opt->out); }
+
+      identify::CalibrationOptions options;
+      options.max_evaluations = opt->max_evaluations;
+      options.progress = [&](const identify::Evaluation& e, const identify::Evaluation& best) {
+        std::fprintf(stderr, "[%3d/%d] ", e.index, opt->max_evaluations);
+        for (std::size_t i = 0; i < unknowns.size(); ++i) {
+          std::fprintf(stderr, "%s=%.4g ", unknowns[i].name.c_str(), e.values[i]);
+        }
+        std::fprintf(stderr, "J=%.4f (best %.4f) %.1f s\n", e.objective, best.objective, e.wall_s);
+      };
+      const identify::CalibrationResult result =
+          identify::Calibrate(specs, unknowns, paper, options);
+      const pneumatics::ActuatorParams fitted =
+          identify::ApplyUnknowns(specs.front().pneumatics, unknowns, result.best.values);
+      std::ostringstream command;
+      command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations << " --out "
+              << opt->out;
+      const std::string text =
+          identify::RigProfileText(base_text.str(), unknowns, fitted, result, command.str());
+      config::AtomicFile out(opt->out);
+      out.stream() << text;
+      out.Commit();
+      std::printf("%d evaluations (%s); best objective %.4f; wrote %s\n", result.evaluations,
+                  result.stop_reason.c_str(), result.best.objective, opt->out.c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace pneumarm::cli

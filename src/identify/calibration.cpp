@@ -1,0 +1,295 @@
+#include "pneumarm/identify/calibration.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "pneumarm/config/input_error.hpp"
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/runner.hpp"
+
+namespace pneumarm::identify {
+namespace {
+
+std::string Format(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+const char* ResultName(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "objective target reached";
+    case nlopt::FTOL_REACHED: return "objective tolerance reached";
+    case nlopt::XTOL_REACHED: return "parameter tolerance reached";
+    case nlopt::MAXEVAL_REACHED: return "evaluation budget used";
+    case nlopt::MAXTIME_REACHED: return "time budget used";
+    default: return "stopped";
+  }
+}
+
+// sets `key: value` on the one line of `text` holding `key:`, keeping its indent
+void SetKey(std::string* text, const std::string& key, double value) {
+  const std::regex line("(^|\n)([ \t]*)" + key + ":[ \t]*([^#\n]*?)[ \t]*(#[^\n]*)?(?=\n|$)");
+  auto begin = std::sregex_iterator(text->begin(), text->end(), line);
+  const std::ptrdiff_t found = std::distance(begin, std::sregex_iterator());
+  if (found != 1) {
+    throw InputError("rig profile: the base profile must hold 'pneumatics' key '" + key +
+                     "' exactly once, found " + std::to_string(found));
+  }
+  const std::smatch m = *std::sregex_iterator(text->begin(), text->end(), line);
+  const std::string replacement = m.str(1) + m.str(2) + key + ": " + Format(value) +
+                                  "  # fitted by pneumarm calibrate (nominal " + m.str(3) + ")";
+  text->replace(static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)),
+                replacement);
+}
+
+}  // namespace
+
+std::vector<CalibrationUnknown> RigUnknowns() {
+  return {
+      {"flow_gain_scale", "-", 0.2, 1.0, 0.45,
+       "Table 1 gives k_q in kg/s: read as kg/(s V) (the design model) the scale is 1; read "
+       "as the flow at full opening (per unit of normalised command) it is 1/5; the rig lies "
+       "between"},
+      {"coulomb_n", "N", 10.0, 80.0, 25.0,
+       "sliding seal friction of a 32 mm rodless cylinder: 1.5 % to 12 % of A * 6.6 bar "
+       "(A * p_supply = 482 N); the LuGre identifications of the paper's ref. 10 lie inside"},
+      {"static_to_coulomb_ratio", "-", 1.0, 2.5, 1.6,
+       "breakaway over sliding friction of lubricated pneumatic seals, 1.0 to 2.5"},
+      {"loop_delay_s", "s", 0.0, 0.015, 0.005,
+       "A/D, computation and D/A of the 1.8 ms dSPACE cycle (1 to 2 periods) plus the RS-485 "
+       "magnetostrictive sensor's latency: 0 to about 8 control periods"},
+      {"dead_zone_fraction", "-", 0.03, 0.07, 0.05,
+       "the valve's true overlap: the paper's 'about 5 %' +-40 %; the driver's dead-zone "
+       "inverse keeps its 0.25 V (5 %) estimate, so this is the mismatch"},
+  };
+}
+
+pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nominal,
+                                         const std::vector<CalibrationUnknown>& unknowns,
+                                         const std::vector<double>& values) {
+  if (values.size() != unknowns.size()) {
+    throw std::invalid_argument("ApplyUnknowns: " + std::to_string(values.size()) +
+                                " values for " + std::to_string(unknowns.size()) + " unknowns");
+  }
+  pneumatics::ActuatorParams p = nominal;
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const CalibrationUnknown& u = unknowns[i];
+    const double v = values[i];
+    if (!(v >= u.lower && v <= u.upper)) {
+      throw std::invalid_argument("ApplyUnknowns: " + u.name + " = " + Format(v) +
+                                  " outside [" + Format(u.lower) + ", " + Format(u.upper) + "]");
+    }
+    if (u.name == "flow_gain_scale") {
+      // a smaller valve: every conductance (metering edges and leaks) and the linear gain
+      p.valve.sonic_conductance_m3_per_s_pa *= v;
+      p.valve.leak_conductance_supply_m3_per_s_pa *= v;
+      p.valve.leak_conductance_exhaust_m3_per_s_pa *= v;
+      p.valve.flow_gain_kg_per_s_v *= v;
+    } else if (u.name == "coulomb_n") {
+      const double ratio = p.friction.static_n / p.friction.coulomb_n;
+      p.friction.coulomb_n = v;
+      p.friction.static_n = ratio * v;
+    } else if (u.name == "static_to_coulomb_ratio") {
+      p.friction.static_n = v * p.friction.coulomb_n;
+    } else if (u.name == "loop_delay_s") {
+      p.loop_delay_s = v;
+    } else if (u.name == "dead_zone_fraction") {
+      p.valve.dead_zone_fraction = v;
+      p.valve.dead_zone_negative_fraction = v;
+    } else {
+      throw std::invalid_argument("ApplyUnknowns: unknown '" + u.name + "'");
+    }
+  }
+  pneumatics::Validate(p);
+  return p;
+}
+
+double Table3Objective(const experiment::MetricsByRun& ours,
+                       const experiment::PaperTable3& paper,
+                       const std::vector<experiment::RunKey>& rows) {
+  double sum = 0.0;
+  for (const experiment::RunKey& key : rows) {
+    const experiment::PaperTable3Row* row = paper.Find(key);
+    const auto run = ours.find(key);
+    if (row == nullptr || run == ours.end()) return std::numeric_limits<double>::infinity();
+    const experiment::RunMetrics& m = run->second;
+    const double pairs[4][2] = {{m.steady_state_max_mm, row->steady_state_max_mm},
+                                {m.steady_state_avg_mm, row->steady_state_avg_mm},
+                                {m.tracking_max_mm, row->tracking_max_mm},
+                                {m.tracking_avg_mm, row->tracking_avg_mm}};
+    for (const auto& pair : pairs) {
+      if (!(pair[0] > 0.0) || !(pair[1] > 0.0)) return std::numeric_limits<double>::infinity();
+      const double log_ratio = std::log(pair[0] / pair[1]);
+      sum += log_ratio * log_ratio;
+    }
+  }
+  return sum;
+}
+
+Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
+                    const std::vector<CalibrationUnknown>& unknowns,
+                    const std::vector<double>& values, const experiment::PaperTable3& paper) {
+  Evaluation e;
+  e.values = values;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<experiment::RunMetrics> metrics(specs.size());
+  std::vector<std::exception_ptr> errors(specs.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    threads.emplace_back([&, i] {
+      try {
+        experiment::ExperimentSpec spec = specs[i];
+        spec.pneumatics = ApplyUnknowns(spec.pneumatics, unknowns, values);
+        const sim::ArmModel model = experiment::BuildArmModel(spec);
+        metrics[i] = experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& err : errors) {
+    if (err) std::rethrow_exception(err);
+  }
+  std::vector<experiment::RunKey> keys;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const experiment::RunKey key{specs[i].mass_case, experiment::ControllerName(specs[i].controller)};
+    e.metrics[key] = metrics[i];
+    keys.push_back(key);
+  }
+  e.objective = Table3Objective(e.metrics, paper, keys);
+  e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
+CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs,
+                            const std::vector<CalibrationUnknown>& unknowns,
+                            const experiment::PaperTable3& paper,
+                            const CalibrationOptions& options) {
+  const std::size_t n = unknowns.size();
+  if (n == 0 || n > 5) {
+    throw std::invalid_argument("Calibrate: 1 to 5 unknowns, got " + std::to_string(n));
+  }
+  CalibrationResult result;
+  result.best.objective = std::numeric_limits<double>::infinity();
+  auto unscale = [&](const std::vector<double>& s) {
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] = unknowns[i].lower + std::clamp(s[i], 0.0, 1.0) * (unknowns[i].upper - unknowns[i].lower);
+    }
+    return v;
+  };
+  std::exception_ptr failure;
+  std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& s) {
+    Evaluation e = Evaluate(specs, unknowns, unscale(s), paper);
+    e.index = ++result.evaluations;
+    if (e.objective < result.best.objective) result.best = e;
+    if (options.progress) options.progress(e, result.best);
+    return e.objective;
+  };
+  nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_maxeval(options.max_evaluations);
+  opt.set_xtol_rel(options.relative_tolerance);
+  opt.set_initial_step(std::vector<double>(n, 0.15));
+  std::pair<std::function<double(const std::vector<double>&)>*, std::exception_ptr*> state{
+      &objective, &failure};
+  opt.set_min_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* data) {
+        auto* st = static_cast<std::pair<std::function<double(const std::vector<double>&)>*,
+                                         std::exception_ptr*>*>(data);
+        try {
+          return (*st->first)(x);
+        } catch (...) {
+          *st->second = std::current_exception();
+          throw nlopt::forced_stop();
+        }
+      },
+      &state);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = (unknowns[i].start - unknowns[i].lower) / (unknowns[i].upper - unknowns[i].lower);
+  }
+  double value = 0.0;
+  try {
+    result.stop_reason = ResultName(opt.optimize(x, value));
+  } catch (const nlopt::forced_stop&) {
+    if (failure) std::rethrow_exception(failure);
+    throw;
+  } catch (const nlopt::roundoff_limited&) {
+    result.stop_reason = "roundoff limited";
+  }
+  if (failure) std::rethrow_exception(failure);
+  return result;
+}
+
+std::string RigProfileText(const std::string& base_text,
+                           const std::vector<CalibrationUnknown>& unknowns,
+                           const pneumatics::ActuatorParams& fitted,
+                           const CalibrationResult& result, const std::string& command) {
+  std::string body = base_text;
+  SetKey(&body, "sonic_conductance_m3_per_s_pa", fitted.valve.sonic_conductance_m3_per_s_pa);
+  SetKey(&body, "leak_conductance_supply_m3_per_s_pa",
+         fitted.valve.leak_conductance_supply_m3_per_s_pa);
+  SetKey(&body, "leak_conductance_exhaust_m3_per_s_pa",
+         fitted.valve.leak_conductance_exhaust_m3_per_s_pa);
+  SetKey(&body, "flow_gain_kg_per_s_v", fitted.valve.flow_gain_kg_per_s_v);
+  SetKey(&body, "dead_zone_fraction", fitted.valve.dead_zone_fraction);
+  SetKey(&body, "coulomb_n", fitted.friction.coulomb_n);
+  SetKey(&body, "static_n", fitted.friction.static_n);
+  // the loop delay section, right after `substeps:`
+  const std::regex substeps("(\n[ \t]*substeps:[^\n]*)");
+  std::smatch m;
+  if (!std::regex_search(body, m, substeps)) {
+    throw InputError("rig profile: the base profile has no 'pneumatics.substeps' line");
+  }
+  if (body.find("loop_delay:") != std::string::npos) {
+    throw InputError("rig profile: the base profile already has a 'loop_delay' section");
+  }
+  body.insert(static_cast<std::size_t>(m.position(0) + m.length(0)),
+              "\n\n  loop_delay:\n    valve_command_s: " + Format(fitted.loop_delay_s) +
+                  "  # fitted by pneumarm calibrate (nominal 0)");
+
+  std::ostringstream head;
+  head << "# pneumarm rig profile: config/robot.yaml (the paper's design model) with "
+       << unknowns.size() << " physical\n"
+       << "# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and "
+          "SPVA); the\n# other six rows are predictions. Written by:\n#   " << command << "\n"
+       << "# Objective: sum over the two runs and the four Table 3 columns (steady-state max "
+          "and mean,\n# tracking max and mean) of ln(ours / paper)^2. NLopt LN_BOBYQA over "
+          "the unknowns scaled\n# to [0, 1]; "
+       << result.evaluations << " evaluations (" << result.stop_reason
+       << "), best objective " << Format(result.best.objective) << ".\n# Fitted (bounds; why):\n";
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const CalibrationUnknown& u = unknowns[i];
+    head << "#   " << u.name << " = " << Format(result.best.values[i]) << " " << u.unit << "  ["
+         << Format(u.lower) << ", " << Format(u.upper) << "]; start " << Format(u.start)
+         << "; " << u.bounds_source << "\n";
+  }
+  head << "# The best evaluation's figures [mm] (ours / paper):\n";
+  for (const auto& [key, metrics] : result.best.metrics) {
+    head << "#   " << key.mass_case << " " << key.controller << ": steady-state max "
+         << Format(metrics.steady_state_max_mm) << ", mean " << Format(metrics.steady_state_avg_mm)
+         << ", tracking max " << Format(metrics.tracking_max_mm) << ", mean "
+         << Format(metrics.tracking_avg_mm) << "\n";
+  }
+  head << "# flow_gain_scale multiplies every valve conductance (metering edges and leaks) "
+          "and the\n# linear-model gain; coulomb_n and static_n are F_c and the ratio times "
+          "F_c.\n\n";
+  return head.str() + body;
+}
+
+}  // namespace pneumarm::identify
