@@ -20,6 +20,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     std::string experiments;
     unsigned jobs = 0;
     bool video = false;
+    std::string robot;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -34,6 +35,12 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                   "Folder of the experiment files (default: the installed config/experiments)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--jobs", opt->jobs, "Parallel runs (default: one per core)");
+  cmd->add_option("--robot", opt->robot,
+                  "Also run the eight with this robot profile (e.g. config/robot_rig.yaml): "
+                  "its outputs go to DIR/rig/, and DIR/profiles.txt shows both profiles beside "
+                  "the paper with the 134 kg calibration rows marked and the held-out "
+                  "prediction error per column")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--video", opt->video,
                 "Also render DIR/variable_ppva.mp4, the variable-mass PPVA run (overview camera, "
                 "640x480, 30 fps; see pneumarm render for other views)");
@@ -65,11 +72,36 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
         video_model.emplace(experiment::BuildArmModel(spec));
         render::CheckRenderOptions(video, *video_model, ".mp4");
       }
+      std::optional<experiment::ReproductionOptions> rig_options;
+      if (!opt->robot.empty()) {
+        rig_options = options;
+        rig_options->robot_file = opt->robot;
+        // the profile is read (and refused if bad) before any run
+        for (const std::string& f : rig_options->experiment_files) {
+          experiment::ExperimentSpec probe = experiment::LoadExperiment(options.experiments_dir / f);
+          experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
+        }
+      }
       const experiment::Reproduction r = experiment::RunReproduction(options);
       experiment::WriteReproduction(out.path(), r, paper);
       if (video_model) render::RenderVideo(video, r.logs.at(key), *video_model, key.controller);
+      std::optional<experiment::Reproduction> rig;
+      std::string comparison;
+      if (rig_options) {
+        rig = experiment::RunReproduction(*rig_options);
+        experiment::WriteReproduction(out.path() / "rig", *rig, paper);
+        comparison = experiment::FormatProfileComparison(
+            r.paper_runs, rig->paper_runs, paper, {{"134", "ppva"}, {"134", "spva"}},
+            std::filesystem::path(opt->robot).stem().string());
+        config::WriteFileAtomically(out.path() / "profiles.txt", comparison);
+      }
       out.Commit();
       std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
+      if (rig) {
+        std::cout << "\nWith " << opt->robot << ":\n"
+                  << experiment::FormatTable3Report(rig->paper_runs, paper) << "\n"
+                  << comparison;
+      }
       std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",
                   r.specs.size(), r.specs.front().duration_s, r.wall_time_s, opt->out.c_str());
       return 0;

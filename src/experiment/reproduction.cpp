@@ -25,6 +25,7 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
   Reproduction r;
   for (const std::string& f : options.experiment_files) {
     r.specs.push_back(LoadExperiment(options.experiments_dir / f));
+    if (!options.robot_file.empty()) ApplyRobotProfile(options.robot_file, &r.specs.back());
   }
   // one compiled model per (model file, robot file, timestep), shared by its runs
   using ModelKey = std::tuple<std::string, std::string, double>;

@@ -313,6 +313,90 @@ std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& pape
   return out.str();
 }
 
+std::string FormatProfileComparison(const MetricsByRun& nominal, const MetricsByRun& other,
+                                    const PaperTable3& paper,
+                                    const std::vector<RunKey>& calibration_rows,
+                                    const std::string& other_name) {
+  CheckPaperKeysOnly(nominal);
+  CheckPaperKeysOnly(other);
+  auto calibration = [&](const RunKey& key) {
+    return std::find(calibration_rows.begin(), calibration_rows.end(), key) !=
+           calibration_rows.end();
+  };
+  std::ostringstream out;
+  out << "Table 3, nominal / " << other_name << " / paper [mm]; * = calibration row (fitted), "
+      << "the others are predictions\n";
+  char line[320];
+  std::snprintf(line, sizeof line, "%-10s %-5s %-20s %-20s %-20s %-20s\n", "mass", "ctrl",
+                "ss max", "ss avg", "track max", "track avg");
+  out << line;
+  const MetricsByRun* profiles[2] = {&nominal, &other};
+  // per profile and column: sum and worst of the held-out relative errors
+  double sum[2][kErrorColumns] = {};
+  double worst[2][kErrorColumns] = {};
+  int held_out = 0;
+  int within[2][2] = {};  // [profile][tracking both within 30 %, ss mean within 2x]
+  for (const RunKey& key : PaperRunKeys()) {
+    const PaperTable3Row* p = paper.Find(key);
+    const RunMetrics* m[2] = {FindRun(nominal, key.mass_case, key.controller),
+                              FindRun(other, key.mass_case, key.controller)};
+    std::string cells[kErrorColumns];
+    for (std::size_t i = 0; i < kErrorColumns; ++i) {
+      cells[i] = (m[0] ? Format("%.2f", m[0]->*kColumns[i].ours) : "-") + " / " +
+                 (m[1] ? Format("%.2f", m[1]->*kColumns[i].ours) : "-") + " / " +
+                 (p ? Format("%.2f", p->*kColumns[i].paper) : "-");
+    }
+    const std::string mass = key.mass_case + (calibration(key) ? " *" : "");
+    std::snprintf(line, sizeof line, "%-10s %-5s %-20s %-20s %-20s %-20s\n", mass.c_str(),
+                  ControllerLabel(key.controller).c_str(), cells[0].c_str(), cells[1].c_str(),
+                  cells[2].c_str(), cells[3].c_str());
+    out << line;
+    if (calibration(key) || p == nullptr || m[0] == nullptr || m[1] == nullptr) continue;
+    ++held_out;
+    for (int k = 0; k < 2; ++k) {
+      double rel[kErrorColumns];
+      for (std::size_t i = 0; i < kErrorColumns; ++i) {
+        rel[i] = std::fabs(m[k]->*kColumns[i].ours - p->*kColumns[i].paper) / p->*kColumns[i].paper;
+        sum[k][i] += rel[i];
+        worst[k][i] = std::max(worst[k][i], rel[i]);
+      }
+      if (rel[2] <= 0.3 && rel[3] <= 0.3) ++within[k][0];
+      const double ss_ratio = m[k]->steady_state_avg_mm / p->steady_state_avg_mm;
+      if (ss_ratio >= 0.5 && ss_ratio <= 2.0) ++within[k][1];
+    }
+  }
+  out << "\nHeld-out prediction error over the " << held_out
+      << " rows without '*', |ours - paper| / paper, mean (worst):\n";
+  const std::string names[2] = {"nominal", other_name};
+  for (int k = 0; k < 2; ++k) {
+    std::snprintf(line, sizeof line, "  %-10s", names[k].c_str());
+    out << line;
+    for (std::size_t i = 0; i < kErrorColumns; ++i) {
+      const double mean = held_out > 0 ? sum[k][i] / held_out : NAN;
+      out << "  " << kColumns[i].name << " " << Format("%.0f", 100.0 * mean) << " % ("
+          << Format("%.0f", 100.0 * worst[k][i]) << " %)";
+    }
+    out << "\n             rows with both tracking columns within 30 %: " << within[k][0]
+        << " of " << held_out << "; steady-state mean within a factor of 2: " << within[k][1]
+        << " of " << held_out << "\n";
+  }
+  out << "\nSPVA / PPVA total variation of u at 86.5 kg (paper: 'much more severe'), and the "
+         "largest |u| of the eight runs (paper: no saturation of the -5..+5 V valve):\n";
+  for (int k = 0; k < 2; ++k) {
+    const RunMetrics* s = FindRun(*profiles[k], "86.5", "spva");
+    const RunMetrics* pp = FindRun(*profiles[k], "86.5", "ppva");
+    double u_max = 0.0;
+    for (const auto& entry : *profiles[k]) u_max = std::max(u_max, entry.second.u_max_abs_v);
+    const std::string ratio = s && pp && pp->chattering_v_per_s > 0.0
+                                  ? Format("%.2f", s->chattering_v_per_s / pp->chattering_v_per_s)
+                                  : std::string("-");
+    std::snprintf(line, sizeof line, "  %-10s %s; max |u| %s V\n", names[k].c_str(),
+                  ratio.c_str(), Format("%.2f", u_max).c_str());
+    out << line;
+  }
+  return out.str();
+}
+
 void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra) {
   Json runs = Json::array();
   for (const auto& [key, metrics] : extra) {

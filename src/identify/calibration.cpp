@@ -279,7 +279,8 @@ std::string RigProfileText(const std::string& base_text,
          << Format(u.lower) << ", " << Format(u.upper) << "]; start " << Format(u.start)
          << "; " << u.bounds_source << "\n";
   }
-  head << "# The best evaluation's figures [mm] (ours / paper):\n";
+  head << "# The best evaluation's figures [mm] (the paper's are in "
+          "config/reference/paper_table3.csv):\n";
   for (const auto& [key, metrics] : result.best.metrics) {
     head << "#   " << key.mass_case << " " << key.controller << ": steady-state max "
          << Format(metrics.steady_state_max_mm) << ", mean " << Format(metrics.steady_state_avg_mm)

@@ -21,6 +21,9 @@ struct ReproductionOptions {
       "mass_86_5_spva.yaml", "mass_134_ppva.yaml",  "mass_134_spva.yaml",
       "mass_180_5_ppva.yaml", "mass_180_5_spva.yaml", "variable_ppva_mujoco.yaml"};
   unsigned jobs = 0;  // worker threads; 0: one per core
+  // another robot profile for every run (e.g. config/robot_rig.yaml); empty: each
+  // experiment's own (config/robot.yaml)
+  std::filesystem::path robot_file;
 };
 
 struct Reproduction {

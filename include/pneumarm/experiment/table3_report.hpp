@@ -82,6 +82,16 @@ void WriteTable3(const std::filesystem::path& dir, const MetricsByRun& ours);
 // claim; missing runs show as "-"
 std::string FormatTable3Report(const MetricsByRun& ours, const PaperTable3& paper);
 
+// two robot profiles beside the paper: per paper run and error column "nominal / other
+// / paper", the `calibration_rows` marked with '*'; then, over the other (held-out)
+// rows, each profile's prediction error per column (mean and worst |ours - paper| /
+// paper), the rows within the targets (tracking within 30 %, steady-state mean within a
+// factor of 2), the SPVA/PPVA total variation of u at 86.5 kg and the largest |u|
+std::string FormatProfileComparison(const MetricsByRun& nominal, const MetricsByRun& other,
+                                    const PaperTable3& paper,
+                                    const std::vector<RunKey>& calibration_rows,
+                                    const std::string& other_name);
+
 // writes `file` (e.g. DIR/extra_runs.json) atomically: [{"mass_case", "controller",
 // ...MetricsToJson}] for runs outside the paper's eight, sorted by key
 void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra);

@@ -1,0 +1,85 @@
+# pneumarm rig profile: config/robot.yaml (the paper's design model) with 5 physical
+# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and SPVA); the
+# other six rows are predictions. Written by:
+#   pneumarm calibrate --max-evaluations 50 --out config/robot_rig.yaml
+# Objective: sum over the two runs and the four Table 3 columns (steady-state max and mean,
+# tracking max and mean) of ln(ours / paper)^2. NLopt LN_BOBYQA over the unknowns scaled
+# to [0, 1]; 50 evaluations (evaluation budget used), best objective 0.463238.
+# Fitted (bounds; why):
+#   flow_gain_scale = 0.383793 -  [0.2, 1]; start 0.45; Table 1 gives k_q in kg/s: read as kg/(s V) (the design model) the scale is 1; read as the flow at full opening (per unit of normalised command) it is 1/5; the rig lies between
+#   coulomb_n = 26.8211 N  [10, 80]; start 25; sliding seal friction of a 32 mm rodless cylinder: 1.5 % to 12 % of A * 6.6 bar (A * p_supply = 482 N); the LuGre identifications of the paper's ref. 10 lie inside
+#   static_to_coulomb_ratio = 1.59667 -  [1, 2.5]; start 1.6; breakaway over sliding friction of lubricated pneumatic seals, 1.0 to 2.5
+#   loop_delay_s = 0.0055601 s  [0, 0.015]; start 0.005; A/D, computation and D/A of the 1.8 ms dSPACE cycle (1 to 2 periods) plus the RS-485 magnetostrictive sensor's latency: 0 to about 8 control periods
+#   dead_zone_fraction = 0.0518325 -  [0.03, 0.07]; start 0.05; the valve's true overlap: the paper's 'about 5 %' +-40 %; the driver's dead-zone inverse keeps its 0.25 V (5 %) estimate, so this is the mismatch
+# The best evaluation's figures [mm] (the paper's are in config/reference/paper_table3.csv):
+#   134 ppva: steady-state max 0.465, mean 0.324123, tracking max 5.91964, mean 3.60439
+#   134 spva: steady-state max 0.48, mean 0.336554, tracking max 5.91739, mean 3.62389
+# flow_gain_scale multiplies every valve conductance (metering edges and leaks) and the
+# linear-model gain; coulomb_n and static_n are F_c and the ratio times F_c.
+
+# pneumarm robot parameters. Units are in the key names; each value says where it
+# comes from: the seed paper's Table 1 ("Table 1"), its text, or an assumption with
+# the reason. Sections of other parts of the robot sit beside these two.
+
+pneumatics:
+  # sub-steps of the stiff pneumatic states per physics step (0.45 ms / 4 = 0.11 ms);
+  # the linearly implicit chamber update is stable even with 1; 4 keep the pressures
+  # within 0.05..0.4 % of a 2000-sub-step reference after 20 ms at full opening
+  # (first-order convergence, docs/pneumatics.md)
+  substeps: 4
+
+  loop_delay:
+    valve_command_s: 0.0055601  # fitted by pneumarm calibrate (nominal 0)
+
+  cylinder:                      # rodless double-acting cylinder of joint 1
+    area_m2: 8.04e-4             # Table 1 (32 mm bore)
+    swept_volume_m3: 3.62e-4     # Table 1; stroke L = V / A = 0.450 m
+    dead_volume_a_m3: 1.5e-5     # assumption: end cap plus ~0.2 m of 8 mm hose (4 % of V)
+    dead_volume_b_m3: 1.5e-5     # assumption: as chamber A
+
+  valve:                         # 5/3 proportional valve
+    flow_model: iso6358          # iso6358 (nonlinear plant) | linear (k_q, as eq. 5)
+    max_command_v: 5.0           # paper 5.1: the valve works from -5 V to +5 V
+    dead_zone_fraction: 0.0518325  # fitted by pneumarm calibrate (nominal 0.05)
+    spool_order: 1               # 1 or 2 (assumption: 1st order is enough below 100 Hz)
+    spool_bandwidth_hz: 100.0    # assumption: Festo MPYE-class valves, 65..125 Hz
+    spool_damping_ratio: 0.7     # assumption, used by the 2nd-order spool only
+    # one fully open metering edge; chosen so that the mean of the supply- and
+    # exhaust-edge gains just outside the dead zone at P0 is Table 1's k_q
+    sonic_conductance_m3_per_s_pa: 2.2686e-08  # fitted by pneumarm calibrate (nominal 5.911e-8)
+    critical_pressure_ratio: 0.30  # assumption: typical ISO 6358 b of spool valves
+    laminar_pressure_ratio: 0.995  # assumption: ISO 6358-1:2013 laminar end
+    leak_conductance_supply_m3_per_s_pa: 1.15138e-10  # fitted by pneumarm calibrate (nominal 3.0e-10)
+    # assumption: 1.36 x the supply leak puts the centred-valve equilibrium at P0
+    leak_conductance_exhaust_m3_per_s_pa: 1.56611e-10  # fitted by pneumarm calibrate (nominal 4.0806e-10)
+    flow_gain_kg_per_s_v: 0.00257141  # fitted by pneumarm calibrate (nominal 6.7e-3)
+    linear_limit_band_fraction: 0.02 # assumption: linear flow fades next to the limits
+    supply_pressure_pa: 6.0e5        # assumption: 6 bar absolute shop air
+    exhaust_pressure_pa: 1.01325e5   # standard atmosphere
+
+  thermodynamics:
+    model: polytropic              # polytropic (the paper's) | energy (temperature states)
+    gas_constant_j_per_kg_k: 286.9 # Table 1
+    heat_capacity_ratio: 1.4       # Table 1 r (energy model)
+    polytropic_exponent: 1.4       # Table 1 r (polytropic model: adiabatic)
+    supply_temperature_k: 293.15   # Table 1 T
+    wall_temperature_k: 293.15     # assumption: ambient
+    wall_heat_transfer_w_per_m2_k: 30.0  # assumption: 10..50 in the literature
+    initial_pressure_pa: 3.85e5    # Table 1 P0
+
+  friction:
+    model: lugre                   # viscous | lugre | stribeck
+    viscous_n_s_per_m: 266.55      # Table 1 C_f
+    coulomb_n: 26.8211  # fitted by pneumarm calibrate (nominal 25.0)
+    static_n: 42.8244  # fitted by pneumarm calibrate (nominal 40.0)
+    stribeck_velocity_m_per_s: 0.02        # assumption
+    bristle_stiffness_n_per_m: 1.0e6       # assumption: 40 um presliding at F_s
+    bristle_damping_n_s_per_m: 3000.0      # assumption: damps the stuck piston (zeta ~ 0.15)
+    smoothing_velocity_m_per_s: 1.0e-3     # assumption: tanh width of the Stribeck map
+
+sensors:
+  position_resolution_m: 5.0e-6   # assumption: magnetostrictive sensor on RS-485, 5 um
+  position_noise_std_m: 2.0e-6    # assumption
+  pressure_resolution_pa: 250.0   # assumption: 12-bit A/D over a 0..10 bar transducer
+  pressure_noise_std_pa: 500.0    # assumption: 0.05 % of 10 bar full scale
+  seed: 1                         # noise stream, combined with each run's seed
