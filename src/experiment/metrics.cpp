@@ -103,6 +103,27 @@ void AddWindow(const std::vector<LogRow>& rows, std::pair<std::size_t, std::size
   segments.push_back({moving, t_begin_s, t_end_s, window.count, window.MaxMm(), window.MeanMm()});
 }
 
+// least-squares slope of e over rows [first, last) [m/s]; NaN for fewer than 2 rows
+double ErrorSlope(const std::vector<LogRow>& rows, std::pair<std::size_t, std::size_t> range) {
+  const std::size_t n = range.second - range.first;
+  if (n < 2) return kNaN;
+  double mean_t = 0.0;
+  double mean_e = 0.0;
+  for (std::size_t i = range.first; i < range.second; ++i) {
+    mean_t += rows[i].t_s;
+    mean_e += rows[i].e_m;
+  }
+  mean_t /= static_cast<double>(n);
+  mean_e /= static_cast<double>(n);
+  double s_te = 0.0;
+  double s_tt = 0.0;
+  for (std::size_t i = range.first; i < range.second; ++i) {
+    s_te += (rows[i].t_s - mean_t) * (rows[i].e_m - mean_e);
+    s_tt += (rows[i].t_s - mean_t) * (rows[i].t_s - mean_t);
+  }
+  return s_te / s_tt;
+}
+
 void CheckLog(const std::vector<LogRow>& rows) {
   if (rows.size() < 2) {
     throw InputError("run log: " + std::to_string(rows.size()) +
@@ -140,6 +161,11 @@ RunMetrics ComputeMetrics(const std::vector<LogRow>& rows,
 
   ErrorPool steady;
   ErrorPool tracking;
+  ErrorPool starting;
+  ErrorPool after_move;
+  std::vector<SegmentError> unused;
+  double creep_sum = 0.0;
+  std::size_t creep_windows = 0;
   for (const Interval& iv : Split(joint1_reference)) {
     const double begin = std::max(iv.t_begin_s, t_first);
     const double end = std::min(iv.t_end_s, t_run_end);
@@ -151,13 +177,29 @@ RunMetrics ComputeMetrics(const std::vector<LogRow>& rows,
       ++m.moves_used;
     } else if (end - begin >= kSteadyStateWindow_s - kTimeSlack_s) {
       const double window_begin = end - kSteadyStateWindow_s;
-      AddWindow(rows, RowsIn(rows, window_begin, end), false, window_begin, end, steady,
-                m.segments);
+      const auto range = RowsIn(rows, window_begin, end);
+      AddWindow(rows, range, false, window_begin, end, steady, m.segments);
+      if (m.moves_used == 0) {
+        AddWindow(rows, range, false, window_begin, end, starting, unused);
+      } else {
+        AddWindow(rows, range, false, window_begin, end, after_move, unused);
+        const double slope = ErrorSlope(rows, range);
+        if (std::isfinite(slope)) {
+          creep_sum += std::abs(slope);
+          ++creep_windows;
+        }
+      }
       ++m.plateaus_used;
     }
   }
   m.steady_state_max_mm = steady.MaxMm();
   m.steady_state_avg_mm = steady.MeanMm();
+  m.starting_plateau_max_mm = starting.MaxMm();
+  m.starting_plateau_avg_mm = starting.MeanMm();
+  m.after_move_steady_state_max_mm = after_move.MaxMm();
+  m.after_move_steady_state_avg_mm = after_move.MeanMm();
+  m.creep_rate_mm_per_s =
+      creep_windows ? creep_sum / static_cast<double>(creep_windows) * kMmPerM : kNaN;
   m.tracking_max_mm = tracking.MaxMm();
   m.tracking_avg_mm = tracking.MeanMm();
   m.tracking_rms_mm = tracking.RmsMm();
@@ -183,6 +225,11 @@ nlohmann::ordered_json MetricsToJson(const RunMetrics& m) {
   j["steady_state_max_mm"] = Number(m.steady_state_max_mm);
   j["steady_state_avg_mm"] = Number(m.steady_state_avg_mm);
   j["plateaus_used"] = m.plateaus_used;
+  j["starting_plateau_max_mm"] = Number(m.starting_plateau_max_mm);
+  j["starting_plateau_avg_mm"] = Number(m.starting_plateau_avg_mm);
+  j["after_move_steady_state_max_mm"] = Number(m.after_move_steady_state_max_mm);
+  j["after_move_steady_state_avg_mm"] = Number(m.after_move_steady_state_avg_mm);
+  j["creep_rate_mm_per_s"] = Number(m.creep_rate_mm_per_s);
   j["tracking_max_mm"] = Number(m.tracking_max_mm);
   j["tracking_avg_mm"] = Number(m.tracking_avg_mm);
   j["tracking_rms_mm"] = Number(m.tracking_rms_mm);

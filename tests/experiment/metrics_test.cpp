@@ -87,6 +87,12 @@ TEST(Metrics, KnownErrorProfileOnTable2) {
   EXPECT_EQ(m.plateaus_used, 5u);
   EXPECT_NEAR(m.steady_state_max_mm, 0.3, 1e-12);
   EXPECT_NEAR(m.steady_state_avg_mm, 0.3, 1e-12);
+  // the starting plateau (0-10 s) apart from the four that follow a move; all hold a
+  // constant 0.3 mm in their window, so no creep
+  EXPECT_NEAR(m.starting_plateau_avg_mm, 0.3, 1e-12);
+  EXPECT_NEAR(m.after_move_steady_state_max_mm, 0.3, 1e-12);
+  EXPECT_NEAR(m.after_move_steady_state_avg_mm, 0.3, 1e-12);
+  EXPECT_NEAR(m.creep_rate_mm_per_s, 0.0, 1e-12);
   // half sines: max a, mean 2a/pi, RMS a/sqrt(2); N = 1536 rows per move sample the
   // mean as (2a/pi)(1 + pi^2/(12 N^2)), 3.5e-7 relative, and the RMS exactly
   EXPECT_EQ(m.moves_used, 4u);
@@ -116,6 +122,34 @@ TEST(Metrics, KnownErrorProfileOnTable2) {
   EXPECT_NEAR(m.u_power_share_above_10hz, 1.0 - below, 1e-9);
   // the continuous square wave's value, 1 - 8 / pi^2, as a sanity bound
   EXPECT_NEAR(m.u_power_share_above_10hz, 1.0 - 8.0 / (kPi * kPi), 1e-3);
+}
+
+// the error creeping at 0.02 mm/s toward zero in the windows after the moves and 0 at
+// the start: the starting plateau reads 0, the others their mean, the creep its rate
+TEST(Metrics, StartingPlateauApartAndCreepRateAfterTheMoves) {
+  const Trajectory ref = control::Table2Joint1();
+  auto error = [](double t) {
+    if (t < 10.0) return 0.0;
+    for (double t0 : kMoveStarts_s) {
+      if (t >= t0 && t < t0 + kMove_s) return 1.0e-3;
+    }
+    // 0.5 mm falling by 0.02 mm/s from each plateau's start, in every window
+    double start = 13.0;
+    for (double t0 : kMoveStarts_s) {
+      if (t >= t0 + kMove_s) start = t0 + kMove_s;
+    }
+    return 0.5e-3 - 0.2e-3 * (t - start) * 0.1;
+  };
+  const RunMetrics m = ComputeMetrics(Synthetic(ref, 60.0, error, SquareWave), ref);
+  EXPECT_EQ(m.starting_plateau_max_mm, 0.0);
+  EXPECT_EQ(m.starting_plateau_avg_mm, 0.0);
+  // windows 22-23, 35-36, 48-49 (start + 9..10 s) and 59-60 (start 52 s: 7..8 s)
+  EXPECT_NEAR(m.creep_rate_mm_per_s, 0.02, 1e-9);
+  const double mean_3 = 0.5 - 0.02 * 9.5;  // mm, the three 10 s plateaus
+  const double mean_last = 0.5 - 0.02 * 7.5;
+  EXPECT_NEAR(m.after_move_steady_state_avg_mm, (3.0 * mean_3 + mean_last) / 4.0, 1e-4);
+  // the pooled figure keeps its meaning: all five windows, the start's zeros included
+  EXPECT_NEAR(m.steady_state_avg_mm, (3.0 * mean_3 + mean_last) / 5.0, 1e-4);
 }
 
 // a log of 0-30 s (as shorter runs give): the plateau cut at 30 s still has its

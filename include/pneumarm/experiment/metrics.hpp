@@ -6,6 +6,12 @@
 //    its part covered by the log is used only if it lasts >= kSteadyStateWindow_s
 //  - steady-state error: max and mean |e| over the rows in the last
 //    kSteadyStateWindow_s of each used plateau, all windows pooled
+//  - the same split by what precedes the plateau: the starting plateau(s), where the run
+//    begins at rest on target before any move, apart from the plateaus that follow a
+//    move (the paper's "steady state" after a positioning); and beside the latter the
+//    creep rate: the least-squares slope of e over each such window, |slope| averaged
+//    over the windows [mm/s] (an unfinished settling shows as a rate, a settled piston
+//    as ~0)
 //  - tracking error: max, mean and RMS of |e| over the rows in moving (non-constant)
 //    segments, all moves pooled
 //  - chattering: total variation of u per second, sum_k |u_k - u_(k-1)| / (t_last -
@@ -48,6 +54,11 @@ struct RunMetrics {
   double steady_state_max_mm = 0.0;   // max |e|, last second of the plateaus
   double steady_state_avg_mm = 0.0;   // mean |e|, same rows
   std::size_t plateaus_used = 0;
+  double starting_plateau_max_mm = 0.0;     // max |e|, windows before the first move
+  double starting_plateau_avg_mm = 0.0;     // mean |e|, same rows
+  double after_move_steady_state_max_mm = 0.0;  // max |e|, windows after a move
+  double after_move_steady_state_avg_mm = 0.0;  // mean |e|, same rows
+  double creep_rate_mm_per_s = 0.0;         // mean |de/dt| fitted per after-move window
   double tracking_max_mm = 0.0;       // max |e| on the moving segments
   double tracking_avg_mm = 0.0;       // mean |e|, same rows
   double tracking_rms_mm = 0.0;       // sqrt(mean e^2), same rows
