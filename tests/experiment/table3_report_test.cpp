@@ -194,6 +194,30 @@ TEST(Table3Report, TextReportPutsOursBesideThePapers) {
             std::string::npos) << text;
 }
 
+TEST(Table3Report, ProfileComparisonMarksTheCalibrationRowsAndScoresTheOthers) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  const MetricsByRun nominal = FromPaper(paper, 0.5);  // every figure half the paper's
+  MetricsByRun rig = FromPaper(paper, 1.1);            // 10 % high
+  // the calibration rows do not count: make them far off
+  rig[{"134", "ppva"}].tracking_max_mm = 100.0;
+  rig[{"180.5", "spva"}].tracking_avg_mm = 1.5 * 4.73;  // one held-out row 50 % high
+  rig[{"86.5", "ppva"}].u_max_abs_v = 4.2;
+  const std::string text =
+      FormatProfileComparison(nominal, rig, paper, {{"134", "ppva"}, {"134", "spva"}}, "rig");
+  EXPECT_NE(text.find("134 *"), std::string::npos) << text;
+  EXPECT_NE(text.find("2.71 / 100.00 / 5.42"), std::string::npos) << text;
+  // held-out: nominal 50 % in every column; the rig 10 %, tracking mean (5 x 10 + 50) / 6
+  EXPECT_NE(text.find("nominal     steady_state_max_mm 50 % (50 %)"), std::string::npos) << text;
+  EXPECT_NE(text.find("tracking_max_mm 10 % (10 %)  tracking_avg_mm 17 % (50 %)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("within 30 %: 5 of 6"), std::string::npos) << text;
+  EXPECT_NE(text.find("within a factor of 2: 6 of 6"), std::string::npos) << text;
+  // at 86.5 kg FromPaper gives SPVA 26 V/s, PPVA 12 V/s; the rig's largest |u|
+  EXPECT_NE(text.find("max |u| 4.20 V"), std::string::npos) << text;
+  EXPECT_NE(text.find("2.17; max |u|"), std::string::npos) << text;
+}
+
 TEST(Table3Report, ExtraRunsCarryTheirFullMetrics) {
   const fs::path dir = TempDir("extra");
   RunMetrics m;
