@@ -104,4 +104,37 @@ TEST(ReproduceCli, BadExperimentsAreExitCode2) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(ReproduceCli, AnotherRobotProfileRunsBesideTheNominal) {
+  const fs::path experiments =
+      pneumarm::testing::ShortExperiments("reproduce_cli_robot", kNineFiles, 0.5);
+  const fs::path out = pneumarm::testing::FreshTempDir("reproduce_cli_robot_out") / "result";
+  const std::string rig = std::string(PNEUMARM_SOURCE_DIR) + "/config/robot_rig.yaml";
+  const auto r = RunPneumarm("reproduce --jobs 2 --experiments " + experiments.string() +
+                             " --robot " + rig + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out / "rig" / "table3.csv"));
+  EXPECT_TRUE(fs::exists(out / "rig" / "runs" / "mass_134_ppva" / "log.csv"));
+  const std::string profiles = pneumarm::testing::ReadText(out / "profiles.txt");
+  EXPECT_NE(profiles.find("nominal / robot_rig / paper"), std::string::npos) << profiles;
+  EXPECT_NE(profiles.find("134 *"), std::string::npos) << profiles;
+  EXPECT_NE(profiles.find("Held-out prediction error over the 6 rows"), std::string::npos);
+  // the two profiles give different runs: the rig's valve command is delayed
+  EXPECT_NE(pneumarm::testing::ReadText(out / "runs" / "mass_134_ppva" / "log.csv"),
+            pneumarm::testing::ReadText(out / "rig" / "runs" / "mass_134_ppva" / "log.csv"));
+}
+
+TEST(ReproduceCli, ABadRobotProfileIsRefusedBeforeAnyRun) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_bad_robot");
+  {
+    std::ofstream bad(dir / "robot.yaml");
+    bad << "pneumatics:\n  loop_delay: {valve_command_s: -1}\nsensors: {}\n";
+  }
+  const fs::path out = dir / "result";
+  const auto r = RunPneumarm("reproduce --robot " + (dir / "robot.yaml").string() + " --out " +
+                             out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("valve_command_s"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
