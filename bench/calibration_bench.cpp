@@ -17,8 +17,8 @@ void BM_CalibrationObjective(benchmark::State& state) {
   const std::string dir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
   const std::vector<ex::ExperimentSpec> specs = {ex::LoadExperiment(dir + "mass_134_ppva.yaml"),
                                                  ex::LoadExperiment(dir + "mass_134_spva.yaml")};
-  const ex::PaperTable3 paper = ex::LoadPaperTable3(
-      std::string(PNEUMARM_SOURCE_DIR) + "/" + ex::kPaperTable3RelativePath);
+  const ex::PaperTable3 paper =
+      ex::LoadPaperTable3(std::string(PNEUMARM_SOURCE_DIR) + "/" + ex::kPaperTable3RelativePath);
   const auto unknowns = pneumarm::identify::RigUnknowns();
   std::vector<double> start;
   for (const auto& u : unknowns) start.push_back(u.start);

@@ -44,8 +44,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->callback([opt, &run] {
     run = [opt] {
-      const std::filesystem::path base =
-          opt->robot.empty() ? config::DataPath("config/robot.yaml") : std::filesystem::path(opt->robot);
+      const std::filesystem::path base = opt->robot.empty() ? config::DataPath("config/robot.yaml")
+                                                            : std::filesystem::path(opt->robot);
       const std::filesystem::path dir = opt->experiments.empty()
                                             ? config::DataPath("config/experiments")
                                             : std::filesystem::path(opt->experiments);

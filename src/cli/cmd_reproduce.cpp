@@ -78,7 +78,8 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
         rig_options->robot_file = opt->robot;
         // the profile is read (and refused if bad) before any run
         for (const std::string& f : rig_options->experiment_files) {
-          experiment::ExperimentSpec probe = experiment::LoadExperiment(options.experiments_dir / f);
+          experiment::ExperimentSpec probe =
+              experiment::LoadExperiment(options.experiments_dir / f);
           experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
         }
       }

@@ -28,13 +28,20 @@ std::string Format(double value) {
 
 const char* ResultName(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "objective target reached";
-    case nlopt::FTOL_REACHED: return "objective tolerance reached";
-    case nlopt::XTOL_REACHED: return "parameter tolerance reached";
-    case nlopt::MAXEVAL_REACHED: return "evaluation budget used";
-    case nlopt::MAXTIME_REACHED: return "time budget used";
-    default: return "stopped";
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "objective target reached";
+    case nlopt::FTOL_REACHED:
+      return "objective tolerance reached";
+    case nlopt::XTOL_REACHED:
+      return "parameter tolerance reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "evaluation budget used";
+    case nlopt::MAXTIME_REACHED:
+      return "time budget used";
+    default:
+      return "stopped";
   }
 }
 
@@ -80,16 +87,16 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
                                          const std::vector<CalibrationUnknown>& unknowns,
                                          const std::vector<double>& values) {
   if (values.size() != unknowns.size()) {
-    throw std::invalid_argument("ApplyUnknowns: " + std::to_string(values.size()) +
-                                " values for " + std::to_string(unknowns.size()) + " unknowns");
+    throw std::invalid_argument("ApplyUnknowns: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(unknowns.size()) + " unknowns");
   }
   pneumatics::ActuatorParams p = nominal;
   for (std::size_t i = 0; i < unknowns.size(); ++i) {
     const CalibrationUnknown& u = unknowns[i];
     const double v = values[i];
     if (!(v >= u.lower && v <= u.upper)) {
-      throw std::invalid_argument("ApplyUnknowns: " + u.name + " = " + Format(v) +
-                                  " outside [" + Format(u.lower) + ", " + Format(u.upper) + "]");
+      throw std::invalid_argument("ApplyUnknowns: " + u.name + " = " + Format(v) + " outside [" +
+                                  Format(u.lower) + ", " + Format(u.upper) + "]");
     }
     if (u.name == "flow_gain_scale") {
       // a smaller valve: every conductance (metering edges and leaks) and the linear gain
@@ -116,8 +123,7 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
   return p;
 }
 
-double Table3Objective(const experiment::MetricsByRun& ours,
-                       const experiment::PaperTable3& paper,
+double Table3Objective(const experiment::MetricsByRun& ours, const experiment::PaperTable3& paper,
                        const std::vector<experiment::RunKey>& rows) {
   double sum = 0.0;
   for (const experiment::RunKey& key : rows) {
@@ -153,7 +159,8 @@ Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
         experiment::ExperimentSpec spec = specs[i];
         spec.pneumatics = ApplyUnknowns(spec.pneumatics, unknowns, values);
         const sim::ArmModel model = experiment::BuildArmModel(spec);
-        metrics[i] = experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+        metrics[i] =
+            experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -165,7 +172,8 @@ Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
   }
   std::vector<experiment::RunKey> keys;
   for (std::size_t i = 0; i < specs.size(); ++i) {
-    const experiment::RunKey key{specs[i].mass_case, experiment::ControllerName(specs[i].controller)};
+    const experiment::RunKey key{specs[i].mass_case,
+                                 experiment::ControllerName(specs[i].controller)};
     e.metrics[key] = metrics[i];
     keys.push_back(key);
   }
@@ -187,7 +195,8 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   auto unscale = [&](const std::vector<double>& s) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) {
-      v[i] = unknowns[i].lower + std::clamp(s[i], 0.0, 1.0) * (unknowns[i].upper - unknowns[i].lower);
+      v[i] =
+          unknowns[i].lower + std::clamp(s[i], 0.0, 1.0) * (unknowns[i].upper - unknowns[i].lower);
     }
     return v;
   };
@@ -209,8 +218,9 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
       &objective, &failure};
   opt.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
-        auto* st = static_cast<std::pair<std::function<double(const std::vector<double>&)>*,
-                                         std::exception_ptr*>*>(data);
+        auto* st = static_cast<
+            std::pair<std::function<double(const std::vector<double>&)>*, std::exception_ptr*>*>(
+            data);
         try {
           return (*st->first)(x);
         } catch (...) {
@@ -267,17 +277,18 @@ std::string RigProfileText(const std::string& base_text,
   head << "# pneumarm rig profile: config/robot.yaml (the paper's design model) with "
        << unknowns.size() << " physical\n"
        << "# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and "
-          "SPVA); the\n# other six rows are predictions. Written by:\n#   " << command << "\n"
+          "SPVA); the\n# other six rows are predictions. Written by:\n#   "
+       << command << "\n"
        << "# Objective: sum over the two runs and the four Table 3 columns (steady-state max "
           "and mean,\n# tracking max and mean) of ln(ours / paper)^2. NLopt LN_BOBYQA over "
           "the unknowns scaled\n# to [0, 1]; "
-       << result.evaluations << " evaluations (" << result.stop_reason
-       << "), best objective " << Format(result.best.objective) << ".\n# Fitted (bounds; why):\n";
+       << result.evaluations << " evaluations (" << result.stop_reason << "), best objective "
+       << Format(result.best.objective) << ".\n# Fitted (bounds; why):\n";
   for (std::size_t i = 0; i < unknowns.size(); ++i) {
     const CalibrationUnknown& u = unknowns[i];
     head << "#   " << u.name << " = " << Format(result.best.values[i]) << " " << u.unit << "  ["
-         << Format(u.lower) << ", " << Format(u.upper) << "]; start " << Format(u.start)
-         << "; " << u.bounds_source << "\n";
+         << Format(u.lower) << ", " << Format(u.upper) << "]; start " << Format(u.start) << "; "
+         << u.bounds_source << "\n";
   }
   head << "# The best evaluation's figures [mm] (the paper's are in "
           "config/reference/paper_table3.csv):\n";

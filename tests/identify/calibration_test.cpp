@@ -121,8 +121,9 @@ TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
   config::YamlSection root = config::YamlSection::LoadString(text, "rig.yaml");
   config::YamlSection pn = root.Section("pneumatics");
   const pneumatics::ActuatorParams back = sim::ReadPneumatics(pn);
-  EXPECT_NEAR(back.valve.sonic_conductance_m3_per_s_pa / nominal.valve.sonic_conductance_m3_per_s_pa,
-              0.37, 1e-5);
+  EXPECT_NEAR(
+      back.valve.sonic_conductance_m3_per_s_pa / nominal.valve.sonic_conductance_m3_per_s_pa, 0.37,
+      1e-5);
   EXPECT_NEAR(back.friction.coulomb_n, 33.0, 1e-9);
   EXPECT_NEAR(back.friction.static_n, 62.7, 1e-9);
   EXPECT_NEAR(back.loop_delay_s, 0.0072, 1e-12);

@@ -20,7 +20,7 @@ struct CalibrationUnknown {
   std::string unit;    // "-", "N", "s"
   double lower = 0.0;  // bounds [unit]
   double upper = 0.0;
-  double start = 0.0;  // the nominal (or first-guess) value the search starts from
+  double start = 0.0;         // the nominal (or first-guess) value the search starts from
   std::string bounds_source;  // why these bounds
 };
 
@@ -37,17 +37,16 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
 
 // the objective: sum over `rows` and the four Table 3 columns of ln(ours / paper)^2
 // (scale-free, each column weighs the same); a missing run or a zero figure is +inf
-double Table3Objective(const experiment::MetricsByRun& ours,
-                       const experiment::PaperTable3& paper,
+double Table3Objective(const experiment::MetricsByRun& ours, const experiment::PaperTable3& paper,
                        const std::vector<experiment::RunKey>& rows);
 
 // one evaluation of the objective
 struct Evaluation {
-  int index = 0;                      // 1-based
-  std::vector<double> values;         // the unknowns [their units]
+  int index = 0;               // 1-based
+  std::vector<double> values;  // the unknowns [their units]
   double objective = 0.0;
-  experiment::MetricsByRun metrics;   // of the runs
-  double wall_s = 0.0;                // wall time of the runs
+  experiment::MetricsByRun metrics;  // of the runs
+  double wall_s = 0.0;               // wall time of the runs
 };
 
 // runs every spec with the unknowns at `values` applied to its pneumatics, one thread
@@ -57,7 +56,7 @@ Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
                     const std::vector<double>& values, const experiment::PaperTable3& paper);
 
 struct CalibrationOptions {
-  int max_evaluations = 60;        // NLopt's budget
+  int max_evaluations = 60;          // NLopt's budget
   double relative_tolerance = 1e-3;  // on the scaled unknowns
   // called after each evaluation with it and the best so far
   std::function<void(const Evaluation& e, const Evaluation& best)> progress;
