@@ -22,7 +22,8 @@ pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Thre
 # the device side of the wire: the simulation served as the I/O unit over Modbus TCP
 pneumarm_add_module(io/emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
                     Threads::Threads PRIVATE_DEPS PkgConfig::LIBMODBUS)
-pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim PRIVATE_DEPS Ceres::ceres)
+pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim Threads::Threads
+                    PRIVATE_DEPS Ceres::ceres PkgConfig::NLOPT)
 pneumarm_add_module(sweep DEPS pneumarm::experiment pneumarm::sim Threads::Threads)
 
 # pneumarm::pneumarm: the whole toolkit, for consumers of the installed package.

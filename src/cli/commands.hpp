@@ -48,6 +48,7 @@ void RegisterDeploy(CLI::App& app, Runner& run);
 void RegisterRender(CLI::App& app, Runner& run);
 void RegisterIdentify(CLI::App& app, Runner& run);
 void RegisterSweep(CLI::App& app, Runner& run);
+void RegisterCalibrate(CLI::App& app, Runner& run);
 
 
 }  // namespace pneumarm::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterRender(app, run);
   pneumarm::cli::RegisterIdentify(app, run);
   pneumarm::cli::RegisterSweep(app, run);
+  pneumarm::cli::RegisterCalibrate(app, run);
 
 
   try {

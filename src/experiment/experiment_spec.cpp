@@ -298,6 +298,16 @@ std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
   return segments;
 }
 
+void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec) {
+  YamlSection robot = YamlSection::LoadFile(robot_file);
+  YamlSection pneumatics = robot.Section("pneumatics");
+  spec->pneumatics = sim::ReadPneumatics(pneumatics);
+  YamlSection sensors = robot.Section("sensors");
+  spec->sensors = sim::ReadSensors(sensors);
+  robot.Finish();
+  spec->robot_file = robot_file;
+}
+
 namespace {
 
 // the one reading of an experiment, from its top-level section and its robot file's

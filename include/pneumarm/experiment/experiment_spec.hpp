@@ -96,4 +96,8 @@ using RobotTreeSource = std::function<YAML::Node(const std::filesystem::path& ro
 ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Node& experiment,
                               const RobotTreeSource& robot_tree);
 
+// replaces the spec's robot parameters (pneumatics, sensors) with those of another
+// robot profile (e.g. config/robot_rig.yaml); throws InputError naming file and key
+void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec);
+
 }  // namespace pneumarm::experiment

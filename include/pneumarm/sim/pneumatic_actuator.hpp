@@ -32,7 +32,7 @@ namespace pneumarm::sim {
 
 // number of mjtNum the parameter block needs in `pneumarm_pneumatics`: 3 header slots
 // and the ActuatorParams fields (checked against the packing code at compile time)
-inline constexpr int kPneumaticBlockSize = 41;
+inline constexpr int kPneumaticBlockSize = 45;
 
 // number of state-holder actuators after `cylinder`
 inline constexpr int kPneumaticStateHolders = 8;
