@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
 namespace pneumarm::sweep {
@@ -19,13 +20,6 @@ namespace {
 const std::string kSmoke = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/smoke.yaml";
 
 using pneumarm::testing::RunPneumarm;
-
-std::string Text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::filesystem::path Fresh(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
@@ -42,10 +36,10 @@ TEST(SweepCli, RepeatedShardedAndGatheredRunsAreByteIdentical) {
   EXPECT_NE(a.out.find("8 of 8 cases (shard 1/1), 0 failed"), std::string::npos) << a.out;
   const auto b = RunPneumarm("sweep " + kSmoke + " --out " + two.string() + " --jobs 2");
   ASSERT_EQ(b.exit_code, 0) << b.out;
-  const std::string csv = Text(one / "results.csv");
+  const std::string csv = pneumarm::testing::ReadText(one / "results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
-  EXPECT_EQ(Text(two / "results.csv"), csv);
-  EXPECT_EQ(Text(two / "summary.json"), Text(one / "summary.json"));
+  EXPECT_EQ(pneumarm::testing::ReadText(two / "results.csv"), csv);
+  EXPECT_EQ(pneumarm::testing::ReadText(two / "summary.json"), pneumarm::testing::ReadText(one / "summary.json"));
 
   const std::filesystem::path s1 = Fresh("sweep_cli_s1"), s2 = Fresh("sweep_cli_s2");
   ASSERT_EQ(RunPneumarm("sweep " + kSmoke + " --out " + s1.string() + " --shard 1/2").exit_code, 0);
@@ -54,13 +48,13 @@ TEST(SweepCli, RepeatedShardedAndGatheredRunsAreByteIdentical) {
   const auto g = RunPneumarm("sweep gather " + s2.string() + " " + s1.string() + " --out " +
                              merged.string());
   ASSERT_EQ(g.exit_code, 0) << g.out;
-  EXPECT_EQ(Text(merged / "results.csv"), csv);
-  EXPECT_EQ(Text(merged / "summary.json"), Text(one / "summary.json"));
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "results.csv"), csv);
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "summary.json"), pneumarm::testing::ReadText(one / "summary.json"));
   // one slice alone is refused, naming the missing one
   const auto missing = RunPneumarm("sweep gather " + s1.string() + " --out " + merged.string());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.out.find("shards 2 of 2"), std::string::npos) << missing.out;
-  EXPECT_EQ(Text(merged / "results.csv"), csv);  // the earlier output is left alone
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "results.csv"), csv);  // the earlier output is left alone
 }
 
 TEST(SweepCli, BadInputIsExitCode2AndWritesNothing) {

@@ -9,25 +9,12 @@
 #include <sstream>
 
 #include "pneumarm/config/input_error.hpp"
+#include "../support/files.hpp"
 
 namespace pneumarm::sweep {
 namespace {
 
 const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
-
-std::string Text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 // made-up results (gathering does not look at the physics): case i ran, odd ones
 // with tracking error i mm, multiples of 5 failed
@@ -47,7 +34,7 @@ std::vector<CaseResult> Results(const std::vector<std::size_t>& indices) {
 // writes shard k/n of `sweep` into a fresh folder
 std::filesystem::path WriteShard(const SweepSpec& sweep, std::size_t k, std::size_t n,
                                  const std::string& tag) {
-  const std::filesystem::path dir = FreshDir("gather_" + tag + std::to_string(k) + "of" +
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("gather_" + tag + std::to_string(k) + "of" +
                                              std::to_string(n));
   WriteTable(dir, MakeTable(sweep, Shard{k, n}, Results(ShardCases(sweep.cases.size(), {k, n}))));
   return dir;
@@ -65,15 +52,15 @@ std::string ErrorOf(const std::vector<std::filesystem::path>& dirs) {
 
 TEST(Gather, ShardsMergeIntoTheUnshardedTable) {
   const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
-  const std::filesystem::path whole = FreshDir("gather_whole");
+  const std::filesystem::path whole = pneumarm::testing::FreshTempDir("gather_whole");
   WriteTable(whole, MakeTable(s, Shard{}, Results(ShardCases(8, Shard{}))));
-  const std::filesystem::path merged = FreshDir("gather_merged");
+  const std::filesystem::path merged = pneumarm::testing::FreshTempDir("gather_merged");
   // given in any order
   WriteTable(merged, GatherShards({WriteShard(s, 3, 3, "m"), WriteShard(s, 1, 3, "m"),
                                    WriteShard(s, 2, 3, "m")}));
-  EXPECT_EQ(Text(merged / "results.csv"), Text(whole / "results.csv"));
-  EXPECT_EQ(Text(merged / "summary.json"), Text(whole / "summary.json"));
-  EXPECT_NE(Text(merged / "results.csv").find("\n5,"), std::string::npos);
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "results.csv"), pneumarm::testing::ReadText(whole / "results.csv"));
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "summary.json"), pneumarm::testing::ReadText(whole / "summary.json"));
+  EXPECT_NE(pneumarm::testing::ReadText(merged / "results.csv").find("\n5,"), std::string::npos);
 }
 
 TEST(Gather, RefusesMissingRepeatedAndForeignShards) {

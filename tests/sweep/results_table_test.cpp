@@ -10,25 +10,12 @@
 #include <sstream>
 
 #include "pneumarm/config/input_error.hpp"
+#include "../support/files.hpp"
 
 namespace pneumarm::sweep {
 namespace {
 
 const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
-
-std::string Text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 // two made-up results of the smoke sweep: case 1 ran, case 3 failed
 ResultsTable Example() {
@@ -75,7 +62,7 @@ TEST(ResultsTable, SummaryCountsAndStatistics) {
 }
 
 TEST(ResultsTable, ReadsBackWhatItWrote) {
-  const std::filesystem::path dir = FreshDir("results_table_roundtrip");
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_roundtrip");
   const ResultsTable t = Example();
   WriteTable(dir, t);
   const ResultsTable back = ReadTable(dir);
@@ -85,14 +72,14 @@ TEST(ResultsTable, ReadsBackWhatItWrote) {
   EXPECT_EQ(back.hash, t.hash);
   EXPECT_EQ(back.shard.index, 2u);
   EXPECT_EQ(back.shard.count, 2u);
-  const std::filesystem::path again = FreshDir("results_table_roundtrip_again");
+  const std::filesystem::path again = pneumarm::testing::FreshTempDir("results_table_roundtrip_again");
   WriteTable(again, back);
-  EXPECT_EQ(Text(again / "results.csv"), Text(dir / "results.csv"));
-  EXPECT_EQ(Text(again / "summary.json"), Text(dir / "summary.json"));
+  EXPECT_EQ(pneumarm::testing::ReadText(again / "results.csv"), pneumarm::testing::ReadText(dir / "results.csv"));
+  EXPECT_EQ(pneumarm::testing::ReadText(again / "summary.json"), pneumarm::testing::ReadText(dir / "summary.json"));
 }
 
 TEST(ResultsTable, BrokenFoldersAreRefusedByFile) {
-  const std::filesystem::path dir = FreshDir("results_table_broken");
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_broken");
   const auto error = [&] {
     try {
       ReadTable(dir);

@@ -12,25 +12,12 @@
 #include "../support/run_command.hpp"
 #include "pneumarm/config/input_error.hpp"
 #include "slurm_cluster.hpp"
+#include "../support/files.hpp"
 
 namespace pneumarm::sweep {
 namespace {
 
 const std::string kSmoke = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/smoke.yaml";
-
-std::string Text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 SlurmJob Job(const std::filesystem::path& dir) {
   SlurmJob job;
@@ -45,14 +32,14 @@ SlurmJob Job(const std::filesystem::path& dir) {
 }
 
 TEST(SlurmScripts, ArrayTasksRunTheirShardAndTheGatherJobAllShards) {
-  const std::filesystem::path dir = FreshDir("slurm_scripts");
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("slurm_scripts");
   WriteSlurmScripts(Job(dir));
-  const std::string array = Text(dir / "sweep.sbatch");
+  const std::string array = pneumarm::testing::ReadText(dir / "sweep.sbatch");
   EXPECT_NE(array.find("#SBATCH --array=1-3\n"), std::string::npos) << array;
   EXPECT_NE(array.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << array;
   EXPECT_NE(array.find("--shard \"$SLURM_ARRAY_TASK_ID/3\" --jobs 2"), std::string::npos) << array;
   EXPECT_NE(array.find("spec hash 0123456789abcdef"), std::string::npos);
-  const std::string gather = Text(dir / "gather.sbatch");
+  const std::string gather = pneumarm::testing::ReadText(dir / "gather.sbatch");
   for (const char* shard : {"/shards/1'", "/shards/2'", "/shards/3'"}) {
     EXPECT_NE(gather.find(shard), std::string::npos) << gather;
   }
@@ -60,7 +47,7 @@ TEST(SlurmScripts, ArrayTasksRunTheirShardAndTheGatherJobAllShards) {
   EXPECT_NE(gather.find("--out '" + (dir / "result").string() + "'"), std::string::npos);
   EXPECT_TRUE(std::filesystem::is_directory(dir / "logs"));
 
-  SlurmJob blank = Job(FreshDir("slurm scripts"));
+  SlurmJob blank = Job(pneumarm::testing::FreshTempDir("slurm scripts"));
   try {
     WriteSlurmScripts(blank);
     ADD_FAILURE() << "a folder with a blank was accepted";
@@ -74,19 +61,19 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskStopsTheGather) {
   const std::string why = cluster.Start();
   if (!why.empty()) GTEST_SKIP() << "no single-node Slurm cluster here: " << why;
 
-  const std::filesystem::path root = FreshDir("slurm_cluster_sweep");
+  const std::filesystem::path root = pneumarm::testing::FreshTempDir("slurm_cluster_sweep");
   const testing::CommandResult local =
       testing::RunPneumarm("sweep " + kSmoke + " --out " + (root / "local").string() + " --jobs 2");
   ASSERT_EQ(local.exit_code, 0) << local.out;
   const testing::CommandResult slurm = testing::RunPneumarm(
       "sweep " + kSmoke + " --slurm --array 3 --submit --wait --wait-timeout 240 --out " +
       (root / "slurm").string());
-  ASSERT_EQ(slurm.exit_code, 0) << slurm.out << Text(root / "slurm" / "logs" / "gather.out");
+  ASSERT_EQ(slurm.exit_code, 0) << slurm.out << pneumarm::testing::ReadText(root / "slurm" / "logs" / "gather.out");
   EXPECT_NE(slurm.out.find("submitted: array job "), std::string::npos) << slurm.out;
   const std::filesystem::path result = ResultDir(root / "slurm");
-  EXPECT_EQ(Text(result / "results.csv"), Text(root / "local" / "results.csv"));
-  EXPECT_EQ(Text(result / "summary.json"), Text(root / "local" / "summary.json"));
-  EXPECT_EQ(Text(root / "slurm" / "shards" / "2" / "results.csv").find("\n0,"), std::string::npos);
+  EXPECT_EQ(pneumarm::testing::ReadText(result / "results.csv"), pneumarm::testing::ReadText(root / "local" / "results.csv"));
+  EXPECT_EQ(pneumarm::testing::ReadText(result / "summary.json"), pneumarm::testing::ReadText(root / "local" / "summary.json"));
+  EXPECT_EQ(pneumarm::testing::ReadText(root / "slurm" / "shards" / "2" / "results.csv").find("\n0,"), std::string::npos);
 
   // a task that fails (its sweep file gone) never lets the gather job run
   const std::filesystem::path gone = root / "gone.yaml";
