@@ -46,8 +46,8 @@ int Report(const io::DeployOutcome& outcome) {
               << " (the unit's own watchdog centres the valve)\n";
   } else {
     std::cout << "pneumarm deploy: valve 0 V; " << r.rows.size() << " periods, jitter p50 "
-              << r.jitter.p50_us << " us, p99 " << r.jitter.p99_us << " us, max "
-              << r.jitter.max_us << " us, " << r.jitter.overruns << " overruns" << std::endl;
+              << r.jitter.p50_us << " us, p99 " << r.jitter.p99_us << " us, max " << r.jitter.max_us
+              << " us, " << r.jitter.overruns << " overruns" << std::endl;
   }
   return outcome.exit_code;
 }
@@ -67,8 +67,7 @@ int Deploy(DeployFlags& flags) {
   setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
   setup.inputs = {spec.file, spec.robot_file, spec.model_file};
   o.on_warning = [](const std::string& why) {
-    std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why
-              << "\n";
+    std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
   };
   o.on_start = [&spec, &o](const io::RtLoopOptions& lo) {
     std::cout << "pneumarm deploy: " << spec.name << " on " << o.plant << ", " << lo.duration_s
@@ -144,11 +143,21 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
     opt->stale_timeout_s = *stale_ms * 1e-3;
     opt->realtime = !*no_realtime;
     opt->paced = !*unpaced;
-    run = [flags] {
-      // a stop signal before the loop begins is kept for it: a safe stop, exit 3
-      const config::InterruptionScope signals;
-      return Deploy(*flags);
-    };
+    run = NamingFlags({{"plant", "--plant"},
+                       {"out_dir", "--out"},
+                       {"duration_s", "--duration"},
+                       {"response_timeout_s", "--timeout-ms"},
+                       {"stale_timeout_s", "--stale-ms"},
+                       {"max_overrun_streak", "--max-overruns"},
+                       {"soft_limit_margin_m", "--soft-margin"},
+                       {"priority", "--priority"},
+                       {"paced", "--unpaced"}},
+                      [flags] {
+                        // a stop signal before the loop begins is kept for it: a safe
+                        // stop, exit 3
+                        const config::InterruptionScope signals;
+                        return Deploy(*flags);
+                      });
   });
 }
 

@@ -63,24 +63,37 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
       opt->faults.delay_after_s = 0.0;
     }
     opt->device.map_version = static_cast<std::uint16_t>(*map_version);
-    run = [opt] {
-      // a stop signal while the unit starts is kept: it stops as soon as it serves
-      const config::InterruptionScope signals;
-      io::EmulatorCallbacks callbacks;
-      callbacks.on_listening = [](const std::string& host, int port) {
-        std::cout << "pneumarm emulate: listening on " << host << ":" << port << std::endl;
-      };
-      callbacks.on_warning = [](const std::string& text) {
-        std::cerr << "pneumarm emulate: warning: " << text << std::endl;
-      };
-      const io::DeviceReport report = io::RunEmulator(*opt, callbacks).report;
-      std::cout << "pneumarm emulate: stopped; last valve command "
-                << (std::isfinite(report.last_command_v)
-                        ? std::to_string(report.last_command_v) + " V"
-                        : std::string("none"))
-                << ", valve at " << report.applied_v << " V" << std::endl;
-      return 0;
-    };
+    run = NamingFlags({{"listen", "--listen"},
+                       {"report", "--report"},
+                       {"timing", "--timing"},
+                       {"device.watchdog_timeout_s", "--watchdog-ms"},
+                       {"priority", "--priority"},
+                       {"faults.reply_delay_s", "--reply-delay-ms"},
+                       {"device.freeze_heartbeat_after_s", "--freeze-heartbeat-after"},
+                       {"device.nan_after_s", "--nan-after"},
+                       {"faults.delay_after_s", "--delay-after"},
+                       {"faults.drop_after_s", "--drop-after"},
+                       {"exit_after_s", "--exit-after"}},
+                      [opt] {
+                        // a stop signal while the unit starts is kept: it stops as soon as it
+                        // serves
+                        const config::InterruptionScope signals;
+                        io::EmulatorCallbacks callbacks;
+                        callbacks.on_listening = [](const std::string& host, int port) {
+                          std::cout << "pneumarm emulate: listening on " << host << ":" << port
+                                    << std::endl;
+                        };
+                        callbacks.on_warning = [](const std::string& text) {
+                          std::cerr << "pneumarm emulate: warning: " << text << std::endl;
+                        };
+                        const io::DeviceReport report = io::RunEmulator(*opt, callbacks).report;
+                        std::cout << "pneumarm emulate: stopped; last valve command "
+                                  << (std::isfinite(report.last_command_v)
+                                          ? std::to_string(report.last_command_v) + " V"
+                                          : std::string("none"))
+                                  << ", valve at " << report.applied_v << " V" << std::endl;
+                        return 0;
+                      });
   });
 }
 

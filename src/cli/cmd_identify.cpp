@@ -110,7 +110,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   if (!opt.out.empty()) {
     experiment::FindGnuplot();
     out = std::make_unique<config::StagingDir>(
-        opt.out, "identify", std::vector<std::filesystem::path>{opt.log, profile});
+        opt.out, "--out", "identify", std::vector<std::filesystem::path>{opt.log, profile});
   }
   identify::IdentifyReport report;
   if (linear) {
@@ -209,7 +209,9 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "Last part of the log kept out of the fit to validate it")
       ->check(CLI::Range(0.05, 0.5));
   cmd->add_flag("--json", opt->json, "Print the report as JSON (SI units)");
-  cmd->callback([opt, &run] { run = [opt] { return RunIdentify(*opt); }; });
+  cmd->callback([opt, &run] {
+    run = NamingFlags({{"mass_kg", "--mass"}}, [opt] { return RunIdentify(*opt); });
+  });
 }
 
 }  // namespace pneumarm::cli

@@ -85,13 +85,12 @@ int RunRender(const RenderCommand& cmd) {
 
   // the rows of a replay, read before any rendering
   std::vector<io::LogRow> rows;
-  if (!cmd.replay.empty())
-    rows = io::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
+  if (!cmd.replay.empty()) rows = io::ReadLogCsv(std::filesystem::path(cmd.replay) / "log.csv");
 
   if (cmd.frame_s) {
     render::CheckRenderOptions(options, model, ".png");
     if (cmd.replay.empty()) {
-      render::CheckTimeInSpan("--frame", *cmd.frame_s, {0.0, spec.duration_s});
+      render::CheckTimeInSpan("t_s", *cmd.frame_s, {0.0, spec.duration_s});
       rows = experiment::RunExperiment(spec, model);
     }
     render::RenderStill(options, *cmd.frame_s, rows, model, controller);
@@ -134,7 +133,14 @@ void RegisterRender(CLI::App& app, Runner& run) {
                   "Render the rows of DIR/log.csv (a finished run) instead of running");
   sub->add_flag("--no-shadows", cmd->no_shadows, "Draw without shadows (faster)");
   sub->add_flag("--no-reflections", cmd->no_reflections, "Draw without floor reflections");
-  sub->callback([cmd, &run] { run = [cmd] { return RunRender(*cmd); }; });
+  sub->callback([cmd, &run] {
+    run = NamingFlags({{"out", "--out"},
+                       {"fps", "--fps"},
+                       {"from_s", "--from"},
+                       {"to_s", "--to"},
+                       {"t_s", "--frame"}},
+                      [cmd] { return RunRender(*cmd); });
+  });
 }
 
 }  // namespace pneumarm::cli

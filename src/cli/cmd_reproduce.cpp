@@ -59,7 +59,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
           config::DataPath(experiment::kPaperTable3RelativePath);
       const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
       // bad input is refused before the runs: the output folder (staged) and the video
-      config::StagingDir out(opt->out, "reproduce", {options.experiments_dir, paper_file});
+      config::StagingDir out(opt->out, "--out", "reproduce", {options.experiments_dir, paper_file});
       const experiment::RunKey key{"variable", "ppva"};
       std::optional<sim::ArmModel> video_model;
       render::RenderOptions video;

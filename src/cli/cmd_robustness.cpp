@@ -93,7 +93,7 @@ int RunRobustness(const RobustnessOptions& opt) {
   experiment::FindGnuplot();
   std::vector<fs::path> inputs{experiment_file, spec.robot_file};
   if (!opt.robot.empty()) inputs.emplace_back(opt.robot);
-  config::StagingDir out(opt.out, "robustness", inputs);
+  config::StagingDir out(opt.out, "--out", "robustness", inputs);
   // SIGINT / SIGTERM: the study ends, the staging folder goes and gnuplot is ended
   const config::InterruptionScope signals;
 

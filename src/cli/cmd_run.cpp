@@ -35,7 +35,8 @@ void RegisterRun(CLI::App& app, Runner& run) {
       const config::InterruptionScope signals;
       const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment);
       // --out is checked (and staged) before the model is built or anything runs
-      config::StagingDir out(opt->out, "run", {spec.file, spec.robot_file, spec.model_file});
+      config::StagingDir out(opt->out, "--out", "run",
+                             {spec.file, spec.robot_file, spec.model_file});
       const sim::ArmModel model = experiment::BuildArmModel(spec);
       const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
       io::WriteLogCsv(out.path() / "log.csv", rows);

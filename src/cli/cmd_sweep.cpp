@@ -91,7 +91,7 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
 int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   const sweep::Shard shard = o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
   const std::vector<std::size_t> indices = sweep::ShardCases(s.cases.size(), shard);
-  config::StagingDir out(o.out, "sweep", {s.file, s.base_file});
+  config::StagingDir out(o.out, "--out", "sweep", {s.file, s.base_file});
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
@@ -126,8 +126,9 @@ int RunAnalyze(const Options& o) {
     paired = sweep::ComparePaired(tables[0], o.analyze_dirs[0], tables[1], o.analyze_dirs[1]);
   }
   experiment::FindGnuplot();
-  config::StagingDir out(o.analyze_out, "sweep analyze",
-                         std::vector<std::filesystem::path>(o.analyze_dirs.begin(), o.analyze_dirs.end()));
+  config::StagingDir out(
+      o.analyze_out, "--out", "sweep analyze",
+      std::vector<std::filesystem::path>(o.analyze_dirs.begin(), o.analyze_dirs.end()));
   const config::InterruptionScope signals;
   const std::string text = sweep::AnalysisText(stats, paired);
   config::WriteFileAtomically(out.path() / "analysis.json",
@@ -193,7 +194,10 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   cmd->require_subcommand(0, 1);
 
   cmd->callback([opt, gather, analyze, &run] {
-    run = [opt, gather, analyze] {
+    // the Slurm job's fields (WriteSlurmScripts) as the command line gives them
+    const FlagNames slurm_job{
+        {"dir", "--out"}, {"sweep_file", "the sweep file"}, {"program", "the pneumarm program"}};
+    run = NamingFlags(slurm_job, [opt, gather, analyze] {
       if (analyze->parsed()) {
         if (!opt->sweep_file.empty()) {
           throw InputError("sweep analyze: takes results folders, not a sweep file ('" +
@@ -209,7 +213,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
         const sweep::ResultsTable table = sweep::GatherShards(
             std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
         config::StagingDir out(
-            opt->gather_out, "sweep gather",
+            opt->gather_out, "--out", "sweep gather",
             std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
         sweep::WriteTable(out.path(), table);
         out.Commit();
@@ -228,7 +232,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       }
       const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file);
       return opt->slurm ? RunSlurm(*opt, s) : RunLocal(*opt, s);
-    };
+    });
   });
 }
 

@@ -8,7 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
+
+#include "pneumarm/input_error.hpp"
 
 namespace pneumarm::cli {
 
@@ -37,6 +41,23 @@ inline CLI::Validator Bounded(double lo, double hi, const std::string& unit) {
       text);
 }
 
+// the flag (or argument) that sets each options field a library OptionError may name
+using FlagNames = std::map<std::string, std::string>;
+
+// `body`, with an OptionError about a field in `flags` rethrown as an InputError that
+// names the flag instead of the field; any other error passes unchanged
+inline Runner NamingFlags(FlagNames flags, Runner body) {
+  return [flags = std::move(flags), body = std::move(body)] {
+    try {
+      return body();
+    } catch (const OptionError& e) {
+      const auto flag = flags.find(e.option());
+      if (flag == flags.end()) throw;
+      throw InputError(e.NamedAs(flag->second));
+    }
+  };
+}
+
 void RegisterInertia(CLI::App& app, Runner& run);
 void RegisterUrdf(CLI::App& app, Runner& run);
 void RegisterRun(CLI::App& app, Runner& run);
@@ -50,6 +71,5 @@ void RegisterIdentify(CLI::App& app, Runner& run);
 void RegisterSweep(CLI::App& app, Runner& run);
 void RegisterCalibrate(CLI::App& app, Runner& run);
 void RegisterRobustness(CLI::App& app, Runner& run);
-
 
 }  // namespace pneumarm::cli

@@ -46,12 +46,14 @@ void AtomicFile::Commit() {
   committed_ = true;
 }
 
-StagingDir::StagingDir(std::filesystem::path target, const std::string& command,
+StagingDir::StagingDir(std::filesystem::path target, std::string option, const std::string& command,
                        const std::vector<std::filesystem::path>& inputs)
-    : target_(std::move(target)), temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
-  CheckOutputFolder("--out", target_, inputs);
+    : target_(std::move(target)),
+      option_(std::move(option)),
+      temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
+  CheckOutputFolder(option_, target_, inputs);
   // a staging folder left by an earlier process of the same id goes only if it is ours
-  CheckReplaceableFolder("--out", temp_);
+  CheckReplaceableFolder(option_, temp_);
   std::error_code ec;
   std::filesystem::remove_all(temp_, ec);
   if (!std::filesystem::create_directories(temp_, ec) || ec) {
@@ -76,7 +78,7 @@ StagingDir::~StagingDir() {
 
 void StagingDir::Commit() {
   // what appeared at the target since the start is not replaced unless it is ours
-  CheckReplaceableFolder("--out", target_);
+  CheckReplaceableFolder(option_, target_);
   std::error_code ec;
   const std::filesystem::path old = target_.string() + ".old-" + std::to_string(::getpid());
   const bool replacing = std::filesystem::exists(target_, ec);

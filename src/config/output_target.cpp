@@ -11,20 +11,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void Refuse(const std::string& flag, const fs::path& target, const std::string& why) {
-  throw InputError(flag + " '" + target.string() + "': " + why);
+[[noreturn]] void Refuse(const std::string& option, const fs::path& target,
+                         const std::string& why) {
+  throw OptionError("", option, "'" + target.string() + "': " + why);
 }
 
 // the path's own spelling: not empty, no trailing slash, not "." or ".."
-void CheckSpelling(const std::string& flag, const fs::path& target, const std::string& what) {
+void CheckSpelling(const std::string& option, const fs::path& target, const std::string& what) {
   const std::string text = target.string();
-  if (text.empty()) throw InputError(flag + ": an empty path names no " + what);
+  if (text.empty()) throw OptionError("", option, "is empty: an empty path names no " + what);
   if (text.back() == '/') {
-    Refuse(flag, target, "ends with a slash; name the " + what + " without it");
+    Refuse(option, target, "ends with a slash; name the " + what + " without it");
   }
   const fs::path name = target.filename();
   if (name == "." || name == "..") {
-    Refuse(flag, target, "names a folder by '" + name.string() + "'; name the " + what + " itself");
+    Refuse(option, target,
+           "names a folder by '" + name.string() + "'; name the " + what + " itself");
   }
 }
 
@@ -66,50 +68,51 @@ std::string OutputMarkerText(const std::string& command) {
   return "pneumarm " PNEUMARM_VERSION " " + command + "\n";
 }
 
-void CheckReplaceableFolder(const std::string& flag, const fs::path& target) {
+void CheckReplaceableFolder(const std::string& option, const fs::path& target) {
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(target, ec);
   if (status.type() == fs::file_type::not_found) return;
-  if (ec) Refuse(flag, target, "cannot be examined (" + ec.message() + ")");
+  if (ec) Refuse(option, target, "cannot be examined (" + ec.message() + ")");
   switch (status.type()) {
     case fs::file_type::directory:
       if (HoldsMarker(target) || fs::is_empty(target, ec)) return;
-      Refuse(flag, target,
+      Refuse(option, target,
              std::string("is a folder pneumarm did not write (it is not empty and holds no ") +
                  kOutputMarkerName +
                  "); pneumarm replaces only its own output folders: choose another path or "
                  "remove this folder yourself");
     case fs::file_type::symlink:
-      Refuse(flag, target, "is a symbolic link; pneumarm does not replace links: name a folder");
+      Refuse(option, target, "is a symbolic link; pneumarm does not replace links: name a folder");
     case fs::file_type::regular:
-      Refuse(flag, target, "is a file, not an output folder; pneumarm does not replace it");
+      Refuse(option, target, "is a file, not an output folder; pneumarm does not replace it");
     default:
-      Refuse(flag, target, "is a special file (device, FIFO or socket), not an output folder");
+      Refuse(option, target, "is a special file (device, FIFO or socket), not an output folder");
   }
 }
 
-void CheckOutputFolder(const std::string& flag, const fs::path& target,
+void CheckOutputFolder(const std::string& option, const fs::path& target,
                        const std::vector<fs::path>& inputs) {
-  CheckSpelling(flag, target, "output folder");
+  CheckSpelling(option, target, "output folder");
   const fs::path where = Resolved(target);
   std::error_code ec;
   const fs::path working = fs::current_path(ec);
   if (!ec && IsWithin(Resolved(working), where)) {
-    Refuse(flag, target, "is or contains the working folder " + working.string());
+    Refuse(option, target, "is or contains the working folder " + working.string());
   }
   for (const fs::path& input : inputs) {
     if (input.empty()) continue;
     const fs::path folder =
         fs::is_directory(input, ec) ? input : (input.has_parent_path() ? input.parent_path() : ".");
     if (IsWithin(Resolved(folder), where)) {
-      Refuse(flag, target, "is or contains the folder of the input " + input.string());
+      Refuse(option, target, "is or contains the folder of the input " + input.string());
     }
   }
-  CheckReplaceableFolder(flag, target);
+  CheckReplaceableFolder(option, target);
 }
 
-void CheckOutputFile(const std::string& flag, const fs::path& target, const OutputFileKind& kind) {
-  CheckSpelling(flag, target, "output file");
+void CheckOutputFile(const std::string& option, const fs::path& target,
+                     const OutputFileKind& kind) {
+  CheckSpelling(option, target, "output file");
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(target, ec);
   switch (status.type()) {
@@ -122,19 +125,19 @@ void CheckOutputFile(const std::string& flag, const fs::path& target, const Outp
           head.compare(kind.offset, kind.signature.size(), kind.signature) == 0) {
         return;
       }
-      Refuse(flag, target,
+      Refuse(option, target,
              "is a file that is not " + kind.description +
                  "; pneumarm replaces only its own kind of output: choose another path or "
                  "remove this file yourself");
     }
     case fs::file_type::directory:
-      Refuse(flag, target, "is a folder; the output is " + kind.description);
+      Refuse(option, target, "is a folder; the output is " + kind.description);
     case fs::file_type::symlink:
-      Refuse(flag, target, "is a symbolic link; pneumarm does not replace links");
+      Refuse(option, target, "is a symbolic link; pneumarm does not replace links");
     default:
-      if (ec) Refuse(flag, target, "cannot be examined (" + ec.message() + ")");
-      Refuse(flag, target, "is a special file (device, FIFO or socket); the output is " +
-                               kind.description);
+      if (ec) Refuse(option, target, "cannot be examined (" + ec.message() + ")");
+      Refuse(option, target,
+             "is a special file (device, FIFO or socket); the output is " + kind.description);
   }
 }
 

@@ -160,9 +160,10 @@ std::vector<CalibrationUnknown> PistonUnknowns(const pneumatics::ActuatorParams&
 
 double LogMass_kg(const LogSignals& log) {
   if (log.mass_kg.empty()) {
-    throw InputError(log.file.string() +
-                     ": the log has no column 'mE_steiner' (the equivalent mass the piston "
-                     "model is simulated with); give it with --mass KG");
+    throw OptionError("", "mass_kg",
+                      "is not given, and " + log.file.string() +
+                          " has no column 'mE_steiner' (the equivalent mass the piston model "
+                          "is simulated with)");
   }
   double sum = 0.0;
   for (double m : log.mass_kg) sum += m;

@@ -39,25 +39,27 @@ RunSpan SpanOfRows(const std::vector<io::LogRow>& rows, const std::string& origi
   return {rows.front().t_s, rows.back().t_s + period_s};
 }
 
-void CheckTimeInSpan(const std::string& what, double t_s, const RunSpan& span) {
+void CheckTimeInSpan(const std::string& option, double t_s, const RunSpan& span) {
   // written so that NaN is outside too
   if (!(t_s >= span.begin_s - kSpanTolerance_s && t_s <= span.end_s + kSpanTolerance_s)) {
-    throw InputError(what + " " + Seconds(t_s) + ": outside the run, which spans " +
-                     Seconds(span.begin_s) + " .. " + Seconds(span.end_s));
+    throw OptionError("", option,
+                      Seconds(t_s) + ": outside the run, which spans " + Seconds(span.begin_s) +
+                          " .. " + Seconds(span.end_s));
   }
 }
 
 void CheckFrameTimes(const FrameTimes& times, const RunSpan& span) {
   if (times.fps < 1 || times.fps > kMaxFps) {
-    throw InputError("--fps " + std::to_string(times.fps) + ": expected 1.." +
-                     std::to_string(kMaxFps));
+    throw OptionError("", "fps",
+                      std::to_string(times.fps) + ": expected 1.." + std::to_string(kMaxFps));
   }
   if (!(times.from_s < times.to_s)) {
-    throw InputError("--from " + Seconds(times.from_s) + " --to " + Seconds(times.to_s) +
-                     ": expected from < to");
+    throw OptionError(
+        "", "to_s",
+        Seconds(times.to_s) + ": must come after the first frame's time, " + Seconds(times.from_s));
   }
-  CheckTimeInSpan("--from", times.from_s, span);
-  CheckTimeInSpan("--to", times.to_s, span);
+  CheckTimeInSpan("from_s", times.from_s, span);
+  CheckTimeInSpan("to_s", times.to_s, span);
   if (times.count() < 1) {
     throw InputError("time range " + Seconds(times.from_s) + " .. " + Seconds(times.to_s) +
                      " is shorter than one frame at " + std::to_string(times.fps) + " fps");

@@ -49,16 +49,17 @@ void CheckRenderOptions(const RenderOptions& options, const sim::ArmModel& model
                         const std::string& extension) {
   const std::string what = extension == ".png" ? "a still" : "a video";
   if (options.out.extension() != extension) {
-    throw InputError("--out " + options.out.string() + ": " + what + " is written as " +
-                     extension);
+    throw OptionError("", "out",
+                      "'" + options.out.string() + "': " + what + " is written as " + extension);
   }
-  config::CheckOutputFile("--out", options.out, extension == ".png" ? kPngImage : kMp4Video);
+  config::CheckOutputFile("out", options.out, extension == ".png" ? kPngImage : kMp4Video);
   const std::filesystem::path folder =
       options.out.parent_path().empty() ? std::filesystem::path(".") : options.out.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0) {
-    throw InputError("--out " + options.out.string() + ": the folder " + folder.string() +
-                     " does not exist or is not writable");
+    throw OptionError("", "out",
+                      "'" + options.out.string() + "': the folder " + folder.string() +
+                          " does not exist or is not writable");
   }
   RequireCamera(model.mj(), options.view.camera, model.file().string());
   CheckImageSize(options.view.width_px, options.view.height_px);
@@ -136,7 +137,7 @@ void RenderStill(const RenderOptions& options, double t_s,
                  const std::vector<io::LogRow>& rows, const sim::ArmModel& model,
                  const std::string& controller_name) {
   CheckRenderOptions(options, model, ".png");
-  CheckTimeInSpan("--frame", t_s, SpanOfRows(rows, "the log"));
+  CheckTimeInSpan("t_s", t_s, SpanOfRows(rows, "the log"));
   // the one frame of a one-second clip at 1 fps starting at t_s
   const FrameTimes one{t_s, t_s + 1.0, 1};
   RowRenderer renderer = MakeRowRenderer(

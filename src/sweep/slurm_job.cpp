@@ -46,10 +46,12 @@ ToolResult RunTool(const std::vector<std::string>& args) {
 }
 
 // a path fit for an #SBATCH line and the scripts' quoting
-void CheckPath(const std::filesystem::path& p, const std::string& what) {
+// (`option`: the SlurmJob field that holds it)
+void CheckPath(const std::filesystem::path& p, const char* option) {
   if (p.string().find_first_of(" \t\n\"'\\%") != std::string::npos) {
-    throw InputError(what + " '" + p.string() +
-                     "': a Slurm job's paths may not hold blanks, quotes, backslashes or %");
+    throw OptionError(
+        "", option,
+        "'" + p.string() + "': a Slurm job's paths may not hold blanks, quotes, backslashes or %");
   }
 }
 
@@ -80,12 +82,14 @@ std::filesystem::path ShardDir(const std::filesystem::path& dir, std::size_t k) 
 std::filesystem::path ResultDir(const std::filesystem::path& dir) { return dir / "result"; }
 
 void WriteSlurmScripts(const SlurmJob& job) {
-  CheckPath(job.dir, "--out");
-  CheckPath(job.sweep_file, "the sweep file");
-  CheckPath(job.program, "the pneumarm program");
+  CheckPath(job.dir, "dir");
+  CheckPath(job.sweep_file, "sweep_file");
+  CheckPath(job.program, "program");
   std::error_code ec;
   std::filesystem::create_directories(job.dir / "logs", ec);
-  if (ec) throw InputError("--out " + job.dir.string() + ": cannot be created: " + ec.message());
+  if (ec) {
+    throw OptionError("", "dir", "'" + job.dir.string() + "': cannot be created: " + ec.message());
+  }
   const std::string n = std::to_string(job.array);
   const std::string cpus = std::to_string(job.jobs_per_task);
   const std::string head = "# the sweep '" + job.name + "' (spec hash " + job.hash + "), " +

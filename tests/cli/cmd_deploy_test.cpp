@@ -17,6 +17,37 @@ using pneumarm::testing::RunPneumarm;
 
 const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/mass_134_ppva.yaml";
 
+// the library names DeployOptions' fields; the command line names the flags that set them
+TEST(DeployCli, ABadOptionIsNamedByItsFlagNotByTheLibrarysField) {
+  const std::filesystem::path out =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_deploy_cli_flags";
+  std::filesystem::remove_all(out);
+  const std::string run = "deploy --no-realtime --experiment " + kExperiment + " --out " +
+                          out.string() + " --duration 0.1 ";
+  const struct {
+    std::string flags;
+    std::string message;
+    std::string field;
+  } cases[] = {
+      {"--timeout-ms 20000", "deploy: --timeout-ms gives a reply timeout of 20 s; it must be in",
+       "response_timeout_s"},
+      {"--stale-ms 0", "deploy: --stale-ms gives a heartbeat limit of 0 s", "stale_timeout_s"},
+      {"--max-overruns 0", "deploy: --max-overruns 0: must be >= 1", "max_overrun_streak"},
+      {"--soft-margin 1", "deploy: --soft-margin 1 m: must be >= 0 m", "soft_limit_margin_m"},
+      {"--priority 100", "deploy: --priority 100: must be 1..99", ""},  // field and flag alike
+      {"--plant bogus", "--plant \"bogus\": unknown plant", ""},
+  };
+  for (const auto& c : cases) {
+    const auto r = RunPneumarm(run + c.flags);
+    EXPECT_EQ(r.exit_code, 2) << c.flags << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.flags << "\n" << r.out;
+    if (!c.field.empty()) {
+      EXPECT_EQ(r.out.find(c.field), std::string::npos) << c.flags << "\n" << r.out;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.flags;
+  }
+}
+
 TEST(DeployCli, HelpListsTheFlagsAndExitCodes) {
   const auto r = RunPneumarm("deploy --help");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -44,7 +75,9 @@ TEST(DeployCli, BadInputIsExitCode2AndWritesNothing) {
   for (const std::string d : {"nan", "1e9", "0"}) {
     const auto r = RunPneumarm("deploy --experiment " + kExperiment + to + " --duration " + d);
     EXPECT_EQ(r.exit_code, 2) << d << "\n" << r.out;
-    EXPECT_NE(r.out.find("deploy: --duration: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("deploy: --duration " + std::string(d == "1e9" ? "1e+09" : d) + " s"),
+              std::string::npos)
+        << r.out;
   }
   const auto device = RunPneumarm("deploy --experiment /dev/zero" + to);
   EXPECT_EQ(device.exit_code, 2);

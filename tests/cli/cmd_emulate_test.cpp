@@ -38,6 +38,34 @@ TEST(EmulateCli, BadInputIsExitCode2) {
   EXPECT_NE(listen.out.find("HOST:PORT"), std::string::npos) << listen.out;
 }
 
+// the library names EmulatorOptions' fields; the command line names the flags that set them
+TEST(EmulateCli, ABadOptionIsNamedByItsFlagNotByTheLibrarysField) {
+  const struct {
+    std::string flags;
+    std::string message;
+    std::string field;
+  } cases[] = {
+      {"--watchdog-ms 0", "emulate: --watchdog-ms gives a watchdog timeout of 0 s",
+       "watchdog_timeout_s"},
+      {"--reply-delay-ms 70000", "emulate: --reply-delay-ms gives a reply delay of 70 s",
+       "reply_delay_s"},
+      {"--priority 0", "emulate: --priority 0: must be 1..99", ""},  // field and flag alike
+      {"--nan-after -1", "emulate: --nan-after -1 s: must be >= 0 s", "nan_after_s"},
+      {"--drop-after -2", "emulate: --drop-after -2 s: must be >= 0 s", "drop_after_s"},
+      {"--listen 127.0.0.1:99999", "--listen \"127.0.0.1:99999\"", ""},
+  };
+  for (const auto& c : cases) {
+    const auto r =
+        RunPneumarm("emulate " + kExperiment + " --no-realtime --exit-after 0.1 " + c.flags);
+    EXPECT_EQ(r.exit_code, 2) << c.flags << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.flags << "\n" << r.out;
+    if (!c.field.empty()) {
+      EXPECT_EQ(r.out.find(c.field), std::string::npos) << c.flags << "\n" << r.out;
+    }
+    EXPECT_EQ(r.out.find("listening"), std::string::npos) << c.flags << "\n" << r.out;
+  }
+}
+
 TEST(EmulateCli, ReportReplacesAnEarlierReportButNotAnotherFile) {
   const auto dir = pneumarm::testing::FreshTempDir("emulate_cli_report_out");
   const auto theirs = dir / "notes.json";

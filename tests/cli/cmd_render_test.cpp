@@ -76,7 +76,7 @@ TEST_F(RenderCli, BadInputIsExitCode2WithNoFileLeft) {
       {out + " --size 0x480", "between 1 and"},
       {out + " --size large", "WIDTHxHEIGHT"},
       {out + " --from 50 --to 70", "outside the run"},
-      {out + " --from 5 --to 4", "from < to"},
+      {out + " --from 5 --to 4", "--to 4 s: must come after the first frame's time, 5 s"},
       {out + " --fps 0", "--fps"},
       {" --out " + (dir_ / "s.png").string() + " --frame -1", "outside the run"},
       // NaN printed the path and wrote nothing, with exit code 0

@@ -119,7 +119,7 @@ TEST(AtomicFile, ASpecialFileIsNeverReplaced) {
 TEST(StagingDir, TheFolderIsRenamedIntoPlaceAtCommit) {
   const fs::path dir = FreshTempDir("staging_commit");
   const fs::path target = dir / "outputs";
-  StagingDir staging(target, "run", {});
+  StagingDir staging(target, "out", "run", {});
   EXPECT_EQ(staging.path().string(), TempName(target));
   EXPECT_TRUE(fs::is_directory(staging.path()));
   std::ofstream(staging.path() / "log.csv") << "rows";
@@ -137,12 +137,12 @@ TEST(StagingDir, CommitReplacesAnEarlierOutputFolderWhole) {
   const fs::path dir = FreshTempDir("staging_replace");
   const fs::path target = dir / "outputs";
   {
-    StagingDir earlier(target, "run", {});
+    StagingDir earlier(target, "out", "run", {});
     std::ofstream(earlier.path() / "stale.csv") << "from an earlier run";
     earlier.Commit();
   }
   {
-    StagingDir staging(target, "reproduce", {});
+    StagingDir staging(target, "out", "reproduce", {});
     std::ofstream(staging.path() / "fresh.csv") << "this run";
     staging.Commit();
   }
@@ -158,7 +158,7 @@ TEST(StagingDir, AnUncommittedFolderIsRemovedAndTheEarlierOneKept) {
   std::ofstream(target / kOutputMarkerName) << OutputMarkerText("run");
   std::ofstream(target / "earlier.csv") << "kept";
   {
-    StagingDir staging(target, "run", {});
+    StagingDir staging(target, "out", "run", {});
     std::ofstream(staging.path() / "partial.csv") << "half";
   }
   EXPECT_EQ(Listing(dir), "outputs\n");
@@ -170,10 +170,10 @@ TEST(StagingDir, WhatPneumarmDidNotWriteIsRefusedBeforeAnythingIsMade) {
   std::ofstream(dir / "victim") << "a user's file";
   fs::create_directories(dir / "theirs");
   std::ofstream(dir / "theirs" / "experiment.yaml") << "duration_s: 60\n";
-  EXPECT_THROW(StagingDir(dir / "victim", "run", {}), InputError);
-  EXPECT_THROW(StagingDir(dir / "theirs", "run", {}), InputError);
+  EXPECT_THROW(StagingDir(dir / "victim", "out", "run", {}), InputError);
+  EXPECT_THROW(StagingDir(dir / "theirs", "out", "run", {}), InputError);
   // an output folder around an input's folder
-  EXPECT_THROW(StagingDir(dir, "run", {dir / "theirs" / "experiment.yaml"}), InputError);
+  EXPECT_THROW(StagingDir(dir, "out", "run", {dir / "theirs" / "experiment.yaml"}), InputError);
   EXPECT_EQ(Listing(dir), "theirs\nvictim\n");  // no staging folder either
   EXPECT_EQ(ReadText(dir / "victim"), "a user's file");
   EXPECT_EQ(Listing(dir / "theirs"), "experiment.yaml\n");
@@ -183,7 +183,7 @@ TEST(StagingDir, AFolderSomeoneFilledWhileTheWorkRanIsNotReplaced) {
   const fs::path dir = FreshTempDir("staging_taken_meanwhile");
   const fs::path target = dir / "outputs";
   {
-    StagingDir staging(target, "run", {});
+    StagingDir staging(target, "out", "run", {});
     std::ofstream(staging.path() / "log.csv") << "rows";
     fs::create_directories(target);
     std::ofstream(target / "notes.txt") << "put here while pneumarm ran";
@@ -197,7 +197,7 @@ TEST(StagingDir, AnUnwritableParentIsAClearInputError) {
   const fs::path dir = FreshTempDir("staging_unwritable");
   std::ofstream(dir / "a_file") << "x";
   try {
-    StagingDir staging(dir / "a_file" / "outputs", "run", {});
+    StagingDir staging(dir / "a_file" / "outputs", "out", "run", {});
     FAIL() << "a folder below a file must fail";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos)

@@ -45,6 +45,20 @@ std::string FileRefusal(const fs::path& target, const OutputFileKind& kind) {
 const OutputFileKind kCsv{"a test CSV", 0, "t,x\n"};
 const OutputFileKind kMp4{"an MP4 video", 4, "ftyp"};
 
+TEST(OutputFolder, TheRefusalNamesTheOptionSoThatAFrontEndCanNameItsFlag) {
+  const fs::path dir = FreshTempDir("output_folder_option");
+  std::ofstream(dir / "victim") << "a user's notes";
+  try {
+    CheckOutputFolder("out_dir", dir / "victim", {});
+    ADD_FAILURE() << "a user's file was accepted as an output folder";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.option(), "out_dir");
+    const std::string quoted = "'" + (dir / "victim").string() + "': is a file";
+    EXPECT_EQ(std::string(e.what()).rfind("out_dir " + quoted, 0), 0u) << e.what();
+    EXPECT_EQ(e.NamedAs("--out").rfind("--out " + quoted, 0), 0u) << e.NamedAs("--out");
+  }
+}
+
 TEST(OutputFolder, NothingThereOrAnEmptyFolderOrOneWithTheMarkerMayBeReplaced) {
   const fs::path dir = FreshTempDir("output_folder_ok");
   EXPECT_EQ(FolderRefusal(dir / "new"), "");

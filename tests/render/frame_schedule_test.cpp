@@ -111,7 +111,12 @@ TEST(CheckFrameTimes, RefusesRangesOutsideTheRun) {
   EXPECT_THROW(CheckFrameTimes({-1.0, 2.0, 30}, span), InputError);
   EXPECT_THROW(CheckFrameTimes({3.0, 2.0, 30}, span), InputError);
   EXPECT_THROW(CheckFrameTimes({3.0, 3.01, 30}, span), InputError);  // under one frame
-  EXPECT_THROW(CheckFrameTimes({0.0, 2.0, 0}, span), InputError);
+  try {
+    CheckFrameTimes({0.0, 2.0, 0}, span);
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.option(), "fps");  // RenderOptions' field, for a front end to name its flag
+  }
   EXPECT_THROW(SpanOfRows(Rows(1, 1e-2), "log.csv"), InputError);
 }
 

@@ -51,8 +51,9 @@ TEST(SlurmScripts, ArrayTasksRunTheirShardAndTheGatherJobAllShards) {
   try {
     WriteSlurmScripts(blank);
     ADD_FAILURE() << "a folder with a blank was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.option(), "dir") << e.what();  // the field, for a front end to name its flag
+    EXPECT_NE(std::string(e.what()).find("slurm scripts"), std::string::npos) << e.what();
   }
 }
 

@@ -35,10 +35,10 @@ class AtomicFile {
 // the marker of output_target.hpp naming `command`.
 class StagingDir {
  public:
-  // checks `target` by CheckOutputFolder("--out", target, inputs), creates the staging
+  // checks `target` by CheckOutputFolder(option, target, inputs), creates the staging
   // folder with the marker in it; throws InputError if refused or the parent is not
-  // writable
-  StagingDir(std::filesystem::path target, const std::string& command,
+  // writable. `option`: the field or flag that gave `target`, for messages
+  StagingDir(std::filesystem::path target, std::string option, const std::string& command,
              const std::vector<std::filesystem::path>& inputs);
   ~StagingDir();
   StagingDir(const StagingDir&) = delete;
@@ -52,6 +52,7 @@ class StagingDir {
 
  private:
   std::filesystem::path target_;
+  std::string option_;
   std::filesystem::path temp_;
   bool committed_ = false;
 };

@@ -1,9 +1,10 @@
 #pragma once
-// What an output flag (--out, --trajectory, --report) may replace. pneumarm replaces
+// What an output (a folder or a file a command writes) may replace. pneumarm replaces
 // only what it wrote itself: an output folder carries a marker file naming the command
 // and version that wrote it, and a single-file output may replace only a file of its
 // own kind (recognised by the bytes every such file starts with). Anything else at the
-// path is refused with an InputError naming the flag and the path, before any work.
+// path is refused with an OptionError naming the option (the field or flag that gave
+// the path) and the path, before any work.
 // docs/io.md ("What --out may replace") states the rules for users.
 
 #include <cstddef>
@@ -26,25 +27,25 @@ struct OutputFileKind {
   std::string signature;    // bytes every file of this kind holds there
 };
 
-// throws InputError (naming `flag` and `target`) unless `target` may be written as an
+// throws OptionError (naming `option` and `target`) unless `target` may be written as an
 // output folder: the path is not empty, has no trailing slash and does not end in "."
 // or ".."; it neither is nor contains the working folder or the folder of an input
 // (for an input that is a folder, the folder itself); and what is there now, if
 // anything, is a folder pneumarm wrote (it holds the marker) or an empty folder, not a
 // file, a symbolic link or a folder someone else filled
-void CheckOutputFolder(const std::string& flag, const std::filesystem::path& target,
+void CheckOutputFolder(const std::string& option, const std::filesystem::path& target,
                        const std::vector<std::filesystem::path>& inputs);
 
-// the last part of CheckOutputFolder: throws InputError unless what is at `target` now
+// the last part of CheckOutputFolder: throws OptionError unless what is at `target` now
 // (nothing, an empty folder, a folder holding the marker) may be replaced by a folder
-void CheckReplaceableFolder(const std::string& flag, const std::filesystem::path& target);
+void CheckReplaceableFolder(const std::string& option, const std::filesystem::path& target);
 
-// throws InputError (naming `flag` and `target`) unless `target` may be written as a
+// throws OptionError (naming `option` and `target`) unless `target` may be written as a
 // single file of `kind`: the path is not empty and does not end in a slash, "." or
 // ".."; and what is there now, if anything, is an empty regular file or a regular file
 // of `kind`, not a folder, a symbolic link, a special file (device, FIFO, socket) or
 // another file
-void CheckOutputFile(const std::string& flag, const std::filesystem::path& target,
+void CheckOutputFile(const std::string& option, const std::filesystem::path& target,
                      const OutputFileKind& kind);
 
 }  // namespace pneumarm::config

@@ -88,7 +88,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
                          double mass_kg, const PistonFitOptions& options = {});
 
 // the equivalent mass a log was made at: the mean of its mE_steiner column [kg];
-// throws InputError naming the file when the log has none (then --mass gives it)
+// throws OptionError (option "mass_kg", the mass a caller gives instead) naming the file
+// when the log has none
 double LogMass_kg(const LogSignals& log);
 
 // the simulated piston over rows [begin, end) of `log` started from the measured state

@@ -36,12 +36,13 @@ struct RunSpan {
 // InputError naming `origin` if the log has fewer than two rows
 RunSpan SpanOfRows(const std::vector<io::LogRow>& rows, const std::string& origin);
 
-// throws InputError "<what> <t>: outside the run, which spans .." unless t_s lies
-// within `span` (to within a microsecond)
-void CheckTimeInSpan(const std::string& what, double t_s, const RunSpan& span);
+// throws OptionError "<option> <t>: outside the run, which spans .." unless t_s lies
+// within `span` (to within a microsecond); `option` names the field or flag of t_s
+void CheckTimeInSpan(const std::string& option, double t_s, const RunSpan& span);
 
 // throws InputError unless from < to and [from, to] lies within `span` (to within a
-// microsecond) and fps is in 1..kMaxFps
+// microsecond) and fps is in 1..kMaxFps; an OptionError naming RenderOptions' field
+// (fps, from_s, to_s) where one value is to blame
 void CheckFrameTimes(const FrameTimes& times, const RunSpan& span);
 
 // hands each frame its row as the rows come in

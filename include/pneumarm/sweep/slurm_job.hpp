@@ -26,7 +26,8 @@ std::filesystem::path ShardDir(const std::filesystem::path& dir, std::size_t k);
 std::filesystem::path ResultDir(const std::filesystem::path& dir);
 
 // writes DIR/sweep.sbatch and DIR/gather.sbatch (DIR and DIR/logs created); throws
-// InputError for a path Slurm's #SBATCH lines cannot carry (blanks, quotes)
+// OptionError (naming the SlurmJob field) for a path Slurm's #SBATCH lines cannot
+// carry (blanks, quotes)
 void WriteSlurmScripts(const SlurmJob& job);
 
 // the job ids of a submission

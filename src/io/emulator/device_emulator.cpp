@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/config/atomic_file.hpp"
@@ -22,16 +23,30 @@ nlohmann::ordered_json Number(double value) {
 }
 
 void CheckOptions(const EmulatorOptions& o) {
-  const auto fail = [](const std::string& what) { throw InputError("emulate: " + what); };
-  if (!(o.device.watchdog_timeout_s > 0.0)) fail("--watchdog-ms must be > 0");
-  if (o.priority < 1 || o.priority > 99) fail("--priority must be 1..99");
-  if (!(o.faults.reply_delay_s >= 0.0 && o.faults.reply_delay_s < 60.0)) {
-    fail("--reply-delay-ms must be in [0, 60000)");
+  const auto fail = [](const char* option, double value, const char* problem) {
+    throw OptionError("emulate", option, MessageNumber(value) + " s: " + problem);
+  };
+  if (!(o.device.watchdog_timeout_s > 0.0)) {
+    throw OptionError("emulate", "device.watchdog_timeout_s",
+                      "gives a watchdog timeout of " + MessageNumber(o.device.watchdog_timeout_s) +
+                          " s; it must be > 0 s");
   }
-  const double hooks[] = {o.device.freeze_heartbeat_after_s, o.device.nan_after_s,
-                          o.faults.delay_after_s, o.faults.drop_after_s, o.exit_after_s};
-  for (double h : hooks) {
-    if (!(h >= 0.0)) fail("hook times (--*-after) must be >= 0 s");
+  if (o.priority < 1 || o.priority > 99) {
+    throw OptionError("emulate", "priority", std::to_string(o.priority) + ": must be 1..99");
+  }
+  if (!(o.faults.reply_delay_s >= 0.0 && o.faults.reply_delay_s < 60.0)) {
+    throw OptionError("emulate", "faults.reply_delay_s",
+                      "gives a reply delay of " + MessageNumber(o.faults.reply_delay_s) +
+                          " s; it must be in [0, 60) s");
+  }
+  const std::pair<const char*, double> hooks[] = {
+      {"device.freeze_heartbeat_after_s", o.device.freeze_heartbeat_after_s},
+      {"device.nan_after_s", o.device.nan_after_s},
+      {"faults.delay_after_s", o.faults.delay_after_s},
+      {"faults.drop_after_s", o.faults.drop_after_s},
+      {"exit_after_s", o.exit_after_s}};
+  for (const auto& [option, t_s] : hooks) {
+    if (!(t_s >= 0.0)) fail(option, t_s, "must be >= 0 s (a time into the run)");
   }
 }
 
@@ -42,11 +57,21 @@ const config::OutputFileKind kTiming{"an exchange timing file of pneumarm emulat
                                      std::string(kExchangeTimingHeader) + "\n"};
 
 // refuses, before serving, an output file that could not be written
-void CheckOutput(const char* flag, const std::filesystem::path& path,
+void CheckOutput(const char* option, const std::filesystem::path& path,
                  const config::OutputFileKind& kind) {
   if (path.empty()) return;
-  config::CheckOutputFile(flag, path, kind);
+  config::CheckOutputFile(option, path, kind);
   const config::AtomicFile probe(path);
+}
+
+// the unit's server on `where`; a refusal to listen is the listen option's error
+std::unique_ptr<ModbusServer> Listen(const EmulatorOptions& options, const PlantUrl& where,
+                                     DeviceModel& device, double tick_s) {
+  try {
+    return std::make_unique<ModbusServer>(where.host, where.port, device, options.faults, tick_s);
+  } catch (const InputError& e) {
+    throw OptionError("emulate", "listen", "'" + options.listen + "': " + e.what());
+  }
 }
 
 }  // namespace
@@ -93,30 +118,32 @@ std::string ExchangeTimingCsv(const std::vector<ExchangeTiming>& exchanges) {
 
 EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbacks& callbacks) {
   CheckOptions(options);
-  CheckOutput("--report", options.report, kReport);
-  CheckOutput("--timing", options.timing, kTiming);
+  CheckOutput("report", options.report, kReport);
+  CheckOutput("timing", options.timing, kTiming);
   if (!options.report.empty() && !options.timing.empty() &&
       std::filesystem::weakly_canonical(options.report) ==
           std::filesystem::weakly_canonical(options.timing)) {
-    throw InputError("emulate: --report and --timing name the same file " +
-                     options.timing.string());
+    throw OptionError("emulate", "timing",
+                      "'" + options.timing.string() + "': is the report's file as well");
   }
   const auto warn = [&](const std::string& text) {
     if (callbacks.on_warning) callbacks.on_warning(text);
   };
-  const PlantUrl where = ParseHostPort(options.listen, "--listen", true);
+  const PlantUrl where = ParseHostPort(options.listen, "listen", true);
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   DeviceModel device(spec, model, options.device);
-  ModbusServer server(where.host, where.port, device, options.faults, spec.control_period_s);
+  const std::unique_ptr<ModbusServer> listening =
+      Listen(options, where, device, spec.control_period_s);
+  ModbusServer& server = *listening;
 
   const StopSignalScope signals;
   RealtimeStatus realtime;
   if (options.realtime) realtime = EnterRealtime(options.priority);
   if (!realtime.warning.empty()) warn("not real-time: " + realtime.warning);
   if (!server.loopback()) {
-    warn("--listen " + options.listen +
-         " is reachable from other machines, and Modbus TCP has no authentication: anyone "
+    warn("the unit listens on " + options.listen +
+         ", reachable from other machines, and Modbus TCP has no authentication: anyone "
          "who reaches this port can read the unit, and the first to enable the outputs "
          "drives the valve; keep the unit on a dedicated network (docs/io.md)");
   }

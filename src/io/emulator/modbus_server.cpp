@@ -296,16 +296,17 @@ ModbusServer::ModbusServer(const std::string& host, int port, RegisterDevice& de
   impl_->ctx = modbus_new_tcp_pi(host.c_str(), service.c_str());
   impl_->mapping = modbus_mapping_new(0, 0, kHoldingRegisterCount, kInputRegisterCount);
   if (impl_->ctx == nullptr || impl_->mapping == nullptr) {
-    throw InputError("--listen " + where + ": " + modbus_strerror(errno));
+    throw InputError("the unit's server on " + where + ": " + modbus_strerror(errno));
   }
   impl_->listen_fd = modbus_tcp_pi_listen(impl_->ctx, kListenBacklog);
   if (impl_->listen_fd < 0) {
-    throw InputError("--listen " + where + ": cannot listen: " + modbus_strerror(errno));
+    throw InputError("the unit's server on " + where +
+                     ": cannot listen: " + modbus_strerror(errno));
   }
   // accept() must not wait for a connection that was reset before it was taken
   fcntl(impl_->listen_fd, F_SETFL, fcntl(impl_->listen_fd, F_GETFL) | O_NONBLOCK);
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, impl_->reply_fds) != 0) {
-    throw InputError("--listen " + where + ": " + std::strerror(errno));
+    throw InputError("the unit's server on " + where + ": " + std::strerror(errno));
   }
   modbus_set_socket(impl_->ctx, impl_->reply_fds[0]);
   sockaddr_storage addr{};

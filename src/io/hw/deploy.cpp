@@ -12,25 +12,36 @@ namespace pneumarm::io {
 namespace {
 
 void CheckOptions(const DeployOptions& o, const DeploySetup& setup, bool simulated) {
-  const auto fail = [](const std::string& what) { throw InputError("deploy: " + what); };
+  const auto fail = [](const char* option, const std::string& problem) {
+    throw OptionError("deploy", option, problem);
+  };
   if (o.duration_s) {
     const std::string problem = LogDurationProblem(*o.duration_s, setup.control_period_s);
-    if (!problem.empty()) fail("--duration: " + problem);
+    if (!problem.empty()) fail("duration_s", problem);
   }
   if (!(o.response_timeout_s > 0.0 && o.response_timeout_s < 10.0)) {
-    fail("--timeout-ms must be in (0, 10000) ms");
+    fail("response_timeout_s", "gives a reply timeout of " + MessageNumber(o.response_timeout_s) +
+                                   " s; it must be in (0, 10) s");
   }
-  if (!(o.stale_timeout_s > 0.0)) fail("--stale-ms must be > 0");
-  if (o.max_overrun_streak < 1) fail("--max-overruns must be >= 1");
-  if (o.priority < 1 || o.priority > 99) fail("--priority must be 1..99");
+  if (!(o.stale_timeout_s > 0.0)) {
+    fail("stale_timeout_s",
+         "gives a heartbeat limit of " + MessageNumber(o.stale_timeout_s) + " s; it must be > 0 s");
+  }
+  if (o.max_overrun_streak < 1) {
+    fail("max_overrun_streak", std::to_string(o.max_overrun_streak) + ": must be >= 1");
+  }
+  if (o.priority < 1 || o.priority > 99) {
+    fail("priority", std::to_string(o.priority) + ": must be 1..99");
+  }
   if (!(o.soft_limit_margin_m >= 0.0 && 2.0 * o.soft_limit_margin_m < setup.stroke_m)) {
-    fail("--soft-margin must be >= 0 m and leave part of the " + std::to_string(setup.stroke_m) +
-         " m stroke");
+    fail("soft_limit_margin_m", MessageNumber(o.soft_limit_margin_m) +
+                                    " m: must be >= 0 m and leave part of the " +
+                                    MessageNumber(setup.stroke_m) + " m stroke");
   }
   if (!simulated && setup.cycle.controller == control::ControllerKind::kPpvaMujoco) {
-    fail(setup.file.string() +
-         ": controller ppva_mujoco schedules on MuJoCo's inertia, which "
-         "only --plant sim has; use ppva or spva on hardware");
+    throw InputError(setup.file.string() +
+                     ": controller ppva_mujoco schedules on MuJoCo's inertia, which only the "
+                     "simulated plant has; use ppva or spva on hardware");
   }
 }
 
@@ -78,7 +89,7 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
   control::ControlCycle cycle(setup.cycle, setup.steiner);
   // the outputs go to a staging folder, moved into place when written: an unwritable
   // place is refused before anything moves, and bad input leaves no folder behind
-  config::StagingDir staging(options.out_dir, "deploy", setup.inputs);
+  config::StagingDir staging(options.out_dir, "out_dir", "deploy", setup.inputs);
 
   DeployOutcome outcome;
   outcome.configure_error = plant.Configure();
@@ -92,12 +103,11 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
   }
   if (!options.paced && !plant.lockstep()) {
     // Configure() left the valve at 0 V with the outputs disabled
-    throw InputError(
-        "deploy: --unpaced runs the periods back to back, which only a "
-        "simulation in lockstep follows: " +
-        options.plant +
-        " advances with the wall clock (use --plant sim or pneumarm emulate "
-        "--lockstep); the valve was left at 0 V");
+    throw OptionError(
+        "deploy", "paced",
+        "(the periods back to back) needs a simulation in lockstep: " + options.plant +
+            " advances with the wall clock (use the simulated plant or a unit "
+            "in lockstep); the valve was left at 0 V");
   }
 
   if (options.on_start) options.on_start(lo);

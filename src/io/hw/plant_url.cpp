@@ -51,11 +51,11 @@ bool SplitHostPort(const std::string& text, bool allow_port_zero, PlantUrl* url,
 
 }  // namespace
 
-PlantUrl ParseHostPort(const std::string& text, const std::string& what, bool allow_port_zero) {
+PlantUrl ParseHostPort(const std::string& text, const std::string& option, bool allow_port_zero) {
   PlantUrl url;
   std::string why;
   if (!SplitHostPort(text, allow_port_zero, &url, &why)) {
-    throw InputError(what + " \"" + text + "\": " + why);
+    throw OptionError("", option, "\"" + text + "\": " + why);
   }
   return url;
 }
@@ -64,13 +64,14 @@ PlantUrl ParsePlantUrl(const std::string& url) {
   if (url == "sim") return PlantUrl{};
   const std::string scheme = kModbusScheme;
   if (url.compare(0, scheme.size(), scheme) != 0) {
-    throw InputError("--plant \"" + url +
-                     "\": unknown plant, expected \"sim\" or \"modbus-tcp://HOST:PORT\"");
+    throw OptionError(
+        "", "plant",
+        "\"" + url + "\": unknown plant, expected \"sim\" or \"modbus-tcp://HOST:PORT\"");
   }
   PlantUrl parsed;
   std::string why;
   if (!SplitHostPort(url.substr(scheme.size()), false, &parsed, &why)) {
-    throw InputError("--plant \"" + url + "\": " + why + " (modbus-tcp://HOST:PORT)");
+    throw OptionError("", "plant", "\"" + url + "\": " + why + " (modbus-tcp://HOST:PORT)");
   }
   return parsed;
 }

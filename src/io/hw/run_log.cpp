@@ -39,7 +39,10 @@ double MaxLogDuration_s(double period_s) {
 
 std::string LogDurationProblem(double duration_s, double period_s) {
   char msg[320];
-  if (!std::isfinite(duration_s)) return "expected a finite number of seconds";
+  if (!std::isfinite(duration_s)) {
+    std::snprintf(msg, sizeof msg, "%g s: expected a finite number of seconds", duration_s);
+    return msg;
+  }
   if (!(duration_s >= period_s)) {
     std::snprintf(msg, sizeof msg, "%.6g s is shorter than one control period (%.6g s)",
                   duration_s, period_s);

@@ -166,7 +166,9 @@ TEST(DeviceEmulator, BadListenAddressesAndReportPathsAreInputErrors) {
               both.string(), "--timing", both.string(), "--exit-after", "5"},
              dir, "same");
   EXPECT_EQ(same.Wait(30.0), 2) << same.err();
-  EXPECT_NE(same.err().find("the same file"), std::string::npos) << same.err();
+  EXPECT_NE(same.err().find("--timing '" + both.string() + "': is the report's file as well"),
+            std::string::npos)
+      << same.err();
   EXPECT_FALSE(std::filesystem::exists(both));
 }
 

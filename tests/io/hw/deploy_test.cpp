@@ -321,6 +321,10 @@ TEST(Deploy, UnpacedIsRefusedAgainstAUnitOnTheWallClock) {
   PneumarmProcess deploy(args, dir, "deploy");
   EXPECT_EQ(deploy.Wait(30.0), 2);
   EXPECT_NE(deploy.err().find("advances with the wall clock"), std::string::npos) << deploy.err();
+  // the library's field (DeployOptions::paced) reaches the user as the flag that set it
+  EXPECT_NE(deploy.err().find("deploy: --unpaced (the periods back to back) needs"),
+            std::string::npos)
+      << deploy.err();
   EXPECT_EQ(emu.Stop(), 0);
   const auto report = nlohmann::json::parse(ReadText(emu.report()));
   EXPECT_FALSE(report["run_started"].get<bool>());

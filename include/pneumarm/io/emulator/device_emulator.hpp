@@ -56,7 +56,8 @@ std::string ExchangeTimingCsv(const std::vector<ExchangeTiming>& exchanges);
 inline constexpr const char* kExchangeTimingHeader = "exchange,read_run_s,write_run_s";
 
 // serves until a stop signal or exit_after_s, then writes the report and timing files.
-// Throws InputError for bad options or output paths, before serving.
+// Throws OptionError (naming the EmulatorOptions field) for bad options or output
+// paths, before serving.
 EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbacks& callbacks = {});
 
 }  // namespace pneumarm::io

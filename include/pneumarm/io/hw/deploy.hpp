@@ -75,7 +75,8 @@ struct DeployOutcome {
   int exit_code = 0;  // SafeStopExitCode of the reason
 };
 
-// the loop's settings for `setup` under `options`; throws InputError for bad options
+// the loop's settings for `setup` under `options`; throws OptionError (naming the
+// DeployOptions field) for a bad option
 RtLoopOptions DeployLoopOptions(const DeploySetup& setup, const DeployOptions& options);
 
 // configures `plant`, runs the cycle on it, writes the outputs, returns the outcome.

@@ -14,11 +14,13 @@ struct PlantUrl {
   int port = 0;      // modbus-tcp only: 1..65535
 };
 
-// parses a plant URL; throws InputError naming the URL and the accepted forms
+// parses a plant URL; throws OptionError (option "plant") naming the URL and the
+// accepted forms
 PlantUrl ParsePlantUrl(const std::string& url);
 
-// parses "HOST:PORT" (a listen or connect address); `what` names it in the error;
-// port 0 is accepted when allow_port_zero (bind to any free port)
-PlantUrl ParseHostPort(const std::string& text, const std::string& what, bool allow_port_zero);
+// parses "HOST:PORT" (a listen or connect address); throws OptionError naming `option`
+// (the field or flag that gave the text); port 0 is accepted when allow_port_zero (bind
+// to any free port)
+PlantUrl ParseHostPort(const std::string& text, const std::string& option, bool allow_port_zero);
 
 }  // namespace pneumarm::io
