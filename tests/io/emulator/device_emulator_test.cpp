@@ -11,8 +11,10 @@
 #include <modbus/modbus.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "../../support/run_command.hpp"
+#include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/register_map.hpp"
 #include "../process_helpers.hpp"
 
@@ -172,6 +175,37 @@ TEST(DeviceEmulator, BadListenAddressesAndReportPathsAreInputErrors) {
   EXPECT_FALSE(std::filesystem::exists(both));
 }
 
+TEST(ExchangeTimingCsv, ReadsBackBitForBitAndRefusesWhatItDidNotWrite) {
+  const std::vector<ExchangeTiming> written = {
+      {std::numeric_limits<double>::quiet_NaN(), 0.1}, {0.1 + 0.2, 1.0 / 3.0}, {2.5e-300, 7.0}};
+  const std::vector<ExchangeTiming> read =
+      ParseExchangeTimingCsv(ExchangeTimingCsv(written), "timing.csv");
+  ASSERT_EQ(read.size(), written.size());
+  EXPECT_TRUE(std::isnan(read[0].read_run_s));
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    if (i > 0) EXPECT_EQ(read[i].read_run_s, written[i].read_run_s) << i;  // exact
+    EXPECT_EQ(read[i].write_run_s, written[i].write_run_s) << i;
+  }
+  EXPECT_TRUE(ParseExchangeTimingCsv(ExchangeTimingCsv({}), "t.csv").empty());
+  const std::string head = std::string(kExchangeTimingHeader) + "\n";
+  for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
+           {"", "line 0: empty"},
+           {"t,u\n0,1,2\n", "line 1: expected the header"},
+           {head + "1,0.1,0.2\n", "line 2: expected exchange 0"},
+           {head + "0,0.1\n", "line 2: expected three fields"},
+           {head + "0,0.1,0.2,0.3\n", "line 2: expected three fields"},
+           {head + "0,0.1,abc\n", "line 2: 'abc' is not a run time"},
+           {head + "0,0.1,\n", "line 2: '' is not a run time"},
+           {head + "0,0.1,0.2\n1,nan,0.3\n", "line 3: 'nan' is not a run time"}}) {
+    try {
+      ParseExchangeTimingCsv(text, "timing.csv");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("timing.csv: " + where, 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(DeviceEmulator, TimingRecordsEachExchangeOfTheRunInRunTime) {
   // a controller enables the outputs, reads, writes, then writes again without a read:
   // the enabling write starts the run, the other two are its exchanges
@@ -196,24 +230,13 @@ TEST(DeviceEmulator, TimingRecordsEachExchangeOfTheRunInRunTime) {
   modbus_close(controller);  // the outputs go with the connection: no write, no exchange
   modbus_free(controller);
   EXPECT_EQ(emu.Stop(), 0);
-  const std::string text = ReadText(timing);
-  std::istringstream lines(text);
-  std::string line;
-  std::getline(lines, line);
-  EXPECT_EQ(line, "exchange,read_run_s,write_run_s");
-  std::vector<std::string> rows;
-  while (std::getline(lines, line)) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 2u) << text;
-  double write1_s = 0.0, read2_s = 0.0, write2_s = 0.0;
-  std::size_t index = 9;
-  ASSERT_EQ(std::sscanf(rows[0].c_str(), "%zu,,%lf", &index, &write1_s), 2) << rows[0];
-  EXPECT_EQ(index, 0u);
-  ASSERT_EQ(std::sscanf(rows[1].c_str(), "%zu,%lf,%lf", &index, &read2_s, &write2_s), 3) << rows[1];
-  EXPECT_EQ(index, 1u);
+  const std::vector<ExchangeTiming> rows = ReadExchangeTimingCsv(timing);
+  ASSERT_EQ(rows.size(), 2u) << ReadText(timing);
+  EXPECT_TRUE(std::isnan(rows[0].read_run_s));  // the first command had no read before it
   // run time goes on from the enabling write, and the sample comes before its command
-  EXPECT_GT(write1_s, 0.0);
-  EXPECT_GE(read2_s, write1_s);
-  EXPECT_GE(write2_s, read2_s);
+  EXPECT_GT(rows[0].write_run_s, 0.0);
+  EXPECT_GE(rows[1].read_run_s, rows[0].write_run_s);
+  EXPECT_GE(rows[1].write_run_s, rows[1].read_run_s);
   const auto report = nlohmann::json::parse(ReadText(emu.report()));
   EXPECT_EQ(report["exchanges_recorded"].get<long>(), 2);
   EXPECT_EQ(report["exchanges_dropped"].get<long>(), 0);

@@ -15,14 +15,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "pneumarm/experiment/metrics.hpp"
-#include "pneumarm/io/hw/run_log.hpp"
-#include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/inertia/steiner_file.hpp"
-#include "pneumarm/io/emulator/device_model.hpp"
-#include "pneumarm/io/hw/register_map.hpp"
 #include "../process_helpers.hpp"
 #include "../register_loop.hpp"
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/inertia/steiner_file.hpp"
+#include "pneumarm/io/emulator/device_emulator.hpp"
+#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/io/hw/register_map.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -340,21 +341,9 @@ struct UnitTiming {
 
 UnitTiming ReadUnitTiming(const std::filesystem::path& file) {
   UnitTiming timing;
-  std::istringstream text(ReadText(file));
-  std::string line;
-  std::getline(text, line);
-  EXPECT_EQ(line, "exchange,read_run_s,write_run_s");
-  while (std::getline(text, line)) {
-    std::size_t index = 0;
-    double read_s = std::nan(""), write_s = 0.0;
-    if (std::sscanf(line.c_str(), "%zu,,%lf", &index, &write_s) != 2 &&
-        std::sscanf(line.c_str(), "%zu,%lf,%lf", &index, &read_s, &write_s) != 3) {
-      ADD_FAILURE() << "unit timing: " << line;
-      break;
-    }
-    EXPECT_EQ(index, timing.read_s.size());
-    timing.read_s.push_back(read_s);
-    timing.write_s.push_back(write_s);
+  for (const ExchangeTiming& e : ReadExchangeTimingCsv(file)) {
+    timing.read_s.push_back(e.read_run_s);
+    timing.write_s.push_back(e.write_run_s);
   }
   return timing;
 }

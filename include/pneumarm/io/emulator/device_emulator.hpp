@@ -54,6 +54,13 @@ std::string DeviceReportJson(const DeviceReport& report);
 std::string ExchangeTimingCsv(const std::vector<ExchangeTiming>& exchanges);
 // the header line of ExchangeTimingCsv
 inline constexpr const char* kExchangeTimingHeader = "exchange,read_run_s,write_run_s";
+// the exchanges of ExchangeTimingCsv's text, read back bit for bit; throws InputError
+// naming `origin` and the line for another header, a malformed row or an exchange out
+// of order
+std::vector<ExchangeTiming> ParseExchangeTimingCsv(const std::string& text,
+                                                   const std::string& origin);
+// ParseExchangeTimingCsv of a file written by emulate --timing (config::ReadInputFile)
+std::vector<ExchangeTiming> ReadExchangeTimingCsv(const std::filesystem::path& file);
 
 // serves until a stop signal or exit_after_s, then writes the report and timing files.
 // Throws OptionError (naming the EmulatorOptions field) for bad options or output
