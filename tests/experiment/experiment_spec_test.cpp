@@ -323,16 +323,7 @@ TEST(ControllerDesign, TheProfileSectionSetsThePvaDesignModel) {
   // the plant is the profile's, unchanged by the design section
   EXPECT_DOUBLE_EQ(designed.pneumatics.valve.flow_gain_kg_per_s_v, 6.7e-3);
   // the same from an experiment naming the profile
-  const std::string exp = WriteTemp("designed_experiment.yaml", "robot: " + robot + "\n" + R"(
-name: t
-mass_case: "134"
-duration_s: 2
-controller: {type: ppva}
-trajectories:
-  joint1: table2
-  joint3: {constant: 0.25}
-  joint4: {constant: 2.817}
-)");
+  const std::string exp = WriteTemp("designed_experiment.yaml", "robot: " + robot + kValid);
   EXPECT_DOUBLE_EQ(LoadExperiment(exp).pva.plant.flow_gain_kg_per_s_v, 2.5e-3);
   // the rig profile has no design section: the paper's design on Table 1 stays
   ExperimentSpec rig = designed;

@@ -112,15 +112,25 @@ TEST(SimPlant, LifecycleOrderAndTheValveRange) {
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
 }
 
-TEST(SimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
+// the experiment's simulated plant, configured and active; Start(u) reads one period and
+// writes u
+class ActiveSimPlant : public ::testing::Test {
+ protected:
+  void Start(double valve_v) {
+    ASSERT_EQ(plant.Configure(), PlantError::kOk);
+    ASSERT_EQ(plant.Activate(), PlantError::kOk);
+    ASSERT_EQ(plant.Read(sample), PlantError::kOk);
+    ASSERT_EQ(plant.Write(valve_v), PlantError::kOk);
+  }
+
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
-  SimPlant plant(model, experiment::SimPlantConfigOf(spec));
-  ASSERT_EQ(plant.Configure(), PlantError::kOk);
-  ASSERT_EQ(plant.Activate(), PlantError::kOk);
+  SimPlant plant{model, experiment::SimPlantConfigOf(spec)};
   PlantReading sample;
-  ASSERT_EQ(plant.Read(sample), PlantError::kOk);
-  ASSERT_EQ(plant.Write(0.0), PlantError::kOk);
+};
+
+TEST_F(ActiveSimPlant, ADivergingSimulationIsADeviceFaultNotACrash) {
+  ASSERT_NO_FATAL_FAILURE(Start(0.0));
   // a joint-1 velocity beyond MuJoCo's mjMAXVAL: the next period's steps diverge
   plant.simulation().mj_data()->qvel[0] = 1e11;
   ::testing::internal::CaptureStderr();  // MuJoCo's own warning line
@@ -161,15 +171,8 @@ TEST(SimPlant, AMujocoErrorInActivationIsADeviceFaultNotAnAbort) {
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
 }
 
-TEST(SimPlant, AMujocoErrorInAReadIsADeviceFaultNotAnAbort) {
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  SimPlant plant(model, experiment::SimPlantConfigOf(spec));
-  ASSERT_EQ(plant.Configure(), PlantError::kOk);
-  ASSERT_EQ(plant.Activate(), PlantError::kOk);
-  PlantReading sample;
-  ASSERT_EQ(plant.Read(sample), PlantError::kOk);
-  ASSERT_EQ(plant.Write(1.0), PlantError::kOk);
+TEST_F(ActiveSimPlant, AMujocoErrorInAReadIsADeviceFaultNotAnAbort) {
+  ASSERT_NO_FATAL_FAILURE(Start(1.0));
   plant.simulation().mj_data()->nstack = 200;
   EXPECT_EQ(plant.Read(sample), PlantError::kDeviceFault);
   EXPECT_EQ(std::string(plant.error_detail()).rfind("read: MuJoCo: Stack overflow", 0), 0u)
