@@ -97,11 +97,15 @@ Outcome RunAgainstEmulator(const std::string& name, const std::vector<std::strin
   return o;
 }
 
-// kSlack_s and the loop's worst wake-up lateness in this run [s]
+// kSlack_s, the loop's worst wake-up lateness in this run and the unit's (its clock
+// thread's, the report's clock_late_max_s: a unit scheduled late times a write late) [s]
 double Slack_s(const Outcome& o) {
   const bool known = o.rt.contains("max_us") && o.rt["max_us"].is_number();
   const double late_us = known ? o.rt["max_us"].get<double>() : 0.0;
-  return kSlack_s + 1e-6 * late_us;
+  const bool unit_known = o.report.is_object() && o.report.contains("clock_late_max_s") &&
+                          o.report["clock_late_max_s"].is_number();
+  const double unit_late_s = unit_known ? o.report["clock_late_max_s"].get<double>() : 0.0;
+  return kSlack_s + 1e-6 * late_us + unit_late_s;
 }
 
 // the log holds every period from 0 up to the fault and nothing after it
