@@ -2,9 +2,11 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -61,6 +63,18 @@ std::string Submit(const std::vector<std::string>& args) {
     throw InputError("sbatch " + args.back() + " was refused: " + r.output);
   }
   return id;
+}
+
+// how often the wait looks for the gather job's result between polls
+constexpr int kWatchMs = 50;
+
+// DIR/result's last write time; none when DIR is "" or the folder is absent
+std::optional<std::filesystem::file_time_type> ResultStamp(const std::filesystem::path& dir) {
+  if (dir.empty()) return std::nullopt;
+  std::error_code ec;
+  const std::filesystem::file_time_type t = std::filesystem::last_write_time(ResultDir(dir), ec);
+  if (ec) return std::nullopt;
+  return t;
 }
 
 // JobState and Reason of a job from `scontrol show job -o`
@@ -122,11 +136,13 @@ SubmittedJobs SubmitSlurm(const std::filesystem::path& dir) {
   jobs.array_job = Submit({"sbatch", "--parsable", (dir / "sweep.sbatch").string()});
   jobs.gather_job = Submit({"sbatch", "--parsable", "--dependency=afterok:" + jobs.array_job,
                             (dir / "gather.sbatch").string()});
+  jobs.dir = dir;
   return jobs;
 }
 
 void WaitForGather(const SubmittedJobs& jobs, double poll_s, double deadline_s) {
   const auto start = std::chrono::steady_clock::now();
+  const std::optional<std::filesystem::file_time_type> old_result = ResultStamp(jobs.dir);
   while (true) {
     const ToolResult r = RunTool({"scontrol", "show", "job", "-o", jobs.gather_job});
     if (r.exit_code != 0) {
@@ -153,7 +169,17 @@ void WaitForGather(const SubmittedJobs& jobs, double poll_s, double deadline_s) 
       throw InputError("gather job " + jobs.gather_job + " still " + state + " after " +
                        std::to_string(static_cast<int>(deadline_s)) + " s");
     }
-    std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+    // until the next poll, unless the gather job's result appears (renamed into place
+    // when complete, just before the job ends): then poll again at once
+    const auto next = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(poll_s));
+    for (auto now = std::chrono::steady_clock::now(); now < next;
+         now = std::chrono::steady_clock::now()) {
+      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+          next - now, std::chrono::milliseconds(kWatchMs)));
+      if (ResultStamp(jobs.dir) != old_result) break;
+    }
   }
 }
 

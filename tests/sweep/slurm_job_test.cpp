@@ -6,12 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
+#include <future>
+#include <memory>
 #include <sstream>
+#include <thread>
 
 #include "../support/run_command.hpp"
 #include "pneumarm/input_error.hpp"
-#include "slurm_cluster.hpp"
+#include "../support/slurm_cluster.hpp"
 #include "../support/files.hpp"
 
 namespace pneumarm::sweep {
@@ -74,6 +78,32 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskStopsTheGather) {
   EXPECT_EQ(pneumarm::testing::ReadText(result / "results.csv"), pneumarm::testing::ReadText(root / "local" / "results.csv"));
   EXPECT_EQ(pneumarm::testing::ReadText(result / "summary.json"), pneumarm::testing::ReadText(root / "local" / "summary.json"));
   EXPECT_EQ(pneumarm::testing::ReadText(root / "slurm" / "shards" / "2" / "results.csv").find("\n0,"), std::string::npos);
+
+  // the wait returns when the gather job's result appears and the job has ended, not
+  // at its next poll of scontrol (here never: the poll interval is a day)
+  {
+    SlurmJob job = Job(root / "woken");
+    job.array = 2;
+    job.jobs_per_task = 1;
+    WriteSlurmScripts(job);
+    const SubmittedJobs ids = SubmitSlurm(job.dir);
+    auto done = std::make_shared<std::promise<std::string>>();
+    std::future<std::string> waited = done->get_future();
+    std::thread([ids, done] {
+      try {
+        WaitForGather(ids, 86400.0, 86400.0);
+        done->set_value("");
+      } catch (const std::exception& e) {
+        done->set_value(e.what());
+      }
+    }).detach();
+    // generous: the smoke sweep's array and gather take seconds
+    ASSERT_EQ(waited.wait_for(std::chrono::seconds(240)), std::future_status::ready)
+        << "the wait slept through the gather job's end";
+    EXPECT_EQ(waited.get(), "");
+    EXPECT_EQ(pneumarm::testing::ReadText(ResultDir(job.dir) / "results.csv"),
+              pneumarm::testing::ReadText(root / "local" / "results.csv"));
+  }
 
   // a task that fails (its sweep file gone) never lets the gather job run
   const std::filesystem::path gone = root / "gone.yaml";

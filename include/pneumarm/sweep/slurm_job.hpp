@@ -33,6 +33,7 @@ void WriteSlurmScripts(const SlurmJob& job);
 struct SubmittedJobs {
   std::string array_job;
   std::string gather_job;
+  std::filesystem::path dir;  // the job's folder ("" : not watched)
 };
 
 // submits DIR/sweep.sbatch, then DIR/gather.sbatch depending on it; throws InputError
@@ -40,7 +41,11 @@ struct SubmittedJobs {
 SubmittedJobs SubmitSlurm(const std::filesystem::path& dir);
 
 // polls scontrol every `poll_s` until the gather job completes; throws InputError when
-// it fails, is cancelled, or can never run (a task failed), or after `deadline_s`
+// it fails, is cancelled, or can never run (a task failed), or after `deadline_s`.
+// Between polls it watches DIR/result (every 50 ms, a stat): once the gather job has
+// renamed a new result into place it polls at that rate until the job has ended, so the
+// wait returns within about 50 ms of the job's end rather than half a poll later on
+// average (a shared file system that shows the folder late leaves the poll)
 void WaitForGather(const SubmittedJobs& jobs, double poll_s, double deadline_s);
 
 }  // namespace pneumarm::sweep

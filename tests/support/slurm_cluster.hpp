@@ -4,7 +4,7 @@
 // in a temporary folder, on free local ports, with the CPUs nproc reports. Processes
 // are tracked by linuxproc and tasks need no cgroups (proctrack/linuxproc, task/none),
 // so it runs in a container. Start() says why when it cannot start; the destructor
-// stops the daemons it started.
+// stops the daemons it started. Used by the Slurm test and the Slurm benchmark.
 
 #include <netinet/in.h>
 #include <signal.h>
@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "../support/run_command.hpp"
+#include "run_command.hpp"
 
 namespace pneumarm::testing {
 
@@ -143,6 +143,11 @@ class SlurmCluster {
       << "PlugStackConfig=" << d << "/plugstack.conf\n"
       << "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\n"
       << "SchedulerType=sched/backfill\nSelectType=select/cons_tres\n"
+      // a job submitted, or a task ended, is scheduled at the controller's next pass
+      // (about a second) instead of up to 3 s after the previous pass (the default
+      // batch_sched_delay, meant for high submission rates): the array's start and the
+      // gather job's start after the last task (bench/sweep_bench.cpp, BM_SlurmOverhead)
+      << "SchedulerParameters=batch_sched_delay=0\n"
       << "SelectTypeParameters=CR_Core\nReturnToService=2\nMpiDefault=none\n"
       << "JobAcctGatherType=jobacct_gather/none\nAccountingStorageType=accounting_storage/none\n"
       << "JobCompType=jobcomp/none\n"
