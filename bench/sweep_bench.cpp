@@ -2,13 +2,37 @@
 // RunExperiment + ComputeMetrics only) against the sweep runner on 1 and 2 threads.
 // The overhead of a case is the difference of the per-case times; the parallel
 // efficiency is cases_per_s on 2 threads over cases_per_s on 1.
+//
+// The Slurm path against the local run on the same cases (BM_SlurmOverhead): `pneumarm
+// sweep F --out D --jobs 2` against `pneumarm sweep F --slurm --array 2 --jobs 1 --submit
+// --wait --out D` (two one-thread array tasks, then the gather job) on the single-node
+// cluster the Slurm test starts (tests/support/slurm_cluster.hpp), in turn, pair after
+// pair, the two results.csv compared byte for byte. F: a Latin hypercube of
+// state.range(0) cases over the PPVA study's ranges (config/sweeps/ppva_uncertainty_lhs.yaml
+// with its `cases:` cut). Counters, medians over the pairs: local_s and slurm_s (wall
+// time of each command), ratio (slurm_s / local_s, pair by pair), and where the Slurm
+// run's time goes, from the controller's log (ms): load_s (the command's start to the
+// array's submission: the sweep's validated load, as the local run pays it), queue_s (to
+// the first task's start), tasks_s (to the last task's end), dependency_s (to the gather
+// job's start), gather_s (to its end), wait_s (to the command's return: the wait's poll);
+// load_avg: the 1-minute load average after the last pair.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../tests/support/run_command.hpp"
+#include "../tests/support/slurm_cluster.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/sweep/sweep_runner.hpp"
@@ -57,5 +81,160 @@ BENCHMARK(BM_SmokeSweep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
+
+std::string FileText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double LoadAverage() {
+  double one = 0.0;
+  std::ifstream("/proc/loadavg") >> one;
+  return one;
+}
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// per job id (an array task counts as its array), the times [s since the epoch] of its
+// events in slurmctld's log: submitted, a task or the job started, a task or the job ended
+struct JobEvents {
+  std::vector<double> submitted, started, ended;
+};
+
+std::map<std::string, JobEvents> ControllerEvents(const std::filesystem::path& log) {
+  std::map<std::string, JobEvents> events;
+  std::istringstream lines(FileText(log));
+  for (std::string line; std::getline(lines, line);) {
+    // "[2026-12-16T19:09:59.304] sched: Allocate JobId=1_2(4) NodeList=..."
+    std::tm tm{};
+    const char* rest =
+        line.size() > 26 && line[0] == '[' ? strptime(line.c_str() + 1, "%Y-%m-%dT%H:%M:%S", &tm)
+                                           : nullptr;
+    if (rest == nullptr || *rest != '.') continue;
+    tm.tm_isdst = -1;
+    const double t = static_cast<double>(std::mktime(&tm)) + std::atof(rest);
+    const std::size_t at = line.find("JobId=");
+    if (at == std::string::npos) continue;
+    const std::size_t begin = at + 6;
+    const std::string id = line.substr(begin, line.find_first_of("_( ", begin) - begin);
+    JobEvents& e = events[id];
+    if (line.find("_slurm_rpc_submit_batch_job:") != std::string::npos) e.submitted.push_back(t);
+    if (line.find("sched: Allocate JobId=") != std::string::npos ||
+        line.find("_start_job: Started JobId=") != std::string::npos) {
+      e.started.push_back(t);
+    }
+    if (line.find("_job_complete: JobId=") != std::string::npos &&
+        line.compare(line.size() - 5, 5, " done") == 0) {
+      e.ended.push_back(t);
+    }
+  }
+  return events;
+}
+
+void BM_SlurmOverhead(benchmark::State& state) {
+  pneumarm::testing::SlurmCluster cluster;
+  const std::string why = cluster.Start();
+  if (!why.empty()) {
+    state.SkipWithError(("no single-node Slurm cluster here: " + why).c_str());
+    return;
+  }
+  const std::filesystem::path dir = cluster.dir() / "bench";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path config = std::filesystem::path(PNEUMARM_SOURCE_DIR) / "config";
+  std::string text = FileText(config / "sweeps" / "ppva_uncertainty_lhs.yaml");
+  const std::size_t c = text.find("cases: 1000\n");
+  const std::size_t b = text.find("base: ../");
+  if (c == std::string::npos || b == std::string::npos) {
+    state.SkipWithError("config/sweeps/ppva_uncertainty_lhs.yaml no longer holds 'cases: 1000' and 'base: ../'");
+    return;
+  }
+  text.replace(c, 11, "cases: " + std::to_string(state.range(0)));
+  text.replace(text.find("base: ../"), 9, "base: " + config.string() + "/");
+  const std::filesystem::path sweep = dir / "cut.yaml";
+  std::ofstream(sweep) << text;
+
+  const std::string program = PNEUMARM_BINARY_DIR "/bin/pneumarm";
+  std::map<std::string, std::vector<double>> s;  // counter name -> one value a pair
+  int pair = 0;
+  for (auto _ : state) {
+    const std::filesystem::path local = dir / "local", slurm = dir / "slurm";
+    std::filesystem::remove_all(local);
+    std::filesystem::remove_all(slurm);
+    double t_local = 0.0, t_slurm = 0.0, slurm_start = 0.0, slurm_end = 0.0;
+    std::string slurm_out;
+    // alternately first, so that a drifting load favours neither
+    for (int leg = 0; leg < 2; ++leg) {
+      const bool run_local = (leg == 0) == (pair % 2 == 0);
+      const std::string command =
+          run_local ? program + " sweep " + sweep.string() + " --out " + local.string() + " --jobs 2 2>&1"
+                    : program + " sweep " + sweep.string() + " --slurm --array 2 --jobs 1 --submit" +
+                          " --wait --wait-timeout 3600 --out " + slurm.string() + " 2>&1";
+      const double start = Now();
+      const pneumarm::testing::CommandResult r = pneumarm::testing::RunCommand(command);
+      const double end = Now();
+      if (r.exit_code != 0) {
+        state.SkipWithError(((run_local ? "local sweep: " : "Slurm sweep: ") + r.out).c_str());
+        return;
+      }
+      (run_local ? t_local : t_slurm) = end - start;
+      if (!run_local) {
+        slurm_out = r.out;
+        slurm_start = start;
+        slurm_end = end;
+      }
+    }
+    ++pair;
+    const std::string results = FileText(local / "results.csv");
+    if (results.empty() || results != FileText(slurm / "result" / "results.csv")) {
+      state.SkipWithError("the Slurm run's result/results.csv differs from the local run's");
+      return;
+    }
+    s["local_s"].push_back(t_local);
+    s["slurm_s"].push_back(t_slurm);
+    s["ratio"].push_back(t_slurm / t_local);
+    // "submitted: array job A, gather job G (afterok:A)"
+    const std::size_t a = slurm_out.find("array job "), g = slurm_out.find("gather job ");
+    if (a == std::string::npos || g == std::string::npos) continue;
+    const std::string array_id = slurm_out.substr(a + 10, slurm_out.find(',', a) - a - 10);
+    const std::string gather_id = slurm_out.substr(g + 11, slurm_out.find(' ', g + 11) - g - 11);
+    std::map<std::string, JobEvents> events = ControllerEvents(cluster.dir() / "slurmctld.log");
+    const JobEvents& ea = events[array_id];
+    const JobEvents& eg = events[gather_id];
+    if (ea.submitted.empty() || ea.started.empty() || ea.ended.empty() || eg.started.empty() ||
+        eg.ended.empty()) {
+      continue;
+    }
+    const double first = *std::min_element(ea.started.begin(), ea.started.end());
+    const double last = *std::max_element(ea.ended.begin(), ea.ended.end());
+    s["load_s"].push_back(ea.submitted.front() - slurm_start);
+    s["queue_s"].push_back(first - ea.submitted.front());
+    s["tasks_s"].push_back(last - first);
+    s["dependency_s"].push_back(eg.started.front() - last);
+    s["gather_s"].push_back(eg.ended.back() - eg.started.front());
+    s["wait_s"].push_back(slurm_end - eg.ended.back());
+  }
+  for (const auto& [name, values] : s) state.counters[name] = Median(values);
+  state.counters["load_avg"] = LoadAverage();
+}
+
+// 40 cases of 60 s: about 10 s on 2 idle cores (the parallel-efficiency measurement's
+// size); 3 pairs
+BENCHMARK(BM_SlurmOverhead)
+    ->ArgName("cases")
+    ->Arg(40)
+    ->Iterations(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
