@@ -15,7 +15,10 @@
 // array's submission: the sweep's validated load, as the local run pays it), queue_s (to
 // the first task's start), tasks_s (to the last task's end), dependency_s (to the gather
 // job's start), gather_s (to its end), wait_s (to the command's return: the wait's poll);
-// load_avg: the 1-minute load average after the last pair.
+// overhead: slurm_s over tasks_s, less 1 (the Slurm path's time over the same work as it
+// ran inside it: on a loaded machine the kernel gives each task's session its own share
+// of the CPU, two against the local command's one, so ratio understates the overhead
+// there); load_avg: the 1-minute load average after the last pair.
 
 #include <benchmark/benchmark.h>
 
@@ -223,6 +226,7 @@ void BM_SlurmOverhead(benchmark::State& state) {
     s["dependency_s"].push_back(eg.started.front() - last);
     s["gather_s"].push_back(eg.ended.back() - eg.started.front());
     s["wait_s"].push_back(slurm_end - eg.ended.back());
+    s["overhead"].push_back(t_slurm / (last - first) - 1.0);
   }
   for (const auto& [name, values] : s) state.counters[name] = Median(values);
   state.counters["load_avg"] = LoadAverage();
