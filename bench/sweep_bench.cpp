@@ -233,11 +233,17 @@ void BM_SlurmOverhead(benchmark::State& state) {
 }
 
 // 40 cases of 60 s: about 10 s on 2 idle cores (the parallel-efficiency measurement's
-// size); 3 pairs
+// size), 3 pairs; 120 cases, 2 pairs
 BENCHMARK(BM_SlurmOverhead)
     ->ArgName("cases")
     ->Arg(40)
     ->Iterations(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK(BM_SlurmOverhead)
+    ->ArgName("cases")
+    ->Arg(120)
+    ->Iterations(2)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
