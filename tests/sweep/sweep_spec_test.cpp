@@ -77,6 +77,32 @@ TEST(SweepSpec, StudySweepsLoadAndTheMassEstimateErrorReachesTheController) {
   EXPECT_EQ(c.spec.duration_s, 60.0);
 }
 
+// the study's pairs sample the same rigs (what `sweep analyze` compares case by case), and
+// the rig-profile pair runs the variable-mass experiment on config/robot_rig.yaml with the
+// sampled dead zone in place of the profile's fitted one
+TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
+  const SweepSpec reference = LoadSweep(kSweeps + "ppva_uncertainty_lhs.yaml");
+  for (const char* name :
+       {"spva_uncertainty_lhs.yaml", "variable_ppva_uncertainty_lhs.yaml",
+        "variable_spva_uncertainty_lhs.yaml", "rig_variable_ppva_uncertainty_lhs.yaml",
+        "rig_variable_spva_uncertainty_lhs.yaml"}) {
+    const SweepSpec s = LoadSweep(kSweeps + name);
+    EXPECT_EQ(s.cases, reference.cases) << name;
+    const CaseExperiment c = BuildCase(s, 7);
+    const std::string file = name;
+    EXPECT_EQ(c.spec.mass_case, file.rfind("spva", 0) == 0 ? "180.5" : "variable") << name;
+    EXPECT_EQ(c.spec.controller, file.find("ppva") != std::string::npos
+                                     ? experiment::ControllerKind::kPpva
+                                     : experiment::ControllerKind::kSpva)
+        << name;
+    const bool rig = file.rfind("rig_", 0) == 0;
+    EXPECT_EQ(c.spec.robot_file.filename(), rig ? "robot_rig.yaml" : "robot.yaml") << name;
+    // the rig profile's fitted 5.56 ms loop delay stays; its fitted dead zone does not
+    EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? 0.0055601 : 0.0) << name;
+    EXPECT_EQ(c.spec.pneumatics.valve.dead_zone_fraction, std::stod(s.cases[7][1])) << name;
+  }
+}
+
 TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   const std::string experiment = ErrorOf(
       "parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n");
