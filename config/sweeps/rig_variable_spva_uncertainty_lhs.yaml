@@ -3,7 +3,8 @@
 # F_s/F_c 1.60), on the same 1000 sampled rigs (the same parameters, ranges, case count and
 # sampling seed; the sampled dead zone and Coulomb friction replace the profile's fitted
 # 5.18 % and 26.8 N, which lie inside the ranges). The SPVA half of a pair with
-# rig_variable_ppva_uncertainty_lhs.yaml (docs/robustness.md).
+# rig_variable_ppva_uncertainty_lhs.yaml (docs/robustness.md); the SPVA ignores
+# controller.mass_estimate_scale.
 name: rig_variable_spva_uncertainty_lhs
 base: rig_variable_spva_base.yaml
 design: latin_hypercube

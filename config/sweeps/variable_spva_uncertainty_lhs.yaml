@@ -3,7 +3,8 @@
 # spva_uncertainty_lhs.yaml and variable_ppva_uncertainty_lhs.yaml (the same parameters,
 # ranges, case count and sampling seed give the same Latin hypercube), so that
 # `pneumarm sweep analyze` compares the two controllers case by case
-# (docs/robustness.md). The ranges are the assumptions documented there.
+# (docs/robustness.md). The ranges are the assumptions documented there; the SPVA ignores
+# controller.mass_estimate_scale (its estimate is its fixed 134 kg design mass).
 name: variable_spva_uncertainty_lhs
 base: ../experiments/variable_spva.yaml
 design: latin_hypercube
