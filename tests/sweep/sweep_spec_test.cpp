@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sweep {
@@ -100,6 +101,16 @@ TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
     // the rig profile's fitted 5.56 ms loop delay stays; its fitted dead zone does not
     EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? 0.0055601 : 0.0) << name;
     EXPECT_EQ(c.spec.pneumatics.valve.dead_zone_fraction, std::stod(s.cases[7][1])) << name;
+    if (rig) {
+      // the rig pair's base files repeat config/experiments/variable_*.yaml: still equal
+      const experiment::ExperimentSpec shipped = experiment::LoadExperiment(
+          std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/" +
+          file.substr(4, 13) + ".yaml");
+      EXPECT_EQ(c.spec.physics_timestep_s, shipped.physics_timestep_s) << name;
+      EXPECT_EQ(c.spec.control_period_s, shipped.control_period_s) << name;
+      EXPECT_EQ(c.spec.duration_s, shipped.duration_s) << name;
+      EXPECT_EQ(c.spec.pva.nominal_mass_kg, shipped.pva.nominal_mass_kg) << name;
+    }
   }
 }
 
