@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "pneumarm/experiment/runner.hpp"
+#include "../tests/support/excitation_log.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 #include "pneumarm/sim/linearization.hpp"
@@ -14,30 +14,10 @@
 namespace {
 
 pneumarm::identify::LogSignals SixtySecondLog() {
-  namespace ex = pneumarm::experiment;
-  ex::ExperimentSpec spec =
-      ex::LoadExperiment(std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/excitation_prbs_134.yaml");
-  spec.duration_s = 60.0;
+  pneumarm::experiment::ExperimentSpec spec = pneumarm::testing::PrbsExcitation(60.0);
   spec.pneumatics = pneumarm::sim::IdealisedParams(spec.pneumatics);
-  ex::PrbsExcitation prbs;
-  prbs.t_begin_s = 0.2;
-  prbs.t_end_s = spec.duration_s;
-  prbs.amplitude_v = 0.1;
-  prbs.bit_period_s = 0.04;
-  prbs.seed = 12;
-  prbs.doublet = true;
-  spec.valve_schedule = ex::PrbsSegments(prbs);
-  spec.position_hold_gain_v_per_m = 0.25;
-  const pneumarm::sim::ArmModel model = ex::BuildArmModel(spec);
-  pneumarm::identify::LogSignals s;
-  s.file = "excitation_prbs_134 (ideal plant, 60 s)";
-  for (const pneumarm::io::LogRow& r : ex::RunExperiment(spec, model)) {
-    s.t_s.push_back(r.t_s);
-    s.u_v.push_back(r.u_v);
-    s.y_m.push_back(r.y_m);
-  }
-  pneumarm::identify::CheckLogSignals(s, {});
-  return s;
+  pneumarm::testing::UseSmallPrbs(&spec);
+  return pneumarm::testing::RunLog(spec, "excitation_prbs_134 (ideal plant, 60 s)");
 }
 
 void BM_IdentifyLinear60s(benchmark::State& state) {
@@ -58,24 +38,9 @@ namespace {
 // the 60 s PRBS run of the configured plant (config/robot.yaml with the rig profile's
 // 5.56 ms loop delay) for the piston model, simulated once before timing
 pneumarm::identify::LogSignals SixtySecondConfiguredLog() {
-  namespace ex = pneumarm::experiment;
-  ex::ExperimentSpec spec = ex::LoadExperiment(std::string(PNEUMARM_SOURCE_DIR) +
-                                               "/config/experiments/excitation_prbs_134.yaml");
-  spec.duration_s = 60.0;
+  pneumarm::experiment::ExperimentSpec spec = pneumarm::testing::PrbsExcitation(60.0);
   spec.pneumatics.loop_delay_s = 5.56e-3;
-  const pneumarm::sim::ArmModel model = ex::BuildArmModel(spec);
-  pneumarm::identify::LogSignals s;
-  s.file = "excitation_prbs_134 (configured plant, 60 s)";
-  for (const pneumarm::io::LogRow& r : ex::RunExperiment(spec, model)) {
-    s.t_s.push_back(r.t_s);
-    s.u_v.push_back(r.u_v);
-    s.y_m.push_back(r.y_m);
-    s.p1_pa.push_back(r.p1_pa);
-    s.p2_pa.push_back(r.p2_pa);
-    s.mass_kg.push_back(r.me_steiner_kg);
-  }
-  pneumarm::identify::CheckLogSignals(s, {});
-  return s;
+  return pneumarm::testing::RunLog(spec, "excitation_prbs_134 (configured plant, 60 s)");
 }
 
 // the piston model's fit of `pneumarm identify --model piston` from a start away from
@@ -84,10 +49,7 @@ pneumarm::identify::LogSignals SixtySecondConfiguredLog() {
 // profile's 4)
 void BM_IdentifyPiston60s(benchmark::State& state) {
   static const pneumarm::identify::LogSignals log = SixtySecondConfiguredLog();
-  namespace ex = pneumarm::experiment;
-  static const ex::ExperimentSpec spec = ex::LoadExperiment(
-      std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/excitation_prbs_134.yaml");
-  pneumarm::pneumatics::ActuatorParams start = spec.pneumatics;
+  pneumarm::pneumatics::ActuatorParams start = pneumarm::testing::PrbsExcitation(1.0).pneumatics;
   start.valve.sonic_conductance_m3_per_s_pa *= 0.7;
   start.valve.leak_conductance_supply_m3_per_s_pa *= 0.7;
   start.valve.leak_conductance_exhaust_m3_per_s_pa *= 0.7;
@@ -107,6 +69,11 @@ void BM_IdentifyPiston60s(benchmark::State& state) {
     state.counters["iterations"] = fit.iterations;
   }
 }
-BENCHMARK(BM_IdentifyPiston60s)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+// CPU: of the whole process, the Ceres threads' included
+BENCHMARK(BM_IdentifyPiston60s)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime();
 
 }  // namespace

@@ -10,14 +10,12 @@
 #include <cstdio>
 #include <string>
 
+#include "../support/excitation_log.hpp"
 #include "pneumarm/input_error.hpp"
-#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
 namespace pneumarm::identify {
 namespace {
-
-const std::string kDir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
 
 struct Pose {
   double mass_kg;
@@ -30,35 +28,15 @@ constexpr Pose kPoses[] = {{86.5, 0.0, 2.817}, {134.0, 0.25, 2.817}, {180.5, 0.3
 // signals (checked) and the true eq. 5 model at MuJoCo's mass and the scaled values
 LogSignals SimulatedLog(const Pose& pose, double kq_factor, double cf_factor, double duration_s,
                         control::LinearModel* truth) {
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(kDir + "excitation_prbs_134.yaml");
-  spec.duration_s = duration_s;
+  experiment::ExperimentSpec spec = pneumarm::testing::PrbsExcitation(duration_s);
   spec.joint3 = control::Trajectory::Constant(pose.q3_m);
   spec.joint4 = control::Trajectory::Constant(pose.q4_rad);
   spec.pneumatics = sim::IdealisedParams(spec.pneumatics);
   spec.pneumatics.valve.flow_gain_kg_per_s_v *= kq_factor;
   spec.pneumatics.friction.viscous_n_s_per_m *= cf_factor;
-  // the ideal plant has no dead zone to overcome: a smaller PRBS keeps it near mid-stroke
-  experiment::PrbsExcitation prbs;
-  prbs.t_begin_s = 0.2;
-  prbs.t_end_s = duration_s;
-  prbs.amplitude_v = 0.1;
-  prbs.bit_period_s = 0.04;
-  prbs.seed = 12;
-  prbs.doublet = true;
-  spec.valve_schedule = experiment::PrbsSegments(prbs);
-  // the hold loop is stable while b0 k < a1 a2 (Routh); k_q x1.5 with C_f x0.7 at
-  // 180.5 kg allows k < 0.38 V/m
-  spec.position_hold_gain_v_per_m = 0.25;
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
-  LogSignals s;
-  s.file = "simulated";
-  for (const io::LogRow& r : rows) {
-    s.t_s.push_back(r.t_s);
-    s.u_v.push_back(r.u_v);
-    s.y_m.push_back(r.y_m);
-  }
-  CheckLogSignals(s, {});
+  pneumarm::testing::UseSmallPrbs(&spec);
+  const std::vector<io::LogRow> rows = pneumarm::testing::RunRows(spec);
+  const LogSignals s = pneumarm::testing::SignalsOf(rows, "simulated");
   *truth = control::Eq5(sim::Eq5Params(spec.pneumatics), rows.front().me_external_kg);
   EXPECT_NEAR(rows.front().me_external_kg, pose.mass_kg, 0.01 * pose.mass_kg);
   return s;
