@@ -184,7 +184,8 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   j["method"] =
       "multiple-shooting output-error fit of the piston model (pneumatics::Advance, "
       "rigid piston of the equivalent mass) to y, p1, p2; Ceres Levenberg-Marquardt "
-      "with bounds, numeric derivatives; the loop delay scanned in physics steps";
+      "with bounds, numeric derivatives; the loop delay in physics steps by its profile (each "
+      "delay tried fitted on a few segments)";
   j["profile"] = r.profile_file.string();
   j["equivalent_mass_kg"] = f.mass_kg;
   j["segment_s"] = static_cast<double>(f.segment_samples) * r.period_s;
@@ -198,7 +199,13 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
         {"unit", u.unit},
         {"bounds", {u.lower, u.upper}},
         {"start", u.start},
-        {"at_bound", f.at_bound[i]}};
+        {"at_bound", f.at_bound[i]},
+        {"identified", !f.at_bound[i]}};
+    if (f.at_bound[i]) {
+      est[u.name]["note"] =
+          "at its bound: not identified by this log (the cost still falls past the bound, or "
+          "does not change along it); std_error and ci95 are not meaningful";
+    }
   }
   est["static_n"] = {
       {"value", f.static_n},
@@ -244,7 +251,9 @@ std::string PistonReportText(const PistonReport& r) {
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
     s += Printf("  %-28s = %.5g +- %.2g %s%s\n", u.name.c_str(), f.values[i], 1.96 * f.std_error[i],
-                u.unit.c_str(), f.at_bound[i] ? "  (at its bound)" : "");
+                u.unit.c_str(),
+                f.at_bound[i] ? "  (at its bound: not identified, the interval is not meaningful)"
+                              : "");
   }
   s += Printf("  %-28s = %.5g +- %.2g N\n", "static_n", f.static_n, 1.96 * f.static_std_error_n);
   s += Printf("  %-28s = %.4g ms (%d physics steps, %.2f control periods)\n", "loop_delay",
@@ -322,12 +331,12 @@ std::string PistonProfileText(const PistonReport& r, const std::string& base_tex
                  r.rows, r.period_s * 1e3, r.duration_s, f.mass_kg);
   head +=
       "# method: multiple-shooting output-error fit of the piston model to y, p1, p2 "
-      "(Ceres,\n#   bounded Levenberg-Marquardt; the loop delay scanned in physics steps)\n";
+      "(Ceres,\n#   bounded Levenberg-Marquardt; the loop delay in physics steps by its profile)\n";
   head += "# estimates (95 % intervals from the covariance):\n";
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     head += Printf("#   %s = %.5g +- %.2g %s%s\n", f.unknowns[i].name.c_str(), f.values[i],
                    1.96 * f.std_error[i], f.unknowns[i].unit.c_str(),
-                   f.at_bound[i] ? " (at its bound)" : "");
+                   f.at_bound[i] ? " (at its bound: not identified)" : "");
   }
   head += Printf("#   static_n = %.5g +- %.2g N; loop delay %.4g ms (%d physics steps)\n",
                  f.static_n, 1.96 * f.static_std_error_n, f.delay_s * 1e3, f.delay_steps);

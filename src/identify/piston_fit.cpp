@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,19 @@ constexpr double kPressureScale = 1e3;
 constexpr int kStartParameters = 3;
 // rows a segment must have to be fitted or scored
 constexpr std::size_t kMinSegmentRows = 10;
+
+// `count` indices spread evenly over 0..n-1 (all of them when n <= count)
+std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
+  std::vector<std::size_t> out;
+  if (n <= count) {
+    for (std::size_t i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    out.push_back(count == 1 ? 0 : (i * (n - 1) + (count - 1) / 2) / (count - 1));
+  }
+  return out;
+}
 
 long FloorDiv(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
@@ -272,81 +286,126 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     v0[s] = {VelocityAt(log, fit_segments[s].first) / kVelocityScale, 0.0, 0.0};
   }
 
-  ceres::Problem problem;
+  // the cost functions are shared by the full problem and the coarse one, a few
+  // segments spread over the fitted part on which the delay is profiled
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   for (std::size_t s = 0; s < fit_segments.size(); ++s) {
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>(
+    auto cost = std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
         new SegmentCost{&log, &start, &fit.unknowns, &delay, mass_kg, fit_segments[s].first,
                         fit_segments[s].second, options.steps_per_period, y_scale, p_scale});
     cost->AddParameterBlock(kPistonUnknowns);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
-    problem.AddResidualBlock(cost, nullptr, theta.data(), v0[s].data());
+    costs.push_back(std::move(cost));
   }
-  for (int i = 0; i < kPistonUnknowns; ++i) {
-    problem.SetParameterLowerBound(theta.data(), i, fit.unknowns[i].lower / kScale[i]);
-    problem.SetParameterUpperBound(theta.data(), i, fit.unknowns[i].upper / kScale[i]);
+  const std::vector<std::size_t> coarse_segments =
+      SpreadSegments(fit_segments.size(), static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::Problem coarse(problem_options);
+  // each segment's start parameters enter its residual block only: they are eliminated
+  // first (Schur complement), the unknowns' 6 x 6 system is what is factorised
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  auto coarse_ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (std::size_t s = 0; s < fit_segments.size(); ++s) {
+    problem.AddResidualBlock(costs[s].get(), nullptr, theta.data(), v0[s].data());
+    ordering->AddElementToGroup(v0[s].data(), 0);
+  }
+  for (std::size_t s : coarse_segments) {
+    coarse.AddResidualBlock(costs[s].get(), nullptr, theta.data(), v0[s].data());
+    coarse_ordering->AddElementToGroup(v0[s].data(), 0);
+  }
+  ordering->AddElementToGroup(theta.data(), 1);
+  coarse_ordering->AddElementToGroup(theta.data(), 1);
+  for (ceres::Problem* pr : {&problem, &coarse}) {
+    for (int i = 0; i < kPistonUnknowns; ++i) {
+      pr->SetParameterLowerBound(theta.data(), i, fit.unknowns[i].lower / kScale[i]);
+      pr->SetParameterUpperBound(theta.data(), i, fit.unknowns[i].upper / kScale[i]);
+    }
   }
 
-  ceres::Problem::EvaluateOptions evaluate;
-  evaluate.num_threads = options.threads;
-  const auto cost_at = [&](int d) {
-    delay = d;
-    double c = 0.0;
-    ++fit.delays_tried;
-    if (!problem.Evaluate(evaluate, &c, nullptr, nullptr, nullptr)) {
-      return std::numeric_limits<double>::infinity();
-    }
-    return c;
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  solver.num_threads = options.threads;
+  solver.parameter_tolerance = 1e-7;
+  // the projected line search that keeps the bounded steps useful interpolates the cost
+  // alone: the default (cubic) asks for a gradient, a whole numeric Jacobian, at every
+  // trial step
+  solver.line_search_interpolation_type = ceres::QUADRATIC;
+  ceres::Solver::Summary summary;
+  const auto solve = [&](ceres::Problem& pr, const std::shared_ptr<ceres::ParameterBlockOrdering>& o,
+                         int iterations, double function_tolerance) {
+    solver.linear_solver_ordering = o;
+    solver.max_num_iterations = iterations;
+    solver.function_tolerance = function_tolerance;
+    ceres::Solve(solver, &pr, &summary);
+    fit.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    return summary.IsSolutionUsable() ? summary.final_cost
+                                      : std::numeric_limits<double>::infinity();
   };
-  // whole periods first, then the physics steps around the best
+
+  // the loop delay by its profile: at each delay tried, the unknowns and the coarse
+  // segments' starts are fitted (from the previous delay's fit) and the delay of least
+  // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
+  // fitted at, since the gain and the segments' start corrections absorb part of a delay
+  // (docs/identify.md). Whole periods first, then halving steps around the best.
+  struct Point {
+    std::array<double, kPistonUnknowns> theta;
+    std::vector<std::array<double, kStartParameters>> starts;
+  };
+  const auto save = [&] { return Point{theta, v0}; };
+  const auto restore = [&](const Point& x) {
+    theta = x.theta;
+    v0 = x.starts;
+  };
   const int spp = options.steps_per_period;
   const int max_steps =
       static_cast<int>(std::floor(options.max_delay_s / log.period_s * spp + 1e-9));
-  const auto scan = [&](int around) {
-    int best = around;
-    double best_cost = cost_at(around);
-    const auto consider = [&](int d) {
-      if (d < 0 || d > max_steps || d == around) return;
-      const double c = cost_at(d);
-      if (c < best_cost) {
-        best_cost = c;
-        best = d;
-      }
-    };
-    if (around < 0) {
-      best = 0;
-      best_cost = cost_at(0);
-      for (int d = spp; d <= max_steps; d += spp) consider(d);
-    }
-    const int centre = best;
-    for (int d = centre - spp + 1; d <= centre + spp - 1; ++d) {
-      if (d == centre) continue;
-      consider(d);
-    }
-    delay = best;
-    return best;
-  };
-
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.num_threads = options.threads;
-  solver.function_tolerance = 1e-7;
-  solver.parameter_tolerance = 1e-7;
-  ceres::Solver::Summary summary;
-  int d = scan(-1);
-  for (int round = 0; round < 2; ++round) {
+  std::vector<double> profile(static_cast<std::size_t>(max_steps) + 1,
+                              std::numeric_limits<double>::quiet_NaN());
+  int best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  Point best_point = save();
+  const auto profile_at = [&](int d) {
+    if (d < 0 || d > max_steps || !std::isnan(profile[static_cast<std::size_t>(d)])) return;
     delay = d;
-    solver.max_num_iterations = round == 0 ? options.first_iterations : options.max_iterations;
-    ceres::Solve(solver, &problem, &summary);
-    fit.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    if (round == 1) break;
-    d = scan(-1);
+    ++fit.delays_tried;
+    const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6);
+    profile[static_cast<std::size_t>(d)] = c;
+    if (c < best_cost) {
+      best_cost = c;
+      best = d;
+      best_point = save();
+    }
+  };
+  // whole periods up from 0 until the profile has risen at two periods in a row past
+  // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
+  // bits: a longer delay only shifts the response further from the log)
+  for (int d = 0, rises = 0; d <= max_steps && rises < 2; d += spp) {
+    const double before = d >= spp ? profile[static_cast<std::size_t>(d - spp)] : 0.0;
+    profile_at(d);
+    rises = d > best && profile[static_cast<std::size_t>(d)] > before ? rises + 1 : 0;
   }
+  for (int h = spp / 2; h >= 1; h /= 2) {
+    const int centre = best;
+    for (int d : {centre - h, centre + h}) {
+      restore(best_point);
+      profile_at(d);
+    }
+  }
+  fit.delay_profile = profile;
+
+  // the final fit, all segments, at the delay found
+  restore(best_point);
+  delay = best;
+  solve(problem, ordering, options.max_iterations, 1e-7);
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
-  delay = d;
+  const int d = best;
   fit.delay_steps = d;
   fit.delay_s = d * log.period_s / spp;
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.num_threads = options.threads;
 
   // the covariance of the unknowns, scaled by the residual variance
   const double cost = [&] {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/excitation_log.hpp"
 #include "../support/files.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/experiment/metrics.hpp"
@@ -85,23 +86,9 @@ const std::string kSource = PNEUMARM_SOURCE_DIR;
 
 // the PRBS excitation run on the robot profile `robot` (20 s), as its log's signals
 LogSignals RigPrbsLog(const std::filesystem::path& robot) {
-  experiment::ExperimentSpec spec =
-      experiment::LoadExperiment(kSource + "/config/experiments/excitation_prbs_134.yaml");
+  experiment::ExperimentSpec spec = pneumarm::testing::PrbsExcitation(20.0);
   experiment::ApplyRobotProfile(robot, &spec);
-  spec.duration_s = 20.0;
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  LogSignals s;
-  s.file = "excitation_prbs_134 on robot_rig.yaml";
-  for (const io::LogRow& r : experiment::RunExperiment(spec, model)) {
-    s.t_s.push_back(r.t_s);
-    s.u_v.push_back(r.u_v);
-    s.y_m.push_back(r.y_m);
-    s.p1_pa.push_back(r.p1_pa);
-    s.p2_pa.push_back(r.p2_pa);
-    s.mass_kg.push_back(r.me_steiner_kg);
-  }
-  CheckLogSignals(s, {});
-  return s;
+  return pneumarm::testing::RunLog(spec, "excitation_prbs_134 on robot_rig.yaml");
 }
 
 experiment::RunMetrics MetricsOf(const experiment::ExperimentSpec& spec) {
@@ -155,6 +142,29 @@ TEST(PistonRoundTrip, IdentifiedProfilePredictsHeldOutClosedLoopTracking) {
     EXPECT_NEAR(predicted.tracking_max_mm / measured.tracking_max_mm, 1.0, 0.2) << name;
     EXPECT_NEAR(predicted.tracking_avg_mm / measured.tracking_avg_mm, 1.0, 0.2) << name;
   }
+}
+
+// an estimate on its bound is said not to be identified, in the JSON and the text; the
+// others are identified
+TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
+  PistonReport r;
+  r.profile_file = "robot.yaml";
+  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
+  r.fit.params = base.pneumatics;
+  r.fit.unknowns = PistonUnknowns(base.pneumatics);
+  r.fit.values = {1.0, 0.05, 0.05, 0.5, 40.0, 170.0};
+  r.fit.std_error = {0.01, 1e-4, 1e-4, 14.0, 1.0, 30.0};
+  r.fit.at_bound[3] = true;  // F_c at 0.5 N, its lower bound
+  const nlohmann::ordered_json j = PistonReportJson(r);
+  EXPECT_FALSE(j["estimates"]["coulomb_n"]["identified"].get<bool>());
+  EXPECT_NE(j["estimates"]["coulomb_n"]["note"].get<std::string>().find("not meaningful"),
+            std::string::npos);
+  EXPECT_TRUE(j["estimates"]["viscous_n_s_per_m"]["identified"].get<bool>());
+  EXPECT_FALSE(j["estimates"]["viscous_n_s_per_m"].contains("note"));
+  const std::string text = PistonReportText(r);
+  EXPECT_NE(text.find("coulomb_n                    = 0.5 +- 27 N  (at its bound: not identified"),
+            std::string::npos)
+      << text;
 }
 
 TEST(PistonProfile, RefusesABaseWithAControllerDesignBeforeAnyFit) {

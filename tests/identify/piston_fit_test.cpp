@@ -12,45 +12,27 @@
 #include <cstdio>
 #include <string>
 
+#include "../support/excitation_log.hpp"
 #include "pneumarm/input_error.hpp"
-#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
 namespace pneumarm::identify {
 namespace {
 
-const std::string kDir = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
-
-// the signals of a run's log, checked
-LogSignals SignalsOf(const std::vector<io::LogRow>& rows, const std::string& name) {
-  LogSignals s;
-  s.file = name;
-  for (const io::LogRow& r : rows) {
-    s.t_s.push_back(r.t_s);
-    s.u_v.push_back(r.u_v);
-    s.y_m.push_back(r.y_m);
-    s.p1_pa.push_back(r.p1_pa);
-    s.p2_pa.push_back(r.p2_pa);
-    s.mass_kg.push_back(r.me_steiner_kg);
-  }
-  CheckLogSignals(s, {});
-  return s;
-}
+using pneumarm::testing::PrbsExcitation;
+using pneumarm::testing::RunLog;
 
 // the PRBS excitation of config/experiments on `plant`, `duration_s` long
 LogSignals PrbsLog(const pneumatics::ActuatorParams& plant, double duration_s) {
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(kDir + "excitation_prbs_134.yaml");
-  spec.duration_s = duration_s;
+  experiment::ExperimentSpec spec = PrbsExcitation(duration_s);
   spec.pneumatics = plant;
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  return SignalsOf(experiment::RunExperiment(spec, model), "excitation_prbs_134");
+  return RunLog(spec, "excitation_prbs_134");
 }
 
 // the shipped profile with what the test's log is made with: a loop delay of 5.56 ms
 // (robot_rig.yaml's), the dead zone 5 % toward P->A and 6 % toward P->B
 pneumatics::ActuatorParams ConfiguredPlant() {
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(kDir + "excitation_prbs_134.yaml");
-  pneumatics::ActuatorParams p = spec.pneumatics;
+  pneumatics::ActuatorParams p = PrbsExcitation(1.0).pneumatics;
   p.loop_delay_s = 5.56e-3;
   p.valve.dead_zone_negative_fraction = 0.06;
   return p;
@@ -119,33 +101,24 @@ struct Perturbation {
 class PistonIdealPlant : public ::testing::TestWithParam<std::tuple<int, Perturbation>> {};
 
 // the ideal plant (linear k_q flow, no dead zone or leakage, viscous friction) with k_q
-// x1.5 and C_f x0.7 at the paper's three poses: the piston model's flow gain and viscous
-// friction come back within 5 % (found within 2 %) from the unscaled start. Not asserted:
-// k_q x0.7 with C_f x1.5, the slow, heavily damped free piston under the 0.1 V PRBS,
-// where the fit trades the gain against the delay (10-12 physics steps found instead of
-// 0, k_q 0.69..0.86 of the truth; docs/identify.md)
+// x1.5 and C_f x0.7, and with k_q x0.7 and C_f x1.5, at the paper's three poses: the
+// piston model's flow gain and viscous friction come back within 5 % from the unscaled
+// start, and no loop delay. The second (a slow, heavily damped free piston under the
+// 0.1 V PRBS) found 10-12 physics steps of delay when delays were compared at fixed
+// parameters: the start's gain, 1.4 x the truth's, looks best delayed, and the
+// segments' start corrections fitted at that delay then favour it
 TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   const Pose& pose = kPoses[std::get<0>(GetParam())];
   const Perturbation f = std::get<1>(GetParam());
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(kDir + "excitation_prbs_134.yaml");
-  spec.duration_s = 4.0;
+  experiment::ExperimentSpec spec = PrbsExcitation(4.0);
   spec.joint3 = control::Trajectory::Constant(pose.q3_m);
   spec.joint4 = control::Trajectory::Constant(pose.q4_rad);
   const pneumatics::ActuatorParams start = sim::IdealisedParams(spec.pneumatics);
   spec.pneumatics = start;
   spec.pneumatics.valve.flow_gain_kg_per_s_v *= f.kq;
   spec.pneumatics.friction.viscous_n_s_per_m *= f.cf;
-  experiment::PrbsExcitation prbs;
-  prbs.t_begin_s = 0.2;
-  prbs.t_end_s = spec.duration_s;
-  prbs.amplitude_v = 0.1;
-  prbs.bit_period_s = 0.04;
-  prbs.seed = 12;
-  prbs.doublet = true;
-  spec.valve_schedule = experiment::PrbsSegments(prbs);
-  spec.position_hold_gain_v_per_m = 0.25;
-  const sim::ArmModel model = experiment::BuildArmModel(spec);
-  const LogSignals log = SignalsOf(experiment::RunExperiment(spec, model), "ideal plant");
+  pneumarm::testing::UseSmallPrbs(&spec);
+  const LogSignals log = RunLog(spec, "ideal plant");
   const PistonFit fit = FitPistonModel(log, start, LogMass_kg(log));
   std::printf("| %.1f | %.1f | %.1f | %.4f | %.1f / %.1f | %d | %.4f |\n", pose.mass_kg, f.kq, f.cf,
               fit.values[0], fit.values[5], spec.pneumatics.friction.viscous_n_s_per_m,
@@ -154,11 +127,18 @@ TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   EXPECT_NEAR(fit.values[0] / f.kq, 1.0, 0.05);
   EXPECT_NEAR(fit.values[5] / spec.pneumatics.friction.viscous_n_s_per_m, 1.0, 0.05);
   EXPECT_LE(fit.delay_steps, 1);
+  // the delay kept is the least of the profile's fitted costs
+  ASSERT_EQ(fit.delay_profile.size(), 34u);  // 0..15 ms by 0.45 ms
+  for (double c : fit.delay_profile) {
+    if (!std::isnan(c)) {
+      EXPECT_GE(c, fit.delay_profile[fit.delay_steps]);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(MassesAndPerturbations, PistonIdealPlant,
                          ::testing::Combine(::testing::Values(0, 1, 2),
-                                            ::testing::Values(Perturbation{1.5, 0.7})));
+                                            ::testing::Values(Perturbation{1.5, 0.7}, Perturbation{0.7, 1.5})));
 
 LogSignals SyntheticLog(std::size_t rows, bool pressures) {
   LogSignals s;

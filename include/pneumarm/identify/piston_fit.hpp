@@ -5,7 +5,8 @@
 // drives a simulation of the piston built from the project's own pneumatic model
 // (pneumatics::Advance for valve, chambers and friction state, PistonForce_n on a rigid
 // piston of the equivalent mass m_E, semi-implicit Euler as MuJoCo steps it), and the
-// unknowns are fitted by bounded nonlinear least squares (Ceres, numeric derivatives) to
+// unknowns are fitted by bounded nonlinear least squares (Ceres, numeric derivatives, the
+// segments' start parameters eliminated by the Schur complement) to
 // the measured position and chamber pressures.
 //
 // The piston is an integrator: simulated from u alone over tens of seconds it drifts
@@ -15,8 +16,9 @@
 // second; the spool at its command; the bristle at the force balance; the start
 // velocity fitted per segment), a multiple-shooting output-error fit. The held-out
 // segments start from the measured state alone. The loop delay is an integer number of physics
-// steps (control period / steps_per_period), scanned outside Ceres: the cost is not
-// differentiable in it. Bristle stiffness and damping, the Stribeck velocity, the
+// steps (control period / steps_per_period), outside Ceres (the cost is not
+// differentiable in it): profiled on a few segments, each delay tried with the unknowns
+// fitted at it, then the final fit on all segments at the best. Bristle stiffness and damping, the Stribeck velocity, the
 // chambers, the cylinder and the spool dynamics stay at the profile's values.
 
 #include <array>
@@ -49,8 +51,11 @@ struct PistonFitOptions {
   int substeps = 0;
   double max_delay_s = 0.015;  // loop delays 0..this are scanned [s] (the calibration's
                                // bound: A/D, computation, D/A and the sensor's latency)
-  int max_iterations = 40;     // Levenberg-Marquardt iterations of the final fit
-  int first_iterations = 12;   // of the fit before the delay is scanned again
+  int max_iterations = 40;     // Levenberg-Marquardt iterations of each fit
+  // segments, spread over the fitted part, of the coarse fits that profile the delay
+  // (each delay tried is fitted on these; the final fit at the best uses all)
+  int coarse_segments = 6;
+  int profile_iterations = 8;  // Levenberg-Marquardt iterations of each of those fits
   int threads = 2;             // Ceres threads over the segments
 };
 
@@ -77,7 +82,9 @@ struct PistonFit {
   double nrmse_p_validation = 0.0;      // both pressures pooled, held-out rows [-]
   double residual_std = 0.0;            // of the weighted residuals [-]
   int iterations = 0;                   // Levenberg-Marquardt iterations, all fits summed
-  int delays_tried = 0;                 // simulations of the delay scans
+  int delays_tried = 0;                 // delays fitted on the coarse segments
+  // the coarse fit's cost at each delay tried, by physics steps 0..max (NaN: not tried)
+  std::vector<double> delay_profile;
   bool converged = false;
 };
 
