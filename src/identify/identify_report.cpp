@@ -250,10 +250,10 @@ std::string PistonReportText(const PistonReport& r) {
       r.profile_file.c_str(), f.mass_kg);
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
-    s += Printf("  %-28s = %.5g +- %.2g %s%s\n", u.name.c_str(), f.values[i], 1.96 * f.std_error[i],
-                u.unit.c_str(),
-                f.at_bound[i] ? "  (at its bound: not identified, the interval is not meaningful)"
-                              : "");
+    s += Printf(
+        "  %-28s = %.5g +- %.2g %s%s\n", u.name.c_str(), f.values[i], 1.96 * f.std_error[i],
+        u.unit.c_str(),
+        f.at_bound[i] ? "  (at its bound: not identified, the interval is not meaningful)" : "");
   }
   s += Printf("  %-28s = %.5g +- %.2g N\n", "static_n", f.static_n, 1.96 * f.static_std_error_n);
   s += Printf("  %-28s = %.4g ms (%d physics steps, %.2f control periods)\n", "loop_delay",

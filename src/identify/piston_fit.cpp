@@ -290,16 +290,17 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   // segments spread over the fitted part on which the delay is profiled
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   for (std::size_t s = 0; s < fit_segments.size(); ++s) {
-    auto cost = std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
-        new SegmentCost{&log, &start, &fit.unknowns, &delay, mass_kg, fit_segments[s].first,
-                        fit_segments[s].second, options.steps_per_period, y_scale, p_scale});
+    auto cost =
+        std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
+            new SegmentCost{&log, &start, &fit.unknowns, &delay, mass_kg, fit_segments[s].first,
+                            fit_segments[s].second, options.steps_per_period, y_scale, p_scale});
     cost->AddParameterBlock(kPistonUnknowns);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
     costs.push_back(std::move(cost));
   }
-  const std::vector<std::size_t> coarse_segments =
-      SpreadSegments(fit_segments.size(), static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
+  const std::vector<std::size_t> coarse_segments = SpreadSegments(
+      fit_segments.size(), static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -334,8 +335,9 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   // trial step
   solver.line_search_interpolation_type = ceres::QUADRATIC;
   ceres::Solver::Summary summary;
-  const auto solve = [&](ceres::Problem& pr, const std::shared_ptr<ceres::ParameterBlockOrdering>& o,
-                         int iterations, double function_tolerance) {
+  const auto solve = [&](ceres::Problem& pr,
+                         const std::shared_ptr<ceres::ParameterBlockOrdering>& o, int iterations,
+                         double function_tolerance) {
     solver.linear_solver_ordering = o;
     solver.max_num_iterations = iterations;
     solver.function_tolerance = function_tolerance;

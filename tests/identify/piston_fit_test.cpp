@@ -138,7 +138,8 @@ TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
 
 INSTANTIATE_TEST_SUITE_P(MassesAndPerturbations, PistonIdealPlant,
                          ::testing::Combine(::testing::Values(0, 1, 2),
-                                            ::testing::Values(Perturbation{1.5, 0.7}, Perturbation{0.7, 1.5})));
+                                            ::testing::Values(Perturbation{1.5, 0.7},
+                                                              Perturbation{0.7, 1.5})));
 
 LogSignals SyntheticLog(std::size_t rows, bool pressures) {
   LogSignals s;

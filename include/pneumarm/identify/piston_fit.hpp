@@ -18,8 +18,9 @@
 // segments start from the measured state alone. The loop delay is an integer number of physics
 // steps (control period / steps_per_period), outside Ceres (the cost is not
 // differentiable in it): profiled on a few segments, each delay tried with the unknowns
-// fitted at it, then the final fit on all segments at the best. Bristle stiffness and damping, the Stribeck velocity, the
-// chambers, the cylinder and the spool dynamics stay at the profile's values.
+// fitted at it, then the final fit on all segments at the best. Bristle stiffness and
+// damping, the Stribeck velocity, the chambers, the cylinder and the spool dynamics stay
+// at the profile's values.
 
 #include <array>
 #include <cstddef>
