@@ -260,7 +260,7 @@ std::string PistonReportText(const PistonReport& r) {
               f.delay_s * 1e3, f.delay_steps, f.delay_s / r.period_s);
   s += Printf(
       "  (95 %% intervals from the covariance scaled by the residual variance; %s after "
-      "%d iterations, %d delay evaluations)\n",
+      "%d iterations, %d delays profiled)\n",
       f.converged ? "converged" : "NOT converged", f.iterations, f.delays_tried);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);

@@ -67,7 +67,7 @@ TEST(PistonFit, ConfiguredPlantGivesDeadZoneFrictionAndDelayBack) {
   }
   std::printf(
       "F_s = %.4g +- %.2g N, delay %d steps = %.4g ms, NRMSE y fit %.4f val %.4f, p val "
-      "%.4f, %d iterations, %d delay evaluations, %.1f s wall\n",
+      "%.4f, %d iterations, %d delays profiled, %.1f s wall\n",
       fit.static_n, 1.96 * fit.static_std_error_n, fit.delay_steps, fit.delay_s * 1e3,
       fit.nrmse_y_fit, fit.nrmse_y_validation, fit.nrmse_p_validation, fit.iterations,
       fit.delays_tried, wall_s);

@@ -50,7 +50,7 @@ struct PistonFitOptions {
   // 1 halves the fit's cost, but on the configured plant's log it moves F_c from 24.4
   // to 30.5 N (truth 25): the profile's sub-steps are the default
   int substeps = 0;
-  double max_delay_s = 0.015;  // loop delays 0..this are scanned [s] (the calibration's
+  double max_delay_s = 0.015;  // loop delays 0..this are profiled [s] (the calibration's
                                // bound: A/D, computation, D/A and the sensor's latency)
   int max_iterations = 40;     // Levenberg-Marquardt iterations of each fit
   // segments, spread over the fitted part, of the coarse fits that profile the delay
