@@ -323,6 +323,8 @@ void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* 
   spec->pneumatics = sim::ReadPneumatics(pneumatics);
   YamlSection sensors = robot.Section("sensors");
   spec->sensors = sim::ReadSensors(sensors);
+  YamlSection belt = robot.OptionalSection("belt");
+  spec->belt = sim::ReadBelt(belt);
   ReadControllerDesign(robot, spec->pneumatics, &spec->pva);
   robot.Finish();
   spec->robot_file = robot_file;
@@ -358,6 +360,8 @@ ExperimentSpec ReadExperiment(
   spec.pneumatics = sim::ReadPneumatics(pneumatics);
   YamlSection sensors = robot.Section("sensors");
   spec.sensors = sim::ReadSensors(sensors);
+  YamlSection belt = robot.OptionalSection("belt");
+  spec.belt = sim::ReadBelt(belt);
   ReadControllerDesign(robot, spec.pneumatics, &spec.pva);
   robot.Finish();
 

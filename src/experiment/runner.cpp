@@ -11,7 +11,7 @@ sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcep
 }
 
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec) {
-  return sim::ArmModel(spec.model_file, spec.pneumatics, spec.physics_timestep_s);
+  return sim::ArmModel(spec.model_file, spec.pneumatics, spec.physics_timestep_s, spec.belt);
 }
 
 sim::SimPlantConfig SimPlantConfigOf(const ExperimentSpec& spec) {

@@ -9,11 +9,13 @@
 
 namespace pneumarm::sim {
 
-Model Model::LoadXml(const std::filesystem::path& file) {
+Model Model::LoadXml(const std::filesystem::path& file) { return LoadXml(file, nullptr); }
+
+Model Model::LoadXml(const std::filesystem::path& file, const mjVFS* vfs) {
   CheckMjcfFiles(file);
   InstallMujocoHandlers();
   std::array<char, 1024> error{};
-  mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size());
+  mjModel* m = mj_loadXML(file.string().c_str(), vfs, error.data(), error.size());
   if (m == nullptr) {
     throw InputError(file.string() + ": MuJoCo cannot compile the model: " + error.data());
   }

@@ -12,11 +12,12 @@ namespace pneumarm::sim {
 namespace {
 
 Model CompileWithPneumatics(const std::filesystem::path& mjcf,
-                            const pneumatics::ActuatorParams& params, double timestep_s) {
+                            const pneumatics::ActuatorParams& params, double timestep_s,
+                            const BeltParams& belt) {
   if (!(timestep_s > 0.0) || !std::isfinite(timestep_s)) {
     throw InputError("physics timestep must be positive, got " + std::to_string(timestep_s) + " s");
   }
-  Model model = Model::LoadXml(mjcf);
+  Model model = LoadArmModel(mjcf, belt);
   model.mutable_get()->opt.timestep = timestep_s;
   try {
     WritePneumaticParams(model.mutable_get(), params);
@@ -30,11 +31,12 @@ Model CompileWithPneumatics(const std::filesystem::path& mjcf,
 }  // namespace
 
 ArmModel::ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
-                   double timestep_s)
-    : model_(CompileWithPneumatics(mjcf, pneumatics, timestep_s)),
+                   double timestep_s, const BeltParams& belt)
+    : model_(CompileWithPneumatics(mjcf, pneumatics, timestep_s, belt)),
       layout_(ReadArmLayout(model_.get(), mjcf.string())),
       steiner_(SteinerParamsFromModel(model_.get(), layout_, mjcf.string())),
       pneumatics_(pneumatics),
+      belt_(belt),
       cylinder_id_(RequireId(model_.get(), mjOBJ_ACTUATOR, "cylinder", mjcf.string())) {
   // actuator_gear is nu x 6 in MuJoCo 2.2.2
   const double gear = model_.get()->actuator_gear[6 * cylinder_id_];

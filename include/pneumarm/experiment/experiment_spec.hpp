@@ -16,6 +16,7 @@
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/trajectory.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+#include "pneumarm/sim/belt.hpp"
 #include "pneumarm/sim/sensors.hpp"
 
 namespace pneumarm::experiment {
@@ -52,6 +53,7 @@ struct ExperimentSpec {
   std::filesystem::path robot_file;   // robot.yaml (pneumatics, sensors)
   pneumatics::ActuatorParams pneumatics;
   sim::SensorParams sensors;
+  sim::BeltParams belt;                // the profile's `belt:` (rigid unless it says)
   double duration_s = 60.0;
   double control_period_s = 1.8e-3;    // paper: 1.8 ms
   double physics_timestep_s = 4.5e-4;  // 4 physics steps per control period

@@ -15,6 +15,9 @@ class Model {
   // compiles an MJCF file; throws InputError with MuJoCo's message (file, element,
   // line) if it fails, or if MuJoCo compiles it with a warning
   static Model LoadXml(const std::filesystem::path& file);
+  // the same, MuJoCo reading the files `vfs` holds from there instead of from disk (by
+  // their names without folders; sim/belt.hpp's edited MJCF)
+  static Model LoadXml(const std::filesystem::path& file, const mjVFS* vfs);
 
   // an independent copy (mj_copyModel), e.g. to edit parameters
   Model Copy() const;

@@ -15,6 +15,7 @@
 #include "pneumarm/inertia/steiner_model.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
+#include "pneumarm/sim/belt.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/sensors.hpp"
 
@@ -25,15 +26,16 @@ class ArmModel {
  public:
   // compiles `mjcf`, writes `pneumatics` into it (validated against the model's
   // cylinder: joint 1's range must lie within the stroke), sets the physics timestep
-  // [s], and reads the arm layout and the Steiner parameters; throws InputError naming
-  // the file
+  // [s], and reads the arm layout and the Steiner parameters; with a flexible `belt`,
+  // compiles it with the belt joint (sim/belt.hpp); throws InputError naming the file
   ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
-           double timestep_s);
+           double timestep_s, const BeltParams& belt = {});
 
   const mjModel* mj() const { return model_.get(); }
   const ArmLayout& layout() const { return layout_; }
   const inertia::SteinerParams& steiner() const { return steiner_; }
   const pneumatics::ActuatorParams& pneumatics() const { return pneumatics_; }
+  const BeltParams& belt() const { return belt_; }
   const std::filesystem::path& file() const { return model_.file(); }
   int cylinder_id() const { return cylinder_id_; }  // the piston-force actuator
 
@@ -47,6 +49,7 @@ class ArmModel {
   ArmLayout layout_;
   inertia::SteinerParams steiner_;
   pneumatics::ActuatorParams pneumatics_;
+  BeltParams belt_;
   int cylinder_id_;
 };
 
