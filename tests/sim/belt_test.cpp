@@ -10,9 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
@@ -312,6 +316,38 @@ TEST(BeltSensors, ThePistonIsTheCylinderSide) {
   sim.mj_data()->qpos[model.mj()->jnt_qposadr[BeltJointId(model.mj())]] = 0.01;
   EXPECT_EQ(sim.piston_position_m(), y_m);
   EXPECT_EQ(model.belt().model, BeltModel::kFlexible);
+}
+
+// the shipped profiles keep the rigid design model; a profile's belt section switches it on
+TEST(BeltProfile, ShippedProfilesAreRigidAndAProfileSwitchesTheBeltOn) {
+  const std::string dir = std::string(PNEUMARM_SOURCE_DIR) + "/config/";
+  experiment::ExperimentSpec spec =
+      experiment::LoadExperiment(dir + "experiments/mass_134_spva.yaml");
+  EXPECT_EQ(spec.belt.model, BeltModel::kRigid);
+  experiment::ApplyRobotProfile(dir + "robot_rig.yaml", &spec);
+  EXPECT_EQ(spec.belt.model, BeltModel::kRigid);
+  // robot.yaml documents the belt's values; they are the defaults
+  config::YamlSection robot = config::YamlSection::LoadFile(dir + "robot.yaml");
+  config::YamlSection section = robot.Section("belt");
+  const BeltParams shipped = ReadBelt(section);
+  EXPECT_EQ(shipped.model, BeltModel::kRigid);
+  EXPECT_EQ(shipped.stiffness_n_per_m, BeltParams{}.stiffness_n_per_m);
+  EXPECT_EQ(shipped.damping_n_s_per_m, BeltParams{}.damping_n_s_per_m);
+
+  std::ifstream in(dir + "robot.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string rigid_line = "  model: rigid ";
+  ASSERT_NE(text.find(rigid_line), std::string::npos);
+  text.replace(text.find(rigid_line), rigid_line.size(), "  model: flexible ");
+  const std::string file = ::testing::TempDir() + "belt_robot.yaml";
+  std::ofstream(file) << text;
+  experiment::ApplyRobotProfile(file, &spec);
+  EXPECT_EQ(spec.belt.model, BeltModel::kFlexible);
+  const ArmModel model = experiment::BuildArmModel(spec);
+  const int id = BeltJointId(model.mj());
+  ASSERT_GE(id, 0);
+  EXPECT_DOUBLE_EQ(model.mj()->jnt_stiffness[id], 8.2e5 * 0.01);
+  EXPECT_DOUBLE_EQ(model.mj()->opt.timestep, spec.physics_timestep_s);
 }
 
 }  // namespace
