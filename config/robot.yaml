@@ -70,11 +70,11 @@ pneumatics:
 belt:                             # the timing belt from the cylinder's clamp to joint 1's pulley
   model: rigid                    # rigid (the design model) | flexible (a spring-damper mode
                                   # between the cylinder side and the arm: src/sim/belt.hpp)
-  # flexible only. Assumption: 25 mm polyurethane T5 belt with steel cords, specific spring
-  # rate c_spec = 225 kN (ELATECH catalogue), two branches of 0.55 m free span in parallel
-  # at mid-stroke: 2 c_spec / 0.55 m (the mode at 93 Hz, docs/pneumatics.md)
-  stiffness_n_per_m: 8.2e5
-  damping_n_s_per_m: 140.0        # assumption: damping ratio ~0.05 at 134 kg
+  # flexible only. Assumption: 25 mm polyurethane HTD 5M belt with steel cords, specific
+  # spring rate c_spec = 632.5 kN (ELATECH catalogue), two branches of 0.55 m free span in
+  # parallel at mid-stroke: 2 c_spec / 0.55 m (the mode at 156 Hz, docs/pneumatics.md)
+  stiffness_n_per_m: 2.3e6
+  damping_n_s_per_m: 235.0        # assumption: damping ratio ~0.05 at 134 kg
 
 sensors:
   position_resolution_m: 5.0e-6   # assumption: magnetostrictive sensor on RS-485, 5 um

@@ -59,8 +59,8 @@ TEST(ReadBelt, DefaultsToTheRigidDesignModel) {
   config::YamlSection s = config::YamlSection::LoadString("{}", "robot.yaml");
   const BeltParams p = ReadBelt(s);
   EXPECT_EQ(p.model, BeltModel::kRigid);
-  EXPECT_DOUBLE_EQ(p.stiffness_n_per_m, 8.2e5);
-  EXPECT_DOUBLE_EQ(p.damping_n_s_per_m, 140.0);
+  EXPECT_DOUBLE_EQ(p.stiffness_n_per_m, 2.3e6);
+  EXPECT_DOUBLE_EQ(p.damping_n_s_per_m, 235.0);
 }
 
 TEST(ReadBelt, ReadsTheModelAndItsValues) {
@@ -346,7 +346,7 @@ TEST(BeltProfile, ShippedProfilesAreRigidAndAProfileSwitchesTheBeltOn) {
   const ArmModel model = experiment::BuildArmModel(spec);
   const int id = BeltJointId(model.mj());
   ASSERT_GE(id, 0);
-  EXPECT_DOUBLE_EQ(model.mj()->jnt_stiffness[id], 8.2e5 * 0.01);
+  EXPECT_DOUBLE_EQ(model.mj()->jnt_stiffness[id], 2.3e6 * 0.01);
   EXPECT_DOUBLE_EQ(model.mj()->opt.timestep, spec.physics_timestep_s);
 }
 

@@ -29,15 +29,16 @@ enum class BeltModel {
 struct BeltParams {
   BeltModel model = BeltModel::kRigid;
   // linear stiffness at the piston of the belt's two branches in parallel [N/m].
-  // Assumption: a 25 mm polyurethane T5 belt with steel cords, specific spring rate
-  // c_spec = 225 kN (ELATECH catalogue), over two branches of 0.55 m free span (from the
-  // clamp at mid-stroke along the straight run to an auxiliary pulley, 0.25 m, then to
-  // the primary pulley, 0.30 m, the spans of mjcf/cylindrical_arm.xml): 2 c_spec / 0.55 m
-  double stiffness_n_per_m = 8.2e5;
+  // Assumption: a 25 mm polyurethane HTD 5M belt with steel cords (the class of
+  // mjcf/README.md's belt mass), specific spring rate c_spec = 632.5 kN (ELATECH
+  // catalogue), over two branches of 0.55 m free span (from the clamp at mid-stroke along
+  // the straight run to an auxiliary pulley, 0.25 m, then to the primary pulley, 0.30 m:
+  // the spans of mjcf/cylindrical_arm.xml): 2 c_spec / 0.55 m
+  double stiffness_n_per_m = 2.3e6;
   // linear damping at the piston [N s/m]. Assumption: a damping ratio of about 0.05 of
   // the mode at the 134 kg pose (2 * 0.05 * sqrt(k * 2.41 kg)); polyurethane belts' loss
   // factors are about 0.1
-  double damping_n_s_per_m = 140.0;
+  double damping_n_s_per_m = 235.0;
 };
 
 // reads a robot profile's `belt:` mapping (model, stiffness_n_per_m, damping_n_s_per_m)
