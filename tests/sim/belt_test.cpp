@@ -165,6 +165,34 @@ TEST_F(BeltModelTest, JointOneInertiaIsTheRigidModelsAndSplitsIntoTheTwoSides) {
   EXPECT_LT(flexible.max_rel_error, 1e-12);
 }
 
+// the arm file alone (joint1 and the keyframes in the main file) takes the belt too
+TEST_F(BeltModelTest, TheArmFileAloneTakesTheBelt) {
+  const std::string arm = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/cylindrical_arm.xml";
+  const Model plain = Model::LoadXml(arm);
+  const Model belt = LoadArmModel(arm, Flexible(8.2e5, 140.0));
+  EXPECT_EQ(belt.get()->nq, plain.get()->nq + 1);
+  EXPECT_GE(BeltJointId(belt.get()), 0);
+  // intermediate_inertia: joint 3 at 0.25 m, one place further on
+  const int nq = belt.get()->nq;
+  EXPECT_EQ(belt.get()->key_qpos[nq + 1], 0.0);
+  EXPECT_EQ(belt.get()->key_qpos[nq + 3], plain.get()->key_qpos[plain.get()->nq + 2]);
+  EXPECT_EQ(belt.get()->key_qpos[nq + 3], 0.25);
+}
+
+TEST_F(BeltModelTest, ARigidModelWithoutJoint1IsRefusedNamingTheFile) {
+  const std::string file = ::testing::TempDir() + "belt_no_joint1.xml";
+  std::ofstream(file) << "<mujoco><worldbody><body><joint name=\"j\"/>"
+                         "<inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 1\"/>"
+                         "</body></worldbody></mujoco>";
+  try {
+    LoadArmModel(file, Flexible(8.2e5, 140.0));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint1"), std::string::npos) << e.what();
+  }
+}
+
 // the belt model with nothing but the arm and the belt: no actuators, no gravity, no
 // joint limits, no damping but the belt's; at a keyframe's pose with the belt deflected
 struct FreeMode {
