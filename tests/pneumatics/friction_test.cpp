@@ -89,5 +89,47 @@ TEST(Friction, RejectsStaticBelowCoulomb) {
   EXPECT_NO_THROW(Validate(FrictionParams{}));
 }
 
+// the bristle carried along a displacement the step that advanced it did not know of
+TEST(Friction, ShiftBristleMovesAStuckBristleWithThePistonAndLeavesSteadySlidingAlone) {
+  const FrictionParams p;
+  // stuck: the bristle is a spring on the piston's position
+  EXPECT_DOUBLE_EQ(ShiftBristle(p, 5e-6, 0.0, 3e-6), 8e-6);
+  EXPECT_DOUBLE_EQ(ShiftBristle(p, 5e-6, 0.0, -3e-6), 2e-6);
+  // steady sliding at +-v: z = +-g(v) / sigma0, which a further displacement keeps
+  const double v = 0.05;
+  const double z_steady = StribeckCurve_n(p, v) / p.bristle_stiffness_n_per_m;
+  EXPECT_NEAR(ShiftBristle(p, z_steady, v, 2e-6), z_steady, 1e-18);
+  EXPECT_NEAR(ShiftBristle(p, z_steady, v, -2e-6), z_steady, 1e-18);
+  EXPECT_NEAR(ShiftBristle(p, -z_steady, -v, 2e-6), -z_steady, 1e-18);
+  // never beyond the breakaway deflection F_s / sigma0
+  EXPECT_DOUBLE_EQ(ShiftBristle(p, 30e-6, 0.0, 1e-3), 40e-6);
+  EXPECT_DOUBLE_EQ(ShiftBristle(p, -30e-6, 0.0, -1e-3), -40e-6);
+  // no bristle in the other laws
+  FrictionParams viscous;
+  viscous.model = FrictionModel::kViscous;
+  EXPECT_EQ(ShiftBristle(viscous, 0.0, 0.0, 1e-6), 0.0);
+}
+
+// a step of 1.8 ms that assumed the start velocity, shifted by what the end velocity
+// added, lands near where the step with the end velocity lands: the shift is first
+// order in the velocity change (within a fifth of the difference near stiction, half
+// of it where the step's own decay h sigma0 |v| / g(v) reaches 0.4)
+TEST(Friction, ShiftBristleCorrectsTheStepToTheVelocityThatMovedThePiston) {
+  const FrictionParams p;
+  const double h = 1.8e-3;
+  for (const double v_start : {0.0, 1e-3, 5e-3, -2e-3}) {
+    for (const double dv : {2e-3, -1e-3, 4e-3}) {
+      const double z0 = 4e-6;
+      const double moved = AdvanceBristle(p, z0, v_start + dv, h);
+      const double assumed = AdvanceBristle(p, z0, v_start, h);
+      const double shifted = ShiftBristle(p, assumed, v_start + dv, h * dv);
+      const double share = std::abs(v_start) < 2e-3 && std::abs(dv) <= 2e-3 ? 0.2 : 0.5;
+      EXPECT_LT(std::abs(shifted - moved), share * std::abs(assumed - moved))
+          << "v " << v_start << " dv " << dv << ": moved " << moved << ", assumed " << assumed
+          << ", shifted " << shifted;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pneumarm::pneumatics

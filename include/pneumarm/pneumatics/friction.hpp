@@ -65,4 +65,11 @@ double FrictionForce_n(const FrictionParams& p, double bristle_m, double velocit
 double AdvanceBristle(const FrictionParams& p, double bristle_m, double velocity_m_per_s,
                       double h_s);
 
+// LuGre: the bristle z [m] after the piston moved dy [m] further than the update that
+// gave z assumed, at velocity v [m/s]: dz = dy (1 - sigma0 sign(v) z / g(v)), the bristle's
+// change along the path (dz/dt divided by v), kept within F_s / sigma0; with v = 0 (the
+// stuck piston) it moves with the piston. Zero for the other models
+double ShiftBristle(const FrictionParams& p, double bristle_m, double velocity_m_per_s,
+                    double dy_m);
+
 }  // namespace pneumarm::pneumatics
