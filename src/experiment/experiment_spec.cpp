@@ -320,7 +320,9 @@ std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
 void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec) {
   YamlSection robot = YamlSection::LoadFile(robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
+  const pneumatics::PistonCoupling coupling = spec->pneumatics.coupling;  // the experiment's
   spec->pneumatics = sim::ReadPneumatics(pneumatics);
+  spec->pneumatics.coupling = coupling;
   YamlSection sensors = robot.Section("sensors");
   spec->sensors = sim::ReadSensors(sensors);
   ReadControllerDesign(robot, spec->pneumatics, &spec->pva);
@@ -348,6 +350,8 @@ ExperimentSpec ReadExperiment(
   spec.physics_timestep_s =
       root.Number("physics_timestep_s", spec.physics_timestep_s, Range::kPositive, "s");
   CheckTimestep(root, spec);
+  const std::string coupling =
+      root.Choice("physics_coupling", {"start_velocity", "position"}, "start_velocity");
   const std::string duration_problem =
       io::LogDurationProblem(spec.duration_s, spec.control_period_s);
   if (!duration_problem.empty()) root.Fail("duration_s", duration_problem);
@@ -356,6 +360,8 @@ ExperimentSpec ReadExperiment(
   YamlSection robot = load_robot(spec.robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
   spec.pneumatics = sim::ReadPneumatics(pneumatics);
+  spec.pneumatics.coupling = coupling == "position" ? pneumatics::PistonCoupling::kPosition
+                                                    : pneumatics::PistonCoupling::kStartVelocity;
   YamlSection sensors = robot.Section("sensors");
   spec.sensors = sim::ReadSensors(sensors);
   ReadControllerDesign(robot, spec.pneumatics, &spec.pva);

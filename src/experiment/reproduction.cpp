@@ -28,12 +28,13 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
     r.specs.push_back(LoadExperiment(options.experiments_dir / f));
     if (!options.robot_file.empty()) ApplyRobotProfile(options.robot_file, &r.specs.back());
   }
-  // one compiled model per (model file, robot file, timestep), shared by its runs
-  using ModelKey = std::tuple<std::string, std::string, double>;
+  // one compiled model per (model file, robot file, timestep, coupling), shared by its runs
+  using ModelKey = std::tuple<std::string, std::string, double, pneumatics::PistonCoupling>;
   std::map<ModelKey, std::unique_ptr<sim::ArmModel>> models;
   std::vector<const sim::ArmModel*> model_of;
   for (const ExperimentSpec& s : r.specs) {
-    const ModelKey key{s.model_file.string(), s.robot_file.string(), s.physics_timestep_s};
+    const ModelKey key{s.model_file.string(), s.robot_file.string(), s.physics_timestep_s,
+                       s.pneumatics.coupling};
     auto& slot = models[key];
     if (!slot) slot = std::make_unique<sim::ArmModel>(BuildArmModel(s));
     model_of.push_back(slot.get());

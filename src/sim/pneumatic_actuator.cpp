@@ -97,6 +97,7 @@ constexpr void Visit(Params& p, Io&& io) {
   io(s.model);
   io(s.volume_m3);
   io(s.regulator_conductance_m3_per_s_pa);
+  io(p.coupling);
 }
 
 // counts the numbers Visit hands on
@@ -173,6 +174,8 @@ double PistonPosition(const ActuatorParams& p, const Layout& l, const mjData* d)
   return pneumatics::PistonPosition_m(p.cylinder, l.gear, d->qpos[l.qpos]);
 }
 
+double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
+
 // the state as held in act, referring to the stored piston position
 ActuatorState HeldState(const mjData* d, int act) {
   const mjtNum* a = d->act + act;
@@ -181,10 +184,17 @@ ActuatorState HeldState(const mjData* d, int act) {
 
 // the state at the current piston position: MuJoCo's position update uses the
 // end-of-step velocity, the pneumatic step the start one, so the chambers are
-// recompressed (at constant mass) from where the last step assumed the piston to be
+// recompressed (at constant mass) from where the last step assumed the piston to be;
+// with the position coupling the bristle is carried along the same difference
 ActuatorState StateAt(const ActuatorParams& p, const Layout& l, const mjData* d) {
-  return pneumatics::Recompress(p, HeldState(d, l.act), d->act[l.act + kStates],
-                                PistonPosition(p, l, d));
+  const double assumed_m = d->act[l.act + kStates];
+  const double y_m = PistonPosition(p, l, d);
+  ActuatorState s = pneumatics::Recompress(p, HeldState(d, l.act), assumed_m, y_m);
+  if (p.coupling == pneumatics::PistonCoupling::kPosition && y_m != assumed_m) {
+    s.bristle_m = pneumatics::ShiftBristle(pneumatics::FrictionAt(p, s), s.bristle_m,
+                                           PistonVelocity(l, d), y_m - assumed_m);
+  }
+  return s;
 }
 
 // the valve command the pneumatics see [V]: d->ctrl clamped as MuJoCo clamps it for
@@ -197,8 +207,6 @@ double ValveCommand(const mjModel* m, const ActuatorParams& p, const Layout& l, 
   }
   return std::clamp(u_v, -p.valve.max_command_v, p.valve.max_command_v);
 }
-
-double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
 
 // the layout checks of WritePneumaticParams
 [[noreturn]] void LayoutError(const std::string& what) {

@@ -99,7 +99,10 @@ CaseExperiment Build(const SweepSpec& sweep, const Overrides& overrides) {
   CaseExperiment c{experiment::LoadExperiment(sweep.base_file, experiment, robot_source), ""};
   char timestep[64];
   std::snprintf(timestep, sizeof timestep, "%a", c.spec.physics_timestep_s);
-  c.model_key = c.spec.model_file.string() + "\n" + timestep + "\n" + robot_dump;
+  // the coupling is written into the model with the pneumatics, from the experiment
+  const int coupling = static_cast<int>(c.spec.pneumatics.coupling);
+  c.model_key = c.spec.model_file.string() + "\n" + timestep + "\n" +
+                std::to_string(coupling) + "\n" + robot_dump;
   return c;
 }
 

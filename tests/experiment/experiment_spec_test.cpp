@@ -142,6 +142,20 @@ TEST(ExperimentSpec, PhysicsTimestepMustDivideTheControlPeriod) {
   EXPECT_NO_THROW(LoadExperiment(WriteTemp("ts_ok.yaml", kValid + "physics_timestep_s: 0.0009\n")));
 }
 
+TEST(ExperimentSpec, PhysicsCouplingIsAnExperimentsChoiceThatAProfileKeeps) {
+  using pneumatics::PistonCoupling;
+  EXPECT_EQ(LoadExperiment(WriteTemp("coupling_default.yaml", kValid)).pneumatics.coupling,
+            PistonCoupling::kStartVelocity);
+  ExperimentSpec spec =
+      LoadExperiment(WriteTemp("coupling_position.yaml", kValid + "physics_coupling: position\n"));
+  EXPECT_EQ(spec.pneumatics.coupling, PistonCoupling::kPosition);
+  // the coupling belongs to the run's numerics, not to the robot: a profile keeps it
+  ApplyRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot_rig.yaml", &spec);
+  EXPECT_EQ(spec.pneumatics.coupling, PistonCoupling::kPosition);
+  ExpectRefused(kValid + "physics_coupling: implicit\n",
+                {"physics_coupling", "start_velocity", "position", "implicit"});
+}
+
 TEST(ExperimentSpec, DurationIsBoundedByOnePeriodAndTheLogsMemory) {
   const std::string c = "controller: {type: spva}\n";
   // 1e9 s was a std::bad_alloc ("internal error"), 1e308 a vector::reserve error

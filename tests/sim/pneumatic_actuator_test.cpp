@@ -185,6 +185,69 @@ TEST_F(PneumaticActuatorSim, OneStepIsTheSubSteppedPneumaticUpdate) {
   ExpectNoWarnings(d.get());
 }
 
+// the stuck piston (valve centred, mid-stroke) kicked at 0.2 mm/s rings on the LuGre
+// bristle spring: sigma0 = 1e6 N/m against m_E = 99.4 kg, 16 Hz. Returns the amplitude's
+// ratio over one period, from the piston's largest excursions in the 1st and 4th period
+double PreslidingDecayPerPeriod(pneumatics::PistonCoupling coupling, double timestep_s) {
+  pneumatics::ActuatorParams p;
+  p.coupling = coupling;
+  ModelPtr m = Compile(ArmXml(kBlock));
+  m->opt.timestep = timestep_s;
+  WritePneumaticParams(m.get(), p);
+  DataPtr d(mj_makeData(m.get()));
+  InitialisePneumaticState(m.get(), d.get());
+  d->qvel[0] = 2e-4 / 0.1;
+  const double m_e = 99.4;
+  const double period_s = 2.0 * M_PI / std::sqrt(p.friction.bristle_stiffness_n_per_m / m_e);
+  std::vector<double> peak(4, 0.0);
+  const double y0 = PistonPosition_m(m.get(), d.get());
+  while (d->time < 4.0 * period_s) {
+    const int k = static_cast<int>(d->time / period_s);
+    peak[k] = std::max(peak[k], std::abs(PistonPosition_m(m.get(), d.get()) - y0));
+    mj_step(m.get(), d.get());
+  }
+  ExpectNoWarnings(d.get());
+  return std::cbrt(peak[3] / peak[0]);
+}
+
+// the same ratio for the bare LuGre oscillator, m_E on the friction alone, integrated at
+// 1 us (the chambers' spring, 2.5e3 N/m at mid-stroke, is left out)
+double LuGreOscillatorDecayPerPeriod() {
+  const pneumatics::FrictionParams f;
+  const double m_e = 99.4;
+  const double h = 1e-6;
+  const double period_s = 2.0 * M_PI / std::sqrt(f.bristle_stiffness_n_per_m / m_e);
+  double x = 0.0;
+  double v = 2e-4;
+  double z = 0.0;
+  std::vector<double> peak(4, 0.0);
+  for (double t = 0.0; t < 4.0 * period_s; t += h) {
+    const int k = static_cast<int>(t / period_s);
+    peak[k] = std::max(peak[k], std::abs(x));
+    const double rate = pneumatics::BristleRate_m_per_s(f, z, v);
+    v -= h * pneumatics::FrictionForce_n(f, z, v) / m_e;
+    x += h * v;
+    z += h * rate;
+  }
+  return std::cbrt(peak[3] / peak[0]);
+}
+
+// the position coupling keeps the bristle spring's damping at a physics step of one
+// control period: without it the bristle lags the piston by dt v, a negative damping of
+// about sigma0 dt (1800 N s/m at 1.8 ms against sigma1 + C_f = 3267 N s/m)
+TEST_F(PneumaticActuatorSim, PositionCouplingKeepsThePreslidingDampingAtLongSteps) {
+  using pneumatics::PistonCoupling;
+  // 0.41: LuGre's own sigma0 |v| z / g(v) term takes some of sigma1's damping (linear,
+  // the ratio would be exp(-2 pi 0.164 / sqrt(1 - 0.164^2)) = 0.35)
+  const double reference = LuGreOscillatorDecayPerPeriod();
+  EXPECT_NEAR(PreslidingDecayPerPeriod(PistonCoupling::kPosition, 1.125e-4), reference, 0.02);
+  EXPECT_NEAR(PreslidingDecayPerPeriod(PistonCoupling::kPosition, 0.9e-3), reference, 0.02);
+  EXPECT_NEAR(PreslidingDecayPerPeriod(PistonCoupling::kPosition, 1.8e-3), reference, 0.02);
+  // the lag's damping deficit, which the coupling removes: 0.54 at 0.9 ms, 0.72 at 1.8 ms
+  EXPECT_GT(PreslidingDecayPerPeriod(PistonCoupling::kStartVelocity, 0.9e-3), reference + 0.1);
+  EXPECT_GT(PreslidingDecayPerPeriod(PistonCoupling::kStartVelocity, 1.8e-3), reference + 0.25);
+}
+
 // full valve opening back and forth over the whole stroke, from next to the dead volume
 // of chamber A to the end stop of B and back; returns the worst relative air-mass error
 double SweepTheStroke(const pneumatics::ActuatorParams& p, double* p_min, double* p_max,

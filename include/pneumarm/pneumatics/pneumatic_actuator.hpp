@@ -12,6 +12,20 @@
 
 namespace pneumarm::pneumatics {
 
+// how the pneumatic step and the rigid body's step share the piston's motion over one
+// physics step (sim/pneumatic_actuator): the pneumatic step moves the piston at the
+// velocity of the step's start, the rigid step (semi-implicit Euler) at the one of its
+// end; the next step starts from where the rigid step put the piston
+enum class PistonCoupling {
+  // the chambers are recompressed to that position, the LuGre bristle keeps the
+  // deflection the start velocity gave it: the bristle lags the piston by about
+  // dt v, a negative damping of about sigma0 dt (docs/pneumatics.md)
+  kStartVelocity,
+  // the bristle as well follows the position the rigid step reached (ShiftBristle):
+  // in stiction it moves with the piston as a spring on the rigid body's position
+  kPosition,
+};
+
 // all the actuator's parameters
 struct ActuatorParams {
   CylinderParams cylinder;
@@ -27,6 +41,9 @@ struct ActuatorParams {
   // physics step; sim::Simulation holds the queue). Nominal 0: the design model
   // applies u at the instant it samples y.
   double loop_delay_s = 0.0;
+  // the coupling to the rigid body's step; an experiment's `physics_coupling`
+  // (start_velocity, the default, or position), not a robot parameter
+  PistonCoupling coupling = PistonCoupling::kStartVelocity;
 };
 
 // the actuator's state
