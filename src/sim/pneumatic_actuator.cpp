@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -35,10 +36,25 @@ constexpr int kGearSize = 6;
 // holder, [3..] the parameters in the order of Pack
 constexpr int kHeader = 3;
 
-// the parameter block of a model, or nullptr when it has none written
+// true when custom numeric `id` of `m` is the one named kNumericName
+bool IsBlockNumeric(const mjModel* m, int id) {
+  return id >= 0 && id < m->nnumeric &&
+         std::strcmp(m->names + m->name_numericadr[id], kNumericName) == 0;
+}
+
+// the parameter block of a model, or nullptr when it has none written. The callbacks
+// ask for it several times a step: the numeric's id last found on this thread is
+// tried first, checked by its name (names are unique in a model, so a hit is the
+// same answer mj_name2id gives, whichever model `m` is)
 const mjtNum* Block(const mjModel* m) {
-  const int id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
-  if (id < 0 || m->numeric_size[id] < kPneumaticBlockSize) return nullptr;
+  thread_local int last_id = -1;
+  int id = last_id;
+  if (!IsBlockNumeric(m, id)) {
+    id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
+    if (id < 0) return nullptr;
+    last_id = id;
+  }
+  if (m->numeric_size[id] < kPneumaticBlockSize) return nullptr;
   const mjtNum* block = m->numeric_data + m->numeric_adr[id];
   return block[0] == kBlockTag ? block : nullptr;
 }
