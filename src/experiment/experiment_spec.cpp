@@ -378,10 +378,11 @@ ExperimentSpec ReadExperiment(
   spec.joint5 = ReadTrajectory(traj, "joint5", nullptr);
   traj.Finish();
   root.Finish();
-  const sim::Model model = sim::Model::LoadXml(spec.model_file);
-  const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), spec.model_file.string());
-  CheckTrajectoryRanges(spec, model.get(), layout);
-  CheckMassCase(spec, model.get(), layout);
+  auto model = std::make_shared<const sim::Model>(sim::Model::LoadXml(spec.model_file));
+  const sim::ArmLayout layout = sim::ReadArmLayout(model->get(), spec.model_file.string());
+  CheckTrajectoryRanges(spec, model->get(), layout);
+  CheckMassCase(spec, model->get(), layout);
+  spec.compiled_model = std::move(model);
   return spec;
 }
 

@@ -11,6 +11,9 @@ sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcep
 }
 
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec) {
+  if (spec.compiled_model) {
+    return sim::ArmModel(*spec.compiled_model, spec.pneumatics, spec.physics_timestep_s);
+  }
   return sim::ArmModel(spec.model_file, spec.pneumatics, spec.physics_timestep_s);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/mujoco_messages.hpp"
@@ -11,12 +12,15 @@
 namespace pneumarm::sim {
 namespace {
 
-Model CompileWithPneumatics(const std::filesystem::path& mjcf,
-                            const pneumatics::ActuatorParams& params, double timestep_s) {
+void CheckTimestep(double timestep_s) {
   if (!(timestep_s > 0.0) || !std::isfinite(timestep_s)) {
     throw InputError("physics timestep must be positive, got " + std::to_string(timestep_s) + " s");
   }
-  Model model = Model::LoadXml(mjcf);
+}
+
+// `model` (the MJCF `mjcf` compiled) with the pneumatic parameters and the timestep
+Model WithPneumatics(Model model, const std::filesystem::path& mjcf,
+                     const pneumatics::ActuatorParams& params, double timestep_s) {
   model.mutable_get()->opt.timestep = timestep_s;
   try {
     WritePneumaticParams(model.mutable_get(), params);
@@ -27,19 +31,44 @@ Model CompileWithPneumatics(const std::filesystem::path& mjcf,
   return model;
 }
 
+Model CompileWithPneumatics(const std::filesystem::path& mjcf,
+                            const pneumatics::ActuatorParams& params, double timestep_s) {
+  CheckTimestep(timestep_s);
+  return WithPneumatics(Model::LoadXml(mjcf), mjcf, params, timestep_s);
+}
+
+Model CopyWithPneumatics(const Model& compiled, const pneumatics::ActuatorParams& params,
+                         double timestep_s) {
+  CheckTimestep(timestep_s);
+  if (HasPneumatics(compiled.get())) {
+    throw std::logic_error(compiled.file().string() +
+                           ": ArmModel needs the model as compiled, without pneumatic "
+                           "parameters written");
+  }
+  return WithPneumatics(compiled.Copy(), compiled.file(), params, timestep_s);
+}
+
 }  // namespace
 
 ArmModel::ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
                    double timestep_s)
-    : model_(CompileWithPneumatics(mjcf, pneumatics, timestep_s)),
-      layout_(ReadArmLayout(model_.get(), mjcf.string())),
-      steiner_(SteinerParamsFromModel(model_.get(), layout_, mjcf.string())),
+    : ArmModel(CompileWithPneumatics(mjcf, pneumatics, timestep_s), pneumatics) {}
+
+ArmModel::ArmModel(const Model& compiled, const pneumatics::ActuatorParams& pneumatics,
+                   double timestep_s)
+    : ArmModel(CopyWithPneumatics(compiled, pneumatics, timestep_s), pneumatics) {}
+
+ArmModel::ArmModel(Model&& model, const pneumatics::ActuatorParams& pneumatics)
+    : model_(std::move(model)),
+      layout_(ReadArmLayout(model_.get(), model_.file().string())),
+      steiner_(SteinerParamsFromModel(model_.get(), layout_, model_.file().string())),
       pneumatics_(pneumatics),
-      cylinder_id_(RequireId(model_.get(), mjOBJ_ACTUATOR, "cylinder", mjcf.string())) {
+      cylinder_id_(RequireId(model_.get(), mjOBJ_ACTUATOR, "cylinder", model_.file().string())) {
+  const std::string mjcf = model_.file().string();
   // actuator_gear is nu x 6 in MuJoCo 2.2.2
   const double gear = model_.get()->actuator_gear[6 * cylinder_id_];
   if (std::abs(gear - layout_.pulley_radius_m) > 1e-12) {
-    throw InputError(mjcf.string() + ": actuator 'cylinder' gear " + std::to_string(gear) +
+    throw InputError(mjcf + ": actuator 'cylinder' gear " + std::to_string(gear) +
                      " must equal the pulley radius pneumarm_pulley_radius " +
                      std::to_string(layout_.pulley_radius_m) + " m");
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/trajectory.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+#include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/sensors.hpp"
 
 namespace pneumarm::experiment {
@@ -50,6 +52,10 @@ struct ExperimentSpec {
   std::string mass_case;          // "86.5", "134", "180.5", "variable" or free text
   std::filesystem::path model_file;   // MJCF scene
   std::filesystem::path robot_file;   // robot.yaml (pneumatics, sensors)
+  // model_file as the loader compiled it to check the trajectories and the mass case
+  // (no pneumatic parameters written); BuildArmModel starts from a copy of it instead
+  // of compiling the file again. Shared by copies of the spec, never modified
+  std::shared_ptr<const sim::Model> compiled_model;
   pneumatics::ActuatorParams pneumatics;
   sim::SensorParams sensors;
   double duration_s = 60.0;

@@ -29,6 +29,10 @@ class ArmModel {
   // the file
   ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
            double timestep_s);
+  // the same from `compiled`, the MJCF already compiled and without pneumatic parameters
+  // (copied, left as it is; the copy costs a small fraction of compiling the file again)
+  ArmModel(const Model& compiled, const pneumatics::ActuatorParams& pneumatics,
+           double timestep_s);
 
   const mjModel* mj() const { return model_.get(); }
   const ArmLayout& layout() const { return layout_; }
@@ -43,6 +47,8 @@ class ArmModel {
   double Joint1Angle(double y_m) const;
 
  private:
+  ArmModel(Model&& model, const pneumatics::ActuatorParams& pneumatics);
+
   Model model_;
   ArmLayout layout_;
   inertia::SteinerParams steiner_;
