@@ -6,6 +6,7 @@ name: timestep_reference_mass_134_ppva
 base: ../experiments/mass_134_ppva.yaml
 design: grid
 parameters:
+  - {path: physics_coupling, value: start_velocity}   # the study's first part
   - {path: physics_timestep_s, values: [0.0001125, 0.000225]}
   - {path: robot.pneumatics.substeps, value: 16}
   - {path: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}

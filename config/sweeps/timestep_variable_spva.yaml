@@ -7,6 +7,7 @@ name: timestep_variable_spva
 base: ../experiments/variable_spva.yaml
 design: grid
 parameters:
+  - {path: physics_coupling, value: start_velocity}   # the study's first part
   - {path: physics_timestep_s, values: [0.000225, 0.00045, 0.0006, 0.0009, 0.0018]}
   - {path: robot.pneumatics.substeps, values: [4, 16]}
   - {path: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}
