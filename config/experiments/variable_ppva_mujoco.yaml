@@ -5,7 +5,8 @@ name: variable_ppva_mujoco
 mass_case: "variable"
 duration_s: 60
 control_period_s: 0.0018
-physics_timestep_s: 0.0009   # as variable_ppva.yaml
+physics_timestep_s: 0.0018   # as variable_ppva.yaml
+physics_coupling: position
 seed: 1
 controller:
   type: ppva_mujoco
