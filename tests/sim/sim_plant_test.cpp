@@ -145,8 +145,8 @@ TEST(SimPlant, ARunThatStopsRethrowsWhatStoppedIt) {
 }
 
 // a MuJoCo error (mju_error, thrown as sim::MujocoError) inside a lifecycle step: the
-// mjData stack cut to 10 numbers, too small for one mj_forward of the arm (and 200, too
-// small for the steps of a period)
+// mjData stack cut to 10 numbers, too small for one mj_forward or mj_step of the arm (200
+// was too small for the two steps of a period at 0.9 ms, not for the one at 1.8 ms)
 TEST(SimPlant, AMujocoErrorInActivationIsADeviceFaultNotAnAbort) {
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
@@ -170,7 +170,7 @@ TEST(SimPlant, AMujocoErrorInAReadIsADeviceFaultNotAnAbort) {
   PlantReading sample;
   ASSERT_EQ(plant.Read(sample), PlantError::kOk);
   ASSERT_EQ(plant.Write(1.0), PlantError::kOk);
-  plant.simulation().mj_data()->nstack = 200;
+  plant.simulation().mj_data()->nstack = 10;
   EXPECT_EQ(plant.Read(sample), PlantError::kDeviceFault);
   EXPECT_EQ(std::string(plant.error_detail()).rfind("read: MuJoCo: Stack overflow", 0), 0u)
       << plant.error_detail();
