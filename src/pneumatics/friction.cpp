@@ -77,9 +77,8 @@ double ShiftBristle(const FrictionParams& p, double bristle_m, double velocity_m
   if (p.model != FrictionModel::kLuGre) return 0.0;
   const double v = velocity_m_per_s;
   const double along = v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
-  const double z = bristle_m +
-                   dy_m * (1.0 - p.bristle_stiffness_n_per_m * along * bristle_m /
-                                     StribeckCurve_n(p, v));
+  const double z = bristle_m + dy_m * (1.0 - p.bristle_stiffness_n_per_m * along * bristle_m /
+                                                 StribeckCurve_n(p, v));
   const double bound_m = std::max(p.static_n, p.coulomb_n) / p.bristle_stiffness_n_per_m;
   return std::clamp(z, -bound_m, bound_m);
 }

@@ -101,8 +101,8 @@ CaseExperiment Build(const SweepSpec& sweep, const Overrides& overrides) {
   std::snprintf(timestep, sizeof timestep, "%a", c.spec.physics_timestep_s);
   // the coupling is written into the model with the pneumatics, from the experiment
   const int coupling = static_cast<int>(c.spec.pneumatics.coupling);
-  c.model_key = c.spec.model_file.string() + "\n" + timestep + "\n" +
-                std::to_string(coupling) + "\n" + robot_dump;
+  c.model_key = c.spec.model_file.string() + "\n" + timestep + "\n" + std::to_string(coupling) +
+                "\n" + robot_dump;
   return c;
 }
 

@@ -54,7 +54,8 @@ TEST(RunExperiment, TheLoadersCompiledModelRunsAsTheFileCompiledAgain) {
   const std::vector<io::LogRow> b = RunExperiment(from_file, BuildArmModel(from_file));
   EXPECT_FALSE(sim::HasPneumatics(spec.compiled_model->get()));
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
 }
 
 TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {

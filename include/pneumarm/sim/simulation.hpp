@@ -31,8 +31,7 @@ class ArmModel {
            double timestep_s);
   // the same from `compiled`, the MJCF already compiled and without pneumatic parameters
   // (copied, left as it is; the copy costs a small fraction of compiling the file again)
-  ArmModel(const Model& compiled, const pneumatics::ActuatorParams& pneumatics,
-           double timestep_s);
+  ArmModel(const Model& compiled, const pneumatics::ActuatorParams& pneumatics, double timestep_s);
 
   const mjModel* mj() const { return model_.get(); }
   const ArmLayout& layout() const { return layout_; }
