@@ -378,6 +378,30 @@ TEST_F(PneumaticActuatorSim, OtherModelsKeepMujocosUserDefaults) {
   ExpectNoWarnings(d.get());
 }
 
+// the callbacks remember where the parameter block was found: models whose block sits
+// at another numeric id, or that have none, stepped in turn on one thread, each still
+// get their own
+TEST_F(PneumaticActuatorSim, ModelsWithTheBlockElsewhereOrNoneAlternateOnOneThread) {
+  pneumatics::ActuatorParams stiff;
+  stiff.friction.coulomb_n = 30.0;
+  ModelPtr first = Load();
+  std::string xml = ArmXml(kBlock);
+  const std::string custom = "<custom>";
+  xml.replace(xml.find(custom), custom.size(), custom + R"(<numeric name="other" size="2"/>)");
+  ModelPtr shifted = Compile(xml);
+  WritePneumaticParams(shifted.get(), stiff);
+  ModelPtr none = Compile(ArmXml(R"(<general name="motor" joint="joint1" gaintype="user"/>)"));
+  for (int round = 0; round < 3; ++round) {
+    EXPECT_EQ(ReadPneumaticParams(first.get()).friction.coulomb_n, 25.0);
+    EXPECT_EQ(ReadPneumaticParams(shifted.get()).friction.coulomb_n, 30.0);
+    EXPECT_FALSE(HasPneumatics(none.get()));
+    DataPtr d(mj_makeData(none.get()));
+    d->ctrl[0] = 2.5;
+    mj_forward(none.get(), d.get());
+    EXPECT_DOUBLE_EQ(d->actuator_force[0], 2.5);
+  }
+}
+
 TEST_F(PneumaticActuatorSim, SharedModelOnThreadsIsBitIdenticalToSequentialRuns) {
   ModelPtr m = Load();
   const int runs = 4;
