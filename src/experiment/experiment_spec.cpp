@@ -320,7 +320,9 @@ std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
 void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec) {
   YamlSection robot = YamlSection::LoadFile(robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
+  const pneumatics::PistonCoupling coupling = spec->pneumatics.coupling;  // the experiment's
   spec->pneumatics = sim::ReadPneumatics(pneumatics);
+  spec->pneumatics.coupling = coupling;
   YamlSection sensors = robot.Section("sensors");
   spec->sensors = sim::ReadSensors(sensors);
   YamlSection belt = robot.OptionalSection("belt");
@@ -350,6 +352,8 @@ ExperimentSpec ReadExperiment(
   spec.physics_timestep_s =
       root.Number("physics_timestep_s", spec.physics_timestep_s, Range::kPositive, "s");
   CheckTimestep(root, spec);
+  const std::string coupling =
+      root.Choice("physics_coupling", {"start_velocity", "position"}, "start_velocity");
   const std::string duration_problem =
       io::LogDurationProblem(spec.duration_s, spec.control_period_s);
   if (!duration_problem.empty()) root.Fail("duration_s", duration_problem);
@@ -358,6 +362,8 @@ ExperimentSpec ReadExperiment(
   YamlSection robot = load_robot(spec.robot_file);
   YamlSection pneumatics = robot.Section("pneumatics");
   spec.pneumatics = sim::ReadPneumatics(pneumatics);
+  spec.pneumatics.coupling = coupling == "position" ? pneumatics::PistonCoupling::kPosition
+                                                    : pneumatics::PistonCoupling::kStartVelocity;
   YamlSection sensors = robot.Section("sensors");
   spec.sensors = sim::ReadSensors(sensors);
   YamlSection belt = robot.OptionalSection("belt");
@@ -376,10 +382,11 @@ ExperimentSpec ReadExperiment(
   spec.joint5 = ReadTrajectory(traj, "joint5", nullptr);
   traj.Finish();
   root.Finish();
-  const sim::Model model = sim::Model::LoadXml(spec.model_file);
-  const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), spec.model_file.string());
-  CheckTrajectoryRanges(spec, model.get(), layout);
-  CheckMassCase(spec, model.get(), layout);
+  auto model = std::make_shared<const sim::Model>(sim::Model::LoadXml(spec.model_file));
+  const sim::ArmLayout layout = sim::ReadArmLayout(model->get(), spec.model_file.string());
+  CheckTrajectoryRanges(spec, model->get(), layout);
+  CheckMassCase(spec, model->get(), layout);
+  spec.compiled_model = std::move(model);
   return spec;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -35,10 +36,25 @@ constexpr int kGearSize = 6;
 // holder, [3..] the parameters in the order of Pack
 constexpr int kHeader = 3;
 
-// the parameter block of a model, or nullptr when it has none written
+// true when custom numeric `id` of `m` is the one named kNumericName
+bool IsBlockNumeric(const mjModel* m, int id) {
+  return id >= 0 && id < m->nnumeric &&
+         std::strcmp(m->names + m->name_numericadr[id], kNumericName) == 0;
+}
+
+// the parameter block of a model, or nullptr when it has none written. The callbacks
+// ask for it several times a step: the numeric's id last found on this thread is
+// tried first, checked by its name (names are unique in a model, so a hit is the
+// same answer mj_name2id gives, whichever model `m` is)
 const mjtNum* Block(const mjModel* m) {
-  const int id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
-  if (id < 0 || m->numeric_size[id] < kPneumaticBlockSize) return nullptr;
+  thread_local int last_id = -1;
+  int id = last_id;
+  if (!IsBlockNumeric(m, id)) {
+    id = mj_name2id(m, mjOBJ_NUMERIC, kNumericName);
+    if (id < 0) return nullptr;
+    last_id = id;
+  }
+  if (m->numeric_size[id] < kPneumaticBlockSize) return nullptr;
   const mjtNum* block = m->numeric_data + m->numeric_adr[id];
   return block[0] == kBlockTag ? block : nullptr;
 }
@@ -97,6 +113,7 @@ constexpr void Visit(Params& p, Io&& io) {
   io(s.model);
   io(s.volume_m3);
   io(s.regulator_conductance_m3_per_s_pa);
+  io(p.coupling);
 }
 
 // counts the numbers Visit hands on
@@ -173,6 +190,8 @@ double PistonPosition(const ActuatorParams& p, const Layout& l, const mjData* d)
   return pneumatics::PistonPosition_m(p.cylinder, l.gear, d->qpos[l.qpos]);
 }
 
+double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
+
 // the state as held in act, referring to the stored piston position
 ActuatorState HeldState(const mjData* d, int act) {
   const mjtNum* a = d->act + act;
@@ -181,10 +200,17 @@ ActuatorState HeldState(const mjData* d, int act) {
 
 // the state at the current piston position: MuJoCo's position update uses the
 // end-of-step velocity, the pneumatic step the start one, so the chambers are
-// recompressed (at constant mass) from where the last step assumed the piston to be
+// recompressed (at constant mass) from where the last step assumed the piston to be;
+// with the position coupling the bristle is carried along the same difference
 ActuatorState StateAt(const ActuatorParams& p, const Layout& l, const mjData* d) {
-  return pneumatics::Recompress(p, HeldState(d, l.act), d->act[l.act + kStates],
-                                PistonPosition(p, l, d));
+  const double assumed_m = d->act[l.act + kStates];
+  const double y_m = PistonPosition(p, l, d);
+  ActuatorState s = pneumatics::Recompress(p, HeldState(d, l.act), assumed_m, y_m);
+  if (p.coupling == pneumatics::PistonCoupling::kPosition && y_m != assumed_m) {
+    s.bristle_m = pneumatics::ShiftBristle(pneumatics::FrictionAt(p, s), s.bristle_m,
+                                           PistonVelocity(l, d), y_m - assumed_m);
+  }
+  return s;
 }
 
 // the valve command the pneumatics see [V]: d->ctrl clamped as MuJoCo clamps it for
@@ -197,8 +223,6 @@ double ValveCommand(const mjModel* m, const ActuatorParams& p, const Layout& l, 
   }
   return std::clamp(u_v, -p.valve.max_command_v, p.valve.max_command_v);
 }
-
-double PistonVelocity(const Layout& l, const mjData* d) { return l.gear * d->qvel[l.dof]; }
 
 // the layout checks of WritePneumaticParams
 [[noreturn]] void LayoutError(const std::string& what) {

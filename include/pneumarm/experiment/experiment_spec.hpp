@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "pneumarm/control/trajectory.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 #include "pneumarm/sim/belt.hpp"
+#include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/sensors.hpp"
 
 namespace pneumarm::experiment {
@@ -51,6 +53,11 @@ struct ExperimentSpec {
   std::string mass_case;          // "86.5", "134", "180.5", "variable" or free text
   std::filesystem::path model_file;   // MJCF scene
   std::filesystem::path robot_file;   // robot.yaml (pneumatics, sensors)
+  // model_file as the loader compiled it to check the trajectories and the mass case
+  // (the rigid arm, no pneumatic parameters written); BuildArmModel starts from a copy
+  // of it instead of compiling the file again, unless the belt is flexible. Shared by
+  // copies of the spec, never modified
+  std::shared_ptr<const sim::Model> compiled_model;
   pneumatics::ActuatorParams pneumatics;
   sim::SensorParams sensors;
   sim::BeltParams belt;                // the profile's `belt:` (rigid unless it says)

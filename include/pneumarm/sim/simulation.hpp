@@ -30,6 +30,11 @@ class ArmModel {
   // compiles it with the belt joint (sim/belt.hpp); throws InputError naming the file
   ArmModel(const std::filesystem::path& mjcf, const pneumatics::ActuatorParams& pneumatics,
            double timestep_s, const BeltParams& belt = {});
+  // the same from `compiled`, the MJCF already compiled by LoadArmModel with the same
+  // `belt` and without pneumatic parameters (copied, left as it is; the copy costs a
+  // small fraction of compiling the file again)
+  ArmModel(const Model& compiled, const pneumatics::ActuatorParams& pneumatics, double timestep_s,
+           const BeltParams& belt = {});
 
   const mjModel* mj() const { return model_.get(); }
   const ArmLayout& layout() const { return layout_; }
@@ -45,6 +50,8 @@ class ArmModel {
   double Joint1Angle(double y_m) const;
 
  private:
+  ArmModel(Model&& model, const pneumatics::ActuatorParams& pneumatics, const BeltParams& belt);
+
   Model model_;
   ArmLayout layout_;
   inertia::SteinerParams steiner_;
