@@ -7,8 +7,9 @@ name: rig_variable_ppva
 mass_case: "variable"
 duration_s: 60
 control_period_s: 0.0018     # paper: dSPACE DS-1104 control cycle
-physics_timestep_s: 0.0009   # 2 physics steps per control period: the fastest setting within
-                             # the seed spread (docs/pneumatics.md, "Choosing the timestep")
+physics_timestep_s: 0.0018   # 1 physics step per control period, with the coupling below: within
+physics_coupling: position   # the seed spread of the 0.225 ms reference, the bristle following
+                             # the piston (docs/pneumatics.md, "Choosing the timestep")
 seed: 1
 controller:
   type: ppva

@@ -107,6 +107,7 @@ TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
           std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/" +
           file.substr(4, 13) + ".yaml");
       EXPECT_EQ(c.spec.physics_timestep_s, shipped.physics_timestep_s) << name;
+      EXPECT_EQ(c.spec.pneumatics.coupling, shipped.pneumatics.coupling) << name;
       EXPECT_EQ(c.spec.control_period_s, shipped.control_period_s) << name;
       EXPECT_EQ(c.spec.duration_s, shipped.duration_s) << name;
       EXPECT_EQ(c.spec.pva.nominal_mass_kg, shipped.pva.nominal_mass_kg) << name;
