@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -266,9 +267,11 @@ TEST(Deploy, BadInputExitsTwoWithTheValveSafe) {
   }
 }
 
-// the in-process run of the variable-mass experiment over its first `duration_s`
-experiment::RunMetrics InProcessMetrics(double duration_s) {
-  experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
+// the in-process run of the variable-mass experiment (or of `experiment`, a copy of it)
+// over its first `duration_s`
+experiment::RunMetrics InProcessMetrics(double duration_s,
+                                        const std::string& experiment = proc::kVariablePpva) {
+  experiment::ExperimentSpec spec = experiment::LoadExperiment(experiment);
   spec.duration_s = duration_s;
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   return experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
@@ -391,14 +394,17 @@ struct LoopbackRun {
   UnitTiming timing;             // the unit's record
 };
 
-LoopbackRun RunLoopback(const std::string& name, double duration_s) {
+// the unit serves `experiment` (a copy of the variable-mass experiment); deploy runs the
+// variable-mass experiment's controller
+LoopbackRun RunLoopback(const std::string& name, double duration_s,
+                        const std::string& experiment = proc::kVariablePpva) {
   LoopbackRun run;
   const auto dir = FreshTempDir(name);
   // these tests measure the run, not the safe stops (the tests above do): timeouts and
   // an overrun streak this virtual machine's pauses do not reach (one of 90 ms stopped
   // a run at its 50-overrun limit)
   const auto unit_timing = dir / "unit_timing.csv";
-  Emulator emu(dir, {"--watchdog-ms", "1000", "--timing", unit_timing.string()});
+  Emulator emu(dir, {"--watchdog-ms", "1000", "--timing", unit_timing.string()}, experiment);
   PneumarmProcess deploy(DeployArgs(emu.url(), dir / "out", duration_s, 0.5, 0.5, 100000), dir, "deploy");
   EXPECT_EQ(deploy.Wait(duration_s + 30.0), 0) << deploy.err();
   EXPECT_EQ(emu.Stop(), 0);
@@ -462,11 +468,28 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
   // after the first, on the unit's clock) and every command came within one period of
   // its sample, as the rig's real-time controller guarantees; with none, the test
   // reports itself skipped
+  //
+  // Both sides at a physics step of a quarter period: the shipped experiment takes one
+  // 1.8 ms step per period, and a unit on the wall clock applies a command at its next
+  // physics step, up to a whole period after it came (in process: at once), a loop
+  // delay that lowered this run's mean error by 23 % at 1.8 ms. At 0.45 ms the unit
+  // stands for the continuous plant it replaces, as a rig does
   constexpr double kDuration_s = 27.0;
   constexpr double kSettling_s = 1.4;
-  const experiment::RunMetrics reference = InProcessMetrics(kDuration_s);
+  const std::string fine =
+      (FreshTempDir("io-deploy-e2e-experiment") / "variable_ppva.yaml").string();
+  {
+    const std::string shipped = ReadText(proc::kVariablePpva);
+    const std::string key = "physics_timestep_s:";
+    const std::size_t at = shipped.find(key);
+    ASSERT_NE(at, std::string::npos);
+    std::ofstream(fine) << shipped.substr(0, at) << key << " 0.00045"
+                        << shipped.substr(shipped.find('\n', at));
+  }
+  ASSERT_EQ(experiment::LoadExperiment(fine).physics_timestep_s, 0.00045);
+  const experiment::RunMetrics reference = InProcessMetrics(kDuration_s, fine);
   ASSERT_EQ(reference.moves_used, 2u);
-  const LoopbackRun run = RunLoopback("io-deploy-e2e", kDuration_s);
+  const LoopbackRun run = RunLoopback("io-deploy-e2e", kDuration_s, fine);
   ASSERT_EQ(run.timing.read_s.size(), run.rows.size() + 1);
   const experiment::RunMetrics loopback = LogMetrics(run.rows);
   std::printf("tracking max |e| %.3f mm (in process %.3f mm), mean |e| %.3f mm (%.3f mm)\n",
