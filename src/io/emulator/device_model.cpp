@@ -106,13 +106,20 @@ void DeviceModel::Tick(double now_s) {
   TickLocked(now_s);
 }
 
+double DeviceModel::OrderedLocked(double now_s) {
+  latest_now_s_ = std::max(latest_now_s_, now_s);
+  return latest_now_s_;
+}
+
 void DeviceModel::TickLocked(double now_s) {
+  now_s = OrderedLocked(now_s);
   AdvanceTo(now_s);
   CheckWatchdog(now_s);
 }
 
 void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   std::lock_guard<std::mutex> lock(mutex_);
+  now_s = OrderedLocked(now_s);
   TickLocked(now_s);
   ++report_.reads;
   last_read_run_s_ = RunTimeLocked_s(now_s);
@@ -138,6 +145,7 @@ void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
 
 bool DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) {
   std::lock_guard<std::mutex> lock(mutex_);
+  now_s = OrderedLocked(now_s);
   if (owner_ != 0 && from != owner_) {
     ++report_.refused_writes;
     return false;

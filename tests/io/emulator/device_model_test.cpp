@@ -213,6 +213,22 @@ TEST_F(DeviceModelTest, EachCommandWriteIsRecordedWithTheSampleBeforeItInRunTime
   EXPECT_NEAR(e[0].write_run_s, 0.003, 1e-9);
 }
 
+TEST_F(DeviceModelTest, ARequestThatWaitedBehindATickCountsAtTheTicksTime) {
+  // the clock thread ticked at 10.0030 s (a physics step past 2.7 ms of run time) while a
+  // read stamped 10.0026 s waited for the lock: the read serves the state after that
+  // step, so it is recorded at the tick's time, the time its state is from (a replay of
+  // the record then serves the same state)
+  DeviceModel d(*spec_, *model_, DeviceOptions{});
+  d.WriteHolding(10.0, Command(0.0, 1, true), kController);
+  d.Tick(10.0030);
+  Read(d, 10.0026);
+  d.WriteHolding(10.0027, Command(0.1, 2, true), kController);
+  const std::vector<ExchangeTiming> e = d.Exchanges();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NEAR(e[0].read_run_s, 0.0030, 1e-9);
+  EXPECT_NEAR(e[0].write_run_s, 0.0030, 1e-9);
+}
+
 TEST_F(DeviceModelTest, ThePhysicsDependOnWhenSamplesAndCommandsCameNotOnTheTicks) {
   // two units fed the same exchanges at uneven times into the first move (joint 3's
   // servo moving from 10 s); one is also ticked in between, as its clock thread does at

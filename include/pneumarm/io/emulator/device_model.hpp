@@ -129,6 +129,8 @@ class DeviceModel final : public RegisterDevice {
 
  private:
   void TickLocked(double now_s);
+  // `now_s`, or the latest time a call has seen if that is later (latest_now_s_)
+  double OrderedLocked(double now_s);
   double RunTimeLocked_s(double now_s) const;
   // physics to the run time of now_s (wall clock only), servos following their trajectories
   void AdvanceTo(double now_s);
@@ -151,6 +153,10 @@ class DeviceModel final : public RegisterDevice {
   std::uint16_t heartbeat_ = 0;
   double command_v_ = 0.0;  // the valid command in force
   double last_read_run_s_ = std::numeric_limits<double>::quiet_NaN();  // since the last write
+  // the latest time a call has seen [s]: a request's time, read before it waited for the
+  // lock, may lie before a tick that advanced the physics meanwhile; it counts as this
+  // time, so that the times recorded are the times the physics reflect
+  double latest_now_s_ = -std::numeric_limits<double>::infinity();
   std::vector<ExchangeTiming> exchanges_;
   // the connection that enabled the outputs (0: none)
   ConnectionId owner_ = 0;
