@@ -22,6 +22,7 @@
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/simulation.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
+#include "../support/no_mujoco_warnings.hpp"
 
 namespace pneumarm::sim {
 namespace {
@@ -37,16 +38,7 @@ BeltParams Flexible(double stiffness_n_per_m, double damping_n_s_per_m) {
 }
 
 // fails the test on any MuJoCo warning raised while it runs
-class BeltModelTest : public ::testing::Test {
- protected:
-  static void OnWarning(const char* msg) { ADD_FAILURE() << "MuJoCo warning: " << msg; }
-  void SetUp() override {
-    previous_ = mju_user_warning;
-    mju_user_warning = &OnWarning;
-  }
-  void TearDown() override { mju_user_warning = previous_; }
-  void (*previous_)(const char*) = nullptr;
-};
+using BeltModelTest = testing::NoMujocoWarnings;
 
 // the full joint-space inertia matrix (nv x nv, row major) at the state in d
 std::vector<double> FullM(const mjModel* m, const mjData* d) {

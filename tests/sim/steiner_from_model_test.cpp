@@ -9,6 +9,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
+#include "../support/no_mujoco_warnings.hpp"
 
 namespace pneumarm::sim {
 namespace {
@@ -16,16 +17,7 @@ namespace {
 const std::string kScene = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/scene.xml";
 
 // fails the test on any MuJoCo warning raised while it runs
-class NoMujocoWarnings : public ::testing::Test {
- protected:
-  static void OnWarning(const char* msg) { ADD_FAILURE() << "MuJoCo warning: " << msg; }
-  void SetUp() override {
-    previous_ = mju_user_warning;
-    mju_user_warning = &OnWarning;
-  }
-  void TearDown() override { mju_user_warning = previous_; }
-  void (*previous_)(const char*) = nullptr;
-};
+using NoMujocoWarnings = testing::NoMujocoWarnings;
 
 using ArmModelTest = NoMujocoWarnings;
 
