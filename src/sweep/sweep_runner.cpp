@@ -8,8 +8,9 @@
 #include <mutex>
 #include <thread>
 
-#include "pneumarm/input_error.hpp"
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -77,6 +78,9 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
 
   const auto worker = [&] {
     for (std::size_t k = next++; k < indices.size(); k = next++) {
+      // a stop signal ends the sweep (the caller refuses it as a whole): the cases left
+      // are not started, each would only build its model to be stopped at once
+      if (config::ReceivedStopSignal() != 0) return;
       CaseResult& r = results[k];
       r.index = indices[k];
       try {

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <string>
 
+#include "pneumarm/config/interruption.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sweep {
@@ -96,6 +98,24 @@ TEST(SweepRunner, AFailingCaseIsItsErrorAndTheOthersRun) {
   EXPECT_NE(r[0].error.find("controller.nominal_mass_kg"), std::string::npos) << r[0].error;
   EXPECT_EQ(r[0].error.find('\n'), std::string::npos);
   EXPECT_TRUE(r[1].ok) << r[1].error;
+}
+
+TEST(RunCases, AStopSignalEndsTheSweepWithoutStartingTheCasesLeft) {
+  // a stop signal before the cases: none is started (each would build its model only to
+  // be stopped in its first period, a thousand of them taking most of a minute)
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const config::InterruptionScope signals;
+  std::raise(SIGTERM);
+  ASSERT_EQ(config::ReceivedStopSignal(), SIGTERM);
+  std::size_t progress_calls = 0;
+  const std::vector<CaseResult> r = RunCases(
+      s, {0, 1, 2, 3}, 2, [&](std::size_t, std::size_t, std::size_t) { ++progress_calls; });
+  ASSERT_EQ(r.size(), 4u);
+  for (const CaseResult& c : r) {
+    EXPECT_FALSE(c.ok);
+    EXPECT_TRUE(c.error.empty()) << c.error;  // not a case that ran and failed
+  }
+  EXPECT_EQ(progress_calls, 0u);
 }
 
 }  // namespace
