@@ -111,16 +111,16 @@ double DeviceModel::OrderedLocked(double now_s) {
   return latest_now_s_;
 }
 
-void DeviceModel::TickLocked(double now_s) {
+double DeviceModel::TickLocked(double now_s) {
   now_s = OrderedLocked(now_s);
   AdvanceTo(now_s);
   CheckWatchdog(now_s);
+  return now_s;
 }
 
 void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   std::lock_guard<std::mutex> lock(mutex_);
-  now_s = OrderedLocked(now_s);
-  TickLocked(now_s);
+  now_s = TickLocked(now_s);
   ++report_.reads;
   last_read_run_s_ = RunTimeLocked_s(now_s);
   const control::Sample m = sim_.Measure();

@@ -128,7 +128,8 @@ class DeviceModel final : public RegisterDevice {
   const sim::Simulation& simulation() const noexcept { return sim_; }
 
  private:
-  void TickLocked(double now_s);
+  // advances to `now_s` (ordered: OrderedLocked) and checks the watchdog; the time used
+  double TickLocked(double now_s);
   // `now_s`, or the latest time a call has seen if that is later (latest_now_s_)
   double OrderedLocked(double now_s);
   double RunTimeLocked_s(double now_s) const;
