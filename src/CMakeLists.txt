@@ -1,5 +1,6 @@
 # Modules, listed so that each one names only what it may include (DESIGN.md).
-pneumarm_add_module(config DEPS yaml-cpp)
+pneumarm_add_module(config DEPS yaml-cpp PRIVATE_DEPS ${PNEUMARM_LIBCSV_LIBRARY})
+target_include_directories(pneumarm_config PRIVATE ${PNEUMARM_LIBCSV_INCLUDE_DIR})
 pneumarm_add_module(pneumatics)
 pneumarm_add_module(inertia DEPS pneumarm::config)
 pneumarm_add_module(control DEPS pneumarm::inertia)
