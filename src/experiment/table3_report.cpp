@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 
@@ -45,15 +47,6 @@ std::string Format(const char* format, double value) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, value);
   return buf;
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
 }
 
 const RunMetrics* FindRun(const MetricsByRun& runs, const std::string& mass_case,
@@ -173,24 +166,19 @@ const PaperTable3Row* PaperTable3::Find(const RunKey& key) const {
 }
 
 PaperTable3 LoadPaperTable3(const std::filesystem::path& csv) {
-  std::stringstream in(config::ReadInputFile(csv, "paper's Table 3"));
+  const std::vector<config::CsvRecord> records = config::ParseCsv(
+      config::ReadInputFile(csv, "paper's Table 3"), csv.string(), {/*comments=*/true});
+  if (records.empty()) throw InputError(csv.string() + ": no header, not the paper's Table 3");
   PaperTable3 table;
-  std::string line;
-  int line_no = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = csv.string() + ": line " + std::to_string(line_no) + ": ";
-    if (!header_seen) {
-      if (line != kPaperHeader) {
+  for (const config::CsvRecord& record : records) {
+    const std::string where = csv.string() + ": line " + std::to_string(record.line) + ": ";
+    if (&record == &records.front()) {
+      if (record.text != kPaperHeader) {
         throw InputError(where + "expected the header '" + std::string(kPaperHeader) + "'");
       }
-      header_seen = true;
       continue;
     }
-    const auto cells = SplitCsv(line);
+    const std::vector<std::string>& cells = record.cells;
     if (cells.size() != 6) {
       throw InputError(where + "expected 6 comma-separated fields, found " +
                        std::to_string(cells.size()));
@@ -205,17 +193,15 @@ PaperTable3 LoadPaperTable3(const std::filesystem::path& csv) {
     if (table.Find(row.key)) throw InputError(where + "the run " + Describe(row.key) + " repeats");
     for (std::size_t i = 0; i < kErrorColumns; ++i) {
       const std::string& cell = cells[i + 2];
-      char* end = nullptr;
-      const double value = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+      const std::optional<double> value = config::ParseNumber(cell);
+      if (!value || !std::isfinite(*value) || *value < 0.0) {
         throw InputError(where + "'" + kColumns[i].name +
                          "' must be a non-negative number of mm, found '" + cell + "'");
       }
-      row.*kColumns[i].paper = value;
+      row.*kColumns[i].paper = *value;
     }
     table.rows.push_back(row);
   }
-  if (!header_seen) throw InputError(csv.string() + ": no header, not the paper's Table 3");
   for (const RunKey& key : PaperRunKeys()) {
     if (!table.Find(key)) {
       throw InputError(csv.string() + ": the run " + Describe(key) + " is missing");

@@ -4,28 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
+#include <optional>
 #include <string>
 
+#include "pneumarm/config/csv_file.hpp"
+#include "pneumarm/config/input_file.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::identify {
 namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) {
-    // tolerate a CRLF file and spaces around names
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    cells.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 std::string Format(const char* fmt, double a, double b = 0.0) {
   char buf[160];
@@ -36,11 +23,10 @@ std::string Format(const char* fmt, double a, double b = 0.0) {
 }  // namespace
 
 LogSignals ReadLogSignals(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the log");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(file.string() + ": the log is empty");
-  const std::vector<std::string> header = SplitCsv(line);
+  const std::vector<config::CsvRecord> records =
+      config::ParseCsv(config::ReadInputFile(file, "log"), file.string());
+  if (records.empty()) throw InputError(file.string() + ": the log is empty");
+  const std::vector<std::string>& header = records.front().cells;
   const auto column = [&](const char* name) -> long {
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<long>(it - header.begin());
@@ -52,32 +38,28 @@ LogSignals ReadLogSignals(const std::filesystem::path& file) {
     if (index < 0) missing += std::string(missing.empty() ? "" : ", ") + "'" + name + "'";
   }
   if (!missing.empty()) {
-    throw InputError(file.string() + ": line 1: the header has no column " + missing +
+    throw InputError(file.string() + ": line " + std::to_string(records.front().line) +
+                     ": the header has no column " + missing +
                      " (identification needs t [s], u [V] and y [m])");
   }
   const bool pressures = c1 >= 0 && c2 >= 0;
   LogSignals s;
   s.file = file;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = SplitCsv(line);
-    if (cells.size() != header.size()) {
-      throw InputError(file.string() + ": line " + std::to_string(line_no) + ": " +
-                       std::to_string(cells.size()) + " cells, the header has " +
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const config::CsvRecord& record = records[r];
+    const std::string where = file.string() + ": line " + std::to_string(record.line) + ": ";
+    if (record.cells.size() != header.size()) {
+      throw InputError(where + std::to_string(record.cells.size()) + " cells, the header has " +
                        std::to_string(header.size()));
     }
     const auto number = [&](long index) {
-      const std::string& cell = cells[static_cast<std::size_t>(index)];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(file.string() + ": line " + std::to_string(line_no) + ": column '" +
-                         header[static_cast<std::size_t>(index)] + "' is not a finite number ('" +
-                         cell + "')");
+      const std::string& cell = record.cells[static_cast<std::size_t>(index)];
+      const std::optional<double> v = config::ParseNumber(cell);
+      if (!v || !std::isfinite(*v)) {
+        throw InputError(where + "column '" + header[static_cast<std::size_t>(index)] +
+                         "' is not a finite number ('" + cell + "')");
       }
-      return v;
+      return *v;
     };
     s.t_s.push_back(number(ct));
     s.u_v.push_back(number(cu));

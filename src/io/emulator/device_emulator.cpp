@@ -1,15 +1,15 @@
 #include "pneumarm/io/emulator/device_emulator.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
-#include <string_view>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/output_target.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
@@ -123,48 +123,34 @@ std::string ExchangeTimingCsv(const std::vector<ExchangeTiming>& exchanges) {
 
 std::vector<ExchangeTiming> ParseExchangeTimingCsv(const std::string& text,
                                                    const std::string& origin) {
+  const std::vector<config::CsvRecord> records = config::ParseCsv(text, origin);
+  if (records.empty() || records.front().line != 1 ||
+      records.front().text != kExchangeTimingHeader) {
+    throw InputError(origin + ": line 1: " + (records.empty() ? "empty; " : "") +
+                     "expected the header '" + std::string(kExchangeTimingHeader) + "'");
+  }
   std::vector<ExchangeTiming> exchanges;
-  std::size_t line_number = 0;
-  std::size_t begin = 0;
-  const auto fail = [&](const std::string& what) {
-    throw InputError(origin + ": line " + std::to_string(line_number) + ": " + what);
-  };
-  // a full-precision run time [s]; an empty field is NaN when `may_be_empty`
-  const auto number = [&](std::string_view field, bool may_be_empty) {
-    if (field.empty() && may_be_empty) return std::numeric_limits<double>::quiet_NaN();
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-    if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(value)) {
-      fail("'" + std::string(field) + "' is not a run time in seconds");
-    }
-    return value;
-  };
-  while (begin < text.size()) {
-    const std::size_t end = std::min(text.find('\n', begin), text.size());
-    const std::string_view line(text.data() + begin, end - begin);
-    begin = end + 1;
-    ++line_number;
-    if (line_number == 1) {
-      if (line != kExchangeTimingHeader) {
-        fail("expected the header '" + std::string(kExchangeTimingHeader) + "'");
-      }
-      continue;
-    }
-    const std::size_t a = line.find(',');
-    const std::size_t b = a == std::string_view::npos ? a : line.find(',', a + 1);
-    if (b == std::string_view::npos || line.find(',', b + 1) != std::string_view::npos) {
-      fail("expected three fields: exchange,read_run_s,write_run_s");
-    }
-    if (line.substr(0, a) != std::to_string(exchanges.size())) {
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const config::CsvRecord& record = records[r];
+    const auto fail = [&](const std::string& what) {
+      throw InputError(origin + ": line " + std::to_string(record.line) + ": " + what);
+    };
+    // a full-precision run time [s]; an empty field is NaN when `may_be_empty`
+    const auto number = [&](const std::string& field, bool may_be_empty) {
+      if (field.empty() && may_be_empty) return std::numeric_limits<double>::quiet_NaN();
+      const std::optional<double> value = config::ParseNumber(field);
+      if (!value || !std::isfinite(*value)) fail("'" + field + "' is not a run time in seconds");
+      return *value;
+    };
+    if (record.cells.size() != 3) fail("expected three fields: exchange,read_run_s,write_run_s");
+    if (record.cells[0] != std::to_string(exchanges.size())) {
       fail("expected exchange " + std::to_string(exchanges.size()));
     }
     ExchangeTiming e;
-    e.read_run_s = number(line.substr(a + 1, b - a - 1), true);
-    e.write_run_s = number(line.substr(b + 1), false);
+    e.read_run_s = number(record.cells[1], true);
+    e.write_run_s = number(record.cells[2], false);
     exchanges.push_back(e);
   }
-  if (line_number == 0)
-    fail("empty; expected the header '" + std::string(kExchangeTimingHeader) + "'");
   return exchanges;
 }
 

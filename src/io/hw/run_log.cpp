@@ -6,9 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <optional>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/input_file.hpp"
 
@@ -90,36 +91,31 @@ void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& r
 }
 
 std::vector<LogRow> ReadLogCsv(const std::filesystem::path& file) {
-  std::stringstream in(config::ReadInputFile(file, "log"));
-  std::string line;
-  std::getline(in, line);
+  const std::vector<config::CsvRecord> records =
+      config::ParseCsv(config::ReadInputFile(file, "log"), file.string());
   std::string header;
   for (const auto& c : LogColumns()) header += (header.empty() ? "" : ",") + c;
-  if (line != header) {
+  if (records.empty() || records.front().line != 1 || records.front().text != header) {
     throw InputError(file.string() + ": line 1: not a pneumarm log (expected the header '" +
                      header + "')");
   }
   std::vector<LogRow> rows;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
+  rows.reserve(records.size() - 1);
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const config::CsvRecord& record = records[r];
+    const std::string where = file.string() + ": line " + std::to_string(record.line) + ": ";
+    if (record.cells.size() > kColumns) {
+      throw InputError(where + "more than the " + std::to_string(kColumns) +
+                       " columns of the header");
+    }
     LogRow row;
-    std::stringstream fields(line);
-    std::string cell;
     std::size_t i = 0;
     for (double* f : Fields(row)) {
-      char* end = nullptr;
-      if (!std::getline(fields, cell, ',') ||
-          (*f = std::strtod(cell.c_str(), &end), end == cell.c_str() || *end != '\0')) {
-        throw InputError(file.string() + ": line " + std::to_string(line_no) + ": column '" +
-                         LogColumns()[i] + "' is not a number");
-      }
+      const std::optional<double> v =
+          i < record.cells.size() ? config::ParseNumber(record.cells[i]) : std::nullopt;
+      if (!v) throw InputError(where + "column '" + LogColumns()[i] + "' is not a number");
+      *f = *v;
       ++i;
-    }
-    if (std::getline(fields, cell, ',')) {
-      throw InputError(file.string() + ": line " + std::to_string(line_no) + ": more than the " +
-                       std::to_string(kColumns) + " columns of the header");
     }
     rows.push_back(row);
   }

@@ -183,13 +183,15 @@ TEST(ExchangeTimingCsv, ReadsBackBitForBitAndRefusesWhatItDidNotWrite) {
   ASSERT_EQ(read.size(), written.size());
   EXPECT_TRUE(std::isnan(read[0].read_run_s));
   for (std::size_t i = 0; i < read.size(); ++i) {
-    if (i > 0) EXPECT_EQ(read[i].read_run_s, written[i].read_run_s) << i;  // exact
+    if (i > 0) {
+      EXPECT_EQ(read[i].read_run_s, written[i].read_run_s) << i;  // exact
+    }
     EXPECT_EQ(read[i].write_run_s, written[i].write_run_s) << i;
   }
   EXPECT_TRUE(ParseExchangeTimingCsv(ExchangeTimingCsv({}), "t.csv").empty());
   const std::string head = std::string(kExchangeTimingHeader) + "\n";
   for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
-           {"", "line 0: empty"},
+           {"", "line 1: empty"},
            {"t,u\n0,1,2\n", "line 1: expected the header"},
            {head + "1,0.1,0.2\n", "line 2: expected exchange 0"},
            {head + "0,0.1\n", "line 2: expected three fields"},
