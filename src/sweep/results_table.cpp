@@ -1,13 +1,14 @@
 #include "pneumarm/sweep/results_table.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/csv_file.hpp"
+#include "pneumarm/config/input_file.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sweep {
@@ -32,32 +33,10 @@ std::string Quote(const std::string& text) {
   return q + "\"";
 }
 
-std::string ReadText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-// the first `n` comma-separated cells of a line (the rest is the quoted error)
-std::vector<std::string> LeadingCells(const std::string& line, std::size_t n) {
-  std::vector<std::string> cells;
-  std::size_t begin = 0;
-  while (cells.size() < n) {
-    const std::size_t comma = line.find(',', begin);
-    if (comma == std::string::npos) break;
-    cells.push_back(line.substr(begin, comma - begin));
-    begin = comma + 1;
-  }
-  return cells;
+// the cells of one line of results.csv (its error unquoted)
+std::vector<std::string> CellsOf(const std::string& line) {
+  const std::vector<config::CsvRecord> records = config::ParseCsv(line, "results.csv row");
+  return records.empty() ? std::vector<std::string>{} : records.front().cells;
 }
 
 std::string JoinCsv(const std::vector<std::string>& cells) {
@@ -77,7 +56,14 @@ const std::vector<std::string>& MetricColumns() {
 }
 
 std::vector<std::string> RowCells(const ResultsTable& table, std::size_t row) {
-  return LeadingCells(table.lines.at(row), table.header.size() - 1);
+  std::vector<std::string> cells = CellsOf(table.lines.at(row));
+  cells.resize(table.header.size() - 1);
+  return cells;
+}
+
+bool RowRan(const ResultsTable& table, std::size_t row) {
+  const std::vector<std::string> cells = CellsOf(table.lines.at(row));
+  return cells.size() == table.header.size() && cells.back().empty();
 }
 
 ResultsTable MakeTable(const SweepSpec& sweep, const Shard& shard,
@@ -115,8 +101,8 @@ nlohmann::ordered_json Summary(const ResultsTable& t) {
   std::vector<std::vector<double>> values(MetricColumns().size());
   std::vector<std::size_t> failed;
   for (std::size_t r = 0; r < t.lines.size(); ++r) {
-    const std::vector<std::string> cells = LeadingCells(t.lines[r], t.header.size() - 1);
-    if (t.lines[r].back() == '"') failed.push_back(t.indices[r]);
+    const std::vector<std::string> cells = RowCells(t, r);
+    if (!RowRan(t, r)) failed.push_back(t.indices[r]);
     for (std::size_t m = 0; m < values.size(); ++m) {
       const std::string& cell = cells.at(metric_begin + m);
       if (!cell.empty()) values[m].push_back(std::strtod(cell.c_str(), nullptr));
@@ -161,7 +147,7 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
   const std::filesystem::path csv_file = dir / "results.csv";
   ResultsTable t;
   try {
-    const nlohmann::json j = nlohmann::json::parse(ReadText(summary_file));
+    const nlohmann::json j = nlohmann::json::parse(config::ReadInputFile(summary_file, "sweep summary"));
     t.sweep = j.at("sweep").get<std::string>();
     t.hash = j.at("spec_hash").get<std::string>();
     t.design = j.at("design").get<std::string>();
@@ -171,26 +157,25 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(summary_file.string() + ": not a sweep summary: " + e.what());
   }
-  const std::vector<std::string> lines = SplitLines(ReadText(csv_file));
-  if (lines.empty()) throw InputError(csv_file.string() + ": empty, expected a header");
-  std::istringstream header(lines[0]);
-  for (std::string cell; std::getline(header, cell, ',');) t.header.push_back(cell);
-  if (t.header.size() < 2 + MetricColumns().size() || t.header.front() != "index" ||
-      t.header.back() != "error") {
+  const std::vector<config::CsvRecord> records =
+      config::ParseCsv(config::ReadInputFile(csv_file, "sweep's results"), csv_file.string());
+  if (records.empty()) throw InputError(csv_file.string() + ": empty, expected a header");
+  t.header = records.front().cells;
+  if (records.front().line != 1 || t.header.size() < 2 + MetricColumns().size() ||
+      t.header.front() != "index" || t.header.back() != "error") {
     throw InputError(csv_file.string() + ": line 1: not the header of a sweep's results");
   }
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> cells = LeadingCells(lines[i], t.header.size() - 1);
-    char* end = nullptr;
-    const std::string& index = cells.empty() ? lines[i] : cells[0];
-    const unsigned long value = std::strtoul(index.c_str(), &end, 10);
-    if (cells.size() != t.header.size() - 1 || index.empty() || *end != '\0') {
-      throw InputError(csv_file.string() + ": line " + std::to_string(i + 1) +
-                       ": expected " + std::to_string(t.header.size()) + " cells starting "
-                       "with the case index");
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const config::CsvRecord& record = records[i];
+    const std::string& index = record.cells.front();
+    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), t.indices.emplace_back());
+    if (record.cells.size() != t.header.size() || ec != std::errc() ||
+        end != index.data() + index.size()) {
+      throw InputError(csv_file.string() + ": line " + std::to_string(record.line) +
+                       ": expected " + std::to_string(t.header.size()) +
+                       " cells starting with the case index");
     }
-    t.indices.push_back(value);
-    t.lines.push_back(lines[i]);
+    t.lines.push_back(record.text);
   }
   return t;
 }

@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 
+#include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/experiment/plots.hpp"
 
@@ -19,10 +21,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // a cell as a number; NaN when empty or not a number
 double Number(const std::string& cell) {
-  if (cell.empty()) return kNaN;
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(v) ? v : kNaN;
+  const std::optional<double> v = config::ParseNumber(cell);
+  return v && std::isfinite(*v) ? *v : kNaN;
 }
 
 // columns of a results table
@@ -49,9 +49,7 @@ Rows ReadRows(const ResultsTable& t) {
   Rows r;
   for (std::size_t i = 0; i < t.lines.size(); ++i) {
     r.cells.push_back(RowCells(t, i));
-    // a row that ran ends with an empty error cell
-    const std::string& line = t.lines[i];
-    r.ran.push_back(!line.empty() && line.back() == ',');
+    r.ran.push_back(RowRan(t, i));
   }
   return r;
 }

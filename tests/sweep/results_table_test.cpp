@@ -1,5 +1,6 @@
-// results.csv and summary.json: one row per case in index order, errors quoted on
-// one line, the summary computed from the cells, read back as written.
+// results.csv and summary.json: one row per case in index order, errors quoted (a
+// message of several lines keeps them), the summary computed from the cells, read back
+// as written.
 
 #include "pneumarm/sweep/results_table.hpp"
 
@@ -88,13 +89,37 @@ TEST(ResultsTable, BrokenFoldersAreRefusedByFile) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(error().find("summary.json: cannot open"), std::string::npos);
+  EXPECT_NE(error().find("summary.json: no such sweep summary"), std::string::npos) << error();
   WriteTable(dir, Example());
   std::ofstream(dir / "summary.json") << "{\"sweep\": 1}";
   EXPECT_NE(error().find("summary.json: not a sweep summary"), std::string::npos) << error();
   WriteTable(dir, Example());
   std::ofstream(dir / "results.csv", std::ios::app) << "7,short\n";
   EXPECT_NE(error().find("results.csv: line 4"), std::string::npos) << error();
+}
+
+TEST(ResultsTable, AnErrorOfSeveralLinesReadsBackAsOneRow) {
+  // a MuJoCo compiler message is several lines; its row must stay one case
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  CaseResult failed;
+  failed.index = 0;
+  failed.error = "model.xml: Error: unknown attribute\nElement 'joint', line 7, \"q\"";
+  CaseResult ran;
+  ran.index = 2;
+  ran.ok = true;
+  ran.metrics.tracking_max_mm = 3.0;
+  const ResultsTable t = MakeTable(s, Shard{1, 1}, {failed, ran});
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_multiline");
+  WriteTable(dir, t);
+  const ResultsTable back = ReadTable(dir);
+  ASSERT_EQ(back.lines.size(), 2u);
+  EXPECT_EQ(back.lines, t.lines);
+  EXPECT_EQ(back.indices, (std::vector<std::size_t>{0, 2}));
+  EXPECT_FALSE(RowRan(back, 0));
+  EXPECT_TRUE(RowRan(back, 1));
+  EXPECT_EQ(RowCells(back, 1).at(0), "2");
+  EXPECT_EQ(Summary(back)["failed_indices"].dump(), "[0]");
+  EXPECT_EQ(Summary(back)["metrics"]["tracking_max_mm"]["cases"], 1);
 }
 
 }  // namespace

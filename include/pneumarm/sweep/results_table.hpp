@@ -31,7 +31,8 @@ struct ResultsTable {
   Shard shard;                  // {1, 1}: the whole sweep
   std::vector<std::string> header;           // results.csv's columns
   std::vector<std::size_t> indices;          // per row: the case index
-  std::vector<std::string> lines;            // per row: its line of results.csv
+  std::vector<std::string> lines;            // per row: its record of results.csv as
+                                             // written (an error may span lines)
 };
 
 // the table of `results` (cases of `shard` of `sweep`, in index order)
@@ -46,6 +47,9 @@ void WriteTable(const std::filesystem::path& dir, const ResultsTable& table);
 
 // the cells of row `row` of `table` before its error: index, values, metrics (as text)
 std::vector<std::string> RowCells(const ResultsTable& table, std::size_t row);
+
+// whether row `row` of `table` ran: its error cell is empty
+bool RowRan(const ResultsTable& table, std::size_t row);
 
 // reads a folder WriteTable wrote; throws InputError naming the file and what is wrong
 ResultsTable ReadTable(const std::filesystem::path& dir);
