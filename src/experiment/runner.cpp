@@ -2,6 +2,7 @@
 
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 
 namespace pneumarm::experiment {
 
@@ -43,6 +44,18 @@ io::RtLoopOptions SimulationLoopOptions(const ExperimentSpec& spec) {
   return o;
 }
 
+// rethrows the plant's failure, if it holds one; a divergence names the files whose
+// parameters made it (the same robot may run stably in another experiment)
+void RethrowNamingFiles(const sim::SimPlant& plant, const ExperimentSpec& spec) {
+  try {
+    plant.RethrowFailure();
+  } catch (const sim::UnstableSimulation& e) {
+    std::string files = spec.file.string();
+    if (!spec.robot_file.empty()) files += " (robot " + spec.robot_file.string() + ")";
+    throw sim::UnstableSimulation(files + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
@@ -52,13 +65,13 @@ std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::Arm
   io::RtLoopOptions options = SimulationLoopOptions(spec);
   options.truth = [&plant] { return plant.truth(); };
   options.on_row = on_row;
-  if (plant.Configure() != io::PlantError::kOk) plant.RethrowFailure();
+  if (plant.Configure() != io::PlantError::kOk) RethrowNamingFiles(plant, spec);
   io::RtLoopResult result = io::RunRtLoop(plant, cycle, options);
   if (result.reason == io::SafeStopReason::kSignal) {
     throw config::Interrupted(config::ReceivedStopSignal());
   }
   if (result.reason != io::SafeStopReason::kCompleted) {
-    plant.RethrowFailure();
+    RethrowNamingFiles(plant, spec);
     throw InputError(spec.file.string() + ": the run stopped at t = " +
                      std::to_string(result.stop_t_s) + " s: " + io::SafeStopName(result.reason) +
                      (result.detail.empty() ? "" : ": " + result.detail));

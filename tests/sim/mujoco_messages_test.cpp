@@ -123,6 +123,10 @@ TEST_F(MujocoMessages, ARunThatDivergesExitsTwoAndLeavesNoOutput) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("the simulation diverged in the step after t = "), std::string::npos)
       << r.out;
+  // the files whose parameters made it, before what happened
+  const std::string files = (folder_ / "experiment.yaml").string() + " (robot " +
+                            (folder_ / "robot.yaml").string() + "): the simulation diverged";
+  EXPECT_NE(r.out.find(files), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(folder_ / "out"));
   EXPECT_FALSE(LogWritten());
 }
