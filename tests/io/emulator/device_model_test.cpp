@@ -372,7 +372,7 @@ TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
   EXPECT_NEAR(a.tracking_max_mm, b.tracking_max_mm, 0.03 * b.tracking_max_mm);
   EXPECT_NEAR(a.tracking_avg_mm, b.tracking_avg_mm, 0.03 * b.tracking_avg_mm);
   // the plateaus' residual is where stick-slip decides (docs/sensitivity.md: the seed
-  // alone moves it by up to 40 %); measured 16 % apart here
+  // alone moves it by up to about 45 %); measured 16 % apart here
   EXPECT_NEAR(a.steady_state_avg_mm, b.steady_state_avg_mm, 0.3 * b.steady_state_avg_mm);
   std::printf(
       "max |y - y_in_process| %.1f um; tracking max %.4f / %.4f mm, steady-state "
