@@ -12,6 +12,7 @@
 
 #include "../support/run_command.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "../support/excitation_log.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
 
@@ -24,14 +25,14 @@ const control::LinearModel kModel{52.3, 28.7, 1.99};
 
 // a 6 s log of kModel's response to a square-ish command, quantised to 5 um
 std::string WriteModelLog(const std::string& name) {
-  std::vector<double> u;
-  for (int k = 0; k < 3334; ++k) u.push_back((k / 25) % 3 == 0 ? 0.08 : -0.04);
-  const std::vector<double> y = SimulateLinearModel(kModel, 0.0, {0.225, 0.0, 0.0}, u, 1.8e-3);
+  const LogSignals log =
+      pneumarm::testing::LinearModelLog(name, kModel, 3334, {25, 75, 0.08, -0.04});
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream out(path);
   out << "t,y_d,y,e,u\n";
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    out << k * 1.8e-3 << ",0.225," << std::round(y[k] / 5e-6) * 5e-6 << ",0," << u[k] << "\n";
+  for (std::size_t k = 0; k < log.u_v.size(); ++k) {
+    out << log.t_s[k] << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0,"
+        << log.u_v[k] << "\n";
   }
   return path;
 }

@@ -20,17 +20,9 @@
 namespace pneumarm::identify {
 namespace {
 
-// a log of eq. 5 at 150 kg with Table 1's values, noise-free
+// a noise-free log of eq. 5, +-0.05 V for 54 ms each
 LogSignals ModelLog(const control::LinearModel& model) {
-  LogSignals log;
-  log.file = "model.csv";
-  log.period_s = 1.8e-3;
-  for (int k = 0; k < 2500; ++k) {
-    log.t_s.push_back(k * log.period_s);
-    log.u_v.push_back((k / 30) % 2 == 0 ? 0.05 : -0.05);
-  }
-  log.y_m = SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s);
-  return log;
+  return pneumarm::testing::LinearModelLog("model.csv", model, 2500, {30, 60, 0.05, -0.05});
 }
 
 TEST(IdentifyReport, ImpliedValuesAndGainsAreThoseOfTheModel) {

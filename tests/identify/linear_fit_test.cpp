@@ -84,14 +84,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(LinearFit, SimulationOfAKnownModelIsFitExactly) {
   // noise-free y from the fit's own simulation: the fit lands on the model it came from
   const control::LinearModel model{52.3, 28.7, 1.99};
-  LogSignals log;
-  log.file = "synthetic";
-  log.period_s = 1.8e-3;
-  for (int k = 0; k < 2000; ++k) {
-    log.t_s.push_back(k * log.period_s);
-    log.u_v.push_back((k / 20) % 3 == 0 ? 0.1 : -0.05);
-  }
-  log.y_m = SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s);
+  const LogSignals log =
+      pneumarm::testing::LinearModelLog("synthetic", model, 2000, {20, 60, 0.1, -0.05});
   const LinearFit fit = FitLinearModel(log);
   EXPECT_NEAR(fit.model.b0, model.b0, 1e-4 * model.b0);
   EXPECT_NEAR(fit.model.a1, model.a1, 1e-4 * model.a1);
@@ -102,14 +96,8 @@ TEST(LinearFit, SimulationOfAKnownModelIsFitExactly) {
 
 TEST(LinearFit, AnInputDelayIsFound) {
   const control::LinearModel model{52.3, 28.7, 1.99};
-  LogSignals log;
-  log.file = "delayed";
-  log.period_s = 1.8e-3;
-  for (int k = 0; k < 2000; ++k) {
-    log.t_s.push_back(k * log.period_s);
-    log.u_v.push_back((k / 20) % 3 == 0 ? 0.1 : -0.05);
-  }
-  log.y_m = SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s, 3);
+  const LogSignals log =
+      pneumarm::testing::LinearModelLog("delayed", model, 2000, {20, 60, 0.1, -0.05}, 3);
   const LinearFit fit = FitLinearModel(log);
   EXPECT_EQ(fit.input_delay_periods, 3);
   EXPECT_NEAR(fit.model.a1, model.a1, 1e-4 * model.a1);

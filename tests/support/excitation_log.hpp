@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/log_signals.hpp"
 
 namespace pneumarm::testing {
@@ -39,6 +40,32 @@ inline void UseSmallPrbs(experiment::ExperimentSpec* spec) {
   prbs.doublet = true;
   spec->valve_schedule = experiment::PrbsSegments(prbs);
   spec->position_hold_gain_v_per_m = 0.25;
+}
+
+// the command of a square wave: `high_v` [V] for the first `high_periods` of every
+// `cycle_periods` control periods, `low_v` for the rest
+struct SquareWave {
+  int high_periods = 30;
+  int cycle_periods = 60;
+  double high_v = 0.05;
+  double low_v = -0.05;
+};
+
+// a noise-free log `file` of `samples` periods of 1.8 ms: the linear model (eq. 4) driven
+// by `wave` from rest at mid-stroke (0.225 m), the command delayed by `delay_periods`
+inline identify::LogSignals LinearModelLog(const std::string& file,
+                                           const control::LinearModel& model, int samples,
+                                           const SquareWave& wave, int delay_periods = 0) {
+  identify::LogSignals log;
+  log.file = file;
+  log.period_s = 1.8e-3;
+  for (int k = 0; k < samples; ++k) {
+    log.t_s.push_back(k * log.period_s);
+    log.u_v.push_back(k % wave.cycle_periods < wave.high_periods ? wave.high_v : wave.low_v);
+  }
+  log.y_m = identify::SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s,
+                                          delay_periods);
+  return log;
 }
 
 // a run's rows as a log's signals, checked by CheckLogSignals; `file` names the log in
