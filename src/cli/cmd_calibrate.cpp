@@ -20,12 +20,13 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     std::string robot;
     std::string experiments;
     int max_evaluations = 60;
+    std::string unknowns = "static-ratio";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Fit the rig profile: five physical unknowns (flow gain scale, Coulomb friction, "
-      "static/Coulomb ratio, loop delay, true valve dead zone) within their bounds to the two "
+      "static/Coulomb ratio or valve hysteresis, loop delay, true valve dead zone) within their bounds to the two "
       "134 kg rows of Table 3 only (NLopt BOBYQA, the two runs of each evaluation in "
       "parallel), and write the profile with comments recording the fit");
   cmd->add_option("--out", opt->out, "Profile to write (replaced when complete)")
@@ -41,6 +42,12 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
   cmd->add_option("--max-evaluations", opt->max_evaluations,
                   "NLopt's budget of objective evaluations (two 60 s runs each)")
       ->check(CLI::Range(12, 1000))
+      ->capture_default_str();
+  cmd->add_option("--unknowns", opt->unknowns,
+                  "The fifth unknown besides flow gain scale, Coulomb friction, loop delay and "
+                  "true dead zone: static-ratio (the static/Coulomb friction ratio) or "
+                  "hysteresis (the valve's play before the spool; F_s/F_c keeps the base's)")
+      ->check(CLI::IsMember({"static-ratio", "hysteresis"}))
       ->capture_default_str();
   cmd->callback([opt, &run] {
     run = [opt] {
@@ -63,7 +70,9 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       base_text << in.rdbuf();
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
-      const std::vector<identify::CalibrationUnknown> unknowns = identify::RigUnknowns();
+      const std::vector<identify::CalibrationUnknown> unknowns =
+          opt->unknowns == "hysteresis" ? identify::RigUnknownsWithHysteresis()
+                                        : identify::RigUnknowns();
       // the output is checked before the work starts
       { config::AtomicFile probe(opt->out); }
 
@@ -81,8 +90,9 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       const pneumatics::ActuatorParams fitted =
           identify::ApplyUnknowns(specs.front().pneumatics, unknowns, result.best.values);
       std::ostringstream command;
-      command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations << " --out "
-              << opt->out;
+      command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
+      if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
+      command << " --out " << opt->out;
       const std::string text =
           identify::RigProfileText(base_text.str(), unknowns, fitted, result, command.str());
       config::AtomicFile out(opt->out);

@@ -83,6 +83,18 @@ std::vector<CalibrationUnknown> RigUnknowns() {
   };
 }
 
+std::vector<CalibrationUnknown> RigUnknownsWithHysteresis() {
+  std::vector<CalibrationUnknown> u = RigUnknowns();
+  for (CalibrationUnknown& x : u) {
+    if (x.name != "static_to_coulomb_ratio") continue;
+    x = {"hysteresis_fraction", "-", 0.0, 0.01, 0.005,
+         "the valve's play between command and spool, in half strokes: 0 is the ideal valve; "
+         "datasheets of position-controlled spool valves (MPYE class) give below 1 % of full "
+         "scale (docs/pneumatics.md); F_s / F_c keeps the base profile's ratio"};
+  }
+  return u;
+}
+
 pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nominal,
                                          const std::vector<CalibrationUnknown>& unknowns,
                                          const std::vector<double>& values) {
@@ -119,6 +131,8 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
       p.valve.dead_zone_fraction = v;
     } else if (u.name == "dead_zone_negative_fraction") {
       p.valve.dead_zone_negative_fraction = v;
+    } else if (u.name == "hysteresis_fraction") {
+      p.valve.hysteresis_fraction = v;
     } else if (u.name == "static_excess_n") {
       p.friction.static_n = p.friction.coulomb_n + v;
     } else if (u.name == "viscous_n_s_per_m") {
@@ -270,6 +284,11 @@ std::string RigProfileText(const std::string& base_text,
   SetProfileKey(&body, "dead_zone_fraction", fitted.valve.dead_zone_fraction, how);
   SetProfileKey(&body, "coulomb_n", fitted.friction.coulomb_n, how);
   SetProfileKey(&body, "static_n", fitted.friction.static_n, how);
+  for (const CalibrationUnknown& u : unknowns) {
+    if (u.name == "hysteresis_fraction") {
+      SetProfileKey(&body, "hysteresis_fraction", fitted.valve.hysteresis_fraction, how);
+    }
+  }
   // the loop delay section, right after `substeps:`
   const std::regex substeps("(\n[ \t]*substeps:[^\n]*)");
   std::smatch m;

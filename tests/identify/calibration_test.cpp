@@ -72,6 +72,26 @@ TEST(Calibration, FrictionDelayAndDeadZoneLandWhereThePlantReadsThem) {
   EXPECT_THROW(ApplyUnknowns(pneumatics::ActuatorParams{}, u, {0.5}), InputError);
 }
 
+TEST(Calibration, TheHysteresisSetFitsThePlayInPlaceOfTheFrictionRatio) {
+  const std::vector<CalibrationUnknown> u = RigUnknownsWithHysteresis();
+  ASSERT_EQ(u.size(), 5u);
+  ASSERT_EQ(u[2].name, "hysteresis_fraction");
+  EXPECT_EQ(u[2].lower, 0.0);
+  EXPECT_EQ(u[2].upper, 0.01);  // the datasheet class of position-controlled spool valves
+  for (const CalibrationUnknown& x : u) EXPECT_NE(x.name, "static_to_coulomb_ratio");
+  pneumatics::ActuatorParams base;
+  base.friction.coulomb_n = 25.0;
+  base.friction.static_n = 40.0;
+  const pneumatics::ActuatorParams p = ApplyUnknowns(base, u, {0.5, 30.0, 0.004, 0.006, 0.06});
+  EXPECT_EQ(p.valve.hysteresis_fraction, 0.004);
+  // F_s follows F_c at the base's ratio, 1.6
+  EXPECT_EQ(p.friction.coulomb_n, 30.0);
+  EXPECT_NEAR(p.friction.static_n, 48.0, 1e-12);
+  EXPECT_EQ(p.loop_delay_s, 0.006);
+  // a play wider than the datasheet class is refused
+  EXPECT_THROW(ApplyUnknowns(base, u, {0.5, 30.0, 0.02, 0.006, 0.06}), InputError);
+}
+
 experiment::PaperTable3 Paper134() {
   experiment::PaperTable3 paper;
   paper.rows.push_back({{"134", "ppva"}, 0.57, 0.24, 5.42, 4.61});
@@ -136,6 +156,23 @@ TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
   EXPECT_NE(text.find("pneumarm calibrate"), std::string::npos);
   EXPECT_NE(text.find("ln(ours / paper)^2"), std::string::npos);
   EXPECT_NE(text.find("[0.2, 1]"), std::string::npos);
+  // the default set leaves the valve's play at the base's (none)
+  EXPECT_EQ(back.valve.hysteresis_fraction, 0.0);
+  // the hysteresis set writes the fitted play and keeps F_s / F_c at the base's 1.6
+  const std::vector<CalibrationUnknown> uh = RigUnknownsWithHysteresis();
+  CalibrationResult rh = result;
+  rh.best.values = {0.37, 33.0, 0.006, 0.0072, 0.061};
+  config::YamlSection base_root = config::YamlSection::LoadString(base.str(), "robot.yaml");
+  config::YamlSection base_pn = base_root.Section("pneumatics");
+  const pneumatics::ActuatorParams fh =
+      ApplyUnknowns(sim::ReadPneumatics(base_pn), uh, rh.best.values);
+  const std::string th = RigProfileText(base.str(), uh, fh, rh, "pneumarm calibrate");
+  config::YamlSection rig_root = config::YamlSection::LoadString(th, "rig.yaml");
+  config::YamlSection rig_pn = rig_root.Section("pneumatics");
+  const pneumatics::ActuatorParams bh = sim::ReadPneumatics(rig_pn);
+  EXPECT_NEAR(bh.valve.hysteresis_fraction, 0.006, 1e-12);
+  EXPECT_NEAR(bh.friction.static_n / bh.friction.coulomb_n, 1.6, 1e-5);
+  EXPECT_NE(th.find("hysteresis_fraction = 0.006 -  [0, 0.01]"), std::string::npos);
   // a base without a key to set is refused, naming it
   try {
     RigProfileText("pneumatics:\n  substeps: 4\n", u, fitted, result, "c");

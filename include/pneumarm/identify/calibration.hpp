@@ -30,10 +30,16 @@ struct CalibrationUnknown {
 // driver's dead-zone inverse keeps its 0.25 V estimate)
 std::vector<CalibrationUnknown> RigUnknowns();
 
+// the alternative five: RigUnknowns() with the valve's hysteresis (a play before the
+// spool, hysteresis_fraction) in place of the static-to-Coulomb ratio, which keeps the
+// base profile's
+std::vector<CalibrationUnknown> RigUnknownsWithHysteresis();
+
 // `nominal` with the unknowns at `values` (same order as `unknowns`: those of
-// RigUnknowns(), or dead_zone_positive_fraction, dead_zone_negative_fraction (one side
-// each), static_excess_n (F_s = F_c + it, after coulomb_n) and viscous_n_s_per_m); throws
-// InputError for a count mismatch or a value outside its bounds
+// RigUnknowns() or RigUnknownsWithHysteresis(), or dead_zone_positive_fraction,
+// dead_zone_negative_fraction (one side each), static_excess_n (F_s = F_c + it, after
+// coulomb_n) and viscous_n_s_per_m); throws InputError for a count mismatch or a value
+// outside its bounds
 pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nominal,
                                          const std::vector<CalibrationUnknown>& unknowns,
                                          const std::vector<double>& values);
@@ -83,7 +89,7 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
 void SetProfileKey(std::string* text, const std::string& key, double value, const std::string& how);
 
 // the rig profile: `base_text` (the nominal robot.yaml) with the fitted keys set (each
-// marked as fitted) and a header recording what was fitted, the bounds, the
+// marked as fitted; hysteresis_fraction only when it is one of `unknowns`) and a header recording what was fitted, the bounds, the
 // objective, the result and `command`; throws InputError if a key to set is not
 // found exactly once in the base
 std::string RigProfileText(const std::string& base_text,
