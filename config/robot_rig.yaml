@@ -16,6 +16,16 @@
 #   134 spva: steady-state max 0.48, mean 0.336554, tracking max 5.91739, mean 3.62389
 # flow_gain_scale multiplies every valve conductance (metering edges and leaks) and the
 # linear-model gain; coulomb_n and static_n are F_c and the ratio times F_c.
+# Fitted when the Table 3 experiments ran at 0.45 ms; the objective and figures above are
+# from then. At the shipped 1.8 ms step (physics_coupling: position) this profile scores
+# 0.516 (0.489-0.528 with the valve conductance moved by up to 2e-6 of itself: the
+# objective is that rough). Refitted at 1.8 ms, the command above stops after 49
+# evaluations at any budget from 49 up ("success": the trust region at its final radius)
+# at 0.552, its written profile scoring 0.601 (0.549-0.617): flow_gain_scale 0.426, F_c
+# 28.9 N, F_s / F_c 1.55, loop delay 5.13 ms, dead zone 5.18 %; with `--unknowns
+# hysteresis` (the valve's play in place of F_s / F_c) after 40 at 0.705 (written 0.697;
+# play 0.51 %). This profile is kept: the lowest 134 kg objective at 1.8 ms (README,
+# "Results: the rig profile").
 
 # pneumarm robot parameters. Units are in the key names; each value says where it
 # comes from: the seed paper's Table 1 ("Table 1"), its text, or an assumption with
