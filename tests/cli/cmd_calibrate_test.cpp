@@ -24,6 +24,15 @@ TEST(CalibrateCli, TooSmallABudgetIsExitCode2) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CalibrateCli, AnUnknownSetOfUnknownsIsExitCode2) {
+  const fs::path out = pneumarm::testing::FreshTempDir("calibrate_cli_unknowns") / "rig.yaml";
+  const auto r = RunPneumarm("calibrate --unknowns viscous --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--unknowns"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hysteresis"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CalibrateCli, ABadBaseProfileIsRefusedBeforeAnyRun) {
   const fs::path dir = pneumarm::testing::FreshTempDir("calibrate_cli_base");
   {
