@@ -26,9 +26,9 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Fit the rig profile: five physical unknowns (flow gain scale, Coulomb friction, "
-      "static/Coulomb ratio or valve hysteresis, loop delay, true valve dead zone) within their bounds to the two "
-      "134 kg rows of Table 3 only (NLopt BOBYQA, the two runs of each evaluation in "
-      "parallel), and write the profile with comments recording the fit");
+      "static/Coulomb ratio or valve hysteresis, loop delay, true valve dead zone) within "
+      "their bounds to the two 134 kg rows of Table 3 only (NLopt BOBYQA, the two runs of "
+      "each evaluation in parallel), and write the profile with comments recording the fit");
   cmd->add_option("--out", opt->out, "Profile to write (replaced when complete)")
       ->capture_default_str();
   cmd->add_option("--robot", opt->robot,

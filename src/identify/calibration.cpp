@@ -87,7 +87,11 @@ std::vector<CalibrationUnknown> RigUnknownsWithHysteresis() {
   std::vector<CalibrationUnknown> u = RigUnknowns();
   for (CalibrationUnknown& x : u) {
     if (x.name != "static_to_coulomb_ratio") continue;
-    x = {"hysteresis_fraction", "-", 0.0, 0.01, 0.005,
+    x = {"hysteresis_fraction",
+         "-",
+         0.0,
+         0.01,
+         0.005,
          "the valve's play between command and spool, in half strokes: 0 is the ideal valve; "
          "datasheets of position-controlled spool valves (MPYE class) give below 1 % of full "
          "scale (docs/pneumatics.md); F_s / F_c keeps the base profile's ratio"};

@@ -89,9 +89,9 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
 void SetProfileKey(std::string* text, const std::string& key, double value, const std::string& how);
 
 // the rig profile: `base_text` (the nominal robot.yaml) with the fitted keys set (each
-// marked as fitted; hysteresis_fraction only when it is one of `unknowns`) and a header recording what was fitted, the bounds, the
-// objective, the result and `command`; throws InputError if a key to set is not
-// found exactly once in the base
+// marked as fitted; hysteresis_fraction only when it is one of `unknowns`) and a header
+// recording what was fitted, the bounds, the objective, the result and `command`; throws
+// InputError if a key to set is not found exactly once in the base
 std::string RigProfileText(const std::string& base_text,
                            const std::vector<CalibrationUnknown>& unknowns,
                            const pneumatics::ActuatorParams& fitted,
