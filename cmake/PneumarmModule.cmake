@@ -41,11 +41,17 @@ function(pneumarm_add_tests dir)
   target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${name} PRIVATE
     PNEUMARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PNEUMARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # the tests' temporary folders (::testing::TempDir()) in this build tree, so that the
+  # suites of two build trees on one machine never remove each other's
+  set(test_tmp ${CMAKE_BINARY_DIR}/test_tmp)
+  file(MAKE_DIRECTORY ${test_tmp})
   # suites named *RealTime* measure the scheduling they get: they run alone
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                        TEST_FILTER "-*RealTime*.*"
-                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+                       DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT TEST_TMPDIR=${test_tmp})
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                        TEST_FILTER "*RealTime*.*"
-                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+                       DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT TEST_TMPDIR=${test_tmp})
 endfunction()
