@@ -36,6 +36,9 @@ struct Options {
   bool submit = false;
   bool wait = false;
   double wait_timeout_s = 86400.0;
+  std::string spec_hash;  // the job script's: the sweep as the submitting command checked it
+  std::string job_dir;    // the job script's: run as a task of the job array in this folder
+  std::string job_id;     // ... whose id this is
   std::vector<std::string> gather_dirs;
   std::string gather_out;
   std::vector<std::string> analyze_dirs;
@@ -73,25 +76,38 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
                      std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
   }
   job.jobs_per_task = o.jobs ? o.jobs : 1;
-  sweep::WriteSlurmScripts(job);
-  std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, then %s/gather.sbatch -> %s\n",
-              s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(), job.dir.c_str(),
+  sweep::WriteSlurmScript(job);
+  std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, the last task gathers -> %s\n",
+              s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(),
               sweep::ResultDir(job.dir).c_str());
   if (!o.submit) return 0;
-  const sweep::SubmittedJobs ids = sweep::SubmitSlurm(job.dir);
-  std::printf("submitted: array job %s, gather job %s (afterok:%s)\n", ids.array_job.c_str(),
-              ids.gather_job.c_str(), ids.array_job.c_str());
+  const sweep::SubmittedJob submitted = sweep::SubmitSlurm(job.dir);
+  std::printf("submitted: job array %s\n", submitted.array_job.c_str());
   std::fflush(stdout);
   if (!o.wait) return 0;
-  sweep::WaitForGather(ids, 1.0, o.wait_timeout_s);
+  sweep::WaitForResult(submitted, 1.0, o.wait_timeout_s);
   std::printf("gathered: %s\n", sweep::ResultDir(job.dir).c_str());
   return 0;
+}
+
+// merges the shard folders into `out` (replaced when complete); `option` names `out`
+void Gather(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+            const std::string& option) {
+  const sweep::ResultsTable table = sweep::GatherShards(dirs);
+  config::StagingDir staged(out, option, "sweep gather", dirs);
+  sweep::WriteTable(staged.path(), table);
+  staged.Commit();
+  std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
+              table.lines.size(), dirs.size(), out.c_str());
 }
 
 int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   const sweep::Shard shard = o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
   const std::vector<std::size_t> indices = sweep::ShardCases(s.cases.size(), shard);
-  config::StagingDir out(o.out, "--out", "sweep", {s.file, s.base_file});
+  const std::filesystem::path target =
+      o.job_dir.empty() ? std::filesystem::path(o.out) : sweep::ShardDir(o.job_dir, shard.index);
+  config::StagingDir out(target, o.job_dir.empty() ? "--out" : "--job-dir", "sweep",
+                         {s.file, s.base_file});
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
@@ -104,7 +120,14 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   std::size_t failed = 0;
   for (const sweep::CaseResult& r : results) failed += r.ok ? 0 : 1;
   std::printf("%s: %zu of %zu cases (shard %zu/%zu), %zu failed -> %s\n", s.name.c_str(),
-              indices.size(), s.cases.size(), shard.index, shard.count, failed, o.out.c_str());
+              indices.size(), s.cases.size(), shard.index, shard.count, failed, target.c_str());
+  std::fflush(stdout);
+  // a task of a job array: the last of the N to finish gathers
+  if (!o.job_dir.empty() && sweep::MarkShardDone(o.job_dir, o.job_id, shard.index, shard.count)) {
+    std::vector<std::filesystem::path> shards;
+    for (std::size_t k = 1; k <= shard.count; ++k) shards.push_back(sweep::ShardDir(o.job_dir, k));
+    Gather(shards, sweep::ResultDir(o.job_dir), "--job-dir");
+  }
   return 0;
 }
 
@@ -169,6 +192,14 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   cmd->add_option("--wait-timeout", opt->wait_timeout_s,
                   "With --wait: give up after this many seconds (default 86400)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--spec-hash", opt->spec_hash,
+                  "The job script's: the spec hash the submitting command validated; when the "
+                  "files still hash to it, the per-parameter checks are not repeated");
+  cmd->add_option("--job-dir", opt->job_dir,
+                  "The job script's, with --shard K/N and --job-id: run as task K of the job "
+                  "array in this folder (shard into DIR/shards/K; the last task to finish "
+                  "gathers the N shards into DIR/result)");
+  cmd->add_option("--job-id", opt->job_id, "With --job-dir: the job array's id");
 
   CLI::App* gather = cmd->add_subcommand(
       "gather", "Merge the shard folders of one sweep into the unsharded DIR/results.csv and "
@@ -210,19 +241,27 @@ void RegisterSweep(CLI::App& app, Runner& run) {
           throw InputError("sweep gather: takes shard folders, not a sweep file ('" +
                            opt->sweep_file + "')");
         }
-        const sweep::ResultsTable table = sweep::GatherShards(
-            std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
-        config::StagingDir out(
-            opt->gather_out, "--out", "sweep gather",
-            std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
-        sweep::WriteTable(out.path(), table);
-        out.Commit();
-        std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
-                    table.lines.size(), opt->gather_dirs.size(), opt->gather_out.c_str());
+        Gather(std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()),
+               opt->gather_out, "--out");
         return 0;
       }
       if (opt->sweep_file.empty()) throw InputError("sweep: a sweep file is required");
-      if (opt->out.empty()) throw InputError("sweep: --out is required");
+      if (!opt->job_dir.empty()) {
+        if (!opt->out.empty()) {
+          throw InputError("--out and --job-dir: a job array's task writes DIR/shards/K");
+        }
+        if (opt->shard.empty() || opt->job_id.empty() || opt->slurm) {
+          throw InputError("--job-dir: a job array's task, it needs --shard K/N and --job-id "
+                           "and no --slurm");
+        }
+        if (opt->job_id.find_first_not_of("0123456789") != std::string::npos) {
+          throw InputError("--job-id: expected a Slurm job id (digits), got '" + opt->job_id + "'");
+        }
+      } else if (!opt->job_id.empty()) {
+        throw InputError("--job-id needs --job-dir");
+      } else if (opt->out.empty()) {
+        throw InputError("sweep: --out is required");
+      }
       if (!opt->slurm && (opt->array || opt->submit)) {
         throw InputError(std::string(opt->array ? "--array" : "--submit") + " needs --slurm");
       }
@@ -230,7 +269,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       if (opt->slurm && !opt->shard.empty()) {
         throw InputError("--shard and --slurm: the job array runs every shard");
       }
-      const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file);
+      const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file, opt->spec_hash);
       return opt->slurm ? RunSlurm(*opt, s) : RunLocal(*opt, s);
     });
   });

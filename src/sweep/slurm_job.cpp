@@ -1,12 +1,15 @@
 #include "pneumarm/sweep/slurm_job.hpp"
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -67,24 +70,39 @@ std::string Submit(const std::vector<std::string>& args) {
   return id;
 }
 
-// how often the wait looks for the gather job's result between polls
+// how often the wait looks for the result between polls
 constexpr int kWatchMs = 50;
 
-// DIR/result's last write time; none when DIR is "" or the folder is absent
-std::optional<std::filesystem::file_time_type> ResultStamp(const std::filesystem::path& dir) {
-  if (dir.empty()) return std::nullopt;
-  std::error_code ec;
-  const std::filesystem::file_time_type t = std::filesystem::last_write_time(ResultDir(dir), ec);
-  if (ec) return std::nullopt;
-  return t;
+// the value of `key` in one record of `scontrol show job -o` ("" if absent)
+std::string Field(const std::string& record, const std::string& key) {
+  const std::size_t at = (" " + record).find(" " + key + "=");
+  if (at == std::string::npos) return "";
+  const std::size_t begin = at + key.size() + 1;
+  return record.substr(begin, record.find(' ', begin) - begin);
 }
 
-// JobState and Reason of a job from `scontrol show job -o`
-std::string Field(const std::string& record, const std::string& key) {
-  const std::size_t at = record.find(" " + key + "=");
-  if (at == std::string::npos) return "";
-  const std::size_t begin = at + key.size() + 2;
-  return record.substr(begin, record.find(' ', begin) - begin);
+// the states in which an array task has ended without its shard
+bool Failed(const std::string& state) {
+  for (const char* s : {"FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL",
+                        "DEADLINE", "OUT_OF_MEMORY", "REVOKED"}) {
+    if (state == s) return true;
+  }
+  return false;
+}
+
+// DIR/done's entries: "<job id>.<k>" (a shard done) and "<job id>.gather" (the claim)
+std::string MarkName(const std::string& job_id, std::size_t k) {
+  return job_id + "." + std::to_string(k);
+}
+std::string ClaimName(const std::string& job_id) { return job_id + ".gather"; }
+bool IsMark(const std::string& name) {
+  const std::size_t dot = name.find('.');
+  if (dot == 0 || dot == std::string::npos) return false;
+  const std::string id = name.substr(0, dot), rest = name.substr(dot + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return digits(id) && (digits(rest) || rest == "gather");
 }
 
 }  // namespace
@@ -95,94 +113,121 @@ std::filesystem::path ShardDir(const std::filesystem::path& dir, std::size_t k) 
 
 std::filesystem::path ResultDir(const std::filesystem::path& dir) { return dir / "result"; }
 
-void WriteSlurmScripts(const SlurmJob& job) {
+std::filesystem::path DoneDir(const std::filesystem::path& dir) { return dir / "done"; }
+
+std::optional<ResultStamp> StampOfResult(const std::filesystem::path& dir) {
+  struct stat st {};
+  if (stat(ResultDir(dir).c_str(), &st) != 0) return std::nullopt;
+  return ResultStamp{static_cast<std::uint64_t>(st.st_ino),
+                     static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+
+void WriteSlurmScript(const SlurmJob& job) {
   CheckPath(job.dir, "dir");
   CheckPath(job.sweep_file, "sweep_file");
   CheckPath(job.program, "program");
   std::error_code ec;
   std::filesystem::create_directories(job.dir / "logs", ec);
+  if (!ec) std::filesystem::create_directories(DoneDir(job.dir), ec);
   if (ec) {
     throw OptionError("", "dir", "'" + job.dir.string() + "': cannot be created: " + ec.message());
   }
+  // an earlier submission's marks (job ids start again on a new cluster)
+  for (const auto& entry : std::filesystem::directory_iterator(DoneDir(job.dir), ec)) {
+    if (IsMark(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+  }
   const std::string n = std::to_string(job.array);
   const std::string cpus = std::to_string(job.jobs_per_task);
-  const std::string head = "# the sweep '" + job.name + "' (spec hash " + job.hash + "), " +
-                           "written by pneumarm sweep --slurm\n";
-  std::string array = "#!/bin/sh\n" + head +
-                      "# array task K runs shard K of " + n + " into shards/K\n"
+  std::string array = "#!/bin/sh\n"
+                      "# the sweep '" + job.name + "' (spec hash " + job.hash + "), " +
+                      "written by pneumarm sweep --slurm\n"
+                      "# array task K runs shard K of " + n + " into shards/K; the last task "
+                      "to finish gathers them into result/\n"
                       "#SBATCH --job-name=pneumarm-" + job.name + "\n"
                       "#SBATCH --array=1-" + n + "\n"
                       "#SBATCH --ntasks=1\n"
                       "#SBATCH --cpus-per-task=" + cpus + "\n"
                       "#SBATCH --output=" + (job.dir / "logs" / "shard-%a.out").string() + "\n"
                       "exec " + ShellQuote(job.program.string()) + " sweep " +
-                      ShellQuote(job.sweep_file.string()) + " --out " +
-                      ShellQuote((job.dir / "shards").string() + "/") +
-                      "\"$SLURM_ARRAY_TASK_ID\" --shard \"$SLURM_ARRAY_TASK_ID/" + n +
-                      "\" --jobs " + cpus + "\n";
-  std::string gather = "#!/bin/sh\n" + head +
-                       "# gathers the " + n + " shards into result/ once every task succeeded\n"
-                       "#SBATCH --job-name=pneumarm-" + job.name + "-gather\n"
-                       "#SBATCH --ntasks=1\n"
-                       "#SBATCH --cpus-per-task=1\n"
-                       "#SBATCH --output=" + (job.dir / "logs" / "gather.out").string() + "\n"
-                       "exec " + ShellQuote(job.program.string()) + " sweep gather";
-  for (std::size_t k = 1; k <= job.array; ++k) {
-    gather += " " + ShellQuote(ShardDir(job.dir, k).string());
-  }
-  gather += " --out " + ShellQuote(ResultDir(job.dir).string()) + "\n";
+                      ShellQuote(job.sweep_file.string()) + " --shard \"$SLURM_ARRAY_TASK_ID/" +
+                      n + "\" --jobs " + cpus + " --spec-hash " + job.hash + " --job-dir " +
+                      ShellQuote(job.dir.string()) + " --job-id \"$SLURM_ARRAY_JOB_ID\"\n";
   config::WriteFileAtomically(job.dir / "sweep.sbatch", array);
-  config::WriteFileAtomically(job.dir / "gather.sbatch", gather);
 }
 
-SubmittedJobs SubmitSlurm(const std::filesystem::path& dir) {
-  SubmittedJobs jobs;
-  jobs.array_job = Submit({"sbatch", "--parsable", (dir / "sweep.sbatch").string()});
-  jobs.gather_job = Submit({"sbatch", "--parsable", "--dependency=afterok:" + jobs.array_job,
-                            (dir / "gather.sbatch").string()});
-  jobs.dir = dir;
-  return jobs;
+bool MarkShardDone(const std::filesystem::path& dir, const std::string& job_id, std::size_t k,
+                   std::size_t n) {
+  const std::filesystem::path done = DoneDir(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(done, ec);
+  const std::filesystem::path mark = done / MarkName(job_id, k);
+  std::ofstream(mark).close();
+  if (ec || !std::filesystem::exists(mark, ec)) {
+    throw InputError(mark.string() + ": the shard's done mark cannot be written");
+  }
+  // the shards most likely still running are the last to have started
+  for (std::size_t j = n; j >= 1; --j) {
+    if (!std::filesystem::exists(done / MarkName(job_id, j), ec)) return false;
+  }
+  const std::filesystem::path claim = done / ClaimName(job_id);
+  if (std::filesystem::create_directory(claim, ec)) return true;
+  if (ec) throw InputError(claim.string() + ": the gather cannot be claimed: " + ec.message());
+  return false;  // another task claimed it
 }
 
-void WaitForGather(const SubmittedJobs& jobs, double poll_s, double deadline_s) {
+SubmittedJob SubmitSlurm(const std::filesystem::path& dir) {
+  SubmittedJob job;
+  job.result_before = StampOfResult(dir);
+  job.array_job = Submit({"sbatch", "--parsable", (dir / "sweep.sbatch").string()});
+  job.dir = dir;
+  return job;
+}
+
+void WaitForResult(const SubmittedJob& job, double poll_s, double deadline_s) {
   const auto start = std::chrono::steady_clock::now();
-  const std::optional<std::filesystem::file_time_type> old_result = ResultStamp(jobs.dir);
-  while (true) {
-    const ToolResult r = RunTool({"scontrol", "show", "job", "-o", jobs.gather_job});
+  const auto fresh = [&] {
+    const std::optional<ResultStamp> now = StampOfResult(job.dir);
+    return now && now != job.result_before;
+  };
+  while (!fresh()) {
+    const ToolResult r = RunTool({"scontrol", "show", "job", "-o", job.array_job});
     if (r.exit_code != 0) {
-      throw InputError("scontrol show job " + jobs.gather_job + ": " + r.output);
+      if (fresh()) return;
+      throw InputError("scontrol show job " + job.array_job + ": " + r.output);
     }
-    const std::string record = " " + r.output;
-    const std::string state = Field(record, "JobState");
-    const std::string reason = Field(record, "Reason");
-    if (state == "COMPLETED") return;
-    if (reason == "DependencyNeverSatisfied") {
-      RunTool({"scancel", jobs.gather_job});
-      throw InputError("a task of job array " + jobs.array_job +
-                       " failed, so gather job " + jobs.gather_job +
-                       " cannot run (cancelled); see the job folder's logs/");
+    // one record a task (tasks not started yet: one record of their range)
+    bool all_completed = true;
+    std::istringstream records(r.output);
+    for (std::string record; std::getline(records, record);) {
+      const std::string state = Field(record, "JobState");
+      if (Failed(state)) {
+        const std::string task = Field(record, "ArrayTaskId");
+        throw InputError("task " + task + " of job array " + job.array_job + " ended " + state +
+                         " (reason " + Field(record, "Reason") + "), so the sweep cannot be " +
+                         "gathered; see " + (job.dir / "logs" / ("shard-" + task + ".out")).string());
+      }
+      if (state != "COMPLETED") all_completed = false;
     }
-    if (state != "PENDING" && state != "RUNNING" && state != "CONFIGURING" &&
-        state != "COMPLETING" && !state.empty()) {
-      throw InputError("gather job " + jobs.gather_job + " ended " + state +
-                       " (reason " + reason + "); see the job folder's logs/gather.out");
+    if (all_completed) {
+      if (fresh()) return;
+      throw InputError("job array " + job.array_job + " completed but " +
+                       ResultDir(job.dir).string() + " did not appear; see " +
+                       (job.dir / "logs").string());
     }
     const double waited_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (waited_s > deadline_s) {
-      throw InputError("gather job " + jobs.gather_job + " still " + state + " after " +
+      throw InputError("job array " + job.array_job + " not gathered after " +
                        std::to_string(static_cast<int>(deadline_s)) + " s");
     }
-    // until the next poll, unless the gather job's result appears (renamed into place
-    // when complete, just before the job ends): then poll again at once
+    // until the next poll, unless the result appears (renamed into place when complete)
     const auto next = std::chrono::steady_clock::now() +
                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                           std::chrono::duration<double>(poll_s));
-    for (auto now = std::chrono::steady_clock::now(); now < next;
+    for (auto now = std::chrono::steady_clock::now(); now < next && !fresh();
          now = std::chrono::steady_clock::now()) {
       std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
           next - now, std::chrono::milliseconds(kWatchMs)));
-      if (ResultStamp(jobs.dir) != old_result) break;
     }
   }
 }

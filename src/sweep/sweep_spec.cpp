@@ -217,7 +217,7 @@ const char* DesignName(Design design) {
   return "unknown";
 }
 
-SweepSpec LoadSweep(const std::filesystem::path& file) {
+SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& validated_hash) {
   const std::string text = ReadText(file);
   YamlSection root = YamlSection::LoadString(text, file.string());
   SweepSpec s;
@@ -283,7 +283,6 @@ SweepSpec LoadSweep(const std::filesystem::path& file) {
     throw InputError(file.string() + ": base: " + e.what());
   }
   MakeCases(s, sampled_cases, root);
-  for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
 
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (const std::string& part : {text, s.base_yaml, ReadText(base.robot_file)}) {
@@ -292,6 +291,12 @@ SweepSpec LoadSweep(const std::filesystem::path& file) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
   s.hash = hex;
+  // each check loads the experiment, its MJCF compiled (about 30 ms); what they find
+  // depends on the three files' text alone, which the hash covers
+  if (s.hash != validated_hash) {
+    for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
+    s.paths_checked = true;
+  }
   return s;
 }
 

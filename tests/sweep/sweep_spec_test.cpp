@@ -133,6 +133,27 @@ TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   EXPECT_NE(through_value.find("duration_s: holds a value"), std::string::npos) << through_value;
 }
 
+// a job array's tasks load the sweep with the hash the submitting command checked: the
+// path checks (an experiment load each) are skipped only while the files hash to it
+TEST(SweepSpec, AValidatedHashSkipsThePathChecksOfTheSameFilesOnly) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  EXPECT_TRUE(s.paths_checked);
+  const SweepSpec task = LoadSweep(kSweeps + "smoke.yaml", s.hash);
+  EXPECT_FALSE(task.paths_checked);
+  EXPECT_EQ(task.cases, s.cases);
+  EXPECT_EQ(task.hash, s.hash);
+  EXPECT_EQ(task.base_yaml, s.base_yaml);
+  EXPECT_TRUE(LoadSweep(kSweeps + "smoke.yaml", "0000000000000000").paths_checked);
+  // another file under the same hash is checked, and refused
+  try {
+    LoadSweep(WriteSweep("parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n"),
+              s.hash);
+    ADD_FAILURE() << "an unknown path was accepted under another sweep's hash";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a parameter"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SweepSpec, BadSweepFilesAreRefused) {
   EXPECT_NE(ErrorOf("parameters:\n  - {path: seed, range: [1, 5]}\n").find("sampled designs"),
             std::string::npos);

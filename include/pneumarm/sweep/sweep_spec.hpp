@@ -44,6 +44,7 @@ struct SweepSpec {
   std::vector<std::vector<std::string>> cases;
   std::string hash;                   // 16 hex digits over the sweep, base and robot files
   std::string base_yaml;              // the base experiment file's text
+  bool paths_checked = false;         // LoadSweep checked every path (no validated hash)
 };
 
 // one case ready to run
@@ -58,8 +59,11 @@ const char* DesignName(Design design);
 
 // reads and validates a sweep file: the base experiment must load, every path must be
 // one its loader reads (else an InputError naming the sweep file and the path); the
-// case values themselves are checked only when a case is built
-SweepSpec LoadSweep(const std::filesystem::path& file);
+// case values themselves are checked only when a case is built. `validated_hash`: the
+// spec hash of the same files as already loaded by this program (a job array's tasks
+// get the submitting command's): when the files still hash to it, the path checks, one
+// experiment load each, are not repeated
+SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& validated_hash = "");
 
 // the experiment of case `index`: the base with that case's values written in;
 // throws InputError (naming the file and key) for a value the loader refuses
