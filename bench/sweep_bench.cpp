@@ -5,22 +5,25 @@
 //
 // The Slurm path against the local run on the same cases (BM_SlurmOverhead): `pneumarm
 // sweep F --out D --jobs 2` against `pneumarm sweep F --slurm --array 2 --jobs 1 --submit
-// --wait --out D` (two one-thread array tasks, then the gather job) on the single-node
-// cluster the Slurm test starts (tests/support/slurm_cluster.hpp), in turn, pair after
-// pair, the two results.csv compared byte for byte. F: a Latin hypercube of
+// --wait --out D` (two one-thread array tasks, the last to finish gathering) on the
+// single-node cluster the Slurm test starts (tests/support/slurm_cluster.hpp), in turn,
+// pair after pair, the two results.csv compared byte for byte. F: a Latin hypercube of
 // state.range(0) cases over the PPVA study's ranges (config/sweeps/ppva_uncertainty_lhs.yaml
 // with its `cases:` cut). Counters, medians over the pairs: local_s and slurm_s (wall
 // time of each command), ratio (slurm_s / local_s, pair by pair), and where the Slurm
-// run's time goes, from the controller's log (ms): load_s (the command's start to the
-// array's submission: the sweep's validated load, as the local run pays it), queue_s (to
-// the first task's start), tasks_s (to the last task's end), dependency_s (to the gather
-// job's start), gather_s (to its end), wait_s (to the command's return: the wait's poll);
-// overhead: slurm_s over tasks_s, less 1 (the Slurm path's time over the same work as it
-// ran inside it: on a loaded machine the kernel gives each task's session its own share
-// of the CPU, two against the local command's one, so ratio understates the overhead
-// there); load_avg: the 1-minute load average after the last pair.
+// run's time goes, from the controller's log (ms) and the job folder's files: load_s (the
+// command's start to the array's submission: the sweep's validated load, as the local
+// run pays it), queue_s (to the first task's start), tasks_s (to the last shard's done
+// mark: each task's program start, sweep load and cases), spread_s (the first shard's
+// mark to the last: how unevenly the shards end), gather_s (the last mark to the
+// result's last write), wait_s (to the command's return); overhead: slurm_s over
+// tasks_s, less 1 (the Slurm path's time over the same work as it ran inside it: on a
+// loaded machine the kernel gives each task's session its own share of the CPU, two
+// against the local command's one, so ratio understates the overhead there); load_avg:
+// the 1-minute load average after the last pair.
 
 #include <benchmark/benchmark.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <chrono>
@@ -109,10 +112,17 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// a file's modification time [s since the epoch]; 0 when it is absent
+double FileTime(const std::filesystem::path& file) {
+  struct stat st {};
+  if (stat(file.c_str(), &st) != 0) return 0.0;
+  return static_cast<double>(st.st_mtim.tv_sec) + 1e-9 * static_cast<double>(st.st_mtim.tv_nsec);
+}
+
 // per job id (an array task counts as its array), the times [s since the epoch] of its
-// events in slurmctld's log: submitted, a task or the job started, a task or the job ended
+// events in slurmctld's log: submitted, a task or the job started
 struct JobEvents {
-  std::vector<double> submitted, started, ended;
+  std::vector<double> submitted, started;
 };
 
 std::map<std::string, JobEvents> ControllerEvents(const std::filesystem::path& log) {
@@ -136,10 +146,6 @@ std::map<std::string, JobEvents> ControllerEvents(const std::filesystem::path& l
     if (line.find("sched: Allocate JobId=") != std::string::npos ||
         line.find("_start_job: Started JobId=") != std::string::npos) {
       e.started.push_back(t);
-    }
-    if (line.find("_job_complete: JobId=") != std::string::npos &&
-        line.compare(line.size() - 5, 5, " done") == 0) {
-      e.ended.push_back(t);
     }
   }
   return events;
@@ -206,26 +212,29 @@ void BM_SlurmOverhead(benchmark::State& state) {
     s["local_s"].push_back(t_local);
     s["slurm_s"].push_back(t_slurm);
     s["ratio"].push_back(t_slurm / t_local);
-    // "submitted: array job A, gather job G (afterok:A)"
-    const std::size_t a = slurm_out.find("array job "), g = slurm_out.find("gather job ");
-    if (a == std::string::npos || g == std::string::npos) continue;
-    const std::string array_id = slurm_out.substr(a + 10, slurm_out.find(',', a) - a - 10);
-    const std::string gather_id = slurm_out.substr(g + 11, slurm_out.find(' ', g + 11) - g - 11);
+    // "submitted: job array A"
+    const std::size_t a = slurm_out.find("submitted: job array ");
+    if (a == std::string::npos) continue;
+    const std::string array_id = slurm_out.substr(a + 21, slurm_out.find('\n', a) - a - 21);
     std::map<std::string, JobEvents> events = ControllerEvents(cluster.dir() / "slurmctld.log");
     const JobEvents& ea = events[array_id];
-    const JobEvents& eg = events[gather_id];
-    if (ea.submitted.empty() || ea.started.empty() || ea.ended.empty() || eg.started.empty() ||
-        eg.ended.empty()) {
+    std::vector<double> marks;
+    for (int k = 1; k <= 2; ++k) {
+      marks.push_back(FileTime(slurm / "done" / (array_id + "." + std::to_string(k))));
+    }
+    const double result = FileTime(slurm / "result");
+    if (ea.submitted.empty() || ea.started.empty() || marks[0] == 0.0 || marks[1] == 0.0 ||
+        result == 0.0) {
       continue;
     }
     const double first = *std::min_element(ea.started.begin(), ea.started.end());
-    const double last = *std::max_element(ea.ended.begin(), ea.ended.end());
+    const double last = *std::max_element(marks.begin(), marks.end());
     s["load_s"].push_back(ea.submitted.front() - slurm_start);
     s["queue_s"].push_back(first - ea.submitted.front());
     s["tasks_s"].push_back(last - first);
-    s["dependency_s"].push_back(eg.started.front() - last);
-    s["gather_s"].push_back(eg.ended.back() - eg.started.front());
-    s["wait_s"].push_back(slurm_end - eg.ended.back());
+    s["spread_s"].push_back(last - *std::min_element(marks.begin(), marks.end()));
+    s["gather_s"].push_back(result - last);
+    s["wait_s"].push_back(slurm_end - result);
     s["overhead"].push_back(t_slurm / (last - first) - 1.0);
   }
   for (const auto& [name, values] : s) state.counters[name] = Median(values);

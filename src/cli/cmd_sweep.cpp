@@ -182,13 +182,15 @@ void RegisterSweep(CLI::App& app, Runner& run) {
                                        "the threads of each task, default 1)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", opt->shard, "Run only slice K of N (K/N, 1 <= K <= N)");
-  cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) and its "
-                                       "gather job (DIR/gather.sbatch) instead of running");
+  cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) instead of "
+                                       "running: task K runs shard K, the last task to finish "
+                                       "gathers the shards into DIR/result");
   cmd->add_option("--array", opt->array, "With --slurm: array tasks, one shard each "
                                          "(default: the cases, at most 64)")
       ->check(CLI::Range(1, 100000));
-  cmd->add_flag("--submit", opt->submit, "With --slurm: submit both jobs and print their ids");
-  cmd->add_flag("--wait", opt->wait, "With --submit: wait until the gather job completed");
+  cmd->add_flag("--submit", opt->submit, "With --slurm: submit the job array and print its id");
+  cmd->add_flag("--wait", opt->wait, "With --submit: wait until DIR/result is gathered (exit 2 "
+                                     "when a task failed)");
   cmd->add_option("--wait-timeout", opt->wait_timeout_s,
                   "With --wait: give up after this many seconds (default 86400)")
       ->check(CLI::PositiveNumber);
@@ -225,7 +227,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   cmd->require_subcommand(0, 1);
 
   cmd->callback([opt, gather, analyze, &run] {
-    // the Slurm job's fields (WriteSlurmScripts) as the command line gives them
+    // the Slurm job's fields (WriteSlurmScript) as the command line gives them
     const FlagNames slurm_job{
         {"dir", "--out"}, {"sweep_file", "the sweep file"}, {"program", "the pneumarm program"}};
     run = NamingFlags(slurm_job, [opt, gather, analyze] {

@@ -143,10 +143,10 @@ class SlurmCluster {
       << "PlugStackConfig=" << d << "/plugstack.conf\n"
       << "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\n"
       << "SchedulerType=sched/backfill\nSelectType=select/cons_tres\n"
-      // a job submitted, or a task ended, is scheduled at the controller's next pass
-      // (about a second) instead of up to 3 s after the previous pass (the default
-      // batch_sched_delay, meant for high submission rates): the array's start and the
-      // gather job's start after the last task (bench/sweep_bench.cpp, BM_SlurmOverhead)
+      // a job submitted is scheduled at the controller's next pass (its background
+      // thread's, once a second) instead of up to 3 s after the previous pass (the
+      // default batch_sched_delay, meant for high submission rates): the array's start
+      // (bench/sweep_bench.cpp, BM_SlurmOverhead)
       << "SchedulerParameters=batch_sched_delay=0\n"
       << "SelectTypeParameters=CR_Core\nReturnToService=2\nMpiDefault=none\n"
       << "JobAcctGatherType=jobacct_gather/none\nAccountingStorageType=accounting_storage/none\n"
