@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -103,7 +104,17 @@ void Gather(const std::vector<std::filesystem::path>& dirs, const std::filesyste
 
 int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   const sweep::Shard shard = o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
-  const std::vector<std::size_t> indices = sweep::ShardCases(s.cases.size(), shard);
+  // a job array's task claims its cases in the job folder, its own slice first, and
+  // takes over the other slices' ends when it is done first
+  const bool task = !o.job_dir.empty();
+  const std::vector<std::size_t> indices = task ? sweep::ClaimOrder(s.cases.size(), shard)
+                                                : sweep::ShardCases(s.cases.size(), shard);
+  sweep::Claim claim;
+  if (task) {
+    claim = [&o, &shard](std::size_t index) {
+      return sweep::ClaimCase(o.job_dir, o.job_id, index, shard.index);
+    };
+  }
   const std::filesystem::path target =
       o.job_dir.empty() ? std::filesystem::path(o.out) : sweep::ShardDir(o.job_dir, shard.index);
   config::StagingDir out(target, o.job_dir.empty() ? "--out" : "--job-dir", "sweep",
@@ -111,19 +122,23 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
-  const std::vector<sweep::CaseResult> results =
-      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar());
+  std::vector<sweep::CaseResult> results =
+      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar(), claim);
   config::ThrowIfInterrupted();
-  const sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
+  std::sort(results.begin(), results.end(),
+            [](const sweep::CaseResult& a, const sweep::CaseResult& b) { return a.index < b.index; });
+  sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
+  table.claimed = task;
   sweep::WriteTable(out.path(), table);
   out.Commit();
   std::size_t failed = 0;
   for (const sweep::CaseResult& r : results) failed += r.ok ? 0 : 1;
-  std::printf("%s: %zu of %zu cases (shard %zu/%zu), %zu failed -> %s\n", s.name.c_str(),
-              indices.size(), s.cases.size(), shard.index, shard.count, failed, target.c_str());
+  std::printf("%s: %zu of %zu cases (shard %zu/%zu%s), %zu failed -> %s\n", s.name.c_str(),
+              results.size(), s.cases.size(), shard.index, shard.count, task ? ", claimed" : "",
+              failed, target.c_str());
   std::fflush(stdout);
   // a task of a job array: the last of the N to finish gathers
-  if (!o.job_dir.empty() && sweep::MarkShardDone(o.job_dir, o.job_id, shard.index, shard.count)) {
+  if (task && sweep::MarkShardDone(o.job_dir, o.job_id, shard.index, shard.count)) {
     std::vector<std::filesystem::path> shards;
     for (std::size_t k = 1; k <= shard.count; ++k) shards.push_back(sweep::ShardDir(o.job_dir, k));
     Gather(shards, sweep::ResultDir(o.job_dir), "--job-dir");

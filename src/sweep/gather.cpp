@@ -38,7 +38,11 @@ ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
     if (!fresh) {
       throw InputError(where + " is the same slice as " + dirs[it->second].string());
     }
-    if (s.indices != ShardCases(s.total_cases, s.shard)) {
+    if (s.claimed != first.claimed) {
+      throw InputError(where + (s.claimed ? " holds claimed cases" : " is a slice") + ", " +
+                       dirs[0].string() + (first.claimed ? " claimed cases" : " a slice"));
+    }
+    if (!s.claimed && s.indices != ShardCases(s.total_cases, s.shard)) {
       throw InputError(where + ": its results.csv does not hold exactly the cases of its slice");
     }
   }
@@ -50,8 +54,32 @@ ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
     throw InputError("gather: shards " + missing + " of " + std::to_string(first.shard.count) +
                      " of '" + first.sweep + "' are missing");
   }
+  if (first.claimed) {
+    // a job array's tasks claimed the cases: together they must hold each once
+    std::vector<std::size_t> holder(first.total_cases, dirs.size());
+    for (std::size_t i = 0; i < shards.size(); ++i) {
+      for (const std::size_t index : shards[i].indices) {
+        if (index >= first.total_cases) {
+          throw InputError(dirs[i].string() + ": holds case " + std::to_string(index) +
+                           " of a sweep of " + std::to_string(first.total_cases));
+        }
+        if (holder[index] != dirs.size()) {
+          throw InputError(dirs[i].string() + ": case " + std::to_string(index) +
+                           " is in " + dirs[holder[index]].string() + " too");
+        }
+        holder[index] = i;
+      }
+    }
+    for (std::size_t index = 0; index < holder.size(); ++index) {
+      if (holder[index] == dirs.size()) {
+        throw InputError("gather: case " + std::to_string(index) + " of '" + first.sweep +
+                         "' is in none of the shards");
+      }
+    }
+  }
   ResultsTable all = first;
   all.shard = Shard{};
+  all.claimed = false;
   all.indices.clear();
   all.lines.clear();
   std::vector<std::pair<std::size_t, const std::string*>> rows;

@@ -111,6 +111,7 @@ nlohmann::ordered_json Summary(const ResultsTable& t) {
   j["design"] = t.design;
   j["cases_total"] = t.total_cases;
   j["shard"] = {{"index", t.shard.index}, {"count", t.shard.count}};
+  if (t.claimed) j["shard"]["cases"] = "claimed";
   const std::size_t metric_begin = t.header.size() - 1 - MetricColumns().size();
   std::vector<std::vector<double>> values(MetricColumns().size());
   std::vector<std::size_t> failed;
@@ -168,6 +169,7 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
     t.total_cases = j.at("cases_total").get<std::size_t>();
     t.shard.index = j.at("shard").at("index").get<std::size_t>();
     t.shard.count = j.at("shard").at("count").get<std::size_t>();
+    t.claimed = j.at("shard").value("cases", "") == "claimed";
   } catch (const nlohmann::json::exception& e) {
     throw InputError(summary_file.string() + ": not a sweep summary: " + e.what());
   }

@@ -2,11 +2,14 @@
 
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -90,7 +93,8 @@ bool Failed(const std::string& state) {
   return false;
 }
 
-// DIR/done's entries: "<job id>.<k>" (a shard done) and "<job id>.gather" (the claim)
+// "<job id>.<k>": in DIR/done shard k done, in DIR/claims case k claimed; and
+// "<job id>.gather" in DIR/done: the gather claimed
 std::string MarkName(const std::string& job_id, std::size_t k) {
   return job_id + "." + std::to_string(k);
 }
@@ -115,6 +119,8 @@ std::filesystem::path ResultDir(const std::filesystem::path& dir) { return dir /
 
 std::filesystem::path DoneDir(const std::filesystem::path& dir) { return dir / "done"; }
 
+std::filesystem::path ClaimsDir(const std::filesystem::path& dir) { return dir / "claims"; }
+
 std::optional<ResultStamp> StampOfResult(const std::filesystem::path& dir) {
   struct stat st {};
   if (stat(ResultDir(dir).c_str(), &st) != 0) return std::nullopt;
@@ -129,12 +135,15 @@ void WriteSlurmScript(const SlurmJob& job) {
   std::error_code ec;
   std::filesystem::create_directories(job.dir / "logs", ec);
   if (!ec) std::filesystem::create_directories(DoneDir(job.dir), ec);
+  if (!ec) std::filesystem::create_directories(ClaimsDir(job.dir), ec);
   if (ec) {
     throw OptionError("", "dir", "'" + job.dir.string() + "': cannot be created: " + ec.message());
   }
-  // an earlier submission's marks (job ids start again on a new cluster)
-  for (const auto& entry : std::filesystem::directory_iterator(DoneDir(job.dir), ec)) {
-    if (IsMark(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+  // an earlier submission's marks and claims (job ids start again on a new cluster)
+  for (const std::filesystem::path& d : {DoneDir(job.dir), ClaimsDir(job.dir)}) {
+    for (const auto& entry : std::filesystem::directory_iterator(d, ec)) {
+      if (IsMark(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+    }
   }
   const std::string n = std::to_string(job.array);
   const std::string cpus = std::to_string(job.jobs_per_task);
@@ -173,6 +182,23 @@ bool MarkShardDone(const std::filesystem::path& dir, const std::string& job_id, 
   if (std::filesystem::create_directory(claim, ec)) return true;
   if (ec) throw InputError(claim.string() + ": the gather cannot be claimed: " + ec.message());
   return false;  // another task claimed it
+}
+
+bool ClaimCase(const std::filesystem::path& dir, const std::string& job_id, std::size_t index,
+               std::size_t k) {
+  const std::filesystem::path claim = ClaimsDir(dir) / MarkName(job_id, index);
+  const std::string task = std::to_string(k);
+  if (symlink(task.c_str(), claim.c_str()) == 0) return true;
+  if (errno == ENOENT) {
+    std::error_code ec;
+    std::filesystem::create_directories(ClaimsDir(dir), ec);
+    if (symlink(task.c_str(), claim.c_str()) == 0) return true;
+  }
+  if (errno != EEXIST) {
+    throw InputError(claim.string() + ": the case cannot be claimed: " + std::strerror(errno));
+  }
+  std::error_code ec;
+  return std::filesystem::read_symlink(claim, ec).string() == task;
 }
 
 SubmittedJob SubmitSlurm(const std::filesystem::path& dir) {

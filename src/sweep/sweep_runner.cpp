@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -66,13 +67,23 @@ std::vector<std::size_t> ShardCases(std::size_t total, const Shard& shard) {
   return indices;
 }
 
+std::vector<std::size_t> ClaimOrder(std::size_t total, const Shard& shard) {
+  std::vector<std::size_t> order = ShardCases(total, shard);
+  for (std::size_t i = total; i-- > 0;) {
+    if (i % shard.count != shard.index - 1) order.push_back(i);
+  }
+  return order;
+}
+
 std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::size_t>& indices,
-                                 int jobs, const Progress& progress) {
+                                 int jobs, const Progress& progress, const Claim& claim) {
   std::vector<CaseResult> results(indices.size());
+  std::vector<char> taken(indices.size(), 1);  // per position: run here (not another's)
   std::atomic<std::size_t> next{0};
   std::mutex build_mutex;  // yaml and MJCF loading, the model cache
   ModelCache cache;
-  std::mutex progress_mutex;
+  std::mutex progress_mutex;  // also the first claim error
+  std::exception_ptr claim_error;
   std::size_t done = 0;
   std::size_t failed = 0;
 
@@ -83,7 +94,18 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
       if (config::ReceivedStopSignal() != 0) return;
       CaseResult& r = results[k];
       r.index = indices[k];
-      try {
+      if (claim) {
+        try {
+          taken[k] = claim(r.index) ? 1 : 0;
+        } catch (...) {
+          // the claims cannot be made: no further case starts, the caller gets the error
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          if (!claim_error) claim_error = std::current_exception();
+          next = indices.size();
+          return;
+        }
+      }
+      if (taken[k]) try {
         std::shared_ptr<const sim::ArmModel> model;
         std::unique_ptr<CaseExperiment> c;
         {
@@ -102,8 +124,8 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
       }
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
-        ++done;
-        if (!r.ok) ++failed;
+        ++done;  // a case another run took counts as done here
+        if (taken[k] && !r.ok) ++failed;
         progress(done, indices.size(), failed);
       }
     }
@@ -114,6 +136,14 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (claim_error) std::rethrow_exception(claim_error);
+  if (claim) {
+    std::vector<CaseResult> ran;
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      if (taken[k]) ran.push_back(std::move(results[k]));
+    }
+    return ran;
+  }
   return results;
 }
 

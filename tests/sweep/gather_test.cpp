@@ -90,5 +90,42 @@ TEST(Gather, RefusesMissingRepeatedAndForeignShards) {
   EXPECT_NE(ErrorOf({one, two, three}).find("exactly the cases"), std::string::npos);
 }
 
+// a job array's tasks that claimed cases: any split gathers into the unsharded table,
+// as long as every case is in exactly one shard
+TEST(Gather, ClaimedShardsHoldingEachCaseOnceMerge) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  int folders = 0;
+  const auto claimed = [&](std::size_t k, const std::vector<std::size_t>& cases) {
+    const std::filesystem::path dir =
+        pneumarm::testing::FreshTempDir("gather_claimed" + std::to_string(++folders));
+    ResultsTable t = MakeTable(s, Shard{k, 2}, Results(cases));
+    t.claimed = true;
+    WriteTable(dir, t);
+    return dir;
+  };
+  const std::filesystem::path whole = pneumarm::testing::FreshTempDir("gather_claimed_whole");
+  WriteTable(whole, MakeTable(s, Shard{}, Results(ShardCases(8, Shard{}))));
+  const auto one = claimed(1, {0, 2, 3, 4, 6});
+  const auto two = claimed(2, {1, 5, 7});
+  EXPECT_TRUE(ReadTable(one).claimed);
+  EXPECT_NE(pneumarm::testing::ReadText(one / "summary.json").find("\"cases\": \"claimed\""),
+            std::string::npos);
+  const std::filesystem::path merged = pneumarm::testing::FreshTempDir("gather_claimed_merged");
+  WriteTable(merged, GatherShards({two, one}));
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "results.csv"), pneumarm::testing::ReadText(whole / "results.csv"));
+  EXPECT_EQ(pneumarm::testing::ReadText(merged / "summary.json"), pneumarm::testing::ReadText(whole / "summary.json"));
+  // one task may have taken every case
+  const auto none = claimed(2, {});
+  const auto all = claimed(1, ShardCases(8, Shard{}));
+  EXPECT_EQ(GatherShards({all, none}).lines, ReadTable(whole).lines);
+
+  const std::string twice = ErrorOf({one, claimed(2, {1, 4, 5, 7})});
+  EXPECT_NE(twice.find("case 4 is in"), std::string::npos) << twice;
+  const std::string lost = ErrorOf({one, claimed(2, {1, 7})});
+  EXPECT_NE(lost.find("case 5 of 'smoke' is in none"), std::string::npos) << lost;
+  const std::string mixed = ErrorOf({one, WriteShard(s, 2, 2, "c")});
+  EXPECT_NE(mixed.find("is a slice"), std::string::npos) << mixed;
+}
+
 }  // namespace
 }  // namespace pneumarm::sweep

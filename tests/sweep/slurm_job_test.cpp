@@ -18,6 +18,7 @@
 
 #include "../support/run_command.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/sweep/results_table.hpp"
 #include "pneumarm/sweep/sweep_spec.hpp"
 #include "../support/slurm_cluster.hpp"
 #include "../support/files.hpp"
@@ -85,6 +86,19 @@ TEST(SlurmScript, TheLastTaskToFinishGathersOnce) {
   EXPECT_TRUE(MarkShardDone(dir, "7", 1, 1));  // one task: it gathers
 }
 
+// a case goes to the first task that claims it; the same task run again keeps it
+TEST(SlurmScript, ACaseIsClaimedByOneTaskAndKeptOnItsRerun) {
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("slurm_claims");
+  EXPECT_TRUE(ClaimCase(dir, "40", 5, 2));
+  EXPECT_FALSE(ClaimCase(dir, "40", 5, 1));
+  EXPECT_TRUE(ClaimCase(dir, "40", 5, 2));  // task 2 run again by Slurm
+  EXPECT_TRUE(ClaimCase(dir, "41", 5, 1));  // another job
+  // a new submission's script clears the earlier claims
+  SlurmJob job = Job(dir);
+  WriteSlurmScript(job);
+  EXPECT_TRUE(ClaimCase(dir, "40", 5, 1));
+}
+
 // tasks ending together: exactly one gathers, in every round
 TEST(SlurmScript, OfTasksEndingTogetherExactlyOneGathers) {
   const std::filesystem::path dir = pneumarm::testing::FreshTempDir("slurm_done_race");
@@ -105,8 +119,9 @@ TEST(SlurmScript, OfTasksEndingTogetherExactlyOneGathers) {
   }
 }
 
-// the tasks' command without Slurm: shards in DIR/shards/K, the second to finish
-// gathers DIR/result, equal to the unsharded run; bad combinations are refused
+// the tasks' command without Slurm, one after the other: the first claims every case
+// (its own slice, then the other's), the second finds none left and gathers DIR/result,
+// equal to the unsharded run; bad combinations are refused
 TEST(SlurmScript, TheTasksCommandGathersAfterTheLastShard) {
   const std::filesystem::path root = pneumarm::testing::FreshTempDir("slurm_task_command");
   const testing::CommandResult local =
@@ -120,10 +135,11 @@ TEST(SlurmScript, TheTasksCommandGathersAfterTheLastShard) {
   };
   const testing::CommandResult second = task("2/2");
   ASSERT_EQ(second.exit_code, 0) << second.out;
-  EXPECT_TRUE(std::filesystem::exists(ShardDir(dir, 2) / "results.csv"));
+  EXPECT_NE(second.out.find("8 of 8 cases (shard 2/2, claimed)"), std::string::npos) << second.out;
   EXPECT_FALSE(std::filesystem::exists(ResultDir(dir)));
   const testing::CommandResult first = task("1/2");
   ASSERT_EQ(first.exit_code, 0) << first.out;
+  EXPECT_NE(first.out.find("0 of 8 cases (shard 1/2, claimed)"), std::string::npos) << first.out;
   EXPECT_NE(first.out.find("8 cases gathered from 2 shards"), std::string::npos) << first.out;
   EXPECT_EQ(pneumarm::testing::ReadText(ResultDir(dir) / "results.csv"),
             pneumarm::testing::ReadText(root / "local" / "results.csv"));
@@ -165,7 +181,7 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskLeavesNoResult) {
   const std::filesystem::path result = ResultDir(root / "slurm");
   EXPECT_EQ(pneumarm::testing::ReadText(result / "results.csv"), pneumarm::testing::ReadText(root / "local" / "results.csv"));
   EXPECT_EQ(pneumarm::testing::ReadText(result / "summary.json"), pneumarm::testing::ReadText(root / "local" / "summary.json"));
-  EXPECT_EQ(pneumarm::testing::ReadText(root / "slurm" / "shards" / "2" / "results.csv").find("\n0,"), std::string::npos);
+  EXPECT_TRUE(ReadTable(root / "slurm" / "shards" / "2").claimed);
 
   // the wait returns when the result appears, not at its next poll of scontrol (here
   // never: the poll interval is a day)

@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/input_error.hpp"
@@ -26,6 +29,13 @@ TEST(Shard, SlicesAreDisjointAndCoverTheCases) {
   EXPECT_EQ(seen, std::vector<int>(10, 1));
   EXPECT_EQ(ShardCases(10, Shard{2, 3}), (std::vector<std::size_t>{1, 4, 7}));
   EXPECT_EQ(ShardCases(2, Shard{4, 4}), std::vector<std::size_t>{});
+}
+
+// a claiming task walks its own slice first, then the others' from the end
+TEST(Shard, ClaimOrderIsTheOwnSliceThenTheRestFromTheEnd) {
+  EXPECT_EQ(ClaimOrder(7, Shard{2, 3}), (std::vector<std::size_t>{1, 4, 6, 5, 3, 2, 0}));
+  EXPECT_EQ(ClaimOrder(3, Shard{1, 1}), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(ClaimOrder(2, Shard{3, 3}), (std::vector<std::size_t>{1, 0}));
 }
 
 TEST(Shard, ParsesKOverN) {
@@ -82,6 +92,31 @@ TEST(SweepRunner, SmokeGivesTheSameFiguresOnOneAndTwoThreads) {
   EXPECT_NE(one[0].metrics.chattering_v_per_s, one[4].metrics.chattering_v_per_s);  // controller
   EXPECT_NE(one[0].metrics.chattering_v_per_s, one[2].metrics.chattering_v_per_s);  // dead zone
   EXPECT_NE(one[0].metrics.chattering_v_per_s, one[1].metrics.chattering_v_per_s);  // estimate
+}
+
+// with a claim only the granted cases run, each with the figures it has unclaimed; a
+// claim that cannot be made is the run's error
+TEST(SweepRunner, OnlyClaimedCasesRun) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const std::vector<std::size_t> order{5, 0, 3, 6};
+  const std::vector<CaseResult> all = RunCases(s, order, 2);
+  std::mutex asked_mutex;
+  std::vector<std::size_t> asked;
+  const std::vector<CaseResult> claimed =
+      RunCases(s, order, 2, {}, [&](std::size_t index) {
+        const std::lock_guard<std::mutex> lock(asked_mutex);
+        asked.push_back(index);
+        return index != 0 && index != 6;
+      });
+  std::sort(asked.begin(), asked.end());
+  EXPECT_EQ(asked, (std::vector<std::size_t>{0, 3, 5, 6}));
+  ASSERT_EQ(claimed.size(), 2u);
+  EXPECT_EQ(claimed[0].index, 5u);
+  EXPECT_EQ(claimed[1].index, 3u);
+  EXPECT_EQ(claimed[0].metrics.tracking_max_mm, all[0].metrics.tracking_max_mm);
+  EXPECT_EQ(claimed[1].metrics.steady_state_avg_mm, all[2].metrics.steady_state_avg_mm);
+  EXPECT_THROW(RunCases(s, order, 2, {}, [](std::size_t) -> bool { throw InputError("no claims"); }),
+               InputError);
 }
 
 TEST(SweepRunner, AFailingCaseIsItsErrorAndTheOthersRun) {

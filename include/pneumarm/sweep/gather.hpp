@@ -11,7 +11,9 @@ namespace pneumarm::sweep {
 
 // reads the shard folders and merges them; throws InputError naming the folder when
 // one is of another sweep (spec hash, columns, case count or N differ), two are the
-// same slice, a slice is missing, or a slice's rows are not its cases
+// same slice, a slice is missing, or a slice's rows are not its cases; shards of cases
+// claimed by a job array's tasks (ResultsTable::claimed, all or none) must together hold
+// every case exactly once
 ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs);
 
 }  // namespace pneumarm::sweep

@@ -29,6 +29,9 @@ struct ResultsTable {
   std::string design;       // DesignName()
   std::size_t total_cases = 0;  // of the whole sweep
   Shard shard;                  // {1, 1}: the whole sweep
+  // a job array task's shard: the cases it claimed (any of the sweep's), not the slice
+  // i % N; summary.json's shard says "cases": "claimed"
+  bool claimed = false;
   std::vector<std::string> header;           // results.csv's columns
   std::vector<std::size_t> indices;          // per row: the case index
   std::vector<std::string> lines;            // per row: its line of results.csv

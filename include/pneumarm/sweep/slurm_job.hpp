@@ -25,14 +25,24 @@ struct SlurmJob {
   int jobs_per_task = 1;             // threads of a task, its --cpus-per-task
 };
 
-// DIR/shards/K, DIR/result, DIR/done: where the tasks write their shards, where the
-// last one gathers them, and where each marks its shard done
+// DIR/shards/K, DIR/result, DIR/done, DIR/claims: where the tasks write their shards,
+// where the last one gathers them, where each marks its shard done, and where they
+// claim cases
 std::filesystem::path ShardDir(const std::filesystem::path& dir, std::size_t k);
 std::filesystem::path ResultDir(const std::filesystem::path& dir);
 std::filesystem::path DoneDir(const std::filesystem::path& dir);
+std::filesystem::path ClaimsDir(const std::filesystem::path& dir);
 
-// writes DIR/sweep.sbatch (DIR, DIR/logs and DIR/done created, the done marks of earlier
-// submissions removed); throws OptionError (naming the SlurmJob field) for a path
+// claims case `index` of array job `job_id` for task k: a symbolic link
+// DIR/claims/<job_id>.<index> -> k, created atomically (on shared file systems too);
+// true when it is created now or already names k (the same task run again by Slurm
+// takes its cases again), false when another task holds it. Throws InputError when
+// DIR/claims cannot be written
+bool ClaimCase(const std::filesystem::path& dir, const std::string& job_id, std::size_t index,
+               std::size_t k);
+
+// writes DIR/sweep.sbatch (DIR, DIR/logs, DIR/done and DIR/claims created, the marks and
+// claims of earlier submissions removed); throws OptionError (naming the SlurmJob field) for a path
 // Slurm's #SBATCH lines cannot carry (blanks, quotes)
 void WriteSlurmScript(const SlurmJob& job);
 

@@ -27,6 +27,11 @@ Shard ParseShard(const std::string& text, const std::string& flag);
 // the case indices of `shard` among `total` cases, ascending
 std::vector<std::size_t> ShardCases(std::size_t total, const Shard& shard);
 
+// the order in which a job array's task that claims its cases walks all `total`: its
+// own slice (ShardCases) ascending, then the other cases from the last down, so that
+// it takes over the ends of the slices other tasks have not reached yet
+std::vector<std::size_t> ClaimOrder(std::size_t total, const Shard& shard);
+
 // what one case gave
 struct CaseResult {
   std::size_t index = 0;           // in SweepSpec::cases
@@ -38,9 +43,14 @@ struct CaseResult {
 // called after each case with the counts so far (serialised; from the workers)
 using Progress = std::function<void(std::size_t done, std::size_t total, std::size_t failed)>;
 
+// asked before a case is started (from the workers, concurrently): true when this run
+// takes the case, false when another took it
+using Claim = std::function<bool(std::size_t index)>;
+
 // runs the cases `indices` of `sweep` on `jobs` threads (>= 1); results in the order of
-// `indices`, the same whatever `jobs` is
+// `indices`, the same whatever `jobs` is. With `claim`, only the cases it grants are run
+// and returned (in the order of `indices`)
 std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::size_t>& indices,
-                                 int jobs, const Progress& progress = {});
+                                 int jobs, const Progress& progress = {}, const Claim& claim = {});
 
 }  // namespace pneumarm::sweep
