@@ -198,8 +198,8 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", opt->shard, "Run only slice K of N (K/N, 1 <= K <= N)");
   cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) instead of "
-                                       "running: task K runs shard K, the last task to finish "
-                                       "gathers the shards into DIR/result");
+                                       "running: its tasks claim the cases (task K its slice K "
+                                       "first), the last to finish gathers DIR/result");
   cmd->add_option("--array", opt->array, "With --slurm: array tasks, one shard each "
                                          "(default: the cases, at most 64)")
       ->check(CLI::Range(1, 100000));
@@ -214,8 +214,8 @@ void RegisterSweep(CLI::App& app, Runner& run) {
                   "files still hash to it, the per-parameter checks are not repeated");
   cmd->add_option("--job-dir", opt->job_dir,
                   "The job script's, with --shard K/N and --job-id: run as task K of the job "
-                  "array in this folder (shard into DIR/shards/K; the last task to finish "
-                  "gathers the N shards into DIR/result)");
+                  "array in this folder (claim cases, slice K first, into DIR/shards/K; the "
+                  "last task to finish gathers the N shards into DIR/result)");
   cmd->add_option("--job-id", opt->job_id, "With --job-dir: the job array's id");
 
   CLI::App* gather = cmd->add_subcommand(

@@ -150,8 +150,8 @@ void WriteSlurmScript(const SlurmJob& job) {
   std::string array = "#!/bin/sh\n"
                       "# the sweep '" + job.name + "' (spec hash " + job.hash + "), " +
                       "written by pneumarm sweep --slurm\n"
-                      "# array task K runs shard K of " + n + " into shards/K; the last task "
-                      "to finish gathers them into result/\n"
+                      "# array task K of " + n + " claims cases (slice K first) into "
+                      "shards/K; the last task to finish gathers them into result/\n"
                       "#SBATCH --job-name=pneumarm-" + job.name + "\n"
                       "#SBATCH --array=1-" + n + "\n"
                       "#SBATCH --ntasks=1\n"

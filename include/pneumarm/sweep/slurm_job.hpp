@@ -1,10 +1,12 @@
 #pragma once
-// A sweep as a Slurm job array: DIR/sweep.sbatch runs shard K of N in array task K
-// ($SLURM_ARRAY_TASK_ID, into DIR/shards/K); each task then marks its shard done in
-// DIR/done, and the last of the N to finish gathers the shards into DIR/result (no
-// second job: a dependent gather job waited for the controller's next scheduling
-// pass, up to a second, and paid one more program start). Submission and waiting go
-// through Slurm's own clients (sbatch --parsable, scontrol).
+// A sweep as a Slurm job array: DIR/sweep.sbatch runs array task K of N
+// ($SLURM_ARRAY_TASK_ID), which claims cases in DIR/claims as its threads are free (its
+// slice K first, then the others' ends; sweep_runner.hpp, ClaimOrder) into DIR/shards/K;
+// each task then marks its shard done in DIR/done, and the last of the N to finish
+// gathers the shards into DIR/result (no second job: a dependent gather job waited for
+// the controller's next scheduling pass, up to a second, and paid one more program
+// start). Submission and waiting go through Slurm's own clients (sbatch --parsable,
+// scontrol).
 
 #include <cstddef>
 #include <cstdint>
