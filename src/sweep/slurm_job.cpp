@@ -215,10 +215,12 @@ void WaitForResult(const SubmittedJob& job, double poll_s, double deadline_s) {
     const std::optional<ResultStamp> now = StampOfResult(job.dir);
     return now && now != job.result_before;
   };
-  while (!fresh()) {
+  while (true) {
+    const bool gathered = fresh();
     const ToolResult r = RunTool({"scontrol", "show", "job", "-o", job.array_job});
     if (r.exit_code != 0) {
-      if (fresh()) return;
+      // the job's record may be gone (MinJobAge) once it has ended
+      if (gathered || fresh()) return;
       throw InputError("scontrol show job " + job.array_job + ": " + r.output);
     }
     // one record a task (tasks not started yet: one record of their range)
@@ -235,7 +237,7 @@ void WaitForResult(const SubmittedJob& job, double poll_s, double deadline_s) {
       if (state != "COMPLETED") all_completed = false;
     }
     if (all_completed) {
-      if (fresh()) return;
+      if (gathered || fresh()) return;
       throw InputError("job array " + job.array_job + " completed but " +
                        ResultDir(job.dir).string() + " did not appear; see " +
                        (job.dir / "logs").string());
@@ -246,11 +248,12 @@ void WaitForResult(const SubmittedJob& job, double poll_s, double deadline_s) {
       throw InputError("job array " + job.array_job + " not gathered after " +
                        std::to_string(static_cast<int>(deadline_s)) + " s");
     }
-    // until the next poll, unless the result appears (renamed into place when complete)
+    // with the result in place the last task is ending: poll again shortly; else until
+    // the next poll, unless the result appears (renamed into place when complete)
     const auto next = std::chrono::steady_clock::now() +
                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                          std::chrono::duration<double>(poll_s));
-    for (auto now = std::chrono::steady_clock::now(); now < next && !fresh();
+                          std::chrono::duration<double>(gathered ? kWatchMs * 1e-3 : poll_s));
+    for (auto now = std::chrono::steady_clock::now(); now < next && (gathered || !fresh());
          now = std::chrono::steady_clock::now()) {
       std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
           next - now, std::chrono::milliseconds(kWatchMs)));

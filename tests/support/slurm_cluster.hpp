@@ -76,6 +76,11 @@ class SlurmCluster {
   const std::filesystem::path& dir() const { return dir_; }
 
   void Stop() {
+    // jobs still ending (a task that failed beside the one a wait reported) end first,
+    // or their slurmstepd outlives slurmd (generous deadline)
+    if (!pids_.empty() && Alive()) {
+      WaitFor([] { return RunCommand("squeue -h 2>/dev/null").out.empty(); }, 30.0);
+    }
     for (auto it = pids_.rbegin(); it != pids_.rend(); ++it) kill(it->first, SIGTERM);
     for (auto it = pids_.rbegin(); it != pids_.rend(); ++it) {
       const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);

@@ -208,6 +208,14 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskLeavesNoResult) {
     EXPECT_EQ(waited.get(), "");
     EXPECT_EQ(pneumarm::testing::ReadText(ResultDir(job.dir) / "results.csv"),
               pneumarm::testing::ReadText(root / "local" / "results.csv"));
+    // and not before every task has ended (the gathering one exits after the result)
+    const testing::CommandResult state =
+        testing::RunCommand("scontrol show job -o " + submitted.array_job + " 2>&1");
+    EXPECT_EQ(state.exit_code, 0) << state.out;
+    EXPECT_NE(state.out.find("JobState=COMPLETED"), std::string::npos) << state.out;
+    for (const char* running : {"PENDING", "RUNNING", "COMPLETING"}) {
+      EXPECT_EQ(state.out.find(std::string("JobState=") + running), std::string::npos) << state.out;
+    }
   }
 
   // tasks that fail (their sweep file gone) leave no result, and the wait says which

@@ -83,10 +83,10 @@ struct SubmittedJob {
 SubmittedJob SubmitSlurm(const std::filesystem::path& dir);
 
 // waits until a new DIR/result is in place (the last task renames it there when the
-// gather is complete; looked for every 50 ms, a stat) and polls scontrol for the array's
-// tasks every `poll_s`; throws InputError when a task failed, was cancelled or timed
-// out (naming it and its log), when every task completed and no result appeared, or
-// after `deadline_s`
+// gather is complete; looked for every 50 ms, a stat) and every task of the array has
+// completed (scontrol, every `poll_s`, every 50 ms once the result is there); throws
+// InputError when a task failed, was cancelled or timed out (naming it and its log),
+// when every task completed and no result appeared, or after `deadline_s`
 void WaitForResult(const SubmittedJob& job, double poll_s, double deadline_s);
 
 }  // namespace pneumarm::sweep
