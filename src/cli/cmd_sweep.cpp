@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -36,6 +37,9 @@ struct Options {
   bool submit = false;
   bool wait = false;
   double wait_timeout_s = 86400.0;
+  std::string spec_hash;  // the job script's: the sweep as the submitting command checked it
+  std::string job_dir;    // the job script's: run as a task of the job array in this folder
+  std::string job_id;     // ... whose id this is
   std::vector<std::string> gather_dirs;
   std::string gather_out;
   std::vector<std::string> analyze_dirs;
@@ -73,38 +77,72 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
                      std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
   }
   job.jobs_per_task = o.jobs ? o.jobs : 1;
-  sweep::WriteSlurmScripts(job);
-  std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, then %s/gather.sbatch -> %s\n",
-              s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(), job.dir.c_str(),
+  sweep::WriteSlurmScript(job);
+  std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, the last task gathers -> %s\n",
+              s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(),
               sweep::ResultDir(job.dir).c_str());
   if (!o.submit) return 0;
-  const sweep::SubmittedJobs ids = sweep::SubmitSlurm(job.dir);
-  std::printf("submitted: array job %s, gather job %s (afterok:%s)\n", ids.array_job.c_str(),
-              ids.gather_job.c_str(), ids.array_job.c_str());
+  const sweep::SubmittedJob submitted = sweep::SubmitSlurm(job.dir);
+  std::printf("submitted: job array %s\n", submitted.array_job.c_str());
   std::fflush(stdout);
   if (!o.wait) return 0;
-  sweep::WaitForGather(ids, 1.0, o.wait_timeout_s);
+  sweep::WaitForResult(submitted, 1.0, o.wait_timeout_s);
   std::printf("gathered: %s\n", sweep::ResultDir(job.dir).c_str());
   return 0;
 }
 
+// merges the shard folders into `out` (replaced when complete); `option` names `out`
+void Gather(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+            const std::string& option) {
+  const sweep::ResultsTable table = sweep::GatherShards(dirs);
+  config::StagingDir staged(out, option, "sweep gather", dirs);
+  sweep::WriteTable(staged.path(), table);
+  staged.Commit();
+  std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
+              table.lines.size(), dirs.size(), out.c_str());
+}
+
 int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   const sweep::Shard shard = o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
-  const std::vector<std::size_t> indices = sweep::ShardCases(s.cases.size(), shard);
-  config::StagingDir out(o.out, "--out", "sweep", {s.file, s.base_file});
+  // a job array's task claims its cases in the job folder, its own slice first, and
+  // takes over the other slices' ends when it is done first
+  const bool task = !o.job_dir.empty();
+  const std::vector<std::size_t> indices = task ? sweep::ClaimOrder(s.cases.size(), shard)
+                                                : sweep::ShardCases(s.cases.size(), shard);
+  sweep::Claim claim;
+  if (task) {
+    claim = [&o, &shard](std::size_t index) {
+      return sweep::ClaimCase(o.job_dir, o.job_id, index, shard.index);
+    };
+  }
+  const std::filesystem::path target =
+      o.job_dir.empty() ? std::filesystem::path(o.out) : sweep::ShardDir(o.job_dir, shard.index);
+  config::StagingDir out(target, o.job_dir.empty() ? "--out" : "--job-dir", "sweep",
+                         {s.file, s.base_file});
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
-  const std::vector<sweep::CaseResult> results =
-      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar());
+  std::vector<sweep::CaseResult> results =
+      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar(), claim);
   config::ThrowIfInterrupted();
-  const sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
+  std::sort(results.begin(), results.end(),
+            [](const sweep::CaseResult& a, const sweep::CaseResult& b) { return a.index < b.index; });
+  sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
+  table.claimed = task;
   sweep::WriteTable(out.path(), table);
   out.Commit();
   std::size_t failed = 0;
   for (const sweep::CaseResult& r : results) failed += r.ok ? 0 : 1;
-  std::printf("%s: %zu of %zu cases (shard %zu/%zu), %zu failed -> %s\n", s.name.c_str(),
-              indices.size(), s.cases.size(), shard.index, shard.count, failed, o.out.c_str());
+  std::printf("%s: %zu of %zu cases (shard %zu/%zu%s), %zu failed -> %s\n", s.name.c_str(),
+              results.size(), s.cases.size(), shard.index, shard.count, task ? ", claimed" : "",
+              failed, target.c_str());
+  std::fflush(stdout);
+  // a task of a job array: the last of the N to finish gathers
+  if (task && sweep::MarkShardDone(o.job_dir, o.job_id, shard.index, shard.count)) {
+    std::vector<std::filesystem::path> shards;
+    for (std::size_t k = 1; k <= shard.count; ++k) shards.push_back(sweep::ShardDir(o.job_dir, k));
+    Gather(shards, sweep::ResultDir(o.job_dir), "--job-dir");
+  }
   return 0;
 }
 
@@ -159,16 +197,26 @@ void RegisterSweep(CLI::App& app, Runner& run) {
                                        "the threads of each task, default 1)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", opt->shard, "Run only slice K of N (K/N, 1 <= K <= N)");
-  cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) and its "
-                                       "gather job (DIR/gather.sbatch) instead of running");
+  cmd->add_flag("--slurm", opt->slurm, "Write a Slurm job array (DIR/sweep.sbatch) instead of "
+                                       "running: its tasks claim the cases (task K its slice K "
+                                       "first), the last to finish gathers DIR/result");
   cmd->add_option("--array", opt->array, "With --slurm: array tasks, one shard each "
                                          "(default: the cases, at most 64)")
       ->check(CLI::Range(1, 100000));
-  cmd->add_flag("--submit", opt->submit, "With --slurm: submit both jobs and print their ids");
-  cmd->add_flag("--wait", opt->wait, "With --submit: wait until the gather job completed");
+  cmd->add_flag("--submit", opt->submit, "With --slurm: submit the job array and print its id");
+  cmd->add_flag("--wait", opt->wait, "With --submit: wait until DIR/result is gathered (exit 2 "
+                                     "when a task failed)");
   cmd->add_option("--wait-timeout", opt->wait_timeout_s,
                   "With --wait: give up after this many seconds (default 86400)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--spec-hash", opt->spec_hash,
+                  "The job script's: the spec hash the submitting command validated; when the "
+                  "files still hash to it, the per-parameter checks are not repeated");
+  cmd->add_option("--job-dir", opt->job_dir,
+                  "The job script's, with --shard K/N and --job-id: run as task K of the job "
+                  "array in this folder (claim cases, slice K first, into DIR/shards/K; the "
+                  "last task to finish gathers the N shards into DIR/result)");
+  cmd->add_option("--job-id", opt->job_id, "With --job-dir: the job array's id");
 
   CLI::App* gather = cmd->add_subcommand(
       "gather", "Merge the shard folders of one sweep into the unsharded DIR/results.csv and "
@@ -194,7 +242,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   cmd->require_subcommand(0, 1);
 
   cmd->callback([opt, gather, analyze, &run] {
-    // the Slurm job's fields (WriteSlurmScripts) as the command line gives them
+    // the Slurm job's fields (WriteSlurmScript) as the command line gives them
     const FlagNames slurm_job{
         {"dir", "--out"}, {"sweep_file", "the sweep file"}, {"program", "the pneumarm program"}};
     run = NamingFlags(slurm_job, [opt, gather, analyze] {
@@ -210,19 +258,27 @@ void RegisterSweep(CLI::App& app, Runner& run) {
           throw InputError("sweep gather: takes shard folders, not a sweep file ('" +
                            opt->sweep_file + "')");
         }
-        const sweep::ResultsTable table = sweep::GatherShards(
-            std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
-        config::StagingDir out(
-            opt->gather_out, "--out", "sweep gather",
-            std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()));
-        sweep::WriteTable(out.path(), table);
-        out.Commit();
-        std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
-                    table.lines.size(), opt->gather_dirs.size(), opt->gather_out.c_str());
+        Gather(std::vector<std::filesystem::path>(opt->gather_dirs.begin(), opt->gather_dirs.end()),
+               opt->gather_out, "--out");
         return 0;
       }
       if (opt->sweep_file.empty()) throw InputError("sweep: a sweep file is required");
-      if (opt->out.empty()) throw InputError("sweep: --out is required");
+      if (!opt->job_dir.empty()) {
+        if (!opt->out.empty()) {
+          throw InputError("--out and --job-dir: a job array's task writes DIR/shards/K");
+        }
+        if (opt->shard.empty() || opt->job_id.empty() || opt->slurm) {
+          throw InputError("--job-dir: a job array's task, it needs --shard K/N and --job-id "
+                           "and no --slurm");
+        }
+        if (opt->job_id.find_first_not_of("0123456789") != std::string::npos) {
+          throw InputError("--job-id: expected a Slurm job id (digits), got '" + opt->job_id + "'");
+        }
+      } else if (!opt->job_id.empty()) {
+        throw InputError("--job-id needs --job-dir");
+      } else if (opt->out.empty()) {
+        throw InputError("sweep: --out is required");
+      }
       if (!opt->slurm && (opt->array || opt->submit)) {
         throw InputError(std::string(opt->array ? "--array" : "--submit") + " needs --slurm");
       }
@@ -230,7 +286,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       if (opt->slurm && !opt->shard.empty()) {
         throw InputError("--shard and --slurm: the job array runs every shard");
       }
-      const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file);
+      const sweep::SweepSpec s = sweep::LoadSweep(opt->sweep_file, opt->spec_hash);
       return opt->slurm ? RunSlurm(*opt, s) : RunLocal(*opt, s);
     });
   });
