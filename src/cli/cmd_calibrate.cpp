@@ -21,14 +21,20 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     std::string experiments;
     int max_evaluations = 60;
     std::string unknowns = "static-ratio";
+    // 3: the roughness of a fine scan of the valve conductance falls from 0.019 (sd) at
+    // one seed to 0.015 at three and 0.014 at five (docs/sensitivity.md, "The rig
+    // objective's roughness"): three take most of what five give, at 3/5 of the cost
+    int seeds = 3;
+    std::string algorithm = "bobyqa";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Fit the rig profile: five physical unknowns (flow gain scale, Coulomb friction, "
       "static/Coulomb ratio or valve hysteresis, loop delay, true valve dead zone) within "
-      "their bounds to the two 134 kg rows of Table 3 only (NLopt BOBYQA, the two runs of "
-      "each evaluation in parallel), and write the profile with comments recording the fit");
+      "their bounds to the two 134 kg rows of Table 3 only (NLopt BOBYQA, CRS2 or MLSL; each "
+      "evaluation's runs in parallel, averaged over fixed noise seeds), and write the profile "
+      "with comments recording the fit");
   cmd->add_option("--out", opt->out, "Profile to write (replaced when complete)")
       ->capture_default_str();
   cmd->add_option("--robot", opt->robot,
@@ -40,14 +46,25 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
                   "installed config/experiments)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--max-evaluations", opt->max_evaluations,
-                  "NLopt's budget of objective evaluations (two 60 s runs each)")
-      ->check(CLI::Range(12, 1000))
+                  "NLopt's budget of objective evaluations (two 60 s runs per seed each)")
+      ->check(CLI::Range(12, 5000))
       ->capture_default_str();
   cmd->add_option("--unknowns", opt->unknowns,
                   "The fifth unknown besides flow gain scale, Coulomb friction, loop delay and "
                   "true dead zone: static-ratio (the static/Coulomb friction ratio) or "
                   "hysteresis (the valve's play before the spool; F_s/F_c keeps the base's)")
       ->check(CLI::IsMember({"static-ratio", "hysteresis"}))
+      ->capture_default_str();
+  cmd->add_option("--seeds", opt->seeds,
+                  "Noise seeds each evaluation averages its objective over: run seeds 1..N "
+                  "(1 is the experiments' own); each costs two more runs")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  cmd->add_option("--algorithm", opt->algorithm,
+                  "NLopt's search: bobyqa (LN_BOBYQA, local, from the starts), crs2 "
+                  "(GN_CRS2_LM, global, seeded) or mlsl (G_MLSL_LDS with LN_BOBYQA local "
+                  "searches)")
+      ->check(CLI::IsMember({"bobyqa", "crs2", "mlsl"}))
       ->capture_default_str();
   cmd->callback([opt, &run] {
     run = [opt] {
@@ -78,12 +95,17 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
 
       identify::CalibrationOptions options;
       options.max_evaluations = opt->max_evaluations;
+      options.seeds = opt->seeds;
+      options.algorithm = opt->algorithm == "crs2"   ? identify::SearchAlgorithm::kCrs2
+                          : opt->algorithm == "mlsl" ? identify::SearchAlgorithm::kMlslBobyqa
+                                                     : identify::SearchAlgorithm::kBobyqa;
       options.progress = [&](const identify::Evaluation& e, const identify::Evaluation& best) {
         std::fprintf(stderr, "[%3d/%d] ", e.index, opt->max_evaluations);
         for (std::size_t i = 0; i < unknowns.size(); ++i) {
           std::fprintf(stderr, "%s=%.4g ", unknowns[i].name.c_str(), e.values[i]);
         }
-        std::fprintf(stderr, "J=%.4f (best %.4f) %.1f s\n", e.objective, best.objective, e.wall_s);
+        std::fprintf(stderr, "J=%.4f (best %.4f) %.1f s\n", e.objective, best.objective,
+                     e.wall_s);
       };
       const identify::CalibrationResult result =
           identify::Calibrate(specs, unknowns, paper, options);
@@ -92,6 +114,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       std::ostringstream command;
       command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
       if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
+      command << " --seeds " << opt->seeds;
+      if (opt->algorithm != "bobyqa") command << " --algorithm " << opt->algorithm;
       command << " --out " << opt->out;
       const std::string text =
           identify::RigProfileText(base_text.str(), unknowns, fitted, result, command.str());

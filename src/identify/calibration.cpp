@@ -3,6 +3,8 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,8 +24,8 @@ namespace {
 
 std::string Format(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, r.ptr);
 }
 
 const char* ResultName(nlopt::result r) {
@@ -47,6 +49,43 @@ const char* ResultName(nlopt::result r) {
 
 }  // namespace
 
+std::string RoundTripText(double value) {
+  char text[64];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, r.ptr);
+}
+
+std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first) {
+  if (count < 1) throw InputError("NoiseSeeds: at least 1 seed, got " + std::to_string(count));
+  std::vector<std::uint64_t> seeds;
+  for (int k = 0; k < count; ++k) seeds.push_back(first + static_cast<std::uint64_t>(k));
+  return seeds;
+}
+
+std::string SearchAlgorithmName(SearchAlgorithm a) {
+  switch (a) {
+    case SearchAlgorithm::kCrs2:
+      return "crs2";
+    case SearchAlgorithm::kMlslBobyqa:
+      return "mlsl";
+    case SearchAlgorithm::kBobyqa:
+      break;
+  }
+  return "bobyqa";
+}
+
+std::string SearchAlgorithmNloptName(SearchAlgorithm a) {
+  switch (a) {
+    case SearchAlgorithm::kCrs2:
+      return "GN_CRS2_LM";
+    case SearchAlgorithm::kMlslBobyqa:
+      return "G_MLSL_LDS with LN_BOBYQA";
+    case SearchAlgorithm::kBobyqa:
+      break;
+  }
+  return "LN_BOBYQA";
+}
+
 void SetProfileKey(std::string* text, const std::string& key, double value,
                    const std::string& how) {
   const std::regex line("(^|\n)([ \t]*)" + key + ":[ \t]*([^#\n]*?)[ \t]*(#[^\n]*)?(?=\n|$)");
@@ -57,7 +96,7 @@ void SetProfileKey(std::string* text, const std::string& key, double value,
                      "' exactly once, found " + std::to_string(found));
   }
   const std::smatch m = *std::sregex_iterator(text->begin(), text->end(), line);
-  const std::string replacement = m.str(1) + m.str(2) + key + ": " + Format(value) + "  # " + how +
+  const std::string replacement = m.str(1) + m.str(2) + key + ": " + RoundTripText(value) + "  # " + how +
                                   " (nominal " + m.str(3) + ")";
   text->replace(static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)),
                 replacement);
@@ -172,23 +211,33 @@ double Table3Objective(const experiment::MetricsByRun& ours, const experiment::P
 
 Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
                     const std::vector<CalibrationUnknown>& unknowns,
-                    const std::vector<double>& values, const experiment::PaperTable3& paper) {
+                    const std::vector<double>& values, const experiment::PaperTable3& paper,
+                    const std::vector<std::uint64_t>& seeds) {
+  if (seeds.empty()) throw InputError("Evaluate: no noise seeds");
   Evaluation e;
   e.values = values;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<experiment::RunMetrics> metrics(specs.size());
-  std::vector<std::exception_ptr> errors(specs.size());
+  // run r is spec r % specs.size() at seed r / specs.size()
+  const std::size_t runs = specs.size() * seeds.size();
+  std::vector<experiment::RunMetrics> metrics(runs);
+  std::vector<std::exception_ptr> errors(runs);
+  std::atomic<std::size_t> next{0};
+  const std::size_t workers =
+      std::min<std::size_t>(runs, std::max(2u, std::thread::hardware_concurrency()));
   std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    threads.emplace_back([&, i] {
-      try {
-        experiment::ExperimentSpec spec = specs[i];
-        spec.pneumatics = ApplyUnknowns(spec.pneumatics, unknowns, values);
-        const sim::ArmModel model = experiment::BuildArmModel(spec);
-        metrics[i] =
-            experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
-      } catch (...) {
-        errors[i] = std::current_exception();
+  for (std::size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&] {
+      for (std::size_t r = next++; r < runs; r = next++) {
+        try {
+          experiment::ExperimentSpec spec = specs[r % specs.size()];
+          spec.seed = seeds[r / specs.size()];
+          spec.pneumatics = ApplyUnknowns(spec.pneumatics, unknowns, values);
+          const sim::ArmModel model = experiment::BuildArmModel(spec);
+          metrics[r] =
+              experiment::ComputeMetrics(experiment::RunExperiment(spec, model), spec.joint1);
+        } catch (...) {
+          errors[r] = std::current_exception();
+        }
       }
     });
   }
@@ -196,14 +245,21 @@ Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
   for (const std::exception_ptr& err : errors) {
     if (err) std::rethrow_exception(err);
   }
-  std::vector<experiment::RunKey> keys;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const experiment::RunKey key{specs[i].mass_case,
-                                 experiment::ControllerName(specs[i].controller)};
-    e.metrics[key] = metrics[i];
-    keys.push_back(key);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    experiment::MetricsByRun by_run;
+    std::vector<experiment::RunKey> keys;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const experiment::RunKey key{specs[i].mass_case,
+                                   experiment::ControllerName(specs[i].controller)};
+      by_run[key] = metrics[k * specs.size() + i];
+      keys.push_back(key);
+    }
+    e.seed_objectives.push_back(Table3Objective(by_run, paper, keys));
+    sum += e.seed_objectives.back();
+    if (k == 0) e.metrics = by_run;
   }
-  e.objective = Table3Objective(e.metrics, paper, keys);
+  e.objective = sum / static_cast<double>(seeds.size());
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return e;
 }
@@ -218,6 +274,9 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   }
   CalibrationResult result;
   result.best.objective = std::numeric_limits<double>::infinity();
+  result.seeds = options.seeds;
+  result.algorithm = options.algorithm;
+  const std::vector<std::uint64_t> seeds = NoiseSeeds(options.seeds);
   auto unscale = [&](const std::vector<double>& s) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -228,18 +287,33 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   };
   std::exception_ptr failure;
   std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& s) {
-    Evaluation e = Evaluate(specs, unknowns, unscale(s), paper);
+    Evaluation e = Evaluate(specs, unknowns, unscale(s), paper, seeds);
     e.index = ++result.evaluations;
     if (e.objective < result.best.objective) result.best = e;
     if (options.progress) options.progress(e, result.best);
     return e.objective;
   };
-  nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+  const unsigned dim = static_cast<unsigned>(n);
+  nlopt::algorithm algorithm = nlopt::LN_BOBYQA;
+  if (options.algorithm == SearchAlgorithm::kCrs2) algorithm = nlopt::GN_CRS2_LM;
+  if (options.algorithm == SearchAlgorithm::kMlslBobyqa) algorithm = nlopt::G_MLSL_LDS;
+  // the random population of CRS2 (and MLSL's) from a fixed stream: the same run twice
+  // gives the same result
+  nlopt::srand(static_cast<unsigned long>(options.search_seed));
+  nlopt::opt opt(algorithm, dim);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_maxeval(options.max_evaluations);
   opt.set_xtol_rel(options.relative_tolerance);
   opt.set_initial_step(std::vector<double>(n, 0.15));
+  if (options.algorithm == SearchAlgorithm::kMlslBobyqa) {
+    nlopt::opt local(nlopt::LN_BOBYQA, dim);
+    local.set_lower_bounds(std::vector<double>(n, 0.0));
+    local.set_upper_bounds(std::vector<double>(n, 1.0));
+    local.set_xtol_rel(options.relative_tolerance);
+    local.set_initial_step(std::vector<double>(n, 0.15));
+    opt.set_local_optimizer(local);
+  }
   std::pair<std::function<double(const std::vector<double>&)>*, std::exception_ptr*> state{
       &objective, &failure};
   opt.set_min_objective(
@@ -303,7 +377,7 @@ std::string RigProfileText(const std::string& base_text,
     throw InputError("rig profile: the base profile already has a 'loop_delay' section");
   }
   body.insert(static_cast<std::size_t>(m.position(0) + m.length(0)),
-              "\n\n  loop_delay:\n    valve_command_s: " + Format(fitted.loop_delay_s) +
+              "\n\n  loop_delay:\n    valve_command_s: " + RoundTripText(fitted.loop_delay_s) +
                   "  # fitted by pneumarm calibrate (nominal 0)");
 
   std::ostringstream head;
@@ -312,24 +386,33 @@ std::string RigProfileText(const std::string& base_text,
        << "# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and "
           "SPVA); the\n# other six rows are predictions. Written by:\n#   "
        << command << "\n"
-       << "# Objective: sum over the two runs and the four Table 3 columns (steady-state max "
-          "and mean,\n# tracking max and mean) of ln(ours / paper)^2. NLopt LN_BOBYQA over "
-          "the unknowns scaled\n# to [0, 1]; "
-       << result.evaluations << " evaluations (" << result.stop_reason << "), best objective "
-       << Format(result.best.objective) << ".\n# Fitted (bounds; why):\n";
+       << "# Objective: the mean over " << result.seeds
+       << " noise seed(s) (run seeds 1.." << result.seeds
+       << ") of the sum over the two runs and\n# the four Table 3 columns (steady-state max "
+          "and mean, tracking max and mean) of\n# ln(ours / paper)^2. NLopt "
+       << SearchAlgorithmNloptName(result.algorithm)
+       << " over the unknowns scaled to [0, 1];\n# " << result.evaluations << " evaluations ("
+       << result.stop_reason << "), best objective " << RoundTripText(result.best.objective)
+       << ".\n# Fitted (bounds; why):\n";
   for (std::size_t i = 0; i < unknowns.size(); ++i) {
     const CalibrationUnknown& u = unknowns[i];
-    head << "#   " << u.name << " = " << Format(result.best.values[i]) << " " << u.unit << "  ["
-         << Format(u.lower) << ", " << Format(u.upper) << "]; start " << Format(u.start) << "; "
-         << u.bounds_source << "\n";
+    head << "#   " << u.name << " = " << RoundTripText(result.best.values[i]) << " " << u.unit
+         << "  [" << RoundTripText(u.lower) << ", " << RoundTripText(u.upper) << "]; start "
+         << RoundTripText(u.start) << "; " << u.bounds_source << "\n";
   }
-  head << "# The best evaluation's figures [mm] (the paper's are in "
-          "config/reference/paper_table3.csv):\n";
+  head << "# The best evaluation's figures at run seed 1 [mm] (the paper's are in\n"
+          "# config/reference/paper_table3.csv; reproduce --robot gives these exactly):\n";
   for (const auto& [key, metrics] : result.best.metrics) {
     head << "#   " << key.mass_case << " " << key.controller << ": steady-state max "
-         << Format(metrics.steady_state_max_mm) << ", mean " << Format(metrics.steady_state_avg_mm)
-         << ", tracking max " << Format(metrics.tracking_max_mm) << ", mean "
-         << Format(metrics.tracking_avg_mm) << "\n";
+         << RoundTripText(metrics.steady_state_max_mm) << ", mean "
+         << RoundTripText(metrics.steady_state_avg_mm) << ", tracking max "
+         << RoundTripText(metrics.tracking_max_mm) << ", mean "
+         << RoundTripText(metrics.tracking_avg_mm) << "\n";
+  }
+  if (result.best.seed_objectives.size() > 1) {
+    head << "# Its objective per seed:";
+    for (double j : result.best.seed_objectives) head << " " << Format(j);
+    head << "\n";
   }
   head << "# flow_gain_scale multiplies every valve conductance (metering edges and leaks) "
           "and the\n# linear-model gain; coulomb_n and static_n are F_c and the ratio times "

@@ -33,6 +33,18 @@ TEST(CalibrateCli, AnUnknownSetOfUnknownsIsExitCode2) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CalibrateCli, ABadSeedCountOrAlgorithmIsExitCode2) {
+  const fs::path out = pneumarm::testing::FreshTempDir("calibrate_cli_seeds") / "rig.yaml";
+  const auto seeds = RunPneumarm("calibrate --seeds 0 --out " + out.string());
+  EXPECT_EQ(seeds.exit_code, 2) << seeds.out;
+  EXPECT_NE(seeds.out.find("--seeds"), std::string::npos) << seeds.out;
+  const auto algorithm = RunPneumarm("calibrate --algorithm simplex --out " + out.string());
+  EXPECT_EQ(algorithm.exit_code, 2) << algorithm.out;
+  EXPECT_NE(algorithm.out.find("--algorithm"), std::string::npos) << algorithm.out;
+  EXPECT_NE(algorithm.out.find("crs2"), std::string::npos) << algorithm.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CalibrateCli, ABadBaseProfileIsRefusedBeforeAnyRun) {
   const fs::path dir = pneumarm::testing::FreshTempDir("calibrate_cli_base");
   {

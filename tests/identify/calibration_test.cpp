@@ -6,13 +6,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "../support/files.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/pneumatics/valve.hpp"
 #include "pneumarm/sim/robot_config.hpp"
 
@@ -180,6 +184,128 @@ TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sonic_conductance_m3_per_s_pa"), std::string::npos);
   }
+}
+
+std::string SourceFile(const std::string& relative) {
+  return std::string(PNEUMARM_SOURCE_DIR) + "/" + relative;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// the two 134 kg experiments on the nominal profile, as pneumarm calibrate loads them
+std::vector<experiment::ExperimentSpec> Specs134(const std::string& robot) {
+  std::vector<experiment::ExperimentSpec> specs;
+  for (const char* name : {"mass_134_ppva.yaml", "mass_134_spva.yaml"}) {
+    specs.push_back(experiment::LoadExperiment(SourceFile("config/experiments/") + name));
+    experiment::ApplyRobotProfile(robot, &specs.back());
+  }
+  return specs;
+}
+
+experiment::PaperTable3 PaperFile() {
+  return experiment::LoadPaperTable3(SourceFile(experiment::kPaperTable3RelativePath));
+}
+
+TEST(Calibration, RoundTripTextReadsBackToTheSameDouble) {
+  for (const double v : {0.1, 1.0 / 3.0, 2.2686e-08 * 0.38379291734, 5.5601234567e-3, 42.0}) {
+    EXPECT_EQ(std::stod(RoundTripText(v)), v) << RoundTripText(v);
+  }
+  EXPECT_EQ(RoundTripText(0.2), "0.2");
+  EXPECT_EQ(RoundTripText(1.0), "1");
+}
+
+// the stick-slip makes a run's figures depend on the last digits of the plant: a profile
+// written at 6 significant digits scored 0.601 against the fit's 0.552
+TEST(Calibration, AWrittenProfileReproducesTheBestEvaluationExactly) {
+  const std::string robot = SourceFile("config/robot.yaml");
+  const std::vector<experiment::ExperimentSpec> specs = Specs134(robot);
+  const std::vector<CalibrationUnknown> u = RigUnknowns();
+  const std::vector<double> values = {0.38379291734, 26.821071734, 1.5966713, 0.00556012734,
+                                      0.0518324713};
+  const experiment::PaperTable3 paper = PaperFile();
+  CalibrationResult result;
+  result.best = Evaluate(specs, u, values, paper, NoiseSeeds(1));
+  result.evaluations = 1;
+  result.stop_reason = "evaluation budget used";
+  const std::string text =
+      RigProfileText(ReadText(robot), u, ApplyUnknowns(specs.front().pneumatics, u, values),
+                     result, "pneumarm calibrate");
+  const std::filesystem::path rig = pneumarm::testing::FreshTempDir("calibration_exact") / "rig.yaml";
+  {
+    std::ofstream out(rig);
+    out << text;
+  }
+  // what reproduce --robot runs: each experiment file with the written profile
+  experiment::MetricsByRun again;
+  std::vector<experiment::RunKey> keys;
+  for (const experiment::ExperimentSpec& spec : Specs134(rig.string())) {
+    const experiment::RunKey key{spec.mass_case, experiment::ControllerName(spec.controller)};
+    again[key] = experiment::ComputeMetrics(
+        experiment::RunExperiment(spec, experiment::BuildArmModel(spec)), spec.joint1);
+    keys.push_back(key);
+    const experiment::RunMetrics& fit = result.best.metrics.at(key);
+    EXPECT_EQ(again[key].steady_state_max_mm, fit.steady_state_max_mm) << key.controller;
+    EXPECT_EQ(again[key].steady_state_avg_mm, fit.steady_state_avg_mm) << key.controller;
+    EXPECT_EQ(again[key].tracking_max_mm, fit.tracking_max_mm) << key.controller;
+    EXPECT_EQ(again[key].tracking_avg_mm, fit.tracking_avg_mm) << key.controller;
+  }
+  EXPECT_EQ(Table3Objective(again, paper, keys), result.best.objective);
+  // the header records the objective as it was, to the last digit
+  EXPECT_NE(text.find("best objective " + RoundTripText(result.best.objective)), std::string::npos);
+}
+
+TEST(Calibration, TheObjectiveOverSeveralSeedsIsTheirMeanAndRepeats) {
+  EXPECT_EQ(NoiseSeeds(3), (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_THROW(NoiseSeeds(0), InputError);
+  const std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));
+  const std::vector<CalibrationUnknown> u = RigUnknowns();
+  const experiment::PaperTable3 paper = PaperFile();
+  const Evaluation one = Evaluate(specs, u, Starts(u), paper, NoiseSeeds(1));
+  const Evaluation three = Evaluate(specs, u, Starts(u), paper, NoiseSeeds(3));
+  ASSERT_EQ(three.seed_objectives.size(), 3u);
+  EXPECT_EQ(three.objective,
+            (three.seed_objectives[0] + three.seed_objectives[1] + three.seed_objectives[2]) / 3.0);
+  // seed 1 is the experiments' own: the same runs as the single-seed objective
+  EXPECT_EQ(three.seed_objectives[0], one.objective);
+  EXPECT_EQ(three.metrics.at({"134", "ppva"}).steady_state_avg_mm,
+            one.metrics.at({"134", "ppva"}).steady_state_avg_mm);
+  // the sensor noise moves the steady state, so the seeds score differently
+  EXPECT_NE(three.seed_objectives[1], three.seed_objectives[0]);
+  EXPECT_NE(three.seed_objectives[2], three.seed_objectives[1]);
+  // fixed seeds: the same evaluation twice is the same to the last bit
+  const Evaluation again = Evaluate(specs, u, Starts(u), paper, NoiseSeeds(3));
+  EXPECT_EQ(again.seed_objectives, three.seed_objectives);
+}
+
+// CRS2's population is random: from NLopt's seeded stream the same search repeats
+TEST(Calibration, TheGlobalSearchRepeatsFromItsFixedStream) {
+  std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));
+  for (experiment::ExperimentSpec& s : specs) s.duration_s = 20.0;  // the first two moves
+  const std::vector<CalibrationUnknown> u = RigUnknowns();
+  CalibrationOptions options;
+  options.max_evaluations = 12;
+  options.algorithm = SearchAlgorithm::kCrs2;
+  std::vector<std::vector<double>> points;
+  options.progress = [&](const Evaluation& e, const Evaluation&) { points.push_back(e.values); };
+  const CalibrationResult first = Calibrate(specs, u, PaperFile(), options);
+  const std::vector<std::vector<double>> first_points = points;
+  points.clear();
+  const CalibrationResult second = Calibrate(specs, u, PaperFile(), options);
+  EXPECT_EQ(first.evaluations, 12);
+  EXPECT_EQ(first.stop_reason, "evaluation budget used");
+  EXPECT_EQ(points, first_points);
+  EXPECT_EQ(second.best.objective, first.best.objective);
+  // a global search: its points spread over the box, not around the starts
+  double farthest = 0.0;
+  for (const std::vector<double>& p : first_points) {
+    farthest = std::max(farthest, std::abs(p[1] - u[1].start) / (u[1].upper - u[1].lower));
+  }
+  EXPECT_GT(farthest, 0.3);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // figures; the other six rows are left to be predicted. `pneumarm calibrate` drives it
 // and writes config/robot_rig.yaml.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -49,24 +50,45 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
 double Table3Objective(const experiment::MetricsByRun& ours, const experiment::PaperTable3& paper,
                        const std::vector<experiment::RunKey>& rows);
 
+// the run seeds of an objective over `count` noise seeds: the experiments' own seed
+// (`first`, 1 in the shipped files) and the next count - 1 (1, 2, ..., count); fixed, so
+// the same calibration run twice gives the same result
+std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first = 1);
+
 // one evaluation of the objective
 struct Evaluation {
   int index = 0;               // 1-based
   std::vector<double> values;  // the unknowns [their units]
-  double objective = 0.0;
-  experiment::MetricsByRun metrics;  // of the runs
-  double wall_s = 0.0;               // wall time of the runs
+  double objective = 0.0;      // mean of seed_objectives
+  std::vector<double> seed_objectives;  // Table3Objective of each seed's runs, in seed order
+  experiment::MetricsByRun metrics;     // of the runs at the first seed (what reproduce runs)
+  double wall_s = 0.0;                  // wall time of the runs
 };
 
-// runs every spec with the unknowns at `values` applied to its pneumatics, one thread
-// per spec, and scores the runs against `paper`
+// runs every spec at every run seed of `seeds` (spec.seed replaced) with the unknowns at
+// `values` applied to its pneumatics, on min(runs, cores, at least 2) threads, and scores
+// each seed's runs against `paper`; the objective is the mean over the seeds
 Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
                     const std::vector<CalibrationUnknown>& unknowns,
-                    const std::vector<double>& values, const experiment::PaperTable3& paper);
+                    const std::vector<double>& values, const experiment::PaperTable3& paper,
+                    const std::vector<std::uint64_t>& seeds = {1});
+
+// NLopt's algorithms over the scaled unknowns: BOBYQA (local, from the starts), CRS2 with
+// local mutation (global, a seeded random population of 10 (n + 1) points in the box),
+// MLSL on a low-discrepancy sequence with BOBYQA as its local search
+enum class SearchAlgorithm { kBobyqa, kCrs2, kMlslBobyqa };
+
+// "bobyqa", "crs2", "mlsl"; and NLopt's names of the algorithms
+std::string SearchAlgorithmName(SearchAlgorithm a);
+std::string SearchAlgorithmNloptName(SearchAlgorithm a);
 
 struct CalibrationOptions {
   int max_evaluations = 60;          // NLopt's budget
   double relative_tolerance = 1e-3;  // on the scaled unknowns
+  int seeds = 1;                     // noise seeds per evaluation (NoiseSeeds)
+  SearchAlgorithm algorithm = SearchAlgorithm::kBobyqa;
+  // the stochastic algorithms' random stream (nlopt::srand): fixed, so runs repeat
+  std::uint64_t search_seed = 1;
   // called after each evaluation with it and the best so far
   std::function<void(const Evaluation& e, const Evaluation& best)> progress;
 };
@@ -75,15 +97,22 @@ struct CalibrationResult {
   Evaluation best;
   int evaluations = 0;
   std::string stop_reason;  // NLopt's result code, spelled out
+  int seeds = 1;            // noise seeds per evaluation
+  SearchAlgorithm algorithm = SearchAlgorithm::kBobyqa;
 };
 
-// BOBYQA (NLopt LN_BOBYQA) over the unknowns scaled to [0, 1], from their starts
+// the shortest text that reads back to the same double (std::to_chars): what the
+// profile holds, so that reading it back gives the fitted plant bit for bit
+std::string RoundTripText(double value);
+
+// the chosen NLopt algorithm over the unknowns scaled to [0, 1] (the local ones from their
+// starts), each evaluation over options.seeds noise seeds
 CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs,
                             const std::vector<CalibrationUnknown>& unknowns,
                             const experiment::PaperTable3& paper,
                             const CalibrationOptions& options);
 
-// sets `key: value` on the one line of the profile `text` holding `key:`, keeping its
+// sets `key: value` (RoundTripText) on the one line of the profile `text` holding `key:`, keeping its
 // indent, with the comment "<how> (nominal <the value it replaces>)"; throws InputError
 // unless the key is found exactly once
 void SetProfileKey(std::string* text, const std::string& key, double value, const std::string& how);
