@@ -1,6 +1,7 @@
-// One evaluation of the calibration objective: the two 134 kg runs of 60 s, each on
-// its own thread, with the rig unknowns at their starts. A calibration of five
-// unknowns with 50 evaluations must finish in under 15 minutes (18 s an evaluation).
+// One evaluation of the calibration objective: the two 134 kg runs of 60 s at each of
+// the first N noise seeds (the argument: 1, and pneumarm calibrate's default 3), the runs
+// on the cores, with the rig unknowns at their starts. A calibration of five unknowns
+// must finish in under 15 minutes.
 
 #include <benchmark/benchmark.h>
 
@@ -22,11 +23,17 @@ void BM_CalibrationObjective(benchmark::State& state) {
   const auto unknowns = pneumarm::identify::RigUnknowns();
   std::vector<double> start;
   for (const auto& u : unknowns) start.push_back(u.start);
+  const auto seeds = pneumarm::identify::NoiseSeeds(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pneumarm::identify::Evaluate(specs, unknowns, start, paper));
+    benchmark::DoNotOptimize(pneumarm::identify::Evaluate(specs, unknowns, start, paper, seeds));
   }
 }
 
-BENCHMARK(BM_CalibrationObjective)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_CalibrationObjective)
+    ->Arg(1)
+    ->Arg(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

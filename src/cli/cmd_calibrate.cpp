@@ -19,13 +19,15 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     std::string out = "config/robot_rig.yaml";
     std::string robot;
     std::string experiments;
-    int max_evaluations = 60;
+    // CRS2 over 500 evaluations (3000 runs, about 10 min on 2 cores) wrote the shipped
+    // profile; BOBYQA stops after about 50 on the rough objective
+    int max_evaluations = 500;
     std::string unknowns = "static-ratio";
     // 3: the roughness of a fine scan of the valve conductance falls from 0.019 (sd) at
     // one seed to 0.015 at three and 0.014 at five (docs/sensitivity.md, "The rig
     // objective's roughness"): three take most of what five give, at 3/5 of the cost
     int seeds = 3;
-    std::string algorithm = "bobyqa";
+    std::string algorithm = "crs2";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -61,8 +63,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 10))
       ->capture_default_str();
   cmd->add_option("--algorithm", opt->algorithm,
-                  "NLopt's search: bobyqa (LN_BOBYQA, local, from the starts), crs2 "
-                  "(GN_CRS2_LM, global, seeded) or mlsl (G_MLSL_LDS with LN_BOBYQA local "
+                  "NLopt's search: crs2 (GN_CRS2_LM, global, seeded), bobyqa (LN_BOBYQA, "
+                  "local, from the starts) or mlsl (G_MLSL_LDS with LN_BOBYQA local "
                   "searches)")
       ->check(CLI::IsMember({"bobyqa", "crs2", "mlsl"}))
       ->capture_default_str();
@@ -115,7 +117,7 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
       if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
       command << " --seeds " << opt->seeds;
-      if (opt->algorithm != "bobyqa") command << " --algorithm " << opt->algorithm;
+      command << " --algorithm " << opt->algorithm;
       command << " --out " << opt->out;
       const std::string text =
           identify::RigProfileText(base_text.str(), unknowns, fitted, result, command.str());
