@@ -1,45 +1,44 @@
 # pneumarm rig profile: config/robot.yaml (the paper's design model) with 5 physical
 # unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and SPVA); the
 # other six rows are predictions. Written by:
-#   pneumarm calibrate --max-evaluations 50 --out config/robot_rig.yaml
-# Objective: sum over the two runs and the four Table 3 columns (steady-state max and mean,
-# tracking max and mean) of ln(ours / paper)^2. NLopt LN_BOBYQA over the unknowns scaled
-# to [0, 1]; 50 evaluations (evaluation budget used), best objective 0.463238.
+#   pneumarm calibrate --max-evaluations 500 --seeds 3 --algorithm crs2 --out config/robot_rig.yaml
+# Objective: the mean over 3 noise seed(s) (run seeds 1..3) of the sum over the two runs and
+# the four Table 3 columns (steady-state max and mean, tracking max and mean) of
+# ln(ours / paper)^2. NLopt GN_CRS2_LM over the unknowns scaled to [0, 1];
+# 502 evaluations (evaluation budget used), best objective 0.30082213097566873.
 # Fitted (bounds; why):
-#   flow_gain_scale = 0.383793 -  [0.2, 1]; start 0.45; Table 1 gives k_q in kg/s: read as kg/(s V) (the design model) the scale is 1; read as the flow at full opening (per unit of normalised command) it is 1/5; the rig lies between
-#   coulomb_n = 26.8211 N  [10, 80]; start 25; sliding seal friction of a 32 mm rodless cylinder: 1.5 % to 12 % of A * 6.6 bar (A * p_supply = 482 N); the LuGre identifications of the paper's ref. 10 lie inside
-#   static_to_coulomb_ratio = 1.59667 -  [1, 2.5]; start 1.6; breakaway over sliding friction of lubricated pneumatic seals, 1.0 to 2.5
-#   loop_delay_s = 0.0055601 s  [0, 0.015]; start 0.005; A/D, computation and D/A of the 1.8 ms dSPACE cycle (1 to 2 periods) plus the RS-485 magnetostrictive sensor's latency: 0 to about 8 control periods
-#   dead_zone_fraction = 0.0518325 -  [0.03, 0.07]; start 0.05; the valve's true overlap: the paper's 'about 5 %' +-40 %; the driver's dead-zone inverse keeps its 0.25 V (5 %) estimate, so this is the mismatch
-# The best evaluation's figures [mm] (the paper's are in config/reference/paper_table3.csv):
-#   134 ppva: steady-state max 0.465, mean 0.324123, tracking max 5.91964, mean 3.60439
-#   134 spva: steady-state max 0.48, mean 0.336554, tracking max 5.91739, mean 3.62389
+#   flow_gain_scale = 0.39538144552434284 -  [0.2, 1]; start 0.45; Table 1 gives k_q in kg/s: read as kg/(s V) (the design model) the scale is 1; read as the flow at full opening (per unit of normalised command) it is 1/5; the rig lies between
+#   coulomb_n = 10 N  [10, 80]; start 25; sliding seal friction of a 32 mm rodless cylinder: 1.5 % to 12 % of A * 6.6 bar (A * p_supply = 482 N); the LuGre identifications of the paper's ref. 10 lie inside
+#   static_to_coulomb_ratio = 1 -  [1, 2.5]; start 1.6; breakaway over sliding friction of lubricated pneumatic seals, 1.0 to 2.5
+#   loop_delay_s = 0.009584991503603608 s  [0, 0.015]; start 0.005; A/D, computation and D/A of the 1.8 ms dSPACE cycle (1 to 2 periods) plus the RS-485 magnetostrictive sensor's latency: 0 to about 8 control periods
+#   dead_zone_fraction = 0.05479508454165126 -  [0.03, 0.07]; start 0.05; the valve's true overlap: the paper's 'about 5 %' +-40 %; the driver's dead-zone inverse keeps its 0.25 V (5 %) estimate, so this is the mismatch
+# The best evaluation's figures at run seed 1 [mm] (the paper's are in
+# config/reference/paper_table3.csv; reproduce --robot gives these exactly):
+#   134 ppva: steady-state max 0.4699999999999982, mean 0.25227403673028437, tracking max 6.239353454024571, mean 3.9232966663165407
+#   134 spva: steady-state max 0.5349999999999799, mean 0.2874792942023645, tracking max 6.239353454024571, mean 3.9230513206341637
+# Its objective per seed: 0.202819 0.455777 0.243871
 # flow_gain_scale multiplies every valve conductance (metering edges and leaks) and the
 # linear-model gain; coulomb_n and static_n are F_c and the ratio times F_c.
-# Fitted when the Table 3 experiments ran at 0.45 ms; the objective and figures above are
-# from then. At the shipped 1.8 ms step (physics_coupling: position) this profile scores
-# 0.516 (0.489-0.528 with the valve conductance moved by up to 2e-6 of itself: the
-# objective is that rough). Refitted at 1.8 ms, the command above stops after 49
-# evaluations at any budget from 49 up ("success": the trust region at its final radius)
-# at 0.552, its written profile scoring 0.601 (0.549-0.617): flow_gain_scale 0.426, F_c
-# 28.9 N, F_s / F_c 1.55, loop delay 5.13 ms, dead zone 5.18 %; with `--unknowns
-# hysteresis` (the valve's play in place of F_s / F_c) after 40 at 0.705 (written 0.697;
-# play 0.51 %). This profile is kept: the lowest 134 kg objective at 1.8 ms (README,
-# "Results: the rig profile").
+# Chosen by this objective only (README, "Results: the rig profile"; docs/sensitivity.md,
+# "The rig objective's roughness and the calibration's search"): 0.301 against 0.332 for
+# --algorithm mlsl (400 evaluations), 0.562 for BOBYQA from the starts (47, "success") and
+# 0.533 for the former profile (BOBYQA on seed 1 at 0.45 ms). F_c and F_s / F_c sit at
+# their lower bounds (10 N, 1.0): the fit would have less dry friction than the bounds allow.
 
 # pneumarm robot parameters. Units are in the key names; each value says where it
 # comes from: the seed paper's Table 1 ("Table 1"), its text, or an assumption with
 # the reason. Sections of other parts of the robot sit beside these two.
 
 pneumatics:
-  # sub-steps of the stiff pneumatic states per physics step (0.45 ms / 4 = 0.11 ms);
-  # the linearly implicit chamber update is stable even with 1; 4 keep the pressures
-  # within 0.05..0.4 % of a 2000-sub-step reference after 20 ms at full opening
-  # (first-order convergence, docs/pneumatics.md)
+  # sub-steps of the stiff pneumatic states per physics step (the Table 3 runs' 0.9 ms / 4
+  # = 0.225 ms); the linearly implicit chamber update is stable even with 1; 4 keep the
+  # pressures within 0.05..0.4 % of a 2000-sub-step reference after 20 ms at full opening
+  # at 0.45 ms (first-order convergence), and at 0.9 ms every Table 3 metric within the
+  # seed spread of 16 sub-steps at 0.225 ms (docs/pneumatics.md, "Choosing the timestep")
   substeps: 4
 
   loop_delay:
-    valve_command_s: 0.0055601  # fitted by pneumarm calibrate (nominal 0)
+    valve_command_s: 0.009584991503603608  # fitted by pneumarm calibrate (nominal 0)
 
   cylinder:                      # rodless double-acting cylinder of joint 1
     area_m2: 8.04e-4             # Table 1 (32 mm bore)
@@ -50,19 +49,22 @@ pneumatics:
   valve:                         # 5/3 proportional valve
     flow_model: iso6358          # iso6358 (nonlinear plant) | linear (k_q, as eq. 5)
     max_command_v: 5.0           # paper 5.1: the valve works from -5 V to +5 V
-    dead_zone_fraction: 0.0518325  # fitted by pneumarm calibrate (nominal 0.05)
+    dead_zone_fraction: 0.05479508454165126  # fitted by pneumarm calibrate (nominal 0.05)
+    # play between command and spool, fraction of the half stroke (0.02 = 0.1 V); 0: none
+    # (the design model). Datasheet class: < 1 % (position-controlled spool) to a few %
+    hysteresis_fraction: 0.0
     spool_order: 1               # 1 or 2 (assumption: 1st order is enough below 100 Hz)
     spool_bandwidth_hz: 100.0    # assumption: Festo MPYE-class valves, 65..125 Hz
     spool_damping_ratio: 0.7     # assumption, used by the 2nd-order spool only
     # one fully open metering edge; chosen so that the mean of the supply- and
     # exhaust-edge gains just outside the dead zone at P0 is Table 1's k_q
-    sonic_conductance_m3_per_s_pa: 2.2686e-08  # fitted by pneumarm calibrate (nominal 5.911e-8)
+    sonic_conductance_m3_per_s_pa: 2.3370997244943906e-08  # fitted by pneumarm calibrate (nominal 5.911e-8)
     critical_pressure_ratio: 0.30  # assumption: typical ISO 6358 b of spool valves
     laminar_pressure_ratio: 0.995  # assumption: ISO 6358-1:2013 laminar end
-    leak_conductance_supply_m3_per_s_pa: 1.15138e-10  # fitted by pneumarm calibrate (nominal 3.0e-10)
+    leak_conductance_supply_m3_per_s_pa: 1.1861443365730285e-10  # fitted by pneumarm calibrate (nominal 3.0e-10)
     # assumption: 1.36 x the supply leak puts the centred-valve equilibrium at P0
-    leak_conductance_exhaust_m3_per_s_pa: 1.56611e-10  # fitted by pneumarm calibrate (nominal 4.0806e-10)
-    flow_gain_kg_per_s_v: 0.00257141  # fitted by pneumarm calibrate (nominal 6.7e-3)
+    leak_conductance_exhaust_m3_per_s_pa: 1.6133935266066334e-10  # fitted by pneumarm calibrate (nominal 4.0806e-10)
+    flow_gain_kg_per_s_v: 0.002649055685013097  # fitted by pneumarm calibrate (nominal 6.7e-3)
     linear_limit_band_fraction: 0.02 # assumption: linear flow fades next to the limits
     supply_pressure_pa: 6.0e5        # assumption: 6 bar absolute shop air
     exhaust_pressure_pa: 1.01325e5   # standard atmosphere
@@ -80,12 +82,29 @@ pneumatics:
   friction:
     model: lugre                   # viscous | lugre | stribeck
     viscous_n_s_per_m: 266.55      # Table 1 C_f
-    coulomb_n: 26.8211  # fitted by pneumarm calibrate (nominal 25.0)
-    static_n: 42.8244  # fitted by pneumarm calibrate (nominal 40.0)
+    coulomb_n: 10  # fitted by pneumarm calibrate (nominal 25.0)
+    static_n: 10  # fitted by pneumarm calibrate (nominal 40.0)
     stribeck_velocity_m_per_s: 0.02        # assumption
     bristle_stiffness_n_per_m: 1.0e6       # assumption: 40 um presliding at F_s
     bristle_damping_n_s_per_m: 3000.0      # assumption: damps the stuck piston (zeta ~ 0.15)
     smoothing_velocity_m_per_s: 1.0e-3     # assumption: tanh width of the Stribeck map
+    # rise of F_c and F_s per Pa of summed chamber gauge pressure; 0: none (the design
+    # model). Literature (Belforte et al. 2003): about linear; 2e-5 N/Pa = 11 N at P0
+    pressure_coefficient_n_per_pa: 0.0
+
+  supply:                          # what feeds the valve's P port
+    model: ideal                   # ideal (constant supply_pressure_pa) | line
+    volume_m3: 5.0e-4              # line: assumption, ~3 m of 8 mm hose plus the base profiles
+    regulator_conductance_m3_per_s_pa: 2.0e-8  # line: assumption, 1/8" regulator (~1000 Nl/min)
+
+belt:                             # the timing belt from the cylinder's clamp to joint 1's pulley
+  model: rigid                    # rigid (the design model) | flexible (a spring-damper mode
+                                  # between the cylinder side and the arm: src/sim/belt.hpp)
+  # flexible only. Assumption: 25 mm polyurethane HTD 5M belt with steel cords, specific
+  # spring rate c_spec = 632.5 kN (ELATECH catalogue), two branches of 0.55 m free span in
+  # parallel at mid-stroke: 2 c_spec / 0.55 m (the mode at 156 Hz, docs/pneumatics.md)
+  stiffness_n_per_m: 2.3e6
+  damping_n_s_per_m: 235.0        # assumption: damping ratio ~0.05 at 134 kg
 
 sensors:
   position_resolution_m: 5.0e-6   # assumption: magnetostrictive sensor on RS-485, 5 um
