@@ -96,8 +96,8 @@ void SetProfileKey(std::string* text, const std::string& key, double value,
                      "' exactly once, found " + std::to_string(found));
   }
   const std::smatch m = *std::sregex_iterator(text->begin(), text->end(), line);
-  const std::string replacement = m.str(1) + m.str(2) + key + ": " + RoundTripText(value) + "  # " + how +
-                                  " (nominal " + m.str(3) + ")";
+  const std::string replacement = m.str(1) + m.str(2) + key + ": " + RoundTripText(value) +
+                                  "  # " + how + " (nominal " + m.str(3) + ")";
   text->replace(static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)),
                 replacement);
 }

@@ -33,9 +33,10 @@ TEST(RobustnessCli, RigProfileMapsAndJson) {
   const nlohmann::json written =
       nlohmann::json::parse(pneumarm::testing::ReadText(out / "robustness.json"));
   EXPECT_EQ(printed, written);
-  // the rig's 5.56 ms loop delay and its 0.38 x k_q are the true plant's
-  EXPECT_NEAR(written["delay_s"].get<double>(), 0.0055601, 1e-9);
-  EXPECT_NEAR(written["truth"]["flow_gain_kg_per_s_v"].get<double>(), 0.00257141, 1e-9);
+  // the rig's 9.58 ms loop delay and its 0.40 x k_q are the true plant's
+  EXPECT_NEAR(written["delay_s"].get<double>(), 0.009584991503603608, 1e-12);
+  EXPECT_NEAR(written["truth"]["flow_gain_kg_per_s_v"].get<double>(), 0.002649055685013097,
+              1e-12);
   ASSERT_EQ(written["maps"].size(), 10u);
   ASSERT_EQ(written["masses_kg"].size(), 201u);
   for (const auto& m : written["maps"]) {

@@ -13,10 +13,10 @@
 #include <stdexcept>
 
 #include "../support/files.hpp"
-#include "pneumarm/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/input_error.hpp"
 #include "pneumarm/pneumatics/valve.hpp"
 #include "pneumarm/sim/robot_config.hpp"
 
@@ -233,9 +233,10 @@ TEST(Calibration, AWrittenProfileReproducesTheBestEvaluationExactly) {
   result.evaluations = 1;
   result.stop_reason = "evaluation budget used";
   const std::string text =
-      RigProfileText(ReadText(robot), u, ApplyUnknowns(specs.front().pneumatics, u, values),
-                     result, "pneumarm calibrate");
-  const std::filesystem::path rig = pneumarm::testing::FreshTempDir("calibration_exact") / "rig.yaml";
+      RigProfileText(ReadText(robot), u, ApplyUnknowns(specs.front().pneumatics, u, values), result,
+                     "pneumarm calibrate");
+  const std::filesystem::path rig =
+      pneumarm::testing::FreshTempDir("calibration_exact") / "rig.yaml";
   {
     std::ofstream out(rig);
     out << text;

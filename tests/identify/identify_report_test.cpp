@@ -89,7 +89,7 @@ experiment::RunMetrics MetricsOf(const experiment::ExperimentSpec& spec) {
 }
 
 // the round trip: the rig profile (config/robot_rig.yaml: its own valve gain, dead zone,
-// friction and 5.56 ms delay) stands for the unknown rig; its PRBS log is identified
+// friction and 9.58 ms delay) stands for the unknown rig; its PRBS log is identified
 // from config/robot.yaml's values, the profile written, and the paper's controller
 // designed on it (controller_design) runs the held-out closed-loop experiments on the
 // identified profile and on the rig: the identified profile predicts the rig's tracking

@@ -30,7 +30,8 @@ LogSignals PrbsLog(const pneumatics::ActuatorParams& plant, double duration_s) {
 }
 
 // the shipped profile with what the test's log is made with: a loop delay of 5.56 ms
-// (robot_rig.yaml's), the dead zone 5 % toward P->A and 6 % toward P->B
+// (the rig profile's fit before its CRS2 refit), the dead zone 5 % toward P->A and 6 %
+// toward P->B
 pneumatics::ActuatorParams ConfiguredPlant() {
   pneumatics::ActuatorParams p = PrbsExcitation(1.0).pneumatics;
   p.loop_delay_s = 5.56e-3;

@@ -98,8 +98,8 @@ TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
         << name;
     const bool rig = file.rfind("rig_", 0) == 0;
     EXPECT_EQ(c.spec.robot_file.filename(), rig ? "robot_rig.yaml" : "robot.yaml") << name;
-    // the rig profile's fitted 5.56 ms loop delay stays; its fitted dead zone does not
-    EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? 0.0055601 : 0.0) << name;
+    // the rig profile's fitted 9.58 ms loop delay stays; its fitted dead zone does not
+    EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? 0.009584991503603608 : 0.0) << name;
     EXPECT_EQ(c.spec.pneumatics.valve.dead_zone_fraction, std::stod(s.cases[7][1])) << name;
     if (rig) {
       // the rig pair's base files repeat config/experiments/variable_*.yaml: still equal

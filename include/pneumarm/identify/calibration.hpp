@@ -112,8 +112,8 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
                             const experiment::PaperTable3& paper,
                             const CalibrationOptions& options);
 
-// sets `key: value` (RoundTripText) on the one line of the profile `text` holding `key:`, keeping its
-// indent, with the comment "<how> (nominal <the value it replaces>)"; throws InputError
+// sets `key: value` (RoundTripText) on the one line of the profile `text` holding `key:`,
+// keeping its indent, with the comment "<how> (nominal <the value it replaces>)"; throws InputError
 // unless the key is found exactly once
 void SetProfileKey(std::string* text, const std::string& key, double value, const std::string& how);
 
