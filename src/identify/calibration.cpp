@@ -276,7 +276,17 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   result.best.objective = std::numeric_limits<double>::infinity();
   result.seeds = options.seeds;
   result.algorithm = options.algorithm;
-  const std::vector<std::uint64_t> seeds = NoiseSeeds(options.seeds);
+  // the experiments' own seed first, so that the best evaluation's first-seed runs are
+  // what the written profile gives them
+  for (const experiment::ExperimentSpec& spec : specs) {
+    if (spec.seed != specs.front().seed) {
+      throw InputError("calibrate: the experiments' seeds differ (" +
+                       std::to_string(specs.front().seed) + " and " + std::to_string(spec.seed) +
+                       "): the noise seeds are counted from one experiments' seed");
+    }
+  }
+  result.first_seed = specs.empty() ? 1 : specs.front().seed;
+  const std::vector<std::uint64_t> seeds = NoiseSeeds(options.seeds, result.first_seed);
   auto unscale = [&](const std::vector<double>& s) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -386,8 +396,9 @@ std::string RigProfileText(const std::string& base_text,
        << "# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and "
           "SPVA); the\n# other six rows are predictions. Written by:\n#   "
        << command << "\n"
-       << "# Objective: the mean over " << result.seeds
-       << " noise seed(s) (run seeds 1.." << result.seeds
+       << "# Objective: the mean over " << result.seeds << " noise seed(s) (run seeds "
+       << result.first_seed << ".."
+       << result.first_seed + static_cast<std::uint64_t>(result.seeds) - 1
        << ") of the sum over the two runs and\n# the four Table 3 columns (steady-state max "
           "and mean, tracking max and mean) of\n# ln(ours / paper)^2. NLopt "
        << SearchAlgorithmNloptName(result.algorithm)
@@ -400,7 +411,8 @@ std::string RigProfileText(const std::string& base_text,
          << "  [" << RoundTripText(u.lower) << ", " << RoundTripText(u.upper) << "]; start "
          << RoundTripText(u.start) << "; " << u.bounds_source << "\n";
   }
-  head << "# The best evaluation's figures at run seed 1 [mm] (the paper's are in\n"
+  head << "# The best evaluation's figures at run seed " << result.first_seed
+       << " [mm] (the paper's are in\n"
           "# config/reference/paper_table3.csv; reproduce --robot gives these exactly):\n";
   for (const auto& [key, metrics] : result.best.metrics) {
     head << "#   " << key.mass_case << " " << key.controller << ": steady-state max "

@@ -283,6 +283,24 @@ TEST(Calibration, TheObjectiveOverSeveralSeedsIsTheirMeanAndRepeats) {
   EXPECT_EQ(again.seed_objectives, three.seed_objectives);
 }
 
+// the noise seeds count from the experiments' own, so experiments with two seeds are refused
+// before any run (the written profile could reproduce only one of them)
+TEST(Calibration, ExperimentsWithDifferentSeedsAreRefusedBeforeAnyRun) {
+  std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));
+  specs[1].seed = 2;
+  CalibrationOptions options;
+  options.max_evaluations = 12;
+  int evaluations = 0;
+  options.progress = [&](const Evaluation&, const Evaluation&) { ++evaluations; };
+  try {
+    Calibrate(specs, RigUnknowns(), PaperFile(), options);
+    FAIL() << "accepted experiments with seeds 1 and 2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds differ (1 and 2)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(evaluations, 0);
+}
+
 // CRS2's population is random: from NLopt's seeded stream the same search repeats
 TEST(Calibration, TheGlobalSearchRepeatsFromItsFixedStream) {
   std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));

@@ -98,6 +98,7 @@ struct CalibrationResult {
   int evaluations = 0;
   std::string stop_reason;  // NLopt's result code, spelled out
   int seeds = 1;            // noise seeds per evaluation
+  std::uint64_t first_seed = 1;  // the experiments' run seed, the first of them
   SearchAlgorithm algorithm = SearchAlgorithm::kBobyqa;
 };
 
@@ -106,7 +107,8 @@ struct CalibrationResult {
 std::string RoundTripText(double value);
 
 // the chosen NLopt algorithm over the unknowns scaled to [0, 1] (the local ones from their
-// starts), each evaluation over options.seeds noise seeds
+// starts), each evaluation over options.seeds noise seeds counted from the experiments'
+// own seed (NoiseSeeds); throws InputError if the experiments' seeds differ
 CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs,
                             const std::vector<CalibrationUnknown>& unknowns,
                             const experiment::PaperTable3& paper,
