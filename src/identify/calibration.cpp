@@ -22,12 +22,6 @@
 namespace pneumarm::identify {
 namespace {
 
-std::string Format(double value) {
-  char text[32];
-  const std::to_chars_result r = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, r.ptr);
-}
-
 const char* ResultName(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS:
@@ -150,8 +144,8 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
     const CalibrationUnknown& u = unknowns[i];
     const double v = values[i];
     if (!(v >= u.lower && v <= u.upper)) {
-      throw InputError("ApplyUnknowns: " + u.name + " = " + Format(v) + " outside [" +
-                                  Format(u.lower) + ", " + Format(u.upper) + "]");
+      throw InputError("ApplyUnknowns: " + u.name + " = " + RoundTripText(v) + " outside [" +
+                       RoundTripText(u.lower) + ", " + RoundTripText(u.upper) + "]");
     }
     if (u.name == "flow_gain_scale") {
       // a smaller valve: every conductance (metering edges and leaks) and the linear gain
@@ -310,19 +304,19 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   // the random population of CRS2 (and MLSL's) from a fixed stream: the same run twice
   // gives the same result
   nlopt::srand(static_cast<unsigned long>(options.search_seed));
-  nlopt::opt opt(algorithm, dim);
-  opt.set_lower_bounds(std::vector<double>(n, 0.0));
-  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  // a search over the scaled box: MLSL's local searches get the same box and tolerances
+  const auto in_box = [&](nlopt::algorithm a) {
+    nlopt::opt o(a, dim);
+    o.set_lower_bounds(std::vector<double>(n, 0.0));
+    o.set_upper_bounds(std::vector<double>(n, 1.0));
+    o.set_xtol_rel(options.relative_tolerance);
+    o.set_initial_step(std::vector<double>(n, 0.15));
+    return o;
+  };
+  nlopt::opt opt = in_box(algorithm);
   opt.set_maxeval(options.max_evaluations);
-  opt.set_xtol_rel(options.relative_tolerance);
-  opt.set_initial_step(std::vector<double>(n, 0.15));
   if (options.algorithm == SearchAlgorithm::kMlslBobyqa) {
-    nlopt::opt local(nlopt::LN_BOBYQA, dim);
-    local.set_lower_bounds(std::vector<double>(n, 0.0));
-    local.set_upper_bounds(std::vector<double>(n, 1.0));
-    local.set_xtol_rel(options.relative_tolerance);
-    local.set_initial_step(std::vector<double>(n, 0.15));
-    opt.set_local_optimizer(local);
+    opt.set_local_optimizer(in_box(nlopt::LN_BOBYQA));
   }
   std::pair<std::function<double(const std::vector<double>&)>*, std::exception_ptr*> state{
       &objective, &failure};
@@ -423,7 +417,7 @@ std::string RigProfileText(const std::string& base_text,
   }
   if (result.best.seed_objectives.size() > 1) {
     head << "# Its objective per seed:";
-    for (double j : result.best.seed_objectives) head << " " << Format(j);
+    for (double j : result.best.seed_objectives) head << " " << RoundTripText(j);
     head << "\n";
   }
   head << "# flow_gain_scale multiplies every valve conductance (metering edges and leaks) "
