@@ -98,9 +98,12 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       identify::CalibrationOptions options;
       options.max_evaluations = opt->max_evaluations;
       options.seeds = opt->seeds;
-      options.algorithm = opt->algorithm == "crs2"   ? identify::SearchAlgorithm::kCrs2
-                          : opt->algorithm == "mlsl" ? identify::SearchAlgorithm::kMlslBobyqa
-                                                     : identify::SearchAlgorithm::kBobyqa;
+      // --algorithm is one of the names (CLI11 checked it)
+      for (const identify::SearchAlgorithm a :
+           {identify::SearchAlgorithm::kBobyqa, identify::SearchAlgorithm::kCrs2,
+            identify::SearchAlgorithm::kMlslBobyqa}) {
+        if (identify::SearchAlgorithmName(a) == opt->algorithm) options.algorithm = a;
+      }
       options.progress = [&](const identify::Evaluation& e, const identify::Evaluation& best) {
         std::fprintf(stderr, "[%3d/%d] ", e.index, opt->max_evaluations);
         for (std::size_t i = 0; i < unknowns.size(); ++i) {
