@@ -33,12 +33,6 @@ std::string Quote(const std::string& text) {
   return q + "\"";
 }
 
-// the cells of one line of results.csv (its error unquoted)
-std::vector<std::string> CellsOf(const std::string& line) {
-  const std::vector<config::CsvRecord> records = config::ParseCsv(line, "results.csv row");
-  return records.empty() ? std::vector<std::string>{} : records.front().cells;
-}
-
 std::string JoinCsv(const std::vector<std::string>& cells) {
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
@@ -55,15 +49,14 @@ const std::vector<std::string>& MetricColumns() {
   return columns;
 }
 
-std::vector<std::string> RowCells(const ResultsTable& table, std::size_t row) {
-  std::vector<std::string> cells = CellsOf(table.lines.at(row));
-  cells.resize(table.header.size() - 1);
-  return cells;
-}
-
-bool RowRan(const ResultsTable& table, std::size_t row) {
-  const std::vector<std::string> cells = CellsOf(table.lines.at(row));
-  return cells.size() == table.header.size() && cells.back().empty();
+ResultRow RowOf(const ResultsTable& table, std::size_t row) {
+  const std::vector<config::CsvRecord> records =
+      config::ParseCsv(table.lines.at(row), "results.csv row");
+  ResultRow r;
+  if (!records.empty()) r.cells = records.front().cells;
+  r.ran = r.cells.size() == table.header.size() && r.cells.back().empty();
+  r.cells.resize(table.header.size() - 1);
+  return r;
 }
 
 ResultsTable MakeTable(const SweepSpec& sweep, const Shard& shard,
@@ -102,10 +95,10 @@ nlohmann::ordered_json Summary(const ResultsTable& t) {
   std::vector<std::vector<double>> values(MetricColumns().size());
   std::vector<std::size_t> failed;
   for (std::size_t r = 0; r < t.lines.size(); ++r) {
-    const std::vector<std::string> cells = RowCells(t, r);
-    if (!RowRan(t, r)) failed.push_back(t.indices[r]);
+    const ResultRow row = RowOf(t, r);
+    if (!row.ran) failed.push_back(t.indices[r]);
     for (std::size_t m = 0; m < values.size(); ++m) {
-      const std::string& cell = cells.at(metric_begin + m);
+      const std::string& cell = row.cells.at(metric_begin + m);
       if (!cell.empty()) values[m].push_back(std::strtod(cell.c_str(), nullptr));
     }
   }

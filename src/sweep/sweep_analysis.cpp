@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/input_error.hpp"
@@ -48,8 +49,9 @@ struct Rows {
 Rows ReadRows(const ResultsTable& t) {
   Rows r;
   for (std::size_t i = 0; i < t.lines.size(); ++i) {
-    r.cells.push_back(RowCells(t, i));
-    r.ran.push_back(RowRan(t, i));
+    ResultRow row = RowOf(t, i);
+    r.cells.push_back(std::move(row.cells));
+    r.ran.push_back(row.ran);
   }
   return r;
 }

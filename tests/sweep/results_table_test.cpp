@@ -115,9 +115,9 @@ TEST(ResultsTable, AnErrorOfSeveralLinesReadsBackAsOneRow) {
   ASSERT_EQ(back.lines.size(), 2u);
   EXPECT_EQ(back.lines, t.lines);
   EXPECT_EQ(back.indices, (std::vector<std::size_t>{0, 2}));
-  EXPECT_FALSE(RowRan(back, 0));
-  EXPECT_TRUE(RowRan(back, 1));
-  EXPECT_EQ(RowCells(back, 1).at(0), "2");
+  EXPECT_FALSE(RowOf(back, 0).ran);
+  EXPECT_TRUE(RowOf(back, 1).ran);
+  EXPECT_EQ(RowOf(back, 1).cells.at(0), "2");
   EXPECT_EQ(Summary(back)["failed_indices"].dump(), "[0]");
   EXPECT_EQ(Summary(back)["metrics"]["tracking_max_mm"]["cases"], 1);
 }

@@ -48,11 +48,14 @@ nlohmann::ordered_json Summary(const ResultsTable& table);
 // writes results.csv and summary.json into `dir` (which must exist)
 void WriteTable(const std::filesystem::path& dir, const ResultsTable& table);
 
-// the cells of row `row` of `table` before its error: index, values, metrics (as text)
-std::vector<std::string> RowCells(const ResultsTable& table, std::size_t row);
+// one row of a results table, read from its record
+struct ResultRow {
+  std::vector<std::string> cells;  // before its error: index, values, metrics (as text)
+  bool ran = false;                // its error cell is empty
+};
 
-// whether row `row` of `table` ran: its error cell is empty
-bool RowRan(const ResultsTable& table, std::size_t row);
+// row `row` of `table`
+ResultRow RowOf(const ResultsTable& table, std::size_t row);
 
 // reads a folder WriteTable wrote; throws InputError naming the file and what is wrong
 ResultsTable ReadTable(const std::filesystem::path& dir);
