@@ -116,9 +116,8 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
     };
   }
   const std::filesystem::path target =
-      o.job_dir.empty() ? std::filesystem::path(o.out) : sweep::ShardDir(o.job_dir, shard.index);
-  config::StagingDir out(target, o.job_dir.empty() ? "--out" : "--job-dir", "sweep",
-                         {s.file, s.base_file});
+      task ? sweep::ShardDir(o.job_dir, shard.index) : std::filesystem::path(o.out);
+  config::StagingDir out(target, task ? "--job-dir" : "--out", "sweep", {s.file, s.base_file});
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
