@@ -1,5 +1,6 @@
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "parameter_check.hpp"
@@ -33,30 +34,6 @@ ValveParams ValveAtSupply(const ActuatorParams& p, const ActuatorState& s) {
 PortFlows Ports(const ActuatorParams& p, const ActuatorState& s) {
   if (p.supply.model == SupplyModel::kLine) return PortsAt(ValveAtSupply(p, s), p, s);
   return PortsAt(p.valve, p, s);
-}
-
-// ratio^k; for the tiny volume corrections of every physics step (|ratio - 1| < 1e-3)
-// by its series to third order (relative error below 1e-11), otherwise by pow
-double Power(double ratio, double k) {
-  const double x = ratio - 1.0;
-  if (x > -1e-3 && x < 1e-3) {
-    return 1.0 + k * x * (1.0 + 0.5 * (k - 1.0) * x * (1.0 + (k - 2.0) * x / 3.0));
-  }
-  return std::pow(ratio, k);
-}
-
-// one chamber's (p, T) after its volume went from v_from to v_to at constant mass
-void RecompressChamber(const ThermoParams& t, double v_from, double v_to, double* pressure_pa,
-                       double* temperature_k) {
-  const double ratio = v_from / v_to;
-  if (t.model == ThermoModel::kEnergy) {
-    // p / T scales with the volume ratio exactly, so the air mass is unchanged
-    const double heating = Power(ratio, t.heat_capacity_ratio - 1.0);
-    *temperature_k *= heating;
-    *pressure_pa *= ratio * heating;
-  } else {
-    *pressure_pa *= t.polytropic_exponent == 1.0 ? ratio : Power(ratio, t.polytropic_exponent);
-  }
 }
 
 }  // namespace
@@ -154,13 +131,30 @@ ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double
   return out;
 }
 
+double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double y_m,
+                      double v_m_per_s) {
+  const PortFlows f = Ports(p, s);
+  const double va = VolumeA_m3(p.cylinder, y_m);
+  const double vb = VolumeB_m3(p.cylinder, y_m);
+  // the volumes stop changing at the end stops
+  const bool inside = y_m > 0.0 && y_m < Stroke_m(p.cylinder);
+  const double dva = inside ? p.cylinder.area_m2 * v_m_per_s : 0.0;
+  const double max_change_pa =
+      kSubstepPressureFraction * (p.valve.supply_pressure_pa - p.valve.exhaust_pressure_pa);
+  return std::min(
+      ChamberSubstepLimit_s(p.thermo, f.a, s.pressure_a_pa, s.temperature_a_k, va, dva,
+                            WallArea_m2(p.cylinder, va), max_change_pa),
+      ChamberSubstepLimit_s(p.thermo, f.b, s.pressure_b_pa, s.temperature_b_k, vb, -dva,
+                            WallArea_m2(p.cylinder, vb), max_change_pa));
+}
+
 StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,
                    double v_m_per_s, double dt_s) {
   StepResult out;
   out.state = s;
   ActuatorState& x = out.state;
-  const int n = p.substeps;
-  const double h = dt_s / n;
+  const double nominal_h = dt_s / p.substeps;
+  const double shortest_h = dt_s / kMaxSubsteps;
   double va = VolumeA_m3(p.cylinder, y_m);
   double vb = VolumeB_m3(p.cylinder, y_m);
   double mass_a_kg = 0.0;
@@ -170,19 +164,25 @@ StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double comma
   const bool line = p.supply.model == SupplyModel::kLine;
   const bool play = p.valve.hysteresis_fraction > 0.0;
   if (play) x.spool_reference = HystereticSpoolReference(p.valve, x.spool_reference, command_v);
-  for (int k = 0; k < n; ++k) {
+  double t_s = 0.0;
+  int taken = 0;
+  while (t_s < dt_s) {
+    const double y_now = y_m + v_m_per_s * t_s;
+    const double remaining = dt_s - t_s;
+    double h = std::max(std::min(nominal_h, SubstepLimit_s(p, x, y_now, v_m_per_s)), shortest_h);
+    // the sub-step that would leave (almost) nothing ends the step exactly
+    const bool last = h >= remaining * (1.0 - 1e-9);
+    if (last) h = remaining;
     const PortFlows f = Ports(p, x);
     const double pa_before = x.pressure_a_pa;
     const double pb_before = x.pressure_b_pa;
-    const double y_next = y_m + v_m_per_s * h * (k + 1);
+    const double y_next = last ? y_m + v_m_per_s * dt_s : y_now + v_m_per_s * h;
     const double va_next = VolumeA_m3(p.cylinder, y_next);
     const double vb_next = VolumeB_m3(p.cylinder, y_next);
-    mass_a_kg +=
-        h * AdvanceChamber(p.thermo, f.a, va, (va_next - va) / h, va_next,
-                           WallArea_m2(p.cylinder, va), h, &x.pressure_a_pa, &x.temperature_a_k);
-    mass_b_kg +=
-        h * AdvanceChamber(p.thermo, f.b, vb, (vb_next - vb) / h, vb_next,
-                           WallArea_m2(p.cylinder, vb), h, &x.pressure_b_pa, &x.temperature_b_k);
+    mass_a_kg += h * AdvanceChamber(p.thermo, f.a, va, va_next, WallArea_m2(p.cylinder, va), h,
+                                    &x.pressure_a_pa, &x.temperature_a_k);
+    mass_b_kg += h * AdvanceChamber(p.thermo, f.b, vb, vb_next, WallArea_m2(p.cylinder, vb), h,
+                                    &x.pressure_b_pa, &x.temperature_b_k);
     if (line) {
       // what the chambers took through the supply edges, at their implicit point
       const double draw = f.a.supply_edge_flow_kg_per_s +
@@ -205,7 +205,10 @@ StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double comma
     }
     va = va_next;
     vb = vb_next;
+    t_s = last ? dt_s : t_s + h;
+    ++taken;
   }
+  out.substeps = taken;
   out.mean_flows = {mass_a_kg / dt_s, mass_b_kg / dt_s};
   out.mean_regulator_flow_kg_per_s = regulator_kg / dt_s;
   out.mean_supply_draw_kg_per_s = draw_kg / dt_s;

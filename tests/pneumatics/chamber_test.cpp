@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "pneumarm/input_error.hpp"
 
@@ -21,7 +22,7 @@ double Compress(const ThermoParams& p, double v0, double v1, double* temperature
   *temperature_k = kT;
   for (int i = 0; i < n; ++i) {
     const double v = v0 + rate * h * i;
-    AdvanceChamber(p, PortFlow{}, v, rate, v + rate * h, 0.0, h, &pressure, temperature_k);
+    AdvanceChamber(p, PortFlow{}, v, v + rate * h, 0.0, h, &pressure, temperature_k);
   }
   return pressure;
 }
@@ -34,8 +35,13 @@ TEST(Chamber, ClosedPolytropicChamberKeepsPVnConstant) {
     const double v0 = 2e-4;
     const double v1 = 0.5e-4;
     const double p1 = Compress(p, v0, v1, &t);
-    EXPECT_NEAR(p1 * std::pow(v1, n) / (3.85e5 * std::pow(v0, n)), 1.0, 3e-3) << n;
-    EXPECT_EQ(t, kT);
+    // the volume change is taken exactly: p V^n and T V^(n-1) to rounding (the series
+    // of the small steps' ratio^k, 1e-11 over the 2000 steps), mass kept
+    EXPECT_NEAR(p1 * std::pow(v1, n) / (3.85e5 * std::pow(v0, n)), 1.0, 5e-11) << n;
+    EXPECT_NEAR(t * std::pow(v1, n - 1.0) / (kT * std::pow(v0, n - 1.0)), 1.0, 5e-11) << n;
+    EXPECT_NEAR(AirMass_kg(p, p1, t, v1) / AirMass_kg(p, 3.85e5, kT, v0), 1.0, 1e-12) << n;
+    if (n == 1.0) EXPECT_EQ(t, kT);
+    if (n == 1.4) EXPECT_GT(t, 1.7 * kT);  // 4:1 adiabatic: T x 4^0.4 = 1.74
   }
 }
 
@@ -47,15 +53,24 @@ TEST(Chamber, ClosedAdiabaticEnergyChamberIsIsentropic) {
   const double v0 = 2e-4;
   const double v1 = 0.5e-4;
   const double p1 = Compress(p, v0, v1, &t);
-  EXPECT_NEAR(p1 * std::pow(v1, 1.4) / (3.85e5 * std::pow(v0, 1.4)), 1.0, 3e-3);
-  EXPECT_NEAR(t * std::pow(v1, 0.4) / (kT * std::pow(v0, 0.4)), 1.0, 3e-3);
+  EXPECT_NEAR(p1 * std::pow(v1, 1.4) / (3.85e5 * std::pow(v0, 1.4)), 1.0, 5e-11);
+  EXPECT_NEAR(t * std::pow(v1, 0.4) / (kT * std::pow(v0, 0.4)), 1.0, 5e-11);
   // mass unchanged by the compression
   EXPECT_NEAR(AirMass_kg(p, p1, t, v1) / AirMass_kg(p, 3.85e5, kT, v0), 1.0, 1e-12);
 }
 
-TEST(Chamber, EnergyModelMassBalanceIsExact) {
-  ThermoParams p;
-  p.model = ThermoModel::kEnergy;
+// the three shipped thermodynamics: energy, polytropic n = 1.4, isothermal (n = 1)
+std::vector<ThermoParams> ShippedModels() {
+  ThermoParams energy;
+  energy.model = ThermoModel::kEnergy;
+  ThermoParams polytropic;  // the default: n = 1.4
+  ThermoParams isothermal;
+  isothermal.polytropic_exponent = 1.0;
+  return {energy, polytropic, isothermal};
+}
+
+TEST(Chamber, MassBalanceIsExactForEveryModel) {
+  for (const ThermoParams& p : ShippedModels()) {
   ValveParams valve;
   double pressure = 2e5;
   double t = kT;
@@ -70,12 +85,13 @@ TEST(Chamber, EnergyModelMassBalanceIsExact) {
     const PortFlow f =
         ChamberPortFlow(valve, filling ? 0.5 : 0.0, filling ? 0.0 : 0.7, pressure, t, kT);
     const double rate = filling ? 8e-5 : -4e-5;
-    inflow_kg += h * AdvanceChamber(p, f, v, rate, v + rate * h, 0.01, h, &pressure, &t);
+    inflow_kg += h * AdvanceChamber(p, f, v, v + rate * h, 0.01, h, &pressure, &t);
     v += rate * h;
   }
   const double m1 = AirMass_kg(p, pressure, t, v);
-  EXPECT_NEAR(m1 - m0, inflow_kg, 1e-13 * m0);
+  EXPECT_NEAR(m1 - m0, inflow_kg, 1e-13 * m0) << p.polytropic_exponent;
   EXPECT_GT(std::fabs(inflow_kg), 0.1 * m0);
+  }
 }
 
 TEST(Chamber, SubStepperAgreesWithRungeKuttaOfTheDerivative) {
@@ -115,7 +131,7 @@ TEST(Chamber, SubStepperAgreesWithRungeKuttaOfTheDerivative) {
   for (int i = 0; i < ns; ++i) {
     const double v = v0 + rate * hs * i;
     const PortFlow f = ChamberPortFlow(valve, 0.3, 0.0, ps, ts, kT);
-    AdvanceChamber(p, f, v, rate, v + rate * hs, 0.01, hs, &ps, &ts);
+    AdvanceChamber(p, f, v, v + rate * hs, 0.01, hs, &ps, &ts);
   }
   EXPECT_GT(pr, 3e5);
   EXPECT_NEAR(ps, pr, 5e-3 * pr);
@@ -128,7 +144,7 @@ TEST(Chamber, HotGasCoolsToTheWallAtConstantVolume) {
   double pressure = 4e5;
   double t = 350.0;
   for (int i = 0; i < 20000; ++i) {
-    AdvanceChamber(p, PortFlow{}, 1e-4, 0.0, 1e-4, 0.05, 1e-3, &pressure, &t);
+    AdvanceChamber(p, PortFlow{}, 1e-4, 1e-4, 0.05, 1e-3, &pressure, &t);
   }
   EXPECT_NEAR(t, p.wall_temperature_k, 0.01);
   // closed and rigid: p / T constant

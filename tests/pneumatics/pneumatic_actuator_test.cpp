@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "pneumarm/input_error.hpp"
 
@@ -36,20 +40,51 @@ TEST(PneumaticActuator, CentredValveAndHeldPistonKeepPressures) {
   EXPECT_EQ(t.pressure_b_pa, 1.7e5);
 }
 
+// the shipped thermodynamics: energy, polytropic n = 1.4 (robot.yaml), isothermal n = 1
+std::vector<ActuatorParams> ShippedModels(ActuatorParams base) {
+  std::vector<ActuatorParams> out(3, base);
+  out[0].thermo.model = ThermoModel::kEnergy;
+  out[1].thermo.polytropic_exponent = 1.4;
+  out[2].thermo.polytropic_exponent = 1.0;
+  return out;
+}
+
 TEST(PneumaticActuator, ClosedChambersFollowPVnWhenThePistonMoves) {
-  const ActuatorParams p = NoLeak();
-  ActuatorState s = InitialState(p);
-  const double v = 0.2;  // m/s, from y = 0.05 to 0.40 m
-  double y = 0.05;
-  const double ka = s.pressure_a_pa * std::pow(VolumeA_m3(p.cylinder, y), 1.4);
-  const double kb = s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, y), 1.4);
-  for (int i = 0; i < static_cast<int>(0.35 / v / kDt); ++i) {
-    s = Advance(p, s, 0.0, y, v, kDt).state;
-    y += v * kDt;
+  // closed (no leak, valve inside its dead zone), the piston driven back and forth
+  // over most of the stroke: p V^k and T V^(k-1) stay constant, k = n or r
+  for (const ActuatorParams& p : ShippedModels(NoLeak())) {
+    if (p.thermo.model == ThermoModel::kEnergy) continue;  // wall heat: not closed
+    const double k = p.thermo.polytropic_exponent;
+    ActuatorState s = InitialState(p);
+    double y = 0.05;
+    const double ka = s.pressure_a_pa * std::pow(VolumeA_m3(p.cylinder, y), k);
+    const double kb = s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, y), k);
+    const double ta = s.temperature_a_k * std::pow(VolumeA_m3(p.cylinder, y), k - 1.0);
+    double y_max = 0.0;
+    for (int i = 0; i < 4000; ++i) {
+      const double v = 0.6 * std::sin(i * kDt * 3.0);  // m/s, 0.05 .. 0.45 m
+      s = Advance(p, s, 0.1, y, v, kDt).state;
+      y += v * kDt;
+      y_max = std::max(y_max, y);
+    }
+    EXPECT_GT(y_max, 0.4);
+    EXPECT_NEAR(s.pressure_a_pa * std::pow(VolumeA_m3(p.cylinder, y), k) / ka, 1.0, 1e-10) << k;
+    EXPECT_NEAR(s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, y), k) / kb, 1.0, 1e-10) << k;
+    EXPECT_NEAR(s.temperature_a_k * std::pow(VolumeA_m3(p.cylinder, y), k - 1.0) / ta, 1.0, 1e-10)
+        << k;
   }
-  EXPECT_GT(y, 0.39);
-  EXPECT_NEAR(s.pressure_a_pa * std::pow(VolumeA_m3(p.cylinder, y), 1.4) / ka, 1.0, 1e-3);
-  EXPECT_NEAR(s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, y), 1.4) / kb, 1.0, 1e-3);
+  // the energy model without wall heat is the adiabatic one: p V^r
+  ActuatorParams p = NoLeak();
+  p.thermo.model = ThermoModel::kEnergy;
+  p.thermo.wall_heat_transfer_w_per_m2_k = 0.0;
+  ActuatorState s = InitialState(p);
+  const double kb = s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, 0.05), 1.4);
+  double y = 0.05;
+  for (int i = 0; i < 2000; ++i) {
+    s = Advance(p, s, 0.0, y, 0.2, kDt).state;
+    y += 0.2 * kDt;
+  }
+  EXPECT_NEAR(s.pressure_b_pa * std::pow(VolumeB_m3(p.cylinder, y), 1.4) / kb, 1.0, 1e-10);
 }
 
 TEST(PneumaticActuator, FullOpeningFillsAAndEmptiesBAtIsoRates) {
@@ -78,26 +113,50 @@ TEST(PneumaticActuator, FullOpeningFillsAAndEmptiesBAtIsoRates) {
 }
 
 TEST(PneumaticActuator, IntegralOfFlowsIsTheChangeOfAirMass) {
-  ActuatorParams p;
-  p.thermo.model = ThermoModel::kEnergy;
-  ActuatorState s = InitialState(p);
-  double y = 0.3;
-  const ChamberAirMass m0 = AirMass(p, s, y);
-  double in_a = 0.0;
-  double in_b = 0.0;
-  for (int i = 0; i < 4000; ++i) {
-    const double u = 4.0 * std::sin(i * 0.004);
-    const double v = -0.15 * std::cos(i * 0.003);
-    const StepResult r = Advance(p, s, u, y, v, kDt);
-    in_a += r.mean_flows.a_kg_per_s * kDt;
-    in_b += r.mean_flows.b_kg_per_s * kDt;
-    s = r.state;
-    y += v * kDt;
+  // for every model: the air in the chambers (p V / (R T) of the state) changes by what
+  // Advance says entered, to rounding, and by the valve's own mass flow (MassFlows of
+  // the states, integrated by the trapezoidal rule), to that integration's accuracy.
+  // The former polytropic model (T fixed at T_s with n = 1.4) gained air from nothing:
+  // d(pV/(R T_s))/dt = 1.4 q - 0.4 p dV/dt / (R T_s)
+  for (const ActuatorParams& p : ShippedModels(ActuatorParams{})) {
+    ActuatorState s = InitialState(p);
+    double y = 0.3;
+    const ChamberAirMass m0 = AirMass(p, s, y);
+    double in_a = 0.0;
+    double in_b = 0.0;
+    double valve_a = 0.0;
+    double valve_b = 0.0;
+    double exchanged = 0.0;
+    const double h = kDt / 8;  // fine steps for the independent quadrature
+    ChamberFlows q0 = MassFlows(p, s);
+    for (int i = 0; i < 32000; ++i) {
+      const double u = 4.0 * std::sin(i * 5e-4);
+      const double v = -0.15 * std::cos(i * 3.75e-4);
+      const StepResult r = Advance(p, s, u, y, v, h);
+      in_a += r.mean_flows.a_kg_per_s * h;
+      in_b += r.mean_flows.b_kg_per_s * h;
+      s = r.state;
+      y += v * h;
+      const ChamberFlows q1 = MassFlows(p, s);
+      valve_a += 0.5 * h * (q0.a_kg_per_s + q1.a_kg_per_s);
+      valve_b += 0.5 * h * (q0.b_kg_per_s + q1.b_kg_per_s);
+      exchanged += 0.5 * h * std::fabs(q0.a_kg_per_s + q1.a_kg_per_s);
+      q0 = q1;
+    }
+    const ChamberAirMass m1 = AirMass(p, s, y);
+    const std::string model = p.thermo.model == ThermoModel::kEnergy
+                                  ? "energy"
+                                  : "n = " + std::to_string(p.thermo.polytropic_exponent);
+    EXPECT_GT(std::fabs(m1.a_kg - m0.a_kg), 0.05 * m0.a_kg) << model;
+    EXPECT_NEAR(m1.a_kg - m0.a_kg, in_a, 1e-12 * m0.a_kg) << model;
+    EXPECT_NEAR(m1.b_kg - m0.b_kg, in_b, 1e-12 * m0.b_kg) << model;
+    EXPECT_NEAR(m1.a_kg - m0.a_kg, valve_a, 2e-4 * exchanged) << model;
+    EXPECT_NEAR(m1.b_kg - m0.b_kg, valve_b, 2e-4 * exchanged) << model;
+    std::printf("%s: air mass change A %.6e kg, valve flow integral %.6e kg (%.2e of the %.3e kg "
+                "exchanged)\n",
+                model.c_str(), m1.a_kg - m0.a_kg, valve_a,
+                std::fabs(m1.a_kg - m0.a_kg - valve_a) / exchanged, exchanged);
   }
-  const ChamberAirMass m1 = AirMass(p, s, y);
-  EXPECT_GT(std::fabs(m1.a_kg - m0.a_kg), 0.05 * m0.a_kg);
-  EXPECT_NEAR(m1.a_kg - m0.a_kg, in_a, 1e-13 * m0.a_kg);
-  EXPECT_NEAR(m1.b_kg - m0.b_kg, in_b, 1e-13 * m0.b_kg);
 }
 
 TEST(PneumaticActuator, AdvanceAgreesWithRungeKuttaOfTheDerivative) {

@@ -1,13 +1,19 @@
 #pragma once
-// Pressure (and optionally temperature) dynamics of one cylinder chamber from the
-// energy balance of an ideal gas (Richer & Hurmuzlu 2000, ASME J. Dyn. Sys. 122):
+// Pressure and temperature dynamics of one cylinder chamber of an ideal gas, with
+// q the net mass flow into the chamber and T_i the temperature of the gas of each
+// flow (the supply's for inflow, the chamber's for outflow):
 //
-//   polytropic:  dp/dt = n R T_s q / V - n p (dV/dt) / V                 (T = T_s)
+//   polytropic:  the chamber's gas follows p / rho^n = const, a true process: the air
+//                mass m = p V / (R T) obeys dm/dt = q exactly, and
+//                dp/dt = n R T q / V - n p (dV/dt) / V,  dT/dt = (n - 1) T / (n p) dp/dt
+//                (n = 1: isothermal, T stays at its start, T_s). The paper's form with
+//                T = T_s in place of T, dp/dt = n R T_s q / V - ..., is the same at
+//                T = T_s but does not conserve mass for n > 1: d(pV/(R T_s))/dt =
+//                n q - (n - 1) p (dV/dt) / (R T_s)
 //   energy:      dp/dt = r R (sum q_i T_i) / V - r p (dV/dt) / V + (r - 1) Qw / V
 //                dT/dt = R T / (p V c_v) (c_p sum q_i T_i - c_v q T - p dV/dt + Qw)
 //                Qw    = h A_w (T_w - T)
-// with q the net mass flow into the chamber and T_i the temperature of the gas of
-// each flow (the supply's for inflow, the chamber's for outflow).
+//                (Richer & Hurmuzlu 2000, ASME J. Dyn. Sys. 122)
 
 #include "pneumarm/pneumatics/valve.hpp"
 
@@ -15,7 +21,8 @@ namespace pneumarm::pneumatics {
 
 // which energy balance the chambers follow
 enum class ThermoModel {
-  kPolytropic,  // chamber temperature fixed at T_s, exponent n (the paper's model)
+  kPolytropic,  // p / rho^n constant in each chamber, exponent n (the paper's model,
+                // its temperature carried so that mass is conserved)
   kEnergy,      // temperature states with wall heat transfer
 };
 
@@ -28,7 +35,8 @@ struct ThermoParams {
   double heat_capacity_ratio = 1.4;
   // polytropic exponent n of the polytropic model [-] (Table 1 r: adiabatic)
   double polytropic_exponent = 1.4;
-  // supply air temperature, also the exhaust side's and the initial one [K] (Table 1)
+  // supply air temperature, also the exhaust side's and the chambers' initial one [K]
+  // (Table 1)
   double supply_temperature_k = 293.15;
   // cylinder wall temperature [K] (assumption: ambient, as the supply)
   double wall_temperature_k = 293.15;
@@ -42,7 +50,7 @@ struct ThermoParams {
 // derivatives of one chamber's state
 struct ChamberRates {
   double pressure_pa_per_s = 0.0;
-  double temperature_k_per_s = 0.0;  // zero in the polytropic model
+  double temperature_k_per_s = 0.0;  // zero in the polytropic model with n = 1
 };
 
 // throws InputError for a non-positive constant or an exponent outside [1, 1.67]
@@ -60,12 +68,34 @@ ChamberRates ChamberDerivative(const ThermoParams& p, double pressure_pa, double
                                double volume_m3, double volume_rate_m3_per_s, double wall_area_m2,
                                const PortFlow& flow);
 
-// advances one chamber over h [s]: linearly implicit Euler in the pressure (stable
-// for the stiff fill of a small dead volume), air mass from the mass balance with the
-// flow taken at the implicit point, temperature from p V = m R T at the end volume.
-// Returns the mass flow [kg/s] that entered over the step (mass balance exact).
+// the exponent of the compression: n (polytropic) or r (energy model) [-]
+double ProcessExponent(const ThermoParams& p);
+
+// one chamber's (p, T) after its volume went from v_from to v_to [m^3] with no flow,
+// at constant air mass: p V^k and T V^(k-1) constant, k = ProcessExponent
+void RecompressChamber(const ThermoParams& p, double v_from_m3, double v_to_m3,
+                       double* pressure_pa, double* temperature_k);
+
+// advances one chamber over h [s] while its volume goes from volume_m3 to
+// end_volume_m3, `flow` taken at the start state: first the volume change, exactly
+// (RecompressChamber), then the port flow (and wall heat) at the end volume,
+// linearly implicit in the pressure (p += h f / (1 - h df/dp), df/dp <= 0: stable for
+// the stiff fill of a small dead volume, never amplifying). The air mass follows the
+// mass balance with the flow at the implicit point; the polytropic pressure and
+// temperature from that mass along p / rho^n = const, the energy model's
+// temperature from p V = m R T. Returns the mass flow [kg/s] that entered over the
+// step (mass balance exact to rounding for every model).
 double AdvanceChamber(const ThermoParams& p, const PortFlow& flow, double volume_m3,
-                      double volume_rate_m3_per_s, double end_volume_m3, double wall_area_m2,
-                      double h_s, double* pressure_pa, double* temperature_k);
+                      double end_volume_m3, double wall_area_m2, double h_s, double* pressure_pa,
+                      double* temperature_k);
+
+// the longest sub-step [s] over which one chamber's pressure changes by at most
+// `max_change_pa`, as AdvanceChamber predicts it at the current state: the port flow's
+// linearly implicit change h |f| / (1 + h |df/dp|) plus the compression's
+// h k p |dV/dt| / V. The chambers' time constant at the state, in the form the
+// adaptive sub-steps need; +inf for a closed chamber at rest
+double ChamberSubstepLimit_s(const ThermoParams& p, const PortFlow& flow, double pressure_pa,
+                             double temperature_k, double volume_m3, double volume_rate_m3_per_s,
+                             double wall_area_m2, double max_change_pa);
 
 }  // namespace pneumarm::pneumatics

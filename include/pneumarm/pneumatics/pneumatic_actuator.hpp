@@ -33,7 +33,8 @@ struct ActuatorParams {
   ThermoParams thermo;
   FrictionParams friction;
   SupplyParams supply;
-  // sub-steps of the pneumatic states per physics step (see Advance)
+  // sub-steps of the pneumatic states per physics step, at least (see Advance: the
+  // stiff states of small dead volumes at full opening take more, adaptively)
   int substeps = 4;
   // the rig's loop delay [s] (A/D conversion, computation, D/A conversion and the
   // position sensor's own latency), lumped into a transport delay of the valve
@@ -88,6 +89,7 @@ struct ChamberAirMass {
 // the state after one physics step and the mean flows over it
 struct StepResult {
   ActuatorState state;
+  int substeps = 0;         // the sub-steps it took (adaptive, see Advance)
   ChamberFlows mean_flows;  // sum of sub-step flows * h / dt [kg/s]
   // supply line only: the regulator's mean flow into the line and the valve's mean
   // draw from it over the step [kg/s]
@@ -119,19 +121,36 @@ double PistonForce_n(const ActuatorParams& p, const ActuatorState& s, double v_m
 ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y_m);
 
 // the state after the piston moved from y_from to y_to [m] with both chambers closed:
-// constant air mass, p V^k constant (k the polytropic exponent, or the heat capacity
-// ratio with temperature states, whose T then follows T V^(k-1)); for k = 1 and for
-// the energy model the air mass is exactly unchanged
+// constant air mass, p V^k and T V^(k-1) constant (k the polytropic exponent, or the
+// heat capacity ratio of the energy model): the air mass is exactly unchanged
 ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double y_from_m,
                          double y_to_m);
 
+// the pressure change a sub-step may make in either chamber, as a fraction of
+// (supply - exhaust) [-]: 5 %, 0.25 bar at the shipped 6 bar supply (chosen by the
+// +-5 V small-dead-volume comparison with a fine reference, docs/pneumatics.md,
+// "The model at its edges")
+inline constexpr double kSubstepPressureFraction = 0.05;
+// the most sub-steps one physics step takes [-] (the floor of the adaptive sub-step:
+// dt / 1000)
+inline constexpr int kMaxSubsteps = 1000;
+
+// the longest sub-step [s] at state s, piston at y [m] moving at v [m/s]: the one over
+// which neither chamber's pressure changes by more than kSubstepPressureFraction of
+// (supply - exhaust) (ChamberSubstepLimit_s: the chambers' time constant at this
+// state); +inf when nothing moves
+double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double y_m,
+                      double v_m_per_s);
+
 // advances the state over dt [s] at constant command u [V], with the piston moving
-// from y [m] at constant v [m/s]; `substeps` equal sub-steps, each one: spool exact
-// (1st order) or semi-implicit (2nd), chambers linearly implicit in the pressure
-// with the mass balance kept exact, bristle implicit. Stable at full valve opening
-// next to the dead volumes for sub-steps far above the fill time constant. With valve
-// hysteresis the play moves once, at the start of the step; with the supply line its
-// pressure follows each sub-step's draw (linearly implicit in the regulator's flow).
+// from y [m] at constant v [m/s]. Sub-steps of dt / substeps, each shortened to
+// SubstepLimit_s at its start when the chambers are stiffer (a small dead volume at
+// full opening, a fast stroke into an end), never below dt / kMaxSubsteps; each one:
+// spool exact (1st order) or semi-implicit (2nd), chambers as AdvanceChamber (the
+// volume change exact, the port flow linearly implicit, the mass balance exact),
+// bristle implicit. With valve hysteresis the play moves once, at the start of the
+// step; with the supply line its pressure follows each sub-step's draw (linearly
+// implicit in the regulator's flow).
 StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,
                    double v_m_per_s, double dt_s);
 
