@@ -154,20 +154,27 @@ double AdvanceChamber(const ThermoParams& p, const PortFlow& flow, double volume
 
 double ChamberSubstepLimit_s(const ThermoParams& p, const PortFlow& flow, double pressure_pa,
                              double temperature_k, double volume_m3, double volume_rate_m3_per_s,
-                             double wall_area_m2, double max_change_pa) {
-  const FlowRate f =
-      FlowRateAt(p, flow, 0.0, temperature_k, volume_m3, wall_area_m2);
+                             double wall_area_m2, const SubstepBounds& bounds) {
+  const FlowRate f = FlowRateAt(p, flow, 0.0, temperature_k, volume_m3, wall_area_m2);
   const double rate = std::fabs(f.rate_pa_per_s);
   const double stiffness = -f.slope_per_s;  // >= 0
   const double compression =
       ProcessExponent(p) * pressure_pa * std::fabs(volume_rate_m3_per_s) / volume_m3;
+  const double change = bounds.max_change_pa;
+  double limit = std::numeric_limits<double>::infinity();
   // h (rate / (1 + h stiffness) + compression) <= max_change: the positive root of
   // compression stiffness h^2 + (rate + compression - max_change stiffness) h - max_change
-  const double b = rate + compression - max_change_pa * stiffness;
-  const double disc = b * b + 4.0 * compression * stiffness * max_change_pa;
-  const double denominator = b + std::sqrt(disc);
-  if (!(denominator > 0.0)) return std::numeric_limits<double>::infinity();
-  return 2.0 * max_change_pa / denominator;
+  const double b = rate + compression - change * stiffness;
+  const double denominator = b + std::sqrt(b * b + 4.0 * compression * stiffness * change);
+  if (denominator > 0.0) limit = 2.0 * change / denominator;
+  // h |f| <= fraction * room: the implicit flow step (never larger than h |f|) cannot
+  // carry the pressure past the supply or the exhaust it flows toward. Near them the
+  // flow law is concave in p, and the linearised step taken at a long sub-step lands
+  // beyond its root (6.12 bar against a 6 bar supply at 1e-6 m^3, 4 sub-steps)
+  const double room =
+      f.rate_pa_per_s > 0.0 ? bounds.supply_pa - pressure_pa : pressure_pa - bounds.exhaust_pa;
+  if (room > 0.0 && rate > 0.0) limit = std::min(limit, bounds.room_fraction * room / rate);
+  return limit;
 }
 
 }  // namespace pneumarm::pneumatics

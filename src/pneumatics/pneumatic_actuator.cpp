@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "parameter_check.hpp"
 #include "pneumarm/pneumatics/seal_friction.hpp"
@@ -34,6 +35,15 @@ ValveParams ValveAtSupply(const ActuatorParams& p, const ActuatorState& s) {
 PortFlows Ports(const ActuatorParams& p, const ActuatorState& s) {
   if (p.supply.model == SupplyModel::kLine) return PortsAt(ValveAtSupply(p, s), p, s);
   return PortsAt(p.valve, p, s);
+}
+
+// the spool over h [s] toward the command, or toward the valve play's output
+void AdvanceSpoolBy(const ActuatorParams& p, double command_v, double h_s, ActuatorState* x) {
+  if (p.valve.hysteresis_fraction > 0.0) {
+    AdvanceSpoolToward(p.valve, x->spool_reference, h_s, &x->spool, &x->spool_rate_per_s);
+  } else {
+    AdvanceSpool(p.valve, command_v, h_s, &x->spool, &x->spool_rate_per_s);
+  }
 }
 
 }  // namespace
@@ -131,21 +141,34 @@ ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double
   return out;
 }
 
-double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double y_m,
-                      double v_m_per_s) {
+double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                      double y_m, double v_m_per_s) {
   const PortFlows f = Ports(p, s);
+  // the spool's travel: the flows are taken at the sub-step's start
+  const double reference = p.valve.hysteresis_fraction > 0.0 ? s.spool_reference
+                                                             : SpoolReference(p.valve, command_v);
+  double unused = 0.0;
+  const double spool_rate =
+      std::fabs(SpoolRateToward(p.valve, s.spool, s.spool_rate_per_s, reference, &unused));
+  const double spool_limit =
+      spool_rate > 0.0 ? kSubstepSpoolTravel / spool_rate : std::numeric_limits<double>::infinity();
   const double va = VolumeA_m3(p.cylinder, y_m);
   const double vb = VolumeB_m3(p.cylinder, y_m);
   // the volumes stop changing at the end stops
   const bool inside = y_m > 0.0 && y_m < Stroke_m(p.cylinder);
   const double dva = inside ? p.cylinder.area_m2 * v_m_per_s : 0.0;
-  const double max_change_pa =
-      kSubstepPressureFraction * (p.valve.supply_pressure_pa - p.valve.exhaust_pressure_pa);
+  SubstepBounds bounds;
+  bounds.supply_pa =
+      p.supply.model == SupplyModel::kLine ? s.supply_pressure_pa : p.valve.supply_pressure_pa;
+  bounds.exhaust_pa = p.valve.exhaust_pressure_pa;
+  bounds.max_change_pa = kSubstepPressureFraction * (bounds.supply_pa - bounds.exhaust_pa);
+  bounds.room_fraction = kSubstepRoomFraction;
   return std::min(
-      ChamberSubstepLimit_s(p.thermo, f.a, s.pressure_a_pa, s.temperature_a_k, va, dva,
-                            WallArea_m2(p.cylinder, va), max_change_pa),
-      ChamberSubstepLimit_s(p.thermo, f.b, s.pressure_b_pa, s.temperature_b_k, vb, -dva,
-                            WallArea_m2(p.cylinder, vb), max_change_pa));
+      {spool_limit,
+       ChamberSubstepLimit_s(p.thermo, f.a, s.pressure_a_pa, s.temperature_a_k, va, dva,
+                            WallArea_m2(p.cylinder, va), bounds),
+       ChamberSubstepLimit_s(p.thermo, f.b, s.pressure_b_pa, s.temperature_b_k, vb, -dva,
+                             WallArea_m2(p.cylinder, vb), bounds)});
 }
 
 StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double command_v, double y_m,
@@ -169,11 +192,15 @@ StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double comma
   while (t_s < dt_s) {
     const double y_now = y_m + v_m_per_s * t_s;
     const double remaining = dt_s - t_s;
-    double h = std::max(std::min(nominal_h, SubstepLimit_s(p, x, y_now, v_m_per_s)), shortest_h);
+    double h = std::max(std::min(nominal_h, SubstepLimit_s(p, x, command_v, y_now, v_m_per_s)), shortest_h);
     // the sub-step that would leave (almost) nothing ends the step exactly
     const bool last = h >= remaining * (1.0 - 1e-9);
     if (last) h = remaining;
-    const PortFlows f = Ports(p, x);
+    // the port flows at the spool of the sub-step's middle (the spool moves on its own,
+    // exactly for the 1st order): a flow taken at the start would lag the opening
+    ActuatorState middle = x;
+    AdvanceSpoolBy(p, command_v, 0.5 * h, &middle);
+    const PortFlows f = Ports(p, middle);
     const double pa_before = x.pressure_a_pa;
     const double pb_before = x.pressure_b_pa;
     const double y_next = last ? y_m + v_m_per_s * dt_s : y_now + v_m_per_s * h;
@@ -193,11 +220,7 @@ StepResult Advance(const ActuatorParams& p, const ActuatorState& s, double comma
       regulator_kg +=
           h * AdvanceSupplyLine(p.supply, p.valve, p.thermo, draw, h, &x.supply_pressure_pa);
     }
-    if (play) {
-      AdvanceSpoolToward(p.valve, x.spool_reference, h, &x.spool, &x.spool_rate_per_s);
-    } else {
-      AdvanceSpool(p.valve, command_v, h, &x.spool, &x.spool_rate_per_s);
-    }
+    AdvanceSpoolBy(p, command_v, h, &x);
     if (p.friction.pressure_coefficient_n_per_pa > 0.0) {
       x.bristle_m = AdvanceBristle(FrictionAt(p, x), x.bristle_m, v_m_per_s, h);
     } else {

@@ -89,13 +89,22 @@ double AdvanceChamber(const ThermoParams& p, const PortFlow& flow, double volume
                       double end_volume_m3, double wall_area_m2, double h_s, double* pressure_pa,
                       double* temperature_k);
 
-// the longest sub-step [s] over which one chamber's pressure changes by at most
-// `max_change_pa`, as AdvanceChamber predicts it at the current state: the port flow's
-// linearly implicit change h |f| / (1 + h |df/dp|) plus the compression's
-// h k p |dV/dt| / V. The chambers' time constant at the state, in the form the
-// adaptive sub-steps need; +inf for a closed chamber at rest
+// what a sub-step may do to a chamber's pressure
+struct SubstepBounds {
+  double max_change_pa = 0.0;   // the largest change of one sub-step [Pa]
+  double supply_pa = 0.0;       // the pressures the port flow cannot carry it past [Pa]
+  double exhaust_pa = 0.0;
+  double room_fraction = 0.5;   // the share of the distance to them one sub-step may take [-]
+};
+
+// the longest sub-step [s] for one chamber at its current state, as AdvanceChamber
+// would take it: its pressure changes by at most max_change (the port flow's linearly
+// implicit change h |f| / (1 + h |df/dp|) plus the compression's h k p |dV/dt| / V),
+// and the flow's explicit change h |f| is at most room_fraction of the distance to the
+// supply or exhaust pressure it flows toward. The chambers' time constant at the
+// state, in the form the adaptive sub-steps need; +inf for a closed chamber at rest
 double ChamberSubstepLimit_s(const ThermoParams& p, const PortFlow& flow, double pressure_pa,
                              double temperature_k, double volume_m3, double volume_rate_m3_per_s,
-                             double wall_area_m2, double max_change_pa);
+                             double wall_area_m2, const SubstepBounds& bounds);
 
 }  // namespace pneumarm::pneumatics

@@ -131,16 +131,24 @@ ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double
 // +-5 V small-dead-volume comparison with a fine reference, docs/pneumatics.md,
 // "The model at its edges")
 inline constexpr double kSubstepPressureFraction = 0.05;
+// the share of the distance to the supply or exhaust pressure a chamber flows toward
+// that one sub-step's flow may take [-]: below 1, so no sub-step passes them
+inline constexpr double kSubstepRoomFraction = 0.5;
+// the spool travel one sub-step may take [half strokes]: the port flows are those of
+// the spool at the sub-step's start (0.1: 0.5 V of command)
+inline constexpr double kSubstepSpoolTravel = 0.1;
 // the most sub-steps one physics step takes [-] (the floor of the adaptive sub-step:
 // dt / 1000)
 inline constexpr int kMaxSubsteps = 1000;
 
-// the longest sub-step [s] at state s, piston at y [m] moving at v [m/s]: the one over
-// which neither chamber's pressure changes by more than kSubstepPressureFraction of
-// (supply - exhaust) (ChamberSubstepLimit_s: the chambers' time constant at this
-// state); +inf when nothing moves
-double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double y_m,
-                      double v_m_per_s);
+// the longest sub-step [s] at state s and command u [V], piston at y [m] moving at
+// v [m/s]: the one over which neither chamber's pressure changes by more than
+// kSubstepPressureFraction of (supply - exhaust) nor its flow takes more than
+// kSubstepRoomFraction of the way to the supply or exhaust (ChamberSubstepLimit_s: the
+// chambers' time constant at this state), and the spool moves by at most
+// kSubstepSpoolTravel; +inf when nothing moves
+double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double command_v,
+                      double y_m, double v_m_per_s);
 
 // advances the state over dt [s] at constant command u [V], with the piston moving
 // from y [m] at constant v [m/s]. Sub-steps of dt / substeps, each shortened to
