@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/sim/end_stop.hpp"
 
 namespace pneumarm::sim {
 namespace {
@@ -164,6 +165,7 @@ ActuatorParams Unpack(const mjtNum* block) {
 struct Layout {
   int cylinder;  // actuator id
   int act;       // act address of the first holder
+  int joint;     // the cylinder's joint (joint1)
   int qpos;      // joint1's qpos address
   int dof;       // joint1's dof address
   double gear;   // actuator gear: piston travel per joint unit [m/rad]
@@ -174,6 +176,7 @@ Layout LayoutOf(const mjModel* m, const mjtNum* block) {
   l.cylinder = static_cast<int>(block[1]);
   l.act = static_cast<int>(block[2]);
   const int joint = m->actuator_trnid[2 * l.cylinder];
+  l.joint = joint;
   l.qpos = m->jnt_qposadr[joint];
   l.dof = m->jnt_dofadr[joint];
   l.gear = m->actuator_gear[kGearSize * l.cylinder];
@@ -276,20 +279,44 @@ Layout CheckLayout(const mjModel* m, const ActuatorParams& p) {
                   "' uses user dynamics, gain or bias; only the cylinder's may");
     }
   }
-  Layout l{cyl, cyl + 1 - (m->nu - m->na), m->jnt_qposadr[joint], m->jnt_dofadr[joint],
+  Layout l{cyl, cyl + 1 - (m->nu - m->na), joint, m->jnt_qposadr[joint], m->jnt_dofadr[joint],
            m->actuator_gear[kGearSize * cyl]};
   if (!(l.gear > 0.0)) LayoutError("'cylinder' needs a positive gear (the pulley radius)");
   const double half_stroke = 0.5 * pneumatics::Stroke_m(p.cylinder);
-  if (m->jnt_limited[joint]) {
-    const double lo = l.gear * m->jnt_range[2 * joint];
-    const double hi = l.gear * m->jnt_range[2 * joint + 1];
-    if (lo < -half_stroke - 1e-9 || hi > half_stroke + 1e-9) {
-      LayoutError("joint range times gear [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "] m leaves the cylinder's stroke of +-" + std::to_string(half_stroke) +
-                  " m about mid-stroke");
-    }
+  if (!m->jnt_limited[joint]) {
+    LayoutError("'cylinder' needs its joint limited: the joint's range is the piston's end "
+                "stops (limited=\"true\" range=\"...\" within the stroke)");
+  }
+  const double lo = l.gear * m->jnt_range[2 * joint];
+  const double hi = l.gear * m->jnt_range[2 * joint + 1];
+  if (lo < -half_stroke - 1e-9 || hi > half_stroke + 1e-9) {
+    LayoutError("joint range times gear [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "] m leaves the cylinder's stroke of +-" + std::to_string(half_stroke) +
+                " m about mid-stroke");
   }
   return l;
+}
+
+// the piston's motion the pneumatic step assumes: from where it is, at the velocity of
+// the step's start, but no further than the end stop it would reach (HoldEndStops
+// lands it there)
+struct PistonPath {
+  double y_m;             // start position [m]
+  double v_m_per_s;       // mean velocity over the step [m/s]
+  double end_m;           // assumed end position [m]
+};
+
+PistonPath PathOf(const mjModel* m, const ActuatorParams& p, const Layout& l, const mjData* d) {
+  const double dt = m->opt.timestep;
+  const double y = PistonPosition(p, l, d);
+  const double lo = pneumatics::PistonPosition_m(p.cylinder, l.gear, m->jnt_range[2 * l.joint]);
+  const double hi =
+      pneumatics::PistonPosition_m(p.cylinder, l.gear, m->jnt_range[2 * l.joint + 1]);
+  const double v = PistonVelocity(l, d);
+  const double free_end = y + v * dt;
+  // a piston already past a stop (by the stop's compliance) is not carried further out
+  const double end = std::clamp(free_end, std::min(lo, y), std::max(hi, y));
+  return {y, end == free_end ? v : (end - y) / dt, end};
 }
 
 // ---- the callbacks ----
@@ -299,12 +326,13 @@ void ControlCallback(const mjModel* m, mjData* d) {
   if (block == nullptr) return;
   const ActuatorParams p = Unpack(block);
   const Layout l = LayoutOf(m, block);
+  HoldEndStops(m, d, l.joint);
   const ActuatorState s = StateAt(p, l, d);
   const double dt = m->opt.timestep;
-  const double y = PistonPosition(p, l, d);
-  const double v = PistonVelocity(l, d);
-  const pneumatics::StepResult r = pneumatics::Advance(p, s, ValveCommand(m, p, l, d), y, v, dt);
-  const std::array<double, kHolders> after = AsArray(r.state, y + v * dt);
+  const PistonPath path = PathOf(m, p, l, d);
+  const pneumatics::StepResult r =
+      pneumatics::Advance(p, s, ValveCommand(m, p, l, d), path.y_m, path.v_m_per_s, dt);
+  const std::array<double, kHolders> after = AsArray(r.state, path.end_m);
   for (int k = 0; k < kHolders; ++k) d->act_dot[l.act + k] = (after[k] - d->act[l.act + k]) / dt;
 }
 
@@ -351,6 +379,7 @@ void WritePneumaticParams(mjModel* m, const ActuatorParams& params) {
                 std::to_string(kPneumaticBlockSize) + "\"/> (or larger)");
   }
   const Layout l = CheckLayout(m, params);
+  ConfigureEndStops(m, l.joint, l.gear);
   mjtNum* block = m->numeric_data + m->numeric_adr[id];
   block[0] = kBlockTag;
   block[1] = l.cylinder;
@@ -431,9 +460,11 @@ PneumaticReadout ReadPneumaticActuator(const mjModel* m, const mjData* d) {
   r.piston_velocity_m_per_s = PistonVelocity(l, d);
   r.valve_command_v = ValveCommand(m, p, l, d);
   r.piston_force_n = pneumatics::PistonForce_n(p, r.state, r.piston_velocity_m_per_s);
-  r.step_flows = pneumatics::Advance(p, r.state, r.valve_command_v, r.piston_position_m,
-                                     r.piston_velocity_m_per_s, m->opt.timestep)
+  const PistonPath path = PathOf(m, p, l, d);
+  r.step_flows = pneumatics::Advance(p, r.state, r.valve_command_v, path.y_m, path.v_m_per_s,
+                                     m->opt.timestep)
                      .mean_flows;
+  r.end_stop_force_n = EndStopForce_n(m, d, l.joint, l.gear);
   r.air_mass = pneumatics::AirMass(p, r.state, r.piston_position_m);
   return r;
 }

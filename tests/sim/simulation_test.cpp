@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -244,6 +246,106 @@ TEST(Simulation, EquivalentMassIsThePosesInertia) {
   sim.Reset(0.225, IntermediatePose());
   sim.Step();
   EXPECT_NEAR(sim.equivalent_mass_mujoco_kg(), 134.0, 0.2);
+}
+
+
+// ---- the model at its edges: full-stroke moves at +-5 V (docs/pneumatics.md) ----
+
+// an open-loop run from mid-stroke at the 134 kg pose: 0 V to 0.2 s, +5 V to 1.4 s, -5 V
+// to 3 s, both ends reached and held; the true piston position and pressures at every
+// control period (1.8 ms)
+struct StrokeRun {
+  std::vector<double> y_m;
+  std::vector<double> pa_pa;
+  std::vector<double> pb_pa;
+  double lower_stop_m = 0.0;  // joint 1's range as piston positions
+  double upper_stop_m = 0.0;
+};
+
+StrokeRun FullStroke(const pneumatics::ActuatorParams& p, double timestep_s) {
+  const ArmModel model(kScene, p, timestep_s);
+  Simulation sim(model, SensorParams{}, 1);
+  sim.Reset(0.225, IntermediatePose());
+  StrokeRun out;
+  const mjModel* m = model.mj();
+  const int joint = m->actuator_trnid[2 * model.cylinder_id()];
+  out.lower_stop_m = model.PistonPosition(m->jnt_range[2 * joint]);
+  out.upper_stop_m = model.PistonPosition(m->jnt_range[2 * joint + 1]);
+  const double period_s = 1.8e-3;
+  for (int k = 1; k <= static_cast<int>(3.0 / period_s + 0.5); ++k) {
+    const double t_s = (k - 1) * period_s;
+    sim.SetValveCommand(t_s < 0.2 ? 0.0 : t_s < 1.4 ? 5.0 : -5.0);
+    sim.AdvanceTo(k * period_s);
+    out.y_m.push_back(sim.piston_position_m());
+    out.pa_pa.push_back(sim.pressure_a_pa());
+    out.pb_pa.push_back(sim.pressure_b_pa());
+  }
+  return out;
+}
+
+// the Table 3 runs' plant numerics: 1.8 ms, 4 sub-steps at least, the position coupling
+pneumatics::ActuatorParams Table3Numerics() {
+  pneumatics::ActuatorParams p;
+  p.coupling = pneumatics::PistonCoupling::kPosition;
+  return p;
+}
+
+TEST(Simulation, FullStrokeAtFiveVoltsStaysOnTheStopsAndWithinTheSupply) {
+  const pneumatics::ActuatorParams p = Table3Numerics();
+  const StrokeRun r = FullStroke(p, 1.8e-3);
+  const auto [y_min, y_max] = std::minmax_element(r.y_m.begin(), r.y_m.end());
+  // both stops reached and never passed by more than the stop's compliance (before the
+  // hard stops: -7.7 mm and +6 mm past them, MuJoCo's soft limit)
+  EXPECT_LT(*y_min, r.lower_stop_m + 1e-4);
+  EXPECT_GT(*y_max, r.upper_stop_m - 1e-4);
+  EXPECT_GT(*y_min, r.lower_stop_m - 1e-5);
+  EXPECT_LT(*y_max, r.upper_stop_m + 1e-5);
+  // and at the end of each stroke it rests on the stop
+  EXPECT_NEAR(r.y_m[static_cast<size_t>(1.39 / 1.8e-3)], r.upper_stop_m, 1e-5);
+  EXPECT_NEAR(r.y_m.back(), r.lower_stop_m, 1e-5);
+  for (const std::vector<double>* pressures : {&r.pa_pa, &r.pb_pa}) {
+    const auto [lo, hi] = std::minmax_element(pressures->begin(), pressures->end());
+    EXPECT_GT(*lo, (1.0 - 1e-3) * p.valve.exhaust_pressure_pa);
+    EXPECT_LT(*hi, (1.0 + 1e-3) * p.valve.supply_pressure_pa);
+  }
+  std::printf("full stroke: y %.4f .. %.4f mm (stops %.4f, %.4f mm)\n", 1e3 * *y_min,
+              1e3 * *y_max, 1e3 * r.lower_stop_m, 1e3 * r.upper_stop_m);
+}
+
+TEST(Simulation, SmallDeadVolumesAtFiveVoltsMatchAFineReference) {
+  // 1e-6 m^3 dead volumes (15x below robot.yaml's): the fill of the chamber at the end
+  // it reaches has a time constant of a few us at full opening. The run at the Table 3
+  // numerics against one at 1/16 of the step with 16 sub-steps
+  pneumatics::ActuatorParams p = Table3Numerics();
+  p.cylinder.dead_volume_a_m3 = 1e-6;
+  p.cylinder.dead_volume_b_m3 = 1e-6;
+  const StrokeRun run = FullStroke(p, 1.8e-3);
+  pneumatics::ActuatorParams fine_p = p;
+  fine_p.substeps = 16;
+  const StrokeRun fine = FullStroke(fine_p, 1.8e-3 / 16);
+  ASSERT_EQ(run.y_m.size(), fine.y_m.size());
+  double dy = 0.0;
+  double dp = 0.0;
+  double p_max = 0.0;
+  double p_min = 1e9;
+  for (size_t k = 0; k < run.y_m.size(); ++k) {
+    dy = std::max(dy, std::fabs(run.y_m[k] - fine.y_m[k]));
+    dp = std::max({dp, std::fabs(run.pa_pa[k] - fine.pa_pa[k]),
+                   std::fabs(run.pb_pa[k] - fine.pb_pa[k])});
+    p_max = std::max({p_max, run.pa_pa[k], run.pb_pa[k]});
+    p_min = std::min({p_min, run.pa_pa[k], run.pb_pa[k]});
+  }
+  const double span = p.valve.supply_pressure_pa - p.valve.exhaust_pressure_pa;
+  std::printf("dead volumes 1e-6 m^3: worst |dy| %.3f mm, worst |dp| %.4f bar (%.2f %% of the "
+              "span), p %.4f .. %.4f bar\n",
+              1e3 * dy, 1e-5 * dp, 100.0 * dp / span, 1e-5 * p_min, 1e-5 * p_max);
+  // (before the adaptive sub-steps: 6.12 bar, the peak 6.6 bar and the position 1.26 mm
+  // off the reference). The stop's compliance (a few um) expands the 1.1e-6 m^3 chamber
+  // by up to 0.4 % after the impact, the reference's 16x shorter step by less
+  EXPECT_LT(p_max, (1.0 + 1e-3) * p.valve.supply_pressure_pa);
+  EXPECT_GT(p_min, (1.0 - 5e-3) * p.valve.exhaust_pressure_pa);
+  EXPECT_LT(dp, 0.03 * span);
+  EXPECT_LT(dy, 0.5e-3);
 }
 
 }  // namespace

@@ -19,10 +19,13 @@
 // (new - old) / timestep in d->act_dot, which mjcb_act_dyn hands back, so MuJoCo's
 // Euler update of act lands exactly on the sub-stepped state; mjcb_act_bias gives
 // the piston force from the state at the start of the step. The piston position is
-// y = L/2 + gear * q1. The pneumatic step moves the piston with the velocity at the
-// start of the step, MuJoCo's Euler with the one at its end; the stored reference
+// y = L/2 + gear * q1. mjcb_control also gives joint1's limit rows the reference
+// acceleration of a hard stop (sim/end_stop.hpp), so the piston stops on the end caps
+// of joint1's range. The pneumatic step moves the piston with the velocity at the
+// start of the step (no further than the stop it would reach), MuJoCo's Euler with the
+// one at its end; the stored reference
 // position lets the next step recompress the chambers at constant air mass to where
-// the piston really is, so the air mass balance stays exact (energy model, or n = 1).
+// the piston really is, so the air mass balance stays exact for every thermodynamic model.
 // One mjModel may be shared by threads, each with its own mjData.
 
 #include <mujoco/mujoco.h>
@@ -39,8 +42,10 @@ inline constexpr int kPneumaticBlockSize = 51;
 inline constexpr int kPneumaticStateHolders = 10;
 
 // checks the model's integrator (Euler) and actuator layout (names, order, types,
-// joint1's range within the stroke, no other user actuator) and writes `params` into `pneumarm_pneumatics`;
-// throws InputError naming what is wrong
+// joint1 limited to a range within the stroke, no other user actuator), writes `params`
+// into `pneumarm_pneumatics` and makes joint1's range the piston's hard end stops
+// (sim/end_stop.hpp: its margin and solimp are set); throws InputError naming what is
+// wrong
 void WritePneumaticParams(mjModel* m, const pneumatics::ActuatorParams& params);
 
 // the parameters written into the model; throws InputError if none were written
@@ -89,6 +94,9 @@ struct PneumaticReadout {
   double piston_force_n = 0.0;          // A (p_a - p_b) - friction
   pneumatics::ChamberFlows step_flows;  // mean flows over the next mj_step [kg/s]
   pneumatics::ChamberAirMass air_mass;  // air in the chambers now [kg]
+  // the end stops' force on the piston toward +y [N] from the last constraint solve
+  // (that of the step just taken; sim/end_stop.hpp)
+  double end_stop_force_n = 0.0;
 };
 
 // reads the state, force, flows and air mass (pure; the flows are those mj_step
