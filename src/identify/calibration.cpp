@@ -126,8 +126,10 @@ std::vector<CalibrationUnknown> RigUnknownsWithHysteresis() {
          0.01,
          0.005,
          "the valve's play between command and spool, in half strokes: 0 is the ideal valve; "
-         "datasheets of position-controlled spool valves (MPYE class) give below 1 % of full "
-         "scale (docs/pneumatics.md); F_s / F_c keeps the base profile's ratio"};
+         "the bound 0.01 is 0.05 V, 0.5 % of the 10 V full scale (two half strokes), inside "
+         "the below 1 % of full scale (0.02 half strokes) that datasheets of "
+         "position-controlled spool valves (MPYE class) give (docs/pneumatics.md); F_s / F_c "
+         "keeps the base profile's ratio"};
   }
   return u;
 }

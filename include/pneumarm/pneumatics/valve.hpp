@@ -35,10 +35,12 @@ struct ValveParams {
   double spool_max_rate_per_s = 0.0;
   // hysteresis of the command-to-opening characteristic: the full width of a play
   // (backlash) between the commanded spool position and the one the spool is driven
-  // toward, as a fraction of the spool half stroke [-] (0.02 = 0.1 V of command;
-  // valve_hysteresis.hpp); 0: none (nominal: the ideal valve). Datasheet class: below
-  // 1 % of full scale for position-controlled spools (MPYE class), a few % for
-  // direct-acting proportional solenoids
+  // toward, in spool HALF strokes [-] (the command's +-5 V span is two half strokes, so
+  // 0.02 = 0.1 V = 1 % of the 10 V full scale; valve_hysteresis.hpp); 0: none (nominal:
+  // the ideal valve). Datasheets quote hysteresis in % of full scale: a value of x %
+  // there is hysteresis_fraction = 2 x / 100. Datasheet class: below 1 % of full scale
+  // (below 0.02 here) for position-controlled spools (MPYE class), a few % of full scale
+  // for direct-acting proportional solenoids
   double hysteresis_fraction = 0.0;
   // spool dynamics order, 1 or 2
   int spool_order = 1;

@@ -10,8 +10,10 @@
 // way up and closes it w / 2 earlier on the way down: a loop of width w in flow against
 // command, independent of the rate (datasheets quote this as "hysteresis, % of full
 // scale": below 1 % for valves with a position-controlled spool, the Festo MPYE class,
-// a few % for direct-acting proportional-solenoid valves). The play sits before the
-// spool's own dynamics; w = ValveParams::hysteresis_fraction, 0 for none.
+// a few % for direct-acting proportional-solenoid valves). w is in spool half strokes
+// and the full scale is the whole +-5 V span, two half strokes: x % of full scale is
+// w = 2 x / 100. The play sits before the spool's own dynamics;
+// w = ValveParams::hysteresis_fraction, 0 for none.
 
 #include "pneumarm/pneumatics/valve.hpp"
 
