@@ -3,8 +3,9 @@
 # the reason. Sections of other parts of the robot sit beside these two.
 
 pneumatics:
-  # sub-steps of the stiff pneumatic states per physics step (the Table 3 runs' 1.8 ms / 4
-  # = 0.45 ms); the linearly implicit chamber update is stable even with 1; 4 keep the
+  # sub-steps of the stiff pneumatic states per physics step, at least (the Table 3 runs'
+  # 1.8 ms / 4 = 0.45 ms; shortened adaptively where the chambers are stiff, a small dead
+  # volume at full opening: docs/pneumatics.md, "The model at its edges"); 4 keep the
   # pressures within 0.05..0.4 % of a 2000-sub-step reference after 20 ms at full opening
   # at 0.45 ms (first-order convergence), and at 1.8 ms with the position coupling every
   # Table 3 metric within the seed spread of 16 sub-steps at 0.225 ms (docs/pneumatics.md,

@@ -287,10 +287,11 @@ double SweepTheStroke(const pneumatics::ActuatorParams& p, double* p_min, double
 }
 
 TEST_F(PneumaticActuatorSim, FullOpeningOverTheWholeStrokeIsStableAndBalanced) {
-  for (auto model : {pneumatics::ThermoModel::kEnergy, pneumatics::ThermoModel::kPolytropic}) {
+  // every shipped model: energy, polytropic n = 1.4 (robot.yaml) and isothermal n = 1
+  for (double n : {0.0, 1.4, 1.0}) {
     pneumatics::ActuatorParams p;
-    p.thermo.model = model;
-    if (model == pneumatics::ThermoModel::kPolytropic) p.thermo.polytropic_exponent = 1.0;
+    p.thermo.model = n == 0.0 ? pneumatics::ThermoModel::kEnergy : pneumatics::ThermoModel::kPolytropic;
+    if (n > 0.0) p.thermo.polytropic_exponent = n;
     double p_min = 0.0;
     double p_max = 0.0;
     const double mass_error = SweepTheStroke(p, &p_min, &p_max);

@@ -9,11 +9,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <vector>
+
+#include "../support/files.hpp"
 
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/io/hw/deploy.hpp"
 #include "pneumarm/io/hw/rt_loop.hpp"
+#include "pneumarm/pneumatics/cylinder.hpp"
 #include "pneumarm/sim/mujoco_messages.hpp"
 
 namespace pneumarm::sim {
@@ -179,6 +184,79 @@ TEST_F(ActiveSimPlant, AMujocoErrorInAReadIsADeviceFaultNotAnAbort) {
       << plant.error_detail();
   EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);
+}
+
+
+// deploy's soft limits against the hard end stops: an open-loop +5 V stroke from
+// mid-stroke on the simulated plant, with the loop's limits as deploy sets them (5 mm
+// inside the stroke) and without them
+std::vector<io::LogRow> StrokeIntoTheStop(bool soft_limits, io::SafeStopReason* reason) {
+  const auto dir = testing::FreshTempDir("sim-plant-stroke");
+  const auto file = dir / "stroke.yaml";
+  std::ofstream(file) << R"(name: stroke
+mass_case: "134"
+duration_s: 2
+control_period_s: 0.0018
+physics_timestep_s: 0.0018
+physics_coupling: position
+seed: 1
+controller:
+  type: open_loop
+  schedule:
+    - {t_begin_s: 0.1, t_end_s: 2.0, u_v: 5.0}
+trajectories:
+  joint1: {constant: 0.225}
+  joint3: {constant: 0.25}
+  joint4: {constant: 2.817}
+)";
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(file);
+  const sim::ArmModel model = experiment::BuildArmModel(spec);
+  SimPlant plant(model, experiment::SimPlantConfigOf(spec));
+  control::ControlCycle cycle(experiment::CycleSpecOf(spec), model.steiner());
+  io::DeploySetup setup;
+  setup.cycle = experiment::CycleSpecOf(spec);
+  setup.control_period_s = spec.control_period_s;
+  setup.duration_s = spec.duration_s;
+  setup.stroke_m = pneumatics::Stroke_m(model.pneumatics().cylinder);
+  io::DeployOptions options;
+  options.realtime = false;
+  options.paced = false;
+  io::RtLoopOptions loop = io::DeployLoopOptions(setup, options);
+  loop.stop_on_signal = false;
+  loop.truth = [&plant] { return plant.truth(); };
+  if (!soft_limits) loop.limits = io::SafetyLimits{};
+  EXPECT_EQ(plant.Configure(), PlantError::kOk);
+  const io::RtLoopResult r = io::RunRtLoop(plant, cycle, loop);
+  *reason = r.reason;
+  EXPECT_TRUE(r.reason == io::SafeStopReason::kCompleted ||
+              r.reason == io::SafeStopReason::kSoftLimit)
+      << r.detail;
+  return r.rows;
+}
+
+TEST(SimPlant, DeploysSoftLimitsStopTheLoopBeforeTheHardStop) {
+  const double stroke_m = pneumatics::Stroke_m(pneumatics::CylinderParams{});
+  const double upper_stop_m = 0.5 * stroke_m + 0.225;  // joint 1's range, 2.25 rad x R_p
+  io::SafeStopReason reason = io::SafeStopReason::kCompleted;
+  const std::vector<io::LogRow> limited = StrokeIntoTheStop(true, &reason);
+  EXPECT_EQ(reason, io::SafeStopReason::kSoftLimit);
+  ASSERT_FALSE(limited.empty());
+  // the loop stopped in the period its sample left the 5 mm margin (that period is not
+  // logged: the last row is one period before, within a period's travel, 3 mm at
+  // 1.5 m/s), the piston not yet on the cap
+  EXPECT_GT(limited.back().y_m, stroke_m - 0.005 - 0.003);
+  EXPECT_LT(limited.back().y_true_m, upper_stop_m - 0.004);
+  for (const io::LogRow& row : limited) EXPECT_LE(row.y_m, stroke_m - 0.005);
+  // without them the piston reaches the cap and rests on it, never past it by more than
+  // the stop's compliance, and the sensor reads where it is
+  const std::vector<io::LogRow> free = StrokeIntoTheStop(false, &reason);
+  EXPECT_EQ(reason, io::SafeStopReason::kCompleted);
+  double y_max = 0.0;
+  for (const io::LogRow& row : free) y_max = std::max(y_max, row.y_true_m);
+  EXPECT_GT(y_max, upper_stop_m - 1e-5);
+  EXPECT_LT(y_max, upper_stop_m + 1e-5);
+  EXPECT_NEAR(free.back().y_true_m, upper_stop_m, 1e-5);
+  EXPECT_NEAR(free.back().y_m, free.back().y_true_m, 2e-5);  // 5 um steps, 2 um noise
 }
 
 }  // namespace
