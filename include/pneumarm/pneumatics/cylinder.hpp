@@ -37,7 +37,10 @@ double Bore_m(const CylinderParams& p);
 // barrel over the chamber length V / A [m^2] (for the wall heat transfer)
 double WallArea_m2(const CylinderParams& p, double volume_m3);
 
-// volume of chamber A [m^3]: V_dead_a + A * y, y clamped to the stroke (end stops)
+// volume of chamber A [m^3]: V_dead_a + A * y, y clamped to the stroke. The piston's
+// end stops are joint 1's range (sim/end_stop.hpp), which the arm's MJCF puts 0.12 mm
+// inside each end of the stroke, so the clamp only guards a model whose range is the
+// stroke itself against the stops' few um of compliance
 double VolumeA_m3(const CylinderParams& p, double y_m);
 
 // volume of chamber B [m^3]: V_dead_b + A * (L - y), y clamped to the stroke
