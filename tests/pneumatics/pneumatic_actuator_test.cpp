@@ -160,8 +160,10 @@ TEST(PneumaticActuator, IntegralOfFlowsIsTheChangeOfAirMass) {
 }
 
 TEST(PneumaticActuator, AdvanceAgreesWithRungeKuttaOfTheDerivative) {
-  ActuatorParams p;
-  p.thermo.model = ThermoModel::kEnergy;
+  // the sub-stepped update against a fine RK4 of Derivative, the two formulations of
+  // each model (energy, and the polytropic n = 1.4 with its carried temperature)
+  for (ActuatorParams p : ShippedModels(ActuatorParams{})) {
+  if (p.thermo.model == ThermoModel::kPolytropic && p.thermo.polytropic_exponent == 1.0) continue;
   p.valve.spool_order = 2;
   const double u = 1.5;
   const double v = 0.1;
@@ -202,6 +204,7 @@ TEST(PneumaticActuator, AdvanceAgreesWithRungeKuttaOfTheDerivative) {
   EXPECT_NEAR(a.temperature_a_k, r.temperature_a_k, 5e-5 * r.temperature_a_k);
   EXPECT_NEAR(a.bristle_m, r.bristle_m, 1e-3 * std::fabs(r.bristle_m));
   EXPECT_GT(r.pressure_a_pa, 4.5e5);
+  }
 }
 
 TEST(PneumaticActuator, StableAtFullOpeningNextToTheDeadVolumes) {
