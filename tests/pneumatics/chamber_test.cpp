@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/pneumatics/cylinder.hpp"
 
 namespace pneumarm::pneumatics {
 namespace {
 
 constexpr double kT = 293.15;  // K
+
 
 // a chamber compressed from v0 to v1 [m^3] at constant rate, no flow; returns p [Pa]
 double Compress(const ThermoParams& p, double v0, double v1, double* temperature_k) {
@@ -92,6 +95,48 @@ TEST(Chamber, MassBalanceIsExactForEveryModel) {
   EXPECT_NEAR(m1 - m0, inflow_kg, 1e-13 * m0) << p.polytropic_exponent;
   EXPECT_GT(std::fabs(inflow_kg), 0.1 * m0);
   }
+}
+
+TEST(Chamber, EnergyModelBalancesEnthalpyWorkAndHeat) {
+  // the energy model's internal energy U = c_v m T = p V / (r - 1) changes by the
+  // enthalpy the flows bring, c_p sum q_i T_i, less the work p dV/dt, plus the wall heat,
+  // each integrated by the trapezoidal rule over the states (integration accuracy)
+  ThermoParams p;
+  p.model = ThermoModel::kEnergy;
+  const ValveParams valve;
+  const double r = p.heat_capacity_ratio;
+  const double cp = r * p.gas_constant_j_per_kg_k / (r - 1.0);
+  const double h = 2e-5;
+  double pressure = 2e5;
+  double t = kT;
+  double v = 1e-4;
+  const auto power_w = [&](double pp, double tt, double vv, double rate, bool filling) {
+    const PortFlow f =
+        ChamberPortFlow(valve, filling ? 0.5 : 0.0, filling ? 0.0 : 0.7, pp, tt, kT);
+    return cp * f.flow_temperature_kg_k_per_s - pp * rate +
+           WallHeatFlow_w(p, tt, WallArea_m2(CylinderParams{}, vv));
+  };
+  const double u0 = pressure * v / (r - 1.0);
+  double balance_j = 0.0;
+  double exchanged_j = 0.0;
+  for (int i = 0; i < 15000; ++i) {
+    const bool filling = i < 7500;
+    const double rate = filling ? 8e-5 : -4e-5;
+    const double before_w = power_w(pressure, t, v, rate, filling);
+    const PortFlow f =
+        ChamberPortFlow(valve, filling ? 0.5 : 0.0, filling ? 0.0 : 0.7, pressure, t, kT);
+    AdvanceChamber(p, f, v, v + rate * h, WallArea_m2(CylinderParams{}, v), h, &pressure, &t);
+    v += rate * h;
+    const double after_w = power_w(pressure, t, v, rate, filling);
+    balance_j += 0.5 * h * (before_w + after_w);
+    exchanged_j += 0.5 * h * std::fabs(before_w + after_w);
+  }
+  const double u1 = pressure * v / (r - 1.0);
+  EXPECT_GT(std::fabs(u1 - u0), 0.1 * u0);
+  EXPECT_NEAR(u1 - u0, balance_j, 2e-3 * exchanged_j);
+  std::printf("energy model: dU %.4f J, enthalpy - work + heat %.4f J (%.1e of the %.2f J "
+              "exchanged)\n",
+              u1 - u0, balance_j, std::fabs(u1 - u0 - balance_j) / exchanged_j, exchanged_j);
 }
 
 TEST(Chamber, SubStepperAgreesWithRungeKuttaOfTheDerivative) {
