@@ -210,6 +210,9 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
   pneumatics::ActuatorState s = pneumatics::InitialState(p);
   s.pressure_a_pa = log.p1_pa[begin] + pa_correction_pa;
   s.pressure_b_pa = log.p2_pa[begin] + pb_correction_pa;
+  // the gas at those pressures as the plant's process left it (polytropic: T follows p)
+  s.temperature_a_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_a_pa);
+  s.temperature_b_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_b_pa);
   s.spool = pneumatics::SpoolReference(p.valve, command(static_cast<long>(begin) * spp));
   if (p.friction.model == pneumatics::FrictionModel::kLuGre) {
     const double g = pneumatics::StribeckCurve_n(p.friction, v);

@@ -80,6 +80,14 @@ double WallHeatFlow_w(const ThermoParams& p, double temperature_k, double wall_a
   return p.wall_heat_transfer_w_per_m2_k * wall_area_m2 * (p.wall_temperature_k - temperature_k);
 }
 
+double ProcessTemperature_k(const ThermoParams& p, double pressure_pa) {
+  if (p.model == ThermoModel::kEnergy || p.polytropic_exponent == 1.0) {
+    return p.supply_temperature_k;
+  }
+  const double k = p.polytropic_exponent;
+  return p.supply_temperature_k * std::pow(pressure_pa / p.initial_pressure_pa, (k - 1.0) / k);
+}
+
 double ProcessExponent(const ThermoParams& p) {
   return p.model == ThermoModel::kEnergy ? p.heat_capacity_ratio : p.polytropic_exponent;
 }

@@ -68,6 +68,12 @@ ChamberRates ChamberDerivative(const ThermoParams& p, double pressure_pa, double
                                double volume_m3, double volume_rate_m3_per_s, double wall_area_m2,
                                const PortFlow& flow);
 
+// the gas temperature [K] of a chamber at pressure p [Pa] that started at the initial
+// pressure P0 and the supply temperature: T_s (p / P0)^((n-1)/n) for the polytropic
+// model (its process from the initial state), T_s for the energy model (whose
+// temperature is a state of its own); for starting a chamber at a measured pressure
+double ProcessTemperature_k(const ThermoParams& p, double pressure_pa);
+
 // the exponent of the compression: n (polytropic) or r (energy model) [-]
 double ProcessExponent(const ThermoParams& p);
 
