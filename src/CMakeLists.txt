@@ -4,6 +4,8 @@ target_include_directories(pneumarm_config PRIVATE ${PNEUMARM_LIBCSV_INCLUDE_DIR
 pneumarm_add_module(pneumatics)
 pneumarm_add_module(inertia DEPS pneumarm::config)
 pneumarm_add_module(control DEPS pneumarm::inertia)
+# the schema: experiments and robot profiles as plain structs, every key declared once
+pneumarm_add_module(spec DEPS pneumarm::pneumatics pneumarm::control pneumarm::config)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
   PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}"
@@ -13,7 +15,7 @@ target_compile_definitions(pneumarm_config PRIVATE
 pneumarm_add_module(io/hw DEPS pneumarm::control pneumarm::inertia pneumarm::config
                     nlohmann_json::nlohmann_json Threads::Threads
                     PRIVATE_DEPS PkgConfig::LIBMODBUS)
-pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control
+pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control pneumarm::spec
                     pneumarm::config pneumarm::io_hw mujoco::mujoco Eigen3::Eigen
                     PRIVATE_DEPS urdfdom::urdfdom_model tinyxml2::tinyxml2)
 pneumarm_add_module(experiment DEPS pneumarm::sim pneumarm::io_hw nlohmann_json::nlohmann_json
@@ -32,7 +34,7 @@ pneumarm_add_module(sweep DEPS pneumarm::experiment pneumarm::sim Threads::Threa
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
-  pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
+  pneumarm_spec pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
   pneumarm_io_emulator pneumarm_identify pneumarm_sweep)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 

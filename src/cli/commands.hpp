@@ -71,5 +71,6 @@ void RegisterIdentify(CLI::App& app, Runner& run);
 void RegisterSweep(CLI::App& app, Runner& run);
 void RegisterCalibrate(CLI::App& app, Runner& run);
 void RegisterRobustness(CLI::App& app, Runner& run);
+void RegisterKeys(CLI::App& app, Runner& run);
 
 }  // namespace pneumarm::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   pneumarm::cli::RegisterSweep(app, run);
   pneumarm::cli::RegisterCalibrate(app, run);
   pneumarm::cli::RegisterRobustness(app, run);
+  pneumarm::cli::RegisterKeys(app, run);
 
 
   try {

@@ -280,6 +280,12 @@ std::vector<YamlSection> YamlSection::List(const std::string& key) {
   return items;
 }
 
+YAML::Node YamlSection::Raw(const std::string& key) {
+  consumed_.insert(key);
+  if (!Has(key)) return YAML::Node(YAML::NodeType::Undefined);
+  return node_[key];
+}
+
 void YamlSection::Finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {

@@ -55,6 +55,9 @@ class YamlSection {
   YamlSection OptionalSection(const std::string& key);
   // a sequence of mappings
   std::vector<YamlSection> List(const std::string& key);
+  // the value of `key` as parsed (undefined when absent), marked as read: a structured
+  // part its caller reads later through a YamlSection of its own
+  YAML::Node Raw(const std::string& key);
 
   // throws InputError naming the first key that no read consumed
   void Finish() const;

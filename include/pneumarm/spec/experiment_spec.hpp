@@ -1,0 +1,282 @@
+#pragma once
+// An experiment (config/experiments/*.yaml) in two forms, both plain data free of MuJoCo:
+// - ExperimentFile: the keys of the file as written, every one declared once below
+//   (unit, range, source), read by the one reader and varied by a sweep by its path;
+// - ExperimentSpec: the run it describes, resolved from an ExperimentFile and the robot
+//   profile it names (ResolveExperiment): the plant's parameters, the controller's
+//   design, the parsed trajectories and schedules.
+// Loading either compiles nothing; the checks against the compiled MJCF (the joints'
+// ranges, the mass case's pose) are a separate step in sim/ (sim/spec_checks.hpp).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "pneumarm/config/yaml_section.hpp"
+#include "pneumarm/control/control_cycle.hpp"
+#include "pneumarm/control/pva_controller.hpp"
+#include "pneumarm/control/trajectory.hpp"
+#include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+#include "pneumarm/spec/field.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
+
+namespace pneumarm::spec {
+
+using control::ControllerKind;
+using control::ValveScheduleSegment;
+
+// a pseudo-random binary excitation: from t_begin_s to t_end_s the voltage is
+// offset_v +- amplitude_v, each sign held for bit_period_s and drawn from a seeded
+// generator (mt19937_64, the top bit of each draw, so the same seed gives the same
+// sequence on every platform); with `doublet` every bit is followed by its negative,
+// so a pure integrator comes back to where it started after each pair
+struct PrbsExcitation {
+  double t_begin_s = 0.0;
+  double t_end_s = 0.0;
+  double amplitude_v = 0.0;
+  double offset_v = 0.0;
+  double bit_period_s = 0.0;
+  std::uint64_t seed = 1;
+  bool doublet = false;
+};
+
+// the PRBS as step segments of one bit each (the last bit cut at t_end_s)
+std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs);
+
+// the most physics steps one control period may take: control_period_s /
+// physics_timestep_s is a whole number in [1, kMaxStepsPerPeriod]
+inline constexpr int kMaxStepsPerPeriod = 10000;
+
+
+// the file's `controller:` section
+struct ControllerSettings {
+  ControllerKind type = ControllerKind::kPpva;
+  double nominal_mass_kg = 134.0;
+  double mass_estimate_scale = 1.0;
+  control::PoleSpec poles;
+  control::LowPassConfig velocity_filter{control::LowPassOrder::kFirst, 0.0};
+  control::LowPassConfig acceleration_filter{control::LowPassOrder::kFirst, 0.0};
+  // the driver's dead-zone inverse [V]; absent: the profile's controller_design, else
+  // DeadZoneConfig's 0.25 V
+  bool has_dead_zone_estimate = false;
+  double dead_zone_estimate_v = 0.25;
+  double linear_band_v = 0.01;
+  double saturation_v = 5.0;
+  double position_hold_gain_v_per_m = 0.0;  // open loop only
+  RawYaml schedule;                         // open loop only
+};
+
+// the keys of an experiment file as written
+struct ExperimentFile {
+  std::string name;       // empty: the file's stem
+  std::string mass_case = "custom";
+  std::string model;      // relative to the file; empty: the shipped mjcf/scene.xml
+  std::string robot;      // relative to the file; empty: the shipped config/robot.yaml
+  double duration_s = 60.0;
+  double control_period_s = 1.8e-3;
+  double physics_timestep_s = 4.5e-4;
+  pneumatics::PistonCoupling coupling = pneumatics::PistonCoupling::kStartVelocity;
+  std::uint64_t seed = 1;
+  ControllerSettings controller;
+  RawYaml trajectories;
+};
+
+// the run an experiment describes
+struct ExperimentSpec {
+  std::string name;               // the file's stem unless `name:` is given
+  std::filesystem::path file;     // where it was read from
+  std::string mass_case;          // "86.5", "134", "180.5", "variable" or free text
+  std::filesystem::path model_file;   // MJCF scene
+  std::filesystem::path robot_file;   // robot.yaml (pneumatics, sensors)
+  pneumatics::ActuatorParams pneumatics;
+  SensorParams sensors;
+  BeltParams belt;                     // the profile's `belt:` (rigid unless it says)
+  double duration_s = 60.0;
+  double control_period_s = 1.8e-3;    // paper: 1.8 ms
+  double physics_timestep_s = 4.5e-4;  // the default: 4 physics steps per control period
+  std::uint64_t seed = 1;
+  ControllerKind controller = ControllerKind::kPpva;
+  control::PvaConfig pva;              // used unless open loop
+  std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
+  // open loop only: a slow position loop added to the schedule, u = schedule +
+  // gain (y_d - y), clamped to the valve's range, that keeps an excitation near the
+  // joint 1 reference [V/m] (0: none)
+  double position_hold_gain_v_per_m = 0.0;
+  // references of joints 1 (piston position y [m]) and 2-5 [m, rad]; in YAML under
+  // `trajectories:` each is `table2` (joints 1, 3, 4), `{constant: v}` or `{segments:
+  // [...]}`; an absent joint 1 follows Table 2, an absent joint 2-5 is held at 0
+  control::Trajectory joint1 = control::Trajectory::Constant(0.225);
+  control::Trajectory joint2 = control::Trajectory::Constant(0.0);
+  control::Trajectory joint3 = control::Trajectory::Constant(0.0);
+  control::Trajectory joint4 = control::Trajectory::Constant(0.0);
+  control::Trajectory joint5 = control::Trajectory::Constant(0.0);
+  // what the run was resolved from: the file's keys and the profile (a profile applied
+  // later, a sweep's case, and a Python edit resolve again from these)
+  ExperimentFile document;
+  RobotProfile profile;
+};
+
+// ---- the declarations -------------------------------------------------------------
+
+template <class V>
+void Visit(V& v, control::LowPassConfig& p) {
+  v.Number({"cutoff_hz", "Hz", 0.0, 1e4,
+            "0 is no filter; 10 kHz is beyond the Nyquist frequency of any control period",
+            "-3 dB frequency of the filter (0: none)", Origin::kSetting},
+           p.cutoff_hz);
+  Choice(v, {"order", "", 0, 0, "", "first | butterworth2", Origin::kSetting}, p.order,
+         {{"first", control::LowPassOrder::kFirst},
+          {"butterworth2", control::LowPassOrder::kButterworth2}});
+}
+
+template <class V>
+void Visit(V& v, ControllerSettings& p) {
+  Choice(v,
+         {"type", "", 0, 0, "",
+          "spva (fixed gains) | ppva (gains on the Steiner mass) | ppva_mujoco (on MuJoCo's "
+          "inertia) | open_loop (a valve schedule)",
+          Origin::kSetting, /*required=*/true},
+         p.type,
+         {{"spva", ControllerKind::kSpva},
+          {"ppva", ControllerKind::kPpva},
+          {"ppva_mujoco", ControllerKind::kPpvaMujoco},
+          {"open_loop", ControllerKind::kOpenLoop}});
+  v.Number({"nominal_mass_kg", "kg", 10.0, 2000.0,
+            "a tenth to ten times the arm's 86.5-180.5 kg: beyond, eq. 5 is another machine",
+            "SPVA's design mass, PPVA's before the first valid mass (134 kg, DESIGN.md)",
+            Origin::kSetting},
+           p.nominal_mass_kg);
+  v.Number({"mass_estimate_scale", "-", 0.1, 10.0,
+            "an estimate off by a factor of ten either way is no estimate",
+            "PPVA's scheduling mass times this (1: as measured)", Origin::kSetting},
+           p.mass_estimate_scale);
+  v.Section({"poles", "the desired closed-loop dynamics (paper 4.2)", false, false},
+            [&](auto& s) {
+              s.Number({"max_overshoot", "-", 0.0, 0.99, "an overshoot bound below 100 %",
+                        "bound on the dominant pair's overshoot (20 %)", Origin::kPaper},
+                       p.poles.max_overshoot);
+              s.Number({"settling_time_s", "s", 0.05, 60.0,
+                        "at least some 28 control periods of 1.8 ms: a discrete loop cannot "
+                        "settle faster than its samples and delays allow",
+                        "2 % settling time of the dominant pair (1.4 s)", Origin::kPaper},
+                       p.poles.settling_time_s);
+              s.Number({"third_pole_ratio", "-", 1.0, 100.0,
+                        "the third pole beyond the pair, at most two decades (the loop's "
+                        "bandwidth)",
+                        "third pole over the dominant real part (10)", Origin::kPaper},
+                       p.poles.third_pole_ratio);
+              s.Number({"damping_ratio", "-", 0.0, 0.99,
+                        "an underdamped pair; 0 lets max_overshoot decide",
+                        "dominant pair's damping (0.5)", Origin::kPaper},
+                       p.poles.damping_ratio);
+            });
+  v.Section({"differentiator", "velocity and acceleration estimation", false, false},
+            [&](auto& s) {
+              s.Section({"velocity_filter", "on the differenced velocity", false, false},
+                        [&](auto& f) { Visit(f, p.velocity_filter); });
+              s.Section({"acceleration_filter", "on the differenced acceleration", false, false},
+                        [&](auto& f) { Visit(f, p.acceleration_filter); });
+            });
+  v.Section({"dead_zone", "the valve driver's dead-zone inverse and limit", false, false},
+            [&](auto& s) {
+              s.OptionalNumber({"estimate_v", "V", 0.0, 2.5, "at most half the valve's 5 V range",
+                                "the dead-zone inverse's step (absent: the profile's "
+                                "controller_design, else 0.25 V, 5 % of 5 V)",
+                                Origin::kSetting},
+                               p.has_dead_zone_estimate, p.dead_zone_estimate_v);
+              s.Number({"linear_band_v", "V", 1e-4, 1.0,
+                        "a band from 0.1 mV to a fifth of the stroke",
+                        "band around zero where the inverse is linear (10 mV)", Origin::kSetting},
+                       p.linear_band_v);
+              s.Number({"saturation_v", "V", 0.1, 24.0,
+                        "valve command ranges are 0-10 V or +-10 V",
+                        "the command's limit (the valve's 5 V)", Origin::kPaper},
+                       p.saturation_v);
+            });
+  v.Number({"position_hold_gain_v_per_m", "V/m", 0.0, 1000.0,
+            "open loop: 1 kV/m is a closed loop of its own",
+            "open loop: a slow position loop added to the schedule (0: none)", Origin::kSetting},
+           p.position_hold_gain_v_per_m);
+  v.Raw({"schedule", "", 0, 0, "",
+         "open loop: the valve's voltage segments (u_v, or u_begin_v..u_end_v, or prbs)",
+         Origin::kSetting},
+        p.schedule);
+}
+
+template <class V>
+void Visit(V& v, ExperimentFile& p) {
+  v.Text({"name", "", 0, 0, "", "the run's name (absent: the file's stem)", Origin::kSetting},
+         p.name);
+  v.Text({"mass_case", "", 0, 0, "",
+          "86.5, 134 or 180.5 (a fixed pose whose Steiner mass the model must give), "
+          "variable, or free text",
+          Origin::kSetting},
+         p.mass_case);
+  v.Text({"model", "", 0, 0, "", "MJCF scene, relative to the file (absent: mjcf/scene.xml)",
+          Origin::kSetting, false, /*changes_model=*/true},
+         p.model);
+  v.Text({"robot", "", 0, 0, "", "robot profile, relative to the file (absent: config/robot.yaml)",
+          Origin::kSetting},
+         p.robot);
+  v.Number({"duration_s", "s", 0.0, 86400.0,
+            "a day at most; at least one control period, and the log's 256 MiB bound it", "length of the run (60 s, Table 2)",
+            Origin::kPaper},
+           p.duration_s);
+  v.Number({"control_period_s", "s", 1e-4, 0.1,
+            "0.1 to 100 ms: the sampling of servo-pneumatic loops",
+            "the control period (paper: 1.8 ms)", Origin::kPaper},
+           p.control_period_s);
+  v.Number({"physics_timestep_s", "s", 1e-7, 0.1,
+            "it divides the control period into at most 10000 steps",
+            "MuJoCo's step (docs/pneumatics.md, \"Choosing the timestep\")", Origin::kSetting,
+            false, /*changes_model=*/true},
+           p.physics_timestep_s);
+  Choice(v,
+         {"physics_coupling", "", 0, 0, "",
+          "start_velocity | position: how the pneumatic and the rigid step share the piston's "
+          "motion (pneumatics/pneumatic_actuator.hpp)",
+          Origin::kSetting, false, /*changes_model=*/true},
+         p.coupling,
+         {{"start_velocity", pneumatics::PistonCoupling::kStartVelocity},
+          {"position", pneumatics::PistonCoupling::kPosition}});
+  v.Seed({"seed", "", 0, 1 << 30, "a non-negative 30-bit integer",
+          "the run's noise seed, combined with the sensors'", Origin::kSetting},
+         p.seed);
+  v.Section({"controller", "the controller of joint 1", true, false},
+            [&](auto& s) { Visit(s, p.controller); });
+  v.Raw({"trajectories", "", 0, 0, "",
+         "references of joints 1-5: table2, {constant: v} or {segments: [...]}",
+         Origin::kSetting},
+        p.trajectories);
+}
+
+// ---- reading and resolving ---------------------------------------------------------
+
+// reads an experiment file's keys (each checked against its declaration; unknown keys
+// refused); compiles nothing and reads no other file
+ExperimentFile ReadExperimentFile(config::YamlSection& root);
+
+// the run `file` (read from `origin`, whose folder resolves its relative paths)
+// describes on `robot` (the profile it names, read from `robot_file`): the checks
+// across keys (the timestep divides the period, the controller's own checks, the
+// schedule within the valve's range), the trajectories and the schedule parsed, the
+// profile's design model applied. InputError names `origin` and the key.
+ExperimentSpec ResolveExperiment(const ExperimentFile& file, const std::filesystem::path& origin,
+                                 const RobotProfile& robot,
+                                 const std::filesystem::path& robot_file);
+
+// the robot profile file an experiment file names, resolved against its folder
+std::filesystem::path RobotFileOf(const ExperimentFile& file, const std::filesystem::path& origin);
+
+// a robot profile's values in a run: the plant's parameters, the sensors, the belt, and
+// the PVA's design model (the profile's controller_design, or Table 1 without one)
+// with the dead-zone estimate the profile gives unless `file` sets its own
+void ApplyProfile(const RobotProfile& robot, const ExperimentFile& file, ExperimentSpec* spec);
+
+// what the control cycle of `spec` runs: controller, schedule, references
+control::CycleSpec CycleSpecOf(const ExperimentSpec& spec);
+
+}  // namespace pneumarm::spec

@@ -1,0 +1,70 @@
+#include "pneumarm/spec/key_table.hpp"
+
+#include <string>
+#include <vector>
+
+#include "pneumarm/spec/field_paths.hpp"
+#include "pneumarm/spec/experiment_spec.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
+
+namespace pneumarm::spec {
+namespace {
+
+std::string Cell(std::string text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string Rows(const std::vector<FlatField>& fields) {
+  std::string t =
+      "| key | unit | range | default | kind | what it is |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const FlatField& f : fields) {
+    std::string range;
+    if (f.kind == FieldKind::kRaw) {
+      range = "structured, as in config/experiments/*.yaml";
+    } else if (f.kind == FieldKind::kText) {
+      range = "a name or a path";
+    } else if (f.kind == FieldKind::kChoice) {
+      for (const std::string& c : f.choices) range += (range.empty() ? "" : ", ") + c;
+      range = "one of " + range;
+    } else {
+      range = "[" + RoundTripNumber(f.key.min) + ", " + RoundTripNumber(f.key.max) + "]: " +
+              f.key.range_reason;
+    }
+    t += "| `" + f.path + "` | " + Cell(f.key.unit) + " | " + Cell(range) + " | " +
+         Cell(f.value) + " | " + OriginName(f.key.origin) + (f.changes_model ? ", model" : "") +
+         " | " + Cell(f.key.doc) + " |\n";
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string KeyTableMarkdown() {
+  std::string md =
+      "# Every key\n\n"
+      "Generated from the schema's declarations (`include/pneumarm/spec/`) by `pneumarm keys`;\n"
+      "a test holds this page to them, so it cannot go stale. Each key is read by the one\n"
+      "reader (a value outside its range is refused naming the file, line and key, with the\n"
+      "range's reason), written by the one writer (full precision, its unit and source as a\n"
+      "comment), and may be varied by a sweep by its path. Kinds: *paper* (the seed paper's\n"
+      "Table 1 or text), *assumption* (its source in the row), *setting* (a choice, not a\n"
+      "fact about the rig); *model*: written into the compiled MuJoCo model, so a sweep\n"
+      "that varies it compiles a model per value.\n\n"
+      "## Robot profile (`config/robot.yaml`, `config/robot_rig.yaml`)\n\n"
+      "Sweeps address these keys as `robot.<key>`. The `controller_design` section is\n"
+      "optional: a profile identified from a rig has it, the design model has not.\n\n";
+  md += Rows(Flatten(RobotProfile{}));
+  md +=
+      "\n## Experiment (`config/experiments/*.yaml`)\n\n"
+      "Sweeps address these keys by their paths as written (`seed`,\n"
+      "`controller.nominal_mass_kg`). `controller.type` is required; the structured parts\n"
+      "(`trajectories`, the open-loop `controller.schedule`) are not single values and no\n"
+      "sweep varies them. An empty default means the key is absent unless given.\n\n";
+  md += Rows(Flatten(ExperimentFile{}));
+  return md;
+}
+
+}  // namespace pneumarm::spec
