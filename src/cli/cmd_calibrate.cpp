@@ -11,6 +11,7 @@
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/identify/calibration.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::cli {
 
@@ -84,9 +85,7 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
                            specs.back().mass_case + "'");
         }
       }
-      std::ifstream in(base);
-      std::stringstream base_text;
-      base_text << in.rdbuf();
+      const spec::RobotProfile base_profile = spec::ReadRobotProfile(base);
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
       const std::vector<identify::CalibrationUnknown> unknowns =
@@ -123,7 +122,7 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       command << " --algorithm " << opt->algorithm;
       command << " --out " << opt->out;
       const std::string text =
-          identify::RigProfileText(base_text.str(), unknowns, fitted, result, command.str());
+          identify::RigProfileText(base_profile, unknowns, fitted, result, command.str());
       config::AtomicFile out(opt->out);
       out.stream() << text;
       out.Commit();

@@ -55,8 +55,11 @@ int Report(const io::DeployOutcome& outcome) {
 int Deploy(DeployFlags& flags) {
   io::DeployOptions& o = flags.options;
   const io::PlantUrl url = io::ParsePlantUrl(o.plant);
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(flags.experiment);
   const bool simulated = url.kind == io::PlantUrl::Kind::kSim;
+  // on hardware the spec is read without its MJCF: nothing compiles, no model is opened
+  const experiment::ExperimentSpec spec = simulated
+                                              ? experiment::LoadExperiment(flags.experiment)
+                                              : experiment::ReadExperimentSpec(flags.experiment);
 
   io::DeploySetup setup;
   setup.name = spec.name;
@@ -65,7 +68,8 @@ int Deploy(DeployFlags& flags) {
   setup.control_period_s = spec.control_period_s;
   setup.duration_s = spec.duration_s;
   setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
-  setup.inputs = {spec.file, spec.robot_file, spec.model_file};
+  setup.inputs = {spec.file, spec.robot_file};
+  if (simulated) setup.inputs.push_back(spec.model_file);
   o.on_warning = [](const std::string& why) {
     std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
   };

@@ -20,7 +20,7 @@
 #include "pneumarm/experiment/plots.hpp"
 #include "pneumarm/identify/identify_report.hpp"
 #include "pneumarm/sim/linearization.hpp"
-#include "pneumarm/sim/robot_config.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::cli {
 namespace {
@@ -69,9 +69,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   // everything that can be refused is refused before the fit
   const fs::path profile =
       opt.robot.empty() ? config::DataPath("config/robot.yaml") : fs::path(opt.robot);
-  config::YamlSection root = config::YamlSection::LoadFile(profile);
-  config::YamlSection section = root.Section("pneumatics");
-  const pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
+  const pneumatics::ActuatorParams params = spec::ReadRobotProfile(profile).pneumatics;
   identify::LogSignals log = identify::ReadLogSignals(opt.log);
   identify::SignalRequirements req;
   req.saturation_v = params.valve.max_command_v;
@@ -91,20 +89,20 @@ int RunIdentify(const IdentifyOptions& opt) {
   const bool linear = opt.model != "piston";
   const bool piston = opt.model != "linear";
   double mass_kg = opt.mass_kg;
-  std::string base_text;
+  spec::RobotProfile base_profile;
   if (piston) {
     if (log.p1_pa.empty()) {
       throw InputError(opt.log + ": the log has no columns 'p1' and 'p2': --model " + opt.model +
                        " fits the piston model to the chamber pressures as well as to y");
     }
     if (mass_kg == 0.0) mass_kg = identify::LogMass_kg(log);
-    base_text = config::ReadInputFile(profile, "robot profile");
+    base_profile = spec::ReadRobotProfile(profile);
     // the profile the fit will write, tried on the base before the fit
     identify::PistonReport trial;
     trial.profile_file = profile;
     trial.fit.params = params;
     trial.fit.unknowns = identify::PistonUnknowns(params);
-    identify::PistonProfileText(trial, base_text);
+    identify::PistonProfileText(trial, base_profile);
   }
   std::unique_ptr<config::StagingDir> out;
   if (!opt.out.empty()) {
@@ -116,7 +114,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   if (linear) {
     identify::LinearFitOptions fit_options;
     fit_options.validation_fraction = opt.validation_fraction;
-    report = identify::IdentifyLinear(log, sim::Eq5Params(params), profile, fit_options);
+    report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, fit_options);
   }
   identify::PistonReport piston_report;
   std::string profile_text;
@@ -126,7 +124,7 @@ int RunIdentify(const IdentifyOptions& opt) {
     fit_options.segment_s = opt.segment_s;
     fit_options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     piston_report = identify::IdentifyPiston(log, params, profile, mass_kg, fit_options);
-    profile_text = identify::PistonProfileText(piston_report, base_text);
+    profile_text = identify::PistonProfileText(piston_report, base_profile);
   }
   // the profile written: the piston model's whole profile, or the linear fragment
   const std::string robot_text = piston ? profile_text : RobotFragment(report);

@@ -15,7 +15,7 @@
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
-#include "pneumarm/sim/robot_config.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::cli {
 namespace {
@@ -39,9 +39,7 @@ int RunLinearize(const LinearizeOptions& opt) {
       opt.model.empty() ? config::DataPath("mjcf/scene.xml").string() : opt.model;
   const std::string config_file =
       opt.config.empty() ? config::DataPath("config/robot.yaml").string() : opt.config;
-  config::YamlSection root = config::YamlSection::LoadFile(config_file);
-  config::YamlSection section = root.Section("pneumatics");
-  pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
+  pneumatics::ActuatorParams params = spec::ReadRobotProfile(config_file).pneumatics;
   if (opt.ideal) params = sim::IdealisedParams(params);
   if (opt.viscous) params.friction.model = pneumatics::FrictionModel::kViscous;
   if (!(std::fabs(opt.command_v) <= params.valve.max_command_v)) {

@@ -12,11 +12,6 @@ sim::ServoTargets ServoTargetsAt(const ExperimentSpec& spec, double t_s) noexcep
 }
 
 sim::ArmModel BuildArmModel(const ExperimentSpec& spec) {
-  // the loader's model is the rigid arm; a flexible belt compiles the file with its joint
-  if (spec.compiled_model && spec.belt.model == sim::BeltModel::kRigid) {
-    return sim::ArmModel(*spec.compiled_model, spec.pneumatics, spec.physics_timestep_s,
-                         spec.belt);
-  }
   return sim::ArmModel(spec.model_file, spec.pneumatics, spec.physics_timestep_s, spec.belt);
 }
 

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
-#include <regex>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -18,6 +18,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/spec/field_paths.hpp"
 
 namespace pneumarm::identify {
 namespace {
@@ -42,12 +43,6 @@ const char* ResultName(nlopt::result r) {
 }
 
 }  // namespace
-
-std::string RoundTripText(double value) {
-  char text[64];
-  const std::to_chars_result r = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, r.ptr);
-}
 
 std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first) {
   if (count < 1) throw InputError("NoiseSeeds: at least 1 seed, got " + std::to_string(count));
@@ -78,22 +73,6 @@ std::string SearchAlgorithmNloptName(SearchAlgorithm a) {
       break;
   }
   return "LN_BOBYQA";
-}
-
-void SetProfileKey(std::string* text, const std::string& key, double value,
-                   const std::string& how) {
-  const std::regex line("(^|\n)([ \t]*)" + key + ":[ \t]*([^#\n]*?)[ \t]*(#[^\n]*)?(?=\n|$)");
-  auto begin = std::sregex_iterator(text->begin(), text->end(), line);
-  const std::ptrdiff_t found = std::distance(begin, std::sregex_iterator());
-  if (found != 1) {
-    throw InputError("robot profile: the base profile must hold 'pneumatics' key '" + key +
-                     "' exactly once, found " + std::to_string(found));
-  }
-  const std::smatch m = *std::sregex_iterator(text->begin(), text->end(), line);
-  const std::string replacement = m.str(1) + m.str(2) + key + ": " + RoundTripText(value) +
-                                  "  # " + how + " (nominal " + m.str(3) + ")";
-  text->replace(static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)),
-                replacement);
 }
 
 std::vector<CalibrationUnknown> RigUnknowns() {
@@ -350,40 +329,37 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   return result;
 }
 
-std::string RigProfileText(const std::string& base_text,
+std::map<std::string, std::string> ChangedKeyNotes(const spec::RobotProfile& base,
+                                                   const spec::RobotProfile& changed,
+                                                   const std::string& how) {
+  const std::vector<spec::FlatField> before = spec::Flatten(base);
+  const std::vector<spec::FlatField> after = spec::Flatten(changed);
+  std::map<std::string, std::string> notes;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (before[i].value != after[i].value) {
+      notes[before[i].path] = how + "; nominal " + before[i].value;
+    }
+  }
+  return notes;
+}
+
+std::vector<std::string> CommentLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    lines.push_back(line.rfind("# ", 0) == 0 ? line.substr(2) : line == "#" ? "" : line);
+  }
+  return lines;
+}
+
+std::string RigProfileText(const spec::RobotProfile& base,
                            const std::vector<CalibrationUnknown>& unknowns,
                            const pneumatics::ActuatorParams& fitted,
                            const CalibrationResult& result, const std::string& command) {
-  std::string body = base_text;
-  const std::string how = "fitted by pneumarm calibrate";
-  SetProfileKey(&body, "sonic_conductance_m3_per_s_pa", fitted.valve.sonic_conductance_m3_per_s_pa,
-                how);
-  SetProfileKey(&body, "leak_conductance_supply_m3_per_s_pa",
-                fitted.valve.leak_conductance_supply_m3_per_s_pa, how);
-  SetProfileKey(&body, "leak_conductance_exhaust_m3_per_s_pa",
-                fitted.valve.leak_conductance_exhaust_m3_per_s_pa, how);
-  SetProfileKey(&body, "flow_gain_kg_per_s_v", fitted.valve.flow_gain_kg_per_s_v, how);
-  SetProfileKey(&body, "dead_zone_fraction", fitted.valve.dead_zone_fraction, how);
-  SetProfileKey(&body, "coulomb_n", fitted.friction.coulomb_n, how);
-  SetProfileKey(&body, "static_n", fitted.friction.static_n, how);
-  for (const CalibrationUnknown& u : unknowns) {
-    if (u.name == "hysteresis_fraction") {
-      SetProfileKey(&body, "hysteresis_fraction", fitted.valve.hysteresis_fraction, how);
-    }
-  }
-  // the loop delay section, right after `substeps:`
-  const std::regex substeps("(\n[ \t]*substeps:[^\n]*)");
-  std::smatch m;
-  if (!std::regex_search(body, m, substeps)) {
-    throw InputError("rig profile: the base profile has no 'pneumatics.substeps' line");
-  }
-  if (body.find("loop_delay:") != std::string::npos) {
-    throw InputError("rig profile: the base profile already has a 'loop_delay' section");
-  }
-  body.insert(static_cast<std::size_t>(m.position(0) + m.length(0)),
-              "\n\n  loop_delay:\n    valve_command_s: " + RoundTripText(fitted.loop_delay_s) +
-                  "  # fitted by pneumarm calibrate (nominal 0)");
-
+  spec::RobotProfile rig = base;
+  rig.pneumatics = fitted;
+  const std::map<std::string, std::string> notes =
+      ChangedKeyNotes(base, rig, "fitted by pneumarm calibrate");
   std::ostringstream head;
   head << "# pneumarm rig profile: config/robot.yaml (the paper's design model) with "
        << unknowns.size() << " physical\n"
@@ -422,8 +398,8 @@ std::string RigProfileText(const std::string& base_text,
   }
   head << "# flow_gain_scale multiplies every valve conductance (metering edges and leaks) "
           "and the\n# linear-model gain; coulomb_n and static_n are F_c and the ratio times "
-          "F_c.\n\n";
-  return head.str() + body;
+          "F_c.\n";
+  return spec::WriteRobotProfile(rig, CommentLines(head.str()), notes);
 }
 
 }  // namespace pneumarm::identify

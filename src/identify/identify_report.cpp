@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
-#include <regex>
+#include <map>
 #include <string>
 
 #include "pneumarm/input_error.hpp"
 
 #include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/identify/calibration.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
 namespace pneumarm::identify {
@@ -26,23 +27,6 @@ std::string Printf(const char* fmt, ...) {
 
 nlohmann::ordered_json ModelJson(const control::LinearModel& m) {
   return {{"b0_m_per_v_s3", m.b0}, {"a1_per_s2", m.a1}, {"a2_per_s", m.a2}};
-}
-
-// sets `key` (SetProfileKey), or adds it on a line of its own after the line holding
-// `after:` with that line's indent when the base profile does not have it
-void SetOrAddKey(std::string* text, const std::string& key, double value, const std::string& how,
-                 const std::string& after) {
-  if (std::regex_search(*text, std::regex("(^|\n)[ \t]*" + key + ":"))) {
-    SetProfileKey(text, key, value, how);
-    return;
-  }
-  std::smatch m;
-  if (!std::regex_search(*text, m, std::regex("(^|\n)([ \t]*)" + after + ":[^\n]*"))) {
-    throw InputError("robot profile: the base profile has no '" + after + "' line to add '" + key +
-                     "' after");
-  }
-  text->insert(static_cast<std::size_t>(m.position(0) + m.length(0)),
-               "\n" + m.str(2) + key + ": " + Printf("%.6g", value) + "  # " + how);
 }
 
 }  // namespace
@@ -281,47 +265,24 @@ std::string PistonReportText(const PistonReport& r) {
   return s;
 }
 
-std::string PistonProfileText(const PistonReport& r, const std::string& base_text) {
+std::string PistonProfileText(const PistonReport& r, const spec::RobotProfile& base) {
   const PistonFit& f = r.fit;
-  const pneumatics::ActuatorParams& p = f.params;
-  if (std::regex_search(base_text, std::regex("(^|\n)controller_design:"))) {
+  if (base.controller_design.present) {
     throw InputError("robot profile: the base profile " + r.profile_file.string() +
                      " already has a 'controller_design' section; identify from a profile "
                      "without one");
   }
-  std::string body = base_text;
-  const std::string how = "identified by pneumarm identify";
-  SetProfileKey(&body, "sonic_conductance_m3_per_s_pa", p.valve.sonic_conductance_m3_per_s_pa, how);
-  SetProfileKey(&body, "leak_conductance_supply_m3_per_s_pa",
-                p.valve.leak_conductance_supply_m3_per_s_pa, how);
-  SetProfileKey(&body, "leak_conductance_exhaust_m3_per_s_pa",
-                p.valve.leak_conductance_exhaust_m3_per_s_pa, how);
-  SetProfileKey(&body, "flow_gain_kg_per_s_v", p.valve.flow_gain_kg_per_s_v, how);
-  SetProfileKey(&body, "dead_zone_fraction", p.valve.dead_zone_fraction, how);
-  SetOrAddKey(&body, "dead_zone_negative_fraction", p.valve.dead_zone_negative_fraction, how,
-              "dead_zone_fraction");
-  SetProfileKey(&body, "coulomb_n", p.friction.coulomb_n, how);
-  SetProfileKey(&body, "static_n", p.friction.static_n, how);
-  SetProfileKey(&body, "viscous_n_s_per_m", p.friction.viscous_n_s_per_m, how);
-  if (std::regex_search(body, std::regex("(^|\n)[ \t]*valve_command_s:"))) {
-    SetProfileKey(&body, "valve_command_s", p.loop_delay_s, how);
-  } else {
-    std::smatch m;
-    if (!std::regex_search(body, m, std::regex("\n[ \t]*substeps:[^\n]*"))) {
-      throw InputError("robot profile: the base profile has no 'pneumatics.substeps' line");
-    }
-    body.insert(static_cast<std::size_t>(m.position(0) + m.length(0)),
-                "\n\n  loop_delay:\n    valve_command_s: " + Printf("%.6g", p.loop_delay_s) +
-                    "  # " + how + " (nominal 0)");
+  spec::RobotProfile identified = base;
+  identified.pneumatics = f.params;
+  identified.controller_design.present = true;
+  identified.controller_design.flow_gain_kg_per_s_v = r.design_flow_gain_kg_per_s_v;
+  identified.controller_design.viscous_n_s_per_m = f.params.friction.viscous_n_s_per_m;
+  identified.controller_design.dead_zone_estimate_v = r.dead_zone_estimate_v;
+  std::map<std::string, std::string> notes =
+      ChangedKeyNotes(base, identified, "identified by pneumarm identify");
+  for (const char* key : {"flow_gain_kg_per_s_v", "viscous_n_s_per_m", "dead_zone_estimate_v"}) {
+    notes[std::string("controller_design.") + key] = "from the identified valve and friction";
   }
-  if (!body.empty() && body.back() != '\n') body += '\n';
-  body +=
-      "\n# the PVA controllers' design model: eq. 5's k_q (the identified valve's gain just "
-      "outside\n# the dead zone at P0), its C_f, and the driver's dead-zone inverse at the "
-      "two sides' mean\ncontroller_design:\n";
-  body += Printf("  flow_gain_kg_per_s_v: %.6g\n", r.design_flow_gain_kg_per_s_v);
-  body += Printf("  viscous_n_s_per_m: %.6g\n", p.friction.viscous_n_s_per_m);
-  body += Printf("  dead_zone_estimate_v: %.6g\n", r.dead_zone_estimate_v);
 
   std::string head;
   head += "# Robot profile fragment written by `pneumarm identify`.\n";
@@ -340,9 +301,9 @@ std::string PistonProfileText(const PistonReport& r, const std::string& base_tex
   }
   head += Printf("#   static_n = %.5g +- %.2g N; loop delay %.4g ms (%d physics steps)\n",
                  f.static_n, 1.96 * f.static_std_error_n, f.delay_s * 1e3, f.delay_steps);
-  head += Printf("# fit: NRMSE of y %.4f fitted, %.4f held out; of p1, p2 %.4f held out\n\n",
+  head += Printf("# fit: NRMSE of y %.4f fitted, %.4f held out; of p1, p2 %.4f held out\n",
                  f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
-  return head + body;
+  return spec::WriteRobotProfile(identified, CommentLines(head), notes);
 }
 
 void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& log,

@@ -89,18 +89,6 @@ void InsertBeltJoint(tinyxml2::XMLElement* joint1, const mjModel* rigid, int joi
 
 }  // namespace
 
-BeltParams ReadBelt(config::YamlSection& s) {
-  BeltParams p;
-  const std::string model = s.Choice("model", {"rigid", "flexible"}, "rigid");
-  p.model = model == "flexible" ? BeltModel::kFlexible : BeltModel::kRigid;
-  p.stiffness_n_per_m =
-      s.Number("stiffness_n_per_m", p.stiffness_n_per_m, config::Range::kPositive, "N/m");
-  p.damping_n_s_per_m =
-      s.Number("damping_n_s_per_m", p.damping_n_s_per_m, config::Range::kNonNegative, "N s/m");
-  s.Finish();
-  return p;
-}
-
 Model LoadArmModel(const fs::path& mjcf, const BeltParams& belt) {
   if (belt.model == BeltModel::kRigid) return Model::LoadXml(mjcf);
   const std::string origin = mjcf.string();

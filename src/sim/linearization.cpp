@@ -136,20 +136,6 @@ void SetEquivalentMass(mjModel* m, mjData* d, int dof, double gear, double mass_
 
 }  // namespace
 
-control::PlantModelParams Eq5Params(const pneumatics::ActuatorParams& p) {
-  control::PlantModelParams e;
-  e.temperature_k = p.thermo.supply_temperature_k;
-  e.supply_pressure_pa = p.thermo.initial_pressure_pa;
-  e.gas_constant_j_per_kg_k = p.thermo.gas_constant_j_per_kg_k;
-  e.piston_area_m2 = p.cylinder.area_m2;
-  e.heat_ratio = p.thermo.model == pneumatics::ThermoModel::kEnergy ? p.thermo.heat_capacity_ratio
-                                                                    : p.thermo.polytropic_exponent;
-  e.flow_gain_kg_per_s_v = p.valve.flow_gain_kg_per_s_v;
-  e.cylinder_volume_m3 = p.cylinder.swept_volume_m3;
-  e.viscous_friction_n_s_per_m = p.friction.viscous_n_s_per_m;
-  return e;
-}
-
 pneumatics::ActuatorParams IdealisedParams(const pneumatics::ActuatorParams& p) {
   pneumatics::ActuatorParams q = p;
   q.valve.flow_model = pneumatics::ValveFlowModel::kLinear;

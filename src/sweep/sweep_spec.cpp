@@ -12,6 +12,7 @@
 
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
+#include "pneumarm/spec/field_paths.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -39,71 +40,42 @@ YAML::Node ParseTree(const std::string& text, const std::string& origin) {
   }
 }
 
-std::vector<std::string> SplitPath(const std::string& path) {
-  std::vector<std::string> parts;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', begin);
-    parts.push_back(path.substr(begin, dot - begin));
-    if (dot == std::string::npos) break;
-    begin = dot + 1;
-  }
-  return parts;
-}
-
 // the path inside its file: a robot.* path without the prefix, else the path itself
 bool IsRobotPath(const std::string& path) { return path.rfind(kRobotPrefix, 0) == 0; }
 std::string PathInFile(const std::string& path) {
   return IsRobotPath(path) ? path.substr(kRobotPrefix.size()) : path;
 }
 
-// writes `value` at `path` (relative to `root`), creating the mappings on the way
-void SetPath(YAML::Node root, const std::string& path, const std::string& value,
-             const std::string& origin) {
-  const std::vector<std::string> parts = SplitPath(PathInFile(path));
-  // yaml-cpp: `=` between nodes assigns the content, reset() rebinds the handle
-  YAML::Node node;
-  node.reset(root);
-  std::string walked;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    walked += (walked.empty() ? "" : ".") + parts[i];
-    if (!node[parts[i]].IsDefined() || node[parts[i]].IsNull()) {
-      node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    } else if (!node[parts[i]].IsMap()) {
-      throw InputError(origin + ": " + walked + ": holds a value, not a section, so '" + path +
-                       "' cannot be set");
-    }
-    YAML::Node next = node[parts[i]];
-    node.reset(next);
+// the key `path` names in its document (the experiment's or the profile's), if any
+const spec::FlatField* FindField(const std::vector<spec::FlatField>& fields,
+                                 const std::string& path) {
+  for (const spec::FlatField& f : fields) {
+    if (f.path == path) return &f;
   }
-  node[parts.back()] = value;
+  return nullptr;
 }
 
-// overrides written into the trees of one case
-using Overrides = std::vector<std::pair<std::string, std::string>>;  // path, value
-
-CaseExperiment Build(const SweepSpec& sweep, const Overrides& overrides) {
-  YAML::Node experiment = ParseTree(sweep.base_yaml, sweep.base_file.string());
-  for (const auto& [path, value] : overrides) {
-    if (!IsRobotPath(path)) SetPath(experiment, path, value, sweep.base_file.string());
+// the key of the compiled model: every key declared as written into the model (the
+// schema's changes_model), with the model file as resolved
+std::string ModelKey(const experiment::ExperimentSpec& spec) {
+  std::string key = spec.model_file.string() + "\n";
+  for (const spec::FlatField& f : spec::Flatten(spec.document)) {
+    if (f.changes_model && f.path != "model") key += f.path + "=" + f.value + "\n";
   }
-  std::string robot_dump;
-  const experiment::RobotTreeSource robot_source = [&](const std::filesystem::path& robot_file) {
-    YAML::Node robot = ParseTree(ReadText(robot_file), robot_file.string());
-    for (const auto& [path, value] : overrides) {
-      if (IsRobotPath(path)) SetPath(robot, path, value, robot_file.string());
-    }
-    robot_dump = YAML::Dump(robot["pneumatics"]);
-    return robot;
-  };
-  CaseExperiment c{experiment::LoadExperiment(sweep.base_file, experiment, robot_source), ""};
-  char timestep[64];
-  std::snprintf(timestep, sizeof timestep, "%a", c.spec.physics_timestep_s);
-  // the coupling is written into the model with the pneumatics, from the experiment
-  const int coupling = static_cast<int>(c.spec.pneumatics.coupling);
-  c.model_key = c.spec.model_file.string() + "\n" + timestep + "\n" + std::to_string(coupling) +
-                "\n" + robot_dump;
-  return c;
+  for (const spec::FlatField& f : spec::Flatten(spec.profile)) {
+    if (f.changes_model) key += "robot." + f.path + "=" + f.value + "\n";
+  }
+  return key;
+}
+
+// what the checks against the compiled model read: the model, the mass case, the
+// trajectories (no sweep varies them) and the cylinder's stroke
+std::string ModelCheckKey(const experiment::ExperimentSpec& spec) {
+  std::string key = spec.model_file.string() + "\n" + spec.mass_case + "\n";
+  for (const spec::FlatField& f : spec::Flatten(spec.profile)) {
+    if (f.path.rfind("pneumatics.cylinder.", 0) == 0) key += f.path + "=" + f.value + "\n";
+  }
+  return key;
 }
 
 // FNV-1a, 64 bits: an identity of the inputs (not a security measure)
@@ -180,26 +152,21 @@ void MakeCases(SweepSpec& s, std::size_t sampled_cases, YamlSection& root) {
   }
 }
 
-// refuses a path the loaders do not read: set alone to its first value, the base
-// must load or fail on something else than an unknown key on the way to the path
+// refuses a path that is no key of the schema, or a structured part no single value sets
 void CheckPath(const SweepSpec& s, const Parameter& p, std::size_t j) {
   const std::string where =
       s.file.string() + ": parameters[" + std::to_string(j) + "].path: '" + p.path + "': ";
-  try {
-    Build(s, {{p.path, s.cases.empty() ? ValueAt(p, 0.0) : s.cases.front()[j]}});
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    const std::vector<std::string> parts = SplitPath(PathInFile(p.path));
-    std::string prefix;
-    for (const std::string& part : parts) {
-      prefix += (prefix.empty() ? "" : ".") + part;
-      if (message.find(": " + prefix + ": unknown key") != std::string::npos) {
-        throw InputError(where + "not a parameter the experiment reads (" +
-                         (IsRobotPath(p.path) ? "in its robot file: " : "") + message +
-                         "; robot parameters start with 'robot.')");
-      }
-    }
-    if (message.find("cannot be set") != std::string::npos) throw InputError(where + message);
+  const std::vector<spec::FlatField> fields = IsRobotPath(p.path)
+                                                  ? spec::Flatten(s.base.profile)
+                                                  : spec::Flatten(s.base.document);
+  const spec::FlatField* f = FindField(fields, PathInFile(p.path));
+  if (f == nullptr) {
+    throw InputError(where + "not a parameter the experiment reads (" +
+                     (IsRobotPath(p.path) ? "in its robot profile; " : "") +
+                     "docs/keys.md lists them; robot parameters start with 'robot.')");
+  }
+  if (f->kind == spec::FieldKind::kRaw) {
+    throw InputError(where + "a structured part of the experiment, not one value a sweep can set");
   }
 }
 
@@ -275,38 +242,63 @@ SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& valida
   if (s.parameters.empty()) root.Fail("parameters", "expected at least one parameter");
   root.Finish();
 
-  s.base_yaml = ReadText(s.base_file);
-  experiment::ExperimentSpec base;
   try {
-    base = experiment::LoadExperiment(s.base_file);
+    s.base = experiment::ReadExperimentSpec(s.base_file);
   } catch (const InputError& e) {
     throw InputError(file.string() + ": base: " + e.what());
   }
   MakeCases(s, sampled_cases, root);
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
 
   std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const std::string& part : {text, s.base_yaml, ReadText(base.robot_file)}) {
+  for (const std::string& part : {text, ReadText(s.base_file), ReadText(s.base.robot_file)}) {
     h = Fnv1a(part + '\0', h);
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
   s.hash = hex;
-  // each check loads the experiment, its MJCF compiled (about 30 ms); what they find
-  // depends on the three files' text alone, which the hash covers
+  // the base against its compiled model (about 30 ms); what it finds depends on the
+  // files' text alone, which the hash covers (a job array's tasks skip it)
   if (s.hash != validated_hash) {
-    for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
-    s.paths_checked = true;
+    try {
+      experiment::CheckAgainstModel(s.base);
+    } catch (const InputError& e) {
+      throw InputError(file.string() + ": base: " + e.what());
+    }
+    s.base_model_checked = true;
   }
   return s;
 }
 
 CaseExperiment BuildCase(const SweepSpec& sweep, std::size_t index) {
-  Overrides overrides;
   const std::vector<std::string>& values = sweep.cases.at(index);
+  spec::ExperimentFile document = sweep.base.document;
+  const std::string origin = sweep.file.string();
+  // the experiment's own keys first: a case may name another robot profile
   for (std::size_t j = 0; j < sweep.parameters.size(); ++j) {
-    overrides.emplace_back(sweep.parameters[j].path, values[j]);
+    const std::string& path = sweep.parameters[j].path;
+    if (!IsRobotPath(path)) spec::SetField(document, path, YAML::Node(values[j]), origin);
   }
-  return Build(sweep, overrides);
+  const std::filesystem::path robot_file = spec::RobotFileOf(document, sweep.base_file);
+  spec::RobotProfile profile = robot_file == sweep.base.robot_file
+                                   ? sweep.base.profile
+                                   : spec::ReadRobotProfile(robot_file);
+  for (std::size_t j = 0; j < sweep.parameters.size(); ++j) {
+    const std::string& path = sweep.parameters[j].path;
+    if (IsRobotPath(path)) {
+      spec::SetField(profile, PathInFile(path), YAML::Node(values[j]), origin);
+    }
+  }
+  try {
+    spec::Validate(profile, origin);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (robot " + robot_file.string() + ")");
+  }
+  CaseExperiment c{experiment::MakeExperimentSpec(document, sweep.base_file, profile, robot_file),
+                   ""};
+  if (ModelCheckKey(c.spec) != ModelCheckKey(sweep.base)) experiment::CheckAgainstModel(c.spec);
+  c.model_key = ModelKey(c.spec);
+  return c;
 }
 
 }  // namespace pneumarm::sweep

@@ -78,7 +78,7 @@ TEST(ExperimentSpec, UnknownController) {
 TEST(ExperimentSpec, ControlPeriodNotPositive) {
   const std::string msg = ErrorOf("control_period_s: 0\ncontroller: {type: spva}\n");
   EXPECT_NE(msg.find("control_period_s"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("positive"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[1e-04, 0.1] s"), std::string::npos) << msg;
 }
 
 TEST(ExperimentSpec, DiscontinuousTrajectory) {
@@ -133,7 +133,9 @@ TEST(ExperimentSpec, PhysicsTimestepMustDivideTheControlPeriod) {
   const std::string c = "controller: {type: spva}\n";
   // 1e-300 s would take 1e297 steps per period: it ran forever
   ExpectRefused(c + "physics_timestep_s: 1e-300\n",
-                {"physics_timestep_s", "at most 10000 physics steps per control period", "line 2"});
+                {"physics_timestep_s", "[1e-07, 0.1] s", "at most 10000 steps", "line 2"});
+  ExpectRefused(c + "physics_timestep_s: 1e-7\n",
+                {"physics_timestep_s", "at most 10000 physics steps per control period"});
   ExpectRefused(c + "physics_timestep_s: 0.0007\n",
                 {"physics_timestep_s", "must divide control_period_s", "2.57143"});
   ExpectRefused(c + "physics_timestep_s: 0.0036\n",
@@ -159,9 +161,12 @@ TEST(ExperimentSpec, PhysicsCouplingIsAnExperimentsChoiceThatAProfileKeeps) {
 TEST(ExperimentSpec, DurationIsBoundedByOnePeriodAndTheLogsMemory) {
   const std::string c = "controller: {type: spva}\n";
   // 1e9 s was a std::bad_alloc ("internal error"), 1e308 a vector::reserve error
-  for (const char* d : {"1e9", "1e308", "3200"}) {
+  for (const char* d : {"3200", "86400"}) {
     ExpectRefused(c + "duration_s: " + d + "\n",
                   {"duration_s", "longer than 3178.84 s (53.0 min)", "256 MiB", "152 bytes"});
+  }
+  for (const char* d : {"1e9", "1e308"}) {
+    ExpectRefused(c + "duration_s: " + d + "\n", {"duration_s", "[0, 86400] s", "line 2"});
   }
   ExpectRefused(c + "duration_s: 1e-9\n", {"duration_s", "shorter than one control period"});
   EXPECT_NEAR(io::MaxLogDuration_s(1.8e-3), 3178.84, 0.01);

@@ -42,17 +42,14 @@ TEST(RunExperiment, AStopSignalEndsTheRunAtTheNextPeriod) {
   EXPECT_EQ(rows_seen, 100);
 }
 
-// the run's model starts from a copy of the MJCF the loader compiled for its checks
-// (the file is compiled once per run): it runs as one compiled from the file again,
-// and the loader's copy stays without pneumatic parameters for the next run
-TEST(RunExperiment, TheLoadersCompiledModelRunsAsTheFileCompiledAgain) {
-  const ExperimentSpec spec = Short("mass_86_5_ppva.yaml", 3.0);
-  ASSERT_NE(spec.compiled_model, nullptr);
-  ExperimentSpec from_file = spec;
-  from_file.compiled_model.reset();
-  const std::vector<io::LogRow> a = RunExperiment(spec, BuildArmModel(spec));
-  const std::vector<io::LogRow> b = RunExperiment(from_file, BuildArmModel(from_file));
-  EXPECT_FALSE(sim::HasPneumatics(spec.compiled_model->get()));
+// the checks against the model change nothing in the spec: a run of the spec read
+// without them (what a controller on hardware loads) is the run of the loaded one
+TEST(RunExperiment, TheSpecReadWithoutTheModelRunsAsTheLoadedOne) {
+  ExperimentSpec loaded = Short("mass_86_5_ppva.yaml", 3.0);
+  ExperimentSpec read = ReadExperimentSpec(loaded.file);
+  read.duration_s = loaded.duration_s;
+  const std::vector<io::LogRow> a = RunExperiment(loaded, BuildArmModel(loaded));
+  const std::vector<io::LogRow> b = RunExperiment(read, BuildArmModel(read));
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
     ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;

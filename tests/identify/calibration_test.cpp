@@ -18,7 +18,7 @@
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/pneumatics/valve.hpp"
-#include "pneumarm/sim/robot_config.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::identify {
 namespace {
@@ -130,9 +130,8 @@ TEST(Calibration, ObjectiveIsZeroOnThePapersFiguresAndScaleFree) {
 }
 
 TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
-  std::ifstream in(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
-  std::stringstream base;
-  base << in.rdbuf();
+  const spec::RobotProfile base =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
   const std::vector<CalibrationUnknown> u = RigUnknowns();
   CalibrationResult result;
   result.best.values = {0.37, 33.0, 1.9, 0.0072, 0.061};
@@ -141,10 +140,9 @@ TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
   result.stop_reason = "evaluation budget used";
   const pneumatics::ActuatorParams nominal;
   const pneumatics::ActuatorParams fitted = ApplyUnknowns(nominal, u, result.best.values);
-  const std::string text = RigProfileText(base.str(), u, fitted, result, "pneumarm calibrate");
+  const std::string text = RigProfileText(base, u, fitted, result, "pneumarm calibrate");
   config::YamlSection root = config::YamlSection::LoadString(text, "rig.yaml");
-  config::YamlSection pn = root.Section("pneumatics");
-  const pneumatics::ActuatorParams back = sim::ReadPneumatics(pn);
+  const pneumatics::ActuatorParams back = spec::ReadRobotProfile(root).pneumatics;
   EXPECT_NEAR(
       back.valve.sonic_conductance_m3_per_s_pa / nominal.valve.sonic_conductance_m3_per_s_pa, 0.37,
       1e-5);
@@ -166,24 +164,21 @@ TEST(Calibration, TheWrittenProfileReadsBackAsTheFittedPlant) {
   const std::vector<CalibrationUnknown> uh = RigUnknownsWithHysteresis();
   CalibrationResult rh = result;
   rh.best.values = {0.37, 33.0, 0.006, 0.0072, 0.061};
-  config::YamlSection base_root = config::YamlSection::LoadString(base.str(), "robot.yaml");
-  config::YamlSection base_pn = base_root.Section("pneumatics");
-  const pneumatics::ActuatorParams fh =
-      ApplyUnknowns(sim::ReadPneumatics(base_pn), uh, rh.best.values);
-  const std::string th = RigProfileText(base.str(), uh, fh, rh, "pneumarm calibrate");
+  const pneumatics::ActuatorParams fh = ApplyUnknowns(base.pneumatics, uh, rh.best.values);
+  const std::string th = RigProfileText(base, uh, fh, rh, "pneumarm calibrate");
   config::YamlSection rig_root = config::YamlSection::LoadString(th, "rig.yaml");
-  config::YamlSection rig_pn = rig_root.Section("pneumatics");
-  const pneumatics::ActuatorParams bh = sim::ReadPneumatics(rig_pn);
+  const pneumatics::ActuatorParams bh = spec::ReadRobotProfile(rig_root).pneumatics;
   EXPECT_NEAR(bh.valve.hysteresis_fraction, 0.006, 1e-12);
   EXPECT_NEAR(bh.friction.static_n / bh.friction.coulomb_n, 1.6, 1e-5);
   EXPECT_NE(th.find("hysteresis_fraction = 0.006 -  [0, 0.01]"), std::string::npos);
-  // a base without a key to set is refused, naming it
-  try {
-    RigProfileText("pneumatics:\n  substeps: 4\n", u, fitted, result, "c");
-    FAIL() << "accepted a base profile without the keys";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sonic_conductance_m3_per_s_pa"), std::string::npos);
-  }
+  // each fitted key is marked with its nominal value, the others keep their kind
+  EXPECT_NE(text.find("coulomb_n: 33  # [N]"), std::string::npos) << text;
+  EXPECT_NE(text.find("(fitted by pneumarm calibrate; nominal 25)"), std::string::npos);
+  EXPECT_NE(text.find("viscous_n_s_per_m: 266.55  # [N s/m] viscous friction C_f (Table 1) (paper)"),
+            std::string::npos);
+  // written again from what it reads back, the profile is the same text
+  spec::RobotProfile rig = spec::ReadRobotProfile(root);
+  EXPECT_EQ(RigProfileText(base, u, rig.pneumatics, result, "pneumarm calibrate"), text);
 }
 
 std::string SourceFile(const std::string& relative) {
@@ -233,7 +228,7 @@ TEST(Calibration, AWrittenProfileReproducesTheBestEvaluationExactly) {
   result.evaluations = 1;
   result.stop_reason = "evaluation budget used";
   const std::string text =
-      RigProfileText(ReadText(robot), u, ApplyUnknowns(specs.front().pneumatics, u, values), result,
+      RigProfileText(spec::ReadRobotProfile(robot), u, ApplyUnknowns(specs.front().pneumatics, u, values), result,
                      "pneumarm calibrate");
   const std::filesystem::path rig =
       pneumarm::testing::FreshTempDir("calibration_exact") / "rig.yaml";

@@ -2,6 +2,7 @@
 // what eq. 5 implies and eq. 12's gains at it; the figure is a PNG drawn by gnuplot.
 
 #include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -105,7 +106,7 @@ TEST(PistonRoundTrip, IdentifiedProfilePredictsHeldOutClosedLoopTracking) {
   const std::filesystem::path identified = dir / "identified.yaml";
   {
     std::ofstream out(identified);
-    out << PistonProfileText(report, pneumarm::testing::ReadText(nominal));
+    out << PistonProfileText(report, spec::ReadRobotProfile(nominal));
   }
   std::printf(
       "identified: flow x%.4g, dead zone %.4g / %.4g, F_c %.4g N, F_s %.4g N, C_f %.4g N "
@@ -166,19 +167,23 @@ TEST(PistonProfile, RefusesABaseWithAControllerDesignBeforeAnyFit) {
       experiment::LoadExperiment(kSource + "/config/experiments/excitation_prbs_134.yaml");
   r.fit.params = base.pneumatics;
   r.fit.unknowns = PistonUnknowns(base.pneumatics);
-  const std::string text = pneumarm::testing::ReadText(kSource + "/config/robot.yaml");
-  // the shipped profile takes the estimates; the loop delay and the P->B dead zone are added
-  const std::string written = PistonProfileText(r, text);
+  r.design_flow_gain_kg_per_s_v = 6.7e-3;
+  r.dead_zone_estimate_v = 0.25;
+  const spec::RobotProfile shipped = spec::ReadRobotProfile(kSource + "/config/robot.yaml");
+  // the shipped profile takes the estimates, every key written with its unit and source
+  r.fit.params.friction.coulomb_n = 31.0;
+  const std::string written = PistonProfileText(r, shipped);
   EXPECT_EQ(written.rfind("# Robot profile fragment written by `pneumarm identify`.", 0), 0u);
-  EXPECT_NE(written.find("    valve_command_s: 0  # identified by pneumarm identify"),
-            std::string::npos);
-  EXPECT_NE(written.find("    dead_zone_negative_fraction: 0.05  # identified"), std::string::npos);
-  EXPECT_NE(written.find("\ncontroller_design:\n"), std::string::npos);
+  EXPECT_NE(written.find("    valve_command_s: 0  # [s]"), std::string::npos) << written;
+  EXPECT_NE(written.find("    coulomb_n: 31  # [N] Coulomb friction F_c"), std::string::npos);
+  EXPECT_NE(written.find("(identified by pneumarm identify; nominal 25)"), std::string::npos);
+  EXPECT_NE(written.find("\ncontroller_design:  #"), std::string::npos);
   const YAML::Node y = YAML::Load(written);
-  EXPECT_DOUBLE_EQ(y["pneumatics"]["friction"]["coulomb_n"].as<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(y["pneumatics"]["friction"]["coulomb_n"].as<double>(), 31.0);
   // a second identification from the written profile is refused: it has a design section
+  config::YamlSection back = config::YamlSection::LoadString(written, "identified.yaml");
   try {
-    PistonProfileText(r, written);
+    PistonProfileText(r, spec::ReadRobotProfile(back));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("already has a 'controller_design' section"),

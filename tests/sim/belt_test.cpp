@@ -5,6 +5,7 @@
 // very stiff belt, and the piston sensor on the cylinder side.
 
 #include "pneumarm/sim/belt.hpp"
+#include "pneumarm/spec/yaml_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -45,6 +46,13 @@ std::vector<double> FullM(const mjModel* m, const mjData* d) {
   std::vector<double> full(static_cast<std::size_t>(m->nv) * m->nv);
   mj_fullM(m, full.data(), d->qM);
   return full;
+}
+
+// a profile's belt section through the schema's reader
+BeltParams ReadBelt(config::YamlSection& s) {
+  BeltParams p;
+  spec::ReadInto(s, p);
+  return p;
 }
 
 TEST(ReadBelt, DefaultsToTheRigidDesignModel) {

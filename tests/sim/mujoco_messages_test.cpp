@@ -3,6 +3,7 @@
 // the step and what MuJoCo found, instead of going on from MuJoCo's silent reset.
 
 #include "pneumarm/sim/mujoco_messages.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "../support/run_command.hpp"
 
@@ -103,17 +105,16 @@ TEST_F(MujocoMessages, ADivergingSimulationStopsWithTheTimeOfTheStep) {
 }
 
 TEST_F(MujocoMessages, ARunThatDivergesExitsTwoAndLeavesNoOutput) {
-  // a viscous friction of 1e7 N s/m, explicit at 0.45 ms on ~100 kg: unstable
-  std::ifstream in(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
-  std::stringstream robot;
-  robot << in.rdbuf();
-  std::string text = robot.str();
-  const std::string key = "viscous_n_s_per_m: 266.55";
-  ASSERT_NE(text.find(key), std::string::npos);
-  text.replace(text.find(key), key.size(), "viscous_n_s_per_m: 1.0e7");
-  std::ofstream(folder_ / "robot.yaml") << text;
+  // a flexible belt at 1e9 N/m (the stiffest a profile takes) at the 1.8 ms step: the
+  // belt's mode at omega h of about 36, far beyond the explicit spring's limit of 2
+  spec::RobotProfile robot =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  robot.belt.model = spec::BeltModel::kFlexible;
+  robot.belt.stiffness_n_per_m = 1.0e9;
+  std::ofstream(folder_ / "robot.yaml") << spec::WriteRobotProfile(robot, {"a diverging rig"});
   std::ofstream(folder_ / "experiment.yaml")
       << "name: diverging\nmass_case: \"variable\"\nduration_s: 1\nrobot: robot.yaml\n"
+         "physics_timestep_s: 0.0018\n"
          "model: " PNEUMARM_SOURCE_DIR
          "/mjcf/scene.xml\n"
          "controller: {type: spva}\n"

@@ -130,20 +130,23 @@ TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   EXPECT_NE(no_prefix.find("start with 'robot.'"), std::string::npos) << no_prefix;
   const std::string through_value =
       ErrorOf("parameters:\n  - {path: duration_s.x, values: [1]}\n");
-  EXPECT_NE(through_value.find("duration_s: holds a value"), std::string::npos) << through_value;
+  EXPECT_NE(through_value.find("'duration_s.x': not a parameter"), std::string::npos)
+      << through_value;
+  const std::string structured =
+      ErrorOf("parameters:\n  - {path: trajectories, values: [table2]}\n");
+  EXPECT_NE(structured.find("a structured part"), std::string::npos) << structured;
 }
 
 // a job array's tasks load the sweep with the hash the submitting command checked: the
-// path checks (an experiment load each) are skipped only while the files hash to it
-TEST(SweepSpec, AValidatedHashSkipsThePathChecksOfTheSameFilesOnly) {
+// base's check against its compiled model is skipped only while the files hash to it
+TEST(SweepSpec, AValidatedHashSkipsTheModelCheckOfTheSameFilesOnly) {
   const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
-  EXPECT_TRUE(s.paths_checked);
+  EXPECT_TRUE(s.base_model_checked);
   const SweepSpec task = LoadSweep(kSweeps + "smoke.yaml", s.hash);
-  EXPECT_FALSE(task.paths_checked);
+  EXPECT_FALSE(task.base_model_checked);
   EXPECT_EQ(task.cases, s.cases);
   EXPECT_EQ(task.hash, s.hash);
-  EXPECT_EQ(task.base_yaml, s.base_yaml);
-  EXPECT_TRUE(LoadSweep(kSweeps + "smoke.yaml", "0000000000000000").paths_checked);
+  EXPECT_TRUE(LoadSweep(kSweeps + "smoke.yaml", "0000000000000000").base_model_checked);
   // another file under the same hash is checked, and refused
   try {
     LoadSweep(WriteSweep("parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n"),

@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/experiment/table3_report.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
@@ -104,7 +106,7 @@ struct CalibrationResult {
 
 // the shortest text that reads back to the same double (std::to_chars): what the
 // profile holds, so that reading it back gives the fitted plant bit for bit
-std::string RoundTripText(double value);
+inline std::string RoundTripText(double value) { return spec::RoundTripNumber(value); }
 
 // the chosen NLopt algorithm over the unknowns scaled to [0, 1] (the local ones from their
 // starts), each evaluation over options.seeds noise seeds counted from the experiments'
@@ -114,16 +116,20 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
                             const experiment::PaperTable3& paper,
                             const CalibrationOptions& options);
 
-// sets `key: value` (RoundTripText) on the one line of the profile `text` holding `key:`,
-// keeping its indent, with the comment "<how> (nominal <the value it replaces>)"; throws InputError
-// unless the key is found exactly once
-void SetProfileKey(std::string* text, const std::string& key, double value, const std::string& how);
+// the notes of WriteRobotProfile for every key whose value differs between `base` and
+// `changed`: "<how>; nominal <base's value>"
+std::map<std::string, std::string> ChangedKeyNotes(const spec::RobotProfile& base,
+                                                   const spec::RobotProfile& changed,
+                                                   const std::string& how);
 
-// the rig profile: `base_text` (the nominal robot.yaml) with the fitted keys set (each
-// marked as fitted; hysteresis_fraction only when it is one of `unknowns`) and a header
-// recording what was fitted, the bounds, the objective, the result and `command`; throws
-// InputError if a key to set is not found exactly once in the base
-std::string RigProfileText(const std::string& base_text,
+// `text`'s lines without their leading "# " (a header for WriteRobotProfile)
+std::vector<std::string> CommentLines(const std::string& text);
+
+// the rig profile: `base` (the nominal robot.yaml) with the fitted actuator, written by
+// the one writer (spec/robot_profile.hpp), each changed key marked as fitted with its
+// nominal value, under a header recording what was fitted, the bounds, the objective,
+// the result and `command`
+std::string RigProfileText(const spec::RobotProfile& base,
                            const std::vector<CalibrationUnknown>& unknowns,
                            const pneumatics::ActuatorParams& fitted,
                            const CalibrationResult& result, const std::string& command);

@@ -13,6 +13,7 @@
 #include "pneumarm/control/pole_placement.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/log_signals.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 
 namespace pneumarm::identify {
@@ -81,12 +82,13 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r);
 // the report as text for a terminal
 std::string PistonReportText(const PistonReport& r);
 
-// a whole robot profile: `base_text` (the --robot profile) with the estimates set, each
-// marked, the loop delay set or added, and a `controller_design:` section (the eq. 5
-// k_q and C_f and the dead-zone estimate the PVA controllers are then designed with);
-// first line the fragment marker, then comments recording the log, method and fit;
-// throws InputError if a key is missing from the base or it has controller_design
-std::string PistonProfileText(const PistonReport& r, const std::string& base_text);
+// a whole robot profile, written by the one writer (spec/robot_profile.hpp): `base` (the
+// --robot profile) with the estimates (each changed key marked with its nominal value)
+// and a `controller_design:` section (the eq. 5 k_q and C_f and the dead-zone estimate
+// the PVA controllers are then designed with); first line the fragment marker, then
+// comments recording the log, method and fit; throws InputError if the base already
+// has a controller_design
+std::string PistonProfileText(const PistonReport& r, const spec::RobotProfile& base);
 
 // measured against predicted y and chamber pressures (fit and validation segments), u
 void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& log,

@@ -13,7 +13,7 @@
 
 #include <filesystem>
 
-#include "pneumarm/config/yaml_section.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/sim/model.hpp"
 
 namespace pneumarm::sim {
@@ -21,29 +21,9 @@ namespace pneumarm::sim {
 // the name of the hinge a flexible belt adds
 inline constexpr const char* kBeltJoint = "belt";
 
-enum class BeltModel {
-  kRigid,     // the design model: joint 1 carries the arm directly (no belt joint)
-  kFlexible,  // the belt joint between the cylinder side and the arm side
-};
-
-struct BeltParams {
-  BeltModel model = BeltModel::kRigid;
-  // linear stiffness at the piston of the belt's two branches in parallel [N/m].
-  // Assumption: a 25 mm polyurethane HTD 5M belt with steel cords (the class of
-  // mjcf/README.md's belt mass), specific spring rate c_spec = 632.5 kN (ELATECH
-  // catalogue), over two branches of 0.55 m free span (from the clamp at mid-stroke along
-  // the straight run to an auxiliary pulley, 0.25 m, then to the primary pulley, 0.30 m:
-  // the spans of mjcf/cylindrical_arm.xml): 2 c_spec / 0.55 m
-  double stiffness_n_per_m = 2.3e6;
-  // linear damping at the piston [N s/m]. Assumption: a damping ratio of about 0.05 of
-  // the mode at the 134 kg pose (2 * 0.05 * sqrt(k * 2.41 kg)); polyurethane belts' loss
-  // factors are about 0.1
-  double damping_n_s_per_m = 235.0;
-};
-
-// reads a robot profile's `belt:` mapping (model, stiffness_n_per_m, damping_n_s_per_m)
-// and finishes it; every key is optional
-BeltParams ReadBelt(config::YamlSection& belt);
+// the belt's parameters: the robot profile's `belt:` (spec/robot_profile.hpp declares them)
+using spec::BeltModel;
+using spec::BeltParams;
 
 // compiles `mjcf` (a rigid-arm MJCF that ReadArmLayout accepts) with the belt: rigid is
 // Model::LoadXml; flexible inserts the belt joint after joint1 (and a 0 for it into every

@@ -12,6 +12,7 @@
 
 #include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::sim {
 
@@ -33,8 +34,8 @@ struct Linearization {
   double band_high_rad_per_s = 0.0;
 };
 
-// eq. 5's parameters from the actuator's (A, V, C_f, T, P0, R, r, and Table 1's k_q)
-control::PlantModelParams Eq5Params(const pneumatics::ActuatorParams& p);
+// eq. 5's parameters from the actuator's (spec/robot_profile.hpp)
+using spec::Eq5Params;
 
 // the actuator parameters of the "ideal" plant eq. 5 describes: linear flow with
 // k_q, no dead zone, no leakage, dead volumes of 1e-6 V, viscous friction only, a

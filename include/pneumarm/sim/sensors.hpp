@@ -6,21 +6,12 @@
 #include <cstdint>
 #include <random>
 
+#include "pneumarm/spec/robot_profile.hpp"
+
 namespace pneumarm::sim {
 
-// sensor parameters (robot.yaml `sensors:`); all are assumptions, see config/robot.yaml
-struct SensorParams {
-  // position resolution (quantisation step) [m], 0 for none
-  double position_resolution_m = 5.0e-6;
-  // position noise standard deviation [m]
-  double position_noise_std_m = 2.0e-6;
-  // pressure quantisation step [Pa], 0 for none
-  double pressure_resolution_pa = 250.0;
-  // pressure noise standard deviation [Pa]
-  double pressure_noise_std_pa = 500.0;
-  // seed of the noise stream, combined with the run's seed
-  std::uint64_t seed = 1;
-};
+// sensor parameters: the robot profile's `sensors:` (spec/robot_profile.hpp declares them)
+using spec::SensorParams;
 
 // throws InputError for a negative resolution or noise level
 void Validate(const SensorParams& p);

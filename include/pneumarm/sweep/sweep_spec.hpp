@@ -1,11 +1,12 @@
 #pragma once
 // A sweep described in YAML (config/sweeps/*.yaml): a base experiment and the
-// parameters to vary, each named by its YAML path (`controller.nominal_mass_kg`,
-// `seed`, `robot.pneumatics.valve.flow_gain_kg_per_s_v`: a `robot.` path edits the
-// robot file the experiment names). The cases are a full grid of listed values, or
-// N seeded samples over ranges (Latin hypercube or Monte Carlo). A case's experiment
-// is the base files' YAML with its values written in, read by the normal validated
-// loader, so every value is checked as in a normal run.
+// parameters to vary, each named by its key's path in the schema (docs/keys.md:
+// `controller.nominal_mass_kg`, `seed`, `robot.pneumatics.valve.flow_gain_kg_per_s_v`: a
+// `robot.` path sets a key of the robot profile the experiment names). The cases are a
+// full grid of listed values, or N seeded samples over ranges (Latin hypercube or Monte
+// Carlo). A case's experiment is the base's document and profile with its values set
+// through the schema (each checked by the one reader) and resolved as a file is, so a
+// case runs exactly as `pneumarm run` of a file holding its values.
 
 #include <cstdint>
 #include <filesystem>
@@ -43,14 +44,16 @@ struct SweepSpec {
   // cases[i][j]: the text of parameter j in case i, as written into the YAML
   std::vector<std::vector<std::string>> cases;
   std::string hash;                   // 16 hex digits over the sweep, base and robot files
-  std::string base_yaml;              // the base experiment file's text
-  bool paths_checked = false;         // LoadSweep checked every path (no validated hash)
+  // the base experiment as read (its document and profile are what a case varies)
+  experiment::ExperimentSpec base;
+  bool base_model_checked = false;    // LoadSweep checked the base against its model
 };
 
 // one case ready to run
 struct CaseExperiment {
   experiment::ExperimentSpec spec;
-  // equal for cases whose compiled model is the same (model file, timestep, pneumatics)
+  // equal for cases whose compiled model is the same: every key the schema declares as
+  // written into the model (spec::FlatField::changes_model), with its value
   std::string model_key;
 };
 
@@ -58,15 +61,16 @@ struct CaseExperiment {
 const char* DesignName(Design design);
 
 // reads and validates a sweep file: the base experiment must load, every path must be
-// one its loader reads (else an InputError naming the sweep file and the path); the
+// a key of the schema (else an InputError naming the sweep file and the path); the
 // case values themselves are checked only when a case is built. `validated_hash`: the
 // spec hash of the same files as already loaded by this program (a job array's tasks
-// get the submitting command's): when the files still hash to it, the path checks, one
-// experiment load each, are not repeated
+// get the submitting command's): when the files still hash to it, the base's check
+// against its compiled model (one MJCF compiled) is not repeated
 SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& validated_hash = "");
 
-// the experiment of case `index`: the base with that case's values written in;
-// throws InputError (naming the file and key) for a value the loader refuses
+// the experiment of case `index`: the base with that case's values set through the
+// schema and resolved; throws InputError (naming the sweep file and the key) for a
+// value the reader refuses
 CaseExperiment BuildCase(const SweepSpec& sweep, std::size_t index);
 
 }  // namespace pneumarm::sweep

@@ -1,0 +1,98 @@
+#include "pneumarm/sim/spec_checks.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "pneumarm/input_error.hpp"
+#include "pneumarm/sim/arm_layout.hpp"
+#include "pneumarm/sim/steiner_from_model.hpp"
+
+namespace pneumarm::sim {
+namespace {
+
+using spec::ExperimentSpec;
+
+// what a trajectory reaches: each segment's polynomial at 64 points of its span, and
+// its two ends (minimum-jerk transitions and plateaus have their extremes there)
+void CheckTrajectoryRange(const ExperimentSpec& spec, const control::Trajectory& trajectory,
+                          const std::string& joint, double lo, double hi, const char* unit) {
+  constexpr int kSamples = 64;
+  for (const control::TrajectorySegment& seg : trajectory.segments()) {
+    for (int i = 0; i <= kSamples; ++i) {
+      const double t_s = seg.t_begin_s + (seg.t_end_s - seg.t_begin_s) * i / kSamples;
+      const double q = trajectory.Sample(t_s).position;
+      if (q < lo - 1e-12 || q > hi + 1e-12) {
+        char msg[320];
+        std::snprintf(msg, sizeof msg,
+                      ": trajectories.%s: reaches %.6g %s at t = %.6g s, outside the range "
+                      "[%.6g, %.6g] %s of %s in %s",
+                      joint.c_str(), q, unit, t_s, lo, hi, unit,
+                      joint == "joint1" ? "the piston's stroke (joint1 times the pulley radius)"
+                                        : joint.c_str(),
+                      spec.model_file.string().c_str());
+        throw InputError(spec.file.string() + msg);
+      }
+    }
+  }
+}
+
+// every trajectory stays within its joint's range in the model (a joint without
+// limits takes any value); joint 1's reference is the piston position [m]
+void CheckTrajectoryRanges(const ExperimentSpec& spec, const mjModel* m,
+                           const ArmLayout& layout) {
+  const control::Trajectory* joints[] = {&spec.joint1, &spec.joint2, &spec.joint3,
+                                         &spec.joint4, &spec.joint5};
+  const double stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
+  for (int j = 0; j < kArmJoints; ++j) {
+    const int id = layout.joint_id[j];
+    const bool limited = m->jnt_limited[id] != 0;
+    double lo = limited ? m->jnt_range[2 * id] : -INFINITY;
+    double hi = limited ? m->jnt_range[2 * id + 1] : INFINITY;
+    const char* unit = m->jnt_type[id] == mjJNT_SLIDE ? "m" : "rad";
+    if (j == 0) {
+      lo = limited ? 0.5 * stroke_m + layout.pulley_radius_m * lo : 0.0;
+      hi = limited ? 0.5 * stroke_m + layout.pulley_radius_m * hi : stroke_m;
+      unit = "m";
+    }
+    CheckTrajectoryRange(spec, *joints[j], "joint" + std::to_string(j + 1), lo, hi, unit);
+  }
+}
+
+// a numeric mass case names the equivalent mass [kg] of a fixed pose: joints 3 and 4
+// must be held, and the model's Steiner mass there must be that mass
+void CheckMassCase(const ExperimentSpec& spec, const mjModel* m, const ArmLayout& layout) {
+  char* end = nullptr;
+  const double mass_kg = std::strtod(spec.mass_case.c_str(), &end);
+  if (end == spec.mass_case.c_str() || *end != '\0') return;  // "variable" or free text
+  const std::string where = spec.file.string() + ": mass_case " + spec.mass_case + " kg: ";
+  if (spec.joint3.segments().size() != 1 || spec.joint4.segments().size() != 1) {
+    throw InputError(where +
+                     "a fixed mass needs joints 3 and 4 held: trajectories.joint3 and "
+                     "trajectories.joint4 must be {constant: value}");
+  }
+  const inertia::SteinerParams steiner =
+      SteinerParamsFromModel(m, layout, spec.model_file.string());
+  const double q3 = spec.joint3.Sample(0.0).position;
+  const double q4 = spec.joint4.Sample(0.0).position;
+  const double at_pose_kg = inertia::SteinerEquivalentMass(steiner, q3, q4).total_kg;
+  if (std::abs(at_pose_kg - mass_kg) > 5e-3 * mass_kg) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "the model's equivalent mass at q3 = %.4g m, q4 = %.4g rad is %.2f kg, not "
+                  "%.2f kg (outside the model, or the pose does not give it)",
+                  q3, q4, at_pose_kg, mass_kg);
+    throw InputError(where + msg);
+  }
+}
+
+}  // namespace
+
+void CheckAgainstModel(const ExperimentSpec& spec, const mjModel* m) {
+  const ArmLayout layout = ReadArmLayout(m, spec.model_file.string());
+  CheckTrajectoryRanges(spec, m, layout);
+  CheckMassCase(spec, m, layout);
+}
+
+}  // namespace pneumarm::sim
