@@ -162,7 +162,8 @@ void CheckPath(const SweepSpec& s, const Parameter& p, std::size_t j) {
   const spec::FlatField* f = FindField(fields, PathInFile(p.path));
   if (f == nullptr) {
     throw InputError(where + "not a parameter the experiment reads (" +
-                     (IsRobotPath(p.path) ? "in its robot profile; " : "") +
+                     (IsRobotPath(p.path) ? "in its robot profile " + s.base.robot_file.string() + "; "
+                                          : std::string()) +
                      "docs/keys.md lists them; robot parameters start with 'robot.')");
   }
   if (f->kind == spec::FieldKind::kRaw) {
@@ -286,7 +287,8 @@ CaseExperiment BuildCase(const SweepSpec& sweep, std::size_t index) {
   for (std::size_t j = 0; j < sweep.parameters.size(); ++j) {
     const std::string& path = sweep.parameters[j].path;
     if (IsRobotPath(path)) {
-      spec::SetField(profile, PathInFile(path), YAML::Node(values[j]), origin);
+      spec::SetField(profile, PathInFile(path), YAML::Node(values[j]),
+                     origin + " (robot " + robot_file.string() + ")");
     }
   }
   try {

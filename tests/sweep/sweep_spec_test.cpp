@@ -183,7 +183,9 @@ TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
     BuildCase(s, 0);
     ADD_FAILURE() << "a negative mass was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("smoke_base.yaml: controller.nominal_mass_kg"),
+    // the value is the sweep file's, its key the experiment's
+    EXPECT_NE(std::string(e.what()).find(".yaml: controller.nominal_mass_kg: expected a number in "
+                                         "[10, 2000] kg"),
               std::string::npos)
         << e.what();
   }
