@@ -9,8 +9,8 @@
 
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/emulator/device_model.hpp"
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/device_model.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 #include "pneumarm/io/hw/modbus_tcp_plant.hpp"
 #include "pneumarm/io/hw/rt_loop.hpp"
 #include "pneumarm/sim/sim_plant.hpp"
@@ -26,10 +26,10 @@ const char* const kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variabl
 void BM_ModbusPeriodRoundTrip(benchmark::State& state) {
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(kExperiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
-  io::DeviceOptions device_options;
+  emulator::DeviceOptions device_options;
   device_options.watchdog_timeout_s = 3600.0;
-  io::DeviceModel device(spec, model, device_options);
-  io::ModbusServer server("127.0.0.1", 0, device, io::ServerFaults{}, spec.control_period_s);
+  emulator::DeviceModel device(spec, model, device_options);
+  emulator::ModbusServer server("127.0.0.1", 0, device, emulator::ServerFaults{}, spec.control_period_s);
   std::atomic<bool> stop{false};
   std::thread serving([&] { server.Serve([&] { return stop.load(); }); });
 

@@ -20,8 +20,9 @@ pneumarm_add_module(experiment DEPS pneumarm::sim pneumarm::io_hw nlohmann_json:
                     Threads::Threads PRIVATE_DEPS PkgConfig::FFTW)
 pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)
-# the device side of the wire: the simulation served as the I/O unit over Modbus TCP
-pneumarm_add_module(io/emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
+# the device side of the wire: the simulation served as the I/O unit over Modbus TCP,
+# a simulated plant on the wire, so above sim/ and experiment/ (io/hw stays below both)
+pneumarm_add_module(emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
                     Threads::Threads PRIVATE_DEPS PkgConfig::LIBMODBUS)
 pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim Threads::Threads
                     PRIVATE_DEPS Ceres::ceres PkgConfig::NLOPT)
@@ -33,7 +34,7 @@ add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
   pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
-  pneumarm_io_emulator pneumarm_identify pneumarm_sweep)
+  pneumarm_emulator pneumarm_identify pneumarm_sweep)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

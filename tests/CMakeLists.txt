@@ -9,8 +9,9 @@ pneumarm_add_tests(sim pneumarm::sim pneumarm::experiment urdfdom::urdfdom_model
 pneumarm_add_tests(experiment pneumarm::experiment)
 pneumarm_add_tests(identify pneumarm::identify)
 pneumarm_add_tests(render pneumarm::render)
-pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::io_emulator)
-pneumarm_add_tests(io/emulator pneumarm::io_emulator)
+# the hardware side's tests talk to the emulated unit (emulator/), as deploy does
+pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::emulator)
+pneumarm_add_tests(emulator pneumarm::emulator)
 pneumarm_add_tests(sweep pneumarm::sweep)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program

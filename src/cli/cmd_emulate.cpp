@@ -7,12 +7,12 @@
 
 #include "commands.hpp"
 #include "pneumarm/config/interruption.hpp"
-#include "pneumarm/io/emulator/device_emulator.hpp"
+#include "pneumarm/emulator/device_emulator.hpp"
 
 namespace pneumarm::cli {
 
 void RegisterEmulate(CLI::App& app, Runner& run) {
-  auto opt = std::make_shared<io::EmulatorOptions>();
+  auto opt = std::make_shared<emulator::EmulatorOptions>();
   auto watchdog_ms = std::make_shared<double>(opt->device.watchdog_timeout_s * 1e3);
   auto delay_ms = std::make_shared<double>(0.0);
   auto map_version = std::make_shared<int>(opt->device.map_version);
@@ -78,7 +78,7 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                         // a stop signal while the unit starts is kept: it stops as soon as it
                         // serves
                         const config::InterruptionScope signals;
-                        io::EmulatorCallbacks callbacks;
+                        emulator::EmulatorCallbacks callbacks;
                         callbacks.on_listening = [](const std::string& host, int port) {
                           std::cout << "pneumarm emulate: listening on " << host << ":" << port
                                     << std::endl;
@@ -86,7 +86,7 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                         callbacks.on_warning = [](const std::string& text) {
                           std::cerr << "pneumarm emulate: warning: " << text << std::endl;
                         };
-                        const io::DeviceReport report = io::RunEmulator(*opt, callbacks).report;
+                        const emulator::DeviceReport report = emulator::RunEmulator(*opt, callbacks).report;
                         std::cout << "pneumarm emulate: stopped; last valve command "
                                   << (std::isfinite(report.last_command_v)
                                           ? std::to_string(report.last_command_v) + " V"

@@ -16,18 +16,27 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../process_helpers.hpp"
-#include "../register_loop.hpp"
+#include "../../emulator/process_helpers.hpp"
+#include "../../emulator/register_loop.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/inertia/steiner_file.hpp"
-#include "pneumarm/io/emulator/device_emulator.hpp"
-#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/emulator/device_emulator.hpp"
+#include "pneumarm/emulator/device_model.hpp"
 #include "pneumarm/io/hw/register_map.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
 
 namespace pneumarm::io {
 namespace {
+
+// the emulated unit these tests talk to (emulator/)
+using emulator::ConnectionId;
+using emulator::DeviceModel;
+using emulator::DeviceOptions;
+using emulator::ExchangeTiming;
+using emulator::LoopThroughTheRegisters;
+using emulator::ReadExchangeTimingCsv;
+namespace proc = emulator::proc;
 
 using proc::Emulator;
 using testing::FreshTempDir;

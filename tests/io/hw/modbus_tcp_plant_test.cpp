@@ -12,10 +12,17 @@
 
 #include <cmath>
 
-#include "../served_unit.hpp"
+#include "../../emulator/served_unit.hpp"
 
 namespace pneumarm::io {
 namespace {
+
+// the emulated unit these tests talk to (emulator/)
+using emulator::DeviceOptions;
+using emulator::DeviceReport;
+using emulator::MonotonicNow_s;
+using emulator::ServerFaults;
+using emulator::Unit;
 
 ModbusTcpOptions To(const Unit& unit) {
   ModbusTcpOptions o;

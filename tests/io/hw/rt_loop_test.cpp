@@ -15,13 +15,19 @@
 
 #include "../../support/allocation_counter.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/emulator/device_model.hpp"
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/device_model.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 #include "pneumarm/io/hw/modbus_tcp_plant.hpp"
 #include "pneumarm/sim/sim_plant.hpp"
 
 namespace pneumarm::io {
 namespace {
+
+// the emulated unit these tests talk to (emulator/)
+using emulator::DeviceModel;
+using emulator::DeviceOptions;
+using emulator::ModbusServer;
+using emulator::ServerFaults;
 
 const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
 

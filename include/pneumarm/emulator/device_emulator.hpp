@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "pneumarm/io/emulator/device_model.hpp"
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/device_model.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 // the command line of `emulate`
 struct EmulatorOptions {
@@ -67,4 +67,4 @@ std::vector<ExchangeTiming> ReadExchangeTimingCsv(const std::filesystem::path& f
 // paths, before serving.
 EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbacks& callbacks = {});
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

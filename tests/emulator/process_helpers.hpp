@@ -12,7 +12,7 @@
 #include "../support/child_process.hpp"
 #include "../support/files.hpp"
 
-namespace pneumarm::io::proc {
+namespace pneumarm::emulator::proc {
 
 inline const std::string kVariablePpva =
     PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
@@ -46,4 +46,4 @@ class Emulator {
   int port_ = 0;
 };
 
-}  // namespace pneumarm::io::proc
+}  // namespace pneumarm::emulator::proc

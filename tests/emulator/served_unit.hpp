@@ -9,10 +9,10 @@
 #include <thread>
 
 #include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/io/emulator/device_model.hpp"
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/device_model.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 inline const std::string kUnitExperiment =
     PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
@@ -48,4 +48,4 @@ class Unit {
   std::thread thread_;
 };
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

@@ -18,7 +18,7 @@
 
 #include "pneumarm/io/hw/register_map.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 // the clients served at once; one more is accepted and closed (a unit has one
 // controller and a few monitors; the cap bounds the work a crowd of connections makes)
@@ -39,10 +39,11 @@ class RegisterDevice {
  public:
   virtual ~RegisterDevice() = default;
   // the input registers for a read arriving at now_s (CLOCK_MONOTONIC [s])
-  virtual void ReadInputs(double now_s, InputRegisters& regs) = 0;
+  virtual void ReadInputs(double now_s, io::InputRegisters& regs) = 0;
   // the holding registers after a write by connection `from` arriving at now_s;
   // false: refused (the registers are left as they were)
-  virtual bool WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) = 0;
+  virtual bool WriteHolding(double now_s, const io::HoldingRegisters& regs,
+                            ConnectionId from) = 0;
   // connection `who` closed at now_s (by either side)
   virtual void Disconnected(double now_s, ConnectionId who) = 0;
   // periodic work at now_s (physics, watchdog)
@@ -85,4 +86,4 @@ class ModbusServer {
 // CLOCK_MONOTONIC now [s]
 double MonotonicNow_s() noexcept;
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

@@ -34,12 +34,12 @@
 #include <vector>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 #include "pneumarm/io/hw/register_map.hpp"
 #include "pneumarm/io/hw/watchdog.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 // the unit's settings and test hooks (run times [s]; infinity: never)
 struct DeviceOptions {
@@ -50,7 +50,7 @@ struct DeviceOptions {
   double watchdog_timeout_s = 0.200;
   double freeze_heartbeat_after_s = std::numeric_limits<double>::infinity();
   double nan_after_s = std::numeric_limits<double>::infinity();  // piston position NaN
-  std::uint16_t map_version = kRegisterMapVersion;               // what the unit claims to speak
+  std::uint16_t map_version = io::kRegisterMapVersion;           // what the unit claims to speak
   bool lockstep = false;  // physics clocked by the command writes instead of the wall clock
 };
 
@@ -106,9 +106,9 @@ class DeviceModel final : public RegisterDevice {
   DeviceModel& operator=(const DeviceModel&) = delete;
 
   // every call below may come from any thread (one lock)
-  void ReadInputs(double now_s, InputRegisters& regs) override;
+  void ReadInputs(double now_s, io::InputRegisters& regs) override;
   // false when another connection owns the outputs (counted in refused_writes)
-  bool WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) override;
+  bool WriteHolding(double now_s, const io::HoldingRegisters& regs, ConnectionId from) override;
   // the owner's connection gone: outputs disabled, valve centred
   void Disconnected(double now_s, ConnectionId who) override;
   void Tick(double now_s) override;
@@ -147,7 +147,7 @@ class DeviceModel final : public RegisterDevice {
   const experiment::ExperimentSpec& spec_;
   DeviceOptions options_;
   sim::Simulation sim_;
-  HeartbeatWatchdog watchdog_;
+  io::HeartbeatWatchdog watchdog_;
   DeviceReport report_;
   double start_s_ = 0.0;       // wall time of the run's start
   long lockstep_periods_ = 0;  // command writes since the run's start (lockstep only)
@@ -168,4 +168,4 @@ class DeviceModel final : public RegisterDevice {
   std::thread clock_;
 };
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

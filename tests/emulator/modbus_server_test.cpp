@@ -12,7 +12,7 @@
 // are closed; the connection that enabled the outputs
 // owns them, the others' writes get exception 06 and are counted.
 
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -39,10 +39,25 @@
 #include <vector>
 
 #include "pneumarm/input_error.hpp"
-#include "../served_unit.hpp"
+#include "served_unit.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 namespace {
+
+// the register map and hardware-side names used here (io/hw)
+using io::EncodeCommandFrame;
+using io::HoldingRegisters;
+using io::InputRegisters;
+using io::kControlEnable;
+using io::kHoldingRegisterCount;
+using io::kHrHeartbeat;
+using io::kHrValveCommand;
+using io::kInputRegisterCount;
+using io::kIrHeartbeat;
+using io::kIrMapVersion;
+using io::kIrPistonPosition;
+using io::kIrValveApplied;
+using io::kRegisterMapVersion;
 
 // a device whose inputs count up, recording the writes it gets
 class FakeDevice final : public RegisterDevice {
@@ -630,4 +645,4 @@ TEST(ModbusServer, OneControllerOwnsTheValveOthersMayOnlyRead) {
 }
 
 }  // namespace
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

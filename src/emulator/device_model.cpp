@@ -1,4 +1,4 @@
-#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/emulator/device_model.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/experiment/runner.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 DeviceModel::DeviceModel(const experiment::ExperimentSpec& spec, const sim::ArmModel& model,
                          const DeviceOptions& options)
@@ -118,7 +118,7 @@ double DeviceModel::TickLocked(double now_s) {
   return now_s;
 }
 
-void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
+void DeviceModel::ReadInputs(double now_s, io::InputRegisters& regs) {
   std::lock_guard<std::mutex> lock(mutex_);
   now_s = TickLocked(now_s);
   ++report_.reads;
@@ -127,30 +127,30 @@ void DeviceModel::ReadInputs(double now_s, InputRegisters& regs) {
   const double run_s = RunTimeLocked_s(now_s);
   // hooks compare against run time, which is NaN (never reached) before the run
   if (!(run_s >= options_.freeze_heartbeat_after_s)) ++heartbeat_;
-  SensorFrame f;
+  io::SensorFrame f;
   f.piston_position_m = run_s >= options_.nan_after_s ? std::nan("") : m.piston_position_m;
   f.pressure_a_pa = m.pressure_a_pa;
   f.pressure_b_pa = m.pressure_b_pa;
   f.q3_m = m.q3_m;
   f.q4_rad = m.q4_rad;
-  f.status = static_cast<std::uint16_t>((report_.enabled ? kStatusEnabled : 0) |
-                                        (report_.watchdog_tripped ? kStatusWatchdogTrip : 0) |
-                                        (report_.command_fault ? kStatusCommandFault : 0) |
-                                        (options_.lockstep ? kStatusLockstep : 0));
+  f.status = static_cast<std::uint16_t>((report_.enabled ? io::kStatusEnabled : 0) |
+                                        (report_.watchdog_tripped ? io::kStatusWatchdogTrip : 0) |
+                                        (report_.command_fault ? io::kStatusCommandFault : 0) |
+                                        (options_.lockstep ? io::kStatusLockstep : 0));
   f.heartbeat = heartbeat_;
   f.valve_applied_v = report_.applied_v;
   f.map_version = options_.map_version;
-  EncodeSensorFrame(f, regs);
+  io::EncodeSensorFrame(f, regs);
 }
 
-bool DeviceModel::WriteHolding(double now_s, const HoldingRegisters& regs, ConnectionId from) {
+bool DeviceModel::WriteHolding(double now_s, const io::HoldingRegisters& regs, ConnectionId from) {
   std::lock_guard<std::mutex> lock(mutex_);
   now_s = OrderedLocked(now_s);
   if (owner_ != 0 && from != owner_) {
     ++report_.refused_writes;
     return false;
   }
-  const CommandFrame c = DecodeCommandFrame(regs);
+  const io::CommandFrame c = io::DecodeCommandFrame(regs);
   const bool run_starts = c.enable && !report_.enabled;
   if (run_starts) {
     // rising edge: a new run from the experiment's initial state
@@ -223,4 +223,4 @@ std::vector<ExchangeTiming> DeviceModel::Exchanges() const {
   return exchanges_;
 }
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

@@ -1,4 +1,4 @@
-#include "pneumarm/io/emulator/modbus_server.hpp"
+#include "pneumarm/emulator/modbus_server.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -19,7 +19,13 @@
 
 #include "pneumarm/input_error.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
+
+// the register map the server serves (io/hw/register_map.hpp)
+using io::HoldingRegisters;
+using io::InputRegisters;
+using io::kHoldingRegisterCount;
+using io::kInputRegisterCount;
 
 double MonotonicNow_s() noexcept {
   timespec ts{};
@@ -382,4 +388,4 @@ void ModbusServer::Serve(const std::function<bool()>& stop) {
   }
 }
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

@@ -1,4 +1,4 @@
-#include "pneumarm/io/emulator/device_emulator.hpp"
+#include "pneumarm/emulator/device_emulator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +19,7 @@
 #include "pneumarm/io/hw/realtime.hpp"
 #include "pneumarm/io/hw/stop_signal.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 namespace {
 
 // a JSON number, or null for NaN
@@ -70,7 +70,7 @@ void CheckOutput(const char* option, const std::filesystem::path& path,
 }
 
 // the unit's server on `where`; a refusal to listen is the listen option's error
-std::unique_ptr<ModbusServer> Listen(const EmulatorOptions& options, const PlantUrl& where,
+std::unique_ptr<ModbusServer> Listen(const EmulatorOptions& options, const io::PlantUrl& where,
                                      DeviceModel& device, double tick_s) {
   try {
     return std::make_unique<ModbusServer>(where.host, where.port, device, options.faults, tick_s);
@@ -171,7 +171,7 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
   const auto warn = [&](const std::string& text) {
     if (callbacks.on_warning) callbacks.on_warning(text);
   };
-  const PlantUrl where = ParseHostPort(options.listen, "listen", true);
+  const io::PlantUrl where = io::ParseHostPort(options.listen, "listen", true);
   const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   DeviceModel device(spec, model, options.device);
@@ -179,9 +179,9 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
       Listen(options, where, device, spec.control_period_s);
   ModbusServer& server = *listening;
 
-  const StopSignalScope signals;
-  RealtimeStatus realtime;
-  if (options.realtime) realtime = EnterRealtime(options.priority);
+  const io::StopSignalScope signals;
+  io::RealtimeStatus realtime;
+  if (options.realtime) realtime = io::EnterRealtime(options.priority);
   if (!realtime.warning.empty()) warn("not real-time: " + realtime.warning);
   if (!server.loopback()) {
     warn("the unit listens on " + options.listen +
@@ -195,11 +195,12 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
   if (callbacks.on_listening) callbacks.on_listening(where.host, server.port());
   const double started_s = MonotonicNow_s();
   server.Serve([&] {
-    return StopSignalScope::received() != 0 || MonotonicNow_s() - started_s >= options.exit_after_s;
+    return io::StopSignalScope::received() != 0 ||
+           MonotonicNow_s() - started_s >= options.exit_after_s;
   });
 
   device.StopClock();
-  if (options.realtime) LeaveRealtime(realtime);
+  if (options.realtime) io::LeaveRealtime(realtime);
   EmulatorResult result{device.Report(MonotonicNow_s()), device.Exchanges()};
   if (!options.report.empty()) {
     config::WriteFileAtomically(options.report, DeviceReportJson(result.report));
@@ -210,4 +211,4 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
   return result;
 }
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

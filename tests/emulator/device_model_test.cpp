@@ -6,7 +6,7 @@
 // lockstep the physics advance one period per command write, and a loop through the
 // registers is the in-process run up to the registers' resolution.
 
-#include "pneumarm/io/emulator/device_model.hpp"
+#include "pneumarm/emulator/device_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,10 +18,22 @@
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
-#include "../register_loop.hpp"
+#include "register_loop.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 namespace {
+
+// the register map and hardware-side names used here (io/hw)
+using io::DecodeSensorFrame;
+using io::EncodeCommandFrame;
+using io::HoldingRegisters;
+using io::InputRegisters;
+using io::SensorFrame;
+using io::kStatusCommandFault;
+using io::kStatusEnabled;
+using io::kStatusLockstep;
+using io::kStatusSensorFault;
+using io::kStatusWatchdogTrip;
 
 const std::string kExperiment = PNEUMARM_SOURCE_DIR "/config/experiments/variable_ppva.yaml";
 // the connection the controller's writes come from
@@ -382,4 +394,4 @@ TEST_F(DeviceModelTest, InLockstepALoopThroughTheRegistersIsTheInProcessRun) {
 }
 
 }  // namespace
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

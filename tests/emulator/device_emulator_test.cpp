@@ -4,7 +4,7 @@
 // refused; the unit's watchdog centres the valve when the heartbeat stops; listening
 // beyond loopback warns; bad listen addresses are input errors.
 
-#include "pneumarm/io/emulator/device_emulator.hpp"
+#include "pneumarm/emulator/device_emulator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,13 +22,23 @@
 #include <thread>
 #include <vector>
 
-#include "../../support/run_command.hpp"
+#include "../support/run_command.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/register_map.hpp"
-#include "../process_helpers.hpp"
+#include "process_helpers.hpp"
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 namespace {
+
+// the register map and hardware-side names used here (io/hw)
+using io::EncodeCommandFrame;
+using io::HoldingRegisters;
+using io::InputRegisters;
+using io::kHoldingRegisterCount;
+using io::kInputRegisterCount;
+using io::kRegisterMapVersion;
+using io::kStatusEnabled;
+using io::kStatusWatchdogTrip;
 
 using proc::Emulator;
 using testing::FreshTempDir;
@@ -245,4 +255,4 @@ TEST(DeviceEmulator, TimingRecordsEachExchangeOfTheRunInRunTime) {
 }
 
 }  // namespace
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator
