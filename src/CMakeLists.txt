@@ -3,7 +3,8 @@ pneumarm_add_module(config DEPS yaml-cpp PRIVATE_DEPS ${PNEUMARM_LIBCSV_LIBRARY}
 target_include_directories(pneumarm_config PRIVATE ${PNEUMARM_LIBCSV_INCLUDE_DIR})
 pneumarm_add_module(pneumatics)
 pneumarm_add_module(inertia DEPS pneumarm::config)
-pneumarm_add_module(control DEPS pneumarm::inertia)
+# control/ holds the frozen-loop analysis too (Eigen: the closed-loop matrix, header only)
+pneumarm_add_module(control DEPS pneumarm::inertia Eigen3::Eigen)
 target_compile_definitions(pneumarm_config PRIVATE
   PNEUMARM_SOURCE_DATA_DIR="${PNEUMARM_SOURCE_DATA_DIR}"
   PNEUMARM_INSTALL_DATA_DIR="${PNEUMARM_INSTALL_DATA_DIR}"

@@ -37,9 +37,9 @@ control::PvaGains Gains(const RobustnessSetup& s, control::PvaMode mode,
   return control::GainsFromModel(control::Eq5(model, design_kg), desired);
 }
 
-FrozenLoop LoopAt(const RobustnessSetup& s, double mass_kg, const control::PvaGains& gains,
-                  double delay_s) {
-  FrozenLoop loop;
+control::FrozenLoop LoopAt(const RobustnessSetup& s, double mass_kg,
+                           const control::PvaGains& gains, double delay_s) {
+  control::FrozenLoop loop;
   loop.plant = control::Eq5(s.truth, mass_kg);
   loop.gains = gains;
   loop.period_s = s.controller.differentiator.period_s;
@@ -81,8 +81,8 @@ RobustnessMap Map(const RobustnessSetup& s, Uncertain p, control::PvaMode mode,
     for (std::size_t ix = 0; ix < nx; ++ix) {
       const double mass = m.masses_kg[ix];
       const double believed = p == Uncertain::kMass ? mass * (1.0 + e) : mass;
-      const FrozenLoopPoles poles =
-          LoopPoles(LoopAt(s, mass, Gains(s, mode, model, believed, desired), delay_s));
+      const control::FrozenLoopPoles poles =
+          control::LoopPoles(LoopAt(s, mass, Gains(s, mode, model, believed, desired), delay_s));
       m.spectral_radius[iy][ix] = poles.spectral_radius;
       m.decay_rate_per_s[iy][ix] = poles.decay_rate_per_s;
       m.damping[iy][ix] = poles.dominant_damping;
@@ -199,7 +199,8 @@ RobustnessStudy RunRobustnessStudy(const RobustnessSetup& setup) {
     for (double mass : setup.masses_kg) {
       const control::PvaGains g = Gains(setup, mode, setup.controller.plant,
                                         mass * setup.controller.mass_estimate_scale, desired);
-      const FrozenLoopPoles poles = LoopPoles(LoopAt(setup, mass, g, setup.delay_s));
+      const control::FrozenLoopPoles poles =
+          control::LoopPoles(LoopAt(setup, mass, g, setup.delay_s));
       line.spectral_radius.push_back(poles.spectral_radius);
       line.damping.push_back(poles.dominant_damping);
       line.gains.push_back(g);

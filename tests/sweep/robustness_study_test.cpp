@@ -76,18 +76,18 @@ TEST(RobustnessStudy, TheBoundaryIsWhereTheSpectralRadiusIsOne) {
   // the SPVA at 86.5 kg (gains designed for 134) turns unstable inside 0-30 ms
   ASSERT_TRUE(std::isfinite(spva.boundary_above[0]));
   EXPECT_TRUE(std::isnan(spva.boundary_below[0]));  // nothing below a zero delay
-  FrozenLoop loop;
+  control::FrozenLoop loop;
   loop.plant = control::Eq5(s.truth, 86.5);
   loop.gains = control::GainsFromModel(control::Eq5(s.truth, 134.0),
                                        control::DesignCoefficients(s.controller.poles));
   loop.acceleration_filter = s.controller.differentiator.acceleration_filter;
   loop.delay_s = spva.boundary_above[0];
   // linear between grid points 5 ms apart: the radius there is 1 to a few 1e-4
-  EXPECT_NEAR(LoopPoles(loop).spectral_radius, 1.0, 1e-3);
+  EXPECT_NEAR(control::LoopPoles(loop).spectral_radius, 1.0, 1e-3);
   loop.delay_s = spva.boundary_above[0] - 2e-3;
-  EXPECT_LT(LoopPoles(loop).spectral_radius, 1.0);
+  EXPECT_LT(control::LoopPoles(loop).spectral_radius, 1.0);
   loop.delay_s = spva.boundary_above[0] + 2e-3;
-  EXPECT_GT(LoopPoles(loop).spectral_radius, 1.0);
+  EXPECT_GT(control::LoopPoles(loop).spectral_radius, 1.0);
 }
 
 TEST(RobustnessStudy, JsonAndFiguresCarryEveryMap) {

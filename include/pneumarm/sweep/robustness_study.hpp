@@ -1,7 +1,7 @@
 #pragma once
 // The frozen-time robustness study of the SPVA and the PPVA (the paper leaves the
 // stability of the parameterised controller and its robustness to parameter
-// uncertainty as future work): the linearised loop of sweep/frozen_loop.hpp at every
+// uncertainty as future work): the linearised loop of control/frozen_loop.hpp at every
 // true equivalent mass m_E of a grid, with the controller's gains designed on estimates
 // of one parameter off by a relative error (its other estimates exact), or with another
 // loop delay (which the design ignores). Its outputs: per map, the spectral radius, the
@@ -17,7 +17,7 @@
 
 #include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/control/pva_controller.hpp"
-#include "pneumarm/sweep/frozen_loop.hpp"
+#include "pneumarm/control/frozen_loop.hpp"
 
 namespace pneumarm::sweep {
 

@@ -1,4 +1,4 @@
-#include "pneumarm/sweep/frozen_loop.hpp"
+#include "pneumarm/control/frozen_loop.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/input_error.hpp"
 
-namespace pneumarm::sweep {
+namespace pneumarm::control {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -224,4 +224,4 @@ TEST(FrozenLoop, WholePeriodsOfDelayHoldThatManyCommands) {
 }
 
 }  // namespace
-}  // namespace pneumarm::sweep
+}  // namespace pneumarm::control

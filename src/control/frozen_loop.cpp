@@ -1,4 +1,4 @@
-#include "pneumarm/sweep/frozen_loop.hpp"
+#include "pneumarm/control/frozen_loop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "pneumarm/control/low_pass_filter.hpp"
 #include "pneumarm/input_error.hpp"
 
-namespace pneumarm::sweep {
+namespace pneumarm::control {
 namespace {
 
 // the plant's continuous state space: x = (y, dy, ddy), dddy = -a1 dy - a2 ddy + b0 u
@@ -154,4 +154,4 @@ FrozenLoopPoles LoopPoles(const FrozenLoop& loop) {
   return out;
 }
 
-}  // namespace pneumarm::sweep
+}  // namespace pneumarm::control

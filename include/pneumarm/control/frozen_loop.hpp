@@ -24,7 +24,7 @@
 #include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/control/pole_placement.hpp"
 
-namespace pneumarm::sweep {
+namespace pneumarm::control {
 
 // one frozen operating point: the true plant, the gains the controller uses, timing
 struct FrozenLoop {
@@ -69,4 +69,4 @@ Eigen::MatrixXd ClosedLoopMatrix(const FrozenLoop& loop);
 // the eigenvalues of ClosedLoopMatrix (Eigen's EigenSolver) and their summary
 FrozenLoopPoles LoopPoles(const FrozenLoop& loop);
 
-}  // namespace pneumarm::sweep
+}  // namespace pneumarm::control
