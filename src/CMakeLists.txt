@@ -14,11 +14,13 @@ target_compile_definitions(pneumarm_config PRIVATE
 pneumarm_add_module(io/hw DEPS pneumarm::control pneumarm::inertia pneumarm::config
                     nlohmann_json::nlohmann_json Threads::Threads
                     PRIVATE_DEPS PkgConfig::LIBMODBUS)
+# the gnuplot driver: line figures and callers' scripts drawn as PNG (every plot)
+pneumarm_add_module(plot DEPS pneumarm::config)
 pneumarm_add_module(sim DEPS pneumarm::pneumatics pneumarm::inertia pneumarm::control
                     pneumarm::config pneumarm::io_hw mujoco::mujoco Eigen3::Eigen
                     PRIVATE_DEPS urdfdom::urdfdom_model tinyxml2::tinyxml2)
 pneumarm_add_module(experiment DEPS pneumarm::sim pneumarm::io_hw nlohmann_json::nlohmann_json
-                    Threads::Threads PRIVATE_DEPS PkgConfig::FFTW)
+                    Threads::Threads PRIVATE_DEPS pneumarm::plot PkgConfig::FFTW)
 pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Threads
                     PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::LIBAV)
 # the device side of the wire: the simulation served as the I/O unit over Modbus TCP,
@@ -26,16 +28,16 @@ pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Thre
 pneumarm_add_module(emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
                     Threads::Threads PRIVATE_DEPS PkgConfig::LIBMODBUS)
 pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim Threads::Threads
-                    PRIVATE_DEPS Ceres::ceres PkgConfig::NLOPT)
+                    PRIVATE_DEPS pneumarm::plot Ceres::ceres PkgConfig::NLOPT)
 pneumarm_add_module(sweep DEPS pneumarm::experiment pneumarm::sim Threads::Threads
-                    PRIVATE_DEPS PkgConfig::GSL)
+                    PRIVATE_DEPS pneumarm::plot PkgConfig::GSL)
 
 # pneumarm::pneumarm: the whole toolkit, for consumers of the installed package.
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
 target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
   pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
-  pneumarm_emulator pneumarm_identify pneumarm_sweep)
+  pneumarm_plot pneumarm_emulator pneumarm_identify pneumarm_sweep)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -17,8 +17,8 @@
 #include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/output_target.hpp"
 #include "pneumarm/config/yaml_section.hpp"
-#include "pneumarm/experiment/plots.hpp"
 #include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/robot_config.hpp"
 
@@ -108,7 +108,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   }
   std::unique_ptr<config::StagingDir> out;
   if (!opt.out.empty()) {
-    experiment::FindGnuplot();
+    plot::FindGnuplot();
     out = std::make_unique<config::StagingDir>(
         opt.out, "--out", "identify", std::vector<std::filesystem::path>{opt.log, profile});
   }

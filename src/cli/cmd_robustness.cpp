@@ -13,7 +13,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sweep/robustness_study.hpp"
 
@@ -90,7 +90,7 @@ int RunRobustness(const RobustnessOptions& opt) {
                      "a PVA controller (spva or ppva), not open_loop");
   }
   if (!opt.robot.empty()) experiment::ApplyRobotProfile(opt.robot, &spec);
-  experiment::FindGnuplot();
+  plot::FindGnuplot();
   std::vector<fs::path> inputs{experiment_file, spec.robot_file};
   if (!opt.robot.empty()) inputs.emplace_back(opt.robot);
   config::StagingDir out(opt.out, "--out", "robustness", inputs);

@@ -16,7 +16,7 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/input_error.hpp"
-#include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 #include "pneumarm/sweep/gather.hpp"
 #include "pneumarm/sweep/results_table.hpp"
 #include "pneumarm/sweep/slurm_job.hpp"
@@ -162,7 +162,7 @@ int RunAnalyze(const Options& o) {
   if (tables.size() == 2) {
     paired = sweep::ComparePaired(tables[0], o.analyze_dirs[0], tables[1], o.analyze_dirs[1]);
   }
-  experiment::FindGnuplot();
+  plot::FindGnuplot();
   config::StagingDir out(
       o.analyze_out, "--out", "sweep analyze",
       std::vector<std::filesystem::path>(o.analyze_dirs.begin(), o.analyze_dirs.end()));

@@ -8,7 +8,7 @@
 
 #include "pneumarm/input_error.hpp"
 
-#include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
 namespace pneumarm::identify {
@@ -358,25 +358,25 @@ void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& lo
   const auto part = [](const std::vector<double>& v, std::size_t b, std::size_t e) {
     return std::vector<double>(v.begin() + static_cast<long>(b), v.begin() + static_cast<long>(e));
   };
-  experiment::SignalPanel position{"(a) piston position", "y [mm]", {}};
+  plot::SignalPanel position{"(a) piston position", "y [mm]", {}};
   position.curves.push_back({"y measured", log.t_s, scaled(log.y_m, 0, n, 1e3)});
   position.curves.push_back({Printf("model, fit segments (NRMSE %.3f)", f.nrmse_y_fit),
                              part(log.t_s, 0, split), scaled(f.predicted_y_m, 0, split, 1e3)});
   position.curves.push_back(
       {Printf("model, validation segments (NRMSE %.3f)", f.nrmse_y_validation),
        part(log.t_s, split, n), scaled(f.predicted_y_m, split, n, 1e3)});
-  experiment::SignalPanel pressure{"(b) chamber pressures", "p [bar]", {}};
+  plot::SignalPanel pressure{"(b) chamber pressures", "p [bar]", {}};
   pressure.curves.push_back({"p1 measured", log.t_s, scaled(log.p1_pa, 0, n, 1e-5)});
   pressure.curves.push_back({"p1 model", log.t_s, scaled(f.predicted_pa_pa, 0, n, 1e-5)});
   pressure.curves.push_back({"p2 measured", log.t_s, scaled(log.p2_pa, 0, n, 1e-5)});
   pressure.curves.push_back({"p2 model", log.t_s, scaled(f.predicted_pb_pa, 0, n, 1e-5)});
-  experiment::SignalPanel error{"(c) measured - model", "y measured - model [mm]", {}};
+  plot::SignalPanel error{"(c) measured - model", "y measured - model [mm]", {}};
   std::vector<double> residual(n);
   for (std::size_t k = 0; k < n; ++k) residual[k] = (log.y_m[k] - f.predicted_y_m[k]) * 1e3;
   error.curves.push_back({"residual", log.t_s, residual});
-  experiment::SignalPanel command{"(d) valve command", "u [V]", {}};
+  plot::SignalPanel command{"(d) valve command", "u [V]", {}};
   command.curves.push_back({"u", log.t_s, log.u_v});
-  experiment::WriteSignalFigure(png, "identify, piston model: " + log.file.filename().string(),
+  plot::WriteSignalFigure(png, "identify, piston model: " + log.file.filename().string(),
                                 {position, pressure, error, command});
 }
 
@@ -392,19 +392,19 @@ void WriteFitFigure(const std::filesystem::path& png, const LogSignals& log,
     return std::vector<double>(v.begin() + static_cast<long>(b), v.begin() + static_cast<long>(e));
   };
   const std::size_t n = log.t_s.size();
-  experiment::SignalPanel position{"(a) piston position", "y [mm]", {}};
+  plot::SignalPanel position{"(a) piston position", "y [mm]", {}};
   position.curves.push_back({"y measured", log.t_s, mm(log.y_m, 0, n)});
   position.curves.push_back({Printf("model, fit part (NRMSE %.3f)", r.linear.nrmse_fit),
                              part(log.t_s, 0, split), mm(r.linear.predicted_y_m, 0, split)});
   position.curves.push_back({Printf("model, validation part (NRMSE %.3f)", r.linear.nrmse_validation),
                              part(log.t_s, split, n), mm(r.linear.predicted_y_m, split, n)});
-  experiment::SignalPanel error{"(b) measured - model", "measured - model [mm]", {}};
+  plot::SignalPanel error{"(b) measured - model", "measured - model [mm]", {}};
   std::vector<double> residual(n);
   for (std::size_t k = 0; k < n; ++k) residual[k] = (log.y_m[k] - r.linear.predicted_y_m[k]) * 1e3;
   error.curves.push_back({"residual", log.t_s, residual});
-  experiment::SignalPanel command{"(c) valve command", "u [V]", {}};
+  plot::SignalPanel command{"(c) valve command", "u [V]", {}};
   command.curves.push_back({"u", log.t_s, log.u_v});
-  experiment::WriteSignalFigure(png, "identify: " + log.file.filename().string(),
+  plot::WriteSignalFigure(png, "identify: " + log.file.filename().string(),
                                 {position, error, command});
 }
 

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "pneumarm/experiment/plots.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -291,7 +291,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
   // decay rates beyond +-kRate 1/s and damping below kLeastDamping share the end colours
   constexpr double kRate = 8.0;
   constexpr double kLeastDamping = -0.2;
-  std::vector<experiment::GnuplotData> data;
+  std::vector<plot::GnuplotData> data;
   std::vector<std::string> outputs;
   std::string script;
   for (Uncertain p : kAll) {
@@ -300,7 +300,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
     const std::string name = UncertainName(p);
     const std::string file = "robustness_" + name + ".png";
     outputs.push_back(file);
-    script += experiment::GnuplotPngTerminal(1400, 1000);
+    script += plot::GnuplotPngTerminal(1400, 1000);
     script += "set output '" + file + "'\n";
     script += "set multiplot layout 2,2 title 'frozen-time loop: true m_E against " +
               std::string(delay ? "the true loop delay (the design assumes none)"
@@ -340,7 +340,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
   data.erase(std::unique(data.begin(), data.end(),
                          [](const auto& a, const auto& b) { return a.name == b.name; }),
              data.end());
-  return experiment::RunGnuplotJob(dir, script, data, outputs);
+  return plot::RunGnuplotJob(dir, script, data, outputs);
 }
 
 }  // namespace pneumarm::sweep

@@ -13,7 +13,7 @@
 
 #include "pneumarm/config/csv_file.hpp"
 #include "pneumarm/input_error.hpp"
-#include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -320,7 +320,7 @@ std::vector<std::filesystem::path> WriteHistograms(const std::filesystem::path& 
   if (sweeps.empty()) return {};
   const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
   constexpr int kBins = 30;
-  std::vector<experiment::GnuplotData> data;
+  std::vector<plot::GnuplotData> data;
   std::vector<std::string> outputs;
   std::string script;
   for (std::size_t m = 0; m < sweeps.front().metrics.size(); ++m) {
@@ -336,7 +336,7 @@ std::vector<std::filesystem::path> WriteHistograms(const std::filesystem::path& 
     const double width = hi > lo ? (hi - lo) / kBins : std::max(1e-12, std::abs(lo) * 1e-3);
     const std::string file = "histogram_" + metric + ".png";
     outputs.push_back(file);
-    script += experiment::GnuplotPngTerminal(900, 600);
+    script += plot::GnuplotPngTerminal(900, 600);
     script += "set output '" + file + "'\nset title '" + metric +
               ": distribution over the cases' noenhanced\nset xlabel '" + metric +
               "' noenhanced\nset ylabel 'cases'\nset grid\nset style fill transparent solid 0.45 "
@@ -364,7 +364,7 @@ std::vector<std::filesystem::path> WriteHistograms(const std::filesystem::path& 
     }
     script += "\nset output\n";
   }
-  return experiment::RunGnuplotJob(dir, script, data, outputs);
+  return plot::RunGnuplotJob(dir, script, data, outputs);
 }
 
 }  // namespace pneumarm::sweep
