@@ -1,4 +1,5 @@
-# Modules, listed so that each one names only what it may include (DESIGN.md).
+# Modules, from the bottom layer up, each naming only what it may include (DESIGN.md);
+# these declarations are the table the layering test checks every include against.
 pneumarm_add_module(config DEPS yaml-cpp PRIVATE_DEPS ${PNEUMARM_LIBCSV_LIBRARY})
 target_include_directories(pneumarm_config PRIVATE ${PNEUMARM_LIBCSV_INCLUDE_DIR})
 pneumarm_add_module(pneumatics)
@@ -35,10 +36,12 @@ pneumarm_add_module(sweep DEPS pneumarm::experiment pneumarm::sim Threads::Threa
 # pneumarm::pneumarm: the whole toolkit, for consumers of the installed package.
 add_library(pneumarm INTERFACE)
 add_library(pneumarm::pneumarm ALIAS pneumarm)
-target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pneumarm_control
-  pneumarm_config pneumarm_io_hw pneumarm_sim pneumarm_experiment pneumarm_render
-  pneumarm_plot pneumarm_emulator pneumarm_identify pneumarm_sweep)
+get_property(pneumarm_all_modules GLOBAL PROPERTY PNEUMARM_MODULES)
+list(TRANSFORM pneumarm_all_modules PREPEND pneumarm_ OUTPUT_VARIABLE pneumarm_all_targets)
+target_link_libraries(pneumarm INTERFACE ${pneumarm_all_targets})
 install(TARGETS pneumarm EXPORT pneumarmTargets)
+# the table of the modules: read by the layering test
+pneumarm_write_module_table(${PROJECT_BINARY_DIR}/pneumarmModules.cmake PROGRAM cli)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(pneumarm_cli ${cli_sources})

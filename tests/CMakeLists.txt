@@ -33,3 +33,15 @@ set_tests_properties(install.consumer_builds_against_installed_package PROPERTIE
 add_test(NAME install.hw_consumer_builds_without_mujoco
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.hw_consumer_builds_without_mujoco PROPERTIES TIMEOUT 600)
+
+# no include runs from a lower module to a higher one: every #include "pneumarm/..." of
+# src/ and include/ against the modules' table declared in src/CMakeLists.txt; and the
+# check itself finds exactly the offences planted in tests/data/layers_upward
+add_test(NAME layers.no_include_runs_upward
+         COMMAND ${CMAKE_COMMAND} -DTABLE=${PROJECT_BINARY_DIR}/pneumarmModules.cmake
+                 -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/layers/check_includes.cmake)
+add_test(NAME layers.check_finds_planted_upward_includes
+         COMMAND ${CMAKE_COMMAND} -DTABLE=${CMAKE_SOURCE_DIR}/tests/data/layers_upward/modules.cmake
+                 -DROOT=${CMAKE_SOURCE_DIR}/tests/data/layers_upward
+                 -DEXPECTED=${CMAKE_SOURCE_DIR}/tests/data/layers_upward/expected.txt
+                 -P ${CMAKE_SOURCE_DIR}/tests/layers/check_includes.cmake)

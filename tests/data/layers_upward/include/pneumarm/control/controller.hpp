@@ -1,0 +1,2 @@
+#pragma once
+#include "pneumarm/input_error.hpp"
