@@ -39,8 +39,6 @@ endif()
 # ---- install and package config ----
 install(DIRECTORY include/pneumarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY mjcf config DESTINATION ${CMAKE_INSTALL_DATADIR}/pneumarm)
-install(EXPORT pneumarmTargets NAMESPACE pneumarm:: FILE pneumarmTargets.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pneumarmConfig.cmake.in
   ${CMAKE_BINARY_DIR}/pneumarmConfig.cmake

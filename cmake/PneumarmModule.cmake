@@ -7,7 +7,9 @@
 # declarations is the order of the layers, and no cycle can be declared), its sources
 # may include the headers of its DEPS and PRIVATE_DEPS and of what those export, its
 # headers those of its DEPS and of what they export. pneumarm_write_module_table writes
-# the table for the layering test (tests/layers).
+# the table for the layering test (tests/layers) and the installed package's
+# components (cmake/pneumarmConfig.cmake.in), each module a component with its own
+# export set and the external packages it needs.
 set(PNEUMARM_WARNINGS -Wall -Wextra -Wpedantic)
 set_property(GLOBAL PROPERTY PNEUMARM_MODULES "")
 
@@ -63,8 +65,10 @@ function(pneumarm_add_module dir)
   target_compile_features(pneumarm_${name} ${scope} cxx_std_17)
   target_link_libraries(pneumarm_${name} ${scope} ${ARG_DEPS})
   set_target_properties(pneumarm_${name} PROPERTIES EXPORT_NAME ${name})
-  install(TARGETS pneumarm_${name} EXPORT pneumarmTargets
+  install(TARGETS pneumarm_${name} EXPORT pneumarm_${name}Targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT pneumarm_${name}Targets NAMESPACE pneumarm:: FILE pneumarm_${name}Targets.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 endfunction()
 
 # pneumarm_write_module_table(FILE PROGRAM DIR): the modules' table as CMake code, one

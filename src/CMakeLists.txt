@@ -40,8 +40,12 @@ get_property(pneumarm_all_modules GLOBAL PROPERTY PNEUMARM_MODULES)
 list(TRANSFORM pneumarm_all_modules PREPEND pneumarm_ OUTPUT_VARIABLE pneumarm_all_targets)
 target_link_libraries(pneumarm INTERFACE ${pneumarm_all_targets})
 install(TARGETS pneumarm EXPORT pneumarmTargets)
-# the table of the modules: read by the layering test
+install(EXPORT pneumarmTargets NAMESPACE pneumarm:: FILE pneumarmTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
+# the table of the modules: read by the layering test and by the installed package
 pneumarm_write_module_table(${PROJECT_BINARY_DIR}/pneumarmModules.cmake PROGRAM cli)
+install(FILES ${PROJECT_BINARY_DIR}/pneumarmModules.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(pneumarm_cli ${cli_sources})
