@@ -126,7 +126,7 @@ void RegisterRobustness(CLI::App& app, Runner& run) {
       "Frozen-time linear analysis of the SPVA and PPVA loops: closed-loop poles of the "
       "third-order plant in discrete time (zero-order hold, loop delay, the controller's "
       "differentiator and filters) over the true m_E 85-185 kg and estimate errors of +-50 % "
-      "in m_E, k_q, P0, C_f (and loop delays 0-15 ms): DIR/robustness.json and "
+      "in m_E, k_q, P0, C_f (and loop delays 0-30 ms): DIR/robustness.json and "
       "DIR/robustness_<parameter>.png");
   cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")->required();
   cmd->add_option("--robot", opt->robot,

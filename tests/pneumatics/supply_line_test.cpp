@@ -11,7 +11,7 @@
 namespace pneumarm::pneumatics {
 namespace {
 
-constexpr double kDt = 4.5e-4;  // s, the physics step
+constexpr double kDt = 4.5e-4;  // s, the pneumatic sub-step of the Table 3 runs (1.8 ms / 4)
 constexpr double kMid = 0.225;  // m, mid-stroke
 
 ActuatorParams WithLine() {

@@ -17,7 +17,9 @@ namespace pneumarm::sim {
 namespace {
 
 const std::string kScene = std::string(PNEUMARM_SOURCE_DIR) + "/mjcf/scene.xml";
-constexpr double kTimestep_s = 4.5e-4;  // the experiments' physics timestep
+// the MJCF's own physics timestep (the open-loop and excitation runs'; the Table 3 runs
+// take 1.8 ms steps, their pneumatic states sub-stepped at this 0.45 ms)
+constexpr double kTimestep_s = 4.5e-4;
 
 // one model for the whole suite: compiling it is the expensive part
 const ArmModel& Arm() {

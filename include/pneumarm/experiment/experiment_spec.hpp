@@ -63,7 +63,10 @@ struct ExperimentSpec {
   sim::BeltParams belt;                // the profile's `belt:` (rigid unless it says)
   double duration_s = 60.0;
   double control_period_s = 1.8e-3;    // paper: 1.8 ms
-  double physics_timestep_s = 4.5e-4;  // 4 physics steps per control period
+  // physics step [s] when the key is absent: the MJCF's 0.45 ms, 4 steps per control
+  // period (the open-loop and excitation runs set the same); the Table 3 runs set 1.8 ms,
+  // one step per period, their pneumatic states sub-stepped 4 x 0.45 ms (robot.yaml)
+  double physics_timestep_s = 4.5e-4;
   std::uint64_t seed = 1;
   ControllerKind controller = ControllerKind::kPpva;
   control::PvaConfig pva;              // used unless open loop
