@@ -7,11 +7,13 @@ pneumarm_add_tests(config pneumarm::config)
 pneumarm_add_tests(spec pneumarm::spec)
 # the simulated plant is tested under the run that uses it (experiment/)
 pneumarm_add_tests(sim pneumarm::sim pneumarm::experiment urdfdom::urdfdom_model)
+pneumarm_add_tests(plot pneumarm::plot)
 pneumarm_add_tests(experiment pneumarm::experiment)
 pneumarm_add_tests(identify pneumarm::identify)
 pneumarm_add_tests(render pneumarm::render)
-pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::io_emulator)
-pneumarm_add_tests(io/emulator pneumarm::io_emulator)
+# the hardware side's tests talk to the emulated unit (emulator/), as deploy does
+pneumarm_add_tests(io/hw pneumarm::io_hw pneumarm::emulator)
+pneumarm_add_tests(emulator pneumarm::emulator)
 pneumarm_add_tests(sweep pneumarm::sweep)
 pneumarm_add_tests(cli pneumarm::pneumarm)
 # the CLI tests run the built program
@@ -32,3 +34,15 @@ set_tests_properties(install.consumer_builds_against_installed_package PROPERTIE
 add_test(NAME install.hw_consumer_builds_without_mujoco
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.hw_consumer_builds_without_mujoco PROPERTIES TIMEOUT 600)
+
+# no include runs from a lower module to a higher one: every #include "pneumarm/..." of
+# src/ and include/ against the modules' table declared in src/CMakeLists.txt; and the
+# check itself finds exactly the offences planted in tests/data/layers_upward
+add_test(NAME layers.no_include_runs_upward
+         COMMAND ${CMAKE_COMMAND} -DTABLE=${PROJECT_BINARY_DIR}/pneumarmModules.cmake
+                 -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/layers/check_includes.cmake)
+add_test(NAME layers.check_finds_planted_upward_includes
+         COMMAND ${CMAKE_COMMAND} -DTABLE=${CMAKE_SOURCE_DIR}/tests/data/layers_upward/modules.cmake
+                 -DROOT=${CMAKE_SOURCE_DIR}/tests/data/layers_upward
+                 -DEXPECTED=${CMAKE_SOURCE_DIR}/tests/data/layers_upward/expected.txt
+                 -P ${CMAKE_SOURCE_DIR}/tests/layers/check_includes.cmake)

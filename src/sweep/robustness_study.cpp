@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "pneumarm/experiment/plots.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -37,9 +37,9 @@ control::PvaGains Gains(const RobustnessSetup& s, control::PvaMode mode,
   return control::GainsFromModel(control::Eq5(model, design_kg), desired);
 }
 
-FrozenLoop LoopAt(const RobustnessSetup& s, double mass_kg, const control::PvaGains& gains,
-                  double delay_s) {
-  FrozenLoop loop;
+control::FrozenLoop LoopAt(const RobustnessSetup& s, double mass_kg,
+                           const control::PvaGains& gains, double delay_s) {
+  control::FrozenLoop loop;
   loop.plant = control::Eq5(s.truth, mass_kg);
   loop.gains = gains;
   loop.period_s = s.controller.differentiator.period_s;
@@ -81,8 +81,8 @@ RobustnessMap Map(const RobustnessSetup& s, Uncertain p, control::PvaMode mode,
     for (std::size_t ix = 0; ix < nx; ++ix) {
       const double mass = m.masses_kg[ix];
       const double believed = p == Uncertain::kMass ? mass * (1.0 + e) : mass;
-      const FrozenLoopPoles poles =
-          LoopPoles(LoopAt(s, mass, Gains(s, mode, model, believed, desired), delay_s));
+      const control::FrozenLoopPoles poles =
+          control::LoopPoles(LoopAt(s, mass, Gains(s, mode, model, believed, desired), delay_s));
       m.spectral_radius[iy][ix] = poles.spectral_radius;
       m.decay_rate_per_s[iy][ix] = poles.decay_rate_per_s;
       m.damping[iy][ix] = poles.dominant_damping;
@@ -199,7 +199,8 @@ RobustnessStudy RunRobustnessStudy(const RobustnessSetup& setup) {
     for (double mass : setup.masses_kg) {
       const control::PvaGains g = Gains(setup, mode, setup.controller.plant,
                                         mass * setup.controller.mass_estimate_scale, desired);
-      const FrozenLoopPoles poles = LoopPoles(LoopAt(setup, mass, g, setup.delay_s));
+      const control::FrozenLoopPoles poles =
+          control::LoopPoles(LoopAt(setup, mass, g, setup.delay_s));
       line.spectral_radius.push_back(poles.spectral_radius);
       line.damping.push_back(poles.dominant_damping);
       line.gains.push_back(g);
@@ -290,7 +291,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
   // decay rates beyond +-kRate 1/s and damping below kLeastDamping share the end colours
   constexpr double kRate = 8.0;
   constexpr double kLeastDamping = -0.2;
-  std::vector<experiment::GnuplotData> data;
+  std::vector<plot::GnuplotData> data;
   std::vector<std::string> outputs;
   std::string script;
   for (Uncertain p : kAll) {
@@ -299,7 +300,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
     const std::string name = UncertainName(p);
     const std::string file = "robustness_" + name + ".png";
     outputs.push_back(file);
-    script += experiment::GnuplotPngTerminal(1400, 1000);
+    script += plot::GnuplotPngTerminal(1400, 1000);
     script += "set output '" + file + "'\n";
     script += "set multiplot layout 2,2 title 'frozen-time loop: true m_E against " +
               std::string(delay ? "the true loop delay (the design assumes none)"
@@ -339,7 +340,7 @@ std::vector<std::filesystem::path> WriteRobustnessFigures(const std::filesystem:
   data.erase(std::unique(data.begin(), data.end(),
                          [](const auto& a, const auto& b) { return a.name == b.name; }),
              data.end());
-  return experiment::RunGnuplotJob(dir, script, data, outputs);
+  return plot::RunGnuplotJob(dir, script, data, outputs);
 }
 
 }  // namespace pneumarm::sweep
