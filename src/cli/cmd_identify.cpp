@@ -102,6 +102,8 @@ int RunIdentify(const IdentifyOptions& opt) {
     trial.profile_file = profile;
     trial.fit.params = params;
     trial.fit.unknowns = identify::PistonUnknowns(params);
+    trial.design_flow_gain_kg_per_s_v = params.valve.flow_gain_kg_per_s_v;
+    trial.dead_zone_estimate_v = params.valve.dead_zone_fraction * params.valve.max_command_v;
     identify::PistonProfileText(trial, base_profile);
   }
   std::unique_ptr<config::StagingDir> out;

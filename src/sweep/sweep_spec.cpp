@@ -31,15 +31,6 @@ std::string ReadText(const std::filesystem::path& file) {
   return text.str();
 }
 
-YAML::Node ParseTree(const std::string& text, const std::string& origin) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin + ": not valid YAML: " + e.msg + " (line " +
-                     std::to_string(e.mark.line + 1) + ")");
-  }
-}
-
 // the path inside its file: a robot.* path without the prefix, else the path itself
 bool IsRobotPath(const std::string& path) { return path.rfind(kRobotPrefix, 0) == 0; }
 std::string PathInFile(const std::string& path) {
