@@ -36,6 +36,11 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                   "Write the last run's exchanges (when each sample was served and each "
                   "command came, in run time) to this CSV file on exit");
   cmd->add_option("--exit-after", opt->exit_after_s, "Stop by itself after S seconds");
+  cmd->add_option("--idle-timeout", opt->connections.idle_timeout_s,
+                  "Close a connection that sends no complete request for S seconds (at least "
+                  "1; inf: never); when all 16 slots are taken, a newcomer replaces the "
+                  "longest silent connection, never the one that enabled the outputs")
+      ->capture_default_str();
   cmd->add_option("--freeze-heartbeat-after", opt->device.freeze_heartbeat_after_s,
                   "Test hook: the sensor heartbeat stops changing S seconds into the run");
   cmd->add_option("--nan-after", opt->device.nan_after_s,
@@ -73,7 +78,8 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                        {"device.nan_after_s", "--nan-after"},
                        {"faults.delay_after_s", "--delay-after"},
                        {"faults.drop_after_s", "--drop-after"},
-                       {"exit_after_s", "--exit-after"}},
+                       {"exit_after_s", "--exit-after"},
+                       {"connections.idle_timeout_s", "--idle-timeout"}},
                       [opt] {
                         // a stop signal while the unit starts is kept: it stops as soon as it
                         // serves

@@ -20,11 +20,12 @@ inline const std::string kUnitExperiment =
 // the emulated unit served from a thread until destroyed
 class Unit {
  public:
-  Unit(const DeviceOptions& device, const ServerFaults& faults)
+  Unit(const DeviceOptions& device, const ServerFaults& faults,
+       const ConnectionLimits& limits = {})
       : spec_(experiment::LoadExperiment(kUnitExperiment)),
         model_(experiment::BuildArmModel(spec_)),
         device_(spec_, model_, device),
-        server_("127.0.0.1", 0, device_, faults, spec_.control_period_s),
+        server_("127.0.0.1", 0, device_, faults, spec_.control_period_s, limits),
         thread_([this] { server_.Serve([this] { return stop_.load(); }); }) {
     device_.StartClock(spec_.control_period_s);
   }
@@ -38,6 +39,7 @@ class Unit {
     device_.StopClock();
   }
   DeviceReport Report() const { return device_.Report(MonotonicNow_s()); }
+  ConnectionCounts connections() const { return server_.counts(); }
 
  private:
   experiment::ExperimentSpec spec_;

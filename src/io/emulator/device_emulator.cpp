@@ -36,6 +36,12 @@ void CheckOptions(const EmulatorOptions& o) {
                       "gives a watchdog timeout of " + MessageNumber(o.device.watchdog_timeout_s) +
                           " s; it must be > 0 s");
   }
+  if (!(o.connections.idle_timeout_s >= 1.0)) {
+    throw OptionError("emulate", "connections.idle_timeout_s",
+                      MessageNumber(o.connections.idle_timeout_s) +
+                          " s: must be >= 1 s (a monitor polling once a second keeps its "
+                          "connection; inf: never)");
+  }
   if (o.priority < 1 || o.priority > 99) {
     throw OptionError("emulate", "priority", std::to_string(o.priority) + ": must be 1..99");
   }
@@ -73,7 +79,8 @@ void CheckOutput(const char* option, const std::filesystem::path& path,
 std::unique_ptr<ModbusServer> Listen(const EmulatorOptions& options, const PlantUrl& where,
                                      DeviceModel& device, double tick_s) {
   try {
-    return std::make_unique<ModbusServer>(where.host, where.port, device, options.faults, tick_s);
+    return std::make_unique<ModbusServer>(where.host, where.port, device, options.faults, tick_s,
+                                          options.connections);
   } catch (const InputError& e) {
     throw OptionError("emulate", "listen", "'" + options.listen + "': " + e.what());
   }
@@ -100,6 +107,8 @@ std::string DeviceReportJson(const DeviceReport& r) {
   j["clock_late_max_s"] = r.clock_late_max_s;
   j["exchanges_recorded"] = r.exchanges_recorded;
   j["exchanges_dropped"] = r.exchanges_dropped;
+  j["connections_timed_out"] = r.connections_timed_out;
+  j["connections_evicted"] = r.connections_evicted;
   return j.dump(2) + "\n";
 }
 
@@ -201,6 +210,8 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
   device.StopClock();
   if (options.realtime) LeaveRealtime(realtime);
   EmulatorResult result{device.Report(MonotonicNow_s()), device.Exchanges()};
+  result.report.connections_timed_out = server.counts().timed_out;
+  result.report.connections_evicted = server.counts().evicted;
   if (!options.report.empty()) {
     config::WriteFileAtomically(options.report, DeviceReportJson(result.report));
   }

@@ -211,6 +211,11 @@ void DeviceModel::Disconnected(double now_s, ConnectionId who) {
   ApplyValve();
 }
 
+ConnectionId DeviceModel::Owner() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return owner_;
+}
+
 DeviceReport DeviceModel::Report(double now_s) const {
   std::lock_guard<std::mutex> lock(mutex_);
   DeviceReport r = report_;

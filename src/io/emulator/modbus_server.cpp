@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cerrno>
 #include <cmath>
@@ -39,10 +40,13 @@ constexpr int kMaxReadCount = 125;
 constexpr int kMaxWriteCount = 123;
 
 // one client connection: the bytes received of its next request, the reply it
-// waits for, if delayed, and the reply bytes not yet sent
+// waits for, if delayed, the reply bytes not yet sent, and when it last completed a
+// request (its acceptance until its first)
 struct Client {
   int fd = -1;
   ConnectionId id = 0;
+  double active_s = 0.0;   // CLOCK_MONOTONIC [s]
+  bool requested = false;  // a complete request has come
   std::vector<std::uint8_t> outbox;
   std::array<std::uint8_t, 2 * MODBUS_TCP_MAX_ADU_LENGTH> inbox{};
   int inbox_length = 0;
@@ -91,6 +95,10 @@ struct ModbusServer::Impl {
   RegisterDevice& device;
   ServerFaults faults;
   double tick_s;
+  ConnectionLimits limits;
+  std::atomic<long> accepted{0};
+  std::atomic<long> timed_out{0};
+  std::atomic<long> evicted{0};
   modbus_t* ctx = nullptr;
   modbus_mapping_t* mapping = nullptr;
   int listen_fd = -1;
@@ -101,8 +109,8 @@ struct ModbusServer::Impl {
   ConnectionId last_id = 0;
   std::vector<Client> clients;
 
-  Impl(RegisterDevice& d, const ServerFaults& f, double tick)
-      : device(d), faults(f), tick_s(tick) {}
+  Impl(RegisterDevice& d, const ServerFaults& f, double tick, const ConnectionLimits& l)
+      : device(d), faults(f), tick_s(tick), limits(l) {}
 
   ~Impl() {
     for (Client& c : clients) {
@@ -213,6 +221,8 @@ struct ModbusServer::Impl {
   void Handle(Client& c, const std::uint8_t* adu, int length, double now_s) {
     // a request supersedes the late reply its client gave up waiting for
     c.pending = false;
+    c.active_s = now_s;
+    c.requested = true;
     if (const int refusal = RefusalOf(adu, length)) {
       // answered here: modbus_reply would sleep its response timeout (0.5 s) and
       // flush, stalling every other client of this thread
@@ -264,18 +274,51 @@ struct ModbusServer::Impl {
     c.inbox_length -= used;
   }
 
-  // takes every connection waiting; beyond kMaxModbusClients, closes it at once
-  // (the client sees the connection closed before any reply)
-  void Accept() {
+  // closes every connection that has completed no request for the idle timeout
+  void CloseSilent(double now_s) {
+    for (Client& c : clients) {
+      if (c.fd >= 0 && now_s - c.active_s > limits.idle_timeout_s) {
+        Close(c, now_s);
+        ++timed_out;
+      }
+    }
+  }
+
+  // the open connection a newcomer may replace when every slot is taken: not the
+  // owner's; of the others, one that never completed a request before one that did,
+  // then the one silent the longest (the oldest, among those that never spoke).
+  // Null when there is none (only the owner is open)
+  Client* Evictable() {
+    const ConnectionId owner = device.Owner();
+    Client* victim = nullptr;
+    for (Client& c : clients) {
+      if (c.fd < 0 || (owner != 0 && c.id == owner)) continue;
+      if (victim == nullptr || (!c.requested && victim->requested) ||
+          (c.requested == victim->requested && c.active_s < victim->active_s)) {
+        victim = &c;
+      }
+    }
+    return victim;
+  }
+
+  // takes every connection waiting; beyond kMaxModbusClients, it takes the slot of
+  // the Evictable connection (which sees its connection closed)
+  void Accept(double now_s) {
     for (;;) {
       const int fd = accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (fd < 0) return;
       const auto open = std::count_if(clients.begin(), clients.end(),
                                       [](const Client& c) { return c.fd >= 0; });
       if (open >= kMaxModbusClients) {
-        close(fd);
-        continue;
+        Client* victim = Evictable();
+        if (victim == nullptr) {
+          close(fd);
+          continue;
+        }
+        Close(*victim, now_s);
+        ++evicted;
       }
+      ++accepted;
       // the kernel's share of the unsent replies bounded too (it doubles the value),
       // so that a client that does not read shows within a few kilobytes
       const int send_buffer_bytes = kMaxUnsentReplyBytes;
@@ -283,14 +326,16 @@ struct ModbusServer::Impl {
       Client c;
       c.fd = fd;
       c.id = ++last_id;
+      c.active_s = now_s;
       clients.push_back(std::move(c));
     }
   }
 };
 
 ModbusServer::ModbusServer(const std::string& host, int port, RegisterDevice& device,
-                           const ServerFaults& faults, double tick_s)
-    : impl_(std::make_unique<Impl>(device, faults, tick_s)) {
+                           const ServerFaults& faults, double tick_s,
+                           const ConnectionLimits& limits)
+    : impl_(std::make_unique<Impl>(device, faults, tick_s, limits)) {
   const std::string where = host + ":" + std::to_string(port);
   const std::string service = std::to_string(port);
   impl_->ctx = modbus_new_tcp_pi(host.c_str(), service.c_str());
@@ -331,6 +376,10 @@ ModbusServer::ModbusServer(const std::string& host, int port, RegisterDevice& de
 
 ModbusServer::~ModbusServer() = default;
 
+ConnectionCounts ModbusServer::counts() const {
+  return {impl_->accepted.load(), impl_->timed_out.load(), impl_->evicted.load()};
+}
+
 void ModbusServer::Serve(const std::function<bool()>& stop) {
   Impl& s = *impl_;
   double next_tick_s = MonotonicNow_s();
@@ -347,6 +396,7 @@ void ModbusServer::Serve(const std::function<bool()>& stop) {
     for (Client& c : s.clients) {
       if (c.fd >= 0 && c.pending && now_s >= c.send_at_s) s.Reply(c, now_s);
     }
+    s.CloseSilent(now_s);
     s.clients.erase(std::remove_if(s.clients.begin(), s.clients.end(),
                                    [](const Client& c) { return c.fd < 0; }),
                     s.clients.end());
@@ -373,7 +423,7 @@ void ModbusServer::Serve(const std::function<bool()>& stop) {
     now_s = MonotonicNow_s();
     // the clients of this round's select, not those Accept adds
     const std::size_t polled = s.clients.size();
-    if (FD_ISSET(s.listen_fd, &readable)) s.Accept();
+    if (FD_ISSET(s.listen_fd, &readable)) s.Accept(now_s);
     for (std::size_t i = 0; i < polled; ++i) {
       Client& c = s.clients[i];
       if (c.fd >= 0 && FD_ISSET(c.fd, &writable)) s.Flush(c, now_s);

@@ -2,7 +2,8 @@
 // the documented registers and writes the valve command, which lasts as long as its
 // connection; while another controller owns the outputs mbpoll may read, its write is
 // refused; the unit's watchdog centres the valve when the heartbeat stops; listening
-// beyond loopback warns; bad listen addresses are input errors.
+// beyond loopback warns; bad listen addresses are input errors; deploy connects and
+// runs to the end beside sixteen idle and eight slow-loris connections.
 
 #include "pneumarm/io/emulator/device_emulator.hpp"
 
@@ -25,7 +26,9 @@
 #include "../../support/run_command.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/register_map.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "../process_helpers.hpp"
+#include "../raw_client.hpp"
 
 namespace pneumarm::io {
 namespace {
@@ -148,6 +151,15 @@ TEST(DeviceEmulator, BadListenAddressesAndReportPathsAreInputErrors) {
     EXPECT_EQ(child.Wait(30.0), 2) << listen << ": " << child.err();
     EXPECT_NE(child.err().find("--listen"), std::string::npos) << child.err();
   }
+  // an idle timeout that would cut off a monitor polling once a second, or none at all
+  for (const std::string timeout : {"0.5", "0", "-1", "nan"}) {
+    PneumarmProcess child({"emulate", proc::kVariablePpva, "--listen", "127.0.0.1:0",
+                           "--idle-timeout", timeout, "--exit-after", "5"},
+                          dir, "idle");
+    EXPECT_EQ(child.Wait(30.0), 2) << timeout << ": " << child.err();
+    EXPECT_NE(child.err().find("--idle-timeout"), std::string::npos) << child.err();
+    EXPECT_EQ(child.out().find("listening"), std::string::npos) << child.out();
+  }
   // a report that cannot be written: refused before listening, not after the run
   PneumarmProcess child({"emulate", proc::kVariablePpva, "--listen", "127.0.0.1:0", "--report",
                "/proc/no-such-folder/report.json", "--exit-after", "5"},
@@ -242,6 +254,49 @@ TEST(DeviceEmulator, TimingRecordsEachExchangeOfTheRunInRunTime) {
   const auto report = nlohmann::json::parse(ReadText(emu.report()));
   EXPECT_EQ(report["exchanges_recorded"].get<long>(), 2);
   EXPECT_EQ(report["exchanges_dropped"].get<long>(), 0);
+}
+
+TEST(DeviceEmulator, DeployRunsToTheEndBesideSixteenIdleAndEightSlowLorisConnections) {
+  // sixteen connections that never send a byte and eight that send one a second of a
+  // request they never complete hold more than every slot before deploy connects. With
+  // the former policy (the 17th connection closed at once) deploy failed with exit 4;
+  // now its connection takes the slot of the oldest idle one and, once it has enabled
+  // the outputs, its slot is never taken. No idle timeout (600 s): the slots' policy
+  // alone lets it in; in lockstep, deploy unpaced: the verdict depends on no timing
+  const auto dir = FreshTempDir("io-emulate-crowd");
+  Emulator emu(dir, {"--lockstep", "--idle-timeout", "600"});
+  std::vector<std::unique_ptr<RawClient>> idle;
+  std::vector<std::unique_ptr<RawClient>> loris;
+  for (int k = 0; k < 16; ++k) {
+    idle.push_back(std::make_unique<RawClient>(emu.port(), 5.0));
+    ASSERT_TRUE(idle.back()->connected());
+  }
+  for (int k = 0; k < 8; ++k) {
+    loris.push_back(std::make_unique<RawClient>(emu.port(), 5.0));
+    ASSERT_TRUE(loris.back()->connected());
+  }
+  const SlowLoris sending(loris, 1.0);
+  constexpr double kDuration_s = 3.0;
+  constexpr double kPeriod_s = 1.8e-3;
+  PneumarmProcess deploy({"deploy", "--plant", emu.url(), "--experiment", proc::kVariablePpva,
+                          "--out", (dir / "out").string(), "--duration",
+                          std::to_string(kDuration_s), "--unpaced", "--timeout-ms", "2000",
+                          "--stale-ms", "2000"},
+                         dir, "deploy");
+  ASSERT_EQ(deploy.Wait(120.0), 0) << deploy.err();
+  const auto rows = io::ReadLogCsv(dir / "out" / "log.csv");
+  EXPECT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
+  // 24 + deploy's connection in 16 slots: nine of the crowd made room, the oldest idle
+  // ones (none of them had completed a request); no slow-loris client among them
+  EXPECT_EQ(ClosedByServer(idle), 9);
+  EXPECT_EQ(ClosedByServer(loris), 0);
+  EXPECT_EQ(emu.Stop(), 0);
+  const auto report = nlohmann::json::parse(ReadText(emu.report()));
+  // the run went to the end: every period's command, and the safe one after it
+  EXPECT_EQ(report["writes"].get<long>(), static_cast<long>(rows.size()) + 2);
+  EXPECT_EQ(report["last_command_v"].get<double>(), 0.0);
+  EXPECT_EQ(report["connections_evicted"].get<long>(), 9);
+  EXPECT_EQ(report["connections_timed_out"].get<long>(), 0);
 }
 
 }  // namespace

@@ -8,9 +8,12 @@
 // receive would block the thread for its 0.5 s byte timeout, and its exception path
 // sleeps as long), and the latter loses its connection. A client that never reads its
 // replies is disconnected while the others are answered and the unit's watchdog runs;
-// a burst of 400 connections opens at once (the listen queue) and those beyond the cap
-// are closed; the connection that enabled the outputs
-// owns them, the others' writes get exception 06 and are counted.
+// a burst of 400 connections opens at once (the listen queue); a newcomer beyond the
+// cap takes the slot of the longest silent connection (one that never completed a
+// request first), so that sixteen slow-loris clients keep nobody out, and never the
+// slot of the connection that enabled the outputs; a silent or slow-loris connection
+// is closed after the idle timeout; the connection that enabled the outputs owns
+// them, the others' writes get exception 06 and are counted.
 
 #include "pneumarm/io/emulator/modbus_server.hpp"
 
@@ -39,6 +42,7 @@
 #include <vector>
 
 #include "pneumarm/input_error.hpp"
+#include "../raw_client.hpp"
 #include "../served_unit.hpp"
 
 namespace pneumarm::io {
@@ -60,6 +64,7 @@ class FakeDevice final : public RegisterDevice {
     return true;
   }
   void Disconnected(double, ConnectionId) override {}
+  ConnectionId Owner() const override { return 0; }
   void Tick(double) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (started_) {
@@ -209,103 +214,6 @@ TEST(ModbusServer, TheDropHookClosesTheConnectionsOnceAndNewOnesAreAccepted) {
   EXPECT_EQ(client.ReadInputs(in), kInputRegisterCount);
   EXPECT_EQ(client.ReadInputs(in), kInputRegisterCount);  // only once
 }
-
-using Bytes = std::vector<std::uint8_t>;
-
-// function codes of the Modbus application protocol (1.1b3)
-constexpr std::uint8_t kReadHolding = 0x03;
-constexpr std::uint8_t kReadInput = 0x04;
-constexpr std::uint8_t kWriteMultiple = 0x10;
-constexpr std::uint8_t kDeviceIdentification = 0x2b;
-
-// a Modbus TCP request: MBAP header (transaction, protocol 0, length, unit 1) + PDU
-Bytes Request(std::uint16_t transaction, const Bytes& pdu) {
-  const auto following = static_cast<std::uint16_t>(pdu.size() + 1);
-  Bytes adu;
-  adu.reserve(7 + pdu.size());
-  for (const std::uint16_t word : {transaction, std::uint16_t{0}, following}) {
-    adu.push_back(static_cast<std::uint8_t>(word >> 8));
-    adu.push_back(static_cast<std::uint8_t>(word & 0xff));
-  }
-  adu.push_back(1);  // unit id
-  for (const std::uint8_t byte : pdu) adu.push_back(byte);
-  return adu;
-}
-
-// a read of `count` registers from `address` with function `function`
-Bytes Read(std::uint16_t transaction, std::uint8_t function, std::uint16_t address,
-           std::uint16_t count) {
-  return Request(
-      transaction,
-      {function, static_cast<std::uint8_t>(address >> 8), static_cast<std::uint8_t>(address & 0xff),
-       static_cast<std::uint8_t>(count >> 8), static_cast<std::uint8_t>(count & 0xff)});
-}
-
-// a raw TCP connection to the unit; every receive waits at most `timeout_s`
-class RawClient {
- public:
-  // receive_buffer_bytes > 0: that SO_RCVBUF (so that unread replies back up soon)
-  RawClient(int port, double timeout_s, int receive_buffer_bytes = 0)
-      : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
-    if (receive_buffer_bytes > 0) {
-      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof(receive_buffer_bytes));
-    }
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
-    timeval tv{};
-    tv.tv_sec = static_cast<time_t>(timeout_s);
-    tv.tv_usec = static_cast<suseconds_t>((timeout_s - static_cast<double>(tv.tv_sec)) * 1e6);
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
-  }
-  ~RawClient() { close(fd_); }
-  RawClient(const RawClient&) = delete;
-  RawClient& operator=(const RawClient&) = delete;
-
-  bool connected() const { return connected_; }
-  void Send(const Bytes& bytes) const {
-    ASSERT_EQ(send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL),
-              static_cast<ssize_t>(bytes.size()));
-  }
-  // one whole response (by its MBAP length); empty if the connection closed or the
-  // timeout passed first
-  Bytes Receive() const {
-    Bytes header = Exactly(6);
-    if (header.size() < 6) return {};
-    const Bytes rest = Exactly((header[4] << 8) | header[5]);
-    header.insert(header.end(), rest.begin(), rest.end());
-    return header;
-  }
-  // true when the server closed the connection (recv returns 0)
-  bool ClosedByPeer() const {
-    std::uint8_t byte = 0;
-    return recv(fd_, &byte, 1, 0) == 0;
-  }
-  // sends what the socket takes now, without waiting: the bytes sent, or -errno
-  long SendSome(const Bytes& bytes) const {
-    const ssize_t sent = send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-    return sent >= 0 ? static_cast<long>(sent) : -static_cast<long>(errno);
-  }
-  int fd() const { return fd_; }
-
- private:
-  Bytes Exactly(int n) const {
-    Bytes out(static_cast<std::size_t>(n));
-    int got = 0;
-    while (got < n) {
-      const ssize_t r = recv(fd_, out.data() + got, static_cast<std::size_t>(n - got), 0);
-      if (r <= 0) break;
-      got += static_cast<int>(r);
-    }
-    out.resize(static_cast<std::size_t>(got));
-    return out;
-  }
-
-  int fd_;
-  bool connected_ = false;
-};
 
 std::uint16_t TransactionOf(const Bytes& response) {
   return static_cast<std::uint16_t>((response.at(0) << 8) | response.at(1));
@@ -486,32 +394,131 @@ TEST(ModbusServer, AStalledServerStillCentresTheValveWithinTheWatchdogTime) {
   EXPECT_LT(r.watchdog_trip_run_s, 1.0);
 }
 
-TEST(ModbusServer, ClientsBeyondTheCapAreRefusedCleanly) {
-  Unit unit(DeviceOptions{}, ServerFaults{});
+// no idle timeout: only the slots' policy decides who is served
+ConnectionLimits NoIdleTimeout() {
+  ConnectionLimits limits;
+  limits.idle_timeout_s = std::numeric_limits<double>::infinity();
+  return limits;
+}
+
+TEST(ModbusServer, ANewcomerBeyondTheCapTakesTheSlotOfTheLongestSilentClient) {
+  Unit unit(DeviceOptions{}, ServerFaults{}, NoIdleTimeout());
   std::vector<std::unique_ptr<RawClient>> clients;
   for (int k = 0; k < kMaxModbusClients; ++k) {
     clients.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
     ASSERT_TRUE(clients.back()->connected());
   }
+  // each asks once, in order: client 0 has been silent the longest
   for (std::uint16_t k = 0; k < kMaxModbusClients; ++k) {
     clients[k]->Send(Read(k, kReadInput, 0, 1));
     EXPECT_EQ(TransactionOf(clients[k]->Receive()), k) << "client " << k;
   }
-  // one more: the TCP connection opens (the listen queue holds it), the unit closes it
-  RawClient excess(unit.port(), kGenerous_s);
-  ASSERT_TRUE(excess.connected());
-  EXPECT_TRUE(excess.ClosedByPeer());
-  // one leaves: a newcomer is served
-  clients.pop_back();
-  ASSERT_TRUE(Eventually([&] {
-    RawClient newcomer(unit.port(), kGenerous_s);
-    newcomer.Send(Read(77, kReadInput, 0, 1));
-    const Bytes r = newcomer.Receive();
-    return r.size() >= 2 && TransactionOf(r) == 77;
-  }));
-  // the others are still served
-  clients[0]->Send(Read(5, kReadInput, 0, 1));
-  EXPECT_EQ(TransactionOf(clients[0]->Receive()), 5);
+  // one more: served, in client 0's slot (before, it was closed unanswered)
+  RawClient newcomer(unit.port(), kGenerous_s);
+  ASSERT_TRUE(newcomer.connected());
+  newcomer.Send(Read(77, kReadInput, 0, 1));
+  EXPECT_EQ(TransactionOf(newcomer.Receive()), 77);
+  EXPECT_TRUE(clients[0]->ClosedByPeer());
+  for (std::uint16_t k = 1; k < kMaxModbusClients; ++k) {
+    clients[k]->Send(Read(k, kReadInput, 0, 1));
+    EXPECT_EQ(TransactionOf(clients[k]->Receive()), k) << "client " << k;
+  }
+  // a connection that never completed a request goes before any that did, however
+  // recently it came. `silent` takes the slot of the newcomer (now silent the longest:
+  // the others asked after it), the next one the slot of `silent`
+  RawClient silent(unit.port(), kGenerous_s);
+  ASSERT_TRUE(silent.connected());
+  RawClient next(unit.port(), kGenerous_s);
+  next.Send(Read(78, kReadInput, 0, 1));
+  EXPECT_EQ(TransactionOf(next.Receive()), 78);
+  EXPECT_TRUE(newcomer.ClosedByPeer());
+  EXPECT_TRUE(silent.ClosedByPeer());
+  EXPECT_EQ(ClosedByServer(clients), 1);
+  const ConnectionCounts counts = unit.connections();
+  EXPECT_EQ(counts.evicted, 3);
+  EXPECT_EQ(counts.timed_out, 0);
+}
+
+TEST(ModbusServer, SlowLorisClientsInEverySlotKeepNoNewcomerOut) {
+  // sixteen clients that send a byte every 0.1 s of a request never completed (the
+  // request announces 253 bytes: 26 s at this pace) hold every slot: the newcomer is
+  // served all the same, in the slot of the oldest of them; with the former policy
+  // it was closed unanswered for as long as they stayed
+  Unit unit(DeviceOptions{}, ServerFaults{}, NoIdleTimeout());
+  std::vector<std::unique_ptr<RawClient>> loris;
+  for (int k = 0; k < kMaxModbusClients; ++k) {
+    loris.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
+    ASSERT_TRUE(loris.back()->connected());
+  }
+  const SlowLoris sending(loris, 0.1);
+  std::vector<std::unique_ptr<RawClient>> newcomers;
+  for (std::uint16_t k = 0; k < 4; ++k) {
+    newcomers.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
+    ASSERT_TRUE(newcomers.back()->connected());
+    newcomers.back()->Send(Read(k, kReadInput, 0, 1));
+    EXPECT_EQ(TransactionOf(newcomers.back()->Receive()), k) << "newcomer " << k;
+  }
+  // each took the slot of a slow-loris client, the oldest first
+  EXPECT_EQ(unit.connections().evicted, 4);
+  EXPECT_EQ(ClosedByServer(loris), 4);
+  EXPECT_EQ(ClosedByServer(newcomers), 0);
+}
+
+TEST(ModbusServer, TheOwnersSlotIsNeverTakenByReadingOrIdleClients) {
+  DeviceOptions device;
+  device.watchdog_timeout_s = 10.0;  // only the slots may stop the valve here
+  Unit unit(device, ServerFaults{}, NoIdleTimeout());
+  modbus_t* owner = modbus_new_tcp("127.0.0.1", unit.port());
+  modbus_set_response_timeout(owner, 2, 0);
+  ASSERT_EQ(modbus_connect(owner), 0);
+  ASSERT_EQ(WriteCommand(owner, 1.0, 1, true), kHoldingRegisterCount);
+  // then readers fill every slot and read, after the owner's last request: the owner
+  // is the longest silent of them all
+  std::vector<std::unique_ptr<RawClient>> readers;
+  for (std::uint16_t k = 0; k < 2 * kMaxModbusClients; ++k) {
+    readers.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
+    ASSERT_TRUE(readers.back()->connected());
+    readers.back()->Send(Read(k, kReadInput, 0, 1));
+    EXPECT_EQ(TransactionOf(readers.back()->Receive()), k) << "reader " << k;
+  }
+  // and idle ones on top
+  std::vector<std::unique_ptr<RawClient>> idle;
+  for (int k = 0; k < kMaxModbusClients; ++k) {
+    idle.push_back(std::make_unique<RawClient>(unit.port(), kGenerous_s));
+  }
+  // the owner still drives the valve on its connection
+  EXPECT_EQ(WriteCommand(owner, 2.0, 2, true), kHoldingRegisterCount);
+  const DeviceReport r = unit.Report();
+  EXPECT_TRUE(r.enabled);
+  EXPECT_EQ(r.applied_v, 2.0);
+  EXPECT_EQ(r.refused_writes, 0);
+  // the owner was never closed: its writes reached the unit without a reconnection
+  EXPECT_EQ(r.writes, 2);
+  // every connection beyond the slots replaced another, never the owner
+  EXPECT_EQ(unit.connections().evicted, 1 + 3 * kMaxModbusClients - kMaxModbusClients);
+  modbus_close(owner);
+  modbus_free(owner);
+}
+
+TEST(ModbusServer, ASilentOrSlowLorisConnectionIsClosedAfterTheIdleTimeout) {
+  ConnectionLimits limits;
+  limits.idle_timeout_s = 0.3;
+  Unit unit(DeviceOptions{}, ServerFaults{}, limits);
+  // one sends nothing, one a byte every 20 ms of a request it never completes
+  RawClient silent(unit.port(), 30.0);
+  std::vector<std::unique_ptr<RawClient>> loris;
+  loris.push_back(std::make_unique<RawClient>(unit.port(), 30.0));
+  ASSERT_TRUE(silent.connected() && loris.front()->connected());
+  const SlowLoris sending(loris, 0.02);
+  // both are closed (a generous deadline: the outcome, not the time, is checked)
+  EXPECT_TRUE(silent.ClosedByPeer());
+  EXPECT_TRUE(Eventually([&] { return ClosedByServer(loris) == 1; }, 30.0));
+  EXPECT_EQ(unit.connections().timed_out, 2);
+  EXPECT_EQ(unit.connections().evicted, 0);
+  // and a newcomer is served
+  RawClient newcomer(unit.port(), kGenerous_s);
+  newcomer.Send(Read(5, kReadInput, 0, 1));
+  EXPECT_EQ(TransactionOf(newcomer.Receive()), 5);
 }
 
 TEST(ModbusServer, ABurstOfConnectionsWaitsInTheListenQueueAndTheExcessIsClosed) {
@@ -556,7 +563,9 @@ TEST(ModbusServer, ABurstOfConnectionsWaitsInTheListenQueueAndTheExcessIsClosed)
     if (open < kBurst) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(open, kBurst);
-  // then the server serves: the first kMaxModbusClients are answered, the rest closed
+  // then the server serves: it takes them all, each beyond kMaxModbusClients in the
+  // slot of the oldest (none has spoken yet): the last kMaxModbusClients are answered,
+  // the rest closed
   std::atomic<bool> stop{false};
   std::thread serving([&] { server.Serve([&] { return stop.load(); }); });
   int answered = 0, closed = 0;

@@ -23,6 +23,9 @@ struct EmulatorOptions {
   std::string listen = "127.0.0.1:1502";  // HOST:PORT, port 0 for any free port
   DeviceOptions device;
   ServerFaults faults;
+  // the server's idle timeout (--idle-timeout; at least 1 s, so that a monitor polling
+  // once a second keeps its connection)
+  ConnectionLimits connections;
   std::filesystem::path report;  // JSON written on exit (empty: none)
   // the last run's exchanges (ExchangeTiming) as CSV, written on exit (empty: none)
   std::filesystem::path timing;

@@ -80,6 +80,10 @@ struct DeviceReport {
   // exchanges recorded (DeviceModel::Exchanges) and those beyond its bound, not kept
   long exchanges_recorded = 0;
   long exchanges_dropped = 0;
+  // connections the server closed for their silence (idle timeout) or to make room for
+  // a newcomer (filled in by the emulator from the server's ConnectionCounts)
+  long connections_timed_out = 0;
+  long connections_evicted = 0;
 };
 
 // one command write of the run (after the enabling one), in the unit's run time [s]:
@@ -113,6 +117,7 @@ class DeviceModel final : public RegisterDevice {
   void Disconnected(double now_s, ConnectionId who) override;
   void Tick(double now_s) override;
   double RunTime_s(double now_s) const override;
+  ConnectionId Owner() const override;
 
   // ticks the device at MonotonicNow_s() every tick_s [s] from a thread of its own
   // until StopClock or destruction (call once; a thread started after EnterRealtime

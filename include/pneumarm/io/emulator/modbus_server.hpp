@@ -5,7 +5,11 @@
 // it waits on a socket: requests are framed as they arrive, replies queue in a bounded
 // per-client outbox sent without blocking, and a client that lets its unsent replies
 // pass kMaxUnsentReplyBytes (it does not read them) is disconnected, so no client
-// holds up another. Connections beyond the cap are accepted and closed at once.
+// holds up another. A connection that completes no request for the idle timeout is
+// closed (ConnectionLimits); when every slot is taken, a newcomer takes the slot of
+// the connection that has gone longest without a complete request, never the owner's
+// (the connection that enabled the outputs, RegisterDevice::Owner), so that idle or
+// slow clients can keep neither the controller nor anyone else out.
 // Writes take effect when they arrive; the device may refuse one (another connection
 // owns the outputs), which is answered with exception 06 (server device busy). Two
 // fault hooks for tests: replies sent late, and every connection dropped at a given
@@ -20,9 +24,16 @@
 
 namespace pneumarm::io {
 
-// the clients served at once; one more is accepted and closed (a unit has one
-// controller and a few monitors; the cap bounds the work a crowd of connections makes)
+// the clients served at once (a unit has one controller and a few monitors; the cap
+// bounds the work a crowd of connections makes); one more takes the slot of the
+// longest silent connection that does not own the outputs
 constexpr int kMaxModbusClients = 16;
+// how long a connection may go without a complete request before it is closed [s];
+// assumption: 10 s, an order of magnitude beyond a monitor polling once a second (a
+// controller sends every control period), short enough that a crowd of silent or
+// slow-loris connections (a byte now and then, never a whole request) frees its slots
+// within seconds; I/O units make theirs configurable from seconds to minutes
+constexpr double kDefaultIdleTimeout_s = 10.0;
 // the unsent reply bytes a client may let pile up before it is disconnected: about
 // a hundred replies of a period's read (37 bytes), far more than a client that reads
 // its replies ever has outstanding
@@ -49,6 +60,22 @@ class RegisterDevice {
   virtual void Tick(double now_s) = 0;
   // time since the device's run started at now_s [s], NaN before (hooks count from it)
   virtual double RunTime_s(double now_s) const = 0;
+  // the connection that owns the outputs (0: none): the server never evicts it
+  virtual ConnectionId Owner() const = 0;
+};
+
+// how the server keeps its slots free for those who talk
+struct ConnectionLimits {
+  // a connection with no complete request for this long is closed, the owner's too
+  // (its silence has long tripped the watchdog) [s]; infinity: never
+  double idle_timeout_s = kDefaultIdleTimeout_s;
+};
+
+// what became of the connections, counted from the server's start
+struct ConnectionCounts {
+  long accepted = 0;
+  long timed_out = 0;  // closed for the idle timeout
+  long evicted = 0;    // closed to make room for a newcomer
 };
 
 // fault hooks, at run times [s] (infinity: never)
@@ -63,7 +90,7 @@ class ModbusServer {
  public:
   // listens on host:port (port 0: any free port); throws InputError if it cannot
   ModbusServer(const std::string& host, int port, RegisterDevice& device,
-               const ServerFaults& faults, double tick_s);
+               const ServerFaults& faults, double tick_s, const ConnectionLimits& limits = {});
   ~ModbusServer();
   ModbusServer(const ModbusServer&) = delete;
   ModbusServer& operator=(const ModbusServer&) = delete;
@@ -74,6 +101,8 @@ class ModbusServer {
   bool loopback() const noexcept { return loopback_; }
   // serves until `stop()` is true; it is polled at least every tick
   void Serve(const std::function<bool()>& stop);
+  // the counts so far (any thread)
+  ConnectionCounts counts() const;
 
  private:
   struct Impl;
