@@ -6,6 +6,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/printable_text.hpp"
+#include "pneumarm/config/yaml_document.hpp"
 
 namespace pneumarm::config {
 namespace {
@@ -103,13 +104,7 @@ YamlSection YamlSection::LoadFile(const std::filesystem::path& file) {
 }
 
 YamlSection YamlSection::LoadString(const std::string& text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin + ": not valid YAML: " + e.msg + " (line " +
-                     std::to_string(e.mark.line + 1) + ")");
-  }
+  const YAML::Node root = ParseYaml(text, origin);
   if (!root.IsMap()) {
     throw InputError(origin + ": expected a mapping of keys at the top level, got " +
                      Describe(root));

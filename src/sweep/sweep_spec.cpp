@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/config/yaml_document.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 
 namespace pneumarm::sweep {
@@ -31,12 +32,7 @@ std::string ReadText(const std::filesystem::path& file) {
 }
 
 YAML::Node ParseTree(const std::string& text, const std::string& origin) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin + ": not valid YAML: " + e.msg + " (line " +
-                     std::to_string(e.mark.line + 1) + ")");
-  }
+  return config::ParseYaml(text, origin);
 }
 
 std::vector<std::string> SplitPath(const std::string& path) {
