@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -170,6 +172,47 @@ TEST(ControlCycle, PositionHoldAddsASlowLoopWithinTheValveRange) {
   spec.position_hold_gain_v_per_m = 100.0;
   ControlCycle stiff(CycleSpecOf(spec), Steiner());
   EXPECT_DOUBLE_EQ(stiff.Step(At(0.25, 0.0, 0.0, 0.0), row), 5.0);
+}
+
+TEST(ControlCycle, OneSensorStepAtStartUpDoesNotKickTheValve) {
+  // the paper's 134 kg PPVA at its starting point at rest, the reference still for the
+  // first 0.5 s; one sensor step of 5 um (the position's resolution) right at the
+  // start (the second sample), and the same step after 200 samples at rest. Before the
+  // differentiator started from the measured state, the start-up step gave u = 1.2 V
+  // at 3.6 ms (the acceleration filter started on the raw second difference, times
+  // k_a), four times what the same step does later; now both give the same commands
+  const ExperimentSpec spec = LoadExperiment(kDir + "mass_134_ppva.yaml");
+  const double period_s = spec.control_period_s;
+  constexpr int kLater = 200, kSeen = 40;
+  const double y0_m = spec.joint1.Sample(0.0).position;
+  for (int k = 0; k <= kLater + kSeen; ++k) {
+    ASSERT_EQ(spec.joint1.Sample(k * period_s).position, y0_m) << "the reference moves";
+  }
+  // u over the kSeen periods from the step at sample `at` (none: step_m 0)
+  const auto commands = [&](int at, double step_m) {
+    ControlCycle cycle(CycleSpecOf(spec), Steiner());
+    std::vector<double> u_v;
+    for (int k = 0; k < at + kSeen; ++k) {
+      Telemetry row;
+      Sample m = kMedium;
+      m.t_s = k * period_s;
+      m.piston_position_m = y0_m + (k >= at ? step_m : 0.0);
+      const double u = cycle.Step(m, row);
+      if (k >= at) u_v.push_back(u);
+    }
+    return u_v;
+  };
+  const std::vector<double> start = commands(1, 5e-6), start_still = commands(1, 0.0);
+  const std::vector<double> later = commands(kLater, 5e-6), later_still = commands(kLater, 0.0);
+  double worst_v = 0.0;
+  for (int k = 0; k < kSeen; ++k) {
+    const double kick_v = start[k] - start_still[k];
+    EXPECT_NEAR(kick_v, later[k] - later_still[k], 1e-9) << "period " << k << " after the step";
+    worst_v = std::max(worst_v, std::fabs(kick_v));
+  }
+  EXPECT_LT(worst_v, 0.5);  // it was 1.2 V
+  std::printf("the 5 um step at start-up moves u by at most %.4f V (as the same step later)\n",
+              worst_v);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -24,10 +25,14 @@ TEST(Differentiator, ExactOnAQuadraticAndACubic) {
     const double t = 0.5 + k * kT;
     const DerivativeEstimate e = d.Step(y(t));
     if (k == 0) {
+      // the first sample: the starting position, at rest
       EXPECT_EQ(e.velocity, 0.0);
-    }
-    if (k < 2) {
       EXPECT_EQ(e.acceleration, 0.0);
+      continue;
+    }
+    if (k == 1) {
+      // the first difference, from rest (a run starts at rest; this signal does not)
+      EXPECT_NEAR(e.acceleration, e.velocity / kT, 1e-9);
       continue;
     }
     // second backward difference of a cubic: y'' at t - T exactly
@@ -54,7 +59,7 @@ TEST(Differentiator, FilteredRampGivesItsSlope) {
   Differentiator d(config);
   DerivativeEstimate e;
   for (int k = 0; k < 5000; ++k) e = d.Step(0.1 + 0.03 * k * kT);
-  // the filters start on the first difference: no start-up transient at all
+  // the filters start at rest: their start-up transient has long died out
   EXPECT_NEAR(e.velocity, 0.03, 1e-14);
   EXPECT_NEAR(e.acceleration, 0.0, 1e-12);
 }
@@ -120,6 +125,37 @@ TEST(Differentiator, ResetForgetsTheHistory) {
   const DerivativeEstimate e = d.Step(5.0);  // a jump from the old history is not seen
   EXPECT_EQ(e.velocity, 0.0);
   EXPECT_EQ(e.acceleration, 0.0);
+}
+
+TEST(Differentiator, StartsAtRestOnTheFirstSampleAsIfAtRestForEver) {
+  // the shipped configuration (a 25 Hz Butterworth on the acceleration) and one 5 um
+  // sensor step, the position's resolution: right after Reset, and after 200 samples
+  // at rest. Started from the measured state (the first position, at rest), the two
+  // responses are the same; started on the first raw differences, the acceleration
+  // filter took the step's raw second difference, 5 um / T^2 = 1.5 m/s^2, unfiltered
+  DifferentiatorConfig config;
+  config.acceleration_filter = {LowPassOrder::kButterworth2, 25.0};
+  const double y0_m = 0.225, step_m = 5e-6;
+  const auto response = [&](int at_rest) {
+    Differentiator d(config);
+    std::vector<DerivativeEstimate> out;
+    for (int k = 0; k <= at_rest + 40; ++k) {
+      const DerivativeEstimate e = d.Step(k <= at_rest ? y0_m : y0_m + step_m);
+      if (k >= at_rest) out.push_back(e);
+    }
+    return out;
+  };
+  const std::vector<DerivativeEstimate> start = response(0);
+  const std::vector<DerivativeEstimate> later = response(200);
+  ASSERT_EQ(start.size(), later.size());
+  double peak = 0.0;
+  for (std::size_t k = 0; k < start.size(); ++k) {
+    EXPECT_NEAR(start[k].velocity, later[k].velocity, 1e-12) << "sample " << k;
+    EXPECT_NEAR(start[k].acceleration, later[k].acceleration, 1e-9) << "sample " << k;
+    peak = std::max(peak, std::fabs(start[k].acceleration));
+  }
+  // the filter keeps the step's second difference well below its raw 1.5 m/s^2
+  EXPECT_LT(peak, 0.2 * step_m / (kT * kT));
 }
 
 }  // namespace

@@ -4,6 +4,10 @@
 // position data"), each optionally low-passed:
 //   v_k = LP((y_k - y_{k-1}) / T),  a_k = LP((v_k - v_{k-1}) / T).
 // Unfiltered, v_k is exact for a quadratic at t_k - T/2 and a_k for a cubic at t_k - T.
+// It starts from the measured state: the first sample after Reset is the position, at
+// rest (velocity and acceleration 0, the filters at rest on 0), and every later sample
+// is differenced and filtered from there, so a start behaves as if the position had
+// been at rest for ever (a sensor step at the start is filtered like any other).
 
 #include "pneumarm/control/low_pass_filter.hpp"
 
@@ -31,8 +35,9 @@ class Differentiator {
   // forgets the history: the next sample is taken as being at rest
   void Reset() noexcept;
   // one position sample [m], one period after the previous; returns the estimate.
-  // The velocity is 0 on the first sample after Reset() and the acceleration 0 on
-  // the first two, so that start-up does not differentiate a jump from zero.
+  // The first sample after Reset() is the starting position at rest (estimate 0: no
+  // jump from zero is differentiated); from the second on, the differences of the
+  // position from there, through the filters started at rest.
   DerivativeEstimate Step(double position) noexcept;
 
   // the last estimate
@@ -42,7 +47,7 @@ class Differentiator {
   double inv_period_;
   LowPassFilter velocity_filter_;
   LowPassFilter acceleration_filter_;
-  int samples_ = 0;  // samples since Reset(), saturating at 3
+  bool started_ = false;  // a sample came since Reset()
   double last_position_ = 0.0;
   DerivativeEstimate estimate_;
 };
