@@ -57,8 +57,7 @@ int main(int argc, char** argv) {
   } catch (const pneumarm::sim::MujocoError& e) {
     // MuJoCo refusing a validated model mid-run follows from the model (its <size>
     // limits), as a diverging simulation does: bad input
-    std::cerr << "pneumarm: error: " << e.what()
-              << " (for a stack overflow: raise the model's <size nstack> or remove it)\n";
+    std::cerr << "pneumarm: error: " << e.what() << "\n";
     return pneumarm::kInputErrorExitCode;
   } catch (const std::bad_alloc&) {
     std::cerr << "pneumarm: error: out of memory\n";

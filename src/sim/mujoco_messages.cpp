@@ -45,6 +45,22 @@ int BadStateWarnings(const mjData* d) {
   return count;
 }
 
+void ThrowInContext(const MujocoError& e, const mjData* d, const std::filesystem::path& file,
+                    double t_s) {
+  char when[64];
+  std::snprintf(when, sizeof(when), "the step after t = %.6f s", t_s);
+  std::string message = std::string(e.what()) + " (model " + file.string() + ", " + when + ")";
+  if (message.find("tack overflow") != std::string::npos) {
+    // the scratch stack holds d->nstack numbers (mjtNum): the model's <size nstack>, or,
+    // when the attribute is absent, what MuJoCo's compiler sized for the model
+    message += ": MuJoCo's scratch stack of " + std::to_string(d->nstack) +
+               " numbers (the model's <size nstack>) is smaller than one step of this "
+               "model needs; remove nstack from <size> (MuJoCo then sizes the stack for "
+               "the model) or raise it";
+  }
+  throw MujocoError(message);
+}
+
 void ThrowIfDiverged(const mjData* d, int before, double t_s) {
   if (BadStateWarnings(d) <= before) return;
   for (mjtWarning w : kBadState) {

@@ -108,7 +108,11 @@ void Simulation::Reset(double y0_m, const ServoTargets& pose) {
   sensors_ = SensorModel(sensors_.params(), seed_);
   d->ctrl[model_.cylinder_id()] = 0.0;
   InitialisePneumaticState(m, d);
-  mj_forward(m, d);
+  try {
+    mj_forward(m, d);
+  } catch (const MujocoError& e) {
+    ThrowInContext(e, d, model_.file(), d->time);
+  }
 }
 
 void Simulation::SetValveCommand(double u_v) {
@@ -140,7 +144,11 @@ void Simulation::Step() {
     d->ctrl[model_.cylinder_id()] = pending_commands_.front().second;
     pending_commands_.pop_front();
   }
-  mj_step(model_.mj(), d);
+  try {
+    mj_step(model_.mj(), d);
+  } catch (const MujocoError& e) {
+    ThrowInContext(e, d, model_.file(), t_s);
+  }
   ThrowIfDiverged(d, bad_before, t_s);
 }
 

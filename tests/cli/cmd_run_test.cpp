@@ -80,7 +80,14 @@ TEST(RunCli, AMujocoErrorMidRunIsExitCode2AndLeavesNothing) {
                                                 out.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("pneumarm: error: MuJoCo: Stack overflow"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("<size nstack>"), std::string::npos) << r.out;
+  // the model file, and the real reason: the stack the model's <size nstack> gives
+  EXPECT_NE(r.out.find("(model " + (experiment.parent_path() / "scene.xml").string()),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("scratch stack of 200 numbers (the model's <size nstack>) is smaller"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("remove nstack"), std::string::npos) << r.out;
   EXPECT_TRUE(LeftBehind(out).empty());
 }
 

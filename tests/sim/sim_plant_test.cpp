@@ -166,6 +166,13 @@ TEST(SimPlant, AMujocoErrorInActivationIsADeviceFaultNotAnAbort) {
   EXPECT_EQ(plant.Activate(), PlantError::kDeviceFault);
   const std::string detail = plant.error_detail();
   EXPECT_EQ(detail.rfind("activate: MuJoCo: Stack overflow", 0), 0u) << detail;
+  // naming the model file and the real reason
+  EXPECT_NE(detail.find("(model " + model.file().string() + ", the step after t = "),
+            std::string::npos)
+      << detail;
+  EXPECT_NE(detail.find("scratch stack of 10 numbers (the model's <size nstack>)"),
+            std::string::npos)
+      << detail;
   EXPECT_EQ(plant.state(), PlantState::kInactive);
   EXPECT_EQ(plant.Deactivate(), PlantError::kOk);
   EXPECT_EQ(plant.simulation().valve_command_v(), 0.0);

@@ -11,6 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -35,6 +36,13 @@ class UnstableSimulation : public InputError {
 // sets mju_user_error and mju_user_warning where they are not set (an application's or
 // a test's own handlers stay); thread-safe; every sim::Model load calls it
 void InstallMujocoHandlers();
+
+// `e`, raised by MuJoCo while it computed the step after t_s [s] of the model compiled
+// from `file` in `d`, thrown again naming the model file and the time and, for a stack
+// overflow, the real reason: the stack (d->nstack numbers, the model's <size nstack>)
+// is smaller than a step of the model needs
+[[noreturn]] void ThrowInContext(const MujocoError& e, const mjData* d,
+                                 const std::filesystem::path& file, double t_s);
 
 // the bad-state warnings MuJoCo has counted in `d` (mjWARN_BADQPOS, BADQVEL, BADQACC)
 int BadStateWarnings(const mjData* d);
