@@ -2,6 +2,8 @@
 
 
 #include <modbus.h>
+#include <netdb.h>
+#include <sys/socket.h>
 
 #include <cerrno>
 #include <cmath>
@@ -21,6 +23,21 @@ void SetTimeout(modbus_t* ctx, double timeout_s) {
   modbus_set_response_timeout(ctx, sec, usec);
   // a byte may not be followed by silence longer than this within one reply
   modbus_set_byte_timeout(ctx, sec, usec);
+}
+
+// why `host` does not resolve for `port` (getaddrinfo's reason), empty when it does.
+// libmodbus reports a name that does not resolve as ECONNREFUSED, "Connection refused"
+std::string ResolutionFailure(const std::string& host, const std::string& port) noexcept {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(host.c_str(), port.c_str(), &hints, &found);
+  if (rc == 0) {
+    freeaddrinfo(found);
+    return "";
+  }
+  return gai_strerror(rc);
 }
 
 }  // namespace
@@ -51,6 +68,16 @@ PlantError ModbusTcpPlant::Connect() noexcept {
   if (modbus_connect(ctx_) != 0) {
     const int err = errno;
     Disconnect();
+    if (err == ECONNREFUSED) {
+      const std::string unresolved = ResolutionFailure(options_.host, port);
+      if (!unresolved.empty()) {
+        return Fail(PlantError::kConnectFailed,
+                    "modbus-tcp://%s:%d: the host '%s' does not resolve to an address (%s); "
+                    "check the name, or give the unit's IP address",
+                    options_.host.c_str(), options_.port, options_.host.c_str(),
+                    unresolved.c_str());
+      }
+    }
     return Fail(PlantError::kConnectFailed, "modbus-tcp://%s:%d: %s", options_.host.c_str(),
                 options_.port, modbus_strerror(err));
   }

@@ -1,6 +1,7 @@
 // the Modbus TCP plant against the Modbus server and the emulated unit in this
 // process (a server thread on a free loopback port): the lifecycle, the registers
-// across the wire, a map-version mismatch, an unreachable unit, a reply timeout and
+// across the wire, a map-version mismatch, an unreachable unit, a host name that does
+// not resolve (said so, not "connection refused"), a reply timeout and
 // the safe command that still reaches the unit after it. Nothing here depends on how
 // fast either side is scheduled: the lifecycle runs against the lockstep unit (whose
 // state moves only with the commands), timeouts are judged against replies held back
@@ -83,6 +84,22 @@ TEST(ModbusTcpPlant, AnUnreachableUnitFailsToConnect) {
   ModbusTcpPlant plant(o);
   EXPECT_EQ(plant.Configure(), PlantError::kConnectFailed);
   EXPECT_NE(std::string(plant.error_detail()).find(std::to_string(port)), std::string::npos);
+}
+
+TEST(ModbusTcpPlant, AHostThatDoesNotResolveIsSaidSo) {
+  // .invalid never resolves (RFC 6761); libmodbus calls it "Connection refused"
+  ModbusTcpOptions o;
+  o.host = "nosuchhost.invalid";
+  o.port = 1502;
+  ModbusTcpPlant plant(o);
+  EXPECT_EQ(plant.Configure(), PlantError::kConnectFailed);
+  const std::string detail = plant.error_detail();
+  EXPECT_EQ(detail.rfind("modbus-tcp://nosuchhost.invalid:1502: the host 'nosuchhost.invalid' "
+                         "does not resolve to an address (",
+                         0),
+            0u)
+      << detail;
+  EXPECT_EQ(detail.find("refused"), std::string::npos) << detail;
 }
 
 TEST(ModbusTcpPlant, ALateReplyIsATimeoutAndTheSafeCommandStillArrives) {
