@@ -234,6 +234,29 @@ void CheckTrajectoryRange(const ExperimentSpec& spec, const control::Trajectory&
   }
 }
 
+// the stroke the robot file's cylinder gives (swept_volume_m3 / area_m2) is the piston
+// travel the model's joint 1 allows (its range times the pulley radius), within 1 %
+// (both shipped profiles: 0.450 m on both sides); otherwise the trajectory check below
+// would blame the model for what a value in the robot file did
+void CheckStrokeAgainstModel(const ExperimentSpec& spec, const mjModel* m,
+                             const sim::ArmLayout& layout) {
+  const int id = layout.joint_id[0];
+  if (m->jnt_limited[id] == 0) return;
+  const double model_stroke_m =
+      layout.pulley_radius_m * (m->jnt_range[2 * id + 1] - m->jnt_range[2 * id]);
+  const pneumatics::CylinderParams& c = spec.pneumatics.cylinder;
+  const double stroke_m = pneumatics::Stroke_m(c);
+  if (std::fabs(stroke_m - model_stroke_m) <= 0.01 * model_stroke_m) return;
+  char msg[480];
+  std::snprintf(msg, sizeof msg,
+                ": pneumatics.cylinder.area_m2 (%.6g m^2) and swept_volume_m3 (%.6g m^3) give a "
+                "stroke of %.6g m, but joint 1 of %s allows %.6g m of piston travel (its range "
+                "times the pulley radius %.6g m); they must agree within 1 %%",
+                c.area_m2, c.swept_volume_m3, stroke_m, spec.model_file.string().c_str(),
+                model_stroke_m, layout.pulley_radius_m);
+  throw InputError(spec.robot_file.string() + msg);
+}
+
 // every trajectory stays within its joint's range in the model (a joint without
 // limits takes any value); joint 1's reference is the piston position [m]
 void CheckTrajectoryRanges(const ExperimentSpec& spec, const mjModel* m,
@@ -384,6 +407,7 @@ ExperimentSpec ReadExperiment(
   root.Finish();
   auto model = std::make_shared<const sim::Model>(sim::Model::LoadXml(spec.model_file));
   const sim::ArmLayout layout = sim::ReadArmLayout(model->get(), spec.model_file.string());
+  CheckStrokeAgainstModel(spec, model->get(), layout);
   CheckTrajectoryRanges(spec, model->get(), layout);
   CheckMassCase(spec, model->get(), layout);
   spec.compiled_model = std::move(model);

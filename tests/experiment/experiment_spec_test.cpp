@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "pneumarm/input_error.hpp"
 
@@ -181,6 +182,30 @@ TEST(ExperimentSpec, TrajectoriesStayWithinTheJointRangesOfTheModel) {
   // joint 1's reference is the piston position, within the 0.45 m stroke
   ExpectRefused(c + "trajectories: {joint1: {constant: 0.5}}\n",
                 {"trajectories.joint1", "0.5 m", "stroke"});
+}
+
+TEST(ExperimentSpec, ACylinderWhoseStrokeIsNotTheModelsIsTheRobotFilesError) {
+  // area_m2: 1e300 makes the stroke swept_volume_m3 / area_m2 about 4e-304 m: the
+  // message blamed mjcf/scene.xml (joint 1's range in piston positions of that stroke);
+  // it names the robot file and its key, and the model's 0.45 m
+  const std::string base = std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml";
+  std::ifstream in(base);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string shipped = "area_m2: 8.04e-4";
+  ASSERT_NE(text.find(shipped), std::string::npos);
+  for (const auto& [area, printed] : {std::pair<std::string, std::string>{"1e300", "1e+300"},
+                                      {"4.02e-4", "0.000402"}}) {
+    std::string edited = text;
+    edited.replace(edited.find(shipped), shipped.size(), "area_m2: " + area);
+    const std::string robot = WriteTemp("robot_area_" + area + ".yaml", edited);
+    const std::string message = ErrorOf("robot: " + robot + kValid);
+    EXPECT_NE(message.find("robot_area_" + area + ".yaml: pneumatics.cylinder.area_m2 (" + printed +
+                           " m^2)"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("but joint 1 of "), std::string::npos) << message;
+    EXPECT_NE(message.find("allows 0.45 m of piston travel"), std::string::npos) << message;
+  }
 }
 
 TEST(ExperimentSpec, DuplicateKeysAreRefusedNotFirstWins) {
