@@ -171,6 +171,21 @@ TEST(SweepSpec, BadSweepFilesAreRefused) {
   EXPECT_NE(ErrorOf("parametres: []\n").find("parameters"), std::string::npos);
 }
 
+TEST(SweepSpec, ASweepFileIsBoundedLikeEveryYamlFile) {
+  // an alias bomb of nested anchors (config/yaml_document.hpp): refused while read
+  std::string bomb = "x0: &a0 [v, v, v, v, v, v, v, v, v]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string before = "*a" + std::to_string(level - 1);
+    bomb += "x" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k > 0 ? ", " : "") + before;
+    bomb += "]\n";
+  }
+  EXPECT_NE(ErrorOf(bomb).find("nodes once its aliases are expanded"), std::string::npos);
+  EXPECT_NE(ErrorOf("parameters: " + std::string(100, '[') + std::string(100, ']') + "\n")
+                .find("nested more than 64 deep"),
+            std::string::npos);
+}
+
 // a value the loader refuses is the case's error, found when the case is built
 TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
   const SweepSpec s =
