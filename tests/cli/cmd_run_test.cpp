@@ -44,6 +44,28 @@ TEST(RunCli, BadInputIsExitCode2AndLeavesNoOutputFolder) {
   }
 }
 
+TEST(RunCli, AYamlAliasBombIsExitCode2BeforeAnyWork) {
+  // nine lines of nine aliases (422 bytes standing for 9^9 nodes) kept `run` busy
+  // for ever, deaf to SIGTERM; the process is given a generous deadline, and killed
+  // after it, so that a regression fails instead of hanging
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("pneumarm_run_bomb");
+  std::string bomb = "a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string item = "*a" + std::to_string(level - 1);
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k > 0 ? "," : "") + item;
+    bomb += "]\n";
+  }
+  std::ofstream(dir / "bomb.yaml") << bomb;
+  pneumarm::testing::PneumarmProcess run(
+      {"run", (dir / "bomb.yaml").string(), "--out", (dir / "out").string()}, dir, "run");
+  EXPECT_EQ(run.Wait(60.0), 2) << run.err();
+  EXPECT_NE(run.err().find("bomb.yaml: line 6: the document stands for more than 100000 nodes"),
+            std::string::npos)
+      << run.err();
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 // what is left in the folder of `out` with a name starting like it
 std::vector<std::string> LeftBehind(const std::filesystem::path& out) {
   std::vector<std::string> left;

@@ -278,8 +278,8 @@ struct ModbusServer::Impl {
   void CloseSilent(double now_s) {
     for (Client& c : clients) {
       if (c.fd >= 0 && now_s - c.active_s > limits.idle_timeout_s) {
+        ++timed_out;  // counted first: whoever sees the connection closed sees it counted
         Close(c, now_s);
-        ++timed_out;
       }
     }
   }
@@ -315,8 +315,8 @@ struct ModbusServer::Impl {
           close(fd);
           continue;
         }
-        Close(*victim, now_s);
         ++evicted;
+        Close(*victim, now_s);
       }
       ++accepted;
       // the kernel's share of the unsent replies bounded too (it doubles the value),
