@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -186,6 +188,22 @@ TEST(ExperimentSpec, TrajectoriesStayWithinTheJointRangesOfTheModel) {
   // joint 1's reference is the piston position, within the 0.45 m stroke
   ExpectRefused(c + "trajectories: {joint1: {constant: 0.5}}\n",
                 {"trajectories.joint1", "0.5 m", "stroke"});
+}
+
+TEST(ExperimentSpec, ACylinderWhoseStrokeIsNotTheModelsIsTheRobotFilesError) {
+  // half the area doubles the stroke swept_volume_m3 / area_m2: the message names the
+  // robot file and its keys, and the model's 0.45 m (it blamed mjcf/scene.xml, joint 1's
+  // range in piston positions of that stroke)
+  spec::RobotProfile robot =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  robot.pneumatics.cylinder.area_m2 = 4.02e-4;
+  const std::string file = WriteTemp("robot_area_half.yaml", spec::WriteRobotProfile(robot, {}));
+  const std::string message = ErrorOf("robot: " + file + kValid);
+  EXPECT_NE(message.find("robot_area_half.yaml: pneumatics.cylinder.area_m2 (0.000402 m^2)"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("but joint 1 of "), std::string::npos) << message;
+  EXPECT_NE(message.find("allows 0.45 m of piston travel"), std::string::npos) << message;
 }
 
 TEST(ExperimentSpec, DuplicateKeysAreRefusedNotFirstWins) {
