@@ -36,9 +36,16 @@ target_link_libraries(pneumarm INTERFACE pneumarm_pneumatics pneumarm_inertia pn
   pneumarm_io_emulator pneumarm_identify pneumarm_sweep)
 install(TARGETS pneumarm EXPORT pneumarmTargets)
 
+# the subcommands as a library (not installed), so that tests build the program's
+# CLI11 App and walk its options (cli::BuildApp); the program is its main()
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(pneumarm_cli ${cli_sources})
+list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(pneumarm_commands STATIC ${cli_sources})
+target_compile_options(pneumarm_commands PRIVATE ${PNEUMARM_WARNINGS})
+target_include_directories(pneumarm_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pneumarm_commands PUBLIC pneumarm CLI11::CLI11)
+add_executable(pneumarm_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 set_target_properties(pneumarm_cli PROPERTIES OUTPUT_NAME pneumarm)
 target_compile_options(pneumarm_cli PRIVATE ${PNEUMARM_WARNINGS})
-target_link_libraries(pneumarm_cli PRIVATE pneumarm CLI11::CLI11)
+target_link_libraries(pneumarm_cli PRIVATE pneumarm_commands)
 install(TARGETS pneumarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

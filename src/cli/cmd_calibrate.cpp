@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -37,7 +38,9 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       "their bounds to the two 134 kg rows of Table 3 only (NLopt BOBYQA, CRS2 or MLSL; each "
       "evaluation's runs in parallel, averaged over fixed noise seeds), and write the profile "
       "with comments recording the fit");
-  cmd->add_option("--out", opt->out, "Profile to write (replaced when complete)")
+  AddOutputOption(cmd, "--out", opt->out,
+                  "Rig profile to write (replaced when complete; it replaces only a rig profile "
+                  "pneumarm calibrate wrote, never config/robot.yaml)")
       ->capture_default_str();
   cmd->add_option("--robot", opt->robot,
                   "Base profile the unknowns are applied to (default: the installed "
@@ -70,6 +73,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->callback([opt, &run] {
     run = [opt] {
+      // the output (its default included) before anything is read or fitted
+      config::CheckOutput(OutputOf("calibrate", "--out"), opt->out);
       const std::filesystem::path base = opt->robot.empty() ? config::DataPath("config/robot.yaml")
                                                             : std::filesystem::path(opt->robot);
       const std::filesystem::path dir = opt->experiments.empty()

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
@@ -115,7 +116,7 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
                   "Steiner parameters exported from the MJCF (pneumarm inertia --export-steiner), "
                   "for hardware plants")
       ->capture_default_str();
-  cmd->add_option("--out", opt->out_dir,
+  AddOutputOption(cmd, "--out", opt->out_dir,
                   "Output folder DIR: new, empty, or an earlier pneumarm output folder")
       ->required();
   cmd->add_option("--duration", *duration,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/io/emulator/device_emulator.hpp"
 
@@ -29,10 +30,10 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
   cmd->add_option("--watchdog-ms", *watchdog_ms,
                   "Centre the valve when the controller's heartbeat stops this long [ms]")
       ->capture_default_str();
-  cmd->add_option(
-      "--report", opt->report,
+  AddOutputOption(
+      cmd, "--report", opt->report,
       "Write what the unit saw (last valve command, watchdog) to this JSON file on exit");
-  cmd->add_option("--timing", opt->timing,
+  AddOutputOption(cmd, "--timing", opt->timing,
                   "Write the last run's exchanges (when each sample was served and each "
                   "command came, in run time) to this CSV file on exit");
   cmd->add_option("--exit-after", opt->exit_after_s, "Stop by itself after S seconds");

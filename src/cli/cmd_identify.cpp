@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -78,10 +79,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   identify::CheckLogSignals(log, req);
   if (!opt.robot_out.empty()) {
     // a fragment replaces only an earlier fragment, never a user's robot profile
-    static const config::OutputFileKind kFragment{
-        "a robot profile fragment of pneumarm identify", 0,
-        "# Robot profile fragment written by `pneumarm identify`."};
-    config::CheckOutputFile("--robot-out", opt.robot_out, kFragment);
+    config::CheckOutput(OutputOf("identify", "--robot-out"), opt.robot_out);
     const fs::path parent = fs::path(opt.robot_out).parent_path();
     if (!parent.empty() && !fs::is_directory(parent)) {
       throw InputError("--robot-out " + opt.robot_out + ": the folder " + parent.string() +
@@ -182,11 +180,11 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
   cmd->add_option("--robot", opt->robot,
                   "Robot profile giving A, V, P0, r, R, T and the valve range (default: "
                   "config/robot.yaml)");
-  cmd->add_option("--robot-out", opt->robot_out,
+  AddOutputOption(cmd, "--robot-out", opt->robot_out,
                   "Write a robot profile fragment (YAML, with comments on the log, method and "
                   "fit); with --model piston or both a whole profile (--robot's with the "
                   "estimates and a controller_design section)");
-  cmd->add_option("--out", opt->out,
+  AddOutputOption(cmd, "--out", opt->out,
                   "Output folder: report.json, report.txt, robot_fragment.yaml (piston: "
                   "robot_profile.yaml), fit.csv, fit.png (piston: piston_fit.csv, "
                   "piston_fit.png) (created; replaced when complete)");

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/output_target.hpp"
@@ -26,10 +27,10 @@ struct InertiaOptions {
   sim::InertiaGrid grid;
 };
 
-// the first line of the trajectory CSV, by which an earlier one is recognised
-const std::string kTrajectoryHeader = "t,q3,q4,mE_steiner,mE_mujoco\n";
-const config::OutputFileKind kTrajectoryCsv{"a trajectory CSV of pneumarm inertia", 0,
-                                            kTrajectoryHeader};
+// the first line of the trajectory CSV: what the output table recognises an earlier one by
+const std::string& TrajectoryHeader() {
+  return OutputOf("inertia", "--trajectory").kinds.front().signature;
+}
 
 // m_E by both models along Table 2's trajectories of joints 3 and 4 (the paper's
 // Fig. 6), every 10 ms over 0-60 s
@@ -38,7 +39,7 @@ void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::Ar
   const control::Trajectory q3 = control::Table2Joint3();
   const control::Trajectory q4 = control::Table2Joint4();
   sim::Data scratch(m);
-  std::string text = kTrajectoryHeader;
+  std::string text = TrajectoryHeader();
   char line[160];
   for (int k = 0; k <= 6000; ++k) {
     const double t = 0.01 * k;
@@ -68,8 +69,12 @@ int RunInertia(const InertiaOptions& opt) {
                      std::to_string(opt.grid.q4_points) + ": the grid may have at most " +
                      std::to_string(kMaxGridPoints) + " points (e.g. 100 x 100)");
   }
+  // the outputs (checked by the table as the flags were parsed) once more before the work
   if (!opt.trajectory_csv.empty()) {
-    config::CheckOutputFile("--trajectory", opt.trajectory_csv, kTrajectoryCsv);
+    config::CheckOutput(OutputOf("inertia", "--trajectory"), opt.trajectory_csv);
+  }
+  if (!opt.export_steiner.empty()) {
+    config::CheckOutput(OutputOf("inertia", "--export-steiner"), opt.export_steiner);
   }
   const std::string file =
       opt.model.empty() ? config::DataPath("mjcf/scene.xml").string() : opt.model;
@@ -142,10 +147,10 @@ void RegisterInertia(CLI::App& app, Runner& run) {
   cmd->add_flag("--json", opt->json,
                 "Print {poses: [{name, q, mE_steiner, mE_mujoco}], max_rel_error, "
                 "max_rel_error_all_joints, worst} (masses in kg, q in model order)");
-  cmd->add_option("--trajectory", opt->trajectory_csv,
+  AddOutputOption(cmd, "--trajectory", opt->trajectory_csv,
                   "Also write m_E (Steiner and MuJoCo) along Table 2's joint 3 and 4 trajectories "
                   "of the variable-mass case (the paper's Fig. 6) to this CSV");
-  cmd->add_option("--export-steiner", opt->export_steiner,
+  AddOutputOption(cmd, "--export-steiner", opt->export_steiner,
                   "Also write the model's Steiner parameters to this YAML file, for a controller "
                   "without MuJoCo (deploy --steiner; the shipped one is config/steiner.yaml)");
   cmd->add_option("--q3-points", opt->grid.q3_points,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
@@ -114,7 +115,7 @@ void RegisterRender(CLI::App& app, Runner& run) {
   sub->add_option("experiment", cmd->experiment, "Experiment YAML (config/experiments/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", cmd->out, "Output file: .mp4 for a video, .png with --frame")
+  AddOutputOption(sub, "--out", cmd->out, "Output file: .mp4 for a video, .png with --frame")
       ->required();
   sub->add_option("--camera", cmd->camera, "A camera of the model: overview, top, transmission")
       ->capture_default_str();

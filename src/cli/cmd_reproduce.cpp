@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -30,7 +31,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       "and variable mass) plus PPVA on MuJoCo's inertia, in parallel; prints Table 3 beside "
       "the paper's, writes DIR/table3.csv, DIR/table3.json, DIR/extra_runs.json, "
       "DIR/report.txt, DIR/runs/*/ and the figures DIR/figures/fig4..fig9 (PNG)");
-  cmd->add_option("--out", opt->out,
+  AddOutputOption(cmd, "--out", opt->out,
                   "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
                   "when complete)")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -128,7 +129,7 @@ void RegisterRobustness(CLI::App& app, Runner& run) {
       "differentiator and filters) over the true m_E 85-185 kg and estimate errors of +-50 % "
       "in m_E, k_q, P0, C_f (and loop delays 0-15 ms): DIR/robustness.json and "
       "DIR/robustness_<parameter>.png");
-  cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")->required();
+  AddOutputOption(cmd, "--out", opt->out, "Output folder (replaced when complete)")->required();
   cmd->add_option("--robot", opt->robot,
                   "Robot profile of the true plant (default: the experiment's, config/robot.yaml)")
       ->check(CLI::ExistingFile);

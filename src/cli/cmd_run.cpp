@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
@@ -25,7 +26,7 @@ void RegisterRun(CLI::App& app, Runner& run) {
   cmd->add_option("experiment", opt->experiment,
                   "Experiment file, e.g. config/experiments/variable_ppva.yaml")
       ->required();
-  cmd->add_option("--out", opt->out,
+  AddOutputOption(cmd, "--out", opt->out,
                   "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
                   "when complete)")
       ->required();

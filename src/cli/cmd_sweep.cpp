@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/input_error.hpp"
@@ -77,6 +78,8 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
                      std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
   }
   job.jobs_per_task = o.jobs ? o.jobs : 1;
+  // the job's folder is filled in place by its tasks: it becomes pneumarm's first
+  config::MakeOutputFolderInPlace(job.dir, "--out", "sweep --slurm", {s.file, s.base_file});
   sweep::WriteSlurmScript(job);
   std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, the last task gathers -> %s\n",
               s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(),
@@ -115,6 +118,7 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
       return sweep::ClaimCase(o.job_dir, o.job_id, index, shard.index);
     };
   }
+  if (task) config::MakeOutputFolderInPlace(o.job_dir, "--job-dir", "sweep", {s.file, s.base_file});
   const std::filesystem::path target =
       task ? sweep::ShardDir(o.job_dir, shard.index) : std::filesystem::path(o.out);
   config::StagingDir out(target, task ? "--job-dir" : "--out", "sweep", {s.file, s.base_file});
@@ -190,7 +194,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       "identical output");
   cmd->add_option("sweep", opt->sweep_file, "Sweep file, e.g. config/sweeps/smoke.yaml")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", opt->out, "Output folder (replaced when complete; with --slurm the "
+  AddOutputOption(cmd, "--out", opt->out, "Output folder (replaced when complete; with --slurm the "
                                      "job's folder)");
   cmd->add_option("--jobs", opt->jobs, "Parallel cases (default: one per core; with --slurm "
                                        "the threads of each task, default 1)")
@@ -211,7 +215,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   cmd->add_option("--spec-hash", opt->spec_hash,
                   "The job script's: the spec hash the submitting command validated; when the "
                   "files still hash to it, the per-parameter checks are not repeated");
-  cmd->add_option("--job-dir", opt->job_dir,
+  AddOutputOption(cmd, "--job-dir", opt->job_dir,
                   "The job script's, with --shard K/N and --job-id: run as task K of the job "
                   "array in this folder (claim cases, slice K first, into DIR/shards/K; the "
                   "last task to finish gathers the N shards into DIR/result)");
@@ -223,7 +227,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   gather->add_option("shards", opt->gather_dirs, "Shard folders (--out of sweep --shard K/N)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  gather->add_option("--out", opt->gather_out, "Output folder (replaced when complete)")
+  AddOutputOption(gather, "--out", opt->gather_out, "Output folder (replaced when complete)")
       ->required();
 
   CLI::App* analyze = cmd->add_subcommand(
@@ -234,7 +238,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   analyze->add_option("results", opt->analyze_dirs, "One or two folders of sweep results")
       ->required()
       ->check(CLI::ExistingDirectory);
-  analyze->add_option("--out", opt->analyze_out,
+  AddOutputOption(analyze, "--out", opt->analyze_out,
                       "Output folder: analysis.json, analysis.txt, histogram_<metric>.png "
                       "(replaced when complete)")
       ->required();

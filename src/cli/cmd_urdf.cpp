@@ -3,19 +3,13 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/config/output_target.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/urdf_export.hpp"
 
 namespace pneumarm::cli {
-namespace {
-
-// what --out may replace: a URDF as sim::ExportUrdf writes it (an earlier export)
-const config::OutputFileKind kUrdf{"a URDF written by pneumarm urdf", 0,
-                                   "<?xml version=\"1.0\"?>\n<robot"};
-
-}  // namespace
 
 void RegisterUrdf(CLI::App& app, Runner& run) {
   struct Options {
@@ -25,12 +19,12 @@ void RegisterUrdf(CLI::App& app, Runner& run) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "urdf", "Write the arm (kinematic tree, joint axes and limits, masses and inertias) as URDF");
-  cmd->add_option("--out", opt->out, "URDF file to write")->required();
+  AddOutputOption(cmd, "--out", opt->out, "URDF file to write")->required();
   cmd->add_option("--model", opt->model, "MJCF robot or scene (default: mjcf/cylindrical_arm.xml)")
       ->check(CLI::ExistingFile);
   cmd->callback([opt, &run] {
     run = [opt] {
-      config::CheckOutputFile("--out", opt->out, kUrdf);
+      config::CheckOutput(OutputOf("urdf", "--out"), opt->out);
       const std::string file =
           opt->model.empty() ? config::DataPath("mjcf/cylindrical_arm.xml").string() : opt->model;
       const sim::Model model = sim::Model::LoadXml(file);

@@ -58,6 +58,11 @@ inline Runner NamingFlags(FlagNames flags, Runner body) {
   };
 }
 
+// the whole program on `app` (a default-constructed CLI::App): its description, the
+// version flag, one subcommand required, and every subcommand below; tests build it
+// to walk every option (tests/cli/commands_test.cpp)
+void BuildApp(CLI::App& app, Runner& run);
+
 void RegisterInertia(CLI::App& app, Runner& run);
 void RegisterUrdf(CLI::App& app, Runner& run);
 void RegisterRun(CLI::App& app, Runner& run);

@@ -10,27 +10,9 @@
 #include "pneumarm/sim/mujoco_messages.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "pneumarm: simulation, reproduction and deployment of the parameterized PVA control "
-      "of the first joint of a 5-DOF pneumatic cylindrical robot"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "pneumarm 0.1.0");
-
+  CLI::App app;
   pneumarm::cli::Runner run;
-  pneumarm::cli::RegisterInertia(app, run);
-  pneumarm::cli::RegisterUrdf(app, run);
-  pneumarm::cli::RegisterRun(app, run);
-  pneumarm::cli::RegisterReproduce(app, run);
-  pneumarm::cli::RegisterGains(app, run);
-  pneumarm::cli::RegisterLinearize(app, run);
-  pneumarm::cli::RegisterEmulate(app, run);
-  pneumarm::cli::RegisterDeploy(app, run);
-  pneumarm::cli::RegisterRender(app, run);
-  pneumarm::cli::RegisterIdentify(app, run);
-  pneumarm::cli::RegisterSweep(app, run);
-  pneumarm::cli::RegisterCalibrate(app, run);
-  pneumarm::cli::RegisterRobustness(app, run);
-
+  pneumarm::cli::BuildApp(app, run);
 
   try {
     app.parse(argc, argv);

@@ -103,4 +103,38 @@ void WriteFileAtomically(const std::filesystem::path& target, const std::string&
   file.Commit();
 }
 
+void MakeOutputFolderInPlace(const std::filesystem::path& target, const std::string& option,
+                             const std::string& command,
+                             const std::vector<std::filesystem::path>& inputs) {
+  namespace fs = std::filesystem;
+  CheckOutputFolder(option, target, inputs);
+  std::error_code ec;
+  if (fs::exists(target / kOutputMarkerName, ec)) return;
+  const std::string pid = std::to_string(::getpid());
+  if (!fs::exists(target, ec)) {
+    // a new folder appears with its marker in it
+    const fs::path temp = target.string() + ".tmp-" + pid;
+    CheckReplaceableFolder(option, temp);
+    fs::remove_all(temp, ec);
+    fs::create_directories(temp, ec);
+    WriteFileAtomically(temp / kOutputMarkerName, OutputMarkerText(command));
+    fs::rename(temp, target, ec);
+    if (!ec) return;
+    fs::remove_all(temp, ec);  // another process made it meanwhile: checked below
+  }
+  // an empty folder: the marker is written beside it and renamed into it complete
+  CheckReplaceableFolder(option, target);
+  if (!fs::is_directory(target, ec)) {
+    throw InputError(target.string() + ": cannot create the output folder here");
+  }
+  if (fs::exists(target / kOutputMarkerName, ec)) return;
+  const fs::path marker = target.string() + ".marker-" + pid;
+  WriteFileAtomically(marker, OutputMarkerText(command));
+  fs::rename(marker, target / kOutputMarkerName, ec);
+  if (ec) {
+    fs::remove(marker, ec);
+    throw InputError(target.string() + ": cannot write the output folder's marker here");
+  }
+}
+
 }  // namespace pneumarm::config

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <stdexcept>
 
 #include "pneumarm/input_error.hpp"
 
@@ -139,6 +140,27 @@ void CheckOutputFile(const std::string& option, const fs::path& target,
       Refuse(option, target,
              "is a special file (device, FIFO or socket); the output is " + kind.description);
   }
+}
+
+void CheckOutput(const OutputOption& option, const fs::path& target,
+                 const std::vector<fs::path>& inputs) {
+  if (option.shape == OutputShape::kFolder) {
+    CheckOutputFolder(option.flag, target, inputs);
+    return;
+  }
+  if (option.kinds.empty()) {
+    throw std::logic_error(option.command + " " + option.flag + ": a file output without kinds");
+  }
+  std::string endings;
+  for (const OutputFileKind& kind : option.kinds) {
+    if (kind.extension.empty() || target.extension() == kind.extension) {
+      CheckOutputFile(option.flag, target, kind);
+      return;
+    }
+    endings += (endings.empty() ? "" : " or ") + kind.extension;
+  }
+  CheckSpelling(option.flag, target, "output file");
+  Refuse(option.flag, target, "is written as " + endings);
 }
 
 }  // namespace pneumarm::config

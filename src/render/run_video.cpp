@@ -31,9 +31,6 @@ FrameSink WithProgress(const RenderOptions& options, int total, FrameSink sink) 
   };
 }
 
-// what --out may replace: a video or a still of an earlier render (or any MP4 / PNG)
-const config::OutputFileKind kMp4Video{"an MP4 video", 4, "ftyp"};
-const config::OutputFileKind kPngImage{"a PNG image", 0, "\x89PNG\r\n\x1a\n"};
 
 // feeds logged rows to `renderer`, stopping with config::Interrupted on a stop signal
 void AddRows(RowRenderer& renderer, const std::vector<io::LogRow>& rows) {
@@ -44,6 +41,9 @@ void AddRows(RowRenderer& renderer, const std::vector<io::LogRow>& rows) {
 }
 
 }  // namespace
+
+const config::OutputFileKind kMp4Video{"an MP4 video", 4, "ftyp", ".mp4"};
+const config::OutputFileKind kPngImage{"a PNG image", 0, "\x89PNG\r\n\x1a\n", ".png"};
 
 void CheckRenderOptions(const RenderOptions& options, const sim::ArmModel& model,
                         const std::string& extension) {

@@ -57,6 +57,16 @@ class StagingDir {
   bool committed_ = false;
 };
 
+// an output folder filled in place over time (a Slurm job's folder, which its tasks
+// fill): checks `target` by CheckOutputFolder(option, target, inputs) and, unless it
+// holds the marker already, makes it hold the marker naming `command` (creating the
+// folder if there is none). The folder is never seen without the marker but empty:
+// a new one is created under a temporary name and renamed, and the marker of an empty
+// one is renamed into it complete. Throws InputError if refused or not writable.
+void MakeOutputFolderInPlace(const std::filesystem::path& target, const std::string& option,
+                             const std::string& command,
+                             const std::vector<std::filesystem::path>& inputs);
+
 // writes `text` to `target` atomically
 void WriteFileAtomically(const std::filesystem::path& target, const std::string& text);
 

@@ -25,7 +25,32 @@ struct OutputFileKind {
   std::string description;  // for messages, e.g. "an MP4 video"
   std::size_t offset = 0;   // where `signature` starts [bytes]
   std::string signature;    // bytes every file of this kind holds there
+  std::string extension;    // the file name's ending this kind is written under (".mp4"),
+                            // "" for any; see OutputOption::kinds
 };
+
+// what an output option names: a folder (checked by CheckOutputFolder) or one file
+enum class OutputShape { kFolder, kFile };
+
+// one output option of a command: its command and flag (for messages and for the
+// command line that registers it), a folder or a file, and for a file the kinds it may
+// replace. Each command's output options are declared once, in one table
+// (src/cli/output_options.cpp), which the command line registers the flags from and
+// the commands' checks read.
+struct OutputOption {
+  std::string command;  // e.g. "sweep gather"
+  std::string flag;     // e.g. "--out"
+  OutputShape shape = OutputShape::kFolder;
+  // kFile: what it may replace; when the kinds have extensions, the one whose extension
+  // the path ends in (a path ending in none of them is refused)
+  std::vector<OutputFileKind> kinds;
+};
+
+// throws OptionError (naming the option's flag and `target`) unless `target` may be
+// written as `option`'s output: CheckOutputFolder(flag, target, inputs) for a folder,
+// CheckOutputFile(flag, target, kind) for a file of the kind its extension picks
+void CheckOutput(const OutputOption& option, const std::filesystem::path& target,
+                 const std::vector<std::filesystem::path>& inputs = {});
 
 // throws OptionError (naming `option` and `target`) unless `target` may be written as an
 // output folder: the path is not empty, has no trailing slash and does not end in "."

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/render/offscreen_renderer.hpp"
@@ -31,6 +32,11 @@ struct RenderOptions {
   std::filesystem::path out;     // the .mp4 (videos) or .png (stills)
   ProgressReport progress;       // called after each frame, if set
 };
+
+// what --out may replace: a video or a still of an earlier render (or any MP4 / PNG),
+// each written under its extension
+extern const config::OutputFileKind kMp4Video;
+extern const config::OutputFileKind kPngImage;
 
 // checks what can be checked before a run: the output's extension (`extension`,
 // ".mp4" or ".png") and folder (exists, writable), the camera and the image size (and,

@@ -55,11 +55,6 @@ void CheckOptions(const EmulatorOptions& o) {
   }
 }
 
-// what --report may replace: a report of an earlier emulator (DeviceReportJson's start)
-const config::OutputFileKind kReport{"a report of pneumarm emulate", 0, "{\n  \"run_started\":"};
-// what --timing may replace: an earlier emulator's exchanges
-const config::OutputFileKind kTiming{"an exchange timing file of pneumarm emulate", 0,
-                                     std::string(kExchangeTimingHeader) + "\n"};
 
 // refuses, before serving, an output file that could not be written
 void CheckOutput(const char* option, const std::filesystem::path& path,
@@ -80,6 +75,11 @@ std::unique_ptr<ModbusServer> Listen(const EmulatorOptions& options, const Plant
 }
 
 }  // namespace
+
+const config::OutputFileKind kDeviceReportKind{"a report of pneumarm emulate", 0,
+                                               "{\n  \"run_started\":", ""};
+const config::OutputFileKind kExchangeTimingKind{"an exchange timing file of pneumarm emulate", 0,
+                                                 std::string(kExchangeTimingHeader) + "\n", ""};
 
 std::string DeviceReportJson(const DeviceReport& r) {
   nlohmann::ordered_json j;
@@ -160,8 +160,8 @@ std::vector<ExchangeTiming> ReadExchangeTimingCsv(const std::filesystem::path& f
 
 EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbacks& callbacks) {
   CheckOptions(options);
-  CheckOutput("report", options.report, kReport);
-  CheckOutput("timing", options.timing, kTiming);
+  CheckOutput("report", options.report, kDeviceReportKind);
+  CheckOutput("timing", options.timing, kExchangeTimingKind);
   if (!options.report.empty() && !options.timing.empty() &&
       std::filesystem::weakly_canonical(options.report) ==
           std::filesystem::weakly_canonical(options.timing)) {

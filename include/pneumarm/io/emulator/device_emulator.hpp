@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/config/output_target.hpp"
 #include "pneumarm/io/emulator/device_model.hpp"
 #include "pneumarm/io/emulator/modbus_server.hpp"
 
@@ -61,6 +62,11 @@ std::vector<ExchangeTiming> ParseExchangeTimingCsv(const std::string& text,
                                                    const std::string& origin);
 // ParseExchangeTimingCsv of a file written by emulate --timing (config::ReadInputFile)
 std::vector<ExchangeTiming> ReadExchangeTimingCsv(const std::filesystem::path& file);
+
+// what --report may replace: a report of an earlier emulator (DeviceReportJson's start)
+extern const config::OutputFileKind kDeviceReportKind;
+// what --timing may replace: an earlier emulator's exchanges (ExchangeTimingCsv's header)
+extern const config::OutputFileKind kExchangeTimingKind;
 
 // serves until a stop signal or exit_after_s, then writes the report and timing files.
 // Throws OptionError (naming the EmulatorOptions field) for bad options or output
