@@ -27,6 +27,20 @@ inline std::string MessageNumber(double value) {
   return text;
 }
 
+// `value` as a message compares it with `limit`: %g, or as many more significant digits
+// (up to 17) as it takes to tell the two apart, so that "1.9998 s, needs 2 s" never
+// reads "2 s, needs 2 s"
+inline std::string MessageNumberBeside(double value, double limit) {
+  char text[32];
+  char other[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    std::snprintf(other, sizeof other, "%.*g", digits, limit);
+    if (std::string(text) != other) break;
+  }
+  return text;
+}
+
 // bad user input; what() names the file, the key and what was expected
 class InputError : public std::invalid_argument {
  public:

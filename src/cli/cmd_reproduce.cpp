@@ -83,11 +83,20 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       if (!opt->robot.empty()) {
         rig_options = options;
         rig_options->robot_file = opt->robot;
-        // the profile is read (and refused if bad) before any run
+        // the profile is read, and each experiment's model built with it (refused if
+        // they do not fit together), before any run; a refusal names the profile
         for (const std::string& f : rig_options->experiment_files) {
           experiment::ExperimentSpec probe =
               experiment::LoadExperiment(options.experiments_dir / f);
-          experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
+          try {
+            experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
+            experiment::BuildArmModel(probe);
+          } catch (const InputError& e) {
+            const std::string what = e.what();
+            if (what.rfind(opt->robot, 0) == 0) throw;  // it names the profile's key
+            throw InputError("--robot " + opt->robot + ": the profile does not fit " +
+                             (options.experiments_dir / f).string() + ": " + what);
+          }
         }
       }
       const experiment::Reproduction r = experiment::RunReproduction(options);

@@ -100,8 +100,9 @@ void CheckLogSignals(LogSignals& s, const SignalRequirements& req) {
   }
   const double duration = s.t_s.back() - s.t_s.front();
   if (duration < req.min_duration_s) {
-    throw InputError(where + "too short: " + Format("%.3g s, identification needs %.3g s", duration,
-                                                    req.min_duration_s));
+    throw InputError(where + "too short: " + MessageNumberBeside(duration, req.min_duration_s) +
+                     " s from the first row to the last, identification needs " +
+                     MessageNumber(req.min_duration_s) + " s");
   }
   std::size_t saturated = 0;
   double mean = 0.0;

@@ -205,5 +205,32 @@ TEST(StagingDir, AnUnwritableParentIsAClearInputError) {
   }
 }
 
+// a folder filled in place (a Slurm job's): made with the marker, kept when it holds
+// one, given one when empty; a user's folder or file is refused untouched
+TEST(OutputFolderInPlace, ItHoldsTheMarkerAndIsNeverAUsersFolder) {
+  const fs::path dir = FreshTempDir("in_place");
+  MakeOutputFolderInPlace(dir / "job", "--out", "sweep --slurm", {});
+  EXPECT_EQ(Listing(dir), "job\n");  // no temporary left
+  EXPECT_EQ(Listing(dir / "job"), std::string(kOutputMarkerName) + "\n");
+  EXPECT_EQ(ReadText(dir / "job" / kOutputMarkerName), OutputMarkerText("sweep --slurm"));
+  // an earlier job folder: its files stay
+  std::ofstream(dir / "job" / "sweep.sbatch") << "#!/bin/sh\n";
+  MakeOutputFolderInPlace(dir / "job", "--out", "sweep --slurm", {});
+  EXPECT_EQ(Listing(dir / "job"), std::string(kOutputMarkerName) + "\nsweep.sbatch\n");
+  // an empty folder becomes one
+  fs::create_directories(dir / "empty");
+  MakeOutputFolderInPlace(dir / "empty", "--job-dir", "sweep", {});
+  EXPECT_EQ(Listing(dir / "empty"), std::string(kOutputMarkerName) + "\n");
+  // a user's folder and file: refused, untouched
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "notes.txt") << "mine";
+  std::ofstream(dir / "file") << "mine";
+  EXPECT_THROW(MakeOutputFolderInPlace(dir / "mine", "--out", "sweep --slurm", {}), InputError);
+  EXPECT_THROW(MakeOutputFolderInPlace(dir / "file", "--out", "sweep --slurm", {}), InputError);
+  EXPECT_EQ(Listing(dir / "mine"), "notes.txt\n");
+  EXPECT_EQ(ReadText(dir / "file"), "mine");
+  EXPECT_EQ(Listing(dir), "empty\nfile\njob\nmine\n");
+}
+
 }  // namespace
 }  // namespace pneumarm::config

@@ -42,8 +42,8 @@ std::string FileRefusal(const fs::path& target, const OutputFileKind& kind) {
   }
 }
 
-const OutputFileKind kCsv{"a test CSV", 0, "t,x\n"};
-const OutputFileKind kMp4{"an MP4 video", 4, "ftyp"};
+const OutputFileKind kCsv{"a test CSV", 0, "t,x\n", ""};
+const OutputFileKind kMp4{"an MP4 video", 4, "ftyp", ""};
 
 TEST(OutputFolder, TheRefusalNamesTheOptionSoThatAFrontEndCanNameItsFlag) {
   const fs::path dir = FreshTempDir("output_folder_option");
@@ -160,6 +160,42 @@ TEST(OutputFile, AnotherFileAFolderALinkOrASpecialFileIsRefused) {
   EXPECT_NE(FileRefusal("", kCsv).find("empty path"), std::string::npos);
   EXPECT_NE(FileRefusal((dir / "x").string() + "/", kCsv).find("slash"), std::string::npos);
   EXPECT_NE(FileRefusal(dir / "..", kCsv), "");
+}
+
+// an output option of a table entry: a folder by CheckOutputFolder, a file by the kind
+// its extension picks, named by the entry's flag
+TEST(OutputOption, AFolderOrAFileOfTheKindItsExtensionPicks) {
+  const fs::path dir = FreshTempDir("output_option");
+  const OutputOption folder{"run", "--out", OutputShape::kFolder, {}};
+  const OutputFileKind mp4{"an MP4 video", 4, "ftyp", ".mp4"};
+  const OutputFileKind png{"a PNG image", 0, "\x89PNG", ".png"};
+  const OutputOption file{"render", "--frame-out", OutputShape::kFile, {mp4, png}};
+  const auto refusal = [](const OutputOption& o, const fs::path& target) -> std::string {
+    try {
+      CheckOutput(o, target);
+      return "";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.option(), o.flag);
+      return e.what();
+    }
+  };
+  EXPECT_EQ(refusal(folder, dir / "new"), "");
+  std::ofstream(dir / "clip.mp4", std::ios::binary) << std::string("\0\0\0\x20", 4) << "ftypisom";
+  std::ofstream(dir / "still.png", std::ios::binary) << "\x89PNG\r\n";
+  EXPECT_NE(refusal(folder, dir / "clip.mp4").find("is a file"), std::string::npos);
+  EXPECT_EQ(refusal(file, dir / "clip.mp4"), "");
+  EXPECT_EQ(refusal(file, dir / "still.png"), "");
+  // the PNG under the video's extension is not a video
+  fs::copy_file(dir / "still.png", dir / "still_as.mp4");
+  EXPECT_NE(refusal(file, dir / "still_as.mp4").find("not an MP4 video"), std::string::npos);
+  EXPECT_NE(refusal(file, dir / "clip.avi").find("written as .mp4 or .png"), std::string::npos);
+  for (const std::string& bad : {std::string(""), std::string("."), std::string("/dev/null")}) {
+    EXPECT_NE(refusal(file, bad).find("--frame-out"), std::string::npos) << bad;
+    EXPECT_NE(refusal(folder, bad).find("--out"), std::string::npos) << bad;
+  }
+  // a file output without kinds is a defect of the table, not bad input
+  EXPECT_THROW(CheckOutput(OutputOption{"x", "--y", OutputShape::kFile, {}}, dir / "z"),
+               std::logic_error);
 }
 
 TEST(OutputFolder, TheMarkerNamesTheCommandAndTheVersion) {

@@ -104,7 +104,12 @@ TEST(LogSignals, TooShort) {
   SignalRequirements req;
   req.min_samples = 100;
   const std::string brief = ErrorOf(WriteCsv("brief", "t,u,y", Good, 900), req);
-  EXPECT_NE(brief.find("too short: 1.62 s"), std::string::npos) << brief;
+  EXPECT_NE(brief.find("too short: 1.6182 s"), std::string::npos) << brief;  // 899 x 1.8 ms
+  // 1.9998 s against the 2 s needed: the digits that show the difference
+  const std::string almost = ErrorOf(
+      WriteCsv("almost", "t,u,y", [](int k, double) { return Good(k, k * 2e-4); }, 10000));
+  EXPECT_NE(almost.find("too short: 1.9998 s"), std::string::npos) << almost;
+  EXPECT_NE(almost.find("needs 2 s"), std::string::npos) << almost;
 }
 
 TEST(LogSignals, NonUniformTimeNamesTheLine) {

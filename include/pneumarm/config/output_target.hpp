@@ -5,7 +5,7 @@
 // own kind (recognised by the bytes every such file starts with). Anything else at the
 // path is refused with an OptionError naming the option (the field or flag that gave
 // the path) and the path, before any work.
-// docs/io.md ("What --out may replace") states the rules for users.
+// docs/outputs.md ("What an output flag may replace") states the rules for users.
 
 #include <cstddef>
 #include <filesystem>
