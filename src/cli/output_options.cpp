@@ -89,13 +89,27 @@ std::string CommandPath(const CLI::App* cmd) {
   return path;
 }
 
+namespace {
+
+// a refused output as CLI11 reports a bad flag (exit 2, "Run with --help ..."), in the
+// words of the library's checks: "pneumarm: error: --out 'x': is a folder ..."
+class OutputRefused : public CLI::ParseError {
+ public:
+  explicit OutputRefused(const std::string& message)
+      : CLI::ParseError("OutputRefused", "pneumarm: error: " + message,
+                        CLI::ExitCodes::ValidationError) {}
+};
+
+}  // namespace
+
 CLI::Validator OutputCheck(const OutputOption& entry) {
   return CLI::Validator(
       [&entry](std::string& path) -> std::string {
         try {
           config::CheckOutput(entry, path);
         } catch (const OptionError& e) {
-          return e.problem();
+          // not a CLI::ValidationError, which CLI11 would reword
+          throw OutputRefused(e.what());
         }
         return "";
       },

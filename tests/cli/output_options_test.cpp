@@ -197,7 +197,8 @@ TEST_P(OutputRefusal, RefusesWhatPneumarmDidNotWriteBeforeAnyWork) {
     const std::string what = "pneumarm " + args[k];
     const std::string& out = results[k].out;
     EXPECT_EQ(results[k].exit_code, 2) << what << "\n" << out;
-    EXPECT_NE(out.find(call.flag + ": "), std::string::npos) << what << "\n" << out;
+    EXPECT_NE(out.find("pneumarm: error: " + call.flag + " "), std::string::npos)
+        << what << "\n" << out;
     // refused by the flag's check while CLI11 parsed: before the command started
     EXPECT_NE(out.find("Run with --help"), std::string::npos) << what << "\n" << out;
     EXPECT_EQ(Listing(roots[k]), before[k]) << what;
@@ -237,6 +238,7 @@ TEST(OutputOptionsCli, CalibrateNeverReplacesTheDesignProfile) {
                                                "/bin/pneumarm calibrate 2>&1");
   EXPECT_EQ(d.exit_code, 2) << d.out;
   EXPECT_NE(d.out.find("--out 'config/robot_rig.yaml'"), std::string::npos) << d.out;
+  EXPECT_EQ(d.out.find("Run with --help"), std::string::npos) << d.out;  // checked by the run
   EXPECT_EQ(pneumarm::testing::ReadText(root / "config" / "robot_rig.yaml"), "mine\n");
 
   const pneumarm::config::OutputOption& out = pneumarm::cli::OutputOf("calibrate", "--out");
