@@ -78,8 +78,6 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
                      std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
   }
   job.jobs_per_task = o.jobs ? o.jobs : 1;
-  // the job's folder is filled in place by its tasks: it becomes pneumarm's first
-  config::MakeOutputFolderInPlace(job.dir, "--out", "sweep --slurm", {s.file, s.base_file});
   sweep::WriteSlurmScript(job);
   std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, the last task gathers -> %s\n",
               s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(),

@@ -132,6 +132,9 @@ void WriteSlurmScript(const SlurmJob& job) {
   CheckPath(job.dir, "dir");
   CheckPath(job.sweep_file, "sweep_file");
   CheckPath(job.program, "program");
+  // the job's folder is filled in place by its tasks: it becomes pneumarm's (the
+  // marker) first, and is never a folder pneumarm did not write
+  config::MakeOutputFolderInPlace(job.dir, "dir", "sweep --slurm", {job.sweep_file});
   std::error_code ec;
   std::filesystem::create_directories(job.dir / "logs", ec);
   if (!ec) std::filesystem::create_directories(DoneDir(job.dir), ec);

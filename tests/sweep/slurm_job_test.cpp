@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../support/run_command.hpp"
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sweep/results_table.hpp"
 #include "pneumarm/sweep/sweep_spec.hpp"
@@ -42,7 +43,9 @@ SlurmJob Job(const std::filesystem::path& dir) {
 
 TEST(SlurmScript, ArrayTasksRunTheirShardAsTasksOfTheJob) {
   const std::filesystem::path dir = pneumarm::testing::FreshTempDir("slurm_scripts");
-  // an earlier submission's marks go, anything else in done/ stays
+  // an earlier submission's folder (pneumarm's: it holds the marker): its marks go,
+  // anything else in done/ stays
+  config::MakeOutputFolderInPlace(dir, "dir", "sweep --slurm", {});
   std::filesystem::create_directories(DoneDir(dir) / "12.gather");
   std::ofstream(DoneDir(dir) / "12.3").close();
   std::ofstream(DoneDir(dir) / "notes.txt") << "mine\n";
@@ -69,6 +72,13 @@ TEST(SlurmScript, ArrayTasksRunTheirShardAsTasksOfTheJob) {
     EXPECT_EQ(e.option(), "dir") << e.what();  // the field, for a front end to name its flag
     EXPECT_NE(std::string(e.what()).find("slurm scripts"), std::string::npos) << e.what();
   }
+
+  // a folder pneumarm did not write is not a job's folder: refused, untouched
+  const std::filesystem::path mine = pneumarm::testing::FreshTempDir("slurm_users_folder");
+  std::ofstream(mine / "notes.txt") << "mine\n";
+  EXPECT_THROW(WriteSlurmScript(Job(mine)), OptionError);
+  EXPECT_FALSE(std::filesystem::exists(mine / "sweep.sbatch"));
+  EXPECT_FALSE(std::filesystem::exists(mine / "logs"));
 }
 
 // the last shard to be marked done gathers, whatever the order; another job's marks
@@ -89,6 +99,7 @@ TEST(SlurmScript, TheLastTaskToFinishGathersOnce) {
 // a case goes to the first task that claims it; the same task run again keeps it
 TEST(SlurmScript, ACaseIsClaimedByOneTaskAndKeptOnItsRerun) {
   const std::filesystem::path dir = pneumarm::testing::FreshTempDir("slurm_claims");
+  config::MakeOutputFolderInPlace(dir, "dir", "sweep --slurm", {});  // a job's folder
   EXPECT_TRUE(ClaimCase(dir, "40", 5, 2));
   EXPECT_FALSE(ClaimCase(dir, "40", 5, 1));
   EXPECT_TRUE(ClaimCase(dir, "40", 5, 2));  // task 2 run again by Slurm

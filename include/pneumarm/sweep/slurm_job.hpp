@@ -45,7 +45,8 @@ bool ClaimCase(const std::filesystem::path& dir, const std::string& job_id, std:
 
 // writes DIR/sweep.sbatch (DIR, DIR/logs, DIR/done and DIR/claims created, the marks and
 // claims of earlier submissions removed); throws OptionError (naming the SlurmJob field) for a path
-// Slurm's #SBATCH lines cannot carry (blanks, quotes)
+// Slurm's #SBATCH lines cannot carry (blanks, quotes), and for a DIR that is not a new or
+// empty folder or one pneumarm wrote (config::MakeOutputFolderInPlace gives it the marker)
 void WriteSlurmScript(const SlurmJob& job);
 
 // marks shard k of n of array job `job_id` done in DIR/done (its shard folder must be
