@@ -170,4 +170,27 @@ TEST(ReproduceCli, ABadRobotProfileIsRefusedBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// a profile whose cylinder is too short for the model's joint range: refused before any
+// run, naming the flag and the profile (not only the experiment and the scene)
+TEST(ReproduceCli, AProfileTheModelsCannotBeBuiltWithIsNamedBeforeAnyRun) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("reproduce_cli_short_stroke");
+  std::string profile =
+      pneumarm::testing::ReadText(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  const std::string swept = "swept_volume_m3: 3.62e-4";
+  ASSERT_NE(profile.find(swept), std::string::npos);
+  profile.replace(profile.find(swept), swept.size(), "swept_volume_m3: 1.0e-4");
+  std::ofstream(dir / "short.yaml") << profile;
+  const fs::path out = dir / "result";
+  const auto r = RunPneumarm("reproduce --robot " + (dir / "short.yaml").string() + " --out " +
+                             out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--robot " + (dir / "short.yaml").string() + ": the profile does not fit"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("stroke"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // no run was started: nothing but the profile in the folder
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+}
+
 }  // namespace
