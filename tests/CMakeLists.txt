@@ -31,3 +31,16 @@ set_tests_properties(install.consumer_builds_against_installed_package PROPERTIE
 add_test(NAME install.hw_consumer_builds_without_mujoco
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.hw_consumer_builds_without_mujoco PROPERTIES TIMEOUT 600)
+
+# the documentation cannot go stale (tests/docs/docs_test.py, Debian's own interpreter):
+# every link of the README and docs/ resolves and the README's first block is the set-up
+# that .ci/run runs; every shell block of the README and docs/guides runs, shortened where
+# a marker says so, in a copy of the data under test_tmp (docs/README.md has the markers)
+add_test(NAME docs.links_and_setup
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/docs/docs_test.py links
+                 --source ${CMAKE_SOURCE_DIR})
+add_test(NAME docs.command_blocks_run
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/docs/docs_test.py blocks
+                 --source ${CMAKE_SOURCE_DIR} --build ${CMAKE_BINARY_DIR}
+                 --tmp ${CMAKE_BINARY_DIR}/test_tmp/docs)
+set_tests_properties(docs.command_blocks_run PROPERTIES TIMEOUT 900)
