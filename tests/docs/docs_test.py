@@ -7,8 +7,8 @@
       first code block is the two set-up commands, and .ci/run runs its test command.
   docs_test.py blocks --source SRC --build BUILD --tmp TMP [PAGE...]
       every ```sh block of README.md and docs/guides/*.md (or of the PAGEs) runs, in
-      order, under bash -e -o pipefail, from the top folder of a copy of the data
-      (config/, mjcf/, scripts/) in TMP with build/ linked to BUILD; outputs stay in the copy.
+      order, under bash -e -o pipefail, from the top folder of a copy of the source tree
+      in TMP with build/ linked to BUILD; outputs stay in the copy.
 
 The marker convention (docs/README.md, "Command blocks are tested"): HTML comments
 between the previous code block and a ```sh block steer the test for that block:
@@ -235,8 +235,14 @@ def restore_config(source, copy, duration_s):
 
 def make_copy(source, build, tmp, page):
     copy = Path(tempfile.mkdtemp(prefix="docs_" + re.sub(r"\W", "_", str(page)) + "_", dir=tmp))
-    for folder in ("mjcf", "scripts"):
-        shutil.copytree(source / folder, copy / folder)
+    # the source tree as it is (3 MB), without build trees, outputs and git's files
+    for entry in source.iterdir():
+        if entry.name.startswith(("build", ".git", "out", "cmake-build")):
+            continue
+        if entry.is_dir():
+            shutil.copytree(entry, copy / entry.name, symlinks=True)
+        else:
+            shutil.copy2(entry, copy / entry.name)
     (copy / "build").symlink_to(build.resolve())
     (copy / "tmp").mkdir()
     return copy
