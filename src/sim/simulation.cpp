@@ -91,7 +91,13 @@ double ArmModel::Joint1Angle(double y_m) const {
 }
 
 Simulation::Simulation(const ArmModel& model, const SensorParams& sensors, std::uint64_t seed)
-    : model_(model), data_(model.mj()), sensors_(sensors, seed), seed_(seed) {}
+    : model_(model),
+      data_(model.mj()),
+      sensors_(sensors, seed),
+      seed_(seed),
+      delay_(model.pneumatics().loop_delay_s,
+             control::LoopDelay::CapacityFor(model.pneumatics().loop_delay_s,
+                                             model.mj()->opt.timestep)) {}
 
 void Simulation::Reset(double y0_m, const ServoTargets& pose) {
   const mjModel* m = model_.mj();
@@ -104,7 +110,7 @@ void Simulation::Reset(double y0_m, const ServoTargets& pose) {
   for (int adr : layout.finger_qpos_adr) d->qpos[adr] = 0.0;
   for (int id : layout.finger_servo_id) d->ctrl[id] = 0.0;
   SetServoTargets(pose);
-  pending_commands_.clear();
+  delay_.Reset(0.0);
   sensors_ = SensorModel(sensors_.params(), seed_);
   d->ctrl[model_.cylinder_id()] = 0.0;
   InitialisePneumaticState(m, d);
@@ -114,9 +120,8 @@ void Simulation::Reset(double y0_m, const ServoTargets& pose) {
 void Simulation::SetValveCommand(double u_v) {
   const double limit = model_.pneumatics().valve.max_command_v;
   const double u = std::clamp(u_v, -limit, limit);
-  const double delay_s = model_.pneumatics().loop_delay_s;
-  if (delay_s > 0.0) {
-    pending_commands_.emplace_back(data_.get()->time + delay_s, u);
+  if (delay_.delay_s() > 0.0) {
+    delay_.Push(data_.get()->time, u);
   } else {
     data_.get()->ctrl[model_.cylinder_id()] = u;
   }
@@ -135,10 +140,8 @@ void Simulation::Step() {
   mjData* d = data_.get();
   const int bad_before = BadStateWarnings(d);
   const double t_s = d->time;
-  const double half_step = 0.5 * model_.mj()->opt.timestep;
-  while (!pending_commands_.empty() && pending_commands_.front().first <= t_s + half_step) {
-    d->ctrl[model_.cylinder_id()] = pending_commands_.front().second;
-    pending_commands_.pop_front();
+  if (delay_.delay_s() > 0.0) {
+    d->ctrl[model_.cylinder_id()] = delay_.Mean(t_s, t_s + model_.mj()->opt.timestep);
   }
   mj_step(model_.mj(), d);
   ThrowIfDiverged(d, bad_before, t_s);

@@ -7,6 +7,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/control/low_pass_filter.hpp"
 #include "pneumarm/input_error.hpp"
 
@@ -45,19 +46,6 @@ FilterStep Filter(const control::LowPassFilter::Coefficients& c, double in, doub
   return {out, c.b1 * in - c.a1 * out + z2, c.b2 * in - c.a2 * out};
 }
 
-// d = n T + phi, 0 <= phi < T (a phi within 1e-9 T of 0 or T is rounded to it)
-struct DelaySplit {
-  int periods = 0;  // n
-  double phi_s = 0.0;
-};
-DelaySplit Split(double delay_s, double period_s) {
-  DelaySplit s;
-  s.periods = static_cast<int>(std::floor(delay_s / period_s + 1e-9));
-  s.phi_s = delay_s - s.periods * period_s;
-  if (s.phi_s <= 1e-9 * period_s) s.phi_s = 0.0;
-  return s;
-}
-
 }  // namespace
 
 FrozenLoopLayout LayoutOf(const FrozenLoop& loop) {
@@ -70,7 +58,7 @@ FrozenLoopLayout LayoutOf(const FrozenLoop& loop) {
                                 std::to_string(loop.delay_s) + " s");
   }
   FrozenLoopLayout l;
-  const DelaySplit d = Split(loop.delay_s, loop.period_s);
+  const control::DelaySplit d = control::SplitDelay(loop.delay_s, loop.period_s);
   l.delayed = d.periods + (d.phi_s > 0.0 ? 1 : 0);
   l.previous_position = l.commands + l.delayed;
   l.previous_velocity = l.previous_position + 1;
@@ -88,7 +76,7 @@ Eigen::MatrixXd ClosedLoopMatrix(const FrozenLoop& loop) {
   const auto af = control::LowPassFilter(loop.acceleration_filter, t).coefficients();
 
   // delay d = n T + phi: over [kT, kT + phi) the plant holds u_{k-n-1}, then u_{k-n}
-  const DelaySplit d = Split(loop.delay_s, t);
+  const control::DelaySplit d = control::SplitDelay(loop.delay_s, t);
   const int n = d.periods;
   const double phi = d.phi_s;
   const PlantMatrices p = Continuous(loop.plant);

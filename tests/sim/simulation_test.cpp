@@ -164,6 +164,37 @@ TEST(Simulation, LoopDelayHoldsTheCommandBackAndShiftsTheResponse) {
   EXPECT_EQ(delayed.valve_command_v(), 0.0);
 }
 
+// a delay between physics steps acts at its value: the step the command arrives in
+// drives the valve with the two commands' mean, so 8.6 and 9.4 ms (19.1 and 20.9 steps
+// of 0.45 ms) give different runs, where rounding to whole steps gave the same
+TEST(Simulation, LoopDelaysBetweenPhysicsStepsGiveDifferentRuns) {
+  std::vector<std::vector<double>> commands, pressures;
+  for (double delay_s : {8.6e-3, 9.4e-3}) {
+    pneumatics::ActuatorParams params;
+    params.loop_delay_s = delay_s;
+    const ArmModel arm(kScene, params, kTimestep_s);
+    Simulation sim(arm, SensorParams{}, 1);
+    sim.Reset(0.225, IntermediatePose());
+    sim.SetValveCommand(2.0);
+    std::vector<double> u, pa;
+    for (int k = 0; k < 60; ++k) {
+      sim.Step();
+      u.push_back(sim.valve_command_v());
+      pa.push_back(sim.pressure_a_pa());
+    }
+    commands.push_back(u);
+    pressures.push_back(pa);
+  }
+  // 8.6 ms falls in step 19 ([8.55, 9.0) ms), 9.4 ms in step 20 ([9.0, 9.45) ms)
+  EXPECT_EQ(commands[0][18], 0.0);
+  EXPECT_NEAR(commands[0][19], 2.0 * (9.0 - 8.6) / 0.45, 1e-9);
+  EXPECT_EQ(commands[0][20], 2.0);
+  EXPECT_EQ(commands[1][19], 0.0);
+  EXPECT_NEAR(commands[1][20], 2.0 * (9.45 - 9.4) / 0.45, 1e-9);
+  EXPECT_EQ(commands[1][21], 2.0);
+  EXPECT_GT(pressures[0][40] - pressures[1][40], 1000.0);  // chamber A fills 0.8 ms earlier
+}
+
 TEST(Simulation, MeasureQuantisesThePositionToTheSensorResolution) {
   SensorParams sensors;
   sensors.position_noise_std_m = 0.0;

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <complex>
-#include <deque>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
+#include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/input_error.hpp"
 
@@ -125,11 +127,14 @@ TEST(FrozenLoop, DelayDestabilisesWhereTheNyquistCriterionSays) {
   EXPECT_NEAR(poles.dominant_s.imag(), wc, 2e-2 * wc);
 }
 
-// the linear plant integrated by RK4 at a tenth of the period, a FIFO for the delay,
-// under the real SPVA controller (its differentiator and 25 Hz acceleration filter;
-// no dead-zone compensation), after a 1 mm reference step: the matrix's iteration from
-// the same state gives the same samples
-TEST(FrozenLoop, IterationMatchesTheControllerOnASimulatedLinearPlant) {
+// the linear plant integrated by RK4 at the simulator's physics step (a quarter of the
+// period), the delay as the simulator applies it (control::LoopDelay, the command's mean
+// over each step), under the real SPVA controller (its differentiator and 25 Hz
+// acceleration filter; no dead-zone compensation), after a 1 mm reference step: the
+// matrix's iteration from the same state gives the same samples, at a half period of
+// delay and at 8.6 and 9.4 ms, which differ (the delayed step response the simulator
+// and the piston fit agree on: tests/identify/piston_fit_test.cpp)
+std::vector<double> ControllerOnALinearPlant(double delay_s, double* worst_m) {
   control::PvaConfig config;
   config.mode = control::PvaMode::kFixed;
   config.nominal_mass_kg = 134.0;
@@ -142,26 +147,25 @@ TEST(FrozenLoop, IterationMatchesTheControllerOnASimulatedLinearPlant) {
   loop.plant = control::Eq5(control::PlantModelParams{}, 160.0);
   loop.gains = controller.telemetry().gains;
   loop.period_s = config.differentiator.period_s;
-  loop.delay_s = 2.5 * loop.period_s;  // a half period: the split of the hold
+  loop.delay_s = delay_s;
   loop.acceleration_filter = config.differentiator.acceleration_filter;
   const FrozenLoopLayout layout = LayoutOf(loop);
-  ASSERT_EQ(layout.delayed, 3);
   const Eigen::MatrixXd m = ClosedLoopMatrix(loop);
 
-  // the simulated plant: x = (y, dy, ddy), 10 RK4 sub-steps a period
+  // the simulated plant: x = (y, dy, ddy), 4 RK4 sub-steps a period
   const control::LinearModel& p = loop.plant;
   const auto f = [&](const Eigen::Vector3d& x, double u) {
     return Eigen::Vector3d(x(1), x(2), -p.a1 * x(1) - p.a2 * x(2) + p.b0 * u);
   };
-  constexpr int kSubsteps = 10;
+  constexpr int kSubsteps = 4;
   const double h = loop.period_s / kSubsteps;
   Eigen::Vector3d x(0.2, 0.0, 0.0);
-  std::deque<std::pair<double, double>> queue;  // (time applied [s], u [V])
-  double u_applied = 0.0;
+  control::LoopDelay delay(delay_s, control::LoopDelay::CapacityFor(delay_s, loop.period_s));
   const double step_m = 1e-3;
   const int start = 5;  // the differentiator's start-up is over: at rest, all zeros
   Eigen::VectorXd state;
   double worst = 0.0;
+  std::vector<double> y;
   for (int k = 0; k < 1500; ++k) {
     const double t = k * loop.period_s;
     control::ControllerInput in;
@@ -179,23 +183,41 @@ TEST(FrozenLoop, IterationMatchesTheControllerOnASimulatedLinearPlant) {
       worst = std::max(worst, std::abs((x(0) - in.y_d_m) - state(0)));
       state = m * state;
     }
-    queue.emplace_back(t + loop.delay_s, controller.Step(in));
+    y.push_back(x(0));
+    delay.Push(t, controller.Step(in));
     for (int i = 0; i < kSubsteps; ++i) {
       const double ts = t + i * h;
-      while (!queue.empty() && queue.front().first <= ts + 0.5 * h) {
-        u_applied = queue.front().second;
-        queue.pop_front();
-      }
-      const Eigen::Vector3d k1 = f(x, u_applied);
-      const Eigen::Vector3d k2 = f(x + 0.5 * h * k1, u_applied);
-      const Eigen::Vector3d k3 = f(x + 0.5 * h * k2, u_applied);
-      const Eigen::Vector3d k4 = f(x + h * k3, u_applied);
+      const double u = delay.Mean(ts, ts + h);
+      const Eigen::Vector3d k1 = f(x, u);
+      const Eigen::Vector3d k2 = f(x + 0.5 * h * k1, u);
+      const Eigen::Vector3d k3 = f(x + 0.5 * h * k2, u);
+      const Eigen::Vector3d k4 = f(x + h * k3, u);
       x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
   }
   // the step was followed (the loop is stable and settles)
-  EXPECT_NEAR(x(0), 0.2 + step_m, 0.05 * step_m);
-  EXPECT_LT(worst, 1e-9 * step_m / 1e-3);
+  EXPECT_NEAR(x(0), 0.2 + step_m, 0.05 * step_m) << delay_s;
+  *worst_m = worst;
+  return y;
+}
+
+TEST(FrozenLoop, IterationMatchesTheControllerOnASimulatedLinearPlant) {
+  double worst = 0.0;
+  // a delay on the physics steps: the mean is the split, exactly
+  ControllerOnALinearPlant(2.5 * 1.8e-3, &worst);
+  EXPECT_LT(worst, 1e-9);
+  // between them: the straddled step's mean against the exact split, a small error
+  double worst_a = 0.0, worst_b = 0.0;
+  const std::vector<double> a = ControllerOnALinearPlant(8.6e-3, &worst_a);
+  const std::vector<double> b = ControllerOnALinearPlant(9.4e-3, &worst_b);
+  double apart = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) apart = std::max(apart, std::abs(a[k] - b[k]));
+  std::printf("frozen loop vs simulated: %.3g / %.3g m; 8.6 vs 9.4 ms %.3g m\n", worst_a, worst_b,
+              apart);
+  // the slow loop moves 0.78 um apart; the two formulations agree to 0.2 nm
+  EXPECT_GT(apart, 5e-7);
+  EXPECT_LT(worst_a, 0.01 * apart);
+  EXPECT_LT(worst_b, 0.01 * apart);
 }
 
 TEST(FrozenLoop, RefusesABadPeriodOrDelay) {

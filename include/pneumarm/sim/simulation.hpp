@@ -7,10 +7,10 @@
 
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <filesystem>
 #include <random>
 
+#include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/control/sample.hpp"
 #include "pneumarm/inertia/steiner_model.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
@@ -82,8 +82,9 @@ class Simulation {
   void Reset(double y0_m, const ServoTargets& pose);
 
   // the valve voltage held until the next call [V] (clamped to the valve's range);
-  // with a loop delay (pneumatics.loop_delay) it reaches the valve at the first
-  // physics step starting at or after now + delay (to within half a step)
+  // with a loop delay (pneumatics.loop_delay) it reaches the valve at now + delay, at
+  // its value: the physics step the arrival falls in drives the valve with the mean
+  // of the two commands over the step (control/loop_delay.hpp)
   void SetValveCommand(double u_v);
   void SetServoTargets(const ServoTargets& targets);
 
@@ -117,8 +118,8 @@ class Simulation {
   Data data_;
   SensorModel sensors_;
   std::uint64_t seed_;  // the sensor noise's run seed
-  // commands given but not yet at the valve: (time to apply [s], command [V])
-  std::deque<std::pair<double, double>> pending_commands_;
+  // the commands given on their way to the valve (the profile's loop delay)
+  control::LoopDelay delay_;
 };
 
 }  // namespace pneumarm::sim
