@@ -88,20 +88,38 @@ void CheckLogSignals(LogSignals& s, const SignalRequirements& req) {
                        ": time does not increase (t = " + Format("%.9g s after %.9g s)", s.t_s[i + 1], s.t_s[i]));
     }
   }
+  if (!(req.time_tolerance > 0.0 && req.time_tolerance <= 0.5)) {
+    throw InputError(where + "the time tolerance must be in (0, 0.5] of the period, not " +
+                     Format("%.6g", req.time_tolerance));
+  }
   std::vector<double> sorted = dt;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double period = sorted[sorted.size() / 2];
+  s.piece_starts.assign(1, 0);
+  s.max_timing_error = 0.0;
+  s.jittered_steps = 0;
   for (std::size_t i = 0; i < dt.size(); ++i) {
-    if (std::abs(dt[i] - period) > req.time_tolerance * period) {
-      throw InputError(where + "line " + std::to_string(i + 3) + ": non-uniform time: a step of " +
+    const double error = (dt[i] - period) / period;
+    if (error < -req.time_tolerance) {
+      throw InputError(where + "line " + std::to_string(i + 3) + ": a step of " +
                        Format("%.6g s where the log's period is %.6g s", dt[i], period) +
-                       " (identification needs uniform sampling)");
+                       Format(" (shorter than %.3g of it: a duplicate row, or a clock that "
+                              "stepped back?)",
+                              1.0 - req.time_tolerance));
+    }
+    if (error > req.time_tolerance) {
+      s.piece_starts.push_back(i + 1);
+    } else {
+      s.max_timing_error = std::max(s.max_timing_error, std::abs(error));
+      s.jittered_steps += std::abs(error) > 1e-6;
     }
   }
-  const double duration = s.t_s.back() - s.t_s.front();
+  double duration = 0.0;
+  for (const auto& [b, e] : LogPieces(s)) duration += s.t_s[e - 1] - s.t_s[b];
   if (duration < req.min_duration_s) {
-    throw InputError(where + "too short: " + Format("%.3g s, identification needs %.3g s", duration,
-                                                    req.min_duration_s));
+    throw InputError(where + "too short: " +
+                     Format("%.3g s (without its gaps), identification needs %.3g s", duration,
+                            req.min_duration_s));
   }
   std::size_t saturated = 0;
   double mean = 0.0;
@@ -129,6 +147,68 @@ void CheckLogSignals(LogSignals& s, const SignalRequirements& req) {
                             req.min_position_range_m * 1e3));
   }
   s.period_s = period;
+  s.time_tolerance = req.time_tolerance;
+}
+
+LogTiming TimingOf(const LogSignals& s) {
+  LogTiming t;
+  t.period_s = s.period_s;
+  t.tolerance = s.time_tolerance;
+  t.jittered_steps = s.jittered_steps;
+  t.max_timing_error = s.max_timing_error;
+  t.pieces = std::max<std::size_t>(1, s.piece_starts.size());
+  for (std::size_t i = 1; i < s.piece_starts.size(); ++i) {
+    const std::size_t row = s.piece_starts[i];
+    t.gap_start_s.push_back(s.t_s[row - 1]);
+    t.gap_length_s.push_back(s.t_s[row] - s.t_s[row - 1]);
+  }
+  return t;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> LogPieces(const LogSignals& s) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (std::size_t i = 0; i < s.piece_starts.size(); ++i) {
+    const std::size_t end = i + 1 < s.piece_starts.size() ? s.piece_starts[i + 1] : s.t_s.size();
+    out.emplace_back(s.piece_starts[i], end);
+  }
+  if (out.empty() && !s.t_s.empty()) out.emplace_back(0, s.t_s.size());
+  return out;
+}
+
+LogSignals UniformLog(const LogSignals& s, bool* resampled) {
+  const auto pieces = LogPieces(s);
+  if (pieces.size() <= 1 && s.jittered_steps == 0) {
+    if (resampled != nullptr) *resampled = false;
+    return s;
+  }
+  if (resampled != nullptr) *resampled = true;
+  const auto [b, e] = *std::max_element(pieces.begin(), pieces.end(), [](auto& x, auto& y) {
+    return x.second - x.first < y.second - y.first;
+  });
+  LogSignals out;
+  out.file = s.file;
+  out.period_s = s.period_s;
+  out.piece_starts = {0};
+  const double t0 = s.t_s[b];
+  const auto rows = static_cast<std::size_t>(std::floor((s.t_s[e - 1] - t0) / s.period_s + 1e-6)) + 1;
+  const auto lerp = [](const std::vector<double>& v, std::size_t k, double w) {
+    return v[k] + w * (v[k + 1] - v[k]);
+  };
+  std::size_t k = b;  // the interval [t_s[k], t_s[k + 1]] interpolated in
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double t = t0 + static_cast<double>(i) * s.period_s;
+    while (k + 2 < e && s.t_s[k + 1] <= t) ++k;
+    const double w = std::clamp((t - s.t_s[k]) / (s.t_s[k + 1] - s.t_s[k]), 0.0, 1.0);
+    out.t_s.push_back(t);
+    out.u_v.push_back(w >= 1.0 ? s.u_v[k + 1] : s.u_v[k]);
+    out.y_m.push_back(lerp(s.y_m, k, w));
+    if (!s.p1_pa.empty()) {
+      out.p1_pa.push_back(lerp(s.p1_pa, k, w));
+      out.p2_pa.push_back(lerp(s.p2_pa, k, w));
+    }
+    if (!s.mass_kg.empty()) out.mass_kg.push_back(lerp(s.mass_kg, k, w));
+  }
+  return out;
 }
 
 }  // namespace pneumarm::identify

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
@@ -107,16 +108,95 @@ TEST(LogSignals, TooShort) {
   EXPECT_NE(brief.find("too short: 1.62 s"), std::string::npos) << brief;
 }
 
-TEST(LogSignals, NonUniformTimeNamesTheLine) {
-  const std::string msg = ErrorOf(WriteCsv("jitter", "t,u,y", [](int k, double t) {
-    return Good(k, k >= 1000 ? t + 0.5e-3 : t);
-  }));
-  EXPECT_NE(msg.find("non-uniform time"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("line 1002"), std::string::npos) << msg;
+TEST(LogSignals, JitteredTimeStampsAreSamples) {
+  // time accumulated in floating point by a logger: two stamps 0.1 ms off the grid
+  const std::string path = WriteCsv("jitter", "t,u,y", [](int k, double t) {
+    return Good(k, k == 1000 || k == 1500 ? t + 0.1e-3 : t);
+  });
+  LogSignals s = ReadLogSignals(path);
+  CheckLogSignals(s, {});
+  EXPECT_NEAR(s.period_s, 1.8e-3, 1e-12);
+  EXPECT_EQ(s.piece_starts, std::vector<std::size_t>{0});
+  EXPECT_EQ(s.jittered_steps, 4u);  // each late stamp makes one long and one short step
+  EXPECT_NEAR(s.max_timing_error, 0.1 / 1.8, 1e-6);
+  const LogTiming t = TimingOf(s);
+  EXPECT_EQ(t.pieces, 1u);
+  EXPECT_EQ(t.jittered_steps, 4u);
+  // a tighter tolerance than the jitter makes the long steps gaps; the short ones refused
+  SignalRequirements tight;
+  tight.time_tolerance = 0.01;
+  const std::string msg = ErrorOf(path, tight);
+  EXPECT_NE(msg.find("line 1003"), std::string::npos) << msg;  // row 1001, 1.7 ms after 1000
+  EXPECT_NE(msg.find("shorter than"), std::string::npos) << msg;
+}
+
+TEST(LogSignals, AGapSplitsTheLogIntoPieces) {
+  // rows 1000..1009 lost: the step over them is 11 periods
+  const std::string path = TempPath("gap");
+  {
+    std::ofstream out(path);
+    out << "t,u,y\n";
+    for (int k = 0; k < 2300; ++k) {
+      if (k >= 1000 && k < 1010) continue;
+      out << Good(k, k * 1.8e-3) << "\n";
+    }
+  }
+  LogSignals s = ReadLogSignals(path);
+  CheckLogSignals(s, {});
+  EXPECT_EQ(s.piece_starts, (std::vector<std::size_t>{0, 1000}));
+  const auto pieces = LogPieces(s);
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_EQ(pieces[0], (std::pair<std::size_t, std::size_t>{0, 1000}));
+  EXPECT_EQ(pieces[1], (std::pair<std::size_t, std::size_t>{1000, 2290}));
+  const LogTiming t = TimingOf(s);
+  ASSERT_EQ(t.gap_start_s.size(), 1u);
+  EXPECT_NEAR(t.gap_start_s[0], 999 * 1.8e-3, 1e-9);
+  EXPECT_NEAR(t.gap_length_s[0], 11 * 1.8e-3, 1e-9);
+  // the linear model's uniform time base: the longer piece, as it was
+  bool resampled = false;
+  const LogSignals u = UniformLog(s, &resampled);
+  EXPECT_TRUE(resampled);
+  ASSERT_EQ(u.t_s.size(), 1290u);
+  EXPECT_DOUBLE_EQ(u.t_s.front(), s.t_s[1000]);
+  EXPECT_NEAR(u.y_m[5], s.y_m[1005], 1e-12);
+  EXPECT_DOUBLE_EQ(u.u_v[5], s.u_v[1005]);
+}
+
+TEST(LogSignals, UniformLogResamplesJitteredStamps) {
+  const std::string path = WriteCsv("resample", "t,u,y", [](int k, double t) {
+    return Good(k, k % 3 == 1 ? t + 0.3e-3 : t);
+  });
+  LogSignals s = ReadLogSignals(path);
+  CheckLogSignals(s, {});
+  bool resampled = false;
+  const LogSignals u = UniformLog(s, &resampled);
+  EXPECT_TRUE(resampled);
+  for (std::size_t i = 0; i + 1 < u.t_s.size(); ++i) {
+    EXPECT_NEAR(u.t_s[i + 1] - u.t_s[i], 1.8e-3, 1e-12);
+  }
+  // at a late stamp's grid time: between the rows around it, linearly; u the one in force
+  EXPECT_NEAR(u.t_s[3], s.t_s[3], 1e-12);  // row 3 is on time, rows 1, 4, 7, ... late
+  EXPECT_NEAR(u.y_m[3], s.y_m[3], 1e-9);
+  const double w = (u.t_s[1] - s.t_s[0]) / (s.t_s[1] - s.t_s[0]);
+  EXPECT_NEAR(u.y_m[1], s.y_m[0] + w * (s.y_m[1] - s.y_m[0]), 1e-12);
+  EXPECT_DOUBLE_EQ(u.u_v[1], s.u_v[0]);  // row 1 is issued only at 2.1 ms
+  // a log on its grid is its own uniform log
+  const std::string even = WriteCsv("even", "t,u,y", Good);
+  LogSignals e = ReadLogSignals(even);
+  CheckLogSignals(e, {});
+  UniformLog(e, &resampled);
+  EXPECT_FALSE(resampled);
+}
+
+TEST(LogSignals, TimeThatStepsBackOrATolerancePastHalfAPeriodIsRefused) {
   const std::string back = ErrorOf(WriteCsv("back", "t,u,y", [](int k, double t) {
     return Good(k, k == 700 ? 0.0 : t);
   }));
   EXPECT_NE(back.find("does not increase"), std::string::npos) << back;
+  SignalRequirements wide;
+  wide.time_tolerance = 0.6;
+  const std::string msg = ErrorOf(WriteCsv("wide", "t,u,y", Good), wide);
+  EXPECT_NE(msg.find("time tolerance must be in (0, 0.5]"), std::string::npos) << msg;
 }
 
 TEST(LogSignals, SaturatedThroughout) {

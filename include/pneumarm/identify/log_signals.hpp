@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 namespace pneumarm::identify {
@@ -21,8 +22,37 @@ struct LogSignals {
   std::vector<double> p2_pa;  // chamber B pressure, absolute [Pa]; empty if not logged
   std::vector<double> mass_kg;  // the Steiner equivalent mass (mE_steiner) [kg]; empty if
                                 // not logged
-  double period_s = 0.0;      // the (uniform) sample period [s], set by CheckLogSignals
+  // set by CheckLogSignals:
+  double period_s = 0.0;      // the sample period, the median step of t [s]
+  // the rows where a contiguous piece of the log starts (the first is 0): a step of t
+  // longer than (1 + time tolerance) periods is a gap (samples lost), and the log is
+  // split there; the piston fit never simulates across a gap
+  std::vector<std::size_t> piece_starts;
+  double max_timing_error = 0.0;  // largest |dt - period| / period within the pieces [-]
+  std::size_t jittered_steps = 0;  // steps within the pieces off the period by > 1e-6 [-]
+  double time_tolerance = 0.0;     // the tolerance the log was checked with [-]
 };
+
+// what a report says of a log's time base
+struct LogTiming {
+  double period_s = 0.0;          // the median step [s]
+  double tolerance = 0.0;         // the time tolerance it was checked with [-]
+  std::size_t jittered_steps = 0;  // steps off the period by more than 1e-6 of it
+  double max_timing_error = 0.0;  // largest |dt - period| / period within the pieces [-]
+  std::size_t pieces = 1;         // contiguous pieces (gaps + 1)
+  std::vector<double> gap_start_s;   // where each gap begins (the last row before it) [s]
+  std::vector<double> gap_length_s;  // its length, the step of t over it [s]
+};
+LogTiming TimingOf(const LogSignals& s);
+
+// the rows [begin, end) of each contiguous piece of `s` (checked by CheckLogSignals)
+std::vector<std::pair<std::size_t, std::size_t>> LogPieces(const LogSignals& s);
+
+// `s` on a uniform time base, for a fit that needs one (the linear model): `s` itself
+// when it has one piece and no jittered step, otherwise its longest piece resampled at
+// t0 + k period (y, p1, p2 and the mass interpolated linearly, u the command in force,
+// a zero-order hold). `resampled` says which.
+LogSignals UniformLog(const LogSignals& s, bool* resampled = nullptr);
 
 // reads `file`: a header line of comma-separated names containing t, u and y (p1 and
 // p2 read when both are present, mE_steiner when present, other columns ignored), then
@@ -34,16 +64,23 @@ LogSignals ReadLogSignals(const std::filesystem::path& file);
 struct SignalRequirements {
   double min_duration_s = 2.0;        // shortest log [s]
   std::size_t min_samples = 500;      // fewest rows
-  double time_tolerance = 0.01;       // largest |dt - median dt| / median dt [-]
+  // largest |dt - period| / period of a step that is one sample [-], in (0, 0.5]: a
+  // longer step is a gap (the log is split there), a shorter one is refused (two
+  // samples within a period: a duplicate row or a clock that stepped back). 0.5 by
+  // default: a logger's time accumulated in floating point, or a non-real-time PC's
+  // jitter of up to half a period, is a sample; one lost sample (2 periods) a gap
+  double time_tolerance = 0.5;
   double saturation_v = 5.0;          // |u| at or above 0.999 x this is saturated [V]
   double max_saturated_fraction = 0.5;  // most rows that may be saturated [-]
   double min_command_std_v = 0.01;    // smallest standard deviation of u [V]
   double min_position_range_m = 5e-4; // smallest max(y) - min(y) [m]
 };
 
-// checks `s` against `req` and sets s.period_s; throws InputError naming the file and
-// what is wrong: too short, time not increasing or not uniform (with the line), u
-// saturated in most rows, u without excitation, or a piston that did not move
+// checks `s` against `req` and sets the period, the pieces and the timing figures;
+// throws InputError naming the file and what is wrong: too short, time not increasing
+// or a step shorter than (1 - tolerance) periods (with the line), a tolerance outside
+// (0, 0.5], u saturated in most rows, u without excitation, or a piston that did not
+// move
 void CheckLogSignals(LogSignals& s, const SignalRequirements& req);
 
 }  // namespace pneumarm::identify
