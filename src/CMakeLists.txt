@@ -24,7 +24,7 @@ pneumarm_add_module(render DEPS pneumarm::sim pneumarm::experiment Threads::Thre
 pneumarm_add_module(io/emulator DEPS pneumarm::io_hw pneumarm::sim pneumarm::experiment
                     Threads::Threads PRIVATE_DEPS PkgConfig::LIBMODBUS)
 pneumarm_add_module(identify DEPS pneumarm::experiment pneumarm::sim Threads::Threads
-                    PRIVATE_DEPS Ceres::ceres PkgConfig::NLOPT)
+                    PRIVATE_DEPS Ceres::ceres PkgConfig::NLOPT PkgConfig::GSL)
 pneumarm_add_module(sweep DEPS pneumarm::experiment pneumarm::sim Threads::Threads
                     PRIVATE_DEPS PkgConfig::GSL)
 

@@ -36,6 +36,7 @@ struct IdentifyOptions {
   double mass_kg = 0.0;  // 0: the log's mE_steiner
   double segment_s = 1.0;
   double validation_fraction = 0.25;
+  double time_tolerance = identify::SignalRequirements{}.time_tolerance;
   bool json = false;
 };
 
@@ -75,6 +76,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   identify::LogSignals log = identify::ReadLogSignals(opt.log);
   identify::SignalRequirements req;
   req.saturation_v = params.valve.max_command_v;
+  req.time_tolerance = opt.time_tolerance;
   identify::CheckLogSignals(log, req);
   if (!opt.robot_out.empty()) {
     // a fragment replaces only an earlier fragment, never a user's robot profile
@@ -150,8 +152,10 @@ int RunIdentify(const IdentifyOptions& opt) {
     const char* profile_name = piston ? "robot_profile.yaml" : "robot_fragment.yaml";
     config::WriteFileAtomically(out->path() / profile_name, robot_text);
     if (linear) {
-      config::WriteFileAtomically(out->path() / "fit.csv", FitCsv(log, report));
-      identify::WriteFitFigure(out->path() / "fit.png", log, report);
+      // the linear model was fitted on the log's uniform time base
+      const identify::LogSignals fitted = identify::UniformLog(log);
+      config::WriteFileAtomically(out->path() / "fit.csv", FitCsv(fitted, report));
+      identify::WriteFitFigure(out->path() / "fit.png", fitted, report);
     }
     if (piston) {
       config::WriteFileAtomically(out->path() / "piston_fit.csv", PistonFitCsv(log, piston_report));
@@ -208,6 +212,13 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
   cmd->add_option("--validation-fraction", opt->validation_fraction,
                   "Last part of the log kept out of the fit to validate it")
       ->check(CLI::Range(0.05, 0.5));
+  cmd->add_option("--time-tolerance", opt->time_tolerance,
+                  "Largest |dt - period| / period of a step of the log's time that is one "
+                  "sample: a longer step is a gap (the log is split there, no segment crosses "
+                  "it), a shorter one is refused; the piston model runs on the actual times, "
+                  "the linear model on the longest piece resampled")
+      ->check(CLI::Range(1e-6, 0.5))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print the report as JSON (SI units)");
   cmd->callback([opt, &run] {
     run = NamingFlags({{"mass_kg", "--mass"}}, [opt] { return RunIdentify(*opt); });

@@ -45,6 +45,36 @@ void SetOrAddKey(std::string* text, const std::string& key, double value, const 
                "\n" + m.str(2) + key + ": " + Printf("%.6g", value) + "  # " + how);
 }
 
+nlohmann::ordered_json TimeJson(const LogTiming& t) {
+  nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < t.gap_start_s.size(); ++i) {
+    gaps.push_back({{"after_s", t.gap_start_s[i]}, {"length_s", t.gap_length_s[i]}});
+  }
+  return {{"period_s", t.period_s},
+          {"tolerance", t.tolerance},
+          {"jittered_steps", t.jittered_steps},
+          {"max_timing_error", t.max_timing_error},
+          {"pieces", t.pieces},
+          {"gaps", gaps}};
+}
+
+std::string TimeText(const LogTiming& t) {
+  std::string s;
+  if (t.jittered_steps > 0) {
+    s += Printf("  time: %zu steps off the period, by up to %.3g %% of it (tolerance %.3g %%)\n",
+                t.jittered_steps, 100.0 * t.max_timing_error, 100.0 * t.tolerance);
+  }
+  if (t.pieces > 1) {
+    s += Printf("  time: %zu gaps split the log into %zu pieces:", t.pieces - 1, t.pieces);
+    for (std::size_t i = 0; i < t.gap_start_s.size() && i < 8; ++i) {
+      s += Printf(" %.4g ms after %.4g s%s", t.gap_length_s[i] * 1e3, t.gap_start_s[i],
+                  i + 1 < t.gap_start_s.size() ? "," : "");
+    }
+    s += t.gap_start_s.size() > 8 ? " ...\n" : "\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelParams& eq5_params,
@@ -56,7 +86,8 @@ IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelPa
   r.rows = log.t_s.size();
   r.period_s = log.period_s;
   r.duration_s = log.t_s.back() - log.t_s.front();
-  r.linear = FitLinearModel(log, options);
+  r.timing = TimingOf(log);
+  r.linear = FitLinearModel(UniformLog(log, &r.resampled), options);
   r.eq5_params = eq5_params;
   r.implied = ImpliedByEq5(eq5_params, r.linear.model);
   r.gains = control::GainsFromModel(r.linear.model, control::DesignCoefficients(r.poles));
@@ -71,6 +102,10 @@ nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   j["duration_s"] = r.duration_s;
   j["method"] = "output-error fit of b0 / (s^3 + a2 s^2 + a1 s), zero-order-hold input, Ceres "
                 "Levenberg-Marquardt from a state-variable-filter least-squares start";
+  j["time"] = TimeJson(r.timing);
+  j["time_base"] = r.resampled ? "the log's longest piece resampled at the period (jittered "
+                                 "time stamps or gaps)"
+                               : "the log's own, uniform";
   j["linear_model"] = ModelJson(r.linear.model);
   j["linear_model_std_error"] = ModelJson(r.linear.std_error);
   j["start_estimate"] = ModelJson(r.linear.initial);
@@ -97,6 +132,11 @@ std::string ReportText(const IdentifyReport& r) {
   std::string s;
   s += Printf("log %s: %zu rows at %.4g ms, %.2f s; fitted on the first %zu rows, the rest held out\n",
               r.log_file.c_str(), r.rows, r.period_s * 1e3, r.duration_s, f.fit_samples);
+  s += TimeText(r.timing);
+  if (r.resampled) {
+    s += "  (the log's time stamps are jittered or have gaps: the linear model is fitted on its "
+         "longest piece resampled at the period)\n";
+  }
   s += "model y/u = b0 / (s^3 + a2 s^2 + a1 s), output-error fit (Ceres)\n";
   s += Printf("  b0 = %.5g +- %.2g m/(V s^3)\n", f.model.b0, 1.96 * f.std_error.b0);
   s += Printf("  a1 = %.5g +- %.2g 1/s^2\n", f.model.a1, 1.96 * f.std_error.a1);
@@ -157,6 +197,7 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.rows = log.t_s.size();
   r.period_s = log.period_s;
   r.duration_s = log.t_s.back() - log.t_s.front();
+  r.timing = TimingOf(log);
   r.fit = FitPistonModel(log, base, mass_kg, options);
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
@@ -183,19 +224,23 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   j["duration_s"] = r.duration_s;
   j["method"] =
       "multiple-shooting output-error fit of the piston model (pneumatics::Advance, "
-      "rigid piston of the equivalent mass) to y, p1, p2; Ceres Levenberg-Marquardt "
-      "with bounds, numeric derivatives; the loop delay in physics steps by its profile (each "
-      "delay tried fitted on a few segments)";
+      "rigid piston of the equivalent mass) on the log's own time stamps to y, p1, p2; Ceres "
+      "Levenberg-Marquardt with bounds, numeric derivatives; the loop delay continuous, "
+      "profiled (each delay tried fitted on a few segments) then fitted with the rest; 95 % "
+      "intervals cluster-robust over the segments (sandwich estimator, Student t)";
   j["profile"] = r.profile_file.string();
   j["equivalent_mass_kg"] = f.mass_kg;
   j["segment_s"] = static_cast<double>(f.segment_samples) * r.period_s;
+  j["time"] = TimeJson(r.timing);
   nlohmann::ordered_json est = nlohmann::ordered_json::object();
+  const double tq = f.t_quantile;
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
     est[u.name] = {
         {"value", f.values[i]},
         {"std_error", f.std_error[i]},
-        {"ci95", {f.values[i] - 1.96 * f.std_error[i], f.values[i] + 1.96 * f.std_error[i]}},
+        {"std_error_white", f.std_error_white[i]},
+        {"ci95", {f.values[i] - tq * f.std_error[i], f.values[i] + tq * f.std_error[i]}},
         {"unit", u.unit},
         {"bounds", {u.lower, u.upper}},
         {"start", u.start},
@@ -210,14 +255,38 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   est["static_n"] = {
       {"value", f.static_n},
       {"std_error", f.static_std_error_n},
-      {"ci95",
-       {f.static_n - 1.96 * f.static_std_error_n, f.static_n + 1.96 * f.static_std_error_n}},
+      {"ci95", {f.static_n - tq * f.static_std_error_n, f.static_n + tq * f.static_std_error_n}},
       {"unit", "N"}};
-  est["loop_delay_s"] = {{"value", f.delay_s},
-                         {"steps", f.delay_steps},
-                         {"periods", f.delay_s / r.period_s},
-                         {"unit", "s"}};
+  est["loop_delay_s"] = {
+      {"value", f.delay_s},
+      {"std_error", f.delay_std_error_s},
+      {"std_error_white", f.delay_std_error_white_s},
+      {"ci95", {f.delay_s - tq * f.delay_std_error_s, f.delay_s + tq * f.delay_std_error_s}},
+      {"periods", f.delay_s / r.period_s},
+      {"at_bound", f.delay_at_bound},
+      {"side", "valve command (a transport delay of u)"},
+      {"unit", "s"}};
   j["estimates"] = est;
+  j["t_quantile"] = tq;
+  nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+  for (const auto& [d, c] : f.delay_profile) curve.push_back({{"delay_s", d}, {"cost", c}});
+  j["delay_cost_curve"] = curve;
+  nlohmann::ordered_json starts = nlohmann::ordered_json::array();
+  for (const SegmentStart& st : f.starts) {
+    starts.push_back({{"row", st.begin},
+                      {"t_s", st.t_s},
+                      {"velocity_m_per_s", st.velocity_m_per_s},
+                      {"p1_shift_pa", st.pa_shift_pa},
+                      {"p2_shift_pa", st.pb_shift_pa},
+                      {"mismatch", st.mismatch}});
+  }
+  j["segment_starts"] = {
+      {"pressure_noise_pa", f.pressure_noise_pa},
+      {"flag_above_pa", kStartShiftNoiseMultiple * f.pressure_noise_pa},
+      {"flagged", f.mismatched_starts},
+      {"segments", f.starts.size()},
+      {"model_mismatch", f.start_mismatch},
+      {"starts", starts}};
   j["nrmse_y_fit"] = f.nrmse_y_fit;
   j["nrmse_y_validation"] = f.nrmse_y_validation;
   j["nrmse_pressure_validation"] = f.nrmse_p_validation;
@@ -244,6 +313,7 @@ std::string PistonReportText(const PistonReport& r) {
       "rest held out\n",
       r.log_file.c_str(), r.rows, r.period_s * 1e3, r.duration_s, f.fit_samples,
       static_cast<double>(f.segment_samples) * r.period_s);
+  s += TimeText(r.timing);
   s += Printf(
       "piston model (pneumatics of %s, m_E %.2f kg), fitted to y, p1, p2 (Ceres, "
       "bounded)\n",
@@ -256,12 +326,25 @@ std::string PistonReportText(const PistonReport& r) {
         f.at_bound[i] ? "  (at its bound: not identified, the interval is not meaningful)" : "");
   }
   s += Printf("  %-28s = %.5g +- %.2g N\n", "static_n", f.static_n, 1.96 * f.static_std_error_n);
-  s += Printf("  %-28s = %.4g ms (%d physics steps, %.2f control periods)\n", "loop_delay",
-              f.delay_s * 1e3, f.delay_steps, f.delay_s / r.period_s);
+  s += Printf("  %-28s = %.4g +- %.2g ms (%.2f control periods, on the valve command)\n",
+              "loop_delay", f.delay_s * 1e3, f.t_quantile * f.delay_std_error_s * 1e3,
+              f.delay_s / r.period_s);
   s += Printf(
-      "  (95 %% intervals from the covariance scaled by the residual variance; %s after "
-      "%d iterations, %d delays profiled)\n",
-      f.converged ? "converged" : "NOT converged", f.iterations, f.delays_tried);
+      "  (95 %% intervals cluster-robust over %zu segments, t quantile %.3g; %s after %d "
+      "iterations, %d delays profiled)\n",
+      f.starts.size(), f.t_quantile, f.converged ? "converged" : "NOT converged", f.iterations,
+      f.delays_tried);
+  double largest = 0.0;
+  for (const SegmentStart& st : f.starts) {
+    largest = std::max({largest, std::abs(st.pa_shift_pa), std::abs(st.pb_shift_pa)});
+  }
+  s += Printf(
+      "  segment starts: pressures shifted by up to %.3g kPa from the measured (sensor noise "
+      "%.3g kPa); %zu of %zu above %.0f x the noise%s\n",
+      largest * 1e-3, f.pressure_noise_pa * 1e-3, f.mismatched_starts, f.starts.size(),
+      kStartShiftNoiseMultiple,
+      f.start_mismatch ? ": MODEL MISMATCH, the starts absorb what the model does not describe"
+                       : "");
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

@@ -1,6 +1,9 @@
 #include "pneumarm/identify/piston_fit.hpp"
 
 #include <ceres/ceres.h>
+#include <gsl/gsl_cdf.h>
+
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +11,9 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 
+#include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 
@@ -22,6 +27,8 @@ constexpr std::array<double, kPistonUnknowns> kScale = {1.0, 0.05, 0.05, 25.0, 1
 // corrections to the measured ones in units of this [Pa]
 constexpr double kVelocityScale = 0.01;
 constexpr double kPressureScale = 1e3;
+// and on the loop delay in units of this [s]
+constexpr double kDelayScale = 1e-3;
 // the start parameters of a segment: velocity, chamber A and B pressure corrections
 constexpr int kStartParameters = 3;
 // rows a segment must have to be fitted or scored
@@ -39,8 +46,6 @@ std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
   }
   return out;
 }
-
-long FloorDiv(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 std::string Format(double value) {
   char text[32];
@@ -60,26 +65,28 @@ pneumatics::ActuatorParams Applied(const pneumatics::ActuatorParams& base,
   return ApplyUnknowns(base, unknowns, values);
 }
 
-// the weighted residuals of one segment: y, p_a, p_b, each over its channel's scale
+// the weighted residuals of one segment: y, p_a, p_b, each over its channel's scale;
+// parameters: the unknowns (scaled), the delay (scaled), the segment's start
 struct SegmentCost {
   const LogSignals* log;
   const pneumatics::ActuatorParams* base;
   const std::vector<CalibrationUnknown>* unknowns;
-  const int* delay_steps;
   double mass_kg;
   std::size_t begin;
   std::size_t end;
   int steps_per_period;
+  double max_delay_s;
   double y_scale_m;
   double p_scale_pa;
 
   bool operator()(double const* const* parameters, double* residuals) const {
     const pneumatics::ActuatorParams p = Applied(*base, *unknowns, parameters[0]);
+    const double delay = std::clamp(parameters[1][0] * kDelayScale, 0.0, max_delay_s);
     const std::size_t n = end - begin;
     std::vector<double> y(n), pa(n), pb(n);
-    SimulatePistonSegment(p, mass_kg, *log, begin, end, steps_per_period, *delay_steps,
-                          parameters[1][0] * kVelocityScale, y.data(), pa.data(), pb.data(),
-                          parameters[1][1] * kPressureScale, parameters[1][2] * kPressureScale);
+    SimulatePistonSegment(p, mass_kg, *log, begin, end, steps_per_period, delay,
+                          parameters[2][0] * kVelocityScale, y.data(), pa.data(), pb.data(),
+                          parameters[2][1] * kPressureScale, parameters[2][2] * kPressureScale);
     for (std::size_t k = 0; k < n; ++k) {
       residuals[3 * k] = (y[k] - log->y_m[begin + k]) / y_scale_m;
       residuals[3 * k + 1] = (pa[k] - log->p1_pa[begin + k]) / p_scale_pa;
@@ -93,19 +100,42 @@ struct SegmentCost {
   }
 };
 
-// [begin, end) cut into segments of `length` rows; a short tail joins the last one
-std::vector<std::pair<std::size_t, std::size_t>> Segments(std::size_t begin, std::size_t end,
-                                                          std::size_t length) {
+// [begin, end) cut into segments of `length` rows within each piece of the log (none
+// across a gap); a short tail joins the piece's last segment
+std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log, std::size_t begin,
+                                                          std::size_t end, std::size_t length) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
-  for (std::size_t b = begin; b < end; b += length) {
-    const std::size_t e = std::min(b + length, end);
-    if (e - b < kMinSegmentRows && !out.empty()) {
-      out.back().second = e;
-    } else if (e - b >= kMinSegmentRows) {
-      out.emplace_back(b, e);
+  for (const auto& [pb, pe] : LogPieces(log)) {
+    const std::size_t b0 = std::max(pb, begin), e0 = std::min(pe, end);
+    if (b0 >= e0) continue;
+    const std::size_t first = out.size();
+    for (std::size_t b = b0; b < e0; b += length) {
+      const std::size_t e = std::min(b + length, e0);
+      if (e - b < kMinSegmentRows && out.size() > first) {
+        out.back().second = e;
+      } else if (e - b >= kMinSegmentRows) {
+        out.emplace_back(b, e);
+      }
     }
   }
   return out;
+}
+
+// the pressure sensors' noise: the median absolute second difference of the samples
+// (a slope cancels), as a standard deviation (MAD / 0.6745 / sqrt 6), the lesser of
+// the two chambers [Pa]
+double PressureNoise_pa(const LogSignals& log) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const std::vector<double>* v : {&log.p1_pa, &log.p2_pa}) {
+    std::vector<double> d;
+    for (std::size_t k = 1; k + 1 < v->size(); ++k) {
+      d.push_back(std::abs((*v)[k + 1] - 2.0 * (*v)[k] + (*v)[k - 1]));
+    }
+    if (d.empty()) continue;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    least = std::min(least, d[d.size() / 2] / 0.6745 / std::sqrt(6.0));
+  }
+  return std::isfinite(least) ? least : 0.0;
 }
 
 // the velocity at row k: slope of a least-squares line through rows k-5..k+5 [m/s]
@@ -190,18 +220,27 @@ double LogMass_kg(const LogSignals& log) {
 
 void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
                            const LogSignals& log, std::size_t begin, std::size_t end,
-                           int steps_per_period, int delay_steps, double v0_m_per_s, double* y_m,
+                           int steps_per_period, double delay_s, double v0_m_per_s, double* y_m,
                            double* pa_pa, double* pb_pa, double pa_correction_pa,
                            double pb_correction_pa) {
-  const long spp = steps_per_period;
-  const long last = static_cast<long>(log.u_v.size()) - 1;
   const double limit = p.valve.max_command_v;
-  // the command the valve sees during physics step g (counted from the log's start)
-  const auto command = [&](long g) {
-    const long row = std::clamp(FloorDiv(g - delay_steps, spp), 0L, last);
-    return std::clamp(log.u_v[static_cast<std::size_t>(row)], -limit, limit);
+  const std::size_t rows = log.u_v.size();
+  const auto u_at = [&](std::size_t row) { return std::clamp(log.u_v[row], -limit, limit); };
+  // the commands on their way to the valve: from the one in force at the segment's
+  // start (issued at or before t_begin - delay; the log's first before its start)
+  const double t_begin = log.t_s[begin];
+  std::size_t next = begin;
+  while (next > 0 && log.t_s[next] + delay_s > t_begin) --next;
+  control::LoopDelay delay(delay_s, control::LoopDelay::CapacityFor(delay_s, 0.5 * log.period_s));
+  delay.Reset(u_at(next));
+  ++next;
+  // issues every command that reaches the valve before t_s
+  const auto issue_until = [&](double t_s) {
+    while (next < rows && log.t_s[next] + delay_s < t_s) {
+      delay.Push(log.t_s[next], u_at(next));
+      ++next;
+    }
   };
-  const double h = log.period_s / static_cast<double>(spp);
   const double stroke = pneumatics::Stroke_m(p.cylinder);
   double y = log.y_m[begin];
   double v = v0_m_per_s;
@@ -210,7 +249,8 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
   pneumatics::ActuatorState s = pneumatics::InitialState(p);
   s.pressure_a_pa = log.p1_pa[begin] + pa_correction_pa;
   s.pressure_b_pa = log.p2_pa[begin] + pb_correction_pa;
-  s.spool = pneumatics::SpoolReference(p.valve, command(static_cast<long>(begin) * spp));
+  issue_until(t_begin + 1e-9 * log.period_s);
+  s.spool = pneumatics::SpoolReference(p.valve, delay.At(t_begin));
   if (p.friction.model == pneumatics::FrictionModel::kLuGre) {
     const double g = pneumatics::StribeckCurve_n(p.friction, v);
     const double drive =
@@ -222,7 +262,13 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
     pa_pa[k - begin] = s.pressure_a_pa;
     pb_pa[k - begin] = s.pressure_b_pa;
     if (k + 1 == end) break;
-    for (long j = 0; j < spp; ++j) {
+    // the row's own interval, in equal physics steps
+    const double t0 = log.t_s[k];
+    const double h = (log.t_s[k + 1] - t0) / static_cast<double>(steps_per_period);
+    for (int j = 0; j < steps_per_period; ++j) {
+      const double ts = t0 + j * h;
+      issue_until(ts + h);
+      const double u = delay.Mean(ts, ts + h);
       // semi-implicit Euler, as MuJoCo's: the velocity from the force at the step's
       // start, the position with the new velocity; the chambers follow that motion
       const double a = pneumatics::PistonForce_n(p, s, v) / mass_kg;
@@ -232,8 +278,7 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
         y_next = std::clamp(y_next, 0.0, stroke);
         v_next = 0.0;
       }
-      s = pneumatics::Advance(p, s, command(static_cast<long>(k) * spp + j), y, (y_next - y) / h, h)
-              .state;
+      s = pneumatics::Advance(p, s, u, y, (y_next - y) / h, h).state;
       y = y_next;
       v = v_next;
     }
@@ -263,8 +308,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
       std::max<std::size_t>(kMinSegmentRows, std::llround(options.segment_s / log.period_s));
   fit.fit_samples =
       static_cast<std::size_t>((1.0 - options.validation_fraction) * static_cast<double>(n));
-  const auto fit_segments = Segments(0, fit.fit_samples, fit.segment_samples);
-  const auto validation_segments = Segments(fit.fit_samples, n, fit.segment_samples);
+  const auto fit_segments = Segments(log, 0, fit.fit_samples, fit.segment_samples);
+  const auto validation_segments = Segments(log, fit.fit_samples, n, fit.segment_samples);
   if (fit_segments.size() < 2 || validation_segments.empty()) {
     throw InputError(where + "too short for the piston model: " + std::to_string(n) +
                      " rows make " + std::to_string(fit_segments.size()) + " fitted segments of " +
@@ -272,6 +317,7 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
                      std::to_string(validation_segments.size()) +
                      " held out; it needs at least 2 and 1");
   }
+  const std::size_t segments = fit_segments.size();
   const double y_scale = std::max(StdDev(log.y_m, 0, fit.fit_samples), 1e-4);
   const double p_scale =
       std::max({StdDev(log.p1_pa, 0, fit.fit_samples), StdDev(log.p2_pa, 0, fit.fit_samples), 1e3});
@@ -280,52 +326,58 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   if (options.substeps > 0) start.substeps = options.substeps;
   std::array<double, kPistonUnknowns> theta{};
   for (int i = 0; i < kPistonUnknowns; ++i) theta[i] = fit.unknowns[i].start / kScale[i];
-  int delay = 0;
+  std::array<double, 1> delay{0.0};  // scaled by kDelayScale
   // per segment: start velocity, pressure corrections (scaled)
-  std::vector<std::array<double, kStartParameters>> v0(fit_segments.size());
-  for (std::size_t s = 0; s < fit_segments.size(); ++s) {
+  std::vector<std::array<double, kStartParameters>> v0(segments);
+  for (std::size_t s = 0; s < segments; ++s) {
     v0[s] = {VelocityAt(log, fit_segments[s].first) / kVelocityScale, 0.0, 0.0};
   }
 
   // the cost functions are shared by the full problem and the coarse one, a few
   // segments spread over the fitted part on which the delay is profiled
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  for (std::size_t s = 0; s < fit_segments.size(); ++s) {
+  for (std::size_t s = 0; s < segments; ++s) {
     auto cost =
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
-            new SegmentCost{&log, &start, &fit.unknowns, &delay, mass_kg, fit_segments[s].first,
-                            fit_segments[s].second, options.steps_per_period, y_scale, p_scale});
+            new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
+                            fit_segments[s].second, options.steps_per_period,
+                            options.max_delay_s, y_scale, p_scale});
     cost->AddParameterBlock(kPistonUnknowns);
+    cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
     costs.push_back(std::move(cost));
   }
   const std::vector<std::size_t> coarse_segments = SpreadSegments(
-      fit_segments.size(), static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
+      segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   ceres::Problem coarse(problem_options);
   // each segment's start parameters enter its residual block only: they are eliminated
-  // first (Schur complement), the unknowns' 6 x 6 system is what is factorised
+  // first (Schur complement), the unknowns' 7 x 7 system is what is factorised
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   auto coarse_ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (std::size_t s = 0; s < fit_segments.size(); ++s) {
-    problem.AddResidualBlock(costs[s].get(), nullptr, theta.data(), v0[s].data());
+  for (std::size_t s = 0; s < segments; ++s) {
+    problem.AddResidualBlock(costs[s].get(), nullptr, {theta.data(), delay.data(), v0[s].data()});
     ordering->AddElementToGroup(v0[s].data(), 0);
   }
   for (std::size_t s : coarse_segments) {
-    coarse.AddResidualBlock(costs[s].get(), nullptr, theta.data(), v0[s].data());
+    coarse.AddResidualBlock(costs[s].get(), nullptr, {theta.data(), delay.data(), v0[s].data()});
     coarse_ordering->AddElementToGroup(v0[s].data(), 0);
   }
-  ordering->AddElementToGroup(theta.data(), 1);
-  coarse_ordering->AddElementToGroup(theta.data(), 1);
+  for (auto* o : {ordering.get(), coarse_ordering.get()}) {
+    o->AddElementToGroup(theta.data(), 1);
+    o->AddElementToGroup(delay.data(), 1);
+  }
   for (ceres::Problem* pr : {&problem, &coarse}) {
     for (int i = 0; i < kPistonUnknowns; ++i) {
       pr->SetParameterLowerBound(theta.data(), i, fit.unknowns[i].lower / kScale[i]);
       pr->SetParameterUpperBound(theta.data(), i, fit.unknowns[i].upper / kScale[i]);
     }
   }
+  // the profile holds the delay at each value tried
+  coarse.SetParameterBlockConstant(delay.data());
 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_SCHUR;
@@ -352,7 +404,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   // segments' starts are fitted (from the previous delay's fit) and the delay of least
   // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
-  // (docs/identify.md). Whole periods first, then halving steps around the best.
+  // (docs/identify.md). Whole periods first, then halving steps around the best down to
+  // a physics step; the final fit then frees the delay from there.
   struct Point {
     std::array<double, kPistonUnknowns> theta;
     std::vector<std::array<double, kStartParameters>> starts;
@@ -362,113 +415,219 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     theta = x.theta;
     v0 = x.starts;
   };
-  const int spp = options.steps_per_period;
-  const int max_steps =
-      static_cast<int>(std::floor(options.max_delay_s / log.period_s * spp + 1e-9));
-  std::vector<double> profile(static_cast<std::size_t>(max_steps) + 1,
-                              std::numeric_limits<double>::quiet_NaN());
-  int best = 0;
+  const double period = log.period_s;
+  const double step = period / options.steps_per_period;
+  const double max_delay = options.max_delay_s;
+  double best = 0.0;
   double best_cost = std::numeric_limits<double>::infinity();
   Point best_point = save();
-  const auto profile_at = [&](int d) {
-    if (d < 0 || d > max_steps || !std::isnan(profile[static_cast<std::size_t>(d)])) return;
-    delay = d;
+  std::vector<std::pair<double, double>>& profile = fit.delay_profile;
+  const auto profiled = [&](double d) {
+    for (const auto& [x, c] : profile) {
+      if (std::abs(x - d) < 1e-3 * step) return true;
+    }
+    return false;
+  };
+  const auto profile_at = [&](double d) {
+    if (d < -1e-12 || d > max_delay + 1e-12 || profiled(d)) return std::numeric_limits<double>::quiet_NaN();
+    delay[0] = std::clamp(d, 0.0, max_delay) / kDelayScale;
     ++fit.delays_tried;
     const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6);
-    profile[static_cast<std::size_t>(d)] = c;
+    profile.emplace_back(d, c);
     if (c < best_cost) {
       best_cost = c;
       best = d;
       best_point = save();
     }
+    return c;
   };
   // whole periods up from 0 until the profile has risen at two periods in a row past
   // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
   // bits: a longer delay only shifts the response further from the log)
-  for (int d = 0, rises = 0; d <= max_steps && rises < 2; d += spp) {
-    const double before = d >= spp ? profile[static_cast<std::size_t>(d - spp)] : 0.0;
-    profile_at(d);
-    rises = d > best && profile[static_cast<std::size_t>(d)] > before ? rises + 1 : 0;
+  double before = 0.0;
+  for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
+    const double c = profile_at(k * period);
+    rises = k * period > best && c > before ? rises + 1 : 0;
+    before = c;
   }
-  for (int h = spp / 2; h >= 1; h /= 2) {
-    const int centre = best;
-    for (int d : {centre - h, centre + h}) {
+  for (double h = 0.5 * period; h >= step * (1.0 - 1e-9); h *= 0.5) {
+    const double centre = best;
+    for (double d : {centre - h, centre + h}) {
       restore(best_point);
       profile_at(d);
     }
   }
-  fit.delay_profile = profile;
+  std::sort(profile.begin(), profile.end());
 
-  // the final fit, all segments, at the delay found
+  // the final fit, all segments, the delay free from the best of the profile (within a
+  // period of it: the profile found its basin)
   restore(best_point);
-  delay = best;
+  delay[0] = best / kDelayScale;
+  problem.SetParameterLowerBound(delay.data(), 0, std::max(0.0, best - period) / kDelayScale);
+  problem.SetParameterUpperBound(delay.data(), 0,
+                                 std::min(max_delay, best + period) / kDelayScale);
   solve(problem, ordering, options.max_iterations, 1e-7);
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
-  const int d = best;
-  fit.delay_steps = d;
-  fit.delay_s = d * log.period_s / spp;
-  ceres::Problem::EvaluateOptions evaluate;
-  evaluate.num_threads = options.threads;
+  fit.delay_s = std::clamp(delay[0] * kDelayScale, 0.0, max_delay);
+  fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));
+  fit.delay_at_bound = fit.delay_s <= 1e-6 * max_delay || fit.delay_s >= max_delay * (1 - 1e-6);
 
-  // the covariance of the unknowns, scaled by the residual variance
-  const double cost = [&] {
-    double c = 0.0;
-    problem.Evaluate(evaluate, &c, nullptr, nullptr, nullptr);
-    return c;
-  }();
+  // the information and the scores per segment, each segment's start eliminated
+  constexpr int kP = kPistonUnknowns + 1;  // the unknowns and the delay
+  std::vector<Eigen::Matrix<double, kP, kP>> information(segments);
+  std::vector<Eigen::Matrix<double, kP, 1>> score(segments);
+  std::vector<double> segment_cost(segments, 0.0);
+  std::vector<char> evaluated(segments, 0);
+  const auto jacobians_of = [&](std::size_t s) {
+    const int m = costs[s]->num_residuals();
+    Eigen::VectorXd r(m);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jt(m, kPistonUnknowns),
+        jd(m, 1), jb(m, kStartParameters);
+    const double* parameters[] = {theta.data(), delay.data(), v0[s].data()};
+    double* jacobians[] = {jt.data(), jd.data(), jb.data()};
+    if (!costs[s]->Evaluate(parameters, r.data(), jacobians)) return;
+    Eigen::MatrixXd jp(m, kP);
+    jp << jt, jd;
+    const Eigen::MatrixXd a = jp.transpose() * jp;
+    const Eigen::MatrixXd b = jp.transpose() * jb;
+    const Eigen::MatrixXd c = jb.transpose() * jb;
+    const Eigen::LDLT<Eigen::MatrixXd> cc(c + 1e-12 * Eigen::MatrixXd::Identity(3, 3));
+    information[s] = a - b * cc.solve(b.transpose());
+    score[s] = jp.transpose() * r - b * cc.solve(jb.transpose() * r);
+    segment_cost[s] = 0.5 * r.squaredNorm();
+    evaluated[s] = 1;
+  };
+  {
+    const std::size_t workers =
+        std::max<std::size_t>(1, std::min<std::size_t>(options.threads, segments));
+    std::vector<std::thread> pool;
+    for (std::size_t w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        for (std::size_t s = w; s < segments; s += workers) jacobians_of(s);
+      });
+    }
+    for (std::thread& t : pool) t.join();
+  }
+  Eigen::Matrix<double, kP, kP> h = Eigen::Matrix<double, kP, kP>::Zero();
+  Eigen::Matrix<double, kP, kP> meat = Eigen::Matrix<double, kP, kP>::Zero();
+  double cost = 0.0;
+  std::size_t used = 0;
+  for (std::size_t s = 0; s < segments; ++s) {
+    if (!evaluated[s]) continue;
+    h += information[s];
+    meat += score[s] * score[s].transpose();
+    cost += segment_cost[s];
+    ++used;
+  }
   const double m = static_cast<double>(problem.NumResiduals());
   const double dof = m - static_cast<double>(problem.NumParameters());
   const double sigma2 = dof > 0.0 ? 2.0 * cost / dof : 0.0;
   fit.residual_std = std::sqrt(sigma2);
-  ceres::Covariance::Options cov_options;
-  cov_options.algorithm_type = ceres::DENSE_SVD;
-  cov_options.null_space_rank = -1;
-  cov_options.num_threads = options.threads;
-  ceres::Covariance covariance(cov_options);
-  std::array<double, kPistonUnknowns * kPistonUnknowns> cov{};
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {theta.data(), theta.data()}};
-  const bool have_cov = covariance.Compute(blocks, &problem) &&
-                        covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
+  // the unknowns on a bound are held there: the covariance is of the free ones
+  std::array<bool, kP> free{};
   for (int i = 0; i < kPistonUnknowns; ++i) {
     const CalibrationUnknown& u = fit.unknowns[i];
     fit.values[i] = std::clamp(theta[i] * kScale[i], u.lower, u.upper);
     const double span = u.upper - u.lower;
     fit.at_bound[i] =
         fit.values[i] <= u.lower + 1e-6 * span || fit.values[i] >= u.upper - 1e-6 * span;
-    const double var = cov[i * kPistonUnknowns + i] * kScale[i] * kScale[i] * sigma2;
-    fit.std_error[i] = have_cov && var > 0.0 ? std::sqrt(var) : 0.0;
+    free[i] = !fit.at_bound[i];
   }
+  free[kPistonUnknowns] = !fit.delay_at_bound;
+  std::vector<int> index;
+  for (int i = 0; i < kP; ++i) {
+    if (free[i]) index.push_back(i);
+  }
+  const int q = static_cast<int>(index.size());
+  Eigen::MatrixXd hf(q, q), mf(q, q);
+  for (int i = 0; i < q; ++i) {
+    for (int j = 0; j < q; ++j) {
+      hf(i, j) = h(index[i], index[j]);
+      mf(i, j) = meat(index[i], index[j]);
+    }
+  }
+  Eigen::MatrixXd robust = Eigen::MatrixXd::Zero(kP, kP), white = robust;
+  const double g = static_cast<double>(used);
+  if (q > 0 && used >= 2) {
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver_h(hf);
+    const Eigen::MatrixXd hinv = solver_h.pseudoInverse();
+    const Eigen::MatrixXd rf = g / (g - 1.0) * hinv * mf * hinv;
+    for (int i = 0; i < q; ++i) {
+      for (int j = 0; j < q; ++j) {
+        robust(index[i], index[j]) = rf(i, j);
+        white(index[i], index[j]) = sigma2 * hinv(i, j);
+      }
+    }
+    fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
+  }
+  const auto scale_of = [](int i) { return i < kPistonUnknowns ? kScale[i] : kDelayScale; };
+  const auto se = [&](const Eigen::MatrixXd& c, int i) {
+    const double v = c(i, i) * scale_of(i) * scale_of(i);
+    return v > 0.0 ? std::sqrt(v) : 0.0;
+  };
+  for (int i = 0; i < kPistonUnknowns; ++i) {
+    fit.std_error[i] = se(robust, i);
+    fit.std_error_white[i] = se(white, i);
+  }
+  fit.delay_std_error_s = se(robust, kPistonUnknowns);
+  fit.delay_std_error_white_s = se(white, kPistonUnknowns);
   fit.static_n = fit.values[3] + fit.values[4];
-  const double var_fs = (cov[3 * kPistonUnknowns + 3] * kScale[3] * kScale[3] +
-                         cov[4 * kPistonUnknowns + 4] * kScale[4] * kScale[4] +
-                         2.0 * cov[3 * kPistonUnknowns + 4] * kScale[3] * kScale[4]) *
-                        sigma2;
-  fit.static_std_error_n = have_cov && var_fs > 0.0 ? std::sqrt(var_fs) : 0.0;
+  const double var_fs = (robust(3, 3) * kScale[3] * kScale[3] + robust(4, 4) * kScale[4] * kScale[4] +
+                         2.0 * robust(3, 4) * kScale[3] * kScale[4]);
+  fit.static_std_error_n = var_fs > 0.0 ? std::sqrt(var_fs) : 0.0;
   fit.params = Applied(base, fit.unknowns, theta.data());
   const pneumatics::ActuatorParams simulated = Applied(start, fit.unknowns, theta.data());
   fit.params.loop_delay_s = fit.delay_s;
+
+  // the segments' starts against the measured state and the sensors' noise
+  fit.pressure_noise_pa = PressureNoise_pa(log);
+  for (std::size_t s = 0; s < segments; ++s) {
+    SegmentStart st;
+    st.begin = fit_segments[s].first;
+    st.t_s = log.t_s[st.begin];
+    st.velocity_m_per_s = v0[s][0] * kVelocityScale;
+    st.pa_shift_pa = v0[s][1] * kPressureScale;
+    st.pb_shift_pa = v0[s][2] * kPressureScale;
+    st.mismatch = std::max(std::abs(st.pa_shift_pa), std::abs(st.pb_shift_pa)) >
+                  kStartShiftNoiseMultiple * fit.pressure_noise_pa;
+    fit.mismatched_starts += st.mismatch;
+    fit.starts.push_back(st);
+  }
+  fit.start_mismatch =
+      static_cast<double>(fit.mismatched_starts) > kStartMismatchShare * static_cast<double>(segments);
 
   // the prediction over the whole log, segment by segment from the measured state
   fit.predicted_y_m.assign(n, 0.0);
   fit.predicted_pa_pa.assign(n, 0.0);
   fit.predicted_pb_pa.assign(n, 0.0);
-  std::vector<std::pair<std::size_t, std::size_t>> all = fit_segments;
-  all.insert(all.end(), validation_segments.begin(), validation_segments.end());
-  for (std::size_t s = 0; s < all.size(); ++s) {
+  fit.segments = fit_segments;
+  fit.segments.insert(fit.segments.end(), validation_segments.begin(), validation_segments.end());
+  fit.fitted_segments = segments;
+  for (std::size_t s = 0; s < fit.segments.size(); ++s) {
     // the fitted segments from their fitted starts, the held-out ones from the measured
-    const bool fitted = s < fit_segments.size();
-    const double vs = fitted ? v0[s][0] * kVelocityScale : VelocityAt(log, all[s].first);
-    SimulatePistonSegment(
-        simulated, mass_kg, log, all[s].first, all[s].second, spp, d, vs,
-        fit.predicted_y_m.data() + all[s].first, fit.predicted_pa_pa.data() + all[s].first,
-        fit.predicted_pb_pa.data() + all[s].first, fitted ? v0[s][1] * kPressureScale : 0.0,
-        fitted ? v0[s][2] * kPressureScale : 0.0);
+    const bool fitted = s < segments;
+    const auto [b, e] = fit.segments[s];
+    const double vs = fitted ? v0[s][0] * kVelocityScale : VelocityAt(log, b);
+    SimulatePistonSegment(simulated, mass_kg, log, b, e, options.steps_per_period, fit.delay_s, vs,
+                          fit.predicted_y_m.data() + b, fit.predicted_pa_pa.data() + b,
+                          fit.predicted_pb_pa.data() + b, fitted ? v0[s][1] * kPressureScale : 0.0,
+                          fitted ? v0[s][2] * kPressureScale : 0.0);
+  }
+  // rows in no segment (a piece too short for one) keep the measurement: no residual
+  std::vector<char> covered(n, 0);
+  for (const auto& [b, e] : fit.segments) std::fill(covered.begin() + b, covered.begin() + e, 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!covered[k]) {
+      fit.predicted_y_m[k] = log.y_m[k];
+      fit.predicted_pa_pa[k] = log.p1_pa[k];
+      fit.predicted_pb_pa[k] = log.p2_pa[k];
+    }
   }
   const std::size_t fit_end = fit_segments.back().second;
+  const std::size_t validation_begin = validation_segments.front().first;
   fit.nrmse_y_fit = Nrmse(log.y_m, fit.predicted_y_m, 0, fit_end);
-  fit.nrmse_y_validation = Nrmse(log.y_m, fit.predicted_y_m, fit_end, n);
-  fit.nrmse_p_validation = PressureNrmse(log, fit, fit_end, n);
+  fit.nrmse_y_validation = Nrmse(log.y_m, fit.predicted_y_m, validation_begin, n);
+  fit.nrmse_p_validation = PressureNrmse(log, fit, validation_begin, n);
   return fit;
 }
 

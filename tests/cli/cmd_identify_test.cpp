@@ -137,7 +137,7 @@ TEST(IdentifyCli, PistonModelIntoJsonProfileAndFolder) {
   // started at the plant's own values, the fit stays near them
   EXPECT_NEAR(e["dead_zone_positive_fraction"]["value"].get<double>(), 0.05, 0.005);
   // no delay in the plant: within one physics step of none
-  EXPECT_LE(e["loop_delay_s"]["steps"].get<int>(), 1);
+  EXPECT_LE(e["loop_delay_s"]["value"].get<double>(), 0.45e-3);
   EXPECT_NEAR(j["equivalent_mass_kg"].get<double>(), 134.0, 1.0);
   EXPECT_LT(j["nrmse_y_validation"].get<double>(), 0.3);
   for (const char* f :

@@ -14,6 +14,7 @@
 
 #include "../support/excitation_log.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
 namespace pneumarm::identify {
@@ -127,13 +128,12 @@ TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   EXPECT_NEAR(LogMass_kg(log), pose.mass_kg, 0.01 * pose.mass_kg);
   EXPECT_NEAR(fit.values[0] / f.kq, 1.0, 0.05);
   EXPECT_NEAR(fit.values[5] / spec.pneumatics.friction.viscous_n_s_per_m, 1.0, 0.05);
-  EXPECT_LE(fit.delay_steps, 1);
-  // the delay kept is the least of the profile's fitted costs
-  ASSERT_EQ(fit.delay_profile.size(), 34u);  // 0..15 ms by 0.45 ms
-  for (double c : fit.delay_profile) {
-    if (!std::isnan(c)) {
-      EXPECT_GE(c, fit.delay_profile[fit.delay_steps]);
-    }
+  EXPECT_LE(fit.delay_s, 0.45e-3);
+  // the profile's delays are whole periods and halved steps down to a physics step,
+  // sorted, each tried once
+  ASSERT_GE(fit.delay_profile.size(), 3u);
+  for (std::size_t i = 1; i < fit.delay_profile.size(); ++i) {
+    EXPECT_GT(fit.delay_profile[i].first, fit.delay_profile[i - 1].first + 0.4e-3);
   }
 }
 
@@ -213,15 +213,72 @@ TEST(PistonFit, SegmentSimulationHoldsAStuckPiston) {
   EXPECT_GT(y.back(), 0.225 + 1e-3);
 }
 
-TEST(PistonFit, TheDelayShiftsTheResponseByWholePhysicsSteps) {
+TEST(PistonFit, TheDelayShiftsTheResponseByItsValue) {
   LogSignals s = SyntheticLog(200, true);
   for (std::size_t k = 0; k < s.u_v.size(); ++k) s.u_v[k] = k < 50 ? 0.0 : 2.0;
   std::vector<double> y0(200), pa0(200), pb0(200), y1(200), pa1(200), pb1(200);
   const pneumatics::ActuatorParams p = ConfiguredPlant();
   SimulatePistonSegment(p, 134.0, s, 0, 200, 4, 0, 0.0, y0.data(), pa0.data(), pb0.data());
-  SimulatePistonSegment(p, 134.0, s, 0, 200, 4, 8, 0.0, y1.data(), pa1.data(), pb1.data());
+  SimulatePistonSegment(p, 134.0, s, 0, 200, 4, 3.6e-3, 0.0, y1.data(), pa1.data(), pb1.data());
   // 8 physics steps are 2 rows: the delayed pressure is the undelayed one 2 rows earlier
   for (std::size_t k = 60; k < 100; ++k) EXPECT_NEAR(pa1[k], pa0[k - 2], 50.0) << k;
+  // a delay between physics steps lies between its neighbours: 3.8 ms between 3.6 and 4.05
+  std::vector<double> y2(200), pa2(200), pb2(200), y3(200), pa3(200), pb3(200);
+  SimulatePistonSegment(p, 134.0, s, 0, 200, 4, 3.8e-3, 0.0, y2.data(), pa2.data(), pb2.data());
+  SimulatePistonSegment(p, 134.0, s, 0, 200, 4, 4.05e-3, 0.0, y3.data(), pa3.data(), pb3.data());
+  int between = 0;
+  for (std::size_t k = 60; k < 100; ++k) {
+    EXPECT_LE(std::min(pa1[k], pa3[k]) - 1.0, pa2[k]) << k;
+    EXPECT_GE(std::max(pa1[k], pa3[k]) + 1.0, pa2[k]) << k;
+    between += pa2[k] != pa1[k] && pa2[k] != pa3[k];
+  }
+  EXPECT_GT(between, 30);
+}
+
+// the simulator (MuJoCo, control/loop_delay in Simulation::Step) and the fit's piston
+// simulation (the same LoopDelay per physics step) on one delayed step of the valve:
+// their chamber pressures agree, at 8.6 ms and at 9.4 ms, far closer than the two
+// delays' responses (which rounding to whole physics steps would not tell apart:
+// 19.1 and 20.9 steps); the frozen-loop side is tests/sweep/frozen_loop_test.cpp
+TEST(PistonFit, TheSimulatorAndTheFitAgreeOnADelayedStep) {
+  std::vector<std::vector<double>> sim_pa, fit_pa;
+  for (double delay_s : {8.6e-3, 9.4e-3}) {
+    experiment::ExperimentSpec spec = PrbsExcitation(0.2);
+    spec.pneumatics = ConfiguredPlant();
+    spec.pneumatics.loop_delay_s = delay_s;
+    spec.sensors.position_noise_std_m = 0.0;
+    spec.sensors.position_resolution_m = 0.0;
+    spec.sensors.pressure_noise_std_pa = 0.0;
+    spec.sensors.pressure_resolution_pa = 0.0;
+    spec.position_hold_gain_v_per_m = 0.0;
+    spec.valve_schedule = {{0.0, 0.0099, 0.0, 0.0}, {0.0099, 0.2, 1.5, 1.5}};
+    const std::vector<io::LogRow> rows = pneumarm::testing::RunRows(spec);
+    LogSignals log;
+    log.file = "delayed step";
+    for (const io::LogRow& r : rows) {
+      log.t_s.push_back(r.t_s);
+      log.u_v.push_back(r.u_v);
+      log.y_m.push_back(r.y_m);
+      log.p1_pa.push_back(r.p1_pa);
+      log.p2_pa.push_back(r.p2_pa);
+    }
+    log.period_s = 1.8e-3;
+    log.piece_starts = {0};
+    const std::size_t n = log.t_s.size();
+    std::vector<double> y(n), pa(n), pb(n);
+    SimulatePistonSegment(spec.pneumatics, rows.front().me_steiner_kg, log, 0, n, 4, delay_s, 0.0,
+                          y.data(), pa.data(), pb.data());
+    sim_pa.push_back(log.p1_pa);
+    fit_pa.push_back(pa);
+  }
+  double agree = 0.0, apart = 0.0;
+  for (std::size_t k = 0; k < 40; ++k) {  // the first 72 ms: the chambers filling
+    for (int d = 0; d < 2; ++d) agree = std::max(agree, std::abs(sim_pa[d][k] - fit_pa[d][k]));
+    apart = std::max(apart, std::abs(sim_pa[0][k] - sim_pa[1][k]));
+  }
+  std::printf("delayed step: simulator vs fit %.1f Pa, 8.6 vs 9.4 ms %.1f Pa\n", agree, apart);
+  EXPECT_GT(apart, 1000.0);
+  EXPECT_LT(agree, 0.1 * apart);
 }
 
 }  // namespace

@@ -26,7 +26,11 @@ struct IdentifyReport {
   std::size_t rows = 0;
   double period_s = 0.0;
   double duration_s = 0.0;
+  LogTiming timing;  // the log's time base: jitter, gaps
   LinearFit linear;
+  // the fit ran on UniformLog(log): the log's longest piece resampled (the log had
+  // jittered time stamps or gaps); predicted_y_m follows that log's rows
+  bool resampled = false;
   control::PlantModelParams eq5_params;  // the profile's, as eq. 5 reads them
   ImpliedParameters implied;
   control::PoleSpec poles;     // the paper's design specification
@@ -48,7 +52,8 @@ std::string ReportText(const IdentifyReport& r);
 // pneumatics.friction.viscous_n_s_per_m as eq. 5 implies them, with comments
 std::string RobotFragment(const IdentifyReport& r);
 
-// measured y, the model's y (fit and validation parts) and u over time, as a PNG
+// measured y, the model's y (fit and validation parts) and u over time, as a PNG;
+// `log` is the one fitted (UniformLog of the log read)
 void WriteFitFigure(const std::filesystem::path& png, const LogSignals& log,
                     const IdentifyReport& r);
 
@@ -60,6 +65,7 @@ struct PistonReport {
   std::size_t rows = 0;
   double period_s = 0.0;
   double duration_s = 0.0;
+  LogTiming timing;  // the log's time base: jitter, gaps (the fit runs on the actual times)
   PistonFit fit;
   // eq. 5's k_q of the fitted valve: the mean supply/exhaust edge gain just outside the
   // dead zone at P0 (iso6358), or its linear gain [kg/(s V)]

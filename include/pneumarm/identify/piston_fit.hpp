@@ -10,21 +10,33 @@
 // the measured position and chamber pressures.
 //
 // The piston is an integrator: simulated from u alone over tens of seconds it drifts
-// away from any log. The log is therefore cut into segments (1 s by default), each
-// simulated from the state measured at its start (y; p1, p2 with a correction fitted
-// per segment, since a pressure error of a few 100 Pa drifts a free piston by mm in a
-// second; the spool at its command; the bristle at the force balance; the start
-// velocity fitted per segment), a multiple-shooting output-error fit. The held-out
-// segments start from the measured state alone. The loop delay is an integer number of physics
-// steps (control period / steps_per_period), outside Ceres (the cost is not
-// differentiable in it): profiled on a few segments, each delay tried with the unknowns
-// fitted at it, then the final fit on all segments at the best. Bristle stiffness and
-// damping, the Stribeck velocity, the chambers, the cylinder and the spool dynamics stay
-// at the profile's values.
+// away from any log. The log is therefore cut into segments (1 s by default, never
+// across a gap of the log's time: LogPieces), each simulated from the state measured
+// at its start (y; p1, p2 with a correction fitted per segment, since a pressure error
+// of a few 100 Pa drifts a free piston by mm in a second; the spool at its command;
+// the bristle at the force balance; the start velocity fitted per segment), a
+// multiple-shooting output-error fit on the log's own time stamps (each row's interval
+// in steps_per_period physics steps). The held-out segments start from the measured
+// state alone. The loop delay is continuous (control::LoopDelay, the command's mean
+// over each physics step): profiled first (whole periods, then halved steps; each
+// delay tried with the unknowns fitted at it on a few segments, since the cost has
+// local minima in it), then fitted with the other unknowns on all segments from the
+// best. Bristle stiffness and damping, the Stribeck velocity, the chambers, the
+// cylinder and the spool dynamics stay at the profile's values.
+//
+// The intervals are cluster-robust (a sandwich estimator over the segments): the
+// Gauss-Newton information H = sum_s H_s (each segment's start parameters eliminated
+// by its Schur complement) and the scores g_s = J_s' r_s per segment give
+// cov = G/(G-1) H^-1 (sum_s g_s g_s') H^-1 over the G fitted segments, a Student t
+// quantile with G - 1 degrees of freedom. Residuals correlated within a segment
+// (every model error is) and a model that does not describe the log enter the scores;
+// the white-noise covariance, sigma^2 H^-1, is reported beside it. Both come from
+// per-segment Jacobians: memory linear in the log's length.
 
 #include <array>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pneumarm/identify/calibration.hpp"
@@ -52,7 +64,7 @@ struct PistonFitOptions {
   int substeps = 0;
   double max_delay_s = 0.015;  // loop delays 0..this are profiled [s] (the calibration's
                                // bound: A/D, computation, D/A and the sensor's latency)
-  int max_iterations = 40;     // Levenberg-Marquardt iterations of each fit
+  int max_iterations = 40;     // Levenberg-Marquardt iterations of the final fit
   // segments, spread over the fitted part, of the coarse fits that profile the delay
   // (each delay tried is fitted on these; the final fit at the best uses all)
   int coarse_segments = 6;
@@ -60,32 +72,60 @@ struct PistonFitOptions {
   int threads = 2;             // Ceres threads over the segments
 };
 
+// one fitted segment's start, against the measured state
+struct SegmentStart {
+  std::size_t begin = 0;        // its first row
+  double t_s = 0.0;             // the row's time [s]
+  double velocity_m_per_s = 0.0;  // the fitted start velocity [m/s]
+  double pa_shift_pa = 0.0;     // the fitted start pressures minus the measured [Pa]
+  double pb_shift_pa = 0.0;
+  bool mismatch = false;        // a shift above kStartShiftNoiseMultiple x the noise
+};
+// a start pressure shifted by more than this many standard deviations of the pressure
+// sensors' noise is flagged: the shift absorbs what the model does not describe
+inline constexpr double kStartShiftNoiseMultiple = 3.0;
+// the share of flagged segments above which the fit as a whole is flagged [-]
+inline constexpr double kStartMismatchShare = 0.1;
+
 // the fitted actuator and how well it predicts
 struct PistonFit {
   std::vector<CalibrationUnknown> unknowns;         // names, units, bounds, starts
   std::array<double, kPistonUnknowns> values{};     // the estimates [their units]
-  std::array<double, kPistonUnknowns> std_error{};  // one standard error each (covariance
-                                                    // scaled by the residual variance)
+  // one standard error each, cluster-robust (the sandwich over segments)
+  std::array<double, kPistonUnknowns> std_error{};
+  // one standard error each under white residuals (sigma^2 H^-1), for comparison
+  std::array<double, kPistonUnknowns> std_error_white{};
   std::array<bool, kPistonUnknowns> at_bound{};     // the estimate sits on a bound
+  double t_quantile = 1.96;  // the 97.5 % Student t quantile the 95 % intervals use [-]
   double static_n = 0.0;                            // F_s = F_c + excess [N]
   double static_std_error_n = 0.0;      // its standard error, with the covariance of the two [N]
-  int delay_steps = 0;                  // the loop delay in physics steps
-  double delay_s = 0.0;                 // the same [s]
+  double delay_s = 0.0;                 // the loop delay, continuous [s]
+  double delay_std_error_s = 0.0;       // its standard error, cluster-robust [s]
+  double delay_std_error_white_s = 0.0;  // under white residuals [s]
+  bool delay_at_bound = false;          // at 0 or at max_delay_s
+  int delay_steps = 0;                  // the delay rounded to physics steps (reports only)
   double mass_kg = 0.0;                 // the equivalent mass the piston was simulated with
   pneumatics::ActuatorParams params;    // the base profile with the estimates applied
   std::vector<double> predicted_y_m;    // the model's y over the whole log, segment by segment [m]
   std::vector<double> predicted_pa_pa;  // chamber A [Pa]
   std::vector<double> predicted_pb_pa;  // chamber B [Pa]
   std::size_t fit_samples = 0;          // rows [0, fit_samples) were fitted
-  std::size_t segment_samples = 0;      // rows per segment
+  std::size_t segment_samples = 0;      // rows per segment (at most)
+  // every segment simulated, fitted then held out: [first row, end row)
+  std::vector<std::pair<std::size_t, std::size_t>> segments;
+  std::size_t fitted_segments = 0;      // the first this many of `segments` were fitted
+  std::vector<SegmentStart> starts;     // the fitted segments' starts
+  double pressure_noise_pa = 0.0;       // the pressure sensors' noise, from the log [Pa]
+  std::size_t mismatched_starts = 0;    // starts flagged
+  bool start_mismatch = false;          // more than kStartMismatchShare of them flagged
   double nrmse_y_fit = 0.0;             // |y - y_model| / |y - mean y|, fitted rows [-]
   double nrmse_y_validation = 0.0;      // the same over the held-out rows [-]
   double nrmse_p_validation = 0.0;      // both pressures pooled, held-out rows [-]
   double residual_std = 0.0;            // of the weighted residuals [-]
   int iterations = 0;                   // Levenberg-Marquardt iterations, all fits summed
   int delays_tried = 0;                 // delays fitted on the coarse segments
-  // the coarse fit's cost at each delay tried, by physics steps 0..max (NaN: not tried)
-  std::vector<double> delay_profile;
+  // the coarse fit's cost at each delay tried, by delay (the delay's cost curve)
+  std::vector<std::pair<double, double>> delay_profile;  // (delay [s], cost [-])
   bool converged = false;
 };
 
@@ -102,11 +142,12 @@ double LogMass_kg(const LogSignals& log);
 
 // the simulated piston over rows [begin, end) of `log` started from the measured state
 // at `begin` with velocity v0 [m/s] and the measured pressures plus the corrections
-// [Pa], u applied `delay_steps` physics steps late; writes y [m], p_a, p_b [Pa] at each
-// row (the state at the row's time)
+// [Pa], each row's interval in `steps_per_period` physics steps, u reaching the valve
+// `delay_s` late (control::LoopDelay; before the log's first row its first command);
+// writes y [m], p_a, p_b [Pa] at each row (the state at the row's time)
 void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
                            const LogSignals& log, std::size_t begin, std::size_t end,
-                           int steps_per_period, int delay_steps, double v0_m_per_s, double* y_m,
+                           int steps_per_period, double delay_s, double v0_m_per_s, double* y_m,
                            double* pa_pa, double* pb_pa, double pa_correction_pa = 0.0,
                            double pb_correction_pa = 0.0);
 
