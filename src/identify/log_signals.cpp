@@ -197,10 +197,12 @@ LogSignals UniformLog(const LogSignals& s, bool* resampled) {
   std::size_t k = b;  // the interval [t_s[k], t_s[k + 1]] interpolated in
   for (std::size_t i = 0; i < rows; ++i) {
     const double t = t0 + static_cast<double>(i) * s.period_s;
-    while (k + 2 < e && s.t_s[k + 1] <= t) ++k;
+    // a stamp within 1e-6 periods of the grid time is at it (stamps printed in decimal)
+    const double at = t + 1e-6 * s.period_s;
+    while (k + 2 < e && s.t_s[k + 1] <= at) ++k;
     const double w = std::clamp((t - s.t_s[k]) / (s.t_s[k + 1] - s.t_s[k]), 0.0, 1.0);
     out.t_s.push_back(t);
-    out.u_v.push_back(w >= 1.0 ? s.u_v[k + 1] : s.u_v[k]);
+    out.u_v.push_back(s.t_s[k + 1] <= at ? s.u_v[k + 1] : s.u_v[k]);
     out.y_m.push_back(lerp(s.y_m, k, w));
     if (!s.p1_pa.empty()) {
       out.p1_pa.push_back(lerp(s.p1_pa, k, w));

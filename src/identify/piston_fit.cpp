@@ -466,7 +466,7 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   problem.SetParameterLowerBound(delay.data(), 0, std::max(0.0, best - period) / kDelayScale);
   problem.SetParameterUpperBound(delay.data(), 0,
                                  std::min(max_delay, best + period) / kDelayScale);
-  solve(problem, ordering, options.max_iterations, 1e-7);
+  solve(problem, ordering, options.max_iterations, options.function_tolerance);
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   fit.delay_s = std::clamp(delay[0] * kDelayScale, 0.0, max_delay);
   fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));

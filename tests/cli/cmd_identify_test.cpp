@@ -70,6 +70,38 @@ TEST(IdentifyCli, RecoversAKnownModelIntoJsonFragmentAndFolder) {
   EXPECT_NE(text.find("# fit: NRMSE"), std::string::npos) << text;
 }
 
+// a log as a rig's logger writes it: two time stamps 0.1 ms off the 1.8 ms grid (time
+// accumulated in floating point) and ten rows lost at 4.5 s: it identifies, the report
+// says what was done with the time base; a tolerance below the jitter refuses it
+TEST(IdentifyCli, AJitteredLogWithAGapIdentifies) {
+  const LogSignals log =
+      pneumarm::testing::LinearModelLog("jitter", kModel, 3334, {25, 75, 0.08, -0.04});
+  const std::string path = ::testing::TempDir() + "/identify_jitter_log.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "t,y_d,y,e,u\n";
+    for (std::size_t k = 0; k < log.u_v.size(); ++k) {
+      if (k >= 2500 && k < 2510) continue;
+      const double t = log.t_s[k] + (k == 800 || k == 1610 ? 0.1e-3 : 0.0);
+      out << t << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0," << log.u_v[k]
+          << "\n";
+    }
+  }
+  auto r = pneumarm::testing::RunPneumarm("identify " + path + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["time"]["jittered_steps"].get<int>(), 4);
+  EXPECT_EQ(j["time"]["pieces"].get<int>(), 2);
+  EXPECT_NEAR(j["time"]["gaps"][0]["length_s"].get<double>(), 11 * 1.8e-3, 1e-9);
+  EXPECT_NE(j["time_base"].get<std::string>().find("resampled"), std::string::npos);
+  EXPECT_NEAR(j["linear_model"]["a1_per_s2"].get<double>(), kModel.a1, 0.02 * kModel.a1);
+  EXPECT_NEAR(j["linear_model"]["b0_m_per_v_s3"].get<double>(), kModel.b0, 0.02 * kModel.b0);
+  r = pneumarm::testing::RunPneumarm("identify " + path + " --time-tolerance 0.01");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("line 803"), std::string::npos) << r.out;  // row 801, 1.7 ms late
+}
+
 TEST(IdentifyCli, BadLogsAreExitCode2WithTheReasonAndNoOutput) {
   const fs::path out = fs::path(::testing::TempDir()) / "identify_bad_out";
   fs::remove_all(out);
