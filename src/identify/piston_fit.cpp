@@ -404,8 +404,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   // segments' starts are fitted (from the previous delay's fit) and the delay of least
   // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
-  // (docs/identify.md). Whole periods first, then halving steps around the best down to
-  // a physics step; the final fit then frees the delay from there.
+  // (docs/identify.md). Whole periods first, then the half periods beside the best; the
+  // final fit then frees the delay from there.
   struct Point {
     std::array<double, kPistonUnknowns> theta;
     std::vector<std::array<double, kStartParameters>> starts;
@@ -450,9 +450,12 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     rises = k * period > best && c > before ? rises + 1 : 0;
     before = c;
   }
-  for (double h = 0.5 * period; h >= step * (1.0 - 1e-9); h *= 0.5) {
+  // then the half periods beside the best: the final fit frees the delay within a
+  // period of it (halving further to a physics step cost 4 coarse fits more and moved
+  // nothing the final fit does not)
+  {
     const double centre = best;
-    for (double d : {centre - h, centre + h}) {
+    for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
       restore(best_point);
       profile_at(d);
     }

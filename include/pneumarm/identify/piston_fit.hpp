@@ -18,7 +18,7 @@
 // multiple-shooting output-error fit on the log's own time stamps (each row's interval
 // in steps_per_period physics steps). The held-out segments start from the measured
 // state alone. The loop delay is continuous (control::LoopDelay, the command's mean
-// over each physics step): profiled first (whole periods, then halved steps; each
+// over each physics step): profiled first (whole periods, then half periods; each
 // delay tried with the unknowns fitted at it on a few segments, since the cost has
 // local minima in it), then fitted with the other unknowns on all segments from the
 // best. Bristle stiffness and damping, the Stribeck velocity, the chambers, the
@@ -72,7 +72,7 @@ struct PistonFitOptions {
   // segments, spread over the fitted part, of the coarse fits that profile the delay
   // (each delay tried is fitted on these; the final fit at the best uses all)
   int coarse_segments = 6;
-  int profile_iterations = 8;  // Levenberg-Marquardt iterations of each of those fits
+  int profile_iterations = 5;  // Levenberg-Marquardt iterations of each of those fits
   int threads = 2;             // Ceres threads over the segments
 };
 
