@@ -119,6 +119,8 @@ int RunIdentify(const IdentifyOptions& opt) {
     identify::LinearFitOptions fit_options;
     fit_options.validation_fraction = opt.validation_fraction;
     report = identify::IdentifyLinear(log, sim::Eq5Params(params), profile, fit_options);
+    report.dead_zone_share =
+        identify::DeadZoneShare(identify::UniformLog(log), params.valve, report.linear.fit_samples);
   }
   identify::PistonReport piston_report;
   std::string profile_text;
@@ -137,7 +139,10 @@ int RunIdentify(const IdentifyOptions& opt) {
   if (linear && piston) {
     json["linear"] = ReportJson(report);
     json["piston"] = PistonReportJson(piston_report);
-    text = ReportText(report) + "\n" + PistonReportText(piston_report);
+    const identify::ModelChoice choice = identify::ChooseModel(report, piston_report);
+    json["recommended_model"] = {{"model", choice.model}, {"reason", choice.reason}};
+    text = ReportText(report) + "\n" + PistonReportText(piston_report) + "\nmodel to use: " +
+           choice.model + ": " + choice.reason + "\n";
   } else if (linear) {
     json = ReportJson(report);
     text = ReportText(report);

@@ -1,6 +1,7 @@
 #include "pneumarm/identify/identify_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <regex>
@@ -94,6 +95,45 @@ IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelPa
   return r;
 }
 
+double DeadZoneShare(const LogSignals& log, const pneumatics::ValveParams& valve,
+                     std::size_t rows) {
+  const std::size_t n = std::min(rows, log.u_v.size());
+  if (n == 0) return 0.0;
+  std::size_t inside = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = log.u_v[k] - valve.null_offset_v;
+    const double overlap_v =
+        (u >= 0.0 ? valve.dead_zone_fraction : valve.dead_zone_negative_fraction) *
+        valve.max_command_v;
+    inside += std::abs(u) < overlap_v;
+  }
+  return static_cast<double>(inside) / static_cast<double>(n);
+}
+
+bool LinearDescribesLog(const IdentifyReport& r) {
+  const bool dead_zone_ok = std::isnan(r.dead_zone_share) || r.dead_zone_share <= kMaxDeadZoneShare;
+  return r.linear.nrmse_validation <= kPoorFitNrmse && dead_zone_ok;
+}
+
+ModelChoice ChooseModel(const IdentifyReport& linear, const PistonReport& piston) {
+  const double l = linear.linear.nrmse_validation, p = piston.fit.nrmse_y_validation;
+  if (!LinearDescribesLog(linear)) {
+    return {"piston", Printf("the linear model does not describe the log (validation NRMSE of y "
+                             "%.3g, limit %.2g; command inside the dead zone in %.0f %% of the "
+                             "rows, limit %.0f %%)",
+                             l, kPoorFitNrmse, 100.0 * linear.dead_zone_share,
+                             100.0 * kMaxDeadZoneShare)};
+  }
+  if (p < 0.5 * l) {
+    return {"piston", Printf("the piston model predicts the held-out y better (NRMSE %.3g "
+                             "against the linear model's %.3g)",
+                             p, l)};
+  }
+  return {"linear", Printf("the linear model describes the log (validation NRMSE of y %.3g; the "
+                           "piston model's %.3g is not better by a factor of 2)",
+                           l, p)};
+}
+
 nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   nlohmann::ordered_json j;
   j["log"] = r.log_file.string();
@@ -115,6 +155,14 @@ nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   j["fit_rows"] = r.linear.fit_samples;
   j["nrmse_fit"] = r.linear.nrmse_fit;
   j["nrmse_validation"] = r.linear.nrmse_validation;
+  j["validation_nrmse_limit"] = kPoorFitNrmse;
+  if (std::isnan(r.dead_zone_share)) {
+    j["dead_zone_share"] = nullptr;
+  } else {
+    j["dead_zone_share"] = r.dead_zone_share;
+  }
+  j["dead_zone_share_limit"] = kMaxDeadZoneShare;
+  j["describes_log"] = LinearDescribesLog(r);
   j["converged"] = r.linear.converged;
   j["iterations"] = r.linear.iterations;
   j["profile"] = r.profile_file.string();
@@ -146,6 +194,13 @@ std::string ReportText(const IdentifyReport& r) {
               f.input_offset_v, f.input_delay_periods, f.input_delay_periods * r.period_s * 1e3,
               f.converged ? "converged" : "NOT converged", f.iterations);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f\n", f.nrmse_fit, f.nrmse_validation);
+  if (!std::isnan(r.dead_zone_share)) {
+    s += Printf("  the command lies inside the valve's dead zone in %.1f %% of the fitted rows%s\n",
+                100.0 * r.dead_zone_share,
+                r.dead_zone_share > kMaxDeadZoneShare
+                    ? ": the linear model (no dead zone) does not describe this log"
+                    : "");
+  }
   if (f.nrmse_validation > kPoorFitNrmse) {
     s += Printf("  warning: validation NRMSE above %.2f: the linear model explains this log poorly "
                 "(dead zone, dry friction or a stroke end dominate it)\n",

@@ -63,6 +63,41 @@ TEST(IdentifyReport, APoorFitIsSaidSo) {
   EXPECT_NE(ReportText(r).find("warning: validation NRMSE"), std::string::npos);
 }
 
+// the linear model's verdict on a log: the command's share inside the valve's dead zone
+// per side (about the null offset), and which model --model both recommends
+TEST(IdentifyReport, TheLinearModelSaysWhetherItDescribesTheLog) {
+  pneumatics::ValveParams valve;  // 5 V, overlap 5 % (0.25 V) toward P->A
+  valve.dead_zone_negative_fraction = 0.08;  // 0.4 V toward P->B
+  valve.null_offset_v = 0.05;
+  LogSignals log;
+  log.u_v = {0.0, 0.29, 0.31, -0.3, -0.36, -0.4, 1.0, -1.0};
+  // inside: 0 (0.05 below null), 0.29 (0.24 above), -0.3 and -0.36 (0.35, 0.41 below:
+  // the first only); outside: 0.31 (0.26), -0.4 (0.45), 1, -1
+  EXPECT_DOUBLE_EQ(DeadZoneShare(log, valve, 8), 3.0 / 8.0);
+  EXPECT_DOUBLE_EQ(DeadZoneShare(log, valve, 2), 1.0);
+
+  IdentifyReport linear;
+  linear.linear.nrmse_validation = 0.05;
+  linear.dead_zone_share = 0.05;
+  PistonReport piston;
+  piston.fit.nrmse_y_validation = 0.04;
+  EXPECT_TRUE(LinearDescribesLog(linear));
+  EXPECT_EQ(ChooseModel(linear, piston).model, "linear");
+  EXPECT_TRUE(ReportJson(linear)["describes_log"].get<bool>());
+  piston.fit.nrmse_y_validation = 0.02;  // better by more than 2x
+  EXPECT_EQ(ChooseModel(linear, piston).model, "piston");
+  piston.fit.nrmse_y_validation = 0.04;
+  linear.dead_zone_share = 0.3;  // the command mostly in the dead zone
+  EXPECT_FALSE(LinearDescribesLog(linear));
+  EXPECT_FALSE(ReportJson(linear)["describes_log"].get<bool>());
+  const ModelChoice choice = ChooseModel(linear, piston);
+  EXPECT_EQ(choice.model, "piston");
+  EXPECT_NE(choice.reason.find("dead zone in 30 %"), std::string::npos) << choice.reason;
+  linear.dead_zone_share = 0.05;
+  linear.linear.nrmse_validation = 0.35;  // above the 0.3 limit
+  EXPECT_FALSE(LinearDescribesLog(linear));
+}
+
 TEST(IdentifyReport, FigureIsAPng) {
   const control::LinearModel truth = control::Eq5(control::PlantModelParams{}, 134.0);
   const LogSignals log = ModelLog(truth);

@@ -6,6 +6,7 @@
 // figure of measured against predicted position.
 
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,6 +20,10 @@ namespace pneumarm::identify {
 
 // a validation NRMSE above this is reported as a poor fit [-]
 inline constexpr double kPoorFitNrmse = 0.3;
+// the linear model does not describe a log whose command sits inside the valve's dead
+// zone in more than this share of the fitted rows [-] (eq. 4 has no dead zone: its b0
+// then averages the closed and the open valve; an assumption of this project)
+inline constexpr double kMaxDeadZoneShare = 0.2;
 
 struct IdentifyReport {
   std::filesystem::path log_file;
@@ -31,6 +36,9 @@ struct IdentifyReport {
   // the fit ran on UniformLog(log): the log's longest piece resampled (the log had
   // jittered time stamps or gaps); predicted_y_m follows that log's rows
   bool resampled = false;
+  // the share of the fitted rows whose command lies inside the valve's dead zone (the
+  // --robot profile's overlap per side, in volts of max_command_v) [-]; NaN: not known
+  double dead_zone_share = std::numeric_limits<double>::quiet_NaN();
   control::PlantModelParams eq5_params;  // the profile's, as eq. 5 reads them
   ImpliedParameters implied;
   control::PoleSpec poles;     // the paper's design specification
@@ -42,7 +50,17 @@ IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelPa
                               const std::filesystem::path& profile_file,
                               const LinearFitOptions& options = {});
 
-// the report as JSON (SI units, keys named with them)
+// the share of rows [0, rows) of `log` whose command lies inside `valve`'s dead zone
+// (u within its null offset plus the overlap of the side it points to) [-]
+double DeadZoneShare(const LogSignals& log, const pneumatics::ValveParams& valve,
+                     std::size_t rows);
+
+// whether the linear model describes the log: validation NRMSE at most kPoorFitNrmse
+// and (when known) the dead-zone share at most kMaxDeadZoneShare
+bool LinearDescribesLog(const IdentifyReport& r);
+
+// the report as JSON (SI units, keys named with them); `describes_log`,
+// `dead_zone_share` and `validation_nrmse_limit` say whether the model fits the log
 nlohmann::ordered_json ReportJson(const IdentifyReport& r);
 
 // the report as text for a terminal
@@ -86,6 +104,15 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r);
 
 // the report as text for a terminal
 std::string PistonReportText(const PistonReport& r);
+
+// which model `--model both` recommends: "linear" when it describes the log
+// (LinearDescribesLog) and the piston model does not predict the held-out y better by
+// more than a factor of 2, else "piston"; and why, in one sentence
+struct ModelChoice {
+  std::string model;
+  std::string reason;
+};
+ModelChoice ChooseModel(const IdentifyReport& linear, const PistonReport& piston);
 
 // a whole robot profile: `base_text` (the --robot profile) with the estimates set, each
 // marked, the loop delay set or added, and a `controller_design:` section (the eq. 5
