@@ -32,6 +32,7 @@ struct IdentifyOptions {
   std::string robot;
   std::string robot_out;
   std::string out;
+  std::string validate;  // another log the identified profile predicts
   std::string model = "linear";
   double mass_kg = 0.0;  // 0: the log's mE_steiner
   double segment_s = 1.0;
@@ -78,6 +79,20 @@ int RunIdentify(const IdentifyOptions& opt) {
   req.saturation_v = params.valve.max_command_v;
   req.time_tolerance = opt.time_tolerance;
   identify::CheckLogSignals(log, req);
+  // the log the identified model is validated on, checked as the fitted one
+  std::unique_ptr<identify::LogSignals> validate;
+  double validate_mass_kg = opt.mass_kg;
+  if (!opt.validate.empty()) {
+    validate = std::make_unique<identify::LogSignals>(identify::ReadLogSignals(opt.validate));
+    identify::CheckLogSignals(*validate, req);
+    if (opt.model != "linear" && validate->p1_pa.empty()) {
+      throw InputError(opt.validate + ": the log has no columns 'p1' and 'p2': --validate with "
+                       "--model " + opt.model + " scores the piston model's pressures");
+    }
+    if (validate_mass_kg == 0.0 && (opt.model != "linear" || !validate->mass_kg.empty())) {
+      validate_mass_kg = identify::LogMass_kg(*validate);
+    }
+  }
   if (!opt.robot_out.empty()) {
     // a fragment replaces only an earlier fragment, never a user's robot profile
     static const config::OutputFileKind kFragment{
@@ -151,6 +166,53 @@ int RunIdentify(const IdentifyOptions& opt) {
     text = PistonReportText(piston_report);
   }
 
+  if (validate) {
+    // the identified profile's prediction of the other log beside the nominal profile's
+    nlohmann::ordered_json v;
+    v["log"] = opt.validate;
+    v["rows"] = validate->t_s.size();
+    text += "\nvalidation on " + opt.validate + " (each model's prediction, NRMSE):\n";
+    char line[256];
+    if (linear) {
+      const identify::LogSignals uniform = identify::UniformLog(*validate);
+      const auto nrmse = [&](const control::LinearModel& m, double offset_v, int delay) {
+        const std::vector<double> y = identify::SimulateLinearModel(
+            m, offset_v, {uniform.y_m.front(), 0.0, 0.0}, uniform.u_v, uniform.period_s, delay);
+        return identify::Nrmse(uniform.y_m, y, 0, y.size());
+      };
+      const double identified = nrmse(report.linear.model, report.linear.input_offset_v,
+                                      report.linear.input_delay_periods);
+      v["linear"]["identified_nrmse_y"] = identified;
+      std::snprintf(line, sizeof line, "  linear model: identified %.4f", identified);
+      text += line;
+      if (validate_mass_kg > 0.0) {
+        const double nominal = nrmse(control::Eq5(sim::Eq5Params(params), validate_mass_kg), 0.0, 0);
+        v["linear"]["nominal_nrmse_y"] = nominal;
+        std::snprintf(line, sizeof line, ", nominal (eq. 5 of the profile at %.1f kg) %.4f",
+                      validate_mass_kg, nominal);
+        text += line;
+      }
+      text += " (y, simulated from the log's start)\n";
+    }
+    if (piston) {
+      identify::PistonFitOptions o;
+      o.segment_s = opt.segment_s;
+      const identify::PistonPrediction identified =
+          identify::PredictPistonLog(*validate, piston_report.fit.params, validate_mass_kg, o);
+      const identify::PistonPrediction nominal =
+          identify::PredictPistonLog(*validate, params, validate_mass_kg, o);
+      v["piston"] = {{"segments", identified.segments},
+                     {"identified", {{"nrmse_y", identified.nrmse_y}, {"nrmse_p", identified.nrmse_p}}},
+                     {"nominal", {{"nrmse_y", nominal.nrmse_y}, {"nrmse_p", nominal.nrmse_p}}}};
+      std::snprintf(line, sizeof line,
+                    "  piston model (%zu segments from the measured state): identified y %.4f, "
+                    "p %.4f; nominal profile y %.4f, p %.4f\n",
+                    identified.segments, identified.nrmse_y, identified.nrmse_p, nominal.nrmse_y,
+                    nominal.nrmse_p);
+      text += line;
+    }
+    json["validate"] = v;
+  }
   if (out) {
     config::WriteFileAtomically(out->path() / "report.json", json.dump(2) + "\n");
     config::WriteFileAtomically(out->path() / "report.txt", text);
@@ -199,6 +261,10 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "Output folder: report.json, report.txt, robot_fragment.yaml (piston: "
                   "robot_profile.yaml), fit.csv, fit.png (piston: piston_fit.csv, "
                   "piston_fit.png) (created; replaced when complete)");
+  cmd->add_option("--validate", opt->validate,
+                  "Another log (same columns) the identified model predicts, beside the "
+                  "nominal --robot profile's prediction (NRMSE of y, and of p1, p2 for the "
+                  "piston model)");
   cmd->add_option("--model", opt->model,
                   "linear: eq. 4 by output error; piston: the nonlinear piston model (valve flow "
                   "gain, dead zone per side, Coulomb, static and viscous friction, loop delay; "

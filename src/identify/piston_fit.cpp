@@ -165,11 +165,11 @@ double StdDev(const std::vector<double>& v, std::size_t begin, std::size_t end) 
 }
 
 // NRMSE of both pressures pooled over [begin, end)
-double PressureNrmse(const LogSignals& log, const PistonFit& f, std::size_t begin,
-                     std::size_t end) {
+double PressureNrmse(const LogSignals& log, const std::vector<double>& pa,
+                     const std::vector<double>& pb, std::size_t begin, std::size_t end) {
   double num = 0.0, den = 0.0;
   for (const auto& [meas, model] :
-       {std::pair{&log.p1_pa, &f.predicted_pa_pa}, std::pair{&log.p2_pa, &f.predicted_pb_pa}}) {
+       {std::pair{&log.p1_pa, &pa}, std::pair{&log.p2_pa, &pb}}) {
     double mean = 0.0;
     for (std::size_t k = begin; k < end; ++k) mean += (*meas)[k];
     mean /= static_cast<double>(end - begin);
@@ -200,6 +200,34 @@ std::vector<CalibrationUnknown> PistonUnknowns(const pneumatics::ActuatorParams&
       {"viscous_n_s_per_m", "N s/m", 0.0, 5000.0, f.viscous_n_s_per_m,
        "viscous friction: up to 19 x Table 1's C_f"},
   };
+}
+
+PistonPrediction PredictPistonLog(const LogSignals& log, const pneumatics::ActuatorParams& p,
+                                  double mass_kg, const PistonFitOptions& options) {
+  if (log.p1_pa.empty() || log.p2_pa.empty()) {
+    throw InputError(log.file.string() +
+                     ": the log has no columns 'p1' and 'p2': the piston model's prediction "
+                     "is scored on the chamber pressures as well as on y");
+  }
+  const std::size_t n = log.t_s.size();
+  const std::size_t length =
+      std::max<std::size_t>(kMinSegmentRows, std::llround(options.segment_s / log.period_s));
+  const auto segments = Segments(log, 0, n, length);
+  if (segments.empty()) {
+    throw InputError(log.file.string() + ": too short for a segment of the piston model");
+  }
+  pneumatics::ActuatorParams simulated = p;
+  if (options.substeps > 0) simulated.substeps = options.substeps;
+  std::vector<double> y = log.y_m, pa = log.p1_pa, pb = log.p2_pa;  // uncovered rows: no error
+  for (const auto& [b, e] : segments) {
+    SimulatePistonSegment(simulated, mass_kg, log, b, e, options.steps_per_period, p.loop_delay_s,
+                          VelocityAt(log, b), y.data() + b, pa.data() + b, pb.data() + b);
+  }
+  PistonPrediction out;
+  out.segments = segments.size();
+  out.nrmse_y = Nrmse(log.y_m, y, 0, n);
+  out.nrmse_p = PressureNrmse(log, pa, pb, 0, n);
+  return out;
 }
 
 double LogMass_kg(const LogSignals& log) {
@@ -630,7 +658,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   const std::size_t validation_begin = validation_segments.front().first;
   fit.nrmse_y_fit = Nrmse(log.y_m, fit.predicted_y_m, 0, fit_end);
   fit.nrmse_y_validation = Nrmse(log.y_m, fit.predicted_y_m, validation_begin, n);
-  fit.nrmse_p_validation = PressureNrmse(log, fit, validation_begin, n);
+  fit.nrmse_p_validation =
+      PressureNrmse(log, fit.predicted_pa_pa, fit.predicted_pb_pa, validation_begin, n);
   return fit;
 }
 

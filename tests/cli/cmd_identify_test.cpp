@@ -102,6 +102,34 @@ TEST(IdentifyCli, AJitteredLogWithAGapIdentifies) {
   EXPECT_NE(r.out.find("line 803"), std::string::npos) << r.out;  // row 801, 1.7 ms late
 }
 
+// --validate: the identified model's prediction of another log of the same plant
+// (another command) beside the nominal profile's; a bad validation log is refused
+// before the fit
+TEST(IdentifyCli, ValidateScoresTheIdentifiedModelOnAnotherLog) {
+  const std::string log = WriteModelLog("identify_validate_fit.csv");
+  const LogSignals other =
+      pneumarm::testing::LinearModelLog("other", kModel, 3334, {40, 90, 0.06, -0.05});
+  const std::string path = ::testing::TempDir() + "/identify_validate_other.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "t,y_d,y,e,u\n";
+    for (std::size_t k = 0; k < other.u_v.size(); ++k) {
+      out << other.t_s[k] << ",0.225," << std::round(other.y_m[k] / 5e-6) * 5e-6 << ",0,"
+          << other.u_v[k] << "\n";
+    }
+  }
+  auto r = pneumarm::testing::RunPneumarm("identify " + log + " --json --validate " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["validate"]["rows"].get<int>(), 3334);
+  EXPECT_LT(j["validate"]["linear"]["identified_nrmse_y"].get<double>(), 0.1);
+  EXPECT_FALSE(j["validate"]["linear"].contains("nominal_nrmse_y"));  // no mass in the log
+  r = pneumarm::testing::RunPneumarm("identify " + log + " --validate /nonexistent/other.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/other.csv"), std::string::npos) << r.out;
+}
+
 TEST(IdentifyCli, BadLogsAreExitCode2WithTheReasonAndNoOutput) {
   const fs::path out = fs::path(::testing::TempDir()) / "identify_bad_out";
   fs::remove_all(out);

@@ -139,6 +139,17 @@ struct PistonFit {
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
                          double mass_kg, const PistonFitOptions& options = {});
 
+// how a profile predicts another log: the log cut into segments of options.segment_s
+// (none across a gap), each simulated from its measured state (the velocity from a
+// local slope, no fitted correction), u reaching the valve the profile's loop delay late
+struct PistonPrediction {
+  double nrmse_y = 0.0;     // |y - y_model| / |y - mean y| over the segments' rows [-]
+  double nrmse_p = 0.0;     // both pressures pooled [-]
+  std::size_t segments = 0;
+};
+PistonPrediction PredictPistonLog(const LogSignals& log, const pneumatics::ActuatorParams& p,
+                                  double mass_kg, const PistonFitOptions& options = {});
+
 // the equivalent mass a log was made at: the mean of its mE_steiner column [kg];
 // throws OptionError (option "mass_kg", the mass a caller gives instead) naming the file
 // when the log has none
