@@ -227,6 +227,7 @@ int RunIdentify(const IdentifyOptions& opt) {
     if (piston) {
       config::WriteFileAtomically(out->path() / "piston_fit.csv", PistonFitCsv(log, piston_report));
       identify::WritePistonFitFigure(out->path() / "piston_fit.png", log, piston_report);
+      identify::WritePistonDiagnostics(out->path() / "piston_diagnostics.png", log, piston_report);
     }
     out->Commit();
   }
@@ -260,7 +261,7 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
   cmd->add_option("--out", opt->out,
                   "Output folder: report.json, report.txt, robot_fragment.yaml (piston: "
                   "robot_profile.yaml), fit.csv, fit.png (piston: piston_fit.csv, "
-                  "piston_fit.png) (created; replaced when complete)");
+                  "piston_fit.png, piston_diagnostics.png) (created; replaced when complete)");
   cmd->add_option("--validate", opt->validate,
                   "Another log (same columns) the identified model predicts, beside the "
                   "nominal --robot profile's prediction (NRMSE of y, and of p1, p2 for the "

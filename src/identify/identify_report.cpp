@@ -518,6 +518,95 @@ void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& lo
                                 {position, pressure, error, command});
 }
 
+void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& log,
+                            const PistonReport& r) {
+  const PistonFit& f = r.fit;
+  const std::size_t n = log.t_s.size();
+  std::string full = "# t y_mm y_model_mm res_y_mm res_p1_kpa res_p2_kpa u_v\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    full += Printf("%.9g %.9g %.9g %.6g %.6g %.6g %.6g\n", log.t_s[k], log.y_m[k] * 1e3,
+                   f.predicted_y_m[k] * 1e3, (log.y_m[k] - f.predicted_y_m[k]) * 1e3,
+                   (log.p1_pa[k] - f.predicted_pa_pa[k]) * 1e-3,
+                   (log.p2_pa[k] - f.predicted_pb_pa[k]) * 1e-3, log.u_v[k]);
+  }
+  // the three largest command reversals (u changing sign), at least 1 s apart
+  std::vector<std::pair<double, std::size_t>> reversals;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (log.u_v[k] * log.u_v[k - 1] < 0.0) {
+      reversals.emplace_back(-std::abs(log.u_v[k] - log.u_v[k - 1]), k);
+    }
+  }
+  std::sort(reversals.begin(), reversals.end());
+  std::vector<double> windows;
+  for (const auto& [size, k] : reversals) {
+    const double t = log.t_s[k];
+    bool apart = true;
+    for (double w : windows) apart = apart && std::abs(w - t) >= 1.0;
+    if (apart) windows.push_back(t);
+    if (windows.size() == 3) break;
+  }
+  while (windows.size() < 3) windows.push_back(log.t_s[n / 2]);
+  std::string cost = "# delay_ms cost\n";
+  for (const auto& [d, c] : f.delay_profile) cost += Printf("%.9g %.9g\n", d * 1e3, c);
+  std::string est = "# index value_rel half_width_rel_percent name\n";
+  const double tq = f.t_quantile;
+  int index = 0;
+  for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
+    const double v = f.values[i];
+    est += Printf("%d 0 %.6g %s%s\n", index++,
+                  v != 0.0 ? 100.0 * tq * f.std_error[i] / std::abs(v) : 0.0,
+                  f.unknowns[i].name.c_str(), f.at_bound[i] ? "(bound)" : "");
+  }
+  est += Printf("%d 0 %.6g loop_delay_s%s\n", index,
+                f.delay_s > 0.0 ? 100.0 * tq * f.delay_std_error_s / f.delay_s : 0.0,
+                f.delay_at_bound ? "(bound)" : "");
+  std::string script = experiment::GnuplotPngTerminal(1500, 1300);
+  script += "set output '" + png.filename().string() + "'\n";
+  script += "set multiplot layout 3,3 title " +
+            Printf("'identify, piston model: %s'", log.file.filename().c_str()) + "\n";
+  script += "set termoption noenhanced\nset grid\nset key top left font ',8'\n";
+  for (int w = 0; w < 3; ++w) {
+    const double t0 = windows[static_cast<std::size_t>(w)] - 0.05;
+    script += Printf(
+        "set title 'reversal at %.3f s'\nset xlabel 't [s]'\nset ylabel 'y [mm]'\n"
+        "set y2label 'u [V]'\nset y2tics\nset xrange [%.6f:%.6f]\n"
+        "plot 'full.dat' u 1:2 w l lc 'black' t 'y measured', '' u 1:3 w l lc 'red' t 'y model', "
+        "'' u 1:7 axes x1y2 w steps lc 'blue' t 'u'\n"
+        "unset y2tics\nunset y2label\n",
+        t0 + 0.05, t0, t0 + 0.35);
+  }
+  script += "set xrange [*:*]\nunset arrow\n";
+  std::string arrows;
+  for (const auto& [b, e] : f.segments) {
+    arrows += Printf("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead lc 'dark-green' dt 2\n",
+                     log.t_s[b], log.t_s[b]);
+  }
+  script += arrows;
+  script += "set title 'residual of y (green dashes: segment restarts)'\nset ylabel 'y - model [mm]'\n"
+            "set xlabel 't [s]'\nplot 'full.dat' u 1:4 w l lc 'black' t 'y'\n";
+  script += "set title 'residuals of the pressures'\nset ylabel 'p - model [kPa]'\n"
+            "plot 'full.dat' u 1:5 w l lc 'red' t 'p1', '' u 1:6 w l lc 'blue' t 'p2'\n";
+  script += "unset arrow\nset title 'the loop delay: cost of the fit at each delay tried'\n";
+  script += "set xlabel 'delay [ms]'\nset ylabel 'fitted cost [-]'\nset logscale y\n";
+  script += Printf(
+      "set object 1 rect from %.6g, graph 0 to %.6g, graph 1 fc 'grey' fs transparent solid "
+      "0.3 noborder\nset arrow from %.6g, graph 0 to %.6g, graph 1 nohead lc 'red'\n",
+      (f.delay_s - tq * f.delay_std_error_s) * 1e3, (f.delay_s + tq * f.delay_std_error_s) * 1e3,
+      f.delay_s * 1e3, f.delay_s * 1e3);
+  script += "plot 'cost.dat' u 1:2 w lp pt 7 lc 'black' t 'profile (red: estimate, grey: 95 %)'\n";
+  script += "unset logscale y\nunset object 1\nunset arrow\n";
+  script += "set title 'estimates: 95 % interval relative to the value'\n";
+  script += "set xlabel ''\nset ylabel 'half width [% of the value]'\nset logscale y\n";
+  script += "set xrange [-0.5:6.5]\nset xtics rotate by -30 font ',8'\nset style fill solid 0.5\n";
+  script += "plot 'estimates.dat' u 1:($3 > 0 ? $3 : 1e-3):xtic(4) w boxes lc 'blue' notitle\n";
+  script += "unset multiplot\n";
+  const std::filesystem::path dir = png.parent_path().empty() ? "." : png.parent_path();
+  experiment::RunGnuplotJob(dir, script,
+                            {{"full.dat", full}, {"cost.dat", cost},
+                             {"estimates.dat", est}},
+                            {png.filename().string()});
+}
+
 void WriteFitFigure(const std::filesystem::path& png, const LogSignals& log,
                     const IdentifyReport& r) {
   const std::size_t split = r.linear.fit_samples;

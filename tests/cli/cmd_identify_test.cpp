@@ -201,7 +201,8 @@ TEST(IdentifyCli, PistonModelIntoJsonProfileAndFolder) {
   EXPECT_NEAR(j["equivalent_mass_kg"].get<double>(), 134.0, 1.0);
   EXPECT_LT(j["nrmse_y_validation"].get<double>(), 0.3);
   for (const char* f :
-       {"report.json", "report.txt", "robot_profile.yaml", "piston_fit.csv", "piston_fit.png"}) {
+       {"report.json", "report.txt", "robot_profile.yaml", "piston_fit.csv", "piston_fit.png",
+        "piston_diagnostics.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // the profile is a whole one the simulator loads, the controller designed on it

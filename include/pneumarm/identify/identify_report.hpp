@@ -125,4 +125,12 @@ std::string PistonProfileText(const PistonReport& r, const std::string& base_tex
 void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& log,
                           const PistonReport& r);
 
+// what an engineer reads the fit by, `png` in its folder (gnuplot): three zoom windows
+// at the largest reversals of the command (y measured and predicted, u: the delay and
+// the dead zone visible), the residuals of y and of each pressure over the log with
+// the segments' restarts marked, the delay's cost curve with the estimate and its
+// interval, and each estimate's 95 % interval relative to its value
+void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& log,
+                            const PistonReport& r);
+
 }  // namespace pneumarm::identify
