@@ -1,6 +1,7 @@
 #include "pneumarm/identify/identify_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <map>
@@ -29,6 +30,36 @@ nlohmann::ordered_json ModelJson(const control::LinearModel& m) {
   return {{"b0_m_per_v_s3", m.b0}, {"a1_per_s2", m.a1}, {"a2_per_s", m.a2}};
 }
 
+nlohmann::ordered_json TimeJson(const LogTiming& t) {
+  nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < t.gap_start_s.size(); ++i) {
+    gaps.push_back({{"after_s", t.gap_start_s[i]}, {"length_s", t.gap_length_s[i]}});
+  }
+  return {{"period_s", t.period_s},
+          {"tolerance", t.tolerance},
+          {"jittered_steps", t.jittered_steps},
+          {"max_timing_error", t.max_timing_error},
+          {"pieces", t.pieces},
+          {"gaps", gaps}};
+}
+
+std::string TimeText(const LogTiming& t) {
+  std::string s;
+  if (t.jittered_steps > 0) {
+    s += Printf("  time: %zu steps off the period, by up to %.3g %% of it (tolerance %.3g %%)\n",
+                t.jittered_steps, 100.0 * t.max_timing_error, 100.0 * t.tolerance);
+  }
+  if (t.pieces > 1) {
+    s += Printf("  time: %zu gaps split the log into %zu pieces:", t.pieces - 1, t.pieces);
+    for (std::size_t i = 0; i < t.gap_start_s.size() && i < 8; ++i) {
+      s += Printf(" %.4g ms after %.4g s%s", t.gap_length_s[i] * 1e3, t.gap_start_s[i],
+                  i + 1 < t.gap_start_s.size() ? "," : "");
+    }
+    s += t.gap_start_s.size() > 8 ? " ...\n" : "\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelParams& eq5_params,
@@ -40,11 +71,51 @@ IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelPa
   r.rows = log.t_s.size();
   r.period_s = log.period_s;
   r.duration_s = log.t_s.back() - log.t_s.front();
-  r.linear = FitLinearModel(log, options);
+  r.timing = TimingOf(log);
+  r.linear = FitLinearModel(UniformLog(log, &r.resampled), options);
   r.eq5_params = eq5_params;
   r.implied = ImpliedByEq5(eq5_params, r.linear.model);
   r.gains = control::GainsFromModel(r.linear.model, control::DesignCoefficients(r.poles));
   return r;
+}
+
+double DeadZoneShare(const LogSignals& log, const pneumatics::ValveParams& valve,
+                     std::size_t rows) {
+  const std::size_t n = std::min(rows, log.u_v.size());
+  if (n == 0) return 0.0;
+  std::size_t inside = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = log.u_v[k] - valve.null_offset_v;
+    const double overlap_v =
+        (u >= 0.0 ? valve.dead_zone_fraction : valve.dead_zone_negative_fraction) *
+        valve.max_command_v;
+    inside += std::abs(u) < overlap_v;
+  }
+  return static_cast<double>(inside) / static_cast<double>(n);
+}
+
+bool LinearDescribesLog(const IdentifyReport& r) {
+  const bool dead_zone_ok = std::isnan(r.dead_zone_share) || r.dead_zone_share <= kMaxDeadZoneShare;
+  return r.linear.nrmse_validation <= kPoorFitNrmse && dead_zone_ok;
+}
+
+ModelChoice ChooseModel(const IdentifyReport& linear, const PistonReport& piston) {
+  const double l = linear.linear.nrmse_validation, p = piston.fit.nrmse_y_validation;
+  if (!LinearDescribesLog(linear)) {
+    return {"piston", Printf("the linear model does not describe the log (validation NRMSE of y "
+                             "%.3g, limit %.2g; command inside the dead zone in %.0f %% of the "
+                             "rows, limit %.0f %%)",
+                             l, kPoorFitNrmse, 100.0 * linear.dead_zone_share,
+                             100.0 * kMaxDeadZoneShare)};
+  }
+  if (p < 0.5 * l) {
+    return {"piston", Printf("the piston model predicts the held-out y better (NRMSE %.3g "
+                             "against the linear model's %.3g)",
+                             p, l)};
+  }
+  return {"linear", Printf("the linear model describes the log (validation NRMSE of y %.3g; the "
+                           "piston model's %.3g is not better by a factor of 2)",
+                           l, p)};
 }
 
 nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
@@ -55,6 +126,10 @@ nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   j["duration_s"] = r.duration_s;
   j["method"] = "output-error fit of b0 / (s^3 + a2 s^2 + a1 s), zero-order-hold input, Ceres "
                 "Levenberg-Marquardt from a state-variable-filter least-squares start";
+  j["time"] = TimeJson(r.timing);
+  j["time_base"] = r.resampled ? "the log's longest piece resampled at the period (jittered "
+                                 "time stamps or gaps)"
+                               : "the log's own, uniform";
   j["linear_model"] = ModelJson(r.linear.model);
   j["linear_model_std_error"] = ModelJson(r.linear.std_error);
   j["start_estimate"] = ModelJson(r.linear.initial);
@@ -64,6 +139,14 @@ nlohmann::ordered_json ReportJson(const IdentifyReport& r) {
   j["fit_rows"] = r.linear.fit_samples;
   j["nrmse_fit"] = r.linear.nrmse_fit;
   j["nrmse_validation"] = r.linear.nrmse_validation;
+  j["validation_nrmse_limit"] = kPoorFitNrmse;
+  if (std::isnan(r.dead_zone_share)) {
+    j["dead_zone_share"] = nullptr;
+  } else {
+    j["dead_zone_share"] = r.dead_zone_share;
+  }
+  j["dead_zone_share_limit"] = kMaxDeadZoneShare;
+  j["describes_log"] = LinearDescribesLog(r);
   j["converged"] = r.linear.converged;
   j["iterations"] = r.linear.iterations;
   j["profile"] = r.profile_file.string();
@@ -81,6 +164,11 @@ std::string ReportText(const IdentifyReport& r) {
   std::string s;
   s += Printf("log %s: %zu rows at %.4g ms, %.2f s; fitted on the first %zu rows, the rest held out\n",
               r.log_file.c_str(), r.rows, r.period_s * 1e3, r.duration_s, f.fit_samples);
+  s += TimeText(r.timing);
+  if (r.resampled) {
+    s += "  (the log's time stamps are jittered or have gaps: the linear model is fitted on its "
+         "longest piece resampled at the period)\n";
+  }
   s += "model y/u = b0 / (s^3 + a2 s^2 + a1 s), output-error fit (Ceres)\n";
   s += Printf("  b0 = %.5g +- %.2g m/(V s^3)\n", f.model.b0, 1.96 * f.std_error.b0);
   s += Printf("  a1 = %.5g +- %.2g 1/s^2\n", f.model.a1, 1.96 * f.std_error.a1);
@@ -90,6 +178,13 @@ std::string ReportText(const IdentifyReport& r) {
               f.input_offset_v, f.input_delay_periods, f.input_delay_periods * r.period_s * 1e3,
               f.converged ? "converged" : "NOT converged", f.iterations);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f\n", f.nrmse_fit, f.nrmse_validation);
+  if (!std::isnan(r.dead_zone_share)) {
+    s += Printf("  the command lies inside the valve's dead zone in %.1f %% of the fitted rows%s\n",
+                100.0 * r.dead_zone_share,
+                r.dead_zone_share > kMaxDeadZoneShare
+                    ? ": the linear model (no dead zone) does not describe this log"
+                    : "");
+  }
   if (f.nrmse_validation > kPoorFitNrmse) {
     s += Printf("  warning: validation NRMSE above %.2f: the linear model explains this log poorly "
                 "(dead zone, dry friction or a stroke end dominate it)\n",
@@ -141,6 +236,7 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.rows = log.t_s.size();
   r.period_s = log.period_s;
   r.duration_s = log.t_s.back() - log.t_s.front();
+  r.timing = TimingOf(log);
   r.fit = FitPistonModel(log, base, mass_kg, options);
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
@@ -167,19 +263,23 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   j["duration_s"] = r.duration_s;
   j["method"] =
       "multiple-shooting output-error fit of the piston model (pneumatics::Advance, "
-      "rigid piston of the equivalent mass) to y, p1, p2; Ceres Levenberg-Marquardt "
-      "with bounds, numeric derivatives; the loop delay in physics steps by its profile (each "
-      "delay tried fitted on a few segments)";
+      "rigid piston of the equivalent mass) on the log's own time stamps to y, p1, p2; Ceres "
+      "Levenberg-Marquardt with bounds, numeric derivatives; the loop delay continuous, "
+      "profiled (each delay tried fitted on a few segments) then fitted with the rest; 95 % "
+      "intervals cluster-robust over the segments (sandwich estimator, Student t)";
   j["profile"] = r.profile_file.string();
   j["equivalent_mass_kg"] = f.mass_kg;
   j["segment_s"] = static_cast<double>(f.segment_samples) * r.period_s;
+  j["time"] = TimeJson(r.timing);
   nlohmann::ordered_json est = nlohmann::ordered_json::object();
+  const double tq = f.t_quantile;
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
     est[u.name] = {
         {"value", f.values[i]},
         {"std_error", f.std_error[i]},
-        {"ci95", {f.values[i] - 1.96 * f.std_error[i], f.values[i] + 1.96 * f.std_error[i]}},
+        {"std_error_white", f.std_error_white[i]},
+        {"ci95", {f.values[i] - tq * f.std_error[i], f.values[i] + tq * f.std_error[i]}},
         {"unit", u.unit},
         {"bounds", {u.lower, u.upper}},
         {"start", u.start},
@@ -194,14 +294,38 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   est["static_n"] = {
       {"value", f.static_n},
       {"std_error", f.static_std_error_n},
-      {"ci95",
-       {f.static_n - 1.96 * f.static_std_error_n, f.static_n + 1.96 * f.static_std_error_n}},
+      {"ci95", {f.static_n - tq * f.static_std_error_n, f.static_n + tq * f.static_std_error_n}},
       {"unit", "N"}};
-  est["loop_delay_s"] = {{"value", f.delay_s},
-                         {"steps", f.delay_steps},
-                         {"periods", f.delay_s / r.period_s},
-                         {"unit", "s"}};
+  est["loop_delay_s"] = {
+      {"value", f.delay_s},
+      {"std_error", f.delay_std_error_s},
+      {"std_error_white", f.delay_std_error_white_s},
+      {"ci95", {f.delay_s - tq * f.delay_std_error_s, f.delay_s + tq * f.delay_std_error_s}},
+      {"periods", f.delay_s / r.period_s},
+      {"at_bound", f.delay_at_bound},
+      {"side", "valve command (a transport delay of u)"},
+      {"unit", "s"}};
   j["estimates"] = est;
+  j["t_quantile"] = tq;
+  nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+  for (const auto& [d, c] : f.delay_profile) curve.push_back({{"delay_s", d}, {"cost", c}});
+  j["delay_cost_curve"] = curve;
+  nlohmann::ordered_json starts = nlohmann::ordered_json::array();
+  for (const SegmentStart& st : f.starts) {
+    starts.push_back({{"row", st.begin},
+                      {"t_s", st.t_s},
+                      {"velocity_m_per_s", st.velocity_m_per_s},
+                      {"p1_shift_pa", st.pa_shift_pa},
+                      {"p2_shift_pa", st.pb_shift_pa},
+                      {"mismatch", st.mismatch}});
+  }
+  j["segment_starts"] = {
+      {"pressure_noise_pa", f.pressure_noise_pa},
+      {"flag_above_pa", kStartShiftNoiseMultiple * f.pressure_noise_pa},
+      {"flagged", f.mismatched_starts},
+      {"segments", f.starts.size()},
+      {"model_mismatch", f.start_mismatch},
+      {"starts", starts}};
   j["nrmse_y_fit"] = f.nrmse_y_fit;
   j["nrmse_y_validation"] = f.nrmse_y_validation;
   j["nrmse_pressure_validation"] = f.nrmse_p_validation;
@@ -228,6 +352,7 @@ std::string PistonReportText(const PistonReport& r) {
       "rest held out\n",
       r.log_file.c_str(), r.rows, r.period_s * 1e3, r.duration_s, f.fit_samples,
       static_cast<double>(f.segment_samples) * r.period_s);
+  s += TimeText(r.timing);
   s += Printf(
       "piston model (pneumatics of %s, m_E %.2f kg), fitted to y, p1, p2 (Ceres, "
       "bounded)\n",
@@ -240,12 +365,25 @@ std::string PistonReportText(const PistonReport& r) {
         f.at_bound[i] ? "  (at its bound: not identified, the interval is not meaningful)" : "");
   }
   s += Printf("  %-28s = %.5g +- %.2g N\n", "static_n", f.static_n, 1.96 * f.static_std_error_n);
-  s += Printf("  %-28s = %.4g ms (%d physics steps, %.2f control periods)\n", "loop_delay",
-              f.delay_s * 1e3, f.delay_steps, f.delay_s / r.period_s);
+  s += Printf("  %-28s = %.4g +- %.2g ms (%.2f control periods, on the valve command)\n",
+              "loop_delay", f.delay_s * 1e3, f.t_quantile * f.delay_std_error_s * 1e3,
+              f.delay_s / r.period_s);
   s += Printf(
-      "  (95 %% intervals from the covariance scaled by the residual variance; %s after "
-      "%d iterations, %d delays profiled)\n",
-      f.converged ? "converged" : "NOT converged", f.iterations, f.delays_tried);
+      "  (95 %% intervals cluster-robust over %zu segments, t quantile %.3g; %s after %d "
+      "iterations, %d delays profiled)\n",
+      f.starts.size(), f.t_quantile, f.converged ? "converged" : "NOT converged", f.iterations,
+      f.delays_tried);
+  double largest = 0.0;
+  for (const SegmentStart& st : f.starts) {
+    largest = std::max({largest, std::abs(st.pa_shift_pa), std::abs(st.pb_shift_pa)});
+  }
+  s += Printf(
+      "  segment starts: pressures shifted by up to %.3g kPa from the measured (sensor noise "
+      "%.3g kPa); %zu of %zu above %.0f x the noise%s\n",
+      largest * 1e-3, f.pressure_noise_pa * 1e-3, f.mismatched_starts, f.starts.size(),
+      kStartShiftNoiseMultiple,
+      f.start_mismatch ? ": MODEL MISMATCH, the starts absorb what the model does not describe"
+                       : "");
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {
@@ -292,8 +430,8 @@ std::string PistonProfileText(const PistonReport& r, const spec::RobotProfile& b
                  r.rows, r.period_s * 1e3, r.duration_s, f.mass_kg);
   head +=
       "# method: multiple-shooting output-error fit of the piston model to y, p1, p2 "
-      "(Ceres,\n#   bounded Levenberg-Marquardt; the loop delay in physics steps by its profile)\n";
-  head += "# estimates (95 % intervals from the covariance):\n";
+      "(Ceres,\n#   bounded Levenberg-Marquardt; the loop delay at its value, searched apart)\n";
+  head += "# estimates (95 % intervals, the sandwich covariance over the segments):\n";
   for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
     head += Printf("#   %s = %.5g +- %.2g %s%s\n", f.unknowns[i].name.c_str(), f.values[i],
                    1.96 * f.std_error[i], f.unknowns[i].unit.c_str(),
@@ -339,6 +477,95 @@ void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& lo
   command.curves.push_back({"u", log.t_s, log.u_v});
   plot::WriteSignalFigure(png, "identify, piston model: " + log.file.filename().string(),
                                 {position, pressure, error, command});
+}
+
+void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& log,
+                            const PistonReport& r) {
+  const PistonFit& f = r.fit;
+  const std::size_t n = log.t_s.size();
+  std::string full = "# t y_mm y_model_mm res_y_mm res_p1_kpa res_p2_kpa u_v\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    full += Printf("%.9g %.9g %.9g %.6g %.6g %.6g %.6g\n", log.t_s[k], log.y_m[k] * 1e3,
+                   f.predicted_y_m[k] * 1e3, (log.y_m[k] - f.predicted_y_m[k]) * 1e3,
+                   (log.p1_pa[k] - f.predicted_pa_pa[k]) * 1e-3,
+                   (log.p2_pa[k] - f.predicted_pb_pa[k]) * 1e-3, log.u_v[k]);
+  }
+  // the three largest command reversals (u changing sign), at least 1 s apart
+  std::vector<std::pair<double, std::size_t>> reversals;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (log.u_v[k] * log.u_v[k - 1] < 0.0) {
+      reversals.emplace_back(-std::abs(log.u_v[k] - log.u_v[k - 1]), k);
+    }
+  }
+  std::sort(reversals.begin(), reversals.end());
+  std::vector<double> windows;
+  for (const auto& [size, k] : reversals) {
+    const double t = log.t_s[k];
+    bool apart = true;
+    for (double w : windows) apart = apart && std::abs(w - t) >= 1.0;
+    if (apart) windows.push_back(t);
+    if (windows.size() == 3) break;
+  }
+  while (windows.size() < 3) windows.push_back(log.t_s[n / 2]);
+  std::string cost = "# delay_ms cost\n";
+  for (const auto& [d, c] : f.delay_profile) cost += Printf("%.9g %.9g\n", d * 1e3, c);
+  std::string est = "# index value_rel half_width_rel_percent name\n";
+  const double tq = f.t_quantile;
+  int index = 0;
+  for (std::size_t i = 0; i < std::min<std::size_t>(f.unknowns.size(), kPistonUnknowns); ++i) {
+    const double v = f.values[i];
+    est += Printf("%d 0 %.6g %s%s\n", index++,
+                  v != 0.0 ? 100.0 * tq * f.std_error[i] / std::abs(v) : 0.0,
+                  f.unknowns[i].name.c_str(), f.at_bound[i] ? "(bound)" : "");
+  }
+  est += Printf("%d 0 %.6g loop_delay_s%s\n", index,
+                f.delay_s > 0.0 ? 100.0 * tq * f.delay_std_error_s / f.delay_s : 0.0,
+                f.delay_at_bound ? "(bound)" : "");
+  std::string script = experiment::GnuplotPngTerminal(1500, 1300);
+  script += "set output '" + png.filename().string() + "'\n";
+  script += "set multiplot layout 3,3 title " +
+            Printf("'identify, piston model: %s'", log.file.filename().c_str()) + "\n";
+  script += "set termoption noenhanced\nset grid\nset key top left font ',8'\n";
+  for (int w = 0; w < 3; ++w) {
+    const double t0 = windows[static_cast<std::size_t>(w)] - 0.05;
+    script += Printf(
+        "set title 'reversal at %.3f s'\nset xlabel 't [s]'\nset ylabel 'y [mm]'\n"
+        "set y2label 'u [V]'\nset y2tics\nset xrange [%.6f:%.6f]\n"
+        "plot 'full.dat' u 1:2 w l lc 'black' t 'y measured', '' u 1:3 w l lc 'red' t 'y model', "
+        "'' u 1:7 axes x1y2 w steps lc 'blue' t 'u'\n"
+        "unset y2tics\nunset y2label\n",
+        t0 + 0.05, t0, t0 + 0.35);
+  }
+  script += "set xrange [*:*]\nunset arrow\n";
+  std::string arrows;
+  for (const auto& [b, e] : f.segments) {
+    arrows += Printf("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead lc 'dark-green' dt 2\n",
+                     log.t_s[b], log.t_s[b]);
+  }
+  script += arrows;
+  script += "set title 'residual of y (green dashes: segment restarts)'\nset ylabel 'y - model [mm]'\n"
+            "set xlabel 't [s]'\nplot 'full.dat' u 1:4 w l lc 'black' t 'y'\n";
+  script += "set title 'residuals of the pressures'\nset ylabel 'p - model [kPa]'\n"
+            "plot 'full.dat' u 1:5 w l lc 'red' t 'p1', '' u 1:6 w l lc 'blue' t 'p2'\n";
+  script += "unset arrow\nset title 'the loop delay: cost of the fit at each delay tried'\n";
+  script += "set xlabel 'delay [ms]'\nset ylabel 'fitted cost [-]'\nset logscale y\n";
+  script += Printf(
+      "set object 1 rect from %.6g, graph 0 to %.6g, graph 1 fc 'grey' fs transparent solid "
+      "0.3 noborder\nset arrow from %.6g, graph 0 to %.6g, graph 1 nohead lc 'red'\n",
+      (f.delay_s - tq * f.delay_std_error_s) * 1e3, (f.delay_s + tq * f.delay_std_error_s) * 1e3,
+      f.delay_s * 1e3, f.delay_s * 1e3);
+  script += "plot 'cost.dat' u 1:2 w lp pt 7 lc 'black' t 'profile (red: estimate, grey: 95 %)'\n";
+  script += "unset logscale y\nunset object 1\nunset arrow\n";
+  script += "set title 'estimates: 95 % interval relative to the value'\n";
+  script += "set xlabel ''\nset ylabel 'half width [% of the value]'\nset logscale y\n";
+  script += "set xrange [-0.5:6.5]\nset xtics rotate by -30 font ',8'\nset style fill solid 0.5\n";
+  script += "plot 'estimates.dat' u 1:($3 > 0 ? $3 : 1e-3):xtic(4) w boxes lc 'blue' notitle\n";
+  script += "unset multiplot\n";
+  const std::filesystem::path dir = png.parent_path().empty() ? "." : png.parent_path();
+  experiment::RunGnuplotJob(dir, script,
+                            {{"full.dat", full}, {"cost.dat", cost},
+                             {"estimates.dat", est}},
+                            {png.filename().string()});
 }
 
 void WriteFitFigure(const std::filesystem::path& png, const LogSignals& log,

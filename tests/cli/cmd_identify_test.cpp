@@ -70,6 +70,66 @@ TEST(IdentifyCli, RecoversAKnownModelIntoJsonFragmentAndFolder) {
   EXPECT_NE(text.find("# fit: NRMSE"), std::string::npos) << text;
 }
 
+// a log as a rig's logger writes it: two time stamps 0.1 ms off the 1.8 ms grid (time
+// accumulated in floating point) and ten rows lost at 4.5 s: it identifies, the report
+// says what was done with the time base; a tolerance below the jitter refuses it
+TEST(IdentifyCli, AJitteredLogWithAGapIdentifies) {
+  const LogSignals log =
+      pneumarm::testing::LinearModelLog("jitter", kModel, 3334, {25, 75, 0.08, -0.04});
+  const std::string path = ::testing::TempDir() + "/identify_jitter_log.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "t,y_d,y,e,u\n";
+    for (std::size_t k = 0; k < log.u_v.size(); ++k) {
+      if (k >= 2500 && k < 2510) continue;
+      const double t = log.t_s[k] + (k == 800 || k == 1610 ? 0.1e-3 : 0.0);
+      out << t << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0," << log.u_v[k]
+          << "\n";
+    }
+  }
+  auto r = pneumarm::testing::RunPneumarm("identify " + path + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["time"]["jittered_steps"].get<int>(), 4);
+  EXPECT_EQ(j["time"]["pieces"].get<int>(), 2);
+  EXPECT_NEAR(j["time"]["gaps"][0]["length_s"].get<double>(), 11 * 1.8e-3, 1e-9);
+  EXPECT_NE(j["time_base"].get<std::string>().find("resampled"), std::string::npos);
+  EXPECT_NEAR(j["linear_model"]["a1_per_s2"].get<double>(), kModel.a1, 0.02 * kModel.a1);
+  EXPECT_NEAR(j["linear_model"]["b0_m_per_v_s3"].get<double>(), kModel.b0, 0.02 * kModel.b0);
+  r = pneumarm::testing::RunPneumarm("identify " + path + " --time-tolerance 0.01");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("line 803"), std::string::npos) << r.out;  // row 801, 1.7 ms late
+}
+
+// --validate: the identified model's prediction of another log of the same plant
+// (another command) beside the nominal profile's; a bad validation log is refused
+// before the fit
+TEST(IdentifyCli, ValidateScoresTheIdentifiedModelOnAnotherLog) {
+  const std::string log = WriteModelLog("identify_validate_fit.csv");
+  const LogSignals other =
+      pneumarm::testing::LinearModelLog("other", kModel, 3334, {40, 90, 0.06, -0.05});
+  const std::string path = ::testing::TempDir() + "/identify_validate_other.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "t,y_d,y,e,u\n";
+    for (std::size_t k = 0; k < other.u_v.size(); ++k) {
+      out << other.t_s[k] << ",0.225," << std::round(other.y_m[k] / 5e-6) * 5e-6 << ",0,"
+          << other.u_v[k] << "\n";
+    }
+  }
+  auto r = pneumarm::testing::RunPneumarm("identify " + log + " --json --validate " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["validate"]["rows"].get<int>(), 3334);
+  EXPECT_LT(j["validate"]["linear"]["identified_nrmse_y"].get<double>(), 0.1);
+  EXPECT_FALSE(j["validate"]["linear"].contains("nominal_nrmse_y"));  // no mass in the log
+  r = pneumarm::testing::RunPneumarm("identify " + log + " --validate /nonexistent/other.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/other.csv"), std::string::npos) << r.out;
+}
+
 TEST(IdentifyCli, BadLogsAreExitCode2WithTheReasonAndNoOutput) {
   const fs::path out = fs::path(::testing::TempDir()) / "identify_bad_out";
   fs::remove_all(out);
@@ -137,11 +197,12 @@ TEST(IdentifyCli, PistonModelIntoJsonProfileAndFolder) {
   // started at the plant's own values, the fit stays near them
   EXPECT_NEAR(e["dead_zone_positive_fraction"]["value"].get<double>(), 0.05, 0.005);
   // no delay in the plant: within one physics step of none
-  EXPECT_LE(e["loop_delay_s"]["steps"].get<int>(), 1);
+  EXPECT_LE(e["loop_delay_s"]["value"].get<double>(), 0.45e-3);
   EXPECT_NEAR(j["equivalent_mass_kg"].get<double>(), 134.0, 1.0);
   EXPECT_LT(j["nrmse_y_validation"].get<double>(), 0.3);
   for (const char* f :
-       {"report.json", "report.txt", "robot_profile.yaml", "piston_fit.csv", "piston_fit.png"}) {
+       {"report.json", "report.txt", "robot_profile.yaml", "piston_fit.csv", "piston_fit.png",
+        "piston_diagnostics.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // the profile is a whole one the simulator loads, the controller designed on it
