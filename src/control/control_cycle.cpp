@@ -27,29 +27,57 @@ ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner
   }
 }
 
+ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner,
+                           ExternalController& external)
+    : spec_(std::move(spec)), steiner_(steiner), external_(&external) {
+  external_->Reset(*this);
+}
+
 void ControlCycle::Reset() noexcept {
   if (controller_) controller_->Reset();
+  if (external_) external_->Reset(*this);
+}
+
+double ControlCycle::SteinerMass_kg(double q3_m, double q4_rad) const noexcept {
+  return inertia::SteinerEquivalentMass(steiner_, q3_m, q4_rad).total_kg;
+}
+
+ControllerInput ControlCycle::InputFor(const Sample& sample) const noexcept {
+  return InputFor(sample, spec_.joint1.Sample(sample.t_s),
+                  SteinerMass_kg(sample.q3_m, sample.q4_rad));
+}
+
+ControllerInput ControlCycle::InputFor(const Sample& sample, const TrajectoryPoint& ref,
+                                       double me_steiner_kg) const noexcept {
+  ControllerInput in;
+  in.t_s = sample.t_s;
+  in.y_m = sample.piston_position_m;
+  in.y_d_m = ref.position;
+  in.dy_d_m_per_s = ref.velocity;
+  in.ddy_d_m_per_s2 = ref.acceleration;
+  in.mass_kg =
+      spec_.controller == ControllerKind::kPpvaMujoco ? sample.external_mass_kg : me_steiner_kg;
+  return in;
 }
 
 double ControlCycle::Step(const Sample& sample, Telemetry& out) noexcept {
   const double t = sample.t_s;
   const TrajectoryPoint ref = spec_.joint1.Sample(t);
-  const double me_steiner_kg =
-      inertia::SteinerEquivalentMass(steiner_, sample.q3_m, sample.q4_rad).total_kg;
+  const double me_steiner_kg = SteinerMass_kg(sample.q3_m, sample.q4_rad);
 
   double u_v = 0.0;
   out.kp_v_per_m = out.kv_v_s_per_m = out.ka_v_s2_per_m = 0.0;
-  if (controller_) {
-    ControllerInput in;
-    in.t_s = t;
-    in.y_m = sample.piston_position_m;
-    in.y_d_m = ref.position;
-    in.dy_d_m_per_s = ref.velocity;
-    in.ddy_d_m_per_s2 = ref.acceleration;
-    in.mass_kg = spec_.controller == ControllerKind::kPpvaMujoco ? sample.external_mass_kg
-                                                                 : me_steiner_kg;
-    u_v = controller_->Step(in);
-    const FeedbackGains g = controller_->last_gains();
+  if (controller_ || external_) {
+    FeedbackGains g;
+    if (external_) {
+      // a finite command is held to the valve's range; NaN passes to the loop's monitor
+      u_v = external_->Command(sample);
+      if (std::isfinite(u_v)) u_v = std::clamp(u_v, -spec_.max_command_v, spec_.max_command_v);
+      g = external_->last_gains();
+    } else {
+      u_v = controller_->Step(InputFor(sample, ref, me_steiner_kg));
+      g = controller_->last_gains();
+    }
     out.kp_v_per_m = g.kp_v_per_m;
     out.kv_v_s_per_m = g.kv_v_s_per_m;
     out.ka_v_s2_per_m = g.ka_v_s2_per_m;

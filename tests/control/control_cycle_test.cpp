@@ -172,5 +172,78 @@ TEST(ControlCycle, PositionHoldAddsASlowLoopWithinTheValveRange) {
   EXPECT_DOUBLE_EQ(stiff.Step(At(0.25, 0.0, 0.0, 0.0), row), 5.0);
 }
 
+// an external law that runs the spec's own PVA on what the cycle would give it
+class DelegatingLaw final : public ExternalController {
+ public:
+  explicit DelegatingLaw(const PvaConfig& config) : pva_(config) {}
+  void Reset(const ControlCycle& cycle) noexcept override {
+    cycle_ = &cycle;
+    pva_.Reset();
+    ++resets;
+  }
+  double Command(const Sample& sample) noexcept override {
+    return pva_.Step(cycle_->InputFor(sample));
+  }
+  FeedbackGains last_gains() const noexcept override { return pva_.last_gains(); }
+  int resets = 0;
+
+ private:
+  const ControlCycle* cycle_ = nullptr;
+  PvaController pva_;
+};
+
+// a law that sends what it is told to
+class FixedLaw final : public ExternalController {
+ public:
+  void Reset(const ControlCycle&) noexcept override {}
+  double Command(const Sample&) noexcept override { return u_v; }
+  double u_v = 0.0;
+};
+
+TEST(ControlCycle, AnExternalLawOnTheCyclesInputCommandsAsTheCyclesOwnController) {
+  for (const char* file : {"variable_ppva.yaml", "mass_86_5_spva.yaml", "variable_ppva_mujoco.yaml"}) {
+    const ExperimentSpec spec = LoadExperiment(kDir + file);
+    ControlCycle own(CycleSpecOf(spec), Steiner());
+    DelegatingLaw law(spec.pva);
+    ControlCycle external(CycleSpecOf(spec), Steiner(), law);
+    EXPECT_EQ(law.resets, 1) << "reset once at construction";
+    EXPECT_EQ(external.controller(), nullptr);
+    EXPECT_EQ(external.external(), &law);
+    for (int k = 0; k < 200; ++k) {
+      const double t_s = 10.0 + k * spec.control_period_s;
+      const Sample m = At(t_s, 0.2 + 1e-4 * k, 0.1 + 1e-4 * k, 1.5, 120.0 + 0.1 * k);
+      Telemetry a, b;
+      const double u_own = own.Step(m, a);
+      ASSERT_EQ(external.Step(m, b), u_own) << file << " period " << k;
+      ASSERT_EQ(b.u_v, a.u_v);
+      ASSERT_EQ(b.kp_v_per_m, a.kp_v_per_m);
+      ASSERT_EQ(b.kv_v_s_per_m, a.kv_v_s_per_m);
+      ASSERT_EQ(b.ka_v_s2_per_m, a.ka_v_s2_per_m);
+      ASSERT_EQ(b.y_d_m, a.y_d_m);
+      ASSERT_EQ(b.me_steiner_kg, a.me_steiner_kg);
+    }
+    external.Reset();
+    EXPECT_EQ(law.resets, 2);
+  }
+}
+
+TEST(ControlCycle, AnExternalCommandIsHeldToTheValveRangeAndNaNPassesToTheMonitor) {
+  const ExperimentSpec spec = LoadExperiment(kDir + "mass_134_spva.yaml");
+  FixedLaw law;
+  ControlCycle cycle(CycleSpecOf(spec), Steiner(), law);
+  Telemetry row;
+  law.u_v = 7.5;
+  EXPECT_EQ(cycle.Step(kMedium, row), 5.0);
+  law.u_v = -9.0;
+  EXPECT_EQ(cycle.Step(kMedium, row), -5.0);
+  law.u_v = 1.25;
+  EXPECT_EQ(cycle.Step(kMedium, row), 1.25);
+  // a law without gains logs zeros
+  EXPECT_EQ(row.kp_v_per_m, 0.0);
+  law.u_v = kNaN;
+  EXPECT_TRUE(std::isnan(cycle.Step(kMedium, row)));
+  EXPECT_TRUE(std::isnan(row.u_v));
+}
+
 }  // namespace
 }  // namespace pneumarm::control

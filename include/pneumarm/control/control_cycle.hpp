@@ -2,12 +2,15 @@
 // One control period, the same code in simulation and on hardware: a Sample in ->
 // scheduling mass (the Steiner law at the sampled q3, q4, or a mass supplied with the
 // sample) -> controller -> valve command out, with the period's Telemetry. Pure C++,
-// real-time safe after construction: Step() allocates nothing, throws nothing.
+// real-time safe after construction: Step() allocates nothing, throws nothing. The
+// controller is the spec's (SPVA, PPVA, open loop) or an ExternalController given at
+// construction (external_controller.hpp), which then answers to the same rules.
 
 #include <memory>
 #include <vector>
 
 #include "pneumarm/control/controller.hpp"
+#include "pneumarm/control/external_controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/sample.hpp"
 #include "pneumarm/control/trajectory.hpp"
@@ -66,6 +69,13 @@ class ControlCycle {
  public:
   // throws InputError for a controller the PvaController refuses
   ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner);
+  // the same with `external` commanding the valve in place of the spec's controller
+  // (which is then not built); `external` must outlive the cycle and is Reset here
+  ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner,
+               ExternalController& external);
+  // an external controller keeps a reference to its cycle: the cycle stays where it is
+  ControlCycle(const ControlCycle&) = delete;
+  ControlCycle& operator=(const ControlCycle&) = delete;
 
   // forgets the controller's history, as at construction
   void Reset() noexcept;
@@ -73,14 +83,29 @@ class ControlCycle {
   // the valve command [V] for the period that starts at `sample.t_s`; fills `out`
   double Step(const Sample& sample, Telemetry& out) noexcept;
 
+  // what a feedback controller is given for `sample`: joint 1's reference at sample.t_s
+  // and the scheduling mass (the sample's external mass for ppva_mujoco, else the
+  // Steiner law's at the sampled q3, q4); real-time safe
+  ControllerInput InputFor(const Sample& sample) const noexcept;
+  // the Steiner-law equivalent mass at joint 3 at q3_m [m], joint 4 at q4_rad [rad] [kg]
+  double SteinerMass_kg(double q3_m, double q4_rad) const noexcept;
+
   const CycleSpec& spec() const noexcept { return spec_; }
-  // the feedback controller (null in open loop)
+  const inertia::SteinerParams& steiner() const noexcept { return steiner_; }
+  // the spec's feedback controller (null in open loop and with an external controller)
   const Controller* controller() const noexcept { return controller_.get(); }
+  // the external controller, or null
+  const ExternalController* external() const noexcept { return external_; }
 
  private:
+  // InputFor with the reference and the Steiner mass already sampled
+  ControllerInput InputFor(const Sample& sample, const TrajectoryPoint& ref,
+                           double me_steiner_kg) const noexcept;
+
   CycleSpec spec_;
   inertia::SteinerParams steiner_;
-  std::unique_ptr<Controller> controller_;  // null in open loop
+  std::unique_ptr<Controller> controller_;  // null in open loop or with `external_`
+  ExternalController* external_ = nullptr;  // not owned
 };
 
 }  // namespace pneumarm::control
