@@ -1,5 +1,7 @@
 #include "pneumarm/experiment/runner.hpp"
 
+#include <optional>
+
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/sim/mujoco_messages.hpp"
@@ -59,14 +61,20 @@ void RethrowNamingFiles(const sim::SimPlant& plant, const ExperimentSpec& spec) 
 }  // namespace
 
 std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
-                                      const std::function<void(const io::LogRow&)>& on_row) {
+                                      const std::function<void(const io::LogRow&)>& on_row,
+                                      control::ExternalController* external) {
   sim::SimPlant plant(model, SimPlantConfigOf(spec));
-  control::ControlCycle cycle(CycleSpecOf(spec), model.steiner());
+  std::optional<control::ControlCycle> cycle;
+  if (external) {
+    cycle.emplace(CycleSpecOf(spec), model.steiner(), *external);
+  } else {
+    cycle.emplace(CycleSpecOf(spec), model.steiner());
+  }
   io::RtLoopOptions options = SimulationLoopOptions(spec);
   options.truth = [&plant] { return plant.truth(); };
   options.on_row = on_row;
   if (plant.Configure() != io::PlantError::kOk) RethrowNamingFiles(plant, spec);
-  io::RtLoopResult result = io::RunRtLoop(plant, cycle, options);
+  io::RtLoopResult result = io::RunRtLoop(plant, *cycle, options);
   if (result.reason == io::SafeStopReason::kSignal) {
     throw config::Interrupted(config::ReceivedStopSignal());
   }

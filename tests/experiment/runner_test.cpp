@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <csignal>
+#include <string>
 #include <thread>
 
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/input_error.hpp"
 
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
@@ -65,6 +67,56 @@ TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {
   const std::vector<io::LogRow> b = RunExperiment(spec, model);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
+}
+
+// the spec's own PVA behind the external-controller hook, fed what the cycle gives it
+class DelegatingLaw final : public control::ExternalController {
+ public:
+  explicit DelegatingLaw(const control::PvaConfig& config) : pva_(config) {}
+  void Reset(const control::ControlCycle& cycle) noexcept override {
+    cycle_ = &cycle;
+    pva_.Reset();
+  }
+  double Command(const control::Sample& sample) noexcept override {
+    return pva_.Step(cycle_->InputFor(sample));
+  }
+  control::FeedbackGains last_gains() const noexcept override { return pva_.last_gains(); }
+
+ private:
+  const control::ControlCycle* cycle_ = nullptr;
+  control::PvaController pva_;
+};
+
+TEST(RunExperiment, AnExternalLawDelegatingToThePvaGivesTheSameLogBitForBit) {
+  const ExperimentSpec spec = Short("variable_ppva.yaml", 12.0);
+  const sim::ArmModel model = BuildArmModel(spec);
+  DelegatingLaw law(spec.pva);
+  const std::vector<io::LogRow> own = RunExperiment(spec, model);
+  const std::vector<io::LogRow> external = RunExperiment(spec, model, {}, &law);
+  ASSERT_EQ(own.size(), external.size());
+  for (std::size_t i = 0; i < own.size(); ++i)
+    ASSERT_EQ(io::FormatLogRow(own[i]), io::FormatLogRow(external[i])) << i;
+}
+
+// a law that fails mid-run (NaN) ends it in the safe state with an error naming the time
+class FailingLaw final : public control::ExternalController {
+ public:
+  void Reset(const control::ControlCycle&) noexcept override {}
+  double Command(const control::Sample& sample) noexcept override {
+    return sample.t_s < 0.5 ? 0.0 : std::nan("");
+  }
+};
+
+TEST(RunExperiment, AnExternalLawsNaNEndsTheRunWithAnInputError) {
+  const ExperimentSpec spec = Short("mass_134_spva.yaml", 2.0);
+  FailingLaw law;
+  try {
+    RunExperiment(spec, BuildArmModel(spec), {}, &law);
+    FAIL() << "a NaN command must end the run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 0.5"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RunExperiment, SharedModelOnThreadsMatchesSequentialRuns) {

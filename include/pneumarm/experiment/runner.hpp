@@ -28,8 +28,11 @@ sim::SimPlantConfig SimPlantConfigOf(const ExperimentSpec& spec);
 // returns one row per control period, each also told to `on_row` when complete;
 // rethrows what stopped the simulation (UnstableSimulation, MujocoError); a stop
 // signal received while a config::InterruptionScope lives ends it with
-// config::Interrupted
+// config::Interrupted. With `external`, that law commands the valve in place of the
+// spec's controller (control/external_controller.hpp); a non-finite command from it
+// ends the run with an InputError saying so
 std::vector<io::LogRow> RunExperiment(const ExperimentSpec& spec, const sim::ArmModel& model,
-                                      const std::function<void(const io::LogRow&)>& on_row = {});
+                                      const std::function<void(const io::LogRow&)>& on_row = {},
+                                      control::ExternalController* external = nullptr);
 
 }  // namespace pneumarm::experiment
