@@ -16,16 +16,28 @@
 namespace pneumarm::io {
 namespace {
 
-// the row's fields in column order
 constexpr std::size_t kColumns = 19;
+
+// the row's fields in column order
 std::array<double*, kColumns> Fields(LogRow& r) {
-  return {&r.t_s,           &r.y_d_m,    &r.y_m,           &r.e_m,          &r.u_v,
-          &r.p1_pa,         &r.p2_pa,    &r.me_steiner_kg, &r.me_external_kg, &r.q3_m,
-          &r.q3_d_m,        &r.q4_rad,   &r.q4_d_rad,      &r.kp_v_per_m,   &r.kv_v_s_per_m,
-          &r.ka_v_s2_per_m, &r.y_true_m, &r.q2_m,          &r.q5_rad};
+  std::array<double*, kColumns> fields{};
+  for (std::size_t i = 0; i < kColumns; ++i) fields[i] = &(r.*LogFields()[i]);
+  return fields;
 }
 
 }  // namespace
+
+const std::vector<double LogRow::*>& LogFields() {
+  static const std::vector<double LogRow::*> fields = {
+      &LogRow::t_s,           &LogRow::y_d_m,         &LogRow::y_m,
+      &LogRow::e_m,           &LogRow::u_v,           &LogRow::p1_pa,
+      &LogRow::p2_pa,         &LogRow::me_steiner_kg, &LogRow::me_external_kg,
+      &LogRow::q3_m,          &LogRow::q3_d_m,        &LogRow::q4_rad,
+      &LogRow::q4_d_rad,      &LogRow::kp_v_per_m,    &LogRow::kv_v_s_per_m,
+      &LogRow::ka_v_s2_per_m, &LogRow::y_true_m,      &LogRow::q2_m,
+      &LogRow::q5_rad};
+  return fields;
+}
 
 LogRow MakeLogRow(const control::Telemetry& telemetry, const PlantTruth& truth) noexcept {
   LogRow row;

@@ -80,6 +80,15 @@ TEST(RunLog, FormatLogRowWritesTheFieldsInColumnOrder) {
   EXPECT_EQ(FormatLogRow(row), "1,2,0,0,0,0,0,0,0,0,0,0,0,14,0,0,nan,nan,19");
 }
 
+TEST(RunLog, LogFieldsGiveEachColumnItsOwnField) {
+  ASSERT_EQ(LogFields().size(), LogColumns().size());
+  LogRow row;
+  for (std::size_t i = 0; i < LogFields().size(); ++i) row.*LogFields()[i] = static_cast<double>(i);
+  EXPECT_EQ(FormatLogRow(row), "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18");
+  EXPECT_EQ(row.*LogFields()[13], row.kp_v_per_m);
+  EXPECT_EQ(row.*LogFields()[18], row.q5_rad);
+}
+
 TEST(RunLog, WriteThenReadIsExact) {
   const std::vector<LogRow> rows = AwkwardRows();
   const std::filesystem::path file = Temp("run_log_round_trip.csv");

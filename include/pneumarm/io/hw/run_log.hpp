@@ -41,6 +41,9 @@ std::string LogDurationProblem(double duration_s, double period_s);
 // the CSV header, in column order
 const std::vector<std::string>& LogColumns();
 
+// the row's field of each column of LogColumns(), in the same order
+const std::vector<double LogRow::*>& LogFields();
+
 // writes rows to `file` through a temporary name renamed when complete
 void WriteLogCsv(const std::filesystem::path& file, const std::vector<LogRow>& rows);
 
