@@ -19,11 +19,12 @@ struct GainsOptions {
 
 int RunGains(const GainsOptions& opt) {
   const control::PoleSpec spec;
-  const control::DominantPair pair = control::DesignDominantPair(spec);
-  const control::Poles poles = control::DesiredPoles(pair, spec.third_pole_ratio);
-  const control::LinearModel model = control::Eq5(control::PlantModelParams{}, opt.mass_kg);
-  const control::PvaGains gains =
-      control::GainsFromModel(model, control::CoefficientsFromPoles(poles));
+  const control::PvaDesign design =
+      control::DesignAtMass(spec, control::PlantModelParams{}, opt.mass_kg);
+  const control::DominantPair& pair = design.pair;
+  const control::Poles& poles = design.poles;
+  const control::LinearModel& model = design.model;
+  const control::PvaGains& gains = design.gains;
 
   if (opt.json) {
     nlohmann::ordered_json out;

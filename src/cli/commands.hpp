@@ -12,16 +12,16 @@
 #include <string>
 #include <utility>
 
+#include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::cli {
 
 using Runner = std::function<int()>;
 
-// the equivalent masses gains and linearize accept [kg]: 1 kg to 10 t, two decades
-// around the paper's 86.5-180.5 kg either way (beyond, eq. 5's gains lose meaning)
-inline constexpr double kMinMass_kg = 1.0;
-inline constexpr double kMaxMass_kg = 10000.0;
+// the equivalent masses gains and linearize accept [kg] (control/plant_model.hpp)
+inline constexpr double kMinMass_kg = control::kMinDesignMass_kg;
+inline constexpr double kMaxMass_kg = control::kMaxDesignMass_kg;
 
 // a flag's number: finite and within [lo, hi] `unit`; the help and the message state
 // the limits as written (CLI11's own ranges print 309-digit bounds)

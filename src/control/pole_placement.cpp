@@ -70,6 +70,20 @@ DesiredCoefficients DesignCoefficients(const PoleSpec& spec) {
   return CoefficientsFromPoles(DesiredPoles(DesignDominantPair(spec), spec.third_pole_ratio));
 }
 
+PvaDesign DesignAtMass(const PoleSpec& spec, const PlantModelParams& params, double mass_kg) {
+  if (!(mass_kg >= kMinDesignMass_kg && mass_kg <= kMaxDesignMass_kg)) {
+    throw InputError("mass " + MessageNumber(mass_kg) + " kg: expected a number from " +
+                     MessageNumber(kMinDesignMass_kg) + " to " + MessageNumber(kMaxDesignMass_kg) +
+                     " kg");
+  }
+  PvaDesign d;
+  d.pair = DesignDominantPair(spec);
+  d.poles = DesiredPoles(d.pair, spec.third_pole_ratio);
+  d.model = Eq5(params, mass_kg);
+  d.gains = GainsFromModel(d.model, CoefficientsFromPoles(d.poles));
+  return d;
+}
+
 PvaGains GainsFromModel(const LinearModel& model, const DesiredCoefficients& desired) noexcept {
   PvaGains g;
   g.kp = desired.a0d / model.b0;

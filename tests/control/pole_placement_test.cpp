@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <vector>
 
@@ -118,6 +119,23 @@ TEST(PolePlacement, RejectsInconsistentSpecs) {
   not_dominant.third_pole_ratio = 0.5;
   EXPECT_THROW(DesignDominantPair(not_dominant), InputError);
   EXPECT_THROW(DampingRatioForOvershoot(0.0), InputError);
+}
+
+TEST(PolePlacement, TheDesignAtOneMassPlacesThePolesOfTheClosedLoop) {
+  const PoleSpec spec;
+  const PvaDesign d = DesignAtMass(spec, PlantModelParams{}, 134.0);
+  EXPECT_EQ(d.model.b0, Eq5(PlantModelParams{}, 134.0).b0);
+  EXPECT_NEAR(d.gains.kp, 17.9, 0.05);  // DESIGN.md: k_p = 17.9 V/m at 134 kg
+  // eq. 7's closed-loop polynomial vanishes at each desired pole
+  for (const std::complex<double>& p : d.poles) {
+    const std::complex<double> c = p * p * p + (d.model.b0 * d.gains.ka + d.model.a2) * p * p +
+                                   (d.model.b0 * d.gains.kv + d.model.a1) * p +
+                                   d.model.b0 * d.gains.kp;
+    EXPECT_LT(std::abs(c), 1e-9 * std::pow(std::abs(p), 3)) << p;
+  }
+  EXPECT_THROW(DesignAtMass(spec, PlantModelParams{}, 0.5), InputError);
+  EXPECT_THROW(DesignAtMass(spec, PlantModelParams{}, std::nan("")), InputError);
+  EXPECT_NO_THROW(DesignAtMass(spec, PlantModelParams{}, kMaxDesignMass_kg));
 }
 
 }  // namespace

@@ -25,6 +25,12 @@ struct LinearModel {
   double a2 = 0.0;  // coefficient of s^2, viscous friction over mass [1/s]
 };
 
+// the equivalent masses a design at one mass (gains, linearize) accepts [kg]: 1 kg to
+// 10 t, two decades around the paper's 86.5-180.5 kg either way (beyond, eq. 5's gains
+// lose meaning)
+inline constexpr double kMinDesignMass_kg = 1.0;
+inline constexpr double kMaxDesignMass_kg = 10000.0;
+
 // eq. 5 at equivalent mass `mass_kg` (> 0; not checked: callers in the control
 // loop guard it, and the function stays noexcept and branch-free)
 LinearModel Eq5(const PlantModelParams& params, double mass_kg) noexcept;

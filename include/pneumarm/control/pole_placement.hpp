@@ -66,4 +66,17 @@ DesiredCoefficients DesignCoefficients(const PoleSpec& spec);
 // eq. 12: kp = a0d/b0, kv = (a1d - a1)/b0, ka = (a2d - a2)/b0
 PvaGains GainsFromModel(const LinearModel& model, const DesiredCoefficients& desired) noexcept;
 
+// the whole design at one equivalent mass: the spec's dominant pair and poles, eq. 5's
+// model at `mass_kg` and eq. 12's gains on it
+struct PvaDesign {
+  DominantPair pair;
+  Poles poles{};
+  LinearModel model;
+  PvaGains gains;
+};
+
+// DesignDominantPair, DesiredPoles, Eq5 at `mass_kg`, GainsFromModel; throws InputError
+// for a bad spec or a mass outside [kMinDesignMass_kg, kMaxDesignMass_kg]
+PvaDesign DesignAtMass(const PoleSpec& spec, const PlantModelParams& params, double mass_kg);
+
 }  // namespace pneumarm::control
