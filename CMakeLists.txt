@@ -17,6 +17,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(PNEUMARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PNEUMARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(PNEUMARM_BUILD_PYTHON "Build the pneumarm Python package (pybind11, numpy)" ON)
 
 include(GNUInstallDirs)
 include(cmake/PneumarmDependencies.cmake)

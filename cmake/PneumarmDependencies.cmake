@@ -25,3 +25,18 @@ endif()
 if(PNEUMARM_BUILD_BENCH)
   find_package(benchmark REQUIRED CONFIG)
 endif()
+if(PNEUMARM_BUILD_PYTHON)
+  # the Python package is built for Debian's own interpreter, whose packages it needs
+  # (python3-pybind11, python3-numpy, python3-pytest): not the first python3 on PATH,
+  # which may be another installation without them. Recorded in the cache.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+      "The Python interpreter the pneumarm package is built for and tested with")
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy"
+                  RESULT_VARIABLE pneumarm_numpy_missing OUTPUT_QUIET ERROR_QUIET)
+  if(pneumarm_numpy_missing)
+    message(FATAL_ERROR "${Python3_EXECUTABLE} cannot import numpy: run scripts/setup "
+                        "(python3-numpy), or configure with -DPNEUMARM_BUILD_PYTHON=OFF")
+  endif()
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+endif()

@@ -42,3 +42,8 @@ set_target_properties(pneumarm_cli PROPERTIES OUTPUT_NAME pneumarm)
 target_compile_options(pneumarm_cli PRIVATE ${PNEUMARM_WARNINGS})
 target_link_libraries(pneumarm_cli PRIVATE pneumarm CLI11::CLI11)
 install(TARGETS pneumarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# the Python package (src/python/: the bindings and the pure-Python part)
+if(PNEUMARM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

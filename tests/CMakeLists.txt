@@ -31,3 +31,23 @@ set_tests_properties(install.consumer_builds_against_installed_package PROPERTIE
 add_test(NAME install.hw_consumer_builds_without_mujoco
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.hw_consumer_builds_without_mujoco PROPERTIES TIMEOUT 600)
+
+# the Python package: each tests/python/<stem>_test.py run by pytest under the
+# interpreter the package is built for, on the build tree's package
+if(PNEUMARM_BUILD_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/python/*_test.py)
+  foreach(python_test ${python_tests})
+    get_filename_component(stem ${python_test} NAME_WE)
+    add_test(NAME python.${stem}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${python_test}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(python.${stem} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PNEUMARM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PNEUMARM_BINARY_DIR=${CMAKE_BINARY_DIR};TEST_TMPDIR=${CMAKE_BINARY_DIR}/test_tmp;MPLBACKEND=Agg")
+  endforeach()
+  # the installed package: `cmake --install` puts it where the interpreter imports it
+  add_test(NAME install.python_package_imports_from_the_installed_prefix
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/data/python_install/run.sh ${CMAKE_BINARY_DIR}
+                   ${Python3_EXECUTABLE} ${PNEUMARM_PYTHON_INSTALL_DIR})
+  set_tests_properties(install.python_package_imports_from_the_installed_prefix PROPERTIES
+                       TIMEOUT 600)
+endif()

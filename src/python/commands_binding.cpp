@@ -1,0 +1,240 @@
+// reproduce, sweep, identify, inertia: the library calls the commands of the same names
+// make, with the results as Python objects (runs as pneumarm runs, tables as numpy
+// columns, reports as the commands' JSON).
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bindings.hpp"
+#include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/input_file.hpp"
+#include "pneumarm/config/yaml_section.hpp"
+#include "pneumarm/experiment/reproduction.hpp"
+#include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/sim/inertia_validation.hpp"
+#include "pneumarm/sim/linearization.hpp"
+#include "pneumarm/sim/model.hpp"
+#include "pneumarm/sim/robot_config.hpp"
+#include "pneumarm/sim/steiner_from_model.hpp"
+#include "pneumarm/sweep/results_table.hpp"
+#include "pneumarm/sweep/sweep_runner.hpp"
+#include "pneumarm/sweep/sweep_spec.hpp"
+#include "run_result.hpp"
+
+namespace pneumarm::python {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a JSON document as Python objects
+py::object FromJson(const nlohmann::ordered_json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+unsigned DefaultJobs(int jobs) {
+  if (jobs > 0) return static_cast<unsigned>(jobs);
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// reproduce: the eight Table 3 runs and the extra one; {report, table3, runs, wall_time_s}
+py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out) {
+  experiment::ReproductionOptions options;
+  options.experiments_dir = experiments ? *experiments : config::DataPath("config/experiments");
+  options.jobs = DefaultJobs(jobs);
+  experiment::Reproduction r;
+  std::string report;
+  CallLibrary([&] {
+    const fs::path paper_file = config::DataPath(experiment::kPaperTable3RelativePath);
+    const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
+    std::unique_ptr<config::StagingDir> staged;
+    if (out) {
+      staged = std::make_unique<config::StagingDir>(
+          *out, "out", "reproduce", std::vector<fs::path>{options.experiments_dir, paper_file});
+    }
+    r = experiment::RunReproduction(options);
+    if (staged) {
+      experiment::WriteReproduction(staged->path(), r, paper);
+      config::ThrowIfInterrupted();
+      staged->Commit();
+    }
+    report = experiment::FormatTable3Report(r.paper_runs, paper);
+  });
+  py::dict runs;
+  for (const experiment::ExperimentSpec& spec : r.specs) {
+    const experiment::RunKey key{spec.mass_case, experiment::ControllerName(spec.controller)};
+    auto run = std::make_shared<RunResult>();
+    run->spec = spec;
+    run->rows = r.logs.at(key);
+    const auto metrics = r.paper_runs.count(key) ? r.paper_runs.at(key) : r.extra_runs.at(key);
+    run->metrics = metrics;
+    runs[py::str(spec.name)] = run;
+  }
+  py::dict d;
+  d["report"] = report;
+  d["table3"] = FromJson(experiment::Table3Json(r.paper_runs));
+  d["runs"] = runs;
+  d["wall_time_s"] = r.wall_time_s;
+  return d;
+}
+
+// a results table's column: numbers (empty cells NaN) if every cell is one, else text
+py::object Column(const std::vector<std::string>& cells) {
+  std::vector<double> numbers;
+  numbers.reserve(cells.size());
+  for (const std::string& c : cells) {
+    if (c.empty()) {
+      numbers.push_back(std::nan(""));
+      continue;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(c.c_str(), &end);
+    if (end != c.c_str() + c.size()) {
+      return py::module_::import("numpy").attr("array")(py::cast(cells), "O");
+    }
+    numbers.push_back(v);
+  }
+  return py::array_t<double>(static_cast<py::ssize_t>(numbers.size()), numbers.data());
+}
+
+// sweep: every case of a sweep file on `jobs` threads; results.csv's columns
+py::dict Sweep(const fs::path& file, int jobs) {
+  sweep::ResultsTable table;
+  std::vector<sweep::CaseResult> results;
+  CallLibrary([&] {
+    const sweep::SweepSpec s = sweep::LoadSweep(file);
+    std::vector<std::size_t> indices(s.cases.size());
+    for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
+    results = sweep::RunCases(s, indices, static_cast<int>(DefaultJobs(jobs)));
+    config::ThrowIfInterrupted();
+    table = sweep::MakeTable(s, sweep::Shard{}, results);
+  });
+  const std::size_t n = table.lines.size();
+  const std::size_t columns = table.header.size();
+  // the last column is the error; the others are the row's cells
+  std::vector<std::vector<std::string>> cells(columns - 1, std::vector<std::string>(n));
+  py::list errors;
+  for (std::size_t r = 0; r < n; ++r) {
+    const sweep::ResultRow row = sweep::RowOf(table, r);
+    for (std::size_t j = 0; j + 1 < columns && j < row.cells.size(); ++j) cells[j][r] = row.cells[j];
+    errors.append(results[r].ok ? std::string() : results[r].error);
+  }
+  py::dict d;
+  for (std::size_t j = 0; j + 1 < columns; ++j) d[py::str(table.header[j])] = Column(cells[j]);
+  d[py::str(table.header.back())] = py::module_::import("numpy").attr("array")(errors, "O");
+  return d;
+}
+
+// identify: a log's linear model (eq. 4) and/or the piston model; {report, text, profile}
+py::dict Identify(const fs::path& log_file, const std::string& model,
+                  std::optional<fs::path> robot, double mass_kg, double segment_s,
+                  double validation_fraction) {
+  if (model != "linear" && model != "piston" && model != "both") {
+    throw InputError("model: expected linear, piston or both, got '" + model + "'");
+  }
+  nlohmann::ordered_json json;
+  std::string text, profile_text;
+  CallLibrary([&] {
+    const fs::path profile = robot ? *robot : config::DataPath("config/robot.yaml");
+    config::YamlSection root = config::YamlSection::LoadFile(profile);
+    config::YamlSection section = root.Section("pneumatics");
+    const pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
+    identify::LogSignals log = identify::ReadLogSignals(log_file);
+    identify::SignalRequirements req;
+    req.saturation_v = params.valve.max_command_v;
+    identify::CheckLogSignals(log, req);
+    const bool linear = model != "piston";
+    const bool piston = model != "linear";
+    identify::IdentifyReport linear_report;
+    if (linear) {
+      identify::LinearFitOptions o;
+      o.validation_fraction = validation_fraction;
+      linear_report = identify::IdentifyLinear(log, sim::Eq5Params(params), profile, o);
+    }
+    identify::PistonReport piston_report;
+    if (piston) {
+      if (log.p1_pa.empty()) {
+        throw InputError(log_file.string() +
+                         ": the log has no columns 'p1' and 'p2': the piston model is fitted "
+                         "to the chamber pressures as well as to y");
+      }
+      identify::PistonFitOptions o;
+      o.validation_fraction = validation_fraction;
+      o.segment_s = segment_s;
+      o.threads = static_cast<int>(DefaultJobs(0));
+      piston_report = identify::IdentifyPiston(
+          log, params, profile, mass_kg > 0.0 ? mass_kg : identify::LogMass_kg(log), o);
+      profile_text = identify::PistonProfileText(piston_report,
+                                                 config::ReadInputFile(profile, "robot profile"));
+    } else {
+      profile_text = identify::RobotFragment(linear_report);
+    }
+    if (linear && piston) {
+      json["linear"] = identify::ReportJson(linear_report);
+      json["piston"] = identify::PistonReportJson(piston_report);
+      text = identify::ReportText(linear_report) + "\n" + identify::PistonReportText(piston_report);
+    } else if (linear) {
+      json = identify::ReportJson(linear_report);
+      text = identify::ReportText(linear_report);
+    } else {
+      json = identify::PistonReportJson(piston_report);
+      text = identify::PistonReportText(piston_report);
+    }
+  });
+  py::dict d;
+  d["report"] = FromJson(json);
+  d["text"] = text;
+  d["profile"] = profile_text;
+  return d;
+}
+
+nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
+  return {{"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
+}
+
+// inertia: the Steiner law against MuJoCo's inertia over the workspace, as `inertia --json`
+py::object Inertia(std::optional<fs::path> model_file) {
+  nlohmann::ordered_json out;
+  CallLibrary([&] {
+    const fs::path file = model_file ? *model_file : config::DataPath("mjcf/scene.xml");
+    const sim::Model model = sim::Model::LoadXml(file.string());
+    const sim::ArmLayout layout = sim::ReadArmLayout(model.get(), file.string());
+    const inertia::SteinerParams steiner =
+        sim::SteinerParamsFromModel(model.get(), layout, file.string());
+    const sim::InertiaComparison cmp =
+        sim::CompareInertia(model.get(), layout, steiner, sim::InertiaGrid{});
+    out["poses"] = nlohmann::ordered_json::array();
+    for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
+    out["max_rel_error"] = cmp.max_rel_error;
+    out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;
+    out["worst"] = PoseJson(cmp.worst);
+  });
+  return FromJson(out);
+}
+
+}  // namespace
+
+void BindCommands(py::module_& m) {
+  m.def("reproduce", &Reproduce, py::arg("experiments") = py::none(), py::arg("jobs") = 0,
+        py::arg("out") = py::none());
+  m.def("sweep", &Sweep, py::arg("path"), py::arg("jobs") = 0);
+  m.def("identify", &Identify, py::arg("log"), py::arg("model") = "linear",
+        py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,
+        py::arg("validation_fraction") = 0.25);
+  m.def("inertia", &Inertia, py::arg("model") = py::none());
+}
+
+}  // namespace pneumarm::python

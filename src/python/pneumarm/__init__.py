@@ -1,0 +1,107 @@
+"""pneumarm from Python: the same library as the ``pneumarm`` command line.
+
+Experiments are loaded and validated by the library's reader, run in the one control
+loop (with their own controller or one written in Python), and their logs come back as
+numpy structured arrays with the columns of log.csv::
+
+    import pneumarm
+    e = pneumarm.load_experiment("config/experiments/mass_134_spva.yaml")
+    run = pneumarm.run(e)
+    run.log["y"], run.metrics["tracking_max_mm"]
+
+A controller is any object with ``reset(cycle)`` and ``__call__(sample) -> volts``
+(optionally ``last_gains() -> (kp, kv, ka)`` for the log's gain columns); see
+docs/python.md.
+"""
+
+import json
+import os
+import tempfile
+
+from ._pneumarm import (  # noqa: F401  (the public names)
+    ControllerInput,
+    Cycle,
+    Experiment,
+    InputError,
+    PvaController,
+    Sample,
+    gains,
+    inertia,
+    load_experiment,
+    log_columns,
+)
+from . import _pneumarm
+
+__all__ = [
+    "ControllerInput", "Cycle", "Experiment", "InputError", "PvaController", "Run", "Sample",
+    "gains", "identify", "inertia", "load_experiment", "log_columns", "reproduce", "run",
+    "sweep",
+]
+
+
+class Run:
+    """One run: ``log`` (numpy structured array, one row per control period, the columns
+    of log.csv: t, y_d, y, e, u, p1, p2, ...; read-only), ``metrics`` (a dict, as
+    metrics.json) and ``experiment``. ``save(folder)`` writes log.csv and metrics.json as
+    ``pneumarm run --out folder`` does."""
+
+    def __init__(self, result):
+        self._result = result
+        self.log = result.log
+        self.metrics = json.loads(result.metrics_json)
+        self.experiment = result.experiment
+
+    def save(self, out):
+        """Writes out/log.csv and out/metrics.json (the folder: new, empty, or an earlier
+        pneumarm output folder, replaced when complete)."""
+        self._result.save(os.fspath(out))
+
+    def __repr__(self):
+        return "<pneumarm.Run %s: %d rows>" % (self.experiment.name, len(self.log))
+
+
+def run(experiment, controller=None):
+    """Runs ``experiment`` (an Experiment, or the path of its file) in simulation through
+    the one loop, with its own controller, or with ``controller``: an object with
+    ``reset(cycle)`` and ``__call__(sample) -> volts``, called once per control period.
+    Returns a Run. The GIL is released while the library runs; Ctrl-C stops the run with
+    KeyboardInterrupt; what the controller raises is raised here."""
+    if not isinstance(experiment, Experiment):
+        experiment = load_experiment(os.fspath(experiment))
+    return Run(_pneumarm.run_experiment(experiment, controller))
+
+
+def reproduce(experiments=None, jobs=0, out=None):
+    """The paper's eight Table 3 runs and the PPVA on MuJoCo's inertia, in parallel on
+    ``jobs`` threads (0: one per core), as ``pneumarm reproduce``: a dict with "report"
+    (Table 3 beside the paper's, as printed), "table3" (as table3.json), "runs" (a Run per
+    experiment name) and "wall_time_s"; with ``out``, the command's folder is written too."""
+    r = _pneumarm.reproduce(
+        None if experiments is None else os.fspath(experiments), jobs,
+        None if out is None else os.fspath(out))
+    r["runs"] = {name: Run(result) for name, result in r["runs"].items()}
+    return r
+
+
+def sweep(path, jobs=0):
+    """Every case of a sweep file (config/sweeps/*.yaml) on ``jobs`` threads (0: one per
+    core), as ``pneumarm sweep``: results.csv's columns as a dict of numpy arrays (index,
+    the parameter paths, the metrics (NaN where undefined or failed), error)."""
+    return _pneumarm.sweep(os.fspath(path), jobs)
+
+
+def identify(log, model="linear", robot=None, mass_kg=None, segment_s=1.0,
+             validation_fraction=0.25):
+    """The plant's model from a log (a log.csv path or a Run), as ``pneumarm identify``:
+    model "linear" (eq. 4 by output error), "piston" (the nonlinear piston model: valve,
+    dead zone, friction, loop delay; needs p1, p2) or "both". Returns a dict with
+    "report" (the command's --json), "text" (as printed) and "profile" (the robot profile
+    fragment, or with the piston model a whole profile, as --robot-out writes it)."""
+    args = (model, None if robot is None else os.fspath(robot), mass_kg or 0.0, segment_s,
+            validation_fraction)
+    if isinstance(log, Run):
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, log.experiment.name)
+            log.save(out)
+            return _pneumarm.identify(os.path.join(out, "log.csv"), *args)
+    return _pneumarm.identify(os.fspath(log), *args)

@@ -1,0 +1,54 @@
+"""reproduce, sweep, identify, inertia from Python: the same library calls and results
+as the commands of the same names."""
+
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import pneumarm
+from conftest import CLI, EXPERIMENTS, SOURCE_DIR
+
+
+def cli_json(*args):
+    return json.loads(subprocess.run([str(CLI), *args], check=True, capture_output=True,
+                                     text=True).stdout)
+
+
+def test_inertia_is_the_command_lines():
+    ours = pneumarm.inertia()
+    assert ours == cli_json("inertia", "--json")
+    # the Steiner law holds where its assumptions do (DESIGN.md's third job)
+    assert ours["max_rel_error"] < 1e-3
+
+
+def test_sweep_gives_results_csvs_columns(tmp):
+    results = pneumarm.sweep(SOURCE_DIR / "config" / "sweeps" / "smoke.yaml", jobs=2)
+    subprocess.run([str(CLI), "sweep", str(SOURCE_DIR / "config/sweeps/smoke.yaml"), "--out",
+                    str(tmp / "smoke"), "--jobs", "2"], check=True, capture_output=True)
+    with open(tmp / "smoke" / "results.csv") as f:
+        header = f.readline().strip().split(",")
+    assert list(results) == header
+    assert list(results["index"]) == list(range(8))
+    assert list(results["controller.type"]) == ["spva"] * 4 + ["ppva"] * 4
+    table = np.genfromtxt(tmp / "smoke" / "results.csv", delimiter=",", names=True,
+                          dtype=None, encoding=None)
+    for column in ("steady_state_max_mm", "tracking_max_mm", "chattering_v_per_s"):
+        np.testing.assert_array_equal(results[column], table[column], column)
+    assert all(e == "" for e in results["error"])
+
+
+def test_identify_a_run_as_the_command_line_identifies_its_log(tmp):
+    run = pneumarm.run(EXPERIMENTS / "excitation_prbs_134.yaml")
+    run.save(tmp / "prbs")
+    cli = cli_json("identify", str(tmp / "prbs" / "log.csv"), "--json")
+    ours = pneumarm.identify(tmp / "prbs" / "log.csv")
+    assert ours["report"] == cli
+    # the same from the Run (its log written and read back exactly)
+    from_run = pneumarm.identify(run)
+    assert from_run["report"]["linear_model"] == cli["linear_model"]
+    assert "flow_gain_kg_per_s_v" in ours["profile"]
+    with pytest.raises(pneumarm.InputError, match="model"):
+        pneumarm.identify(run, model="quadratic")
