@@ -52,3 +52,21 @@ def test_identify_a_run_as_the_command_line_identifies_its_log(tmp):
     assert "flow_gain_kg_per_s_v" in ours["profile"]
     with pytest.raises(pneumarm.InputError, match="model"):
         pneumarm.identify(run, model="quadratic")
+
+
+def test_reproduce_runs_the_papers_experiments_as_run_does(tmp):
+    # the nine files, shortened to 12 s (Table 2's first move of joint 1 ends at 12 s)
+    folder = tmp / "experiments"
+    folder.mkdir()
+    for source in [*EXPERIMENTS.glob("mass_*.yaml"), *EXPERIMENTS.glob("variable_*.yaml")]:
+        text = source.read_text()
+        assert "duration_s: 60" in text, source
+        (folder / source.name).write_text(text.replace("duration_s: 60", "duration_s: 12"))
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out")
+    assert len(r["runs"]) == 9
+    assert (tmp / "out" / "table3.json").exists()
+    single = pneumarm.run(folder / "mass_134_spva.yaml")
+    assert r["runs"]["mass_134_spva"].log.tobytes() == single.log.tobytes()
+    assert r["runs"]["mass_134_spva"].metrics == single.metrics
+    assert "SPVA" in r["report"] and r["wall_time_s"] > 0
+    assert len(r["table3"]) >= 1

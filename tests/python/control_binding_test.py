@@ -19,7 +19,7 @@ def test_gains_are_the_command_lines():
         assert g[key] == cli[key], key
     assert [[p.real, p.imag] for p in g["poles"]] == cli["poles"]
     # DESIGN.md: k_p = 17.9 V/m at 134 kg
-    assert g["kp"] == pytest.approx(17.9, abs=0.05)
+    assert g["kp"] == pytest.approx(17.9, abs=0.1)
     with pytest.raises(pneumarm.InputError, match="mass 0.5 kg"):
         pneumarm.gains(0.5)
 

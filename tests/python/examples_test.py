@@ -42,5 +42,6 @@ def test_identify_and_run_writes_a_profile_and_runs_on_it(tmp):
     assert "loop_delay_s" in out
     runs = re.findall(r"tracking max\s+([\d.]+) mm, steady state max\s+([\d.]+) mm", out)
     assert len(runs) == 2, out
-    # the profile fitted to the log of config/robot.yaml tracks as that profile does
-    assert abs(float(runs[0][0]) - float(runs[1][0])) < 0.5 * float(runs[0][0]), out
+    # the profile fitted to a log of config/robot.yaml tracks as that profile does
+    # (2.40 against 2.41 mm when written)
+    assert abs(float(runs[0][0]) - float(runs[1][0])) < 0.1 * float(runs[0][0]), out
