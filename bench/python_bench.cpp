@@ -74,6 +74,10 @@ void BM_PythonController(benchmark::State& state) {
   const py::object run = pneumarm.attr("run");
   const py::object delegating = scope["Delegating"](experiment);
   const py::object pure = scope["PurePython"](experiment);
+  // one run of each first: the first run of a process pays for its page faults
+  run(experiment);
+  run(experiment, delegating);
+  run(experiment, pure);
   double cpp_s = 0.0, delegating_s = 0.0, pure_s = 0.0;
   std::size_t periods = 0;
   for (auto _ : state) {
