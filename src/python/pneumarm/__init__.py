@@ -16,7 +16,16 @@ docs/python.md.
 
 import json
 import os
+import sys
 import tempfile
+
+try:
+    import numpy  # noqa: F401  (the logs are numpy arrays)
+except ImportError as error:  # another interpreter than the one the package is built for
+    raise ImportError(
+        "pneumarm needs numpy, which %s cannot import: use the interpreter the package is "
+        "built for, Debian's /usr/bin/python3 with python3-numpy (scripts/setup installs "
+        "it; docs/python.md)" % sys.executable) from error
 
 from ._pneumarm import (  # noqa: F401  (the public names)
     ControllerInput,
