@@ -21,14 +21,11 @@
 #include "bindings.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
-#include "pneumarm/config/input_file.hpp"
-#include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
-#include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sim/model.hpp"
-#include "pneumarm/sim/robot_config.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
 #include "pneumarm/sweep/results_table.hpp"
 #include "pneumarm/sweep/sweep_runner.hpp"
@@ -149,9 +146,8 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
   std::string text, profile_text;
   CallLibrary([&] {
     const fs::path profile = robot ? *robot : config::DataPath("config/robot.yaml");
-    config::YamlSection root = config::YamlSection::LoadFile(profile);
-    config::YamlSection section = root.Section("pneumatics");
-    const pneumatics::ActuatorParams params = sim::ReadPneumatics(section);
+    const spec::RobotProfile base_profile = spec::ReadRobotProfile(profile);
+    const pneumatics::ActuatorParams& params = base_profile.pneumatics;
     identify::LogSignals log = identify::ReadLogSignals(log_file);
     identify::SignalRequirements req;
     req.saturation_v = params.valve.max_command_v;
@@ -162,7 +158,7 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
     if (linear) {
       identify::LinearFitOptions o;
       o.validation_fraction = validation_fraction;
-      linear_report = identify::IdentifyLinear(log, sim::Eq5Params(params), profile, o);
+      linear_report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, o);
     }
     identify::PistonReport piston_report;
     if (piston) {
@@ -177,8 +173,7 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
       o.threads = static_cast<int>(DefaultJobs(0));
       piston_report = identify::IdentifyPiston(
           log, params, profile, mass_kg > 0.0 ? mass_kg : identify::LogMass_kg(log), o);
-      profile_text = identify::PistonProfileText(piston_report,
-                                                 config::ReadInputFile(profile, "robot profile"));
+      profile_text = identify::PistonProfileText(piston_report, base_profile);
     } else {
       profile_text = identify::RobotFragment(linear_report);
     }
