@@ -1,0 +1,78 @@
+"""pneumarm.Experiment's keys are the schema's (visited, not listed): read and set by
+their names with the reader's checks (InputError naming the key, the experiment left as
+it was), the run resolved again; save() writes them by the one writer and reads back
+to the same run."""
+
+import pytest
+
+import pneumarm
+from conftest import EXPERIMENTS, SOURCE_DIR
+
+
+def load(name="mass_134_spva"):
+    return pneumarm.load_experiment(str(EXPERIMENTS / (name + ".yaml")))
+
+
+def test_the_keys_read_as_the_file_and_the_profile_have_them():
+    e = load()
+    assert (e.name, e.mass_case, e.duration_s, e.control_period_s) == (
+        "mass_134_spva", "134", 60.0, 0.0018)
+    assert e.controller.type == "spva" and e.controller.nominal_mass_kg == 134.0
+    assert isinstance(e.seed, int)
+    # the profile's keys under e.robot: config/robot.yaml's 5 % dead zone
+    assert e.robot.pneumatics.valve.dead_zone_fraction == 0.05
+    assert e.robot_file.name == "robot.yaml"
+    info = {k["path"]: k for k in e.keys()}
+    assert info["duration_s"]["unit"] == "s"
+    assert info["controller.nominal_mass_kg"]["min"] == 10.0
+    assert "controller" in dir(e) and "nominal_mass_kg" in dir(e.controller)
+    with pytest.raises(AttributeError, match="not a key"):
+        e.no_such_key
+
+
+def test_setting_a_key_resolves_the_run_again():
+    e = load()
+    e.duration_s = 5
+    run = pneumarm.run(e)
+    assert len(run.log) == round(5 / 0.0018) + 1
+    e.robot.pneumatics.valve.dead_zone_fraction = 0.06
+    assert e.robot.pneumatics.valve.dead_zone_fraction == 0.06
+    assert pneumarm.run(e).log.tobytes() != run.log.tobytes()
+
+
+def test_a_value_out_of_range_is_an_input_error_naming_the_key_and_changes_nothing():
+    e = load()
+    with pytest.raises(pneumarm.InputError, match="duration_s"):
+        e.duration_s = -1.0
+    with pytest.raises(pneumarm.InputError, match="controller.nominal_mass_kg"):
+        e.controller.nominal_mass_kg = 5.0
+    with pytest.raises(pneumarm.InputError, match="dead_zone_fraction"):
+        e.robot.pneumatics.valve.dead_zone_fraction = 2.0
+    with pytest.raises(pneumarm.InputError, match="controller.type"):
+        e.controller.type = "pid"
+    assert (e.duration_s, e.controller.nominal_mass_kg, e.controller.type) == (60.0, 134.0, "spva")
+    assert e.robot.pneumatics.valve.dead_zone_fraction == 0.05
+
+
+def test_save_writes_what_reads_back_to_the_same_run(tmp):
+    e = load("variable_ppva")
+    e.duration_s = 4
+    e.controller.nominal_mass_kg = 120
+    e.save(tmp / "edited.yaml")
+    again = pneumarm.load_experiment(str(tmp / "edited.yaml"))
+    assert {k["path"]: k["value"] for k in again.keys()} == {k["path"]: k["value"] for k in e.keys()}
+    assert pneumarm.run(again).log.tobytes() == pneumarm.run(e).log.tobytes()
+    # the profile's edits go with the profile written beside it
+    e.robot.pneumatics.valve.dead_zone_fraction = 0.045
+    e.save(tmp / "edited2.yaml", robot_path=tmp / "robot2.yaml")
+    again = pneumarm.load_experiment(str(tmp / "edited2.yaml"))
+    assert again.robot.pneumatics.valve.dead_zone_fraction == 0.045
+    assert pneumarm.run(again).log.tobytes() == pneumarm.run(e).log.tobytes()
+
+
+def test_another_profile_by_path():
+    e = load()
+    rig = e.with_robot(SOURCE_DIR / "config" / "robot_rig.yaml")
+    assert rig.robot_file.name == "robot_rig.yaml" and e.robot_file.name == "robot.yaml"
+    e.robot = str(SOURCE_DIR / "config" / "robot_rig.yaml")
+    assert e.robot_file.name == "robot_rig.yaml"
