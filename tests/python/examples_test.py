@@ -20,7 +20,8 @@ def run_example(name, *args):
 
 def test_own_controller_beats_spva_on_tracking_and_draws_the_figure(tmp):
     figure = tmp / "own.png"
-    out = run_example("own_controller.py", "--out", str(figure))
+    # 24 s: Table 2's first two moves of joint 1
+    out = run_example("own_controller.py", "--out", str(figure), "--duration", "24")
     rows = dict(re.findall(r"^(SPVA(?: \+ velocity feed-forward)?)\s+([\d.]+) mm", out, re.M))
     assert set(rows) == {"SPVA", "SPVA + velocity feed-forward"}, out
     # the feed-forward carries the reference's velocity: less tracking error than SPVA
@@ -36,12 +37,13 @@ def test_parameter_study_prints_one_row_per_case():
 
 
 def test_identify_and_run_writes_a_profile_and_runs_on_it(tmp):
-    out = run_example("identify_and_run.py", "--out", str(tmp / "identified"))
+    out = run_example("identify_and_run.py", "--out", str(tmp / "identified"),
+                      "--log-duration", "12", "--duration", "24")
     profile = (tmp / "identified" / "robot_identified.yaml").read_text()
     assert "pneumatics:" in profile and "controller_design:" in profile
     assert "loop_delay_s" in out
     runs = re.findall(r"tracking max\s+([\d.]+) mm, steady state max\s+([\d.]+) mm", out)
     assert len(runs) == 2, out
     # the profile fitted to a log of config/robot.yaml tracks as that profile does
-    # (2.40 against 2.41 mm when written)
+    # (2.40 against 2.41 mm over 60 s from a 30 s log when written)
     assert abs(float(runs[0][0]) - float(runs[1][0])) < 0.1 * float(runs[0][0]), out

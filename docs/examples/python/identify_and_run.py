@@ -18,9 +18,14 @@ def main():
     parser.add_argument("--log-experiment", default="config/experiments/excitation_prbs_134.yaml")
     parser.add_argument("--experiment", default="config/experiments/mass_134_ppva.yaml")
     parser.add_argument("--out", default="renders/identified", help="folder for the profile")
+    parser.add_argument("--log-duration", type=float, help="the log's length [s] (default 30)")
+    parser.add_argument("--duration", type=float, help="the run's length [s] (default 60)")
     args = parser.parse_args()
 
-    log = pneumarm.run(args.log_experiment)
+    excitation = pneumarm.load_experiment(args.log_experiment)
+    if args.log_duration:
+        excitation.duration_s = args.log_duration
+    log = pneumarm.run(excitation)
     fit = pneumarm.identify(log, model="piston")
     for name, estimate in fit["report"]["estimates"].items():
         print("%-28s %12.5g %s" % (name, estimate["value"], estimate["unit"]))
@@ -31,6 +36,8 @@ def main():
         f.write(fit["profile"])
 
     experiment = pneumarm.load_experiment(args.experiment)
+    if args.duration:
+        experiment.duration_s = args.duration
     for name, e in (("config/robot.yaml", experiment), (profile, experiment.with_robot(profile))):
         m = pneumarm.run(e).metrics
         print("%-40s tracking max %6.2f mm, steady state max %6.3f mm" % (

@@ -43,9 +43,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--experiment", default="config/experiments/mass_86_5_spva.yaml")
     parser.add_argument("--out", default="renders/own_controller.png", help="the figure (PNG)")
+    parser.add_argument("--duration", type=float, help="run length [s] (default: the file's)")
     args = parser.parse_args()
 
     experiment = pneumarm.load_experiment(args.experiment)
+    if args.duration:
+        experiment.duration_s = args.duration  # checked as the file's value would be
     runs = {
         "SPVA": pneumarm.run(experiment),
         "SPVA + velocity feed-forward": pneumarm.run(experiment, FeedForwardPva(experiment)),
