@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/arm_layout.hpp"
@@ -87,12 +88,71 @@ void CheckMassCase(const ExperimentSpec& spec, const mjModel* m, const ArmLayout
   }
 }
 
+// the times at which a trajectory is sampled for its extremes: each segment's span at
+// 64 points (its ends included), and t = 0
+void AddSampleTimes(const control::Trajectory& trajectory, std::vector<double>* times) {
+  constexpr int kSamples = 64;
+  times->push_back(0.0);
+  for (const control::TrajectorySegment& seg : trajectory.segments()) {
+    for (int i = 0; i <= kSamples; ++i) {
+      times->push_back(seg.t_begin_s + (seg.t_end_s - seg.t_begin_s) * i / kSamples);
+    }
+  }
+}
+
+// a flexible belt's mode must be resolved by the physics step: omega h at most
+// kBeltOmegaStepLimit at the run's lightest pose, where the mode is fastest
+void CheckBeltTimestep(const ExperimentSpec& spec, const mjModel* m, const ArmLayout& layout) {
+  if (spec.belt.model != spec::BeltModel::kFlexible) return;
+  const double r2 = layout.pulley_radius_m * layout.pulley_radius_m;
+  // the cylinder side: joint 1's armature (piston, clamp, belt, pulleys) at the piston
+  const double cylinder_kg = m->dof_armature[layout.dof_adr[0]] / r2;
+  const inertia::SteinerParams steiner =
+      SteinerParamsFromModel(m, layout, spec.model_file.string());
+  std::vector<double> times;
+  AddSampleTimes(spec.joint3, &times);
+  AddSampleTimes(spec.joint4, &times);
+  double lightest_kg = INFINITY, q3_m = 0.0, q4_rad = 0.0;
+  for (const double t_s : times) {
+    const double q3 = spec.joint3.Sample(t_s).position;
+    const double q4 = spec.joint4.Sample(t_s).position;
+    const double kg = inertia::SteinerEquivalentMass(steiner, q3, q4).total_kg;
+    if (kg < lightest_kg) {
+      lightest_kg = kg;
+      q3_m = q3;
+      q4_rad = q4;
+    }
+  }
+  // the arm side: the whole equivalent mass but the cylinder side
+  const double arm_kg = lightest_kg - cylinder_kg;
+  const double omega_rad_s =
+      std::sqrt(spec.belt.stiffness_n_per_m * (1.0 / cylinder_kg + 1.0 / arm_kg));
+  const double h_s = spec.physics_timestep_s;
+  if (!(arm_kg > 0.0) || omega_rad_s * h_s <= kBeltOmegaStepLimit) return;
+  // the largest step that divides the control period and resolves the mode
+  const double steps = std::ceil(spec.control_period_s * omega_rad_s / kBeltOmegaStepLimit);
+  char msg[640];
+  std::snprintf(msg, sizeof msg,
+                ": physics_timestep_s: %.6g s cannot resolve the flexible belt of %s "
+                "(belt.stiffness_n_per_m %.6g N/m): its mode, the %.3g kg cylinder side "
+                "against the %.4g kg arm at the run's lightest pose (q3 = %.4g m, q4 = %.4g "
+                "rad), is at %.4g Hz, omega h = %.3g above %.2g (docs/sensitivity.md, \"The "
+                "belt's compliance\"); it needs physics_timestep_s <= %.4g s, e.g. %.6g s "
+                "(control_period_s / %.0f)",
+                h_s, spec.robot_file.string().c_str(), spec.belt.stiffness_n_per_m, cylinder_kg,
+                arm_kg, q3_m, q4_rad, omega_rad_s / (2.0 * M_PI), omega_rad_s * h_s,
+                kBeltOmegaStepLimit, kBeltOmegaStepLimit / omega_rad_s,
+                spec.control_period_s / steps, steps);
+  throw InputError(spec.file.string() + msg);
+}
+
 }  // namespace
 
 void CheckAgainstModel(const ExperimentSpec& spec, const mjModel* m) {
   const ArmLayout layout = ReadArmLayout(m, spec.model_file.string());
   CheckTrajectoryRanges(spec, m, layout);
   CheckMassCase(spec, m, layout);
+  CheckBeltTimestep(spec, m, layout);
 }
 
 }  // namespace pneumarm::sim

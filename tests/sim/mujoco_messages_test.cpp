@@ -13,8 +13,11 @@
 #include <string>
 #include <utility>
 
+#include "../support/files.hpp"
 #include "../support/run_command.hpp"
 
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/simulation.hpp"
 
@@ -104,31 +107,88 @@ TEST_F(MujocoMessages, ADivergingSimulationStopsWithTheTimeOfTheStep) {
   EXPECT_NO_THROW(static_cast<void>(dynamic_cast<const InputError&>(UnstableSimulation("x"))));
 }
 
-TEST_F(MujocoMessages, ARunThatDivergesExitsTwoAndLeavesNoOutput) {
-  // a flexible belt at 1e9 N/m (the stiffest a profile takes) at the 1.8 ms step: the
-  // belt's mode at omega h of about 36, far beyond the explicit spring's limit of 2
-  spec::RobotProfile robot =
-      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
-  robot.belt.model = spec::BeltModel::kFlexible;
-  robot.belt.stiffness_n_per_m = 1.0e9;
-  std::ofstream(folder_ / "robot.yaml") << spec::WriteRobotProfile(robot, {"a diverging rig"});
-  std::ofstream(folder_ / "experiment.yaml")
-      << "name: diverging\nmass_case: \"variable\"\nduration_s: 1\nrobot: robot.yaml\n"
-         "physics_timestep_s: 0.0018\n"
-         "model: " PNEUMARM_SOURCE_DIR
-         "/mjcf/scene.xml\n"
-         "controller: {type: spva}\n"
-         "trajectories: {joint1: table2, joint3: table2, joint4: table2}\n";
+// a flexible belt at 1e9 N/m (the stiffest a profile takes) at the 1.8 ms step: the
+// belt's mode at omega h of about 36, far beyond the explicit spring's limit of 2
+class DivergingBelt : public InTemporaryFolder {
+ protected:
+  void SetUp() override {
+    InTemporaryFolder::SetUp();
+    spec::RobotProfile robot =
+        spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+    robot.belt.model = spec::BeltModel::kFlexible;
+    robot.belt.stiffness_n_per_m = 1.0e9;
+    std::ofstream(folder_ / "robot.yaml") << spec::WriteRobotProfile(robot, {"a diverging rig"});
+    std::ofstream(folder_ / "experiment.yaml")
+        << "name: diverging\nmass_case: \"variable\"\nduration_s: 1\nrobot: robot.yaml\n"
+           "physics_timestep_s: 0.0018\n"
+           "model: " PNEUMARM_SOURCE_DIR
+           "/mjcf/scene.xml\n"
+           "controller: {type: spva}\n"
+           "trajectories: {joint1: table2, joint3: table2, joint4: table2}\n";
+  }
+};
+
+TEST_F(DivergingBelt, IsRefusedBeforeTheRunNamingTheStepItNeeds) {
   const auto r = testing::RunPneumarm("run " + (folder_ / "experiment.yaml").string() + " --out " +
                                       (folder_ / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("the simulation diverged in the step after t = "), std::string::npos)
+  EXPECT_NE(r.out.find((folder_ / "experiment.yaml").string() + ": physics_timestep_s: 0.0018 s "
+                       "cannot resolve the flexible belt"),
+            std::string::npos)
       << r.out;
-  // the files whose parameters made it, before what happened
-  const std::string files = (folder_ / "experiment.yaml").string() + " (robot " +
-                            (folder_ / "robot.yaml").string() + "): the simulation diverged";
-  EXPECT_NE(r.out.find(files), std::string::npos) << r.out;
+  // at 1e9 N/m the mode is at about 3.2 kHz: omega h <= 0.45 takes 22 us, 1.8 ms / 82
+  EXPECT_NE(r.out.find("it needs physics_timestep_s <= 2.196e-05 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(control_period_s / 82)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("diverged"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(folder_ / "out"));
+  EXPECT_FALSE(LogWritten());
+
+  // issue 20: the belt at 8.2e5 N/m (93 Hz) at 1.8 ms ran to the end with the
+  // integrator's figures; omega h = 1.06 at the lightest pose (84 kg), 0.45 takes 0.77 ms
+  spec::RobotProfile robot =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  robot.belt.model = spec::BeltModel::kFlexible;
+  robot.belt.stiffness_n_per_m = 8.2e5;
+  std::ofstream(folder_ / "robot.yaml", std::ios::trunc)
+      << spec::WriteRobotProfile(robot, {"a soft belt"});
+  const auto soft = testing::RunPneumarm("run " + (folder_ / "experiment.yaml").string() +
+                                         " --out " + (folder_ / "out").string());
+  EXPECT_EQ(soft.exit_code, 2) << soft.out;
+  EXPECT_NE(soft.out.find("is at 93.41 Hz, omega h = 1.06 above 0.45"), std::string::npos)
+      << soft.out;
+  EXPECT_NE(soft.out.find("it needs physics_timestep_s <= 0.0007667 s, e.g. 0.0006 s "
+                          "(control_period_s / 3)"),
+            std::string::npos)
+      << soft.out;
+  EXPECT_FALSE(std::filesystem::exists(folder_ / "out"));
+  // at that step it is accepted (a run of 0.1 s)
+  std::string experiment = pneumarm::testing::ReadText(folder_ / "experiment.yaml");
+  experiment.replace(experiment.find("physics_timestep_s: 0.0018"), 26, "physics_timestep_s: 0.0006");
+  experiment.replace(experiment.find("duration_s: 1"), 13, "duration_s: 0.1");
+  std::ofstream(folder_ / "experiment.yaml", std::ios::trunc) << experiment;
+  const auto resolved = testing::RunPneumarm("run " + (folder_ / "experiment.yaml").string() +
+                                             " --out " + (folder_ / "out").string());
+  EXPECT_EQ(resolved.exit_code, 0) << resolved.out;
+}
+
+TEST_F(DivergingBelt, RunWithoutTheModelCheckDivergesNamingItsFiles) {
+  // the spec read without its check against the model (sim/spec_checks): the run itself
+  // diverges and says so, naming the files whose parameters made it
+  const experiment::ExperimentSpec spec =
+      experiment::ReadExperimentSpec(folder_ / "experiment.yaml");
+  const ArmModel model = experiment::BuildArmModel(spec);
+  ::testing::internal::CaptureStderr();
+  try {
+    static_cast<void>(experiment::RunExperiment(spec, model));
+    FAIL() << "no divergence reported";
+  } catch (const UnstableSimulation& e) {
+    const std::string what = e.what();
+    const std::string files = (folder_ / "experiment.yaml").string() + " (robot " +
+                              (folder_ / "robot.yaml").string() + "): the simulation diverged";
+    EXPECT_NE(what.find(files), std::string::npos) << what;
+    EXPECT_NE(what.find("in the step after t = "), std::string::npos) << what;
+  }
+  static_cast<void>(::testing::internal::GetCapturedStderr());
   EXPECT_FALSE(LogWritten());
 }
 
