@@ -99,7 +99,7 @@ void Gather(const std::vector<std::filesystem::path>& dirs, const std::filesyste
   sweep::WriteTable(staged.path(), table);
   staged.Commit();
   std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
-              table.lines.size(), dirs.size(), out.c_str());
+              table.rows.size(), dirs.size(), out.c_str());
 }
 
 int RunLocal(const Options& o, const sweep::SweepSpec& s) {

@@ -42,7 +42,9 @@ ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
       throw InputError(where + (s.claimed ? " holds claimed cases" : " is a slice") + ", " +
                        dirs[0].string() + (first.claimed ? " claimed cases" : " a slice"));
     }
-    if (!s.claimed && s.indices != ShardCases(s.total_cases, s.shard)) {
+    std::vector<std::size_t> indices;
+    for (const ResultRow& row : s.rows) indices.push_back(row.index);
+    if (!s.claimed && indices != ShardCases(s.total_cases, s.shard)) {
       throw InputError(where + ": its results.csv does not hold exactly the cases of its slice");
     }
   }
@@ -58,7 +60,8 @@ ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
     // a job array's tasks claimed the cases: together they must hold each once
     std::vector<std::size_t> holder(first.total_cases, dirs.size());
     for (std::size_t i = 0; i < shards.size(); ++i) {
-      for (const std::size_t index : shards[i].indices) {
+      for (const ResultRow& row : shards[i].rows) {
+        const std::size_t index = row.index;
         if (index >= first.total_cases) {
           throw InputError(dirs[i].string() + ": holds case " + std::to_string(index) +
                            " of a sweep of " + std::to_string(first.total_cases));
@@ -80,18 +83,10 @@ ResultsTable GatherShards(const std::vector<std::filesystem::path>& dirs) {
   ResultsTable all = first;
   all.shard = Shard{};
   all.claimed = false;
-  all.indices.clear();
-  all.lines.clear();
-  std::vector<std::pair<std::size_t, const std::string*>> rows;
-  for (const ResultsTable& s : shards) {
-    for (std::size_t r = 0; r < s.lines.size(); ++r) rows.emplace_back(s.indices[r], &s.lines[r]);
-  }
-  std::sort(rows.begin(), rows.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [index, line] : rows) {
-    all.indices.push_back(index);
-    all.lines.push_back(*line);
-  }
+  all.rows.clear();
+  for (const ResultsTable& s : shards) all.rows.insert(all.rows.end(), s.rows.begin(), s.rows.end());
+  std::stable_sort(all.rows.begin(), all.rows.end(),
+                   [](const ResultRow& a, const ResultRow& b) { return a.index < b.index; });
   return all;
 }
 

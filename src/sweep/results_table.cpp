@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
+#include <algorithm>
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/csv_file.hpp"
@@ -21,11 +23,7 @@ std::string FormatMetric(double value) {
   return text;
 }
 
-std::vector<double> MetricValues(const experiment::RunMetrics& m) {
-  return {m.steady_state_max_mm, m.steady_state_avg_mm, m.tracking_max_mm,
-          m.tracking_avg_mm,     m.tracking_rms_mm,     m.chattering_v_per_s,
-          m.u_power_share_above_10hz, m.u_max_abs_v};
-}
+constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
 std::string Quote(const std::string& text) {
   std::string q = "\"";
@@ -39,24 +37,27 @@ std::string JoinCsv(const std::vector<std::string>& cells) {
   return line;
 }
 
-}  // namespace
-
-const std::vector<std::string>& MetricColumns() {
-  static const std::vector<std::string> columns = {
-      "steady_state_max_mm", "steady_state_avg_mm", "tracking_max_mm",
-      "tracking_avg_mm",     "tracking_rms_mm",     "chattering_v_per_s",
-      "u_power_share_above_10hz", "u_max_abs_v"};
-  return columns;
+// a metric as results.csv holds it: the value of its %.9g text (NaN stays undefined)
+double AsWritten(double value) {
+  return std::isfinite(value) ? std::strtod(FormatMetric(value).c_str(), nullptr) : value;
 }
 
-ResultRow RowOf(const ResultsTable& table, std::size_t row) {
-  const std::vector<config::CsvRecord> records =
-      config::ParseCsv(table.lines.at(row), "results.csv row");
-  ResultRow r;
-  if (!records.empty()) r.cells = records.front().cells;
-  r.ran = r.cells.size() == table.header.size() && r.cells.back().empty();
-  r.cells.resize(table.header.size() - 1);
-  return r;
+std::string Where(const std::filesystem::path& csv_file, std::size_t line, const std::string& index) {
+  return csv_file.string() + ": line " + std::to_string(line) + " (case " + index + ")";
+}
+
+}  // namespace
+
+std::string RowText(const ResultRow& row) {
+  std::vector<std::string> cells{std::to_string(row.index)};
+  for (const std::string& v : row.values) cells.push_back(v);
+  for (const double m : row.metrics) cells.push_back(row.ran() ? FormatMetric(m) : "");
+  cells.push_back(row.ran() ? "" : Quote(row.error));
+  return JoinCsv(cells);
+}
+
+std::string RowHash(const ResultRow& row) {
+  return TextHash(row.spec_hash + '\0' + CaseFailureName(row.failure) + '\0' + RowText(row));
 }
 
 ResultsTable MakeTable(const SweepSpec& sweep, const Shard& shard,
@@ -72,13 +73,17 @@ ResultsTable MakeTable(const SweepSpec& sweep, const Shard& shard,
   for (const std::string& m : MetricColumns()) t.header.push_back(m);
   t.header.push_back("error");
   for (const CaseResult& r : results) {
-    std::vector<std::string> cells{std::to_string(r.index)};
-    for (const std::string& v : sweep.cases.at(r.index)) cells.push_back(v);
-    const std::vector<double> metrics = MetricValues(r.metrics);
-    for (const double m : metrics) cells.push_back(r.ok ? FormatMetric(m) : "");
-    cells.push_back(r.ok ? "" : Quote(r.error));
-    t.indices.push_back(r.index);
-    t.lines.push_back(JoinCsv(cells));
+    ResultRow row;
+    row.index = r.index;
+    row.values = sweep.cases.at(r.index);
+    row.failure = r.ok ? CaseFailure::kNone : r.failure;
+    if (!r.ok && row.failure == CaseFailure::kNone) row.failure = CaseFailure::kInternal;
+    row.error = r.ok ? "" : r.error;
+    row.spec_hash = r.spec_hash;
+    for (const double m : MetricValues(r.metrics)) {
+      row.metrics.push_back(r.ok ? AsWritten(m) : kUndefined);
+    }
+    t.rows.push_back(std::move(row));
   }
   return t;
 }
@@ -91,19 +96,18 @@ nlohmann::ordered_json Summary(const ResultsTable& t) {
   j["cases_total"] = t.total_cases;
   j["shard"] = {{"index", t.shard.index}, {"count", t.shard.count}};
   if (t.claimed) j["shard"]["cases"] = "claimed";
-  const std::size_t metric_begin = t.header.size() - 1 - MetricColumns().size();
   std::vector<std::vector<double>> values(MetricColumns().size());
   std::vector<std::size_t> failed;
-  for (std::size_t r = 0; r < t.lines.size(); ++r) {
-    const ResultRow row = RowOf(t, r);
-    if (!row.ran) failed.push_back(t.indices[r]);
-    for (std::size_t m = 0; m < values.size(); ++m) {
-      const std::string& cell = row.cells.at(metric_begin + m);
-      if (!cell.empty()) values[m].push_back(std::strtod(cell.c_str(), nullptr));
+  for (const ResultRow& row : t.rows) {
+    if (!row.ran()) failed.push_back(row.index);
+    for (std::size_t m = 0; m < values.size() && row.ran(); ++m) {
+      // only finite metrics: an undefined one (NaN) is left out, an infinite one made
+      // its case fail
+      if (std::isfinite(row.metrics.at(m))) values[m].push_back(row.metrics[m]);
     }
   }
-  j["cases"] = t.lines.size();
-  j["completed"] = t.lines.size() - failed.size();
+  j["cases"] = t.rows.size();
+  j["completed"] = t.rows.size() - failed.size();
   j["failed"] = failed.size();
   j["failed_indices"] = failed;
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
@@ -126,12 +130,20 @@ nlohmann::ordered_json Summary(const ResultsTable& t) {
     metrics[MetricColumns()[m]] = s;
   }
   j["metrics"] = metrics;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const ResultRow& row : t.rows) {
+    rows.push_back({{"index", row.index},
+                    {"spec_hash", row.spec_hash},
+                    {"failure", CaseFailureName(row.failure)},
+                    {"row_hash", RowHash(row)}});
+  }
+  j["rows"] = rows;
   return j;
 }
 
 void WriteTable(const std::filesystem::path& dir, const ResultsTable& t) {
   std::string csv = JoinCsv(t.header) + "\n";
-  for (const std::string& line : t.lines) csv += line + "\n";
+  for (const ResultRow& row : t.rows) csv += RowText(row) + "\n";
   config::WriteFileAtomically(dir / "results.csv", csv);
   config::WriteFileAtomically(dir / "summary.json", Summary(t).dump(2) + "\n");
 }
@@ -140,6 +152,12 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
   const std::filesystem::path summary_file = dir / "summary.json";
   const std::filesystem::path csv_file = dir / "results.csv";
   ResultsTable t;
+  // per row of summary.json: index, spec hash, failure, row hash
+  struct Stamp {
+    std::size_t index;
+    std::string spec_hash, failure, row_hash;
+  };
+  std::vector<Stamp> stamps;
   try {
     const nlohmann::json j = nlohmann::json::parse(config::ReadInputFile(summary_file, "sweep summary"));
     t.sweep = j.at("sweep").get<std::string>();
@@ -149,6 +167,10 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
     t.shard.index = j.at("shard").at("index").get<std::size_t>();
     t.shard.count = j.at("shard").at("count").get<std::size_t>();
     t.claimed = j.at("shard").value("cases", "") == "claimed";
+    for (const nlohmann::json& r : j.at("rows")) {
+      stamps.push_back({r.at("index").get<std::size_t>(), r.at("spec_hash").get<std::string>(),
+                        r.at("failure").get<std::string>(), r.at("row_hash").get<std::string>()});
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(summary_file.string() + ": not a sweep summary: " + e.what());
   }
@@ -156,21 +178,70 @@ ResultsTable ReadTable(const std::filesystem::path& dir) {
       config::ParseCsv(config::ReadInputFile(csv_file, "sweep's results"), csv_file.string());
   if (records.empty()) throw InputError(csv_file.string() + ": empty, expected a header");
   t.header = records.front().cells;
-  if (records.front().line != 1 || t.header.size() < 2 + MetricColumns().size() ||
-      t.header.front() != "index" || t.header.back() != "error") {
+  const std::size_t metrics = MetricColumns().size();
+  if (records.front().line != 1 || t.header.size() < 2 + metrics ||
+      t.header.front() != "index" || t.header.back() != "error" ||
+      !std::equal(MetricColumns().begin(), MetricColumns().end(),
+                  t.header.end() - 1 - static_cast<std::ptrdiff_t>(metrics))) {
     throw InputError(csv_file.string() + ": line 1: not the header of a sweep's results");
+  }
+  const std::size_t parameters = t.header.size() - 2 - metrics;
+  std::vector<bool> numeric(parameters);
+  for (std::size_t p = 0; p < parameters; ++p) numeric[p] = NumericPath(t.header[1 + p]);
+  if (records.size() - 1 != stamps.size()) {
+    throw InputError(csv_file.string() + ": " + std::to_string(records.size() - 1) +
+                     " rows, but " + summary_file.string() + " lists " +
+                     std::to_string(stamps.size()));
   }
   for (std::size_t i = 1; i < records.size(); ++i) {
     const config::CsvRecord& record = records[i];
     const std::string& index = record.cells.front();
-    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), t.indices.emplace_back());
+    ResultRow row;
+    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), row.index);
     if (record.cells.size() != t.header.size() || ec != std::errc() ||
         end != index.data() + index.size()) {
       throw InputError(csv_file.string() + ": line " + std::to_string(record.line) +
                        ": expected " + std::to_string(t.header.size()) +
                        " cells starting with the case index");
     }
-    t.lines.push_back(record.text);
+    const std::string where = Where(csv_file, record.line, index);
+    for (std::size_t p = 0; p < parameters; ++p) {
+      const std::string& cell = record.cells[1 + p];
+      const std::optional<double> v = config::ParseNumber(cell);
+      if (numeric[p] && !(v && std::isfinite(*v))) {
+        throw InputError(where + ": column " + t.header[1 + p] + ": '" + cell +
+                         "' is not a finite number, and the key is numeric");
+      }
+      row.values.push_back(cell);
+    }
+    row.error = record.cells.back();
+    const Stamp& stamp = stamps[i - 1];
+    if (!CaseFailureNamed(stamp.failure, &row.failure) ||
+        (row.failure == CaseFailure::kNone) != row.error.empty()) {
+      throw InputError(where + ": its error cell does not agree with the failure '" +
+                       stamp.failure + "' " + summary_file.string() + " gives it");
+    }
+    for (std::size_t m = 0; m < metrics; ++m) {
+      const std::string& cell = record.cells[1 + parameters + m];
+      const std::optional<double> v = config::ParseNumber(cell);
+      if (!cell.empty() && !(v && std::isfinite(*v))) {
+        throw InputError(where + ": column " + MetricColumns()[m] + ": '" + cell +
+                         "' is not a finite number (an undefined metric is an empty cell)");
+      }
+      if (!cell.empty() && !row.ran()) {
+        throw InputError(where + ": column " + MetricColumns()[m] +
+                         ": a failed case has no metrics, got '" + cell + "'");
+      }
+      row.metrics.push_back(cell.empty() ? kUndefined : *v);
+    }
+    row.spec_hash = stamp.spec_hash;
+    if (stamp.index != row.index || stamp.row_hash != RowHash(row)) {
+      throw InputError(where + ": the row is not the one the run wrote for case " +
+                       std::to_string(stamp.index) + " (its hash is not " +
+                       summary_file.string() + "'s row_hash " + stamp.row_hash +
+                       "): edited, or another case's");
+    }
+    t.rows.push_back(std::move(row));
   }
   return t;
 }

@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// a cell as a number; NaN when empty or not a number
+// a parameter's cell as a number; NaN when it is not one (a name: controller.type)
 double Number(const std::string& cell) {
   const std::optional<double> v = config::ParseNumber(cell);
   return v && std::isfinite(*v) ? *v : kNaN;
@@ -40,7 +40,7 @@ Columns ColumnsOf(const ResultsTable& t) {
   return c;
 }
 
-// every row's cells, and whether it ran (an empty error)
+// every row's cells before its metrics (index, values) and whether it ran
 struct Rows {
   std::vector<std::vector<std::string>> cells;
   std::vector<bool> ran;
@@ -48,10 +48,11 @@ struct Rows {
 
 Rows ReadRows(const ResultsTable& t) {
   Rows r;
-  for (std::size_t i = 0; i < t.lines.size(); ++i) {
-    ResultRow row = RowOf(t, i);
-    r.cells.push_back(std::move(row.cells));
-    r.ran.push_back(row.ran);
+  for (const ResultRow& row : t.rows) {
+    std::vector<std::string> cells{std::to_string(row.index)};
+    cells.insert(cells.end(), row.values.begin(), row.values.end());
+    r.cells.push_back(std::move(cells));
+    r.ran.push_back(row.ran());
   }
   return r;
 }
@@ -74,12 +75,12 @@ nlohmann::ordered_json JsonNumber(double v) {
 }  // namespace
 
 SweepStatistics AnalyseSweep(const ResultsTable& table, const std::string& source) {
-  if (table.lines.empty()) throw InputError(source + ": results.csv has no case to analyse");
+  if (table.rows.empty()) throw InputError(source + ": results.csv has no case to analyse");
   const Columns c = ColumnsOf(table);
   const Rows rows = ReadRows(table);
   SweepStatistics s;
   s.sweep = table.sweep;
-  s.cases = table.lines.size();
+  s.cases = table.rows.size();
   for (bool ran : rows.ran) s.failed += ran ? 0 : 1;
 
   // the metrics over the cases that ran
@@ -88,7 +89,8 @@ SweepStatistics AnalyseSweep(const ResultsTable& table, const std::string& sourc
     MetricDistribution d;
     d.metric = MetricColumns()[m];
     for (std::size_t i = 0; i < rows.cells.size(); ++i) {
-      d.values.push_back(rows.ran[i] ? Number(rows.cells[i][c.first_metric + m]) : kNaN);
+      const double v = table.rows[i].metrics.at(m);
+      d.values.push_back(rows.ran[i] && std::isfinite(v) ? v : kNaN);
     }
     std::vector<double> finite;
     for (double v : d.values) {
@@ -111,11 +113,17 @@ SweepStatistics AnalyseSweep(const ResultsTable& table, const std::string& sourc
 
   // the varied numeric parameters and their rank correlations with each metric
   for (std::size_t p = c.first_parameter; p < c.first_metric; ++p) {
+    // a numeric key's column must hold numbers; another (a name) is not correlated
+    const bool numeric_key = NumericPath(table.header[p]);
     std::vector<double> values;
     bool numeric = true;
     for (const auto& cells : rows.cells) {
       values.push_back(Number(cells[p]));
       numeric = numeric && std::isfinite(values.back());
+      if (numeric_key && !numeric) {
+        throw InputError(source + ": case " + cells[0] + ": column " + table.header[p] + ": '" +
+                         cells[p] + "' is not a finite number, and the key is numeric");
+      }
     }
     if (!numeric) continue;
     if (std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); })) {
@@ -170,9 +178,9 @@ std::vector<PairedComparison> ComparePaired(const ResultsTable& first,
                      ": the results have different columns; a paired comparison needs "
                      "two sweeps over the same parameters");
   }
-  if (first.lines.size() != second.lines.size()) {
-    throw InputError(both + ": " + std::to_string(first.lines.size()) + " against " +
-                     std::to_string(second.lines.size()) +
+  if (first.rows.size() != second.rows.size()) {
+    throw InputError(both + ": " + std::to_string(first.rows.size()) + " against " +
+                     std::to_string(second.rows.size()) +
                      " cases; a paired comparison needs the same cases");
   }
   const Columns c = ColumnsOf(first);
@@ -201,8 +209,8 @@ std::vector<PairedComparison> ComparePaired(const ResultsTable& first,
     std::vector<double> ratios;
     for (std::size_t i = 0; i < a.cells.size(); ++i) {
       if (!a.ran[i] || !b.ran[i]) continue;
-      const double x = Number(a.cells[i][c.first_metric + m]);
-      const double y = Number(b.cells[i][c.first_metric + m]);
+      const double x = first.rows[i].metrics.at(m);
+      const double y = second.rows[i].metrics.at(m);
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
       ++pc.pairs;
       pc.first_below += x < y ? 1 : 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <map>
@@ -12,6 +13,7 @@
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/sim/mujoco_messages.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -40,7 +42,65 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+// a case whose spec could not be built: the sweep's hash and the case's values
+std::string UnbuiltCaseHash(const SweepSpec& sweep, std::size_t index) {
+  std::string text = sweep.hash + "\n";
+  for (const std::string& v : sweep.cases.at(index)) text += v + "\n";
+  return TextHash(text);
+}
+
+// the first metric that is infinite, as an error; "" when none is (an undefined one,
+// NaN, is an empty cell, not a failure)
+std::string InfiniteMetric(const experiment::RunMetrics& m) {
+  const std::vector<double> values = MetricValues(m);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::isinf(values[i])) return "metric " + MetricColumns()[i] + " is infinite: not averaged";
+  }
+  return "";
+}
+
 }  // namespace
+
+const std::vector<std::string>& MetricColumns() {
+  static const std::vector<std::string> columns = {
+      "steady_state_max_mm", "steady_state_avg_mm", "tracking_max_mm",
+      "tracking_avg_mm",     "tracking_rms_mm",     "chattering_v_per_s",
+      "u_power_share_above_10hz", "u_max_abs_v"};
+  return columns;
+}
+
+std::vector<double> MetricValues(const experiment::RunMetrics& m) {
+  return {m.steady_state_max_mm, m.steady_state_avg_mm, m.tracking_max_mm,
+          m.tracking_avg_mm,     m.tracking_rms_mm,     m.chattering_v_per_s,
+          m.u_power_share_above_10hz, m.u_max_abs_v};
+}
+
+const char* CaseFailureName(CaseFailure failure) {
+  switch (failure) {
+    case CaseFailure::kNone:
+      return "none";
+    case CaseFailure::kInput:
+      return "input";
+    case CaseFailure::kDiverged:
+      return "diverged";
+    case CaseFailure::kNonFinite:
+      return "non_finite";
+    case CaseFailure::kInternal:
+      return "internal";
+  }
+  return "internal";
+}
+
+bool CaseFailureNamed(const std::string& name, CaseFailure* failure) {
+  for (const CaseFailure f : {CaseFailure::kNone, CaseFailure::kInput, CaseFailure::kDiverged,
+                              CaseFailure::kNonFinite, CaseFailure::kInternal}) {
+    if (name == CaseFailureName(f)) {
+      *failure = f;
+      return true;
+    }
+  }
+  return false;
+}
 
 Shard ParseShard(const std::string& text, const std::string& flag) {
   const std::size_t slash = text.find('/');
@@ -113,15 +173,24 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
           c = std::make_unique<CaseExperiment>(BuildCase(sweep, r.index));
           model = cache.Get(*c);
         }
+        r.spec_hash = CaseSpecHash(c->spec);
         const std::vector<io::LogRow> rows = experiment::RunExperiment(c->spec, *model);
         r.metrics = experiment::ComputeMetrics(rows, c->spec.joint1);
         r.metrics.segments.clear();  // per-window figures are not part of a sweep's row
-        r.ok = true;
+        r.error = InfiniteMetric(r.metrics);
+        r.failure = r.error.empty() ? CaseFailure::kNone : CaseFailure::kNonFinite;
+        r.ok = r.error.empty();
+      } catch (const sim::UnstableSimulation& e) {
+        r.failure = CaseFailure::kDiverged;
+        r.error = OneLine(e.what());
       } catch (const InputError& e) {
+        r.failure = CaseFailure::kInput;
         r.error = OneLine(e.what());
       } catch (const std::exception& e) {
+        r.failure = CaseFailure::kInternal;
         r.error = OneLine(std::string("internal error: ") + e.what());
       }
+      if (r.spec_hash.empty()) r.spec_hash = UnbuiltCaseHash(sweep, r.index);
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
         ++done;  // a case another run took counts as done here

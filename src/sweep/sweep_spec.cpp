@@ -69,11 +69,19 @@ std::string ModelKey(const experiment::ExperimentSpec& spec) {
 }
 
 // what the checks against the compiled model read: the model, the mass case, the
-// trajectories (no sweep varies them) and the cylinder's stroke
+// trajectories (no sweep varies them), the cylinder's stroke, and the belt with the
+// steps that must resolve it
 std::string ModelCheckKey(const experiment::ExperimentSpec& spec) {
   std::string key = spec.model_file.string() + "\n" + spec.mass_case + "\n";
+  for (const spec::FlatField& f : spec::Flatten(spec.document)) {
+    if (f.path == "physics_timestep_s" || f.path == "control_period_s") {
+      key += f.path + "=" + f.value + "\n";
+    }
+  }
   for (const spec::FlatField& f : spec::Flatten(spec.profile)) {
-    if (f.path.rfind("pneumatics.cylinder.", 0) == 0) key += f.path + "=" + f.value + "\n";
+    if (f.path.rfind("pneumatics.cylinder.", 0) == 0 || f.path.rfind("belt.", 0) == 0) {
+      key += f.path + "=" + f.value + "\n";
+    }
   }
   return key;
 }
@@ -172,6 +180,38 @@ void CheckPath(const SweepSpec& s, const Parameter& p, std::size_t j) {
 
 }  // namespace
 
+std::string TextHash(const std::string& text) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, Fnv1a(text, 0xcbf29ce484222325ULL));
+  return hex;
+}
+
+std::string CaseSpecHash(const experiment::ExperimentSpec& spec) {
+  std::string text = spec.model_file.string() + "\n" + spec.robot_file.string() + "\n";
+  for (const spec::FlatField& f : spec::Flatten(spec.document)) {
+    text += f.path + "=" + f.value + "\n";
+  }
+  for (const spec::FlatField& f : spec::Flatten(spec.profile)) {
+    text += "robot." + f.path + "=" + f.value + "\n";
+  }
+  // the structured parts (Flatten lists them without a value)
+  for (const spec::RawYaml* raw : {&spec.document.trajectories, &spec.document.controller.schedule}) {
+    if (raw->node.IsDefined()) text += YAML::Dump(raw->node) + "\n";
+  }
+  return TextHash(text);
+}
+
+bool NumericPath(const std::string& path) {
+  const spec::FlatField* f = nullptr;
+  const std::vector<spec::FlatField> fields = IsRobotPath(path)
+                                                  ? spec::Flatten(spec::RobotProfile{})
+                                                  : spec::Flatten(spec::ExperimentFile{});
+  f = FindField(fields, PathInFile(path));
+  return f != nullptr && (f->kind == spec::FieldKind::kNumber ||
+                          f->kind == spec::FieldKind::kInteger ||
+                          f->kind == spec::FieldKind::kSeed);
+}
+
 const char* DesignName(Design design) {
   switch (design) {
     case Design::kGrid:
@@ -250,13 +290,8 @@ SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& valida
   MakeCases(s, sampled_cases, root);
   for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
 
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const std::string& part : {text, ReadText(s.base_file), ReadText(s.base.robot_file)}) {
-    h = Fnv1a(part + '\0', h);
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
-  s.hash = hex;
+  s.hash = TextHash(text + '\0' + ReadText(s.base_file) + '\0' + ReadText(s.base.robot_file) +
+                    '\0');
   // the base against its compiled model (about 30 ms); what it finds depends on the
   // files' text alone, which the hash covers (a job array's tasks skip it)
   if (s.hash != validated_hash) {

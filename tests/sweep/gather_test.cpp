@@ -26,6 +26,8 @@ std::vector<CaseResult> Results(const std::vector<std::size_t>& indices) {
     c.ok = i % 5 != 0;
     c.metrics.tracking_max_mm = static_cast<double>(i) + 0.1;
     if (!c.ok) c.error = "case " + std::to_string(i) + " failed";
+    if (!c.ok) c.failure = CaseFailure::kInput;
+    c.spec_hash = "spec of case " + std::to_string(i);
     r.push_back(c);
   }
   return r;
@@ -85,6 +87,19 @@ TEST(Gather, RefusesMissingRepeatedAndForeignShards) {
   EXPECT_NE(foreign.find("not of the same sweep"), std::string::npos) << foreign;
   EXPECT_NE(foreign.find("gather_o3of3"), std::string::npos) << foreign;
 
+  // a shard whose row was edited by hand (ppva -> spva): refused naming the folder's
+  // results.csv, its line and its case
+  {
+    std::string text = pneumarm::testing::ReadText(two / "results.csv");
+    const std::size_t at = text.find("\n4,ppva,");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.replace(at, 8, "\n4,spva,");
+    std::ofstream(two / "results.csv", std::ios::trunc) << text;
+    const std::string edited = ErrorOf({one, two, three});
+    EXPECT_NE(edited.find((two / "results.csv").string() + ": line 3 (case 4): the row is not"),
+              std::string::npos) << edited;
+  }
+
   // a slice whose rows are not its cases
   WriteTable(two, MakeTable(s, Shard{2, 3}, Results({1, 4})));
   EXPECT_NE(ErrorOf({one, two, three}).find("exactly the cases"), std::string::npos);
@@ -117,7 +132,12 @@ TEST(Gather, ClaimedShardsHoldingEachCaseOnceMerge) {
   // one task may have taken every case
   const auto none = claimed(2, {});
   const auto all = claimed(1, ShardCases(8, Shard{}));
-  EXPECT_EQ(GatherShards({all, none}).lines, ReadTable(whole).lines);
+  const auto lines = [](const ResultsTable& t) {
+    std::vector<std::string> l;
+    for (const ResultRow& row : t.rows) l.push_back(RowText(row));
+    return l;
+  };
+  EXPECT_EQ(lines(GatherShards({all, none})), lines(ReadTable(whole)));
 
   const std::string twice = ErrorOf({one, claimed(2, {1, 4, 5, 7})});
   EXPECT_NE(twice.find("case 4 is in"), std::string::npos) << twice;

@@ -16,6 +16,13 @@
 namespace pneumarm::sweep {
 namespace {
 
+// each row's record of results.csv
+std::vector<std::string> Lines(const ResultsTable& t) {
+  std::vector<std::string> lines;
+  for (const ResultRow& row : t.rows) lines.push_back(RowText(row));
+  return lines;
+}
+
 const std::string kSweeps = std::string(PNEUMARM_SOURCE_DIR) + "/config/sweeps/";
 
 // two made-up results of the smoke sweep: case 1 ran, case 3 failed
@@ -34,6 +41,7 @@ ResultsTable Example() {
   ran.metrics.u_max_abs_v = std::nan("");
   CaseResult failed;
   failed.index = 3;
+  failed.failure = CaseFailure::kInput;
   failed.error = "x.yaml: a: \"bad\", really";
   return MakeTable(s, Shard{2, 2}, {ran, failed});
 }
@@ -43,9 +51,10 @@ TEST(ResultsTable, RowsHoldValuesMetricsAndQuotedErrors) {
   EXPECT_EQ(t.header.front(), "index");
   EXPECT_EQ(t.header[1], "controller.type");
   EXPECT_EQ(t.header.back(), "error");
-  ASSERT_EQ(t.lines.size(), 2u);
-  EXPECT_EQ(t.lines[0], "1,spva,0.04,0.25,3,0.5,0.25,3,1,1.5,12.5,0.125,,");
-  EXPECT_EQ(t.lines[1], "3,spva,0.06,0.25,3,,,,,,,,,\"x.yaml: a: \"\"bad\"\", really\"");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(RowText(t.rows[0]), "1,spva,0.04,0.25,3,0.5,0.25,3,1,1.5,12.5,0.125,,");
+  EXPECT_EQ(RowText(t.rows[1]), "3,spva,0.06,0.25,3,,,,,,,,,\"x.yaml: a: \"\"bad\"\", really\"");
+  EXPECT_EQ(t.rows[1].failure, CaseFailure::kInput);
 }
 
 TEST(ResultsTable, SummaryCountsAndStatistics) {
@@ -60,6 +69,10 @@ TEST(ResultsTable, SummaryCountsAndStatistics) {
   EXPECT_EQ(j["metrics"]["tracking_max_mm"]["max"], 3.0);
   EXPECT_EQ(j["metrics"]["tracking_max_mm"]["cases"], 1);
   EXPECT_TRUE(j["metrics"]["u_max_abs_v"]["mean"].is_null());
+  ASSERT_EQ(j["rows"].size(), 2u);
+  EXPECT_EQ(j["rows"][1]["index"], 3);
+  EXPECT_EQ(j["rows"][1]["failure"], "input");
+  EXPECT_EQ(j["rows"][0]["row_hash"].get<std::string>().size(), 16u);
 }
 
 TEST(ResultsTable, ReadsBackWhatItWrote) {
@@ -68,8 +81,8 @@ TEST(ResultsTable, ReadsBackWhatItWrote) {
   WriteTable(dir, t);
   const ResultsTable back = ReadTable(dir);
   EXPECT_EQ(back.header, t.header);
-  EXPECT_EQ(back.lines, t.lines);
-  EXPECT_EQ(back.indices, t.indices);
+  EXPECT_EQ(Lines(back), Lines(t));
+  EXPECT_EQ(back.rows[1].failure, CaseFailure::kInput);
   EXPECT_EQ(back.hash, t.hash);
   EXPECT_EQ(back.shard.index, 2u);
   EXPECT_EQ(back.shard.count, 2u);
@@ -95,7 +108,80 @@ TEST(ResultsTable, BrokenFoldersAreRefusedByFile) {
   EXPECT_NE(error().find("summary.json: not a sweep summary"), std::string::npos) << error();
   WriteTable(dir, Example());
   std::ofstream(dir / "results.csv", std::ios::app) << "7,short\n";
-  EXPECT_NE(error().find("results.csv: line 4"), std::string::npos) << error();
+  EXPECT_NE(error().find("results.csv: 3 rows, but"), std::string::npos) << error();
+}
+
+// rewrites results.csv of `dir` with `from` replaced by `to` (once)
+void EditResults(const std::filesystem::path& dir, const std::string& from, const std::string& to) {
+  std::string text = pneumarm::testing::ReadText(dir / "results.csv");
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, from.size(), to);
+  std::ofstream(dir / "results.csv", std::ios::trunc) << text;
+}
+
+std::string ReadError(const std::filesystem::path& dir) {
+  try {
+    ReadTable(dir);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(ResultsTable, AnEditedRowIsRefusedNamingItsLineAndCase) {
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_edited");
+  WriteTable(dir, Example());
+  EditResults(dir, "1,spva,0.04", "1,ppva,0.04");
+  const std::string e = ReadError(dir);
+  EXPECT_NE(e.find("results.csv: line 2 (case 1): the row is not the one the run wrote"),
+            std::string::npos) << e;
+  // a row moved to another case's index
+  WriteTable(dir, Example());
+  EditResults(dir, "3,spva,0.06", "5,spva,0.06");
+  EXPECT_NE(ReadError(dir).find("line 3 (case 5): the row is not the one the run wrote for case 3"),
+            std::string::npos) << ReadError(dir);
+  // an edited metric
+  WriteTable(dir, Example());
+  EditResults(dir, ",12.5,", ",11.5,");
+  EXPECT_NE(ReadError(dir).find("(case 1): the row is not the one"), std::string::npos);
+}
+
+TEST(ResultsTable, ANonFiniteOrNonNumericCellIsRefusedNamingRowAndColumn) {
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_nonfinite");
+  for (const std::string bad : {"nan", "inf", "-inf", "abc"}) {
+    WriteTable(dir, Example());
+    EditResults(dir, ",12.5,", "," + bad + ",");
+    const std::string e = ReadError(dir);
+    EXPECT_NE(e.find("line 2 (case 1): column chattering_v_per_s: '" + bad +
+                     "' is not a finite number"),
+              std::string::npos) << e;
+  }
+  // a numeric key's column (the schema's dead_zone_fraction is a number)
+  WriteTable(dir, Example());
+  EditResults(dir, "3,spva,0.06", "3,spva,abc");
+  const std::string e = ReadError(dir);
+  EXPECT_NE(e.find("line 3 (case 3): column robot.pneumatics.valve.dead_zone_fraction: 'abc' is "
+                   "not a finite number, and the key is numeric"),
+            std::string::npos) << e;
+  // a failed case holding a metric
+  WriteTable(dir, Example());
+  EditResults(dir, "3,spva,0.06,0.25,3,,", "3,spva,0.06,0.25,3,1,");
+  EXPECT_NE(ReadError(dir).find("a failed case has no metrics"), std::string::npos)
+      << ReadError(dir);
+}
+
+TEST(ResultsTable, AnInfiniteMetricIsAFailedCaseNeverAveraged) {
+  // the runner's rule (sweep_runner.cpp): an infinite metric fails its case
+  CaseResult r;
+  r.index = 0;
+  r.failure = CaseFailure::kNonFinite;
+  r.error = "metric tracking_max_mm is infinite: not averaged";
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  const nlohmann::ordered_json j = Summary(MakeTable(s, Shard{}, {r}));
+  EXPECT_EQ(j["failed"], 1);
+  EXPECT_EQ(j["rows"][0]["failure"], "non_finite");
+  EXPECT_EQ(j["metrics"]["tracking_max_mm"]["cases"], 0);
 }
 
 TEST(ResultsTable, AnErrorOfSeveralLinesReadsBackAsOneRow) {
@@ -112,12 +198,11 @@ TEST(ResultsTable, AnErrorOfSeveralLinesReadsBackAsOneRow) {
   const std::filesystem::path dir = pneumarm::testing::FreshTempDir("results_table_multiline");
   WriteTable(dir, t);
   const ResultsTable back = ReadTable(dir);
-  ASSERT_EQ(back.lines.size(), 2u);
-  EXPECT_EQ(back.lines, t.lines);
-  EXPECT_EQ(back.indices, (std::vector<std::size_t>{0, 2}));
-  EXPECT_FALSE(RowOf(back, 0).ran);
-  EXPECT_TRUE(RowOf(back, 1).ran);
-  EXPECT_EQ(RowOf(back, 1).cells.at(0), "2");
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_EQ(Lines(back), Lines(t));
+  EXPECT_FALSE(back.rows[0].ran());
+  EXPECT_TRUE(back.rows[1].ran());
+  EXPECT_EQ(back.rows[1].index, 2u);
   EXPECT_EQ(Summary(back)["failed_indices"].dump(), "[0]");
   EXPECT_EQ(Summary(back)["metrics"]["tracking_max_mm"]["cases"], 1);
 }

@@ -29,24 +29,22 @@ ResultsTable Table(const std::string& name, const std::vector<std::string>& para
   for (const std::string& m : MetricColumns()) t.header.push_back(m);
   t.header.push_back("error");
   for (std::size_t i = 0; i < values.size(); ++i) {
-    std::string line = std::to_string(i);
+    ResultRow row;
+    row.index = i;
     char cell[40];
     for (double v : values[i]) {
-      std::snprintf(cell, sizeof cell, ",%.9g", v);
-      line += cell;
+      std::snprintf(cell, sizeof cell, "%.9g", v);
+      row.values.push_back(cell);
     }
     const bool fails = std::find(failed.begin(), failed.end(), i) != failed.end();
     for (std::size_t m = 0; m < MetricColumns().size(); ++m) {
-      if (fails) {
-        line += ",";
-      } else {
-        std::snprintf(cell, sizeof cell, ",%.9g", metric(values[i]));
-        line += cell;
-      }
+      row.metrics.push_back(fails ? std::nan("") : metric(values[i]));
     }
-    line += fails ? ",\"the simulation diverged, at t = 1 s\"" : ",";
-    t.indices.push_back(i);
-    t.lines.push_back(line);
+    if (fails) {
+      row.failure = CaseFailure::kDiverged;
+      row.error = "the simulation diverged, at t = 1 s";
+    }
+    t.rows.push_back(row);
   }
   return t;
 }

@@ -8,12 +8,19 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/metrics.hpp"
+#include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/spec/yaml_writer.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sweep {
@@ -132,7 +139,87 @@ TEST(SweepRunner, AFailingCaseIsItsErrorAndTheOthersRun) {
   EXPECT_FALSE(r[0].ok);
   EXPECT_NE(r[0].error.find("controller.nominal_mass_kg"), std::string::npos) << r[0].error;
   EXPECT_EQ(r[0].error.find('\n'), std::string::npos);
+  EXPECT_EQ(r[0].failure, CaseFailure::kInput);  // by the error's type
   EXPECT_TRUE(r[1].ok) << r[1].error;
+  EXPECT_EQ(r[1].failure, CaseFailure::kNone);
+}
+
+// the metrics' bits: equal figures, an undefined one (NaN) equal to an undefined one
+std::vector<std::uint64_t> Bits(const experiment::RunMetrics& m) {
+  std::vector<std::uint64_t> bits;
+  for (const double v : MetricValues(m)) {
+    std::uint64_t b = 0;
+    std::memcpy(&b, &v, sizeof b);
+    bits.push_back(b);
+  }
+  return bits;
+}
+
+// issue 19: each case of the smoke sweep is `run` of its own spec, bit for bit: the
+// case's document and profile written by the one writer into files, loaded and run as
+// `pneumarm run` loads and runs a file
+TEST(SweepRunner, EveryCaseOfTheSmokeSweepIsARunOfItsOwnSpecBitForBit) {
+  const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
+  std::vector<std::size_t> all(s.cases.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const std::vector<CaseResult> swept = RunCases(s, all, 2);
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("sweep_runner_own_spec");
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    ASSERT_TRUE(swept[i].ok) << swept[i].error;
+    const CaseExperiment c = BuildCase(s, i);
+    const std::string stem = "case" + std::to_string(i);
+    std::ofstream(dir / (stem + "_robot.yaml"))
+        << spec::WriteRobotProfile(c.spec.profile, {"smoke case " + std::to_string(i)});
+    spec::ExperimentFile document = c.spec.document;
+    document.robot = stem + "_robot.yaml";
+    std::ofstream(dir / (stem + ".yaml"))
+        << spec::WriteYaml(document, {"smoke case " + std::to_string(i)});
+    const experiment::ExperimentSpec own = experiment::LoadExperiment(dir / (stem + ".yaml"));
+    // the files read back as the case's spec (but for the robot file's name)
+    EXPECT_EQ(spec::WriteRobotProfile(own.profile, {}), spec::WriteRobotProfile(c.spec.profile, {}));
+    document.robot = c.spec.document.robot;
+    spec::ExperimentFile own_document = own.document;
+    own_document.robot = c.spec.document.robot;
+    EXPECT_EQ(spec::WriteYaml(own_document, {}), spec::WriteYaml(document, {}));
+    const sim::ArmModel model = experiment::BuildArmModel(own);
+    const experiment::RunMetrics m =
+        experiment::ComputeMetrics(experiment::RunExperiment(own, model), own.joint1);
+    EXPECT_EQ(Bits(m), Bits(swept[i].metrics));
+  }
+}
+
+// issue 19: a sweep over robot.belt.model gives each case the figures of a sweep of that
+// value alone (the compiled-model cache keyed on the belt: once the rigid case took
+// the flexible model's figures)
+TEST(SweepRunner, EachBeltModelOfASweepHasTheFiguresOfItsOwnSweep) {
+  const auto sweep = [](const std::string& name, const std::string& models) {
+    const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / (name + ".yaml");
+    // the datasheet belt's mode (156 Hz at the 134 kg pose) at the smoke's 0.45 ms step:
+    // omega h = 0.44, resolved
+    std::ofstream(file) << "base: " << kSweeps << "smoke_base.yaml\n"
+                        << "parameters:\n"
+                        << "  - {path: robot.belt.model, values: [" << models << "]}\n"
+                        << "  - {path: duration_s, value: 1.5}\n";
+    const SweepSpec s = LoadSweep(file);
+    std::vector<std::size_t> all(s.cases.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    return RunCases(s, all, 2);
+  };
+  const std::vector<CaseResult> both = sweep("sweep_runner_belts", "flexible, rigid");
+  const std::vector<CaseResult> flexible = sweep("sweep_runner_flexible", "flexible");
+  const std::vector<CaseResult> rigid = sweep("sweep_runner_rigid", "rigid");
+  ASSERT_EQ(both.size(), 2u);
+  ASSERT_EQ(flexible.size(), 1u);
+  ASSERT_EQ(rigid.size(), 1u);
+  for (const CaseResult* r : {&both[0], &both[1], &flexible[0], &rigid[0]}) {
+    ASSERT_TRUE(r->ok) << r->error;
+  }
+  EXPECT_EQ(Bits(both[0].metrics), Bits(flexible[0].metrics));
+  EXPECT_EQ(Bits(both[1].metrics), Bits(rigid[0].metrics));
+  // and the two models differ (the belt's mode is in the figures)
+  EXPECT_NE(both[0].metrics.chattering_v_per_s, both[1].metrics.chattering_v_per_s);
+  EXPECT_NE(both[0].spec_hash, both[1].spec_hash);
 }
 
 TEST(RunCases, AStopSignalEndsTheSweepWithoutStartingTheCasesLeft) {

@@ -9,7 +9,8 @@
 
 namespace pneumarm::sweep {
 
-// reads the shard folders and merges them; throws InputError naming the folder when
+// reads the shard folders and merges them (ReadTable refuses a row that does not match
+// its hash in its summary.json: edited, or another case's); throws InputError naming the folder when
 // one is of another sweep (spec hash, columns, case count or N differ), two are the
 // same slice, a slice is missing, or a slice's rows are not its cases; shards of cases
 // claimed by a job array's tasks (ResultsTable::claimed, all or none) must together hold

@@ -5,8 +5,15 @@
 //    empty when undefined or failed) and its error (quoted, empty when it ran)
 //  - summary.json: the sweep's name, spec hash and design, the shard, the counts of
 //    cases, failed cases and, per metric, count/min/mean/max over the cases that ran,
-//    computed from the cells of results.csv (so a gathered table summarises the same)
+//    computed from the metrics as results.csv holds them (so a gathered table
+//    summarises the same), and per row ("rows") its case index, the hash of its case's
+//    spec (CaseSpecHash), how it failed ("none", "input", "diverged", "non_finite",
+//    "internal") and the hash of the row (its spec hash, failure and CSV record): a
+//    row edited after the run, or moved to another case, no longer matches its hash
 // Nothing in either depends on the machine, the threads or the time of the run.
+// Reading a table back refuses, naming line, case and column, a metric cell that is not
+// a finite number (an undefined metric is an empty cell), a cell of a numeric key's
+// column that is not a finite number, and a row that does not match its hash.
 
 #include <cstddef>
 #include <filesystem>
@@ -20,8 +27,23 @@
 
 namespace pneumarm::sweep {
 
-// the metric columns of results.csv, in order
-const std::vector<std::string>& MetricColumns();
+// one row of a results table: one case
+struct ResultRow {
+  std::size_t index = 0;            // in SweepSpec::cases
+  std::vector<std::string> values;  // per parameter: as written into the YAML
+  // per MetricColumns(): as results.csv holds it (%.9g); NaN when undefined or failed
+  std::vector<double> metrics;
+  CaseFailure failure = CaseFailure::kNone;
+  std::string error;                // when failed: one line naming what failed
+  std::string spec_hash;            // CaseSpecHash of the case (CaseResult::spec_hash)
+  bool ran() const { return failure == CaseFailure::kNone; }
+};
+
+// the record of `row` in results.csv (without its line break)
+std::string RowText(const ResultRow& row);
+
+// the hash of `row`: over its spec hash, its failure and RowText (16 hex digits)
+std::string RowHash(const ResultRow& row);
 
 struct ResultsTable {
   std::string sweep;        // SweepSpec::name
@@ -32,10 +54,8 @@ struct ResultsTable {
   // a job array task's shard: the cases it claimed (any of the sweep's), not the slice
   // i % N; summary.json's shard says "cases": "claimed"
   bool claimed = false;
-  std::vector<std::string> header;           // results.csv's columns
-  std::vector<std::size_t> indices;          // per row: the case index
-  std::vector<std::string> lines;            // per row: its record of results.csv as
-                                             // written (an error may span lines)
+  std::vector<std::string> header;  // results.csv's columns
+  std::vector<ResultRow> rows;      // in index order
 };
 
 // the table of `results` (cases of `shard` of `sweep`, in index order)
@@ -48,16 +68,8 @@ nlohmann::ordered_json Summary(const ResultsTable& table);
 // writes results.csv and summary.json into `dir` (which must exist)
 void WriteTable(const std::filesystem::path& dir, const ResultsTable& table);
 
-// one row of a results table, read from its record
-struct ResultRow {
-  std::vector<std::string> cells;  // before its error: index, values, metrics (as text)
-  bool ran = false;                // its error cell is empty
-};
-
-// row `row` of `table`
-ResultRow RowOf(const ResultsTable& table, std::size_t row);
-
-// reads a folder WriteTable wrote; throws InputError naming the file and what is wrong
+// reads a folder WriteTable wrote; throws InputError naming the file (and the line,
+// case and column) and what is wrong
 ResultsTable ReadTable(const std::filesystem::path& dir);
 
 }  // namespace pneumarm::sweep

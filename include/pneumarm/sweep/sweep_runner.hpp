@@ -32,12 +32,37 @@ std::vector<std::size_t> ShardCases(std::size_t total, const Shard& shard);
 // it takes over the ends of the slices other tasks have not reached yet
 std::vector<std::size_t> ClaimOrder(std::size_t total, const Shard& shard);
 
+// the metrics of a case, the columns of its row in results.csv, in order
+const std::vector<std::string>& MetricColumns();
+
+// the values of `metrics` in the order of MetricColumns()
+std::vector<double> MetricValues(const experiment::RunMetrics& metrics);
+
+// how a case failed, from the type of its error
+enum class CaseFailure {
+  kNone,       // it ran and was measured
+  kInput,      // a value the reader or the checks refuse (InputError)
+  kDiverged,   // the simulation diverged (sim::UnstableSimulation)
+  kNonFinite,  // it ran, but a metric came out infinite (never averaged)
+  kInternal,   // any other exception: a defect
+};
+
+// "none", "input", "diverged", "non_finite", "internal"
+const char* CaseFailureName(CaseFailure failure);
+
+// the failure named `name` (CaseFailureName); false when no failure has that name
+bool CaseFailureNamed(const std::string& name, CaseFailure* failure);
+
 // what one case gave
 struct CaseResult {
   std::size_t index = 0;           // in SweepSpec::cases
-  bool ok = false;                 // ran and was measured
+  bool ok = false;                 // ran and was measured (failure == kNone)
+  CaseFailure failure = CaseFailure::kNone;
   experiment::RunMetrics metrics;  // when ok
   std::string error;               // when not ok: one line naming what failed
+  // CaseSpecHash of its spec; a case whose spec could not be built: the hash of the
+  // sweep's hash and the case's values
+  std::string spec_hash;
 };
 
 // called after each case with the counts so far (serialised; from the workers)

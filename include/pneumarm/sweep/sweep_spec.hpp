@@ -57,6 +57,18 @@ struct CaseExperiment {
   std::string model_key;
 };
 
+// 16 hex digits of FNV-1a (64 bits) over `text`: an identity of inputs and outputs (not
+// a security measure)
+std::string TextHash(const std::string& text);
+
+// the hash of a case's spec: every key of its document and of its robot profile as the
+// one writer writes it (spec::Flatten), with the model and robot files as resolved
+std::string CaseSpecHash(const experiment::ExperimentSpec& spec);
+
+// whether the sweep path `path` (e.g. controller.nominal_mass_kg, robot.belt.model) is a
+// numeric key of the schema (a number, an integer or a seed)
+bool NumericPath(const std::string& path);
+
 // "grid", "latin_hypercube", "monte_carlo"
 const char* DesignName(Design design);
 
