@@ -521,7 +521,7 @@ void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& 
   est += Printf("%d 0 %.6g loop_delay_s%s\n", index,
                 f.delay_s > 0.0 ? 100.0 * tq * f.delay_std_error_s / f.delay_s : 0.0,
                 f.delay_at_bound ? "(bound)" : "");
-  std::string script = experiment::GnuplotPngTerminal(1500, 1300);
+  std::string script = plot::GnuplotPngTerminal(1500, 1300);
   script += "set output '" + png.filename().string() + "'\n";
   script += "set multiplot layout 3,3 title " +
             Printf("'identify, piston model: %s'", log.file.filename().c_str()) + "\n";
@@ -562,7 +562,7 @@ void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& 
   script += "plot 'estimates.dat' u 1:($3 > 0 ? $3 : 1e-3):xtic(4) w boxes lc 'blue' notitle\n";
   script += "unset multiplot\n";
   const std::filesystem::path dir = png.parent_path().empty() ? "." : png.parent_path();
-  experiment::RunGnuplotJob(dir, script,
+  plot::RunGnuplotJob(dir, script,
                             {{"full.dat", full}, {"cost.dat", cost},
                              {"estimates.dat", est}},
                             {png.filename().string()});

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -119,18 +120,32 @@ py::dict Sweep(const fs::path& file, int jobs) {
     config::ThrowIfInterrupted();
     table = sweep::MakeTable(s, sweep::Shard{}, results);
   });
-  const std::size_t n = table.lines.size();
-  const std::size_t columns = table.header.size();
-  // the last column is the error; the others are the row's cells
-  std::vector<std::vector<std::string>> cells(columns - 1, std::vector<std::string>(n));
+  // results.csv's columns from the table's rows: index, the parameters as written (as
+  // numbers where every one is), the metrics (NaN where undefined or failed), the error
+  const std::size_t n = table.rows.size();
+  const std::size_t parameters = n == 0 ? 0 : table.rows.front().values.size();
+  std::vector<double> index(n);
+  std::vector<std::vector<std::string>> values(parameters, std::vector<std::string>(n));
+  std::vector<std::vector<double>> metrics(table.header.size() - 2 - parameters,
+                                           std::vector<double>(n));
   py::list errors;
   for (std::size_t r = 0; r < n; ++r) {
-    const sweep::ResultRow row = sweep::RowOf(table, r);
-    for (std::size_t j = 0; j + 1 < columns && j < row.cells.size(); ++j) cells[j][r] = row.cells[j];
-    errors.append(results[r].ok ? std::string() : results[r].error);
+    const sweep::ResultRow& row = table.rows[r];
+    index[r] = static_cast<double>(row.index);
+    for (std::size_t j = 0; j < parameters; ++j) values[j][r] = row.values[j];
+    for (std::size_t j = 0; j < metrics.size(); ++j) {
+      metrics[j][r] = row.ran() ? row.metrics[j] : std::numeric_limits<double>::quiet_NaN();
+    }
+    errors.append(row.error);
   }
   py::dict d;
-  for (std::size_t j = 0; j + 1 < columns; ++j) d[py::str(table.header[j])] = Column(cells[j]);
+  d[py::str(table.header.front())] =
+      py::array_t<double>(static_cast<py::ssize_t>(n), index.data()).attr("astype")("int64");
+  for (std::size_t j = 0; j < parameters; ++j) d[py::str(table.header[1 + j])] = Column(values[j]);
+  for (std::size_t j = 0; j < metrics.size(); ++j) {
+    d[py::str(table.header[1 + parameters + j])] =
+        py::array_t<double>(static_cast<py::ssize_t>(n), metrics[j].data());
+  }
   d[py::str(table.header.back())] = py::module_::import("numpy").attr("array")(errors, "O");
   return d;
 }

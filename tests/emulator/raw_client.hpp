@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-namespace pneumarm::io {
+namespace pneumarm::emulator {
 
 using Bytes = std::vector<std::uint8_t>;
 
@@ -161,4 +161,4 @@ inline int ClosedByServer(const std::vector<std::unique_ptr<RawClient>>& clients
   return closed;
 }
 
-}  // namespace pneumarm::io
+}  // namespace pneumarm::emulator

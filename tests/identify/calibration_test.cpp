@@ -185,13 +185,6 @@ std::string SourceFile(const std::string& relative) {
   return std::string(PNEUMARM_SOURCE_DIR) + "/" + relative;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // the two 134 kg experiments on the nominal profile, as pneumarm calibrate loads them
 std::vector<experiment::ExperimentSpec> Specs134(const std::string& robot) {
   std::vector<experiment::ExperimentSpec> specs;
