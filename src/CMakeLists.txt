@@ -45,7 +45,7 @@ install(TARGETS pneumarm EXPORT pneumarmTargets)
 install(EXPORT pneumarmTargets NAMESPACE pneumarm:: FILE pneumarmTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 # the table of the modules: read by the layering test and by the installed package
-pneumarm_write_module_table(${PROJECT_BINARY_DIR}/pneumarmModules.cmake PROGRAM cli)
+pneumarm_write_module_table(${PROJECT_BINARY_DIR}/pneumarmModules.cmake PROGRAMS cli python)
 install(FILES ${PROJECT_BINARY_DIR}/pneumarmModules.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 

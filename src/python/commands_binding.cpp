@@ -174,6 +174,8 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
       identify::LinearFitOptions o;
       o.validation_fraction = validation_fraction;
       linear_report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, o);
+      linear_report.dead_zone_share = identify::DeadZoneShare(
+          identify::UniformLog(log), params.valve, linear_report.linear.fit_samples);
     }
     identify::PistonReport piston_report;
     if (piston) {
@@ -195,6 +197,8 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
     if (linear && piston) {
       json["linear"] = identify::ReportJson(linear_report);
       json["piston"] = identify::PistonReportJson(piston_report);
+      const identify::ModelChoice choice = identify::ChooseModel(linear_report, piston_report);
+      json["recommended_model"] = {{"model", choice.model}, {"reason", choice.reason}};
       text = identify::ReportText(linear_report) + "\n" + identify::PistonReportText(piston_report);
     } else if (linear) {
       json = identify::ReportJson(linear_report);

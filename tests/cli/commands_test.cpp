@@ -60,6 +60,7 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"render", "--replay"},
     {"identify", "log"},
     {"identify", "--robot"},
+    {"identify", "--validate"},
     {"identify", "--model"},
     {"sweep", "sweep"},
     {"sweep", "--shard"},

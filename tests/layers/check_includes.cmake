@@ -2,7 +2,7 @@
 # modules' table (TABLE, written by pneumarm_write_module_table from the declarations
 # in src/CMakeLists.txt): a module's sources may include its own headers, those of its
 # DEPS and PRIVATE_DEPS and what those export; its headers only its own, its DEPS' and
-# what those export; the program folder (src/cli) every module; any of them the headers
+# what those export; the front ends (src/cli, src/python) every module; any of them the headers
 # directly under include/pneumarm/ (input_error.hpp), which include only each other. A
 # file in a folder no module declares, or an include of such a folder, is refused too.
 #
@@ -85,7 +85,7 @@ foreach(file IN LISTS files)
     string(REGEX REPLACE "^include/pneumarm/" "" rel ${file})
     set(side exports)
   endif()
-  if(side STREQUAL "sources" AND rel MATCHES "^${pneumarm_program_dir}/")
+  if(side STREQUAL "sources" AND rel MATCHES "^(${pneumarm_program_dir})/")
     set(module "(program)")
     set(allowed ${pneumarm_modules} "(root)")
   elseif(side STREQUAL "sources" AND NOT rel MATCHES "/")
