@@ -6,26 +6,11 @@
 
 namespace pneumarm::control {
 
-const char* ControllerName(ControllerKind kind) noexcept {
-  switch (kind) {
-    case ControllerKind::kSpva:
-      return "spva";
-    case ControllerKind::kPpva:
-      return "ppva";
-    case ControllerKind::kPpvaMujoco:
-      return "ppva_mujoco";
-    case ControllerKind::kOpenLoop:
-      return "open_loop";
-  }
-  return "unknown";
-}
-
 ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner)
-    : spec_(std::move(spec)), steiner_(steiner) {
-  if (spec_.controller != ControllerKind::kOpenLoop) {
-    controller_ = std::make_unique<PvaController>(spec_.pva);
-  }
-}
+    : spec_(std::move(spec)),
+      steiner_(steiner),
+      entry_(&ControllerEntryOf(spec_.controller)),
+      controller_(MakeController(spec_)) {}
 
 void ControlCycle::Reset() noexcept {
   if (controller_) controller_->Reset();
@@ -46,8 +31,10 @@ double ControlCycle::Step(const Sample& sample, Telemetry& out) noexcept {
     in.y_d_m = ref.position;
     in.dy_d_m_per_s = ref.velocity;
     in.ddy_d_m_per_s2 = ref.acceleration;
-    in.mass_kg = spec_.controller == ControllerKind::kPpvaMujoco ? sample.external_mass_kg
-                                                                 : me_steiner_kg;
+    in.mass_kg =
+        entry_->mass == MassSource::kExternal ? sample.external_mass_kg : me_steiner_kg;
+    in.p_a_pa = sample.pressure_a_pa;
+    in.p_b_pa = sample.pressure_b_pa;
     u_v = controller_->Step(in);
     const FeedbackGains g = controller_->last_gains();
     out.kp_v_per_m = g.kp_v_per_m;

@@ -27,7 +27,8 @@ PvaController::PvaController(const PvaConfig& config)
     : config_(Checked(config)),
       poles_(DesiredPoles(DesignDominantPair(config.poles), config.poles.third_pole_ratio)),
       desired_(CoefficientsFromPoles(poles_)),
-      nominal_gains_(GainsFromModel(Eq5(config.plant, config.nominal_mass_kg), desired_)),
+      nominal_model_(Eq5(config.plant, config.nominal_mass_kg)),
+      nominal_gains_(GainsFromModel(nominal_model_, desired_)),
       differentiator_(config.differentiator),
       dead_zone_(config.dead_zone) {
   Reset();
@@ -37,6 +38,7 @@ void PvaController::Reset() noexcept {
   differentiator_.Reset();
   telemetry_ = {};
   telemetry_.gains = nominal_gains_;
+  telemetry_.model = nominal_model_;
   telemetry_.gain_mass_kg = config_.nominal_mass_kg;
   rejected_mass_steps_ = 0;
 }
@@ -46,15 +48,21 @@ double PvaController::Step(const ControllerInput& in) noexcept {
   if (config_.mode == PvaMode::kScheduled) {
     if (in.mass_kg > 0.0 && std::isfinite(in.mass_kg)) {
       const double believed_kg = in.mass_kg * config_.mass_estimate_scale;
-      telemetry_.gains = GainsFromModel(Eq5(config_.plant, believed_kg), desired_);
+      telemetry_.model = Eq5(config_.plant, believed_kg);
+      telemetry_.gains = GainsFromModel(telemetry_.model, desired_);
       telemetry_.gain_mass_kg = believed_kg;
     } else {
       ++rejected_mass_steps_;
     }
   }
   const PvaGains& g = telemetry_.gains;
+  const LinearModel& m = telemetry_.model;
+  telemetry_.u_ff_v =
+      config_.reference_feedforward
+          ? (m.a1 * in.dy_d_m_per_s + m.a2 * in.ddy_d_m_per_s2) / m.b0
+          : 0.0;
   const double u = g.kp * (in.y_d_m - in.y_m) + g.kv * (in.dy_d_m_per_s - est.velocity) +
-                   g.ka * (in.ddy_d_m_per_s2 - est.acceleration);
+                   g.ka * (in.ddy_d_m_per_s2 - est.acceleration) + telemetry_.u_ff_v;
   telemetry_.estimate = est;
   telemetry_.u_pva_v = u;
   telemetry_.u_v = dead_zone_.Apply(u);

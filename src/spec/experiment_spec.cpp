@@ -212,8 +212,12 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   const ControllerSettings& c = f.controller;
   spec.controller = c.type;
   control::PvaConfig& pva = spec.pva;
-  pva.mode = c.type == ControllerKind::kSpva ? control::PvaMode::kFixed
-                                             : control::PvaMode::kScheduled;
+  pva.mode = c.type == ControllerKind::kSpva    ? control::PvaMode::kFixed
+             : c.type == ControllerKind::kPvaFf ? c.pva_ff_gains
+                                                : control::PvaMode::kScheduled;
+  pva.reference_feedforward = c.type == ControllerKind::kPvaFf;
+  spec.sliding_mode = c.sliding_mode;
+  spec.pid = c.pid;
   pva.nominal_mass_kg = c.nominal_mass_kg;
   pva.mass_estimate_scale = c.mass_estimate_scale;
   pva.poles = c.poles;
@@ -241,7 +245,16 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   }
   // the controller checks its own settings; report them against the file
   try {
-    control::PvaController check(pva);
+    control::CycleSpec check;
+    check.controller = c.type;
+    check.pva = pva;
+    check.sliding_mode = spec.sliding_mode;
+    check.pid = spec.pid;
+    if (c.type == ControllerKind::kOpenLoop) {
+      control::PvaController model_check(pva);
+    } else {
+      control::MakeController(check);
+    }
   } catch (const InputError& e) {
     throw InputError(origin.string() + ": controller: " + e.what());
   }
@@ -267,6 +280,8 @@ control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {
   control::CycleSpec c;
   c.controller = spec.controller;
   c.pva = spec.pva;
+  c.sliding_mode = spec.sliding_mode;
+  c.pid = spec.pid;
   c.valve_schedule = spec.valve_schedule;
   c.joint1 = spec.joint1;
   c.joint3 = spec.joint3;

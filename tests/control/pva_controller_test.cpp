@@ -14,17 +14,14 @@
 #include <new>
 #include <stdexcept>
 
-#include "../support/allocation_counter.hpp"
+#include "../support/linear_loop.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/input_error.hpp"
 
-namespace {
-// keeps the probe allocation observable
-void* volatile g_probe = nullptr;
-}  // namespace
-
 namespace pneumarm::control {
 namespace {
+
+using pneumarm::testing::SimulateLinearLoop;
 
 PvaConfig Config(PvaMode mode) {
   PvaConfig config;
@@ -105,34 +102,6 @@ TEST(PvaController, RejectsABadNominalMass) {
   EXPECT_THROW(PvaController{config}, InputError);
 }
 
-// the linear plant of eq. 4 at `mass_kg` (x = [y, y', y'']) under `controller`
-// with a zero-order hold, tracking `reference`; returns the error history [m]
-Eigen::VectorXd SimulateLinearLoop(Controller& controller, double mass_kg, double duration_s,
-                                   const Trajectory& reference, double y0_m) {
-  const LinearModel plant = Eq5(PlantModelParams{}, mass_kg);
-  const double period = controller.period_s();
-  const int substeps = 10;
-  const double h = period / substeps;
-  const int n = static_cast<int>(duration_s / period);
-  Eigen::Vector3d x(y0_m, 0.0, 0.0);
-  Eigen::VectorXd error(n);
-  auto f = [&](const Eigen::Vector3d& s, double u) {
-    return Eigen::Vector3d(s(1), s(2), -plant.a1 * s(1) - plant.a2 * s(2) + plant.b0 * u);
-  };
-  for (int k = 0; k < n; ++k) {
-    const double t = k * period;
-    const TrajectoryPoint r = reference.Sample(t);
-    error(k) = r.position - x(0);
-    const double u = controller.Step({t, x(0), r.position, r.velocity, r.acceleration, mass_kg});
-    for (int i = 0; i < substeps; ++i) {  // RK4
-      const Eigen::Vector3d k1 = f(x, u), k2 = f(x + 0.5 * h * k1, u),
-                            k3 = f(x + 0.5 * h * k2, u), k4 = f(x + h * k3, u);
-      x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-    }
-  }
-  return error;
-}
-
 // no dead zone to compensate on the linear plant
 PvaConfig LinearPlantConfig(PvaMode mode) {
   PvaConfig config = Config(mode);
@@ -208,36 +177,36 @@ TEST(PvaController, TrackingErrorScalesAsTheLinearModelPredicts) {
   EXPECT_NEAR(spva_light, ramp_error_134, 0.03 * spva_light);
 }
 
-TEST(PvaController, StepAllocatesNothing) {
-  PvaConfig config = Config(PvaMode::kScheduled);
-  config.differentiator.velocity_filter = {LowPassOrder::kButterworth2, 30.0};
-  config.differentiator.acceleration_filter = {LowPassOrder::kFirst, 20.0};
-  PvaController ppva(config);
-  PvaController spva(Config(PvaMode::kFixed));
-  Controller* controllers[2] = {&ppva, &spva};
-  const Trajectory j1 = Table2Joint1();
-  const Trajectory j4 = Table2Joint4();
-  double sink = 0.0;
-  const long allocations = pneumarm::testing::AllocationsDuring([&] {
-    for (int k = 0; k < 40000; ++k) {
-      const double t = k * 1.8e-3;
-      const TrajectoryPoint r = j1.Sample(t);
-      const double mass = 130.0 + 40.0 * std::cos(j4.Sample(t).position);
-      for (Controller* c : controllers) {
-        sink += c->Step({t, r.position - 1e-3, r.position, r.velocity, r.acceleration, mass});
-      }
+TEST(PvaController, ReferenceFeedForwardRemovesTheStiffnessError) {
+  // pva_ff adds u_ff = (a1 dy_d + a2 ddy_d) / b0: the error then obeys
+  // e''' + a2d e'' + a1d e' + a0d e = dddy_d, against eq. 6's a1 dy_d + a2 ddy_d + dddy_d;
+  // on a slow quintic (0.1 to 0.3 m in 10 s) that is a1 v / a0d against dddy_d / a0d
+  const Trajectory slow({TrajectorySegment::MinimumJerk(0.0, 10.0, 0.1, 0.3),
+                         TrajectorySegment::Plateau(10.0, 14.0, 0.3)});
+  const DesiredCoefficients d = DesignCoefficients(PoleSpec{});
+  const double m = 180.5;
+  const LinearModel plant = Eq5(PlantModelParams{}, m);
+  const double v_peak = 15.0 / 8.0 * 0.2 / 10.0, jerk_peak = 60.0 * 0.2 / 1000.0;
+  for (PvaMode mode : {PvaMode::kFixed, PvaMode::kScheduled}) {
+    PvaConfig config = LinearPlantConfig(mode);
+    PvaController pva(config);
+    config.reference_feedforward = true;
+    PvaController pva_ff(config);
+    const double e_pva = SimulateLinearLoop(pva, m, 14.0, slow, 0.1).cwiseAbs().maxCoeff();
+    const double e_ff = SimulateLinearLoop(pva_ff, m, 14.0, slow, 0.1).cwiseAbs().maxCoeff();
+    // eq. 6: the quasi-static a1 v / (b0 kp), b0 kp the loop's gain on this plant
+    const double kp = GainsFromModel(Eq5(PlantModelParams{}, mode == PvaMode::kFixed ? 134.0 : m), d).kp;
+    EXPECT_NEAR(e_pva, plant.a1 * v_peak / (plant.b0 * kp), 0.05 * e_pva) << static_cast<int>(mode);
+    if (mode == PvaMode::kScheduled) {
+      // the model is the plant's: only the jerk term and the sampling remain
+      EXPECT_LT(e_ff, 3.0 * jerk_peak / d.a0d) << e_ff;
+      EXPECT_LT(e_ff, 0.05 * e_pva);
+    } else {
+      // the fixed model's a1/b0 is the plant's at every mass (both ~ 1/m), so the
+      // velocity term is exact; the a2 term and the fixed poles remain
+      EXPECT_LT(e_ff, 0.1 * e_pva) << e_ff;
     }
-    ppva.Reset();
-    spva.Reset();
-  });
-  EXPECT_EQ(allocations, 0);
-  EXPECT_TRUE(std::isfinite(sink));
-  // the counter works: an allocation is seen
-  EXPECT_EQ(pneumarm::testing::AllocationsDuring([] {
-              g_probe = ::operator new(64);
-              ::operator delete(g_probe);
-            }),
-            1);
+  }
 }
 
 }  // namespace

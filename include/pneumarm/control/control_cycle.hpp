@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "pneumarm/control/controller.hpp"
+#include "pneumarm/control/controller_registry.hpp"
+#include "pneumarm/control/pid_controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
+#include "pneumarm/control/sliding_mode_controller.hpp"
 #include "pneumarm/control/sample.hpp"
 #include "pneumarm/control/trajectory.hpp"
 #include "pneumarm/control/valve_schedule.hpp"
@@ -16,21 +19,14 @@
 
 namespace pneumarm::control {
 
-// which controller drives the valve
-enum class ControllerKind {
-  kSpva,        // fixed gains at the nominal mass
-  kPpva,        // gains scheduled on the Steiner equivalent mass of the sampled q3, q4
-  kPpvaMujoco,  // gains scheduled on the sample's external mass (the simulation's own)
-  kOpenLoop,    // a valve-voltage schedule, no feedback
-};
-
-// "spva", "ppva", "ppva_mujoco", "open_loop"
-const char* ControllerName(ControllerKind kind) noexcept;
-
 // what the cycle runs: the controller and the references it follows
 struct CycleSpec {
   ControllerKind controller = ControllerKind::kPpva;
-  PvaConfig pva;                                  // unless open loop
+  // the plant model, nominal mass, differentiator and dead-zone inverse of every
+  // law, and the PVA's poles and scheduling (spva, ppva, ppva_mujoco, pva_ff)
+  PvaConfig pva;
+  SlidingModeConfig sliding_mode;                 // sliding_mode only
+  PidConfig pid;                                  // pid only
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to +-max_command_v, that keeps an excitation near the
@@ -64,7 +60,7 @@ struct Telemetry {
 
 class ControlCycle {
  public:
-  // throws InputError for a controller the PvaController refuses
+  // builds the law of the registry's table; throws InputError for a setting it refuses
   ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner);
 
   // forgets the controller's history, as at construction
@@ -80,6 +76,7 @@ class ControlCycle {
  private:
   CycleSpec spec_;
   inertia::SteinerParams steiner_;
+  const ControllerEntry* entry_;  // the law's row of the registry
   std::unique_ptr<Controller> controller_;  // null in open loop
 };
 

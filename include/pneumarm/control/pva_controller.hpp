@@ -6,6 +6,14 @@
 // with v and a from the Differentiator, then the dead-zone inverse and saturation.
 // The third configuration of the experiments, PPVA scheduled on MuJoCo's inertia
 // instead of the Steiner model, is this same class: the caller passes that mass.
+//
+// `pva_ff` is this class too, with the reference feed-forward on: the inverse of eq. 5
+// applied to the reference's velocity and acceleration,
+//   u_ff = (a1 dy_d + a2 ddy_d) / b0,
+// at the model the gains were designed at, added to eq. 6. On the linear model the
+// error then obeys e''' + a2d e'' + a1d e' + a0d e = dddy_d, so a ramp is followed with
+// no steady error, where eq. 6 alone leaves e = a1 dy_d / a0d (the mass's stiffness
+// term that the paper's law leaves to the feedback).
 
 #include "pneumarm/control/controller.hpp"
 #include "pneumarm/control/dead_zone_compensator.hpp"
@@ -34,6 +42,8 @@ struct PvaConfig {
   PoleSpec poles;                    // desired closed-loop dynamics
   DifferentiatorConfig differentiator;  // velocity/acceleration estimation
   DeadZoneConfig dead_zone;          // valve driver's dead-zone inverse and limit
+  // add u_ff = (a1 dy_d + a2 ddy_d) / b0 (the `pva_ff` law; false: the paper's eq. 6)
+  bool reference_feedforward = false;
 };
 
 // what one Step() computed, for logging
@@ -41,7 +51,9 @@ struct PvaTelemetry {
   PvaGains gains;               // gains used
   double gain_mass_kg = 0.0;    // mass the gains were designed at [kg]
   DerivativeEstimate estimate;  // estimated velocity [m/s], acceleration [m/s^2]
-  double u_pva_v = 0.0;         // eq. 6 output before the dead-zone inverse [V]
+  LinearModel model;            // eq. 5 at gain_mass_kg
+  double u_ff_v = 0.0;          // the reference feed-forward (0 unless configured) [V]
+  double u_pva_v = 0.0;         // eq. 6 (plus u_ff) before the dead-zone inverse [V]
   double u_v = 0.0;             // valve command returned [V]
 };
 
@@ -79,6 +91,7 @@ class PvaController final : public Controller {
   PvaConfig config_;
   Poles poles_;
   DesiredCoefficients desired_;
+  LinearModel nominal_model_;
   PvaGains nominal_gains_;
   Differentiator differentiator_;
   DeadZoneCompensator dead_zone_;

@@ -67,6 +67,9 @@ struct ControllerSettings {
   double saturation_v = 5.0;
   double position_hold_gain_v_per_m = 0.0;  // open loop only
   RawYaml schedule;                         // open loop only
+  control::PvaMode pva_ff_gains = control::PvaMode::kScheduled;  // pva_ff only
+  control::SlidingModeConfig sliding_mode;  // sliding_mode only
+  control::PidConfig pid;                   // pid only
 };
 
 // the keys of an experiment file as written
@@ -99,7 +102,9 @@ struct ExperimentSpec {
   double physics_timestep_s = 4.5e-4;  // the default: 4 physics steps per control period
   std::uint64_t seed = 1;
   ControllerKind controller = ControllerKind::kPpva;
-  control::PvaConfig pva;              // used unless open loop
+  control::PvaConfig pva;              // used unless open loop (every law's model)
+  control::SlidingModeConfig sliding_mode;  // sliding_mode only
+  control::PidConfig pid;                   // pid only
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to the valve's range, that keeps an excitation near the
@@ -134,16 +139,20 @@ void Visit(V& v, control::LowPassConfig& p) {
 
 template <class V>
 void Visit(V& v, ControllerSettings& p) {
-  Choice(v,
-         {"type", "", 0, 0, "",
-          "spva (fixed gains) | ppva (gains on the Steiner mass) | ppva_mujoco (on MuJoCo's "
-          "inertia) | open_loop (a valve schedule)",
-          Origin::kSetting, /*required=*/true},
-         p.type,
-         {{"spva", ControllerKind::kSpva},
-          {"ppva", ControllerKind::kPpva},
-          {"ppva_mujoco", ControllerKind::kPpvaMujoco},
-          {"open_loop", ControllerKind::kOpenLoop}});
+  {
+    // the choice list is the controller registry's table (control/controller_registry.hpp)
+    const std::vector<control::ControllerEntry>& table = control::ControllerTable();
+    std::vector<std::string> names;
+    int index = 0;
+    for (const control::ControllerEntry& entry : table) {
+      if (entry.kind == p.type) index = static_cast<int>(names.size());
+      names.emplace_back(entry.name);
+    }
+    v.Choice({"type", "", 0, 0, "", control::ControllerTypeDoc().c_str(), Origin::kSetting,
+              /*required=*/true},
+             names, index);
+    p.type = table[static_cast<std::size_t>(index)].kind;
+  }
   v.Number({"nominal_mass_kg", "kg", 10.0, 2000.0,
             "a tenth to ten times the arm's 86.5-180.5 kg: beyond, eq. 5 is another machine",
             "SPVA's design mass, PPVA's before the first valid mass (134 kg, DESIGN.md)",
@@ -204,6 +213,55 @@ void Visit(V& v, ControllerSettings& p) {
          "open loop: the valve's voltage segments (u_v, or u_begin_v..u_end_v, or prbs)",
          Origin::kSetting},
         p.schedule);
+  v.Section({"pva_ff", "pva_ff only: the PVA with feed-forward (control/pva_controller.hpp)",
+             false, false},
+            [&](auto& s) {
+              Choice(s,
+                     {"gains", "", 0, 0, "",
+                      "fixed (at nominal_mass_kg) | scheduled (on the Steiner mass)",
+                      Origin::kSetting},
+                     p.pva_ff_gains,
+                     {{"fixed", control::PvaMode::kFixed},
+                      {"scheduled", control::PvaMode::kScheduled}});
+            });
+  v.Section({"sliding_mode",
+             "sliding_mode only: the surface and boundary layer "
+             "(control/sliding_mode_controller.hpp)",
+             false, false},
+            [&](auto& s) {
+              s.Number({"settling_time_s", "s", 0.2, 60.0,
+                        "lambda = 5.834 / t_s; at 0.2 s and the ratio's 30 the fastest pole "
+                        "(875 rad/s) stays under half the 1.8 ms loop's Nyquist 1745 rad/s",
+                        "2 % settling of the surface's double pole -lambda (1.4 s, the PVA's)",
+                        Origin::kSetting},
+                       p.sliding_mode.settling_time_s);
+              s.Number({"reaching_pole_ratio", "-", 1.5, 30.0,
+                        "beyond the surface's pole, at most a decade and a half (the loop's "
+                        "bandwidth, see settling_time_s)",
+                        "the boundary layer's pole over lambda (10, the PVA's third pole)",
+                        Origin::kSetting},
+                       p.sliding_mode.reaching_pole_ratio);
+              s.Number({"switching_gain_v", "V", 0.01, 5.0, "up to the valve's 5 V range",
+                        "the switching term's amplitude K; the layer is phi = b0 K / r (1 V, "
+                        "assumption)",
+                        Origin::kAssumption},
+                       p.sliding_mode.switching_gain_v);
+            });
+  v.Section({"pid", "pid only: the repeated-pair design (control/pid_controller.hpp)", false,
+             false},
+            [&](auto& s) {
+              s.Number({"natural_frequency_rad_s", "rad/s", 0.5, 100.0,
+                        "a pair well inside the 1.8 ms loop's Nyquist 1745 rad/s; the design "
+                        "refuses one that needs a negative kd (under 3.8 rad/s at 134 kg)",
+                        "wn of the repeated pair (s^2 + a2/2 s + wn^2)^2 (5 rad/s, "
+                        "assumption)",
+                        Origin::kAssumption},
+                       p.pid.natural_frequency_rad_s);
+              s.Number({"integral_limit_v", "V", 0.0, 5.0, "at most the valve's 5 V range",
+                        "bound on the integrator's share of the command (2 V, assumption)",
+                        Origin::kAssumption},
+                       p.pid.integral_limit_v);
+            });
 }
 
 template <class V>
