@@ -11,8 +11,8 @@ namespace {
 
 const PidConfig& Checked(const PvaConfig& base, const PidConfig& law) {
   auto fail = [](const std::string& what) { throw InputError("PID controller: " + what); };
-  if (!(base.nominal_mass_kg > 0.0) || !std::isfinite(base.nominal_mass_kg)) {
-    fail("nominal_mass_kg must be > 0 kg, got " + std::to_string(base.nominal_mass_kg));
+  if (!(law.design_mass_kg > 0.0) || !std::isfinite(law.design_mass_kg)) {
+    fail("design_mass_kg must be > 0 kg, got " + std::to_string(law.design_mass_kg));
   }
   if (!(law.natural_frequency_rad_s > 0.0) || !std::isfinite(law.natural_frequency_rad_s)) {
     fail("natural_frequency_rad_s must be > 0, got " +
@@ -22,11 +22,11 @@ const PidConfig& Checked(const PvaConfig& base, const PidConfig& law) {
     fail("integral_limit_v must be >= 0 V, got " + std::to_string(law.integral_limit_v));
   }
   const PidGains g =
-      PidGainsFromModel(Eq5(base.plant, base.nominal_mass_kg), law.natural_frequency_rad_s);
+      PidGainsFromModel(Eq5(base.plant, law.design_mass_kg), law.natural_frequency_rad_s);
   if (g.kd < 0.0) {
-    const LinearModel m = Eq5(base.plant, base.nominal_mass_kg);
+    const LinearModel m = Eq5(base.plant, law.design_mass_kg);
     fail("natural_frequency_rad_s " + std::to_string(law.natural_frequency_rad_s) +
-         " needs a negative derivative gain at " + std::to_string(base.nominal_mass_kg) +
+         " needs a negative derivative gain at " + std::to_string(law.design_mass_kg) +
          " kg: it must be at least " +
          std::to_string(std::sqrt((m.a1 - m.a2 * m.a2 / 4.0) / 2.0)) + " rad/s");
   }
@@ -46,7 +46,7 @@ PidGains PidGainsFromModel(const LinearModel& m, double wn) noexcept {
 PidController::PidController(const PvaConfig& base, const PidConfig& law)
     : base_(base),
       law_(Checked(base, law)),
-      gains_(PidGainsFromModel(Eq5(base.plant, base.nominal_mass_kg), law.natural_frequency_rad_s)),
+      gains_(PidGainsFromModel(Eq5(base.plant, law.design_mass_kg), law.natural_frequency_rad_s)),
       differentiator_(base.differentiator),
       dead_zone_(base.dead_zone) {
   Reset();

@@ -37,7 +37,7 @@ Eigen::Vector4cd PidLoopPoles(const LinearModel& m, const PidGains& g) {
 TEST(PidController, PolesAreTheRepeatedPairOfEqualRealParts) {
   const PidConfig law;
   PidController pid(LinearPlantBase(), law);
-  const LinearModel m = Eq5(PlantModelParams{}, 134.0);
+  const LinearModel m = Eq5(PlantModelParams{}, law.design_mass_kg);
   const Eigen::Vector4cd poles = PidLoopPoles(m, pid.gains());
   const double wn = law.natural_frequency_rad_s;
   const double sigma = m.a2 / 4.0, wd = std::sqrt(wn * wn - sigma * sigma);
@@ -50,9 +50,23 @@ TEST(PidController, PolesAreTheRepeatedPairOfEqualRealParts) {
   EXPECT_NEAR(poles.sum().real(), -m.a2, 1e-9);
 }
 
+TEST(PidController, StableFromTheLightestMassToTheRouthBoundAboveTheDesignMass) {
+  const PidConfig law;
+  PidController pid(LinearPlantBase(), law);
+  const LinearModel at_design = Eq5(PlantModelParams{}, law.design_mass_kg);
+  const double wn = law.natural_frequency_rad_s;
+  const double bound_kg =
+      law.design_mass_kg * (1.0 + at_design.a2 * at_design.a2 / (4.0 * wn * wn));
+  auto max_real = [&](double m) {
+    return PidLoopPoles(Eq5(PlantModelParams{}, m), pid.gains()).real().maxCoeff();
+  };
+  for (double m : {86.5, 134.0, 180.5, 0.99 * bound_kg}) EXPECT_LT(max_real(m), 0.0) << m;
+  EXPECT_GT(max_real(1.01 * bound_kg), 0.0);
+}
+
 TEST(PidController, RefusesAFrequencyThatNeedsANegativeDerivativeGain) {
   PidConfig law;
-  law.natural_frequency_rad_s = 3.0;  // under sqrt((a1 - a2^2/4) / 2) = 3.8 rad/s
+  law.natural_frequency_rad_s = 3.0;  // under sqrt((a1 - a2^2/4) / 2) = 3.2 rad/s
   EXPECT_THROW(PidController(LinearPlantBase(), law), InputError);
   law.natural_frequency_rad_s = 3.9;
   EXPECT_NO_THROW(PidController(LinearPlantBase(), law));
@@ -67,8 +81,8 @@ TEST(PidController, NoSteadyErrorAfterAMoveAndTheDesignedDecay) {
   PvaConfig base = LinearPlantBase();
   base.differentiator.period_s = 1e-4;
   PidController pid(base, PidConfig{});
-  const Eigen::VectorXd e = SimulateLinearLoop(pid, 134.0, 45.0, move, 0.1);
-  const double sigma = Eq5(PlantModelParams{}, 134.0).a2 / 4.0;
+  const Eigen::VectorXd e = SimulateLinearLoop(pid, 180.5, 45.0, move, 0.1);
+  const double sigma = Eq5(PlantModelParams{}, 180.5).a2 / 4.0;
   const int per_s = static_cast<int>(std::lround(1.0 / pid.period_s()));
   auto peak_over = [&](double t0, double t1) {
     return e.segment(static_cast<int>(t0 * per_s), static_cast<int>((t1 - t0) * per_s))

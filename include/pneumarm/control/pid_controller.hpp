@@ -11,8 +11,13 @@
 // repeated pair of equal real parts, the fastest decay that sum allows:
 //   (s^2 + (a2/2) s + wn^2)^2  ->  kd = (a2^2/4 + 2 wn^2 - a1) / b0,
 //                                  kp = a2 wn^2 / b0,  ki = wn^4 / b0,
-// at the nominal mass; the error then decays as exp(-a2 t / 4) (settling 16 / a2, some
-// 8 s at 134 kg) and a ramp is followed with no steady error (the loop is of type 2).
+// at the design mass; the error then decays as exp(-a2 t / 4) (settling 16 / a2, some
+// 11 s at 180.5 kg) and a ramp is followed with no steady error (the loop is of type 2).
+// All coefficients of eq. 5 scale as 1/m, and Routh-Hurwitz on the quartic gives a loop
+// stable at every mass m < m_design (1 + a2^2 / (4 wn^2)) and at every lighter one: a
+// heavier arm destabilises it, so the gains are designed at the heaviest mass the run
+// reaches (Table 2's 180.5 kg), not at the PVA's nominal 134 kg (at 5 rad/s, designed
+// at 134 kg, the loop is unstable beyond 139 kg).
 // Anti-windup: the integrator is frozen while the command is saturated in the
 // direction of the error (conditional integration, Astrom and Hagglund, "Advanced PID
 // Control", 2006, sec. 3.5), and its share of the command is held within
@@ -29,9 +34,12 @@ namespace pneumarm::control {
 
 // the law's own settings (a plain struct filled from YAML)
 struct PidConfig {
+  // the mass the gains are designed at [kg]: Table 2's heaviest Steiner mass (see above)
+  double design_mass_kg = 180.5;
   // the repeated pair's natural frequency [rad/s]; kd >= 0 needs
-  // wn >= sqrt((a1 - a2^2/4) / 2), 3.8 rad/s at 134 kg on Table 1; assumption: 5 rad/s
-  double natural_frequency_rad_s = 5.0;
+  // wn >= sqrt((a1 - a2^2/4) / 2), 3.2 rad/s at 180.5 kg on Table 1; assumption:
+  // 3.5 rad/s, near that bound, for the widest mass range above the design mass
+  double natural_frequency_rad_s = 3.5;
   // bound on the integrator's share of the command [V]; assumption: 2 V, enough to
   // hold the arm's weight-free joint against the valve's offsets
   double integral_limit_v = 2.0;
@@ -57,8 +65,8 @@ struct PidTelemetry {
 
 class PidController final : public Controller {
  public:
-  // `base` gives the plant model, nominal mass, differentiator and dead-zone inverse;
-  // throws InputError for a bad setting or a natural frequency that needs kd < 0
+  // `base` gives the plant model, differentiator and dead-zone inverse; throws
+  // InputError for a bad setting or a natural frequency that needs kd < 0
   PidController(const PvaConfig& base, const PidConfig& law);
 
   void Reset() noexcept override;

@@ -250,10 +250,16 @@ void Visit(V& v, ControllerSettings& p) {
   v.Section({"pid", "pid only: the repeated-pair design (control/pid_controller.hpp)", false,
              false},
             [&](auto& s) {
+              s.Number({"design_mass_kg", "kg", 10.0, 2000.0,
+                        "as nominal_mass_kg",
+                        "the gains' mass: the loop is stable at every lighter one, so the "
+                        "heaviest of the run (180.5 kg, Table 2's)",
+                        Origin::kSetting},
+                       p.pid.design_mass_kg);
               s.Number({"natural_frequency_rad_s", "rad/s", 0.5, 100.0,
                         "a pair well inside the 1.8 ms loop's Nyquist 1745 rad/s; the design "
-                        "refuses one that needs a negative kd (under 3.8 rad/s at 134 kg)",
-                        "wn of the repeated pair (s^2 + a2/2 s + wn^2)^2 (5 rad/s, "
+                        "refuses one that needs a negative kd (under 3.2 rad/s at 180.5 kg)",
+                        "wn of the repeated pair (s^2 + a2/2 s + wn^2)^2 (3.5 rad/s, "
                         "assumption)",
                         Origin::kAssumption},
                        p.pid.natural_frequency_rad_s);
