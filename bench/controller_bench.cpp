@@ -1,28 +1,32 @@
-// Cost of one control period of the SPVA and the PPVA (target: under 1 us a call).
+// Cost of one control period of every registered law (target: under 1 us a call).
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 
-#include "pneumarm/control/pva_controller.hpp"
+#include "pneumarm/control/control_cycle.hpp"
+#include "pneumarm/control/controller_registry.hpp"
 #include "pneumarm/control/table2.hpp"
 
 namespace {
 
+using pneumarm::control::ControllerEntry;
 using pneumarm::control::ControllerInput;
-using pneumarm::control::PvaConfig;
-using pneumarm::control::PvaController;
-using pneumarm::control::PvaMode;
+using pneumarm::control::ControllerKind;
 using pneumarm::control::TrajectoryPoint;
 
 // one Step() per iteration along Table 2's first-joint reference, with a varying mass
-void BM_ControllerStep(benchmark::State& state, PvaMode mode) {
-  PvaConfig config;
-  config.mode = mode;
-  config.differentiator.velocity_filter = {pneumarm::control::LowPassOrder::kButterworth2, 30.0};
-  config.differentiator.acceleration_filter = {pneumarm::control::LowPassOrder::kButterworth2,
-                                               20.0};
-  PvaController controller(config);
+void BM_ControllerStep(benchmark::State& state, ControllerKind kind) {
+  pneumarm::control::CycleSpec spec;
+  spec.controller = kind;
+  spec.pva.differentiator.velocity_filter = {pneumarm::control::LowPassOrder::kButterworth2,
+                                             30.0};
+  spec.pva.differentiator.acceleration_filter = {
+      pneumarm::control::LowPassOrder::kButterworth2, 20.0};
+  std::unique_ptr<pneumarm::control::Controller> controller =
+      pneumarm::control::MakeController(spec);
   const pneumarm::control::Trajectory reference = pneumarm::control::Table2Joint1();
   constexpr double kPeriod_s = 1.8e-3;
   constexpr int kSamples = 4096;
@@ -36,12 +40,19 @@ void BM_ControllerStep(benchmark::State& state, PvaMode mode) {
   }
   int k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(controller.Step(inputs[k]));
+    benchmark::DoNotOptimize(controller->Step(inputs[k]));
     k = (k + 1) % kSamples;
   }
 }
 
-BENCHMARK_CAPTURE(BM_ControllerStep, spva, PvaMode::kFixed);
-BENCHMARK_CAPTURE(BM_ControllerStep, ppva, PvaMode::kScheduled);
+// one benchmark per row of the registry's table (the open loop has no controller)
+const bool kRegistered = [] {
+  for (const ControllerEntry& entry : pneumarm::control::ControllerTable()) {
+    if (!entry.make) continue;
+    benchmark::RegisterBenchmark((std::string("BM_ControllerStep/") + entry.name).c_str(),
+                                 BM_ControllerStep, entry.kind);
+  }
+  return true;
+}();
 
 }  // namespace

@@ -115,5 +115,25 @@ TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
   EXPECT_LT(s.steady_state_max_mm, 1.0);
 }
 
+// the laws with the reference feed-forward (pva_ff, and sliding_mode's equivalent
+// control) remove the a1 dy_d / a0d share of the PPVA's tracking error on the first
+// move of the variable-mass run (20 s: the plateau and the move to 0.225 m)
+TEST(RunExperiment, FeedForwardLawsTrackTheVariableMassMoveCloserThanPpva) {
+  auto metrics = [](const std::string& file) {
+    const ExperimentSpec spec = Short(file, 20.0);
+    return ComputeMetrics(RunExperiment(spec, BuildArmModel(spec)), spec.joint1);
+  };
+  const RunMetrics ppva = metrics("variable_ppva.yaml");
+  const RunMetrics ff = metrics("variable_pva_ff.yaml");
+  const RunMetrics smc = metrics("variable_sliding_mode.yaml");
+  // observed (seed 1): 3.03, 1.66 and 0.92 mm
+  EXPECT_LT(ff.tracking_max_mm, 0.7 * ppva.tracking_max_mm);
+  EXPECT_LT(smc.tracking_max_mm, 0.7 * ppva.tracking_max_mm);
+  // and hold the plateau after it as the PPVA does (observed 0.20, 0.20, 0.18 mm)
+  for (const RunMetrics* m : {&ppva, &ff, &smc}) {
+    EXPECT_LT(m->after_move_steady_state_max_mm, 0.5);
+  }
+}
+
 }  // namespace
 }  // namespace pneumarm::experiment
