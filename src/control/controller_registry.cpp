@@ -8,8 +8,24 @@
 namespace pneumarm::control {
 namespace {
 
-std::unique_ptr<Controller> MakePva(const CycleSpec& spec) {
-  return std::make_unique<PvaController>(spec.pva);
+// the PVA laws differ in how their gains follow the mass and in the feed-forward: the
+// row's kind decides, whatever the spec's PvaConfig says (pva_ff keeps its `mode`)
+std::unique_ptr<Controller> MakeSpva(const CycleSpec& spec) {
+  PvaConfig config = spec.pva;
+  config.mode = PvaMode::kFixed;
+  config.reference_feedforward = false;
+  return std::make_unique<PvaController>(config);
+}
+std::unique_ptr<Controller> MakePpva(const CycleSpec& spec) {
+  PvaConfig config = spec.pva;
+  config.mode = PvaMode::kScheduled;
+  config.reference_feedforward = false;
+  return std::make_unique<PvaController>(config);
+}
+std::unique_ptr<Controller> MakePvaFf(const CycleSpec& spec) {
+  PvaConfig config = spec.pva;
+  config.reference_feedforward = true;
+  return std::make_unique<PvaController>(config);
 }
 std::unique_ptr<Controller> MakeSlidingMode(const CycleSpec& spec) {
   return std::make_unique<SlidingModeController>(spec.pva, spec.sliding_mode);
@@ -22,14 +38,14 @@ std::unique_ptr<Controller> MakePid(const CycleSpec& spec) {
 
 const std::vector<ControllerEntry>& ControllerTable() {
   static const std::vector<ControllerEntry> table = {
-      {"spva", ControllerKind::kSpva, "fixed-gain PVA, eq. 6", MassSource::kSteiner, &MakePva},
+      {"spva", ControllerKind::kSpva, "fixed-gain PVA, eq. 6", MassSource::kSteiner, &MakeSpva},
       {"ppva", ControllerKind::kPpva, "PVA with gains on the Steiner mass", MassSource::kSteiner,
-       &MakePva},
+       &MakePpva},
       {"ppva_mujoco", ControllerKind::kPpvaMujoco, "PVA with gains on MuJoCo's inertia",
-       MassSource::kExternal, &MakePva},
+       MassSource::kExternal, &MakePpva},
       {"open_loop", ControllerKind::kOpenLoop, "a valve schedule", MassSource::kSteiner, nullptr},
       {"pva_ff", ControllerKind::kPvaFf, "PVA with the reference's velocity and acceleration "
-       "feed-forward", MassSource::kSteiner, &MakePva},
+       "feed-forward", MassSource::kSteiner, &MakePvaFf},
       {"sliding_mode", ControllerKind::kSlidingMode, "sliding mode with a boundary layer",
        MassSource::kSteiner, &MakeSlidingMode},
       {"pid", ControllerKind::kPid, "PID with anti-windup and the dead-zone inverse",
