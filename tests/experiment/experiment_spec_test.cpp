@@ -70,9 +70,19 @@ TEST(ExperimentSpec, ValidInlineFileLoads) {
 }
 
 TEST(ExperimentSpec, UnknownController) {
-  const std::string msg = ErrorOf(R"(controller: {type: pid})");
+  const std::string msg = ErrorOf(R"(controller: {type: fuzzy})");
   EXPECT_NE(msg.find("controller.type"), std::string::npos) << msg;
   EXPECT_NE(msg.find("spva"), std::string::npos) << msg;
+}
+
+TEST(ExperimentSpec, ALawsSettingOutOfItsRangeNamesItsKey) {
+  const std::string msg =
+      ErrorOf("controller: {type: sliding_mode, sliding_mode: {reaching_pole_ratio: 100}}\n");
+  EXPECT_NE(msg.find("controller.sliding_mode.reaching_pole_ratio"), std::string::npos) << msg;
+  // and a PID whose frequency needs a negative kd is refused by the law, before any run
+  const std::string pid =
+      ErrorOf("controller: {type: pid, pid: {natural_frequency_rad_s: 2}}\n");
+  EXPECT_NE(pid.find("negative derivative gain"), std::string::npos) << pid;
 }
 
 TEST(ExperimentSpec, ControlPeriodNotPositive) {
