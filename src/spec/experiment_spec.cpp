@@ -243,6 +243,25 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
            "only a controller of type open_loop holds the position this way");
     }
   }
+  // a law's own section set for another law would be ignored: refused instead
+  // (a section left at its defaults cannot be told from an absent one, and changes nothing)
+  const control::SlidingModeConfig smc_default;
+  if (c.type != ControllerKind::kSlidingMode &&
+      (c.sliding_mode.settling_time_s != smc_default.settling_time_s ||
+       c.sliding_mode.reaching_pole_ratio != smc_default.reaching_pole_ratio ||
+       c.sliding_mode.switching_gain_v != smc_default.switching_gain_v)) {
+    Fail(origin, "controller.sliding_mode", "only a controller of type sliding_mode reads it");
+  }
+  const control::PidConfig pid_default;
+  if (c.type != ControllerKind::kPid &&
+      (c.pid.design_mass_kg != pid_default.design_mass_kg ||
+       c.pid.natural_frequency_rad_s != pid_default.natural_frequency_rad_s ||
+       c.pid.integral_limit_v != pid_default.integral_limit_v)) {
+    Fail(origin, "controller.pid", "only a controller of type pid reads it");
+  }
+  if (c.type != ControllerKind::kPvaFf && c.pva_ff_gains != control::PvaMode::kScheduled) {
+    Fail(origin, "controller.pva_ff", "only a controller of type pva_ff reads it");
+  }
   // the controller checks its own settings; report them against the file
   try {
     control::CycleSpec check;

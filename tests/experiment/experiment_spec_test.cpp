@@ -85,6 +85,15 @@ TEST(ExperimentSpec, ALawsSettingOutOfItsRangeNamesItsKey) {
   EXPECT_NE(pid.find("negative derivative gain"), std::string::npos) << pid;
 }
 
+TEST(ExperimentSpec, ALawsSectionUnderAnotherLawIsRefused) {
+  const std::string msg =
+      ErrorOf("controller: {type: ppva, pid: {natural_frequency_rad_s: 6}}\n");
+  EXPECT_NE(msg.find("controller.pid"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("only a controller of type pid"), std::string::npos) << msg;
+  const std::string ff = ErrorOf("controller: {type: spva, pva_ff: {gains: fixed}}\n");
+  EXPECT_NE(ff.find("controller.pva_ff"), std::string::npos) << ff;
+}
+
 TEST(ExperimentSpec, ControlPeriodNotPositive) {
   const std::string msg = ErrorOf("control_period_s: 0\ncontroller: {type: spva}\n");
   EXPECT_NE(msg.find("control_period_s"), std::string::npos) << msg;
