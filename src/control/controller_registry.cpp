@@ -1,5 +1,6 @@
 #include "pneumarm/control/controller_registry.hpp"
 
+#include "pneumarm/control/cascade_controller.hpp"
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/control/pid_controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
@@ -33,6 +34,9 @@ std::unique_ptr<Controller> MakeSlidingMode(const CycleSpec& spec) {
 std::unique_ptr<Controller> MakePid(const CycleSpec& spec) {
   return std::make_unique<PidController>(spec.pva, spec.pid);
 }
+std::unique_ptr<Controller> MakeCascade(const CycleSpec& spec) {
+  return std::make_unique<CascadeController>(spec.pva, spec.cascade);
+}
 
 }  // namespace
 
@@ -50,6 +54,8 @@ const std::vector<ControllerEntry>& ControllerTable() {
        MassSource::kSteiner, &MakeSlidingMode},
       {"pid", ControllerKind::kPid, "PID with anti-windup and the dead-zone inverse",
        MassSource::kSteiner, &MakePid},
+      {"cascade", ControllerKind::kCascade, "force loop inside a position loop, friction "
+       "compensated", MassSource::kSteiner, &MakeCascade},
   };
   return table;
 }

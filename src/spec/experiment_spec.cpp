@@ -218,6 +218,7 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   pva.reference_feedforward = c.type == ControllerKind::kPvaFf;
   spec.sliding_mode = c.sliding_mode;
   spec.pid = c.pid;
+  spec.cascade = c.cascade;
   pva.nominal_mass_kg = c.nominal_mass_kg;
   pva.mass_estimate_scale = c.mass_estimate_scale;
   pva.poles = c.poles;
@@ -259,6 +260,13 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
        c.pid.integral_limit_v != pid_default.integral_limit_v)) {
     Fail(origin, "controller.pid", "only a controller of type pid reads it");
   }
+  const control::CascadeConfig cascade_default;
+  if (c.type != ControllerKind::kCascade &&
+      (c.cascade.coulomb_friction_n != cascade_default.coulomb_friction_n ||
+       c.cascade.friction_velocity_band_m_per_s !=
+           cascade_default.friction_velocity_band_m_per_s)) {
+    Fail(origin, "controller.cascade", "only a controller of type cascade reads it");
+  }
   if (c.type != ControllerKind::kPvaFf && c.pva_ff_gains != control::PvaMode::kScheduled) {
     Fail(origin, "controller.pva_ff", "only a controller of type pva_ff reads it");
   }
@@ -269,6 +277,7 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
     check.pva = pva;
     check.sliding_mode = spec.sliding_mode;
     check.pid = spec.pid;
+    check.cascade = spec.cascade;
     if (c.type == ControllerKind::kOpenLoop) {
       control::PvaController model_check(pva);
     } else {
@@ -301,6 +310,7 @@ control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {
   c.pva = spec.pva;
   c.sliding_mode = spec.sliding_mode;
   c.pid = spec.pid;
+  c.cascade = spec.cascade;
   c.valve_schedule = spec.valve_schedule;
   c.joint1 = spec.joint1;
   c.joint3 = spec.joint3;

@@ -51,9 +51,9 @@ TEST(ControllerRegistry, EveryKindHasOneRowAndItsName) {
     EXPECT_EQ(&ControllerEntryOf(e.kind), &e);
     EXPECT_STREQ(ControllerName(e.kind), e.name);
   }
-  // the enumeration's last kind is kPid: every kind up to it has its row
-  EXPECT_EQ(kinds.size(), static_cast<std::size_t>(ControllerKind::kPid) + 1);
-  for (const char* law : {"pva_ff", "sliding_mode", "pid"}) EXPECT_EQ(names.count(law), 1u);
+  // the enumeration's last kind is kCascade: every kind up to it has its row
+  EXPECT_EQ(kinds.size(), static_cast<std::size_t>(ControllerKind::kCascade) + 1);
+  for (const char* law : {"pva_ff", "sliding_mode", "pid", "cascade"}) EXPECT_EQ(names.count(law), 1u);
 }
 
 TEST(ControllerRegistry, TheSchemaOffersExactlyTheTable) {

@@ -29,8 +29,13 @@ inline Eigen::VectorXd SimulateLinearLoop(control::Controller& controller, doubl
     const double t = k * period;
     const control::TrajectoryPoint r = reference.Sample(t);
     error(k) = r.position - x(0);
-    const double u =
-        controller.Step({t, x(0), r.position, r.velocity, r.acceleration, mass_kg});
+    // the chambers' pressures that give the linear model's force m y'' + C_f y' about
+    // the model's P0 (the force loops read them)
+    const double force_n = mass_kg * x(2) + plant.a2 * mass_kg * x(1);
+    const double p0 = control::PlantModelParams{}.supply_pressure_pa;
+    const double half_dp = force_n / (2.0 * control::PlantModelParams{}.piston_area_m2);
+    const double u = controller.Step({t, x(0), r.position, r.velocity, r.acceleration, mass_kg,
+                                      p0 + half_dp, p0 - half_dp});
     for (int i = 0; i < substeps; ++i) {  // RK4
       const Eigen::Vector3d k1 = f(x, u), k2 = f(x + 0.5 * h * k1, u),
                             k3 = f(x + 0.5 * h * k2, u), k4 = f(x + h * k3, u);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "pneumarm/control/cascade_controller.hpp"
 #include "pneumarm/control/controller.hpp"
 #include "pneumarm/control/controller_registry.hpp"
 #include "pneumarm/control/pid_controller.hpp"
@@ -27,6 +28,7 @@ struct CycleSpec {
   PvaConfig pva;
   SlidingModeConfig sliding_mode;                 // sliding_mode only
   PidConfig pid;                                  // pid only
+  CascadeConfig cascade;                          // cascade only
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to +-max_command_v, that keeps an excitation near the

@@ -70,6 +70,7 @@ struct ControllerSettings {
   control::PvaMode pva_ff_gains = control::PvaMode::kScheduled;  // pva_ff only
   control::SlidingModeConfig sliding_mode;  // sliding_mode only
   control::PidConfig pid;                   // pid only
+  control::CascadeConfig cascade;           // cascade only
 };
 
 // the keys of an experiment file as written
@@ -105,6 +106,7 @@ struct ExperimentSpec {
   control::PvaConfig pva;              // used unless open loop (every law's model)
   control::SlidingModeConfig sliding_mode;  // sliding_mode only
   control::PidConfig pid;                   // pid only
+  control::CascadeConfig cascade;           // cascade only
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to the valve's range, that keeps an excitation near the
@@ -267,6 +269,24 @@ void Visit(V& v, ControllerSettings& p) {
                         "bound on the integrator's share of the command (2 V, assumption)",
                         Origin::kAssumption},
                        p.pid.integral_limit_v);
+            });
+  v.Section({"cascade",
+             "cascade only: the friction compensation (control/cascade_controller.hpp; its "
+             "loops' poles are `poles`)",
+             false, false},
+            [&](auto& s) {
+              s.Number({"coulomb_friction_n", "N", 0.0, 2000.0,
+                        "up to six times the cylinder's 310 N at 3.85 bar",
+                        "Coulomb friction compensated along the reference (0: the model's "
+                        "viscous C_f only; assumption)",
+                        Origin::kAssumption},
+                       p.cascade.coulomb_friction_n);
+              s.Number({"friction_velocity_band_m_per_s", "m/s", 1e-5, 0.1,
+                        "from a sensor step per period to a tenth of the stroke per second",
+                        "reference speed at which the Coulomb term reaches 76 % (tanh; 1 mm/s, "
+                        "assumption)",
+                        Origin::kAssumption},
+                       p.cascade.friction_velocity_band_m_per_s);
             });
 }
 
