@@ -6,30 +6,18 @@
 
 namespace pneumarm::control {
 
-const char* ControllerName(ControllerKind kind) noexcept {
-  switch (kind) {
-    case ControllerKind::kSpva:
-      return "spva";
-    case ControllerKind::kPpva:
-      return "ppva";
-    case ControllerKind::kPpvaMujoco:
-      return "ppva_mujoco";
-    case ControllerKind::kOpenLoop:
-      return "open_loop";
-  }
-  return "unknown";
-}
-
 ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner)
-    : spec_(std::move(spec)), steiner_(steiner) {
-  if (spec_.controller != ControllerKind::kOpenLoop) {
-    controller_ = std::make_unique<PvaController>(spec_.pva);
-  }
-}
+    : spec_(std::move(spec)),
+      steiner_(steiner),
+      entry_(&ControllerEntryOf(spec_.controller)),
+      controller_(MakeController(spec_)) {}
 
 ControlCycle::ControlCycle(CycleSpec spec, const inertia::SteinerParams& steiner,
                            ExternalController& external)
-    : spec_(std::move(spec)), steiner_(steiner), external_(&external) {
+    : spec_(std::move(spec)),
+      steiner_(steiner),
+      entry_(&ControllerEntryOf(spec_.controller)),
+      external_(&external) {
   external_->Reset(*this);
 }
 
@@ -55,8 +43,9 @@ ControllerInput ControlCycle::InputFor(const Sample& sample, const TrajectoryPoi
   in.y_d_m = ref.position;
   in.dy_d_m_per_s = ref.velocity;
   in.ddy_d_m_per_s2 = ref.acceleration;
-  in.mass_kg =
-      spec_.controller == ControllerKind::kPpvaMujoco ? sample.external_mass_kg : me_steiner_kg;
+  in.mass_kg = entry_->mass == MassSource::kExternal ? sample.external_mass_kg : me_steiner_kg;
+  in.p_a_pa = sample.pressure_a_pa;
+  in.p_b_pa = sample.pressure_b_pa;
   return in;
 }
 

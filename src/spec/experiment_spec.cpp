@@ -212,8 +212,13 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   const ControllerSettings& c = f.controller;
   spec.controller = c.type;
   control::PvaConfig& pva = spec.pva;
-  pva.mode = c.type == ControllerKind::kSpva ? control::PvaMode::kFixed
-                                             : control::PvaMode::kScheduled;
+  pva.mode = c.type == ControllerKind::kSpva    ? control::PvaMode::kFixed
+             : c.type == ControllerKind::kPvaFf ? c.pva_ff_gains
+                                                : control::PvaMode::kScheduled;
+  pva.reference_feedforward = c.type == ControllerKind::kPvaFf;
+  spec.sliding_mode = c.sliding_mode;
+  spec.pid = c.pid;
+  spec.cascade = c.cascade;
   pva.nominal_mass_kg = c.nominal_mass_kg;
   pva.mass_estimate_scale = c.mass_estimate_scale;
   pva.poles = c.poles;
@@ -239,9 +244,45 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
            "only a controller of type open_loop holds the position this way");
     }
   }
+  // a law's own section set for another law would be ignored: refused instead
+  // (a section left at its defaults cannot be told from an absent one, and changes nothing)
+  const control::SlidingModeConfig smc_default;
+  if (c.type != ControllerKind::kSlidingMode &&
+      (c.sliding_mode.settling_time_s != smc_default.settling_time_s ||
+       c.sliding_mode.reaching_pole_ratio != smc_default.reaching_pole_ratio ||
+       c.sliding_mode.switching_gain_v != smc_default.switching_gain_v)) {
+    Fail(origin, "controller.sliding_mode", "only a controller of type sliding_mode reads it");
+  }
+  const control::PidConfig pid_default;
+  if (c.type != ControllerKind::kPid &&
+      (c.pid.design_mass_kg != pid_default.design_mass_kg ||
+       c.pid.natural_frequency_rad_s != pid_default.natural_frequency_rad_s ||
+       c.pid.integral_limit_v != pid_default.integral_limit_v)) {
+    Fail(origin, "controller.pid", "only a controller of type pid reads it");
+  }
+  const control::CascadeConfig cascade_default;
+  if (c.type != ControllerKind::kCascade &&
+      (c.cascade.coulomb_friction_n != cascade_default.coulomb_friction_n ||
+       c.cascade.friction_velocity_band_m_per_s !=
+           cascade_default.friction_velocity_band_m_per_s)) {
+    Fail(origin, "controller.cascade", "only a controller of type cascade reads it");
+  }
+  if (c.type != ControllerKind::kPvaFf && c.pva_ff_gains != control::PvaMode::kScheduled) {
+    Fail(origin, "controller.pva_ff", "only a controller of type pva_ff reads it");
+  }
   // the controller checks its own settings; report them against the file
   try {
-    control::PvaController check(pva);
+    control::CycleSpec check;
+    check.controller = c.type;
+    check.pva = pva;
+    check.sliding_mode = spec.sliding_mode;
+    check.pid = spec.pid;
+    check.cascade = spec.cascade;
+    if (c.type == ControllerKind::kOpenLoop) {
+      control::PvaController model_check(pva);
+    } else {
+      control::MakeController(check);
+    }
   } catch (const InputError& e) {
     throw InputError(origin.string() + ": controller: " + e.what());
   }
@@ -267,6 +308,9 @@ control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {
   control::CycleSpec c;
   c.controller = spec.controller;
   c.pva = spec.pva;
+  c.sliding_mode = spec.sliding_mode;
+  c.pid = spec.pid;
+  c.cascade = spec.cascade;
   c.valve_schedule = spec.valve_schedule;
   c.joint1 = spec.joint1;
   c.joint3 = spec.joint3;
