@@ -17,6 +17,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(PNEUMARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PNEUMARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(PNEUMARM_BUILD_PYTHON "Build the pneumarm Python package (pybind11, numpy)" ON)
 
 include(GNUInstallDirs)
 include(cmake/PneumarmDependencies.cmake)
@@ -39,8 +40,6 @@ endif()
 # ---- install and package config ----
 install(DIRECTORY include/pneumarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY mjcf config DESTINATION ${CMAKE_INSTALL_DATADIR}/pneumarm)
-install(EXPORT pneumarmTargets NAMESPACE pneumarm:: FILE pneumarmTargets.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pneumarm)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pneumarmConfig.cmake.in
   ${CMAKE_BINARY_DIR}/pneumarmConfig.cmake

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
@@ -55,8 +56,11 @@ int Report(const io::DeployOutcome& outcome) {
 int Deploy(DeployFlags& flags) {
   io::DeployOptions& o = flags.options;
   const io::PlantUrl url = io::ParsePlantUrl(o.plant);
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(flags.experiment);
   const bool simulated = url.kind == io::PlantUrl::Kind::kSim;
+  // on hardware the spec is read without its MJCF: nothing compiles, no model is opened
+  const experiment::ExperimentSpec spec = simulated
+                                              ? experiment::LoadExperiment(flags.experiment)
+                                              : experiment::ReadExperimentSpec(flags.experiment);
 
   io::DeploySetup setup;
   setup.name = spec.name;
@@ -65,7 +69,8 @@ int Deploy(DeployFlags& flags) {
   setup.control_period_s = spec.control_period_s;
   setup.duration_s = spec.duration_s;
   setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
-  setup.inputs = {spec.file, spec.robot_file, spec.model_file};
+  setup.inputs = {spec.file, spec.robot_file};
+  if (simulated) setup.inputs.push_back(spec.model_file);
   o.on_warning = [](const std::string& why) {
     std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
   };
@@ -115,7 +120,7 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
                   "Steiner parameters exported from the MJCF (pneumarm inertia --export-steiner), "
                   "for hardware plants")
       ->capture_default_str();
-  cmd->add_option("--out", opt->out_dir,
+  AddOutputOption(cmd, "--out", opt->out_dir,
                   "Output folder DIR: new, empty, or an earlier pneumarm output folder")
       ->required();
   cmd->add_option("--duration", *duration,

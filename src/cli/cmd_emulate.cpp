@@ -6,13 +6,14 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/interruption.hpp"
-#include "pneumarm/io/emulator/device_emulator.hpp"
+#include "pneumarm/emulator/device_emulator.hpp"
 
 namespace pneumarm::cli {
 
 void RegisterEmulate(CLI::App& app, Runner& run) {
-  auto opt = std::make_shared<io::EmulatorOptions>();
+  auto opt = std::make_shared<emulator::EmulatorOptions>();
   auto watchdog_ms = std::make_shared<double>(opt->device.watchdog_timeout_s * 1e3);
   auto delay_ms = std::make_shared<double>(0.0);
   auto map_version = std::make_shared<int>(opt->device.map_version);
@@ -29,13 +30,18 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
   cmd->add_option("--watchdog-ms", *watchdog_ms,
                   "Centre the valve when the controller's heartbeat stops this long [ms]")
       ->capture_default_str();
-  cmd->add_option(
-      "--report", opt->report,
+  AddOutputOption(
+      cmd, "--report", opt->report,
       "Write what the unit saw (last valve command, watchdog) to this JSON file on exit");
-  cmd->add_option("--timing", opt->timing,
+  AddOutputOption(cmd, "--timing", opt->timing,
                   "Write the last run's exchanges (when each sample was served and each "
                   "command came, in run time) to this CSV file on exit");
   cmd->add_option("--exit-after", opt->exit_after_s, "Stop by itself after S seconds");
+  cmd->add_option("--idle-timeout", opt->connections.idle_timeout_s,
+                  "Close a connection that sends no complete request for S seconds (at least "
+                  "1; inf: never); when all 16 slots are taken, a newcomer replaces the "
+                  "longest silent connection, never the one that enabled the outputs")
+      ->capture_default_str();
   cmd->add_option("--freeze-heartbeat-after", opt->device.freeze_heartbeat_after_s,
                   "Test hook: the sensor heartbeat stops changing S seconds into the run");
   cmd->add_option("--nan-after", opt->device.nan_after_s,
@@ -73,12 +79,13 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                        {"device.nan_after_s", "--nan-after"},
                        {"faults.delay_after_s", "--delay-after"},
                        {"faults.drop_after_s", "--drop-after"},
-                       {"exit_after_s", "--exit-after"}},
+                       {"exit_after_s", "--exit-after"},
+                       {"connections.idle_timeout_s", "--idle-timeout"}},
                       [opt] {
                         // a stop signal while the unit starts is kept: it stops as soon as it
                         // serves
                         const config::InterruptionScope signals;
-                        io::EmulatorCallbacks callbacks;
+                        emulator::EmulatorCallbacks callbacks;
                         callbacks.on_listening = [](const std::string& host, int port) {
                           std::cout << "pneumarm emulate: listening on " << host << ":" << port
                                     << std::endl;
@@ -86,7 +93,7 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                         callbacks.on_warning = [](const std::string& text) {
                           std::cerr << "pneumarm emulate: warning: " << text << std::endl;
                         };
-                        const io::DeviceReport report = io::RunEmulator(*opt, callbacks).report;
+                        const emulator::DeviceReport report = emulator::RunEmulator(*opt, callbacks).report;
                         std::cout << "pneumarm emulate: stopped; last valve command "
                                   << (std::isfinite(report.last_command_v)
                                           ? std::to_string(report.last_command_v) + " V"

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -30,7 +31,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       "and variable mass) plus PPVA on MuJoCo's inertia, in parallel; prints Table 3 beside "
       "the paper's, writes DIR/table3.csv, DIR/table3.json, DIR/extra_runs.json, "
       "DIR/report.txt, DIR/runs/*/ and the figures DIR/figures/fig4..fig9 (PNG)");
-  cmd->add_option("--out", opt->out,
+  AddOutputOption(cmd, "--out", opt->out,
                   "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
                   "when complete)")
       ->capture_default_str();
@@ -82,11 +83,20 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       if (!opt->robot.empty()) {
         rig_options = options;
         rig_options->robot_file = opt->robot;
-        // the profile is read (and refused if bad) before any run
+        // the profile is read, and each experiment's model built with it (refused if
+        // they do not fit together), before any run; a refusal names the profile
         for (const std::string& f : rig_options->experiment_files) {
           experiment::ExperimentSpec probe =
               experiment::LoadExperiment(options.experiments_dir / f);
-          experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
+          try {
+            experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
+            experiment::BuildArmModel(probe);
+          } catch (const InputError& e) {
+            const std::string what = e.what();
+            if (what.rfind(opt->robot, 0) == 0) throw;  // it names the profile's key
+            throw InputError("--robot " + opt->robot + ": the profile does not fit " +
+                             (options.experiments_dir / f).string() + ": " + what);
+          }
         }
       }
       const experiment::Reproduction r = experiment::RunReproduction(options);

@@ -8,12 +8,13 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
-#include "pneumarm/experiment/plots.hpp"
+#include "pneumarm/plot/gnuplot.hpp"
 #include "pneumarm/sim/linearization.hpp"
 #include "pneumarm/sweep/robustness_study.hpp"
 
@@ -90,7 +91,7 @@ int RunRobustness(const RobustnessOptions& opt) {
                      "a PVA controller (spva or ppva), not open_loop");
   }
   if (!opt.robot.empty()) experiment::ApplyRobotProfile(opt.robot, &spec);
-  experiment::FindGnuplot();
+  plot::FindGnuplot();
   std::vector<fs::path> inputs{experiment_file, spec.robot_file};
   if (!opt.robot.empty()) inputs.emplace_back(opt.robot);
   config::StagingDir out(opt.out, "--out", "robustness", inputs);
@@ -126,9 +127,9 @@ void RegisterRobustness(CLI::App& app, Runner& run) {
       "Frozen-time linear analysis of the SPVA and PPVA loops: closed-loop poles of the "
       "third-order plant in discrete time (zero-order hold, loop delay, the controller's "
       "differentiator and filters) over the true m_E 85-185 kg and estimate errors of +-50 % "
-      "in m_E, k_q, P0, C_f (and loop delays 0-15 ms): DIR/robustness.json and "
+      "in m_E, k_q, P0, C_f (and loop delays 0-30 ms): DIR/robustness.json and "
       "DIR/robustness_<parameter>.png");
-  cmd->add_option("--out", opt->out, "Output folder (replaced when complete)")->required();
+  AddOutputOption(cmd, "--out", opt->out, "Output folder (replaced when complete)")->required();
   cmd->add_option("--robot", opt->robot,
                   "Robot profile of the true plant (default: the experiment's, config/robot.yaml)")
       ->check(CLI::ExistingFile);

@@ -44,6 +44,28 @@ TEST(RunCli, BadInputIsExitCode2AndLeavesNoOutputFolder) {
   }
 }
 
+TEST(RunCli, AYamlAliasBombIsExitCode2BeforeAnyWork) {
+  // nine lines of nine aliases (422 bytes standing for 9^9 nodes) kept `run` busy
+  // for ever, deaf to SIGTERM; the process is given a generous deadline, and killed
+  // after it, so that a regression fails instead of hanging
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("pneumarm_run_bomb");
+  std::string bomb = "a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string item = "*a" + std::to_string(level - 1);
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k > 0 ? "," : "") + item;
+    bomb += "]\n";
+  }
+  std::ofstream(dir / "bomb.yaml") << bomb;
+  pneumarm::testing::PneumarmProcess run(
+      {"run", (dir / "bomb.yaml").string(), "--out", (dir / "out").string()}, dir, "run");
+  EXPECT_EQ(run.Wait(60.0), 2) << run.err();
+  EXPECT_NE(run.err().find("bomb.yaml: line 6: the document stands for more than 100000 nodes"),
+            std::string::npos)
+      << run.err();
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 // what is left in the folder of `out` with a name starting like it
 std::vector<std::string> LeftBehind(const std::filesystem::path& out) {
   std::vector<std::string> left;
@@ -80,7 +102,14 @@ TEST(RunCli, AMujocoErrorMidRunIsExitCode2AndLeavesNothing) {
                                                 out.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("pneumarm: error: MuJoCo: Stack overflow"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("<size nstack>"), std::string::npos) << r.out;
+  // the model file, and the real reason: the stack the model's <size nstack> gives
+  EXPECT_NE(r.out.find("(model " + (experiment.parent_path() / "scene.xml").string()),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("scratch stack of 200 numbers (the model's <size nstack>) is smaller"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("remove nstack"), std::string::npos) << r.out;
   EXPECT_TRUE(LeftBehind(out).empty());
 }
 

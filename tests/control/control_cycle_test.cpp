@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -170,6 +172,120 @@ TEST(ControlCycle, PositionHoldAddsASlowLoopWithinTheValveRange) {
   spec.position_hold_gain_v_per_m = 100.0;
   ControlCycle stiff(CycleSpecOf(spec), Steiner());
   EXPECT_DOUBLE_EQ(stiff.Step(At(0.25, 0.0, 0.0, 0.0), row), 5.0);
+}
+
+TEST(ControlCycle, OneSensorStepAtStartUpDoesNotKickTheValve) {
+  // the paper's 134 kg PPVA at its starting point at rest, the reference still for the
+  // first 0.5 s; one sensor step of 5 um (the position's resolution) right at the
+  // start (the second sample), and the same step after 200 samples at rest. Before the
+  // differentiator started from the measured state, the start-up step gave u = 1.2 V
+  // at 3.6 ms (the acceleration filter started on the raw second difference, times
+  // k_a), four times what the same step does later; now both give the same commands
+  const ExperimentSpec spec = LoadExperiment(kDir + "mass_134_ppva.yaml");
+  const double period_s = spec.control_period_s;
+  constexpr int kLater = 200, kSeen = 40;
+  const double y0_m = spec.joint1.Sample(0.0).position;
+  for (int k = 0; k <= kLater + kSeen; ++k) {
+    ASSERT_EQ(spec.joint1.Sample(k * period_s).position, y0_m) << "the reference moves";
+  }
+  // u over the kSeen periods from the step at sample `at` (none: step_m 0)
+  const auto commands = [&](int at, double step_m) {
+    ControlCycle cycle(CycleSpecOf(spec), Steiner());
+    std::vector<double> u_v;
+    for (int k = 0; k < at + kSeen; ++k) {
+      Telemetry row;
+      Sample m = kMedium;
+      m.t_s = k * period_s;
+      m.piston_position_m = y0_m + (k >= at ? step_m : 0.0);
+      const double u = cycle.Step(m, row);
+      if (k >= at) u_v.push_back(u);
+    }
+    return u_v;
+  };
+  const std::vector<double> start = commands(1, 5e-6), start_still = commands(1, 0.0);
+  const std::vector<double> later = commands(kLater, 5e-6), later_still = commands(kLater, 0.0);
+  double worst_v = 0.0;
+  for (int k = 0; k < kSeen; ++k) {
+    const double kick_v = start[k] - start_still[k];
+    EXPECT_NEAR(kick_v, later[k] - later_still[k], 1e-9) << "period " << k << " after the step";
+    worst_v = std::max(worst_v, std::fabs(kick_v));
+  }
+  EXPECT_LT(worst_v, 0.5);  // it was 1.2 V
+  std::printf("the 5 um step at start-up moves u by at most %.4f V (as the same step later)\n",
+              worst_v);
+}
+
+// an external law that runs the spec's own PVA on what the cycle would give it
+class DelegatingLaw final : public ExternalController {
+ public:
+  explicit DelegatingLaw(const PvaConfig& config) : pva_(config) {}
+  void Reset(const ControlCycle& cycle) noexcept override {
+    cycle_ = &cycle;
+    pva_.Reset();
+    ++resets;
+  }
+  double Command(const Sample& sample) noexcept override {
+    return pva_.Step(cycle_->InputFor(sample));
+  }
+  FeedbackGains last_gains() const noexcept override { return pva_.last_gains(); }
+  int resets = 0;
+
+ private:
+  const ControlCycle* cycle_ = nullptr;
+  PvaController pva_;
+};
+
+// a law that sends what it is told to
+class FixedLaw final : public ExternalController {
+ public:
+  void Reset(const ControlCycle&) noexcept override {}
+  double Command(const Sample&) noexcept override { return u_v; }
+  double u_v = 0.0;
+};
+
+TEST(ControlCycle, AnExternalLawOnTheCyclesInputCommandsAsTheCyclesOwnController) {
+  for (const char* file : {"variable_ppva.yaml", "mass_86_5_spva.yaml", "variable_ppva_mujoco.yaml"}) {
+    const ExperimentSpec spec = LoadExperiment(kDir + file);
+    ControlCycle own(CycleSpecOf(spec), Steiner());
+    DelegatingLaw law(spec.pva);
+    ControlCycle external(CycleSpecOf(spec), Steiner(), law);
+    EXPECT_EQ(law.resets, 1) << "reset once at construction";
+    EXPECT_EQ(external.controller(), nullptr);
+    EXPECT_EQ(external.external(), &law);
+    for (int k = 0; k < 200; ++k) {
+      const double t_s = 10.0 + k * spec.control_period_s;
+      const Sample m = At(t_s, 0.2 + 1e-4 * k, 0.1 + 1e-4 * k, 1.5, 120.0 + 0.1 * k);
+      Telemetry a, b;
+      const double u_own = own.Step(m, a);
+      ASSERT_EQ(external.Step(m, b), u_own) << file << " period " << k;
+      ASSERT_EQ(b.u_v, a.u_v);
+      ASSERT_EQ(b.kp_v_per_m, a.kp_v_per_m);
+      ASSERT_EQ(b.kv_v_s_per_m, a.kv_v_s_per_m);
+      ASSERT_EQ(b.ka_v_s2_per_m, a.ka_v_s2_per_m);
+      ASSERT_EQ(b.y_d_m, a.y_d_m);
+      ASSERT_EQ(b.me_steiner_kg, a.me_steiner_kg);
+    }
+    external.Reset();
+    EXPECT_EQ(law.resets, 2);
+  }
+}
+
+TEST(ControlCycle, AnExternalCommandIsHeldToTheValveRangeAndNaNPassesToTheMonitor) {
+  const ExperimentSpec spec = LoadExperiment(kDir + "mass_134_spva.yaml");
+  FixedLaw law;
+  ControlCycle cycle(CycleSpecOf(spec), Steiner(), law);
+  Telemetry row;
+  law.u_v = 7.5;
+  EXPECT_EQ(cycle.Step(kMedium, row), 5.0);
+  law.u_v = -9.0;
+  EXPECT_EQ(cycle.Step(kMedium, row), -5.0);
+  law.u_v = 1.25;
+  EXPECT_EQ(cycle.Step(kMedium, row), 1.25);
+  // a law without gains logs zeros
+  EXPECT_EQ(row.kp_v_per_m, 0.0);
+  law.u_v = kNaN;
+  EXPECT_TRUE(std::isnan(cycle.Step(kMedium, row)));
+  EXPECT_TRUE(std::isnan(row.u_v));
 }
 
 }  // namespace

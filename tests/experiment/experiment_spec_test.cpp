@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -70,15 +72,34 @@ TEST(ExperimentSpec, ValidInlineFileLoads) {
 }
 
 TEST(ExperimentSpec, UnknownController) {
-  const std::string msg = ErrorOf(R"(controller: {type: pid})");
+  const std::string msg = ErrorOf(R"(controller: {type: fuzzy})");
   EXPECT_NE(msg.find("controller.type"), std::string::npos) << msg;
   EXPECT_NE(msg.find("spva"), std::string::npos) << msg;
+}
+
+TEST(ExperimentSpec, ALawsSettingOutOfItsRangeNamesItsKey) {
+  const std::string msg =
+      ErrorOf("controller: {type: sliding_mode, sliding_mode: {reaching_pole_ratio: 100}}\n");
+  EXPECT_NE(msg.find("controller.sliding_mode.reaching_pole_ratio"), std::string::npos) << msg;
+  // and a PID whose frequency needs a negative kd is refused by the law, before any run
+  const std::string pid =
+      ErrorOf("controller: {type: pid, pid: {natural_frequency_rad_s: 2}}\n");
+  EXPECT_NE(pid.find("negative derivative gain"), std::string::npos) << pid;
+}
+
+TEST(ExperimentSpec, ALawsSectionUnderAnotherLawIsRefused) {
+  const std::string msg =
+      ErrorOf("controller: {type: ppva, pid: {natural_frequency_rad_s: 6}}\n");
+  EXPECT_NE(msg.find("controller.pid"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("only a controller of type pid"), std::string::npos) << msg;
+  const std::string ff = ErrorOf("controller: {type: spva, pva_ff: {gains: fixed}}\n");
+  EXPECT_NE(ff.find("controller.pva_ff"), std::string::npos) << ff;
 }
 
 TEST(ExperimentSpec, ControlPeriodNotPositive) {
   const std::string msg = ErrorOf("control_period_s: 0\ncontroller: {type: spva}\n");
   EXPECT_NE(msg.find("control_period_s"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("positive"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[1e-04, 0.1] s"), std::string::npos) << msg;
 }
 
 TEST(ExperimentSpec, DiscontinuousTrajectory) {
@@ -133,7 +154,9 @@ TEST(ExperimentSpec, PhysicsTimestepMustDivideTheControlPeriod) {
   const std::string c = "controller: {type: spva}\n";
   // 1e-300 s would take 1e297 steps per period: it ran forever
   ExpectRefused(c + "physics_timestep_s: 1e-300\n",
-                {"physics_timestep_s", "at most 10000 physics steps per control period", "line 2"});
+                {"physics_timestep_s", "[1e-07, 0.1] s", "at most 10000 steps", "line 2"});
+  ExpectRefused(c + "physics_timestep_s: 1e-7\n",
+                {"physics_timestep_s", "at most 10000 physics steps per control period"});
   ExpectRefused(c + "physics_timestep_s: 0.0007\n",
                 {"physics_timestep_s", "must divide control_period_s", "2.57143"});
   ExpectRefused(c + "physics_timestep_s: 0.0036\n",
@@ -159,9 +182,12 @@ TEST(ExperimentSpec, PhysicsCouplingIsAnExperimentsChoiceThatAProfileKeeps) {
 TEST(ExperimentSpec, DurationIsBoundedByOnePeriodAndTheLogsMemory) {
   const std::string c = "controller: {type: spva}\n";
   // 1e9 s was a std::bad_alloc ("internal error"), 1e308 a vector::reserve error
-  for (const char* d : {"1e9", "1e308", "3200"}) {
+  for (const char* d : {"3200", "86400"}) {
     ExpectRefused(c + "duration_s: " + d + "\n",
                   {"duration_s", "longer than 3178.84 s (53.0 min)", "256 MiB", "152 bytes"});
+  }
+  for (const char* d : {"1e9", "1e308"}) {
+    ExpectRefused(c + "duration_s: " + d + "\n", {"duration_s", "[0, 86400] s", "line 2"});
   }
   ExpectRefused(c + "duration_s: 1e-9\n", {"duration_s", "shorter than one control period"});
   EXPECT_NEAR(io::MaxLogDuration_s(1.8e-3), 3178.84, 0.01);
@@ -181,6 +207,22 @@ TEST(ExperimentSpec, TrajectoriesStayWithinTheJointRangesOfTheModel) {
   // joint 1's reference is the piston position, within the 0.45 m stroke
   ExpectRefused(c + "trajectories: {joint1: {constant: 0.5}}\n",
                 {"trajectories.joint1", "0.5 m", "stroke"});
+}
+
+TEST(ExperimentSpec, ACylinderWhoseStrokeIsNotTheModelsIsTheRobotFilesError) {
+  // half the area doubles the stroke swept_volume_m3 / area_m2: the message names the
+  // robot file and its keys, and the model's 0.45 m (it blamed mjcf/scene.xml, joint 1's
+  // range in piston positions of that stroke)
+  spec::RobotProfile robot =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  robot.pneumatics.cylinder.area_m2 = 4.02e-4;
+  const std::string file = WriteTemp("robot_area_half.yaml", spec::WriteRobotProfile(robot, {}));
+  const std::string message = ErrorOf("robot: " + file + kValid);
+  EXPECT_NE(message.find("robot_area_half.yaml: pneumatics.cylinder.area_m2 (0.000402 m^2)"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("but joint 1 of "), std::string::npos) << message;
+  EXPECT_NE(message.find("allows 0.45 m of piston travel"), std::string::npos) << message;
 }
 
 TEST(ExperimentSpec, DuplicateKeysAreRefusedNotFirstWins) {

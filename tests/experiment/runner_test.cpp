@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <csignal>
+#include <string>
 #include <thread>
 
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/input_error.hpp"
 
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/sim/pneumatic_actuator.hpp"
@@ -42,17 +44,14 @@ TEST(RunExperiment, AStopSignalEndsTheRunAtTheNextPeriod) {
   EXPECT_EQ(rows_seen, 100);
 }
 
-// the run's model starts from a copy of the MJCF the loader compiled for its checks
-// (the file is compiled once per run): it runs as one compiled from the file again,
-// and the loader's copy stays without pneumatic parameters for the next run
-TEST(RunExperiment, TheLoadersCompiledModelRunsAsTheFileCompiledAgain) {
-  const ExperimentSpec spec = Short("mass_86_5_ppva.yaml", 3.0);
-  ASSERT_NE(spec.compiled_model, nullptr);
-  ExperimentSpec from_file = spec;
-  from_file.compiled_model.reset();
-  const std::vector<io::LogRow> a = RunExperiment(spec, BuildArmModel(spec));
-  const std::vector<io::LogRow> b = RunExperiment(from_file, BuildArmModel(from_file));
-  EXPECT_FALSE(sim::HasPneumatics(spec.compiled_model->get()));
+// the checks against the model change nothing in the spec: a run of the spec read
+// without them (what a controller on hardware loads) is the run of the loaded one
+TEST(RunExperiment, TheSpecReadWithoutTheModelRunsAsTheLoadedOne) {
+  ExperimentSpec loaded = Short("mass_86_5_ppva.yaml", 3.0);
+  ExperimentSpec read = ReadExperimentSpec(loaded.file);
+  read.duration_s = loaded.duration_s;
+  const std::vector<io::LogRow> a = RunExperiment(loaded, BuildArmModel(loaded));
+  const std::vector<io::LogRow> b = RunExperiment(read, BuildArmModel(read));
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
     ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
@@ -65,6 +64,56 @@ TEST(RunExperiment, SameSpecTwiceGivesIdenticalRows) {
   const std::vector<io::LogRow> b = RunExperiment(spec, model);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(io::FormatLogRow(a[i]), io::FormatLogRow(b[i])) << i;
+}
+
+// the spec's own PVA behind the external-controller hook, fed what the cycle gives it
+class DelegatingLaw final : public control::ExternalController {
+ public:
+  explicit DelegatingLaw(const control::PvaConfig& config) : pva_(config) {}
+  void Reset(const control::ControlCycle& cycle) noexcept override {
+    cycle_ = &cycle;
+    pva_.Reset();
+  }
+  double Command(const control::Sample& sample) noexcept override {
+    return pva_.Step(cycle_->InputFor(sample));
+  }
+  control::FeedbackGains last_gains() const noexcept override { return pva_.last_gains(); }
+
+ private:
+  const control::ControlCycle* cycle_ = nullptr;
+  control::PvaController pva_;
+};
+
+TEST(RunExperiment, AnExternalLawDelegatingToThePvaGivesTheSameLogBitForBit) {
+  const ExperimentSpec spec = Short("variable_ppva.yaml", 12.0);
+  const sim::ArmModel model = BuildArmModel(spec);
+  DelegatingLaw law(spec.pva);
+  const std::vector<io::LogRow> own = RunExperiment(spec, model);
+  const std::vector<io::LogRow> external = RunExperiment(spec, model, {}, &law);
+  ASSERT_EQ(own.size(), external.size());
+  for (std::size_t i = 0; i < own.size(); ++i)
+    ASSERT_EQ(io::FormatLogRow(own[i]), io::FormatLogRow(external[i])) << i;
+}
+
+// a law that fails mid-run (NaN) ends it in the safe state with an error naming the time
+class FailingLaw final : public control::ExternalController {
+ public:
+  void Reset(const control::ControlCycle&) noexcept override {}
+  double Command(const control::Sample& sample) noexcept override {
+    return sample.t_s < 0.5 ? 0.0 : std::nan("");
+  }
+};
+
+TEST(RunExperiment, AnExternalLawsNaNEndsTheRunWithAnInputError) {
+  const ExperimentSpec spec = Short("mass_134_spva.yaml", 2.0);
+  FailingLaw law;
+  try {
+    RunExperiment(spec, BuildArmModel(spec), {}, &law);
+    FAIL() << "a NaN command must end the run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 0.5"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RunExperiment, SharedModelOnThreadsMatchesSequentialRuns) {
@@ -116,6 +165,26 @@ TEST(RunExperiment, PpvaHasLessSteadyStateErrorThanSpvaAtTheMaximumMass) {
   EXPECT_GT(s.tracking_max_mm, 0.5);
   EXPECT_LT(s.tracking_max_mm, 10.0);
   EXPECT_LT(s.steady_state_max_mm, 1.0);
+}
+
+// the laws with the reference feed-forward (pva_ff, and sliding_mode's equivalent
+// control) remove the a1 dy_d / a0d share of the PPVA's tracking error on the first
+// move of the variable-mass run (20 s: the plateau and the move to 0.225 m)
+TEST(RunExperiment, FeedForwardLawsTrackTheVariableMassMoveCloserThanPpva) {
+  auto metrics = [](const std::string& file) {
+    const ExperimentSpec spec = Short(file, 20.0);
+    return ComputeMetrics(RunExperiment(spec, BuildArmModel(spec)), spec.joint1);
+  };
+  const RunMetrics ppva = metrics("variable_ppva.yaml");
+  const RunMetrics ff = metrics("variable_pva_ff.yaml");
+  const RunMetrics smc = metrics("variable_sliding_mode.yaml");
+  // observed (seed 1): 3.03, 1.66 and 0.92 mm
+  EXPECT_LT(ff.tracking_max_mm, 0.7 * ppva.tracking_max_mm);
+  EXPECT_LT(smc.tracking_max_mm, 0.7 * ppva.tracking_max_mm);
+  // and hold the plateau after it as the PPVA does (observed 0.20, 0.20, 0.18 mm)
+  for (const RunMetrics* m : {&ppva, &ff, &smc}) {
+    EXPECT_LT(m->after_move_steady_state_max_mm, 0.5);
+  }
 }
 
 }  // namespace

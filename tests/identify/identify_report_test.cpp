@@ -2,6 +2,7 @@
 // what eq. 5 implies and eq. 12's gains at it; the figure is a PNG drawn by gnuplot.
 
 #include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -63,6 +64,41 @@ TEST(IdentifyReport, APoorFitIsSaidSo) {
   EXPECT_NE(ReportText(r).find("warning: validation NRMSE"), std::string::npos);
 }
 
+// the linear model's verdict on a log: the command's share inside the valve's dead zone
+// per side (about the null offset), and which model --model both recommends
+TEST(IdentifyReport, TheLinearModelSaysWhetherItDescribesTheLog) {
+  pneumatics::ValveParams valve;  // 5 V, overlap 5 % (0.25 V) toward P->A
+  valve.dead_zone_negative_fraction = 0.08;  // 0.4 V toward P->B
+  valve.null_offset_v = 0.05;
+  LogSignals log;
+  log.u_v = {0.0, 0.29, 0.31, -0.3, -0.36, -0.4, 1.0, -1.0};
+  // inside: 0 (0.05 below null), 0.29 (0.24 above), -0.3 and -0.36 (0.35, 0.41 below:
+  // the first only); outside: 0.31 (0.26), -0.4 (0.45), 1, -1
+  EXPECT_DOUBLE_EQ(DeadZoneShare(log, valve, 8), 3.0 / 8.0);
+  EXPECT_DOUBLE_EQ(DeadZoneShare(log, valve, 2), 1.0);
+
+  IdentifyReport linear;
+  linear.linear.nrmse_validation = 0.05;
+  linear.dead_zone_share = 0.05;
+  PistonReport piston;
+  piston.fit.nrmse_y_validation = 0.04;
+  EXPECT_TRUE(LinearDescribesLog(linear));
+  EXPECT_EQ(ChooseModel(linear, piston).model, "linear");
+  EXPECT_TRUE(ReportJson(linear)["describes_log"].get<bool>());
+  piston.fit.nrmse_y_validation = 0.02;  // better by more than 2x
+  EXPECT_EQ(ChooseModel(linear, piston).model, "piston");
+  piston.fit.nrmse_y_validation = 0.04;
+  linear.dead_zone_share = 0.3;  // the command mostly in the dead zone
+  EXPECT_FALSE(LinearDescribesLog(linear));
+  EXPECT_FALSE(ReportJson(linear)["describes_log"].get<bool>());
+  const ModelChoice choice = ChooseModel(linear, piston);
+  EXPECT_EQ(choice.model, "piston");
+  EXPECT_NE(choice.reason.find("dead zone in 30 %"), std::string::npos) << choice.reason;
+  linear.dead_zone_share = 0.05;
+  linear.linear.nrmse_validation = 0.35;  // above the 0.3 limit
+  EXPECT_FALSE(LinearDescribesLog(linear));
+}
+
 TEST(IdentifyReport, FigureIsAPng) {
   const control::LinearModel truth = control::Eq5(control::PlantModelParams{}, 134.0);
   const LogSignals log = ModelLog(truth);
@@ -105,7 +141,7 @@ TEST(PistonRoundTrip, IdentifiedProfilePredictsHeldOutClosedLoopTracking) {
   const std::filesystem::path identified = dir / "identified.yaml";
   {
     std::ofstream out(identified);
-    out << PistonProfileText(report, pneumarm::testing::ReadText(nominal));
+    out << PistonProfileText(report, spec::ReadRobotProfile(nominal));
   }
   std::printf(
       "identified: flow x%.4g, dead zone %.4g / %.4g, F_c %.4g N, F_s %.4g N, C_f %.4g N "
@@ -166,19 +202,23 @@ TEST(PistonProfile, RefusesABaseWithAControllerDesignBeforeAnyFit) {
       experiment::LoadExperiment(kSource + "/config/experiments/excitation_prbs_134.yaml");
   r.fit.params = base.pneumatics;
   r.fit.unknowns = PistonUnknowns(base.pneumatics);
-  const std::string text = pneumarm::testing::ReadText(kSource + "/config/robot.yaml");
-  // the shipped profile takes the estimates; the loop delay and the P->B dead zone are added
-  const std::string written = PistonProfileText(r, text);
+  r.design_flow_gain_kg_per_s_v = 6.7e-3;
+  r.dead_zone_estimate_v = 0.25;
+  const spec::RobotProfile shipped = spec::ReadRobotProfile(kSource + "/config/robot.yaml");
+  // the shipped profile takes the estimates, every key written with its unit and source
+  r.fit.params.friction.coulomb_n = 31.0;
+  const std::string written = PistonProfileText(r, shipped);
   EXPECT_EQ(written.rfind("# Robot profile fragment written by `pneumarm identify`.", 0), 0u);
-  EXPECT_NE(written.find("    valve_command_s: 0  # identified by pneumarm identify"),
-            std::string::npos);
-  EXPECT_NE(written.find("    dead_zone_negative_fraction: 0.05  # identified"), std::string::npos);
-  EXPECT_NE(written.find("\ncontroller_design:\n"), std::string::npos);
+  EXPECT_NE(written.find("    valve_command_s: 0  # [s]"), std::string::npos) << written;
+  EXPECT_NE(written.find("    coulomb_n: 31  # [N] Coulomb friction F_c"), std::string::npos);
+  EXPECT_NE(written.find("(identified by pneumarm identify; nominal 25)"), std::string::npos);
+  EXPECT_NE(written.find("\ncontroller_design:  #"), std::string::npos);
   const YAML::Node y = YAML::Load(written);
-  EXPECT_DOUBLE_EQ(y["pneumatics"]["friction"]["coulomb_n"].as<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(y["pneumatics"]["friction"]["coulomb_n"].as<double>(), 31.0);
   // a second identification from the written profile is refused: it has a design section
+  config::YamlSection back = config::YamlSection::LoadString(written, "identified.yaml");
   try {
-    PistonProfileText(r, written);
+    PistonProfileText(r, spec::ReadRobotProfile(back));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("already has a 'controller_design' section"),

@@ -130,20 +130,23 @@ TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   EXPECT_NE(no_prefix.find("start with 'robot.'"), std::string::npos) << no_prefix;
   const std::string through_value =
       ErrorOf("parameters:\n  - {path: duration_s.x, values: [1]}\n");
-  EXPECT_NE(through_value.find("duration_s: holds a value"), std::string::npos) << through_value;
+  EXPECT_NE(through_value.find("'duration_s.x': not a parameter"), std::string::npos)
+      << through_value;
+  const std::string structured =
+      ErrorOf("parameters:\n  - {path: trajectories, values: [table2]}\n");
+  EXPECT_NE(structured.find("a structured part"), std::string::npos) << structured;
 }
 
 // a job array's tasks load the sweep with the hash the submitting command checked: the
-// path checks (an experiment load each) are skipped only while the files hash to it
-TEST(SweepSpec, AValidatedHashSkipsThePathChecksOfTheSameFilesOnly) {
+// base's check against its compiled model is skipped only while the files hash to it
+TEST(SweepSpec, AValidatedHashSkipsTheModelCheckOfTheSameFilesOnly) {
   const SweepSpec s = LoadSweep(kSweeps + "smoke.yaml");
-  EXPECT_TRUE(s.paths_checked);
+  EXPECT_TRUE(s.base_model_checked);
   const SweepSpec task = LoadSweep(kSweeps + "smoke.yaml", s.hash);
-  EXPECT_FALSE(task.paths_checked);
+  EXPECT_FALSE(task.base_model_checked);
   EXPECT_EQ(task.cases, s.cases);
   EXPECT_EQ(task.hash, s.hash);
-  EXPECT_EQ(task.base_yaml, s.base_yaml);
-  EXPECT_TRUE(LoadSweep(kSweeps + "smoke.yaml", "0000000000000000").paths_checked);
+  EXPECT_TRUE(LoadSweep(kSweeps + "smoke.yaml", "0000000000000000").base_model_checked);
   // another file under the same hash is checked, and refused
   try {
     LoadSweep(WriteSweep("parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n"),
@@ -171,6 +174,21 @@ TEST(SweepSpec, BadSweepFilesAreRefused) {
   EXPECT_NE(ErrorOf("parametres: []\n").find("parameters"), std::string::npos);
 }
 
+TEST(SweepSpec, ASweepFileIsBoundedLikeEveryYamlFile) {
+  // an alias bomb of nested anchors (config/yaml_document.hpp): refused while read
+  std::string bomb = "x0: &a0 [v, v, v, v, v, v, v, v, v]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string before = "*a" + std::to_string(level - 1);
+    bomb += "x" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k > 0 ? ", " : "") + before;
+    bomb += "]\n";
+  }
+  EXPECT_NE(ErrorOf(bomb).find("nodes once its aliases are expanded"), std::string::npos);
+  EXPECT_NE(ErrorOf("parameters: " + std::string(100, '[') + std::string(100, ']') + "\n")
+                .find("nested more than 64 deep"),
+            std::string::npos);
+}
+
 // a value the loader refuses is the case's error, found when the case is built
 TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
   const SweepSpec s =
@@ -180,7 +198,9 @@ TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
     BuildCase(s, 0);
     ADD_FAILURE() << "a negative mass was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("smoke_base.yaml: controller.nominal_mass_kg"),
+    // the value is the sweep file's, its key the experiment's
+    EXPECT_NE(std::string(e.what()).find(".yaml: controller.nominal_mass_kg: expected a number in "
+                                         "[10, 2000] kg"),
               std::string::npos)
         << e.what();
   }

@@ -6,6 +6,7 @@
 // figure of measured against predicted position.
 
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,12 +14,17 @@
 #include "pneumarm/control/pole_placement.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/log_signals.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 
 namespace pneumarm::identify {
 
 // a validation NRMSE above this is reported as a poor fit [-]
 inline constexpr double kPoorFitNrmse = 0.3;
+// the linear model does not describe a log whose command sits inside the valve's dead
+// zone in more than this share of the fitted rows [-] (eq. 4 has no dead zone: its b0
+// then averages the closed and the open valve; an assumption of this project)
+inline constexpr double kMaxDeadZoneShare = 0.2;
 
 struct IdentifyReport {
   std::filesystem::path log_file;
@@ -26,7 +32,14 @@ struct IdentifyReport {
   std::size_t rows = 0;
   double period_s = 0.0;
   double duration_s = 0.0;
+  LogTiming timing;  // the log's time base: jitter, gaps
   LinearFit linear;
+  // the fit ran on UniformLog(log): the log's longest piece resampled (the log had
+  // jittered time stamps or gaps); predicted_y_m follows that log's rows
+  bool resampled = false;
+  // the share of the fitted rows whose command lies inside the valve's dead zone (the
+  // --robot profile's overlap per side, in volts of max_command_v) [-]; NaN: not known
+  double dead_zone_share = std::numeric_limits<double>::quiet_NaN();
   control::PlantModelParams eq5_params;  // the profile's, as eq. 5 reads them
   ImpliedParameters implied;
   control::PoleSpec poles;     // the paper's design specification
@@ -38,7 +51,17 @@ IdentifyReport IdentifyLinear(const LogSignals& log, const control::PlantModelPa
                               const std::filesystem::path& profile_file,
                               const LinearFitOptions& options = {});
 
-// the report as JSON (SI units, keys named with them)
+// the share of rows [0, rows) of `log` whose command lies inside `valve`'s dead zone
+// (u within its null offset plus the overlap of the side it points to) [-]
+double DeadZoneShare(const LogSignals& log, const pneumatics::ValveParams& valve,
+                     std::size_t rows);
+
+// whether the linear model describes the log: validation NRMSE at most kPoorFitNrmse
+// and (when known) the dead-zone share at most kMaxDeadZoneShare
+bool LinearDescribesLog(const IdentifyReport& r);
+
+// the report as JSON (SI units, keys named with them); `describes_log`,
+// `dead_zone_share` and `validation_nrmse_limit` say whether the model fits the log
 nlohmann::ordered_json ReportJson(const IdentifyReport& r);
 
 // the report as text for a terminal
@@ -48,7 +71,8 @@ std::string ReportText(const IdentifyReport& r);
 // pneumatics.friction.viscous_n_s_per_m as eq. 5 implies them, with comments
 std::string RobotFragment(const IdentifyReport& r);
 
-// measured y, the model's y (fit and validation parts) and u over time, as a PNG
+// measured y, the model's y (fit and validation parts) and u over time, as a PNG;
+// `log` is the one fitted (UniformLog of the log read)
 void WriteFitFigure(const std::filesystem::path& png, const LogSignals& log,
                     const IdentifyReport& r);
 
@@ -60,6 +84,7 @@ struct PistonReport {
   std::size_t rows = 0;
   double period_s = 0.0;
   double duration_s = 0.0;
+  LogTiming timing;  // the log's time base: jitter, gaps (the fit runs on the actual times)
   PistonFit fit;
   // eq. 5's k_q of the fitted valve: the mean supply/exhaust edge gain just outside the
   // dead zone at P0 (iso6358), or its linear gain [kg/(s V)]
@@ -81,15 +106,33 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r);
 // the report as text for a terminal
 std::string PistonReportText(const PistonReport& r);
 
-// a whole robot profile: `base_text` (the --robot profile) with the estimates set, each
-// marked, the loop delay set or added, and a `controller_design:` section (the eq. 5
-// k_q and C_f and the dead-zone estimate the PVA controllers are then designed with);
-// first line the fragment marker, then comments recording the log, method and fit;
-// throws InputError if a key is missing from the base or it has controller_design
-std::string PistonProfileText(const PistonReport& r, const std::string& base_text);
+// which model `--model both` recommends: "linear" when it describes the log
+// (LinearDescribesLog) and the piston model does not predict the held-out y better by
+// more than a factor of 2, else "piston"; and why, in one sentence
+struct ModelChoice {
+  std::string model;
+  std::string reason;
+};
+ModelChoice ChooseModel(const IdentifyReport& linear, const PistonReport& piston);
+
+// a whole robot profile, written by the one writer (spec/robot_profile.hpp): `base` (the
+// --robot profile) with the estimates (each changed key marked with its nominal value)
+// and a `controller_design:` section (the eq. 5 k_q and C_f and the dead-zone estimate
+// the PVA controllers are then designed with); first line the fragment marker, then
+// comments recording the log, method and fit; throws InputError if the base already
+// has a controller_design
+std::string PistonProfileText(const PistonReport& r, const spec::RobotProfile& base);
 
 // measured against predicted y and chamber pressures (fit and validation segments), u
 void WritePistonFitFigure(const std::filesystem::path& png, const LogSignals& log,
                           const PistonReport& r);
+
+// what an engineer reads the fit by, `png` in its folder (gnuplot): three zoom windows
+// at the largest reversals of the command (y measured and predicted, u: the delay and
+// the dead zone visible), the residuals of y and of each pressure over the log with
+// the segments' restarts marked, the delay's cost curve with the estimate and its
+// interval, and each estimate's 95 % interval relative to its value
+void WritePistonDiagnostics(const std::filesystem::path& png, const LogSignals& log,
+                            const PistonReport& r);
 
 }  // namespace pneumarm::identify
