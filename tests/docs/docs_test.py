@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 
 # pages linked before they exist: written on another branch, merged with this one
-PENDING_PAGES = {"docs/python.md"}
+PENDING_PAGES = set()
 
 SETUP_BLOCK = [
     "scripts/setup && build/bin/pneumarm reproduce --out out/reproduce",

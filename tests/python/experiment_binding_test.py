@@ -49,7 +49,7 @@ def test_a_value_out_of_range_is_an_input_error_naming_the_key_and_changes_nothi
     with pytest.raises(pneumarm.InputError, match="dead_zone_fraction"):
         e.robot.pneumatics.valve.dead_zone_fraction = 2.0
     with pytest.raises(pneumarm.InputError, match="controller.type"):
-        e.controller.type = "pid"
+        e.controller.type = "fuzzy"
     assert (e.duration_s, e.controller.nominal_mass_kg, e.controller.type) == (60.0, 134.0, "spva")
     assert e.robot.pneumatics.valve.dead_zone_fraction == 0.05
 
