@@ -1,0 +1,103 @@
+#include "pneumarm/spec/experiment_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "pneumarm/input_error.hpp"
+#include "pneumarm/spec/field_paths.hpp"
+#include "pneumarm/spec/yaml_writer.hpp"
+
+namespace pneumarm::spec {
+namespace {
+
+const std::string kExperiments = std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/";
+
+ExperimentFile Read(const std::string& text, const std::string& origin) {
+  config::YamlSection root = config::YamlSection::LoadString(text, origin);
+  return ReadExperimentFile(root);
+}
+
+// every numeric key of an experiment, tried with the values no run has: each is refused
+// naming its path, or lies within the key's declared range (documented acceptance)
+TEST(ExperimentFileRanges, EveryNumericKeyRefusesWhatNoRunHasNamingItself) {
+  const double kTried[] = {0.0, -1.0, 1e-300, 1e300, std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()};
+  int numeric = 0;
+  for (const FlatField& f : Flatten(ExperimentFile{})) {
+    if (f.kind != FieldKind::kNumber && f.kind != FieldKind::kInteger &&
+        f.kind != FieldKind::kSeed) {
+      continue;
+    }
+    ++numeric;
+    for (const double value : kTried) {
+      ExperimentFile e;
+      const bool inside = value >= f.key.min && value <= f.key.max;
+      YAML::Node node(RoundTripNumber(value));
+      if (std::isnan(value)) node = YAML::Node(".nan");
+      if (std::isinf(value)) node = YAML::Node(".inf");
+      try {
+        SetField(e, f.path, node, "exp.yaml");
+        EXPECT_TRUE(inside) << f.path << " accepted " << value;
+      } catch (const InputError& err) {
+        EXPECT_FALSE(inside && f.kind == FieldKind::kNumber) << f.path << ": " << err.what();
+        EXPECT_NE(std::string(err.what()).find("exp.yaml: " + f.path + ": "), std::string::npos)
+            << err.what();
+      }
+    }
+    EXPECT_LT(f.key.max, 1e300) << f.path;
+    EXPECT_GT(std::string(f.key.range_reason).size(), 5u) << f.path << " has no reason";
+  }
+  EXPECT_GT(numeric, 15);
+}
+
+// the shipped experiments as the one writer writes them read back as the same document
+TEST(ExperimentFile, ShippedExperimentsWriteReadWriteByteIdentical) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kExperiments)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    config::YamlSection root = config::YamlSection::LoadFile(entry.path());
+    const ExperimentFile read = ReadExperimentFile(root);
+    const std::string first = WriteYaml(read, {"written by a test"});
+    const ExperimentFile back = Read(first, entry.path().string());
+    EXPECT_EQ(WriteYaml(back, {"written by a test"}), first) << entry.path();
+    for (std::size_t i = 0; i < Flatten(read).size(); ++i) {
+      EXPECT_EQ(Flatten(back)[i].value, Flatten(read)[i].value) << Flatten(read)[i].path;
+    }
+  }
+  EXPECT_GE(files, 12);
+}
+
+// reading and resolving an experiment opens no model: a model file that does not exist
+// is no error until a run in simulation checks against it
+TEST(ExperimentFile, ResolvingCompilesNoModel) {
+  const ExperimentFile f = Read(
+      "model: /nonexistent/scene.xml\nduration_s: 2\ncontroller: {type: spva}\n", "/tmp/e.yaml");
+  const ExperimentSpec spec =
+      ResolveExperiment(f, "/tmp/e.yaml", RobotProfile{}, "/tmp/robot.yaml");
+  EXPECT_EQ(spec.model_file, std::filesystem::path("/nonexistent/scene.xml"));
+  EXPECT_EQ(spec.controller, ControllerKind::kSpva);
+  EXPECT_EQ(spec.pva.differentiator.period_s, spec.control_period_s);
+}
+
+// keys only an open-loop run uses are refused under a feedback controller, not ignored
+TEST(ExperimentFile, OpenLoopKeysUnderAFeedbackControllerAreRefused) {
+  const ExperimentFile f = Read(
+      "controller: {type: ppva, schedule: [{t_begin_s: 0, t_end_s: 1, u_v: 1}]}\n", "e.yaml");
+  try {
+    ResolveExperiment(f, "e.yaml", RobotProfile{}, "robot.yaml");
+    FAIL() << "a schedule under ppva was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("e.yaml: controller.schedule: only a controller of type "
+                                         "open_loop"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pneumarm::spec
