@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <utility>
 
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/spec/field_paths.hpp"
 #include "pneumarm/spec/yaml_reader.hpp"
 
 namespace pneumarm::spec {
@@ -141,6 +144,23 @@ YamlSection PartSection(const RawYaml& raw, const std::string& key,
   return YamlSection(holder, origin.string(), parent);
 }
 
+// true when a key of `section` of the controller settings holds another value than its
+// default: the section's keys are the schema's declarations, not a list kept here
+bool SectionDiffersFromDefaults(const ControllerSettings& c, const std::string& section) {
+  const std::vector<FlatField> set = Flatten(c);
+  const std::vector<FlatField> defaults = Flatten(ControllerSettings{});
+  const std::string prefix = section + ".";
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    if (set[i].path.compare(0, prefix.size(), prefix) != 0) continue;
+    const bool differs = set[i].kind == FieldKind::kNumber
+                             ? std::strtod(set[i].value.c_str(), nullptr) !=
+                                   std::strtod(defaults[i].value.c_str(), nullptr)
+                             : set[i].value != defaults[i].value;
+    if (differs) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
@@ -246,29 +266,15 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   }
   // a law's own section set for another law would be ignored: refused instead
   // (a section left at its defaults cannot be told from an absent one, and changes nothing)
-  const control::SlidingModeConfig smc_default;
-  if (c.type != ControllerKind::kSlidingMode &&
-      (c.sliding_mode.settling_time_s != smc_default.settling_time_s ||
-       c.sliding_mode.reaching_pole_ratio != smc_default.reaching_pole_ratio ||
-       c.sliding_mode.switching_gain_v != smc_default.switching_gain_v)) {
-    Fail(origin, "controller.sliding_mode", "only a controller of type sliding_mode reads it");
-  }
-  const control::PidConfig pid_default;
-  if (c.type != ControllerKind::kPid &&
-      (c.pid.design_mass_kg != pid_default.design_mass_kg ||
-       c.pid.natural_frequency_rad_s != pid_default.natural_frequency_rad_s ||
-       c.pid.integral_limit_v != pid_default.integral_limit_v)) {
-    Fail(origin, "controller.pid", "only a controller of type pid reads it");
-  }
-  const control::CascadeConfig cascade_default;
-  if (c.type != ControllerKind::kCascade &&
-      (c.cascade.coulomb_friction_n != cascade_default.coulomb_friction_n ||
-       c.cascade.friction_velocity_band_m_per_s !=
-           cascade_default.friction_velocity_band_m_per_s)) {
-    Fail(origin, "controller.cascade", "only a controller of type cascade reads it");
-  }
-  if (c.type != ControllerKind::kPvaFf && c.pva_ff_gains != control::PvaMode::kScheduled) {
-    Fail(origin, "controller.pva_ff", "only a controller of type pva_ff reads it");
+  for (const auto& [section, law] :
+       {std::pair<const char*, ControllerKind>{"pva_ff", ControllerKind::kPvaFf},
+        {"sliding_mode", ControllerKind::kSlidingMode},
+        {"pid", ControllerKind::kPid},
+        {"cascade", ControllerKind::kCascade}}) {
+    if (c.type != law && SectionDiffersFromDefaults(c, section)) {
+      Fail(origin, std::string("controller.") + section,
+           std::string("only a controller of type ") + ControllerName(law) + " reads it");
+    }
   }
   // the controller checks its own settings; report them against the file
   try {

@@ -38,20 +38,8 @@ TEST(CascadeController, RegulationFollowsTheDesignedLoopAtEveryMass) {
     CascadeController c(LinearPlantBase(), CascadeConfig{});
     const double y0 = 1e-3, period = c.period_s();
     const Eigen::VectorXd error = SimulateLinearLoop(c, m, 3.0, Trajectory::Constant(0.0), y0);
-    Eigen::Vector3d x(y0, 0, 0);
-    auto f = [&](const Eigen::Vector3d& s) {
-      return Eigen::Vector3d(s(1), s(2), -d.a0d * s(0) - d.a1d * s(1) - d.a2d * s(2));
-    };
-    double worst = 0.0;
-    for (int k = 0; k < error.size(); ++k) {
-      worst = std::max(worst, std::abs(error(k) + x(0)));
-      const double h = period / 10;
-      for (int i = 0; i < 10; ++i) {
-        const Eigen::Vector3d k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
-                              k4 = f(x + h * k3);
-        x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-      }
-    }
+    const double worst = pneumarm::testing::WorstDistanceFromContinuousLoop(
+        error, y0, d.a0d, d.a1d, d.a2d, period);
     EXPECT_LT(worst, 0.05 * y0) << m << " " << worst;
   }
 }

@@ -51,20 +51,8 @@ TEST(SlidingModeController, InsideTheLayerTheErrorDecaysAsTheDoublePole) {
       SimulateLinearLoop(smc, 134.0, duration, Trajectory::Constant(0.0), y0);
   const double l = smc.lambda_rad_s(), r = smc.reaching_pole_rad_s();
   const double c2 = 2 * l + r, c1 = l * l + 2 * l * r, c0 = l * l * r;
-  Eigen::Vector3d x(y0, 0, 0);
-  auto f = [&](const Eigen::Vector3d& s) {
-    return Eigen::Vector3d(s(1), s(2), -c0 * s(0) - c1 * s(1) - c2 * s(2));
-  };
-  double worst = 0.0;
-  for (int k = 0; k < error.size(); ++k) {
-    worst = std::max(worst, std::abs(error(k) + x(0)));
-    const double h = period / 10;
-    for (int i = 0; i < 10; ++i) {
-      const Eigen::Vector3d k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
-                            k4 = f(x + h * k3);
-      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    }
-  }
+  const double worst = pneumarm::testing::WorstDistanceFromContinuousLoop(
+      error, y0, c0, c1, c2, period);
   // the layer's |s| < phi holds throughout, so the loop is the linear one; the backward
   // differences' delays remain
   EXPECT_LT(worst, 0.05 * y0) << worst;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "../support/files.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/control/table2.hpp"
 
@@ -46,24 +47,8 @@ std::vector<io::LogRow> SyntheticRun(double chatter_v, unsigned seed) {
   return rows;
 }
 
-// the PNG signature and a size well above a near-empty canvas (~6 kB with axes and one
-// short line; the figures here are 50-150 kB)
-void ExpectPng(const fs::path& file) {
-  ASSERT_TRUE(fs::is_regular_file(file)) << file;
-  std::ifstream in(file, std::ios::binary);
-  char signature[8] = {};
-  in.read(signature, 8);
-  EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << file;
-  EXPECT_GT(fs::file_size(file), 20000u) << file;
-}
-
-// only these names in the folder: no temporary left behind
-std::vector<std::string> Listing(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using pneumarm::testing::ExpectPng;
+using pneumarm::testing::Listing;
 
 TEST(Plots, PaperFiguresFromEightRuns) {
   RunSet runs;

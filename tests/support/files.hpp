@@ -1,9 +1,11 @@
 #pragma once
-// Files for tests: a fresh temporary folder, a file's text, and copies of the
-// experiment files cut to a short duration (for runs that must stay cheap).
+// Files for tests: a fresh temporary folder, a file's text, a folder's listing, a PNG
+// check, and copies of the experiment files cut to a short duration (for runs that must
+// stay cheap).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,6 +20,27 @@ inline std::string ReadText(const std::filesystem::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// the names in `dir`, sorted (what a command left there: no temporary behind)
+inline std::vector<std::string> Listing(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// the PNG signature and a size well above a near-empty canvas (~6 kB with axes and one
+// short line; the figures of the tests are 50-150 kB)
+inline void ExpectPng(const std::filesystem::path& file) {
+  ASSERT_TRUE(std::filesystem::is_regular_file(file)) << file;
+  std::ifstream in(file, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, 8);
+  EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << file;
+  EXPECT_GT(std::filesystem::file_size(file), 20000u) << file;
 }
 
 // an empty folder `name` in gtest's temporary folder, emptied if it existed

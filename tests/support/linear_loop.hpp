@@ -2,6 +2,9 @@
 // The linear plant of eq. 4-5 in closed loop with a sampled controller, for the control
 // tests: x = [y, y', y''] integrated by RK4 under a zero-order hold of the command.
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Dense>
 
 #include "pneumarm/control/controller.hpp"
@@ -54,6 +57,30 @@ inline Eigen::Vector3cd ClosedLoopPoles(const control::LinearModel& model,
   const Eigen::RowVector3d k(g.kp_v_per_m, g.kv_v_s_per_m, g.ka_v_s2_per_m);
   const Eigen::Matrix3d closed = a - b * k;
   return closed.eigenvalues();
+}
+
+// the largest distance of a sampled loop's error history `error` (y_d - y [m], one entry
+// a `period_s`, regulating to 0 from y0_m at rest) from the continuous loop
+// y''' + c2 y'' + c1 y' + c0 y = 0 from the same start, integrated by RK4 (ten steps a
+// period) [m]
+inline double WorstDistanceFromContinuousLoop(const Eigen::VectorXd& error, double y0_m,
+                                              double c0, double c1, double c2,
+                                              double period_s) {
+  Eigen::Vector3d x(y0_m, 0, 0);
+  const auto f = [&](const Eigen::Vector3d& s) {
+    return Eigen::Vector3d(s(1), s(2), -c0 * s(0) - c1 * s(1) - c2 * s(2));
+  };
+  double worst = 0.0;
+  for (int k = 0; k < error.size(); ++k) {
+    worst = std::max(worst, std::abs(error(k) + x(0)));
+    const double h = period_s / 10;
+    for (int i = 0; i < 10; ++i) {
+      const Eigen::Vector3d k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
+                            k4 = f(x + h * k3);
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+  }
+  return worst;
 }
 
 }  // namespace pneumarm::testing
