@@ -108,11 +108,13 @@ class PistonIdealPlant : public ::testing::TestWithParam<std::tuple<int, Perturb
 // start, and no loop delay. The second (a slow, heavily damped free piston under the
 // 0.1 V PRBS) found 10-12 physics steps of delay when delays were compared at fixed
 // parameters: the start's gain, 1.4 x the truth's, looks best delayed, and the
-// segments' start corrections fitted at that delay then favour it
+// segments' start corrections fitted at that delay then favour it. The logs are 8 s: on
+// 4 s the 180.5 kg case's flow gain scattered 0.70-0.79 of the truth over five sensor-noise
+// seeds (up to 12 % off), on 8 s within 2.8 % (docs/pneumatics.md)
 TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   const Pose& pose = kPoses[std::get<0>(GetParam())];
   const Perturbation f = std::get<1>(GetParam());
-  experiment::ExperimentSpec spec = PrbsExcitation(4.0);
+  experiment::ExperimentSpec spec = PrbsExcitation(8.0);
   spec.joint3 = control::Trajectory::Constant(pose.q3_m);
   spec.joint4 = control::Trajectory::Constant(pose.q4_rad);
   const pneumatics::ActuatorParams start = sim::IdealisedParams(spec.pneumatics);
