@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/control/controller_registry.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/io/hw/safe_stop.hpp"
@@ -38,10 +39,11 @@ void CheckOptions(const DeployOptions& o, const DeploySetup& setup, bool simulat
                                     " m: must be >= 0 m and leave part of the " +
                                     MessageNumber(setup.stroke_m) + " m stroke");
   }
-  if (!simulated && setup.cycle.controller == control::ControllerKind::kPpvaMujoco) {
-    throw InputError(setup.file.string() +
-                     ": controller ppva_mujoco schedules on MuJoCo's inertia, which only the "
-                     "simulated plant has; use ppva or spva on hardware");
+  const control::ControllerEntry& law = control::ControllerEntryOf(setup.cycle.controller);
+  if (!simulated && law.mass == control::MassSource::kExternal) {
+    throw InputError(setup.file.string() + ": controller " + law.name +
+                     " schedules on MuJoCo's inertia, which only the simulated plant has; "
+                     "use ppva or spva on hardware");
   }
 }
 

@@ -18,6 +18,7 @@
 
 #include "../../emulator/process_helpers.hpp"
 #include "../../emulator/register_loop.hpp"
+#include "pneumarm/control/controller_registry.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/inertia/steiner_file.hpp"
@@ -329,6 +330,70 @@ TEST(Deploy, EndToEndInLockstepIsTheInProcessRun) {
       reference.tracking_avg_mm, lockstep.steady_state_avg_mm, reference.steady_state_avg_mm,
       lockstep.chattering_v_per_s, reference.chattering_v_per_s);
 }
+
+// every law of the registry, enumerated from its table (a new law is tried here without
+// a line of this file): the shipped variable-mass experiment of the law
+// (config/experiments/variable_<type>.yaml, which every law must have) runs unchanged
+// in deploy against the emulated unit, in lockstep over its first 16 s (a plateau and
+// the first move, 10-13 s, 0.13 -> 0.225 m), with the in-process run's figures; a law that schedules on the simulation's own inertia is
+// refused against a unit before the run, naming the law
+class DeployEveryLaw : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeployEveryLaw, RunsUnchangedAgainstTheUnitWithTheInProcessFigures) {
+  const control::ControllerEntry* entry = nullptr;
+  for (const control::ControllerEntry& e : control::ControllerTable()) {
+    if (GetParam() == e.name) entry = &e;
+  }
+  ASSERT_NE(entry, nullptr);
+  const std::string experiment =
+      PNEUMARM_SOURCE_DIR "/config/experiments/variable_" + GetParam() + ".yaml";
+  ASSERT_TRUE(std::filesystem::exists(experiment))
+      << "every law ships its variable-mass experiment: " << experiment;
+  constexpr double kDuration_s = 16.0;
+  const auto dir = FreshTempDir("io-deploy-law-" + GetParam());
+  Emulator emu(dir, {"--lockstep"}, experiment);
+  std::vector<std::string> args = DeployArgs(emu.url(), dir / "out", kDuration_s);
+  args[4] = experiment;  // DeployArgs' --experiment value
+  args.push_back("--unpaced");
+  PneumarmProcess deploy(args, dir, "deploy");
+  const int code = deploy.Wait(120.0);
+  EXPECT_EQ(emu.Stop(), 0);
+  if (entry->mass == control::MassSource::kExternal) {
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(deploy.err().find(std::string("controller ") + entry->name), std::string::npos)
+        << deploy.err();
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+    return;
+  }
+  ASSERT_EQ(code, 0) << deploy.err();
+  const auto rows = io::ReadLogCsv(dir / "out" / "log.csv");
+  ASSERT_EQ(rows.size(), std::size_t(std::lround(kDuration_s / kPeriod_s)) + 1);
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(experiment);
+  const experiment::RunMetrics unit = experiment::ComputeMetrics(rows, spec.joint1);
+  const experiment::RunMetrics reference = InProcessMetrics(kDuration_s, experiment);
+  std::printf("%s: tracking max %.3f mm (in process %.3f), mean %.3f mm (%.3f)\n",
+              entry->name, unit.tracking_max_mm, reference.tracking_max_mm,
+              unit.tracking_avg_mm, reference.tracking_avg_mm);
+  // the registers round the command to 1 mV (device_model_test), which stick-slip
+  // amplifies: the seven laws' first moves agreed within 2.2 % when this was written
+  ASSERT_EQ(unit.moves_used, 1);
+  EXPECT_EQ(unit.moves_used, reference.moves_used);
+  EXPECT_NEAR(unit.tracking_max_mm, reference.tracking_max_mm, 0.05 * reference.tracking_max_mm);
+  EXPECT_NEAR(unit.tracking_avg_mm, reference.tracking_avg_mm, 0.05 * reference.tracking_avg_mm);
+}
+
+std::vector<std::string> FeedbackLaws() {
+  std::vector<std::string> names;
+  for (const control::ControllerEntry& e : control::ControllerTable()) {
+    if (e.make != nullptr) names.emplace_back(e.name);
+  }
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, DeployEveryLaw, ::testing::ValuesIn(FeedbackLaws()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
 
 TEST(Deploy, UnpacedIsRefusedAgainstAUnitOnTheWallClock) {
   const auto dir = FreshTempDir("io-deploy-unpaced");
