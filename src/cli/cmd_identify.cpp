@@ -3,25 +3,19 @@
 // piston) the nonlinear piston model's valve, dead zone, friction and loop delay, and a
 // whole robot profile with them.
 
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
-#include <thread>
+#include <vector>
 
 #include "commands.hpp"
 #include "output_options.hpp"
 #include "pneumarm/config/atomic_file.hpp"
-#include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
-#include "pneumarm/config/input_file.hpp"
 #include "pneumarm/config/output_target.hpp"
-#include "pneumarm/config/yaml_section.hpp"
-#include "pneumarm/identify/identify_report.hpp"
+#include "pneumarm/identify/identify.hpp"
 #include "pneumarm/plot/gnuplot.hpp"
-#include "pneumarm/sim/linearization.hpp"
-#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::cli {
 namespace {
@@ -42,56 +36,18 @@ struct IdentifyOptions {
   bool json = false;
 };
 
-std::string FitCsv(const identify::LogSignals& log, const identify::IdentifyReport& r) {
-  std::string s = "t,u,y,y_model,part\n";
-  char line[160];
-  for (std::size_t k = 0; k < log.t_s.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%s\n", log.t_s[k], log.u_v[k],
-                  log.y_m[k], r.linear.predicted_y_m[k],
-                  k < r.linear.fit_samples ? "fit" : "validation");
-    s += line;
-  }
-  return s;
-}
-
-std::string PistonFitCsv(const identify::LogSignals& log, const identify::PistonReport& r) {
-  std::string s = "t,u,y,y_model,p1,p1_model,p2,p2_model,part\n";
-  char line[320];
-  const identify::PistonFit& f = r.fit;
-  for (std::size_t k = 0; k < log.t_s.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
-                  log.t_s[k], log.u_v[k], log.y_m[k], f.predicted_y_m[k], log.p1_pa[k],
-                  f.predicted_pa_pa[k], log.p2_pa[k], f.predicted_pb_pa[k],
-                  k < f.fit_samples ? "fit" : "validation");
-    s += line;
-  }
-  return s;
-}
-
 int RunIdentify(const IdentifyOptions& opt) {
-  // everything that can be refused is refused before the fit
-  const fs::path profile =
-      opt.robot.empty() ? config::DataPath("config/robot.yaml") : fs::path(opt.robot);
-  const pneumatics::ActuatorParams params = spec::ReadRobotProfile(profile).pneumatics;
-  identify::LogSignals log = identify::ReadLogSignals(opt.log);
-  identify::SignalRequirements req;
-  req.saturation_v = params.valve.max_command_v;
-  req.time_tolerance = opt.time_tolerance;
-  identify::CheckLogSignals(log, req);
-  // the log the identified model is validated on, checked as the fitted one
-  std::unique_ptr<identify::LogSignals> validate;
-  double validate_mass_kg = opt.mass_kg;
-  if (!opt.validate.empty()) {
-    validate = std::make_unique<identify::LogSignals>(identify::ReadLogSignals(opt.validate));
-    identify::CheckLogSignals(*validate, req);
-    if (opt.model != "linear" && validate->p1_pa.empty()) {
-      throw InputError(opt.validate + ": the log has no columns 'p1' and 'p2': --validate with "
-                       "--model " + opt.model + " scores the piston model's pressures");
-    }
-    if (validate_mass_kg == 0.0 && (opt.model != "linear" || !validate->mass_kg.empty())) {
-      validate_mass_kg = identify::LogMass_kg(*validate);
-    }
-  }
+  identify::IdentifyRequest request;
+  request.log = opt.log;
+  request.robot = opt.robot;
+  request.validate = opt.validate;
+  request.model = opt.model;
+  request.mass_kg = opt.mass_kg;
+  request.segment_s = opt.segment_s;
+  request.validation_fraction = opt.validation_fraction;
+  request.time_tolerance = opt.time_tolerance;
+  // everything that can be refused is refused before the fit: the inputs, then the outputs
+  const identify::IdentifyInputs inputs = identify::ReadIdentifyInputs(request);
   if (!opt.robot_out.empty()) {
     // a fragment replaces only an earlier fragment, never a user's robot profile
     config::CheckOutput(OutputOf("identify", "--robot-out"), opt.robot_out);
@@ -101,139 +57,23 @@ int RunIdentify(const IdentifyOptions& opt) {
                        " does not exist");
     }
   }
-  const bool linear = opt.model != "piston";
-  const bool piston = opt.model != "linear";
-  double mass_kg = opt.mass_kg;
-  spec::RobotProfile base_profile;
-  if (piston) {
-    if (log.p1_pa.empty()) {
-      throw InputError(opt.log + ": the log has no columns 'p1' and 'p2': --model " + opt.model +
-                       " fits the piston model to the chamber pressures as well as to y");
-    }
-    if (mass_kg == 0.0) mass_kg = identify::LogMass_kg(log);
-    base_profile = spec::ReadRobotProfile(profile);
-    // the profile the fit will write, tried on the base before the fit
-    identify::PistonReport trial;
-    trial.profile_file = profile;
-    trial.fit.params = params;
-    trial.fit.unknowns = identify::PistonUnknowns(params);
-    trial.design_flow_gain_kg_per_s_v = params.valve.flow_gain_kg_per_s_v;
-    trial.dead_zone_estimate_v = params.valve.dead_zone_fraction * params.valve.max_command_v;
-    identify::PistonProfileText(trial, base_profile);
-  }
   std::unique_ptr<config::StagingDir> out;
   if (!opt.out.empty()) {
     plot::FindGnuplot();
     out = std::make_unique<config::StagingDir>(
-        opt.out, "--out", "identify", std::vector<std::filesystem::path>{opt.log, profile});
+        opt.out, "--out", "identify",
+        std::vector<std::filesystem::path>{opt.log, inputs.profile_file});
   }
-  identify::IdentifyReport report;
-  if (linear) {
-    identify::LinearFitOptions fit_options;
-    fit_options.validation_fraction = opt.validation_fraction;
-    report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, fit_options);
-    report.dead_zone_share =
-        identify::DeadZoneShare(identify::UniformLog(log), params.valve, report.linear.fit_samples);
-  }
-  identify::PistonReport piston_report;
-  std::string profile_text;
-  if (piston) {
-    identify::PistonFitOptions fit_options;
-    fit_options.validation_fraction = opt.validation_fraction;
-    fit_options.segment_s = opt.segment_s;
-    fit_options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    piston_report = identify::IdentifyPiston(log, params, profile, mass_kg, fit_options);
-    profile_text = identify::PistonProfileText(piston_report, base_profile);
-  }
-  // the profile written: the piston model's whole profile, or the linear fragment
-  const std::string robot_text = piston ? profile_text : RobotFragment(report);
-  nlohmann::ordered_json json;
-  std::string text;
-  if (linear && piston) {
-    json["linear"] = ReportJson(report);
-    json["piston"] = PistonReportJson(piston_report);
-    const identify::ModelChoice choice = identify::ChooseModel(report, piston_report);
-    json["recommended_model"] = {{"model", choice.model}, {"reason", choice.reason}};
-    text = ReportText(report) + "\n" + PistonReportText(piston_report) + "\nmodel to use: " +
-           choice.model + ": " + choice.reason + "\n";
-  } else if (linear) {
-    json = ReportJson(report);
-    text = ReportText(report);
-  } else {
-    json = PistonReportJson(piston_report);
-    text = PistonReportText(piston_report);
-  }
-
-  if (validate) {
-    // the identified profile's prediction of the other log beside the nominal profile's
-    nlohmann::ordered_json v;
-    v["log"] = opt.validate;
-    v["rows"] = validate->t_s.size();
-    text += "\nvalidation on " + opt.validate + " (each model's prediction, NRMSE):\n";
-    char line[256];
-    if (linear) {
-      const identify::LogSignals uniform = identify::UniformLog(*validate);
-      const auto nrmse = [&](const control::LinearModel& m, double offset_v, int delay) {
-        const std::vector<double> y = identify::SimulateLinearModel(
-            m, offset_v, {uniform.y_m.front(), 0.0, 0.0}, uniform.u_v, uniform.period_s, delay);
-        return identify::Nrmse(uniform.y_m, y, 0, y.size());
-      };
-      const double identified = nrmse(report.linear.model, report.linear.input_offset_v,
-                                      report.linear.input_delay_periods);
-      v["linear"]["identified_nrmse_y"] = identified;
-      std::snprintf(line, sizeof line, "  linear model: identified %.4f", identified);
-      text += line;
-      if (validate_mass_kg > 0.0) {
-        const double nominal = nrmse(control::Eq5(sim::Eq5Params(params), validate_mass_kg), 0.0, 0);
-        v["linear"]["nominal_nrmse_y"] = nominal;
-        std::snprintf(line, sizeof line, ", nominal (eq. 5 of the profile at %.1f kg) %.4f",
-                      validate_mass_kg, nominal);
-        text += line;
-      }
-      text += " (y, simulated from the log's start)\n";
-    }
-    if (piston) {
-      identify::PistonFitOptions o;
-      o.segment_s = opt.segment_s;
-      const identify::PistonPrediction identified =
-          identify::PredictPistonLog(*validate, piston_report.fit.params, validate_mass_kg, o);
-      const identify::PistonPrediction nominal =
-          identify::PredictPistonLog(*validate, params, validate_mass_kg, o);
-      v["piston"] = {{"segments", identified.segments},
-                     {"identified", {{"nrmse_y", identified.nrmse_y}, {"nrmse_p", identified.nrmse_p}}},
-                     {"nominal", {{"nrmse_y", nominal.nrmse_y}, {"nrmse_p", nominal.nrmse_p}}}};
-      std::snprintf(line, sizeof line,
-                    "  piston model (%zu segments from the measured state): identified y %.4f, "
-                    "p %.4f; nominal profile y %.4f, p %.4f\n",
-                    identified.segments, identified.nrmse_y, identified.nrmse_p, nominal.nrmse_y,
-                    nominal.nrmse_p);
-      text += line;
-    }
-    json["validate"] = v;
-  }
+  const identify::IdentifyResult result = identify::Identify(inputs);
   if (out) {
-    config::WriteFileAtomically(out->path() / "report.json", json.dump(2) + "\n");
-    config::WriteFileAtomically(out->path() / "report.txt", text);
-    const char* profile_name = piston ? "robot_profile.yaml" : "robot_fragment.yaml";
-    config::WriteFileAtomically(out->path() / profile_name, robot_text);
-    if (linear) {
-      // the linear model was fitted on the log's uniform time base
-      const identify::LogSignals fitted = identify::UniformLog(log);
-      config::WriteFileAtomically(out->path() / "fit.csv", FitCsv(fitted, report));
-      identify::WriteFitFigure(out->path() / "fit.png", fitted, report);
-    }
-    if (piston) {
-      config::WriteFileAtomically(out->path() / "piston_fit.csv", PistonFitCsv(log, piston_report));
-      identify::WritePistonFitFigure(out->path() / "piston_fit.png", log, piston_report);
-      identify::WritePistonDiagnostics(out->path() / "piston_diagnostics.png", log, piston_report);
-    }
+    identify::WriteIdentifyFolder(out->path(), inputs, result);
     out->Commit();
   }
-  if (!opt.robot_out.empty()) config::WriteFileAtomically(opt.robot_out, robot_text);
+  if (!opt.robot_out.empty()) config::WriteFileAtomically(opt.robot_out, result.profile_text);
   if (opt.json) {
-    std::cout << json.dump(2) << "\n";
+    std::cout << result.json.dump(2) << "\n";
   } else {
-    std::cout << text;
+    std::cout << result.text;
   }
   return 0;
 }

@@ -23,8 +23,7 @@
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
-#include "pneumarm/identify/identify_report.hpp"
-#include "pneumarm/spec/robot_profile.hpp"
+#include "pneumarm/identify/identify.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -154,64 +153,19 @@ py::dict Sweep(const fs::path& file, int jobs) {
 py::dict Identify(const fs::path& log_file, const std::string& model,
                   std::optional<fs::path> robot, double mass_kg, double segment_s,
                   double validation_fraction) {
-  if (model != "linear" && model != "piston" && model != "both") {
-    throw InputError("model: expected linear, piston or both, got '" + model + "'");
-  }
-  nlohmann::ordered_json json;
-  std::string text, profile_text;
-  CallLibrary([&] {
-    const fs::path profile = robot ? *robot : config::DataPath("config/robot.yaml");
-    const spec::RobotProfile base_profile = spec::ReadRobotProfile(profile);
-    const pneumatics::ActuatorParams& params = base_profile.pneumatics;
-    identify::LogSignals log = identify::ReadLogSignals(log_file);
-    identify::SignalRequirements req;
-    req.saturation_v = params.valve.max_command_v;
-    identify::CheckLogSignals(log, req);
-    const bool linear = model != "piston";
-    const bool piston = model != "linear";
-    identify::IdentifyReport linear_report;
-    if (linear) {
-      identify::LinearFitOptions o;
-      o.validation_fraction = validation_fraction;
-      linear_report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, o);
-      linear_report.dead_zone_share = identify::DeadZoneShare(
-          identify::UniformLog(log), params.valve, linear_report.linear.fit_samples);
-    }
-    identify::PistonReport piston_report;
-    if (piston) {
-      if (log.p1_pa.empty()) {
-        throw InputError(log_file.string() +
-                         ": the log has no columns 'p1' and 'p2': the piston model is fitted "
-                         "to the chamber pressures as well as to y");
-      }
-      identify::PistonFitOptions o;
-      o.validation_fraction = validation_fraction;
-      o.segment_s = segment_s;
-      o.threads = static_cast<int>(DefaultJobs(0));
-      piston_report = identify::IdentifyPiston(
-          log, params, profile, mass_kg > 0.0 ? mass_kg : identify::LogMass_kg(log), o);
-      profile_text = identify::PistonProfileText(piston_report, base_profile);
-    } else {
-      profile_text = identify::RobotFragment(linear_report);
-    }
-    if (linear && piston) {
-      json["linear"] = identify::ReportJson(linear_report);
-      json["piston"] = identify::PistonReportJson(piston_report);
-      const identify::ModelChoice choice = identify::ChooseModel(linear_report, piston_report);
-      json["recommended_model"] = {{"model", choice.model}, {"reason", choice.reason}};
-      text = identify::ReportText(linear_report) + "\n" + identify::PistonReportText(piston_report);
-    } else if (linear) {
-      json = identify::ReportJson(linear_report);
-      text = identify::ReportText(linear_report);
-    } else {
-      json = identify::PistonReportJson(piston_report);
-      text = identify::PistonReportText(piston_report);
-    }
-  });
+  identify::IdentifyRequest request;
+  request.log = log_file;
+  if (robot) request.robot = *robot;
+  request.model = model;
+  request.mass_kg = mass_kg;
+  request.segment_s = segment_s;
+  request.validation_fraction = validation_fraction;
+  identify::IdentifyResult result;
+  CallLibrary([&] { result = identify::Identify(identify::ReadIdentifyInputs(request)); });
   py::dict d;
-  d["report"] = FromJson(json);
-  d["text"] = text;
-  d["profile"] = profile_text;
+  d["report"] = FromJson(result.json);
+  d["text"] = result.text;
+  d["profile"] = result.profile_text;
   return d;
 }
 

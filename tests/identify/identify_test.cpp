@@ -1,0 +1,114 @@
+// identify's one sequence (the command line's and the Python package's): a log of a
+// known third-order model identified back, its prediction of another log beside eq. 5's
+// at the same mass, the folder's files, and bad requests refused before any fit.
+
+#include "pneumarm/identify/identify.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../support/excitation_log.hpp"
+#include "../support/files.hpp"
+#include "pneumarm/input_error.hpp"
+
+namespace pneumarm::identify {
+namespace {
+
+namespace fs = std::filesystem;
+
+// eq. 5 at Table 1 and m_E = 134 kg (the shipped profile's values)
+const control::LinearModel kModel{52.3, 28.7, 1.99};
+
+// a log file (t, u, y; no chamber pressures) of kModel's response to `wave`, y
+// quantised to 5 um as the rig's encoder
+fs::path WriteModelLog(const fs::path& dir, const std::string& name,
+                       const pneumarm::testing::SquareWave& wave) {
+  const LogSignals log = pneumarm::testing::LinearModelLog(name, kModel, 3334, wave);
+  const fs::path path = dir / name;
+  std::ofstream out(path);
+  out << "t,y_d,y,e,u\n";
+  for (std::size_t k = 0; k < log.u_v.size(); ++k) {
+    out << log.t_s[k] << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0,"
+        << log.u_v[k] << "\n";
+  }
+  return path;
+}
+
+TEST(Identify, TheLinearModelOfOneLogPredictsAnotherAsEq5Does) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("identify_sequence");
+  IdentifyRequest request;
+  request.log = WriteModelLog(dir, "fit.csv", {25, 75, 0.08, -0.04});
+  request.validate = WriteModelLog(dir, "other.csv", {40, 90, 0.06, -0.06});
+  request.mass_kg = 134.0;  // the nominal prediction's mass
+  const IdentifyInputs in = ReadIdentifyInputs(request);
+  EXPECT_TRUE(in.linear);
+  EXPECT_FALSE(in.piston);
+  EXPECT_DOUBLE_EQ(in.validate_mass_kg, 134.0);
+  const IdentifyResult r = Identify(in);
+  EXPECT_NEAR(r.linear.linear.model.b0, kModel.b0, 0.01 * kModel.b0);
+  EXPECT_NEAR(r.linear.linear.model.a1, kModel.a1, 0.01 * kModel.a1);
+  EXPECT_NEAR(r.linear.linear.model.a2, kModel.a2, 0.01 * kModel.a2);
+  // the identified model and eq. 5 of the profile at 134 kg are the same plant: they
+  // predict the other log alike, and well
+  const double identified = r.json["validate"]["linear"]["identified_nrmse_y"].get<double>();
+  const double nominal = r.json["validate"]["linear"]["nominal_nrmse_y"].get<double>();
+  EXPECT_LT(identified, 0.05);
+  EXPECT_LT(nominal, 0.05);
+  EXPECT_NEAR(identified, nominal, 0.01);
+  EXPECT_EQ(r.json["validate"]["rows"].get<std::size_t>(), 3334u);
+  EXPECT_NE(r.text.find("validation on " + request.validate.string()), std::string::npos)
+      << r.text;
+  // the report is the linear one's, the profile its fragment
+  nlohmann::ordered_json report = r.json;
+  report.erase("validate");
+  EXPECT_EQ(report, ReportJson(r.linear));
+  EXPECT_EQ(r.profile_text, RobotFragment(r.linear));
+
+  const fs::path out = pneumarm::testing::FreshTempDir("identify_sequence_out");
+  WriteIdentifyFolder(out, in, r);
+  for (const char* f : {"report.json", "report.txt", "robot_fragment.yaml", "fit.csv"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  pneumarm::testing::ExpectPng(out / "fit.png");
+  EXPECT_EQ(pneumarm::testing::ReadText(out / "report.txt"), r.text);
+  EXPECT_FALSE(fs::exists(out / "piston_fit.csv"));
+}
+
+// the message ReadIdentifyInputs refuses `request` with ("" if it accepts it)
+std::string Refusal(const IdentifyRequest& request) {
+  try {
+    ReadIdentifyInputs(request);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Identify, ABadRequestIsRefusedBeforeAnyFit) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("identify_sequence_bad");
+  IdentifyRequest request;
+  request.log = WriteModelLog(dir, "no_pressures.csv", {25, 75, 0.08, -0.04});
+  EXPECT_EQ(Refusal(request), "");
+  request.model = "quadratic";
+  EXPECT_NE(Refusal(request).find("model: expected linear, piston or both, got 'quadratic'"),
+            std::string::npos)
+      << Refusal(request);
+  // the piston model needs the chamber pressures this log has not
+  for (const char* model : {"piston", "both"}) {
+    request.model = model;
+    const std::string what = Refusal(request);
+    EXPECT_NE(what.find(request.log.string() + ": the log has no columns 'p1' and 'p2'"),
+              std::string::npos)
+        << model << ": " << what;
+  }
+  request.model = "linear";
+  request.robot = dir / "missing_robot.yaml";
+  EXPECT_NE(Refusal(request).find("missing_robot.yaml"), std::string::npos) << Refusal(request);
+}
+
+}  // namespace
+}  // namespace pneumarm::identify
