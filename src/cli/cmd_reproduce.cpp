@@ -1,18 +1,15 @@
 // pneumarm reproduce: the paper's eight experiments, Table 3 beside the paper's, Figs. 4-9.
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
-#include <optional>
 
 #include "commands.hpp"
 #include "output_options.hpp"
-#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
-#include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
-#include "pneumarm/experiment/runner.hpp"
-#include "pneumarm/render/run_video.hpp"
+#include "pneumarm/render/reproduction_video.hpp"
 
 namespace pneumarm::cli {
 
@@ -52,76 +49,24 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     run = [opt] {
       // SIGINT / SIGTERM stop the runs, the writing and gnuplot; the staging folder goes
       const config::InterruptionScope signals;
-      experiment::ReproductionOptions options;
-      options.experiments_dir = opt->experiments.empty() ? config::DataPath("config/experiments")
-                                                         : std::filesystem::path(opt->experiments);
-      options.jobs = opt->jobs;
-      const std::filesystem::path paper_file =
-          config::DataPath(experiment::kPaperTable3RelativePath);
-      const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
-      // bad input is refused before the runs: the output folder (staged) and the video
-      config::StagingDir out(opt->out, "--out", "reproduce", {options.experiments_dir, paper_file});
-      const experiment::RunKey key{"variable", "ppva"};
-      std::optional<sim::ArmModel> video_model;
-      render::RenderOptions video;
-      video.out = out.path() / "variable_ppva.mp4";
+      experiment::ReproduceRequest request;
+      request.options.experiments_dir = opt->experiments.empty()
+                                            ? config::DataPath("config/experiments")
+                                            : std::filesystem::path(opt->experiments);
+      request.options.jobs = opt->jobs;
+      request.out = opt->out;
+      request.robot_file = opt->robot;
       if (opt->video) {
-        const std::filesystem::path file = options.experiments_dir / "variable_ppva.yaml";
-        const experiment::ExperimentSpec spec = experiment::LoadExperiment(file);
-        if (spec.mass_case != key.mass_case ||
-            experiment::ControllerName(spec.controller) != key.controller) {
-          throw InputError(file.string() +
-                           ": --video renders the variable-mass PPVA run, but "
-                           "this file holds mass case '" +
-                           spec.mass_case + "' with controller " +
-                           experiment::ControllerName(spec.controller));
-        }
-        video_model.emplace(experiment::BuildArmModel(spec));
-        render::CheckRenderOptions(video, *video_model, ".mp4");
+        request.outputs.push_back(render::ReproductionVideo(request.options.experiments_dir));
       }
-      std::optional<experiment::ReproductionOptions> rig_options;
-      if (!opt->robot.empty()) {
-        rig_options = options;
-        rig_options->robot_file = opt->robot;
-        // the profile is read, and each experiment's model built with it (refused if
-        // they do not fit together), before any run; a refusal names the profile
-        for (const std::string& f : rig_options->experiment_files) {
-          experiment::ExperimentSpec probe =
-              experiment::LoadExperiment(options.experiments_dir / f);
-          try {
-            experiment::ApplyRobotProfile(rig_options->robot_file, &probe);
-            experiment::BuildArmModel(probe);
-          } catch (const InputError& e) {
-            const std::string what = e.what();
-            if (what.rfind(opt->robot, 0) == 0) throw;  // it names the profile's key
-            throw InputError("--robot " + opt->robot + ": the profile does not fit " +
-                             (options.experiments_dir / f).string() + ": " + what);
-          }
-        }
-      }
-      const experiment::Reproduction r = experiment::RunReproduction(options);
-      experiment::WriteReproduction(out.path(), r, paper);
-      if (video_model) render::RenderVideo(video, r.logs.at(key), *video_model, key.controller);
-      std::optional<experiment::Reproduction> rig;
-      std::string comparison;
-      if (rig_options) {
-        rig = experiment::RunReproduction(*rig_options);
-        experiment::WriteReproduction(out.path() / "rig", *rig, paper);
-        comparison = experiment::FormatProfileComparison(
-            r.paper_runs, rig->paper_runs, paper, {{"134", "ppva"}, {"134", "spva"}},
-            std::filesystem::path(opt->robot).stem().string());
-        config::WriteFileAtomically(out.path() / "profiles.txt", comparison);
-      }
-      config::ThrowIfInterrupted();
-      out.Commit();
-      std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
-      if (rig) {
-        std::cout << "\nWith " << opt->robot << ":\n"
-                  << experiment::FormatTable3Report(rig->paper_runs, paper) << "\n"
-                  << comparison;
+      const experiment::ReproduceResult r = experiment::Reproduce(request);
+      std::cout << r.report;
+      if (r.rig) {
+        std::cout << "\nWith " << opt->robot << ":\n" << r.rig_report << "\n" << r.comparison;
       }
       std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",
-                  r.specs.size(), r.specs.front().duration_s, r.wall_time_s, opt->out.c_str());
+                  r.nominal.specs.size(), r.nominal.specs.front().duration_s,
+                  r.nominal.wall_time_s, opt->out.c_str());
       return 0;
     };
   });

@@ -9,6 +9,8 @@
 #include <tuple>
 
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
@@ -88,5 +90,63 @@ void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
   config::WriteFileAtomically(dir / "report.txt", FormatTable3Report(r.paper_runs, paper));
   WritePaperFigures(dir / "figures", r.logs);
 }
+ReproduceResult Reproduce(const ReproduceRequest& request) {
+  namespace fs = std::filesystem;
+  const ReproductionOptions& options = request.options;
+  ReproduceResult result;
+  const fs::path paper_file = config::DataPath(kPaperTable3RelativePath);
+  result.paper = LoadPaperTable3(paper_file);
+  // bad input is refused before the runs: the output folder (staged), the further
+  // outputs, the second profile
+  if (!request.out && !request.outputs.empty()) {
+    throw InputError(request.out_option + ": the reproduction's further outputs (the video) "
+                     "are written into its output folder: give one");
+  }
+  std::optional<config::StagingDir> out;
+  if (request.out) {
+    out.emplace(*request.out, request.out_option, "reproduce",
+                std::vector<fs::path>{options.experiments_dir, paper_file});
+    for (const ReproductionOutput& o : request.outputs) o.check(out->path());
+  }
+  std::optional<ReproductionOptions> rig_options;
+  if (!request.robot_file.empty()) {
+    rig_options = options;
+    rig_options->robot_file = request.robot_file;
+    const std::string robot = request.robot_file.string();
+    // the profile is read, and each experiment's model built with it (refused if they
+    // do not fit together), before any run; a refusal names the profile
+    for (const std::string& f : rig_options->experiment_files) {
+      ExperimentSpec probe = LoadExperiment(options.experiments_dir / f);
+      try {
+        ApplyRobotProfile(rig_options->robot_file, &probe);
+        BuildArmModel(probe);
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        if (what.rfind(robot, 0) == 0) throw;  // it names the profile's key
+        throw InputError(request.robot_option + " " + robot + ": the profile does not fit " +
+                         (options.experiments_dir / f).string() + ": " + what);
+      }
+    }
+  }
+  result.nominal = RunReproduction(options);
+  if (out) {
+    WriteReproduction(out->path(), result.nominal, result.paper);
+    for (const ReproductionOutput& o : request.outputs) o.write(out->path(), result.nominal);
+  }
+  result.report = FormatTable3Report(result.nominal.paper_runs, result.paper);
+  if (rig_options) {
+    result.rig = RunReproduction(*rig_options);
+    if (out) WriteReproduction(out->path() / "rig", *result.rig, result.paper);
+    result.rig_report = FormatTable3Report(result.rig->paper_runs, result.paper);
+    result.comparison = FormatProfileComparison(
+        result.nominal.paper_runs, result.rig->paper_runs, result.paper,
+        {{"134", "ppva"}, {"134", "spva"}}, request.robot_file.stem().string());
+    if (out) config::WriteFileAtomically(out->path() / "profiles.txt", result.comparison);
+  }
+  config::ThrowIfInterrupted();
+  if (out) out->Commit();
+  return result;
+}
+
 
 }  // namespace pneumarm::experiment

@@ -20,10 +20,10 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
-#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/identify/identify.hpp"
+#include "pneumarm/render/reproduction_video.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -47,44 +47,51 @@ unsigned DefaultJobs(int jobs) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-// reproduce: the eight Table 3 runs and the extra one; {report, table3, runs, wall_time_s}
-py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out) {
-  experiment::ReproductionOptions options;
-  options.experiments_dir = experiments ? *experiments : config::DataPath("config/experiments");
-  options.jobs = DefaultJobs(jobs);
-  experiment::Reproduction r;
-  std::string report;
-  CallLibrary([&] {
-    const fs::path paper_file = config::DataPath(experiment::kPaperTable3RelativePath);
-    const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
-    std::unique_ptr<config::StagingDir> staged;
-    if (out) {
-      staged = std::make_unique<config::StagingDir>(
-          *out, "out", "reproduce", std::vector<fs::path>{options.experiments_dir, paper_file});
-    }
-    r = experiment::RunReproduction(options);
-    if (staged) {
-      experiment::WriteReproduction(staged->path(), r, paper);
-      config::ThrowIfInterrupted();
-      staged->Commit();
-    }
-    report = experiment::FormatTable3Report(r.paper_runs, paper);
-  });
+// a reproduction's runs as Python runs, by experiment name
+py::dict Runs(const experiment::Reproduction& r) {
   py::dict runs;
   for (const experiment::ExperimentSpec& spec : r.specs) {
     const experiment::RunKey key{spec.mass_case, experiment::ControllerName(spec.controller)};
     auto run = std::make_shared<RunResult>();
     run->spec = spec;
     run->rows = r.logs.at(key);
-    const auto metrics = r.paper_runs.count(key) ? r.paper_runs.at(key) : r.extra_runs.at(key);
-    run->metrics = metrics;
+    run->metrics = r.paper_runs.count(key) ? r.paper_runs.at(key) : r.extra_runs.at(key);
     runs[py::str(spec.name)] = run;
   }
+  return runs;
+}
+
+// reproduce: the eight Table 3 runs and the extra one (and with `robot` the same on
+// that profile); {report, table3, runs, wall_time_s} (and rig, comparison)
+py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out,
+                   std::optional<fs::path> robot, bool video) {
+  experiment::ReproduceRequest request;
+  request.options.experiments_dir =
+      experiments ? *experiments : config::DataPath("config/experiments");
+  request.options.jobs = DefaultJobs(jobs);
+  request.out = out;
+  request.out_option = "out";
+  if (robot) request.robot_file = *robot;
+  request.robot_option = "robot";
+  if (video) {
+    request.outputs.push_back(render::ReproductionVideo(request.options.experiments_dir, "video"));
+  }
+  experiment::ReproduceResult r;
+  CallLibrary([&] { r = experiment::Reproduce(request); });
   py::dict d;
-  d["report"] = report;
-  d["table3"] = FromJson(experiment::Table3Json(r.paper_runs));
-  d["runs"] = runs;
-  d["wall_time_s"] = r.wall_time_s;
+  d["report"] = r.report;
+  d["table3"] = FromJson(experiment::Table3Json(r.nominal.paper_runs));
+  d["runs"] = Runs(r.nominal);
+  d["wall_time_s"] = r.nominal.wall_time_s;
+  if (r.rig) {
+    py::dict rig;
+    rig["report"] = r.rig_report;
+    rig["table3"] = FromJson(experiment::Table3Json(r.rig->paper_runs));
+    rig["runs"] = Runs(*r.rig);
+    rig["wall_time_s"] = r.rig->wall_time_s;
+    d["rig"] = rig;
+    d["comparison"] = r.comparison;
+  }
   return d;
 }
 
@@ -197,7 +204,7 @@ py::object Inertia(std::optional<fs::path> model_file) {
 
 void BindCommands(py::module_& m) {
   m.def("reproduce", &Reproduce, py::arg("experiments") = py::none(), py::arg("jobs") = 0,
-        py::arg("out") = py::none());
+        py::arg("out") = py::none(), py::arg("robot") = py::none(), py::arg("video") = false);
   m.def("sweep", &Sweep, py::arg("path"), py::arg("jobs") = 0);
   m.def("identify", &Identify, py::arg("log"), py::arg("model") = "linear",
         py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,

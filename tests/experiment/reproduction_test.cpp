@@ -106,5 +106,65 @@ TEST(WriteReproduction, WritesEveryRunsLogAndTheReports) {
   }
 }
 
+// experiment::Reproduce: every check before any run; a refusal leaves no folder
+TEST(Reproduce, AFurtherOutputIsCheckedBeforeAnyRunAndARefusalLeavesNoFolder) {
+  ReproduceRequest request;
+  request.options.experiments_dir =
+      testing::ShortExperiments("reproduce_refused", kFiles, kShortDuration_s);
+  request.options.experiment_files = kFiles;
+  bool written = false;
+  request.outputs.push_back(
+      {[](const std::filesystem::path&) { throw InputError("--extra: refused"); },
+       [&written](const std::filesystem::path&, const Reproduction&) { written = true; }});
+  // a further output needs the folder
+  try {
+    Reproduce(request);
+    ADD_FAILURE() << "accepted a further output without a folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out: "), std::string::npos) << e.what();
+  }
+  const std::filesystem::path out = testing::FreshTempDir("reproduce_refused_out") / "result";
+  request.out = out;
+  EXPECT_THROW(Reproduce(request), InputError);
+  EXPECT_FALSE(written);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(testing::Listing(out.parent_path()).empty());
+}
+
+TEST(Reproduce, TheFolderHoldsTheRunsTheReportAndTheFurtherOutputs) {
+  ReproduceRequest request;
+  request.options.experiments_dir =
+      testing::ShortExperiments("reproduce_written", kFiles, kShortDuration_s);
+  request.options.experiment_files = kFiles;
+  request.options.jobs = 2;
+  const std::filesystem::path out = testing::FreshTempDir("reproduce_written_out") / "result";
+  request.out = out;
+  std::filesystem::path checked;
+  request.outputs.push_back(
+      {[&checked](const std::filesystem::path& dir) {
+         checked = dir;
+         // the folder is staged before any run: only the marker is in it
+         EXPECT_EQ(testing::Listing(dir), std::vector<std::string>{".pneumarm-output"});
+       },
+       [](const std::filesystem::path& dir, const Reproduction& r) {
+         std::ofstream(dir / "extra.txt") << r.logs.size() << "\n";
+       }});
+  const ReproduceResult r = Reproduce(request);
+  EXPECT_NE(checked, out);  // the staging folder, renamed when complete
+  EXPECT_EQ(testing::ReadText(out / "extra.txt"), "3\n");
+  EXPECT_EQ(r.report, FormatTable3Report(r.nominal.paper_runs, r.paper));
+  EXPECT_EQ(testing::ReadText(out / "report.txt"), r.report);
+  EXPECT_FALSE(r.rig);
+  EXPECT_FALSE(std::filesystem::exists(out / "rig"));
+  // without a folder nothing is written, and the runs are the same
+  request.out.reset();
+  request.outputs.clear();
+  request.options.jobs = 1;
+  const ReproduceResult again = Reproduce(request);
+  EXPECT_EQ(again.report, r.report);
+  EXPECT_EQ(io::FormatLogRow(again.nominal.logs.at({"134", "spva"}).back()),
+            io::FormatLogRow(r.nominal.logs.at({"134", "spva"}).back()));
+}
+
 }  // namespace
 }  // namespace pneumarm::experiment

@@ -70,3 +70,60 @@ def test_reproduce_runs_the_papers_experiments_as_run_does(tmp):
     assert r["runs"]["mass_134_spva"].metrics == single.metrics
     assert "SPVA" in r["report"] and r["wall_time_s"] > 0
     assert len(r["table3"]) >= 1
+
+
+def short_copies(folder, duration_s):
+    """The paper's nine experiment files in ``folder``, their 60 s cut to ``duration_s``."""
+    folder.mkdir()
+    for source in sorted(EXPERIMENTS.glob("mass_*.yaml")) + sorted(EXPERIMENTS.glob("variable_*.yaml")):
+        (folder / source.name).write_text(
+            source.read_text().replace("duration_s: 60", "duration_s: %g" % duration_s))
+    return folder
+
+
+def test_reproduce_on_another_robot_profile_is_the_command_lines(tmp):
+    folder = short_copies(tmp / "experiments", 0.5)
+    rig = SOURCE_DIR / "config" / "robot_rig.yaml"
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", robot=rig)
+    subprocess.run([str(CLI), "reproduce", "--jobs", "2", "--experiments", str(folder), "--robot",
+                    str(rig), "--out", str(tmp / "cli")], check=True, capture_output=True)
+    # the folder the command writes, the rig's runs and the comparison included
+    assert (tmp / "out" / "profiles.txt").read_text() == r["comparison"]
+    assert r["comparison"] == (tmp / "cli" / "profiles.txt").read_text()
+    assert "nominal / robot_rig / paper" in r["comparison"]
+    assert (tmp / "out" / "rig" / "table3.json").exists()
+    assert (tmp / "out" / "rig" / "report.txt").read_text() == r["rig"]["report"]
+    assert len(r["rig"]["runs"]) == len(r["runs"])
+    # a rig run is the experiment run on that profile; the profiles differ (the rig's
+    # valve command is delayed), so do the runs
+    e = pneumarm.load_experiment(folder / "mass_134_ppva.yaml")
+    e.robot = rig
+    rig_run = r["rig"]["runs"]["mass_134_ppva"]
+    assert rig_run.log.tobytes() == pneumarm.run(e).log.tobytes()
+    assert rig_run.log.tobytes() != r["runs"]["mass_134_ppva"].log.tobytes()
+    assert r["rig"]["table3"] != r["table3"]
+    # without a profile there is no rig part
+    assert "rig" not in pneumarm.reproduce(experiments=folder, jobs=2)
+
+
+def test_reproduce_renders_the_variable_mass_ppva_run_as_the_command_line(tmp):
+    folder = short_copies(tmp / "experiments", 0.5)
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", video=True)
+    video = (tmp / "out" / "variable_ppva.mp4").read_bytes()
+    assert video[4:8] == b"ftyp"  # an MP4 (ISO base media) file
+    subprocess.run([str(CLI), "reproduce", "--jobs", "2", "--experiments", str(folder), "--video",
+                    "--out", str(tmp / "cli")], check=True, capture_output=True)
+    assert video == (tmp / "cli" / "variable_ppva.mp4").read_bytes()
+    assert len(r["runs"]) == 9
+    # the video needs the folder; and it renders the variable-mass PPVA run only: both
+    # refused before any run, nothing written
+    with pytest.raises(pneumarm.InputError, match="out"):
+        pneumarm.reproduce(experiments=folder, video=True)
+    other = folder / "variable_ppva.yaml"
+    other.write_text(other.read_text().replace("type: ppva", "type: spva"))
+    with pytest.raises(pneumarm.InputError, match="video renders the variable-mass PPVA run"):
+        pneumarm.reproduce(experiments=folder, out=tmp / "refused", video=True)
+    assert not (tmp / "refused").exists()
+    with pytest.raises(pneumarm.InputError, match="missing.yaml"):
+        pneumarm.reproduce(experiments=folder, out=tmp / "refused", robot=tmp / "missing.yaml")
+    assert not (tmp / "refused").exists()

@@ -1,10 +1,13 @@
 #pragma once
 // The paper's reproduction in one call: the eight Table 3 runs (four mass cases x SPVA,
 // PPVA) and the extra PPVA scheduled on MuJoCo's inertia, in parallel over the cores,
-// then Table 3 beside the paper's numbers, the claims, and Figs. 4-9.
+// then Table 3 beside the paper's numbers, the claims, and Figs. 4-9; and `pneumarm
+// reproduce` as one sequence for every front end (Reproduce): the output folder, a second
+// robot profile beside each experiment's own, further outputs (the video).
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +44,43 @@ Reproduction RunReproduction(const ReproductionOptions& options);
 // extra_runs.json, report.txt (the text of FormatTable3Report) and figures/*.png
 void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
                        const PaperTable3& paper);
+
+// a further output of a reproduction, made from its runs (the video of one run, which
+// render/ makes: render::ReproductionVideo): `check` refuses its settings before any
+// run, `write` writes it into the output folder (its staging folder `dir`) after them
+struct ReproductionOutput {
+  std::function<void(const std::filesystem::path& dir)> check;
+  std::function<void(const std::filesystem::path& dir, const Reproduction& r)> write;
+};
+
+// what `pneumarm reproduce` is asked
+struct ReproduceRequest {
+  ReproductionOptions options;  // the experiments and the jobs (robot_file: see below)
+  // the folder WriteReproduction fills (staged, replaced when complete); none: nothing
+  // is written
+  std::optional<std::filesystem::path> out;
+  std::string out_option = "--out";  // the option that gave `out`, for messages
+  // also the eight (every file of options) on this profile, written to out/rig/, with
+  // out/profiles.txt comparing the two; empty: not
+  std::filesystem::path robot_file;
+  std::string robot_option = "--robot";  // the option that gave `robot_file`
+  std::vector<ReproductionOutput> outputs;  // written into `out` (required with any)
+};
+
+struct ReproduceResult {
+  PaperTable3 paper;               // the paper's Table 3 (kPaperTable3RelativePath)
+  Reproduction nominal;            // the runs on each experiment's own profile
+  std::string report;              // FormatTable3Report of `nominal`
+  std::optional<Reproduction> rig;  // the runs on robot_file
+  std::string rig_report;          // FormatTable3Report of `rig`
+  std::string comparison;          // out/profiles.txt: FormatProfileComparison
+};
+
+// the paper's table read, every input and output checked (the folder staged, each
+// experiment built on robot_file, each further output's check) before any run; then the
+// runs, on robot_file too, and the folder written and put in place. Throws InputError
+// naming the option or the file; a stop signal (config/interruption.hpp) throws
+// config::Interrupted and leaves no folder
+ReproduceResult Reproduce(const ReproduceRequest& request);
 
 }  // namespace pneumarm::experiment
