@@ -53,11 +53,6 @@ void WriteTrajectoryCsv(const std::string& file, const mjModel* m, const sim::Ar
   config::WriteFileAtomically(file, text);
 }
 
-nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
-  return {
-      {"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
-}
-
 // the most q3 x q4 grid points: with the 4 x 6 values of q2 and q5 they make 240 000
 // poses, 2.3 s of CPU time (13 x 13, the default, 0.23 s; 1000 x 1000 would take about
 // 100 times the limit's)
@@ -93,13 +88,7 @@ int RunInertia(const InertiaOptions& opt) {
   }
 
   if (opt.json) {
-    nlohmann::ordered_json out;
-    out["poses"] = nlohmann::ordered_json::array();
-    for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
-    out["max_rel_error"] = cmp.max_rel_error;
-    out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;
-    out["worst"] = PoseJson(cmp.worst);
-    std::cout << out.dump(2) << "\n";
+    std::cout << sim::InertiaComparisonJson(cmp).dump(2) << "\n";
     return 0;
   }
 

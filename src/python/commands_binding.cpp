@@ -176,10 +176,6 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
   return d;
 }
 
-nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
-  return {{"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
-}
-
 // inertia: the Steiner law against MuJoCo's inertia over the workspace, as `inertia --json`
 py::object Inertia(std::optional<fs::path> model_file) {
   nlohmann::ordered_json out;
@@ -191,11 +187,7 @@ py::object Inertia(std::optional<fs::path> model_file) {
         sim::SteinerParamsFromModel(model.get(), layout, file.string());
     const sim::InertiaComparison cmp =
         sim::CompareInertia(model.get(), layout, steiner, sim::InertiaGrid{});
-    out["poses"] = nlohmann::ordered_json::array();
-    for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
-    out["max_rel_error"] = cmp.max_rel_error;
-    out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;
-    out["worst"] = PoseJson(cmp.worst);
+    out = sim::InertiaComparisonJson(cmp);
   });
   return FromJson(out);
 }

@@ -77,4 +77,23 @@ InertiaComparison CompareInertia(const mjModel* m, const ArmLayout& layout,
   return out;
 }
 
+namespace {
+
+nlohmann::ordered_json PoseJson(const InertiaPose& p) {
+  return {
+      {"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json InertiaComparisonJson(const InertiaComparison& c) {
+  nlohmann::ordered_json out;
+  out["poses"] = nlohmann::ordered_json::array();
+  for (const InertiaPose& p : c.poses) out["poses"].push_back(PoseJson(p));
+  out["max_rel_error"] = c.max_rel_error;
+  out["max_rel_error_all_joints"] = c.max_rel_error_all_joints;
+  out["worst"] = PoseJson(c.worst);
+  return out;
+}
+
 }  // namespace pneumarm::sim

@@ -83,6 +83,35 @@ TEST(CompareInertia, KeyframesFirstThenTheGridOverTheJointRanges) {
   EXPECT_DOUBLE_EQ(q4_hi_rad, 3.0);
 }
 
+// `pneumarm inertia --json`'s document: every pose in order, the two maxima, the worst
+TEST(InertiaComparisonJson, HoldsEveryPoseAndTheWorst) {
+  const Arm arm;
+  InertiaGrid grid;
+  grid.q3_points = 2;
+  grid.q4_points = 2;
+  grid.q2_points = 1;
+  grid.q5_points = 1;
+  const InertiaComparison cmp = CompareInertia(arm.model.get(), arm.layout, arm.steiner, grid);
+  const nlohmann::ordered_json j = InertiaComparisonJson(cmp);
+  ASSERT_EQ(j["poses"].size(), cmp.poses.size());
+  for (std::size_t i = 0; i < cmp.poses.size(); ++i) {
+    EXPECT_EQ(j["poses"][i]["name"], cmp.poses[i].name);
+    EXPECT_EQ(j["poses"][i]["q"].get<std::vector<double>>(),
+              std::vector<double>(cmp.poses[i].q.begin(), cmp.poses[i].q.end()));
+    EXPECT_EQ(j["poses"][i]["mE_steiner"].get<double>(), cmp.poses[i].me_steiner_kg);
+    EXPECT_EQ(j["poses"][i]["mE_mujoco"].get<double>(), cmp.poses[i].me_mujoco_kg);
+  }
+  EXPECT_EQ(j["max_rel_error"].get<double>(), cmp.max_rel_error);
+  EXPECT_EQ(j["max_rel_error_all_joints"].get<double>(), cmp.max_rel_error_all_joints);
+  EXPECT_EQ(j["worst"]["name"], cmp.worst.name);
+  // the worst pose is the one of the largest relative error over every pose
+  EXPECT_DOUBLE_EQ(cmp.worst.RelativeError(), cmp.max_rel_error_all_joints);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"poses", "max_rel_error", "max_rel_error_all_joints",
+                                            "worst"}));
+}
+
 TEST(CompareInertia, EachPoseAgreesWithAnIndependentEvaluation) {
   const Arm arm;
   InertiaGrid grid;

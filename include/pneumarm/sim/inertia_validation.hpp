@@ -3,6 +3,7 @@
 // model (M[0,0] / R_p^2), over a grid of the workspace.
 
 #include <mujoco/mujoco.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <string>
@@ -41,5 +42,10 @@ struct InertiaComparison {
 // evaluates both models at the model's keyframes and over the grid of joint ranges
 InertiaComparison CompareInertia(const mjModel* m, const ArmLayout& layout,
                                  const inertia::SteinerParams& steiner, const InertiaGrid& grid);
+
+// the comparison as `pneumarm inertia --json` prints it: {poses: [{name, q, mE_steiner,
+// mE_mujoco}], max_rel_error, max_rel_error_all_joints, worst} (masses in kg, q in model
+// order)
+nlohmann::ordered_json InertiaComparisonJson(const InertiaComparison& c);
 
 }  // namespace pneumarm::sim
