@@ -40,9 +40,8 @@ void RegisterRun(CLI::App& app, Runner& run) {
                              {spec.file, spec.robot_file, spec.model_file});
       const sim::ArmModel model = experiment::BuildArmModel(spec);
       const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
-      io::WriteLogCsv(out.path() / "log.csv", rows);
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
-      experiment::WriteMetricsJson(out.path() / "metrics.json", metrics);
+      experiment::WriteRunFiles(out.path(), rows, metrics);
       config::ThrowIfInterrupted();
       out.Commit();
       std::printf("%s (%s, mass case %s):", spec.name.c_str(),

@@ -257,4 +257,10 @@ void WriteMetricsJson(const std::filesystem::path& file, const RunMetrics& metri
   config::WriteFileAtomically(file, MetricsToJson(metrics).dump(2) + "\n");
 }
 
+void WriteRunFiles(const std::filesystem::path& dir, const std::vector<io::LogRow>& rows,
+                   const RunMetrics& metrics) {
+  io::WriteLogCsv(dir / "log.csv", rows);
+  WriteMetricsJson(dir / "metrics.json", metrics);
+}
+
 }  // namespace pneumarm::experiment

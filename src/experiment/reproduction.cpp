@@ -82,14 +82,14 @@ void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
     const std::filesystem::path run_dir = dir / "runs" / spec.name;
     std::filesystem::create_directories(run_dir);
     const std::vector<io::LogRow>& rows = r.logs.at(KeyOf(spec));
-    io::WriteLogCsv(run_dir / "log.csv", rows);
-    WriteMetricsJson(run_dir / "metrics.json", ComputeMetrics(rows, spec.joint1));
+    WriteRunFiles(run_dir, rows, ComputeMetrics(rows, spec.joint1));
   }
   WriteTable3(dir, r.paper_runs);
   WriteExtraRuns(dir / "extra_runs.json", r.extra_runs);
   config::WriteFileAtomically(dir / "report.txt", FormatTable3Report(r.paper_runs, paper));
   WritePaperFigures(dir / "figures", r.logs);
 }
+
 ReproduceResult Reproduce(const ReproduceRequest& request) {
   namespace fs = std::filesystem;
   const ReproductionOptions& options = request.options;
@@ -147,6 +147,5 @@ ReproduceResult Reproduce(const ReproduceRequest& request) {
   if (out) out->Commit();
   return result;
 }
-
 
 }  // namespace pneumarm::experiment

@@ -90,8 +90,7 @@ void BindRun(py::module_& m) {
             CallLibrary([&] {
               config::StagingDir out(dir, "out", "run",
                                      {r.spec.file, r.spec.robot_file, r.spec.model_file});
-              io::WriteLogCsv(out.path() / "log.csv", r.rows);
-              experiment::WriteMetricsJson(out.path() / "metrics.json", r.metrics);
+              experiment::WriteRunFiles(out.path(), r.rows, r.metrics);
               out.Commit();
             });
           },

@@ -218,6 +218,26 @@ TEST(Metrics, UndefinedFiguresAreNullInJson) {
   std::filesystem::remove(file);
 }
 
+// a run's folder: its rows in log.csv (read back row for row) and its metrics.json
+TEST(Metrics, ARunsFilesHoldItsRowsAndItsMetrics) {
+  const Trajectory ref = Trajectory::Constant(0.225);
+  const auto rows = Synthetic(ref, 1.0, [](double t) { return 1e-3 * t; },
+                              [](double t) { return t < 0.5 ? 0.0 : 1.0; });
+  const RunMetrics m = ComputeMetrics(rows, ref);
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "pneumarm_run_files_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  WriteRunFiles(dir, rows, m);
+  const std::vector<io::LogRow> back = io::ReadLogCsv(dir / "log.csv");
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_EQ(io::FormatLogRow(back[k]), io::FormatLogRow(rows[k])) << "row " << k;
+  }
+  std::ifstream in(dir / "metrics.json");
+  EXPECT_EQ(nlohmann::ordered_json::parse(in), MetricsToJson(m));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Metrics, RejectsBrokenLogs) {
   const Trajectory ref = Trajectory::Constant(0.0);
   EXPECT_THROW(ComputeMetrics({io::LogRow{}}, ref), InputError);

@@ -80,4 +80,9 @@ nlohmann::ordered_json MetricsToJson(const RunMetrics& metrics);
 // writes MetricsToJson(metrics) to `file` (e.g. DIR/metrics.json) atomically
 void WriteMetricsJson(const std::filesystem::path& file, const RunMetrics& metrics);
 
+// a run's folder (`pneumarm run --out`, a reproduction's runs/<name>/): dir/log.csv (the
+// rows, io::WriteLogCsv) and dir/metrics.json (WriteMetricsJson), each atomically
+void WriteRunFiles(const std::filesystem::path& dir, const std::vector<io::LogRow>& rows,
+                   const RunMetrics& metrics);
+
 }  // namespace pneumarm::experiment
