@@ -25,16 +25,8 @@ const control::LinearModel kModel{52.3, 28.7, 1.99};
 
 // a 6 s log of kModel's response to a square-ish command, quantised to 5 um
 std::string WriteModelLog(const std::string& name) {
-  const LogSignals log =
-      pneumarm::testing::LinearModelLog(name, kModel, 3334, {25, 75, 0.08, -0.04});
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream out(path);
-  out << "t,y_d,y,e,u\n";
-  for (std::size_t k = 0; k < log.u_v.size(); ++k) {
-    out << log.t_s[k] << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0,"
-        << log.u_v[k] << "\n";
-  }
-  return path;
+  return pneumarm::testing::WriteLinearModelLog(::testing::TempDir() + "/" + name, kModel, 3334,
+                                                {25, 75, 0.08, -0.04});
 }
 
 TEST(IdentifyCli, RecoversAKnownModelIntoJsonFragmentAndFolder) {

@@ -6,9 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "../support/excitation_log.hpp"
@@ -23,19 +21,10 @@ namespace fs = std::filesystem;
 // eq. 5 at Table 1 and m_E = 134 kg (the shipped profile's values)
 const control::LinearModel kModel{52.3, 28.7, 1.99};
 
-// a log file (t, u, y; no chamber pressures) of kModel's response to `wave`, y
-// quantised to 5 um as the rig's encoder
+// a log file (t, u, y; no chamber pressures) of kModel's response to `wave`
 fs::path WriteModelLog(const fs::path& dir, const std::string& name,
                        const pneumarm::testing::SquareWave& wave) {
-  const LogSignals log = pneumarm::testing::LinearModelLog(name, kModel, 3334, wave);
-  const fs::path path = dir / name;
-  std::ofstream out(path);
-  out << "t,y_d,y,e,u\n";
-  for (std::size_t k = 0; k < log.u_v.size(); ++k) {
-    out << log.t_s[k] << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0,"
-        << log.u_v[k] << "\n";
-  }
-  return path;
+  return pneumarm::testing::WriteLinearModelLog((dir / name).string(), kModel, 3334, wave);
 }
 
 TEST(Identify, TheLinearModelOfOneLogPredictsAnotherAsEq5Does) {

@@ -86,12 +86,8 @@ TEST(CompareInertia, KeyframesFirstThenTheGridOverTheJointRanges) {
 // `pneumarm inertia --json`'s document: every pose in order, the two maxima, the worst
 TEST(InertiaComparisonJson, HoldsEveryPoseAndTheWorst) {
   const Arm arm;
-  InertiaGrid grid;
-  grid.q3_points = 2;
-  grid.q4_points = 2;
-  grid.q2_points = 1;
-  grid.q5_points = 1;
-  const InertiaComparison cmp = CompareInertia(arm.model.get(), arm.layout, arm.steiner, grid);
+  const InertiaComparison cmp =
+      CompareInertia(arm.model.get(), arm.layout, arm.steiner, InertiaGrid{2, 2, 1, 1});
   const nlohmann::ordered_json j = InertiaComparisonJson(cmp);
   ASSERT_EQ(j["poses"].size(), cmp.poses.size());
   for (std::size_t i = 0; i < cmp.poses.size(); ++i) {

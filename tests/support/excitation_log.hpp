@@ -5,6 +5,8 @@
 // signals `pneumarm identify` reads from a log (t, u, y, p1, p2, mE_steiner), checked.
 // Header only: bench/ includes it as well as tests/.
 
+#include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,20 @@ inline identify::LogSignals LinearModelLog(const std::string& file,
   log.y_m = identify::SimulateLinearModel(model, 0.0, {0.225, 0.0, 0.0}, log.u_v, log.period_s,
                                           delay_periods);
   return log;
+}
+
+// LinearModelLog written to the file `path` as a rig's logger writes it: columns t, y_d,
+// y, e, u (no chamber pressures, no mass), y quantised to the encoder's 5 um; returns `path`
+inline std::string WriteLinearModelLog(const std::string& path, const control::LinearModel& model,
+                                       int samples, const SquareWave& wave) {
+  const identify::LogSignals log = LinearModelLog(path, model, samples, wave);
+  std::ofstream out(path);
+  out << "t,y_d,y,e,u\n";
+  for (std::size_t k = 0; k < log.u_v.size(); ++k) {
+    out << log.t_s[k] << ",0.225," << std::round(log.y_m[k] / 5e-6) * 5e-6 << ",0,"
+        << log.u_v[k] << "\n";
+  }
+  return path;
 }
 
 // a run's rows as a log's signals, checked by CheckLogSignals; `file` names the log in
