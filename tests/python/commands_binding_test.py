@@ -127,3 +127,21 @@ def test_reproduce_renders_the_variable_mass_ppva_run_as_the_command_line(tmp):
     with pytest.raises(pneumarm.InputError, match="missing.yaml"):
         pneumarm.reproduce(experiments=folder, out=tmp / "refused", robot=tmp / "missing.yaml")
     assert not (tmp / "refused").exists()
+
+
+def test_identify_prints_and_writes_what_the_command_line_does(tmp):
+    e = pneumarm.load_experiment(EXPERIMENTS / "excitation_prbs_134.yaml")
+    e.duration_s = 8
+    pneumarm.run(e).save(tmp / "prbs")
+    log = tmp / "prbs" / "log.csv"
+    printed = subprocess.run([str(CLI), "identify", str(log), "--robot-out", str(tmp / "frag.yaml")],
+                             check=True, capture_output=True, text=True).stdout
+    ours = pneumarm.identify(log)
+    assert ours["text"] == printed
+    assert ours["profile"] == (tmp / "frag.yaml").read_text()
+    # the log is checked as the command checks it, before any fit: the piston model
+    # needs the chamber pressures
+    (tmp / "no_pressures.csv").write_text(
+        "".join(",".join(row.split(",")[:5]) + "\n" for row in log.read_text().splitlines()))
+    with pytest.raises(pneumarm.InputError, match="no columns 'p1' and 'p2'"):
+        pneumarm.identify(tmp / "no_pressures.csv", model="piston")
