@@ -20,11 +20,10 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
-#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
-#include "pneumarm/identify/identify_report.hpp"
-#include "pneumarm/spec/robot_profile.hpp"
+#include "pneumarm/identify/identify.hpp"
+#include "pneumarm/render/reproduction_video.hpp"
 #include "pneumarm/sim/inertia_validation.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "pneumarm/sim/steiner_from_model.hpp"
@@ -48,44 +47,51 @@ unsigned DefaultJobs(int jobs) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-// reproduce: the eight Table 3 runs and the extra one; {report, table3, runs, wall_time_s}
-py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out) {
-  experiment::ReproductionOptions options;
-  options.experiments_dir = experiments ? *experiments : config::DataPath("config/experiments");
-  options.jobs = DefaultJobs(jobs);
-  experiment::Reproduction r;
-  std::string report;
-  CallLibrary([&] {
-    const fs::path paper_file = config::DataPath(experiment::kPaperTable3RelativePath);
-    const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
-    std::unique_ptr<config::StagingDir> staged;
-    if (out) {
-      staged = std::make_unique<config::StagingDir>(
-          *out, "out", "reproduce", std::vector<fs::path>{options.experiments_dir, paper_file});
-    }
-    r = experiment::RunReproduction(options);
-    if (staged) {
-      experiment::WriteReproduction(staged->path(), r, paper);
-      config::ThrowIfInterrupted();
-      staged->Commit();
-    }
-    report = experiment::FormatTable3Report(r.paper_runs, paper);
-  });
+// a reproduction's runs as Python runs, by experiment name
+py::dict Runs(const experiment::Reproduction& r) {
   py::dict runs;
   for (const experiment::ExperimentSpec& spec : r.specs) {
     const experiment::RunKey key{spec.mass_case, experiment::ControllerName(spec.controller)};
     auto run = std::make_shared<RunResult>();
     run->spec = spec;
     run->rows = r.logs.at(key);
-    const auto metrics = r.paper_runs.count(key) ? r.paper_runs.at(key) : r.extra_runs.at(key);
-    run->metrics = metrics;
+    run->metrics = r.paper_runs.count(key) ? r.paper_runs.at(key) : r.extra_runs.at(key);
     runs[py::str(spec.name)] = run;
   }
+  return runs;
+}
+
+// reproduce: the eight Table 3 runs and the extra one (and with `robot` the same on
+// that profile); {report, table3, runs, wall_time_s} (and rig, comparison)
+py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out,
+                   std::optional<fs::path> robot, bool video) {
+  experiment::ReproduceRequest request;
+  request.options.experiments_dir =
+      experiments ? *experiments : config::DataPath("config/experiments");
+  request.options.jobs = DefaultJobs(jobs);
+  request.out = out;
+  request.out_option = "out";
+  if (robot) request.robot_file = *robot;
+  request.robot_option = "robot";
+  if (video) {
+    request.outputs.push_back(render::ReproductionVideo(request.options.experiments_dir, "video"));
+  }
+  experiment::ReproduceResult r;
+  CallLibrary([&] { r = experiment::Reproduce(request); });
   py::dict d;
-  d["report"] = report;
-  d["table3"] = FromJson(experiment::Table3Json(r.paper_runs));
-  d["runs"] = runs;
-  d["wall_time_s"] = r.wall_time_s;
+  d["report"] = r.report;
+  d["table3"] = FromJson(experiment::Table3Json(r.nominal.paper_runs));
+  d["runs"] = Runs(r.nominal);
+  d["wall_time_s"] = r.nominal.wall_time_s;
+  if (r.rig) {
+    py::dict rig;
+    rig["report"] = r.rig_report;
+    rig["table3"] = FromJson(experiment::Table3Json(r.rig->paper_runs));
+    rig["runs"] = Runs(*r.rig);
+    rig["wall_time_s"] = r.rig->wall_time_s;
+    d["rig"] = rig;
+    d["comparison"] = r.comparison;
+  }
   return d;
 }
 
@@ -154,69 +160,20 @@ py::dict Sweep(const fs::path& file, int jobs) {
 py::dict Identify(const fs::path& log_file, const std::string& model,
                   std::optional<fs::path> robot, double mass_kg, double segment_s,
                   double validation_fraction) {
-  if (model != "linear" && model != "piston" && model != "both") {
-    throw InputError("model: expected linear, piston or both, got '" + model + "'");
-  }
-  nlohmann::ordered_json json;
-  std::string text, profile_text;
-  CallLibrary([&] {
-    const fs::path profile = robot ? *robot : config::DataPath("config/robot.yaml");
-    const spec::RobotProfile base_profile = spec::ReadRobotProfile(profile);
-    const pneumatics::ActuatorParams& params = base_profile.pneumatics;
-    identify::LogSignals log = identify::ReadLogSignals(log_file);
-    identify::SignalRequirements req;
-    req.saturation_v = params.valve.max_command_v;
-    identify::CheckLogSignals(log, req);
-    const bool linear = model != "piston";
-    const bool piston = model != "linear";
-    identify::IdentifyReport linear_report;
-    if (linear) {
-      identify::LinearFitOptions o;
-      o.validation_fraction = validation_fraction;
-      linear_report = identify::IdentifyLinear(log, spec::Eq5Params(params), profile, o);
-      linear_report.dead_zone_share = identify::DeadZoneShare(
-          identify::UniformLog(log), params.valve, linear_report.linear.fit_samples);
-    }
-    identify::PistonReport piston_report;
-    if (piston) {
-      if (log.p1_pa.empty()) {
-        throw InputError(log_file.string() +
-                         ": the log has no columns 'p1' and 'p2': the piston model is fitted "
-                         "to the chamber pressures as well as to y");
-      }
-      identify::PistonFitOptions o;
-      o.validation_fraction = validation_fraction;
-      o.segment_s = segment_s;
-      o.threads = static_cast<int>(DefaultJobs(0));
-      piston_report = identify::IdentifyPiston(
-          log, params, profile, mass_kg > 0.0 ? mass_kg : identify::LogMass_kg(log), o);
-      profile_text = identify::PistonProfileText(piston_report, base_profile);
-    } else {
-      profile_text = identify::RobotFragment(linear_report);
-    }
-    if (linear && piston) {
-      json["linear"] = identify::ReportJson(linear_report);
-      json["piston"] = identify::PistonReportJson(piston_report);
-      const identify::ModelChoice choice = identify::ChooseModel(linear_report, piston_report);
-      json["recommended_model"] = {{"model", choice.model}, {"reason", choice.reason}};
-      text = identify::ReportText(linear_report) + "\n" + identify::PistonReportText(piston_report);
-    } else if (linear) {
-      json = identify::ReportJson(linear_report);
-      text = identify::ReportText(linear_report);
-    } else {
-      json = identify::PistonReportJson(piston_report);
-      text = identify::PistonReportText(piston_report);
-    }
-  });
+  identify::IdentifyRequest request;
+  request.log = log_file;
+  if (robot) request.robot = *robot;
+  request.model = model;
+  request.mass_kg = mass_kg;
+  request.segment_s = segment_s;
+  request.validation_fraction = validation_fraction;
+  identify::IdentifyResult result;
+  CallLibrary([&] { result = identify::Identify(identify::ReadIdentifyInputs(request)); });
   py::dict d;
-  d["report"] = FromJson(json);
-  d["text"] = text;
-  d["profile"] = profile_text;
+  d["report"] = FromJson(result.json);
+  d["text"] = result.text;
+  d["profile"] = result.profile_text;
   return d;
-}
-
-nlohmann::ordered_json PoseJson(const sim::InertiaPose& p) {
-  return {{"name", p.name}, {"q", p.q}, {"mE_steiner", p.me_steiner_kg}, {"mE_mujoco", p.me_mujoco_kg}};
 }
 
 // inertia: the Steiner law against MuJoCo's inertia over the workspace, as `inertia --json`
@@ -230,11 +187,7 @@ py::object Inertia(std::optional<fs::path> model_file) {
         sim::SteinerParamsFromModel(model.get(), layout, file.string());
     const sim::InertiaComparison cmp =
         sim::CompareInertia(model.get(), layout, steiner, sim::InertiaGrid{});
-    out["poses"] = nlohmann::ordered_json::array();
-    for (const auto& p : cmp.poses) out["poses"].push_back(PoseJson(p));
-    out["max_rel_error"] = cmp.max_rel_error;
-    out["max_rel_error_all_joints"] = cmp.max_rel_error_all_joints;
-    out["worst"] = PoseJson(cmp.worst);
+    out = sim::InertiaComparisonJson(cmp);
   });
   return FromJson(out);
 }
@@ -243,7 +196,7 @@ py::object Inertia(std::optional<fs::path> model_file) {
 
 void BindCommands(py::module_& m) {
   m.def("reproduce", &Reproduce, py::arg("experiments") = py::none(), py::arg("jobs") = 0,
-        py::arg("out") = py::none());
+        py::arg("out") = py::none(), py::arg("robot") = py::none(), py::arg("video") = false);
   m.def("sweep", &Sweep, py::arg("path"), py::arg("jobs") = 0);
   m.def("identify", &Identify, py::arg("log"), py::arg("model") = "linear",
         py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,
