@@ -141,6 +141,15 @@ ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double
   return out;
 }
 
+ActuatorState StateAtPosition(const ActuatorParams& p, const ActuatorState& held,
+                              double assumed_m, double y_m, double v_m_per_s) {
+  ActuatorState s = Recompress(p, held, assumed_m, y_m);
+  if (p.coupling == PistonCoupling::kPosition && y_m != assumed_m) {
+    s.bristle_m = ShiftBristle(FrictionAt(p, s), s.bristle_m, v_m_per_s, y_m - assumed_m);
+  }
+  return s;
+}
+
 double SubstepLimit_s(const ActuatorParams& p, const ActuatorState& s, double command_v,
                       double y_m, double v_m_per_s) {
   const PortFlows f = Ports(p, s);

@@ -208,12 +208,8 @@ ActuatorState HeldState(const mjData* d, int act) {
 ActuatorState StateAt(const ActuatorParams& p, const Layout& l, const mjData* d) {
   const double assumed_m = d->act[l.act + kStates];
   const double y_m = PistonPosition(p, l, d);
-  ActuatorState s = pneumatics::Recompress(p, HeldState(d, l.act), assumed_m, y_m);
-  if (p.coupling == pneumatics::PistonCoupling::kPosition && y_m != assumed_m) {
-    s.bristle_m = pneumatics::ShiftBristle(pneumatics::FrictionAt(p, s), s.bristle_m,
-                                           PistonVelocity(l, d), y_m - assumed_m);
-  }
-  return s;
+  return pneumatics::StateAtPosition(p, HeldState(d, l.act), assumed_m, y_m,
+                                     PistonVelocity(l, d));
 }
 
 // the valve command the pneumatics see [V]: d->ctrl clamped as MuJoCo clamps it for
@@ -313,7 +309,7 @@ PistonPath PathOf(const mjModel* m, const ActuatorParams& p, const Layout& l, co
   const double hi =
       pneumatics::PistonPosition_m(p.cylinder, l.gear, m->jnt_range[2 * l.joint + 1]);
   const double v = PistonVelocity(l, d);
-  const double free_end = y + v * dt;
+  const double free_end = pneumatics::StepAssumedEnd_m(y, v, dt);
   // a piston already past a stop (by the stop's compliance) is not carried further out
   const double end = std::clamp(free_end, std::min(lo, y), std::max(hi, y));
   return {y, end == free_end ? v : (end - y) / dt, end};

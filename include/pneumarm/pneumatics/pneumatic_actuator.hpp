@@ -126,6 +126,21 @@ ChamberAirMass AirMass(const ActuatorParams& p, const ActuatorState& s, double y
 ActuatorState Recompress(const ActuatorParams& p, const ActuatorState& s, double y_from_m,
                          double y_to_m);
 
+// the coupling of the pneumatic and the rigid step, one implementation for the simulator
+// (sim/pneumatic_actuator, on MuJoCo's semi-implicit Euler) and the piston fit
+// (identify/piston_fit, on a rigid piston): a pneumatic step moves the piston from y at
+// the step's start velocity v and leaves its state for y + v dt (StepAssumedEnd_m); the
+// rigid step moves it with the end velocity; the next step starts from the state at the
+// position the rigid step reached (StateAtPosition: the chambers recompressed at
+// constant air mass from the assumed position, with the position coupling the bristle
+// carried along the same difference)
+ActuatorState StateAtPosition(const ActuatorParams& p, const ActuatorState& held,
+                              double assumed_m, double y_m, double v_m_per_s);
+// where a pneumatic step from y [m] at v [m/s] over dt [s] assumes the piston ends [m]
+inline double StepAssumedEnd_m(double y_m, double v_m_per_s, double dt_s) {
+  return y_m + v_m_per_s * dt_s;
+}
+
 // the pressure change a sub-step may make in either chamber, as a fraction of
 // (supply - exhaust) [-]: 5 %, 0.25 bar at the shipped 6 bar supply (chosen by the
 // +-5 V small-dead-volume comparison with a fine reference, docs/pneumatics.md,
