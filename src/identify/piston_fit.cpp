@@ -10,12 +10,13 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <thread>
 
 #include "pneumarm/control/loop_delay.hpp"
-#include "pneumarm/input_error.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
+#include "pneumarm/input_error.hpp"
 
 namespace pneumarm::identify {
 namespace {
@@ -33,6 +34,8 @@ constexpr double kDelayScale = 1e-3;
 constexpr int kStartParameters = 3;
 // rows a segment must have to be fitted or scored
 constexpr std::size_t kMinSegmentRows = 10;
+// a restart's start: each unknown's start times a factor within 1/this..this [-]
+constexpr double kRestartSpread = 1.5;
 
 // `count` indices spread evenly over 0..n-1 (all of them when n <= count)
 std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
@@ -121,21 +124,22 @@ std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log,
   return out;
 }
 
-// the pressure sensors' noise: the median absolute second difference of the samples
-// (a slope cancels), as a standard deviation (MAD / 0.6745 / sqrt 6), the lesser of
-// the two chambers [Pa]
-double PressureNoise_pa(const LogSignals& log) {
-  double least = std::numeric_limits<double>::infinity();
-  for (const std::vector<double>* v : {&log.p1_pa, &log.p2_pa}) {
-    std::vector<double> d;
-    for (std::size_t k = 1; k + 1 < v->size(); ++k) {
-      d.push_back(std::abs((*v)[k + 1] - 2.0 * (*v)[k] + (*v)[k - 1]));
-    }
-    if (d.empty()) continue;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    least = std::min(least, d[d.size() / 2] / 0.6745 / std::sqrt(6.0));
+// the pressure sensors' noise (NoiseStd), the lesser of the two chambers [Pa]
+// the noise of a sampled signal: the median absolute second difference of the samples
+// (a slope cancels), as a standard deviation (MAD / 0.6745 / sqrt 6); the signal's
+// curvature adds to it [the signal's unit]
+double NoiseStd(const std::vector<double>& v) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k + 1 < v.size(); ++k) {
+    d.push_back(std::abs(v[k + 1] - 2.0 * v[k] + v[k - 1]));
   }
-  return std::isfinite(least) ? least : 0.0;
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] / 0.6745 / std::sqrt(6.0);
+}
+
+double PressureNoise_pa(const LogSignals& log) {
+  return std::min(NoiseStd(log.p1_pa), NoiseStd(log.p2_pa));
 }
 
 // the velocity at row k: slope of a least-squares line through rows k-5..k+5 [m/s]
@@ -168,8 +172,7 @@ double StdDev(const std::vector<double>& v, std::size_t begin, std::size_t end) 
 double PressureNrmse(const LogSignals& log, const std::vector<double>& pa,
                      const std::vector<double>& pb, std::size_t begin, std::size_t end) {
   double num = 0.0, den = 0.0;
-  for (const auto& [meas, model] :
-       {std::pair{&log.p1_pa, &pa}, std::pair{&log.p2_pa, &pb}}) {
+  for (const auto& [meas, model] : {std::pair{&log.p1_pa, &pa}, std::pair{&log.p2_pa, &pb}}) {
     double mean = 0.0;
     for (std::size_t k = begin; k < end; ++k) mean += (*meas)[k];
     mean /= static_cast<double>(end - begin);
@@ -288,7 +291,12 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
         p.cylinder.area_m2 * (s.pressure_a_pa - s.pressure_b_pa) - p.friction.viscous_n_s_per_m * v;
     s.bristle_m = std::clamp(drive, -g, g) / p.friction.bristle_stiffness_n_per_m;
   }
+  // the state the last pneumatic step left, for the position it assumed the piston
+  // would reach (pneumatics::StateAtPosition, the simulator's coupling)
+  pneumatics::ActuatorState held = s;
+  double assumed = y;
   for (std::size_t k = begin; k < end; ++k) {
+    s = pneumatics::StateAtPosition(p, held, assumed, y, v);
     y_m[k - begin] = y;
     pa_pa[k - begin] = s.pressure_a_pa;
     pb_pa[k - begin] = s.pressure_b_pa;
@@ -300,16 +308,19 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
       const double ts = t0 + j * h;
       issue_until(ts + h);
       const double u = delay.Mean(ts, ts + h);
-      // semi-implicit Euler, as MuJoCo's: the velocity from the force at the step's
-      // start, the position with the new velocity; the chambers follow that motion
+      if (j > 0) s = pneumatics::StateAtPosition(p, held, assumed, y, v);
+      // as the simulator steps: the pneumatic step moves the piston at the step's start
+      // velocity; the rigid step, semi-implicit Euler as MuJoCo's, the velocity from the
+      // force at the step's start, the position with the new velocity
       const double a = pneumatics::PistonForce_n(p, s, v) / mass_kg;
+      held = pneumatics::Advance(p, s, u, y, v, h).state;
+      assumed = pneumatics::StepAssumedEnd_m(y, v, h);
       double v_next = v + h * a;
       double y_next = y + h * v_next;
       if (y_next <= 0.0 || y_next >= stroke) {
         y_next = std::clamp(y_next, 0.0, stroke);
         v_next = 0.0;
       }
-      s = pneumatics::Advance(p, s, u, y, (y_next - y) / h, h).state;
       y = y_next;
       v = v_next;
     }
@@ -371,16 +382,16 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     auto cost =
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
             new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
-                            fit_segments[s].second, options.steps_per_period,
-                            options.max_delay_s, y_scale, p_scale});
+                            fit_segments[s].second, options.steps_per_period, options.max_delay_s,
+                            y_scale, p_scale});
     cost->AddParameterBlock(kPistonUnknowns);
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
     costs.push_back(std::move(cost));
   }
-  const std::vector<std::size_t> coarse_segments = SpreadSegments(
-      segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
+  const std::vector<std::size_t> coarse_segments =
+      SpreadSegments(segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -449,59 +460,119 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   const double period = log.period_s;
   const double step = period / options.steps_per_period;
   const double max_delay = options.max_delay_s;
-  double best = 0.0;
-  double best_cost = std::numeric_limits<double>::infinity();
-  Point best_point = save();
-  std::vector<std::pair<double, double>>& profile = fit.delay_profile;
-  const auto profiled = [&](double d) {
-    for (const auto& [x, c] : profile) {
-      if (std::abs(x - d) < 1e-3 * step) return true;
+  // one fit from the unknowns' present values: the delay's profile, then the final
+  // fit from its best; returns the final fit's cost
+  bool converged = false;
+  const auto profile_and_fit = [&]() {
+    double best = 0.0;
+    double best_cost = std::numeric_limits<double>::infinity();
+    Point best_point = save();
+    std::vector<std::pair<double, double>>& profile = fit.delay_profile;
+    profile.clear();
+    const auto profiled = [&](double d) {
+      for (const auto& [x, c] : profile) {
+        if (std::abs(x - d) < 1e-3 * step) return true;
+      }
+      return false;
+    };
+    const auto profile_at = [&](double d) {
+      if (d < -1e-12 || d > max_delay + 1e-12 || profiled(d))
+        return std::numeric_limits<double>::quiet_NaN();
+      delay[0] = std::clamp(d, 0.0, max_delay) / kDelayScale;
+      ++fit.delays_tried;
+      const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6);
+      profile.emplace_back(d, c);
+      if (c < best_cost) {
+        best_cost = c;
+        best = d;
+        best_point = save();
+      }
+      return c;
+    };
+    // whole periods up from 0 until the profile has risen at two periods in a row past
+    // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
+    // bits: a longer delay only shifts the response further from the log)
+    double before = 0.0;
+    for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
+      const double c = profile_at(k * period);
+      rises = k * period > best && c > before ? rises + 1 : 0;
+      before = c;
     }
-    return false;
-  };
-  const auto profile_at = [&](double d) {
-    if (d < -1e-12 || d > max_delay + 1e-12 || profiled(d)) return std::numeric_limits<double>::quiet_NaN();
-    delay[0] = std::clamp(d, 0.0, max_delay) / kDelayScale;
-    ++fit.delays_tried;
-    const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6);
-    profile.emplace_back(d, c);
-    if (c < best_cost) {
-      best_cost = c;
-      best = d;
-      best_point = save();
+    // then the half periods beside the best: the final fit frees the delay within a
+    // period of it (halving further to a physics step cost 4 coarse fits more and moved
+    // nothing the final fit does not)
+    {
+      const double centre = best;
+      for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
+        restore(best_point);
+        profile_at(d);
+      }
     }
-    return c;
-  };
-  // whole periods up from 0 until the profile has risen at two periods in a row past
-  // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
-  // bits: a longer delay only shifts the response further from the log)
-  double before = 0.0;
-  for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
-    const double c = profile_at(k * period);
-    rises = k * period > best && c > before ? rises + 1 : 0;
-    before = c;
-  }
-  // then the half periods beside the best: the final fit frees the delay within a
-  // period of it (halving further to a physics step cost 4 coarse fits more and moved
-  // nothing the final fit does not)
-  {
-    const double centre = best;
-    for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
-      restore(best_point);
-      profile_at(d);
-    }
-  }
-  std::sort(profile.begin(), profile.end());
+    std::sort(profile.begin(), profile.end());
 
-  // the final fit, all segments, the delay free from the best of the profile (within a
-  // period of it: the profile found its basin)
-  restore(best_point);
-  delay[0] = best / kDelayScale;
-  problem.SetParameterLowerBound(delay.data(), 0, std::max(0.0, best - period) / kDelayScale);
-  problem.SetParameterUpperBound(delay.data(), 0,
-                                 std::min(max_delay, best + period) / kDelayScale);
-  solve(problem, ordering, options.max_iterations, options.function_tolerance);
-  fit.converged = summary.termination_type == ceres::CONVERGENCE;
+    // the final fit, all segments, the delay free from the best of the profile (within a
+    // period of it: the profile found its basin)
+    restore(best_point);
+    delay[0] = best / kDelayScale;
+    problem.SetParameterLowerBound(delay.data(), 0, std::max(0.0, best - period) / kDelayScale);
+    problem.SetParameterUpperBound(delay.data(), 0,
+                                   std::min(max_delay, best + period) / kDelayScale);
+    const double final_cost =
+        solve(problem, ordering, options.max_iterations, options.function_tolerance);
+    converged = summary.termination_type == ceres::CONVERGENCE;
+    return final_cost;
+  };
+  double final_cost = profile_and_fit();
+
+  // a fit far above the noise floor is a local minimum or a model that does not describe
+  // the log: it is restarted from seeded starts spread about the profile's (each
+  // unknown times a log-uniform factor in 1/kRestartSpread..kRestartSpread, within its
+  // bounds), and the fit of least cost is kept
+  const double rows = static_cast<double>(problem.NumResiduals()) / 3.0;
+  const double y_noise = NoiseStd(log.y_m), p_noise = PressureNoise_pa(log);
+  fit.noise_floor_cost =
+      0.5 * rows *
+      (y_noise * y_noise / (y_scale * y_scale) + 2.0 * p_noise * p_noise / (p_scale * p_scale));
+  fit.cost_ratio_first = fit.noise_floor_cost > 0.0 ? final_cost / fit.noise_floor_cost : 0.0;
+  if (options.restarts > 0 && final_cost > options.restart_cost_ratio * fit.noise_floor_cost) {
+    struct Kept {
+      Point point;
+      double delay;
+      std::vector<std::pair<double, double>> profile;
+      bool converged;
+    };
+    Kept kept{save(), delay[0], fit.delay_profile, converged};
+    double kept_cost = final_cost;
+    std::mt19937_64 rng(options.restart_seed);
+    std::uniform_real_distribution<double> spread(-std::log(kRestartSpread),
+                                                  std::log(kRestartSpread));
+    for (int r = 0; r < options.restarts; ++r) {
+      for (int i = 0; i < kPistonUnknowns; ++i) {
+        const CalibrationUnknown& u = fit.unknowns[i];
+        // an unknown that starts at 0 (no breakaway above sliding) starts at a tenth of
+        // its scale instead
+        const double from = u.start > 0.0 ? u.start : 0.1 * kScale[i];
+        theta[i] = std::clamp(from * std::exp(spread(rng)), u.lower, u.upper) / kScale[i];
+      }
+      for (std::size_t s = 0; s < segments; ++s) {
+        v0[s] = {VelocityAt(log, fit_segments[s].first) / kVelocityScale, 0.0, 0.0};
+      }
+      ++fit.restarts;
+      const double c = profile_and_fit();
+      if (c < kept_cost) {
+        kept_cost = c;
+        kept = Kept{save(), delay[0], fit.delay_profile, converged};
+        fit.restart_kept = r + 1;
+      }
+    }
+    restore(kept.point);
+    delay[0] = kept.delay;
+    fit.delay_profile = kept.profile;
+    converged = kept.converged;
+    final_cost = kept_cost;
+  }
+  fit.cost_ratio = fit.noise_floor_cost > 0.0 ? final_cost / fit.noise_floor_cost : 0.0;
+  fit.converged = converged;
   fit.delay_s = std::clamp(delay[0] * kDelayScale, 0.0, max_delay);
   fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));
   fit.delay_at_bound = fit.delay_s <= 1e-6 * max_delay || fit.delay_s >= max_delay * (1 - 1e-6);
@@ -606,8 +677,9 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   fit.delay_std_error_s = se(robust, kPistonUnknowns);
   fit.delay_std_error_white_s = se(white, kPistonUnknowns);
   fit.static_n = fit.values[3] + fit.values[4];
-  const double var_fs = (robust(3, 3) * kScale[3] * kScale[3] + robust(4, 4) * kScale[4] * kScale[4] +
-                         2.0 * robust(3, 4) * kScale[3] * kScale[4]);
+  const double var_fs =
+      (robust(3, 3) * kScale[3] * kScale[3] + robust(4, 4) * kScale[4] * kScale[4] +
+       2.0 * robust(3, 4) * kScale[3] * kScale[4]);
   fit.static_std_error_n = var_fs > 0.0 ? std::sqrt(var_fs) : 0.0;
   fit.params = Applied(base, fit.unknowns, theta.data());
   const pneumatics::ActuatorParams simulated = Applied(start, fit.unknowns, theta.data());
@@ -627,8 +699,8 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     fit.mismatched_starts += st.mismatch;
     fit.starts.push_back(st);
   }
-  fit.start_mismatch =
-      static_cast<double>(fit.mismatched_starts) > kStartMismatchShare * static_cast<double>(segments);
+  fit.start_mismatch = static_cast<double>(fit.mismatched_starts) >
+                       kStartMismatchShare * static_cast<double>(segments);
 
   // the prediction over the whole log, segment by segment from the measured state
   fit.predicted_y_m.assign(n, 0.0);

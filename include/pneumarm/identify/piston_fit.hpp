@@ -74,6 +74,13 @@ struct PistonFitOptions {
   int coarse_segments = 6;
   int profile_iterations = 5;  // Levenberg-Marquardt iterations of each of those fits
   int threads = 2;             // Ceres threads over the segments
+  // restarts when the fit's cost exceeds restart_cost_ratio times the noise floor (the
+  // cost the sensors' noise alone gives, PistonFit::noise_floor_cost): a local minimum,
+  // or a model that does not describe the log; each restart profiles and fits again
+  // from seeded starts spread about the profile's, the least cost is kept
+  int restarts = 3;
+  double restart_cost_ratio = 3.0;  // [-]
+  unsigned restart_seed = 1;        // the starts' random stream
 };
 
 // one fitted segment's start, against the measured state
@@ -131,6 +138,15 @@ struct PistonFit {
   // the coarse fit's cost at each delay tried, by delay (the delay's cost curve)
   std::vector<std::pair<double, double>> delay_profile;  // (delay [s], cost [-])
   bool converged = false;
+  // the cost the sensors' noise alone gives on the fitted rows (the noise of y and of
+  // the pressures estimated from the log, NoiseStd) [-], the final cost over it [-]
+  // (about 1 for a model that describes the log) and that of the first fit, before any
+  // restart
+  double noise_floor_cost = 0.0;
+  double cost_ratio = 0.0;
+  double cost_ratio_first = 0.0;
+  int restarts = 0;      // restarts tried
+  int restart_kept = 0;  // the restart kept (0: the first fit)
 };
 
 // fits the unknowns to a log checked by CheckLogSignals that has the chamber pressures;
