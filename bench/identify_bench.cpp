@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../tests/support/excitation_log.hpp"
+#include "../tests/support/piston_coverage.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 #include "pneumarm/sim/linearization.hpp"
@@ -92,72 +93,44 @@ BENCHMARK(BM_IdentifyPiston)
 
 namespace {
 
-// The coverage study of the piston fit's 95 % intervals: state.range(0) rigs drawn from a
-// seeded prior of the model class (the project's simulator, config/robot.yaml's plant
-// with flow scale 0.7-1.4, dead zones 3-7 % per side, F_c 15-35 N, F_s - F_c 5-25 N, C_f
-// 180-400 N s/m, loop delay 2-12 ms, uniform), each run as the 20 s PRBS excitation at
-// 134 kg and fitted from robot.yaml's values with no delay; the counters are the share of
-// intervals that contain the truth, per unknown and over all (target: 0.9). Not a timing
-// figure: one iteration, run with --benchmark_filter=BM_PistonCoverage
+// The coverage study of the piston fit's 95 % intervals (tests/support/piston_coverage):
+// state.range(0) rigs of the prior from rig state.range(1) on (BM_PistonCoverage/40/0 is
+// the study; BM_PistonCoverage/COUNT/FIRST runs a part of it, each rig with the draws it
+// has in the whole), each the 20 s PRBS excitation at 134 kg fitted from robot.yaml's
+// values with no delay; the counters are the share of intervals that contain the truth,
+// per unknown and over all (target: 0.9), and covered / counted. Not a timing figure:
+// one iteration
 void BM_PistonCoverage(benchmark::State& state) {
-  const int rigs = static_cast<int>(state.range(0));
   const pneumarm::pneumatics::ActuatorParams nominal =
       pneumarm::testing::PrbsExcitation(1.0).pneumatics;
-  std::mt19937_64 rng(20261223);
-  const auto uniform = [&](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
-  constexpr int kShown = pneumarm::identify::kPistonUnknowns + 1;  // and the delay
-  std::array<int, kShown> covered{}, counted{};
+  pneumarm::testing::CoverageTally tally;
   for (auto _ : state) {
-    for (int r = 0; r < rigs; ++r) {
-      pneumarm::experiment::ExperimentSpec spec = pneumarm::testing::PrbsExcitation(20.0);
-      spec.seed = static_cast<std::uint64_t>(r + 1);
-      pneumarm::pneumatics::ActuatorParams& p = spec.pneumatics;
-      const double scale = uniform(0.7, 1.4);
-      p.valve.sonic_conductance_m3_per_s_pa *= scale;
-      p.valve.leak_conductance_supply_m3_per_s_pa *= scale;
-      p.valve.leak_conductance_exhaust_m3_per_s_pa *= scale;
-      p.valve.flow_gain_kg_per_s_v *= scale;
-      p.valve.dead_zone_fraction = uniform(0.03, 0.07);
-      p.valve.dead_zone_negative_fraction = uniform(0.03, 0.07);
-      p.friction.coulomb_n = uniform(15.0, 35.0);
-      p.friction.static_n = p.friction.coulomb_n + uniform(5.0, 25.0);
-      p.friction.viscous_n_s_per_m = uniform(180.0, 400.0);
-      p.loop_delay_s = uniform(2e-3, 12e-3);
+    for (const pneumarm::testing::CoverageRig& rig : pneumarm::testing::CoverageRigs(
+             static_cast<int>(state.range(1)), static_cast<int>(state.range(0)), 20.0)) {
       const pneumarm::identify::LogSignals log =
-          pneumarm::testing::RunLog(spec, "coverage rig " + std::to_string(r));
-      const pneumarm::identify::PistonFit fit =
-          pneumarm::identify::FitPistonModel(log, nominal, pneumarm::identify::LogMass_kg(log));
-      const std::array<double, kShown> truth = {
-          scale, p.valve.dead_zone_fraction, p.valve.dead_zone_negative_fraction,
-          p.friction.coulomb_n, p.friction.static_n - p.friction.coulomb_n,
-          p.friction.viscous_n_s_per_m, p.loop_delay_s};
-      for (int i = 0; i < kShown; ++i) {
-        const bool last = i == pneumarm::identify::kPistonUnknowns;
-        const double v = last ? fit.delay_s : fit.values[i];
-        const double se = last ? fit.delay_std_error_s : fit.std_error[i];
-        const bool bound = last ? fit.delay_at_bound : fit.at_bound[i];
-        if (bound) continue;
-        ++counted[i];
-        covered[i] += std::abs(v - truth[i]) <= fit.t_quantile * se;
-        std::printf("rig %d %-28s truth %.5g fit %.5g +- %.3g%s\n", r,
-                    last ? "loop_delay_s" : fit.unknowns[i].name.c_str(), truth[i], v,
-                    fit.t_quantile * se, std::abs(v - truth[i]) <= fit.t_quantile * se ? "" : "  MISS");
-      }
+          pneumarm::testing::RunLog(rig.spec, "coverage rig " + std::to_string(rig.index));
+      tally.Add(rig, pneumarm::identify::FitPistonModel(log, nominal,
+                                                        pneumarm::identify::LogMass_kg(log)));
+      std::fflush(stdout);
     }
   }
-  int all = 0, all_counted = 0;
-  for (int i = 0; i < kShown; ++i) {
+  for (int i = 0; i < pneumarm::testing::kCoverageShown; ++i) {
     const std::string name = i == pneumarm::identify::kPistonUnknowns
                                  ? "loop_delay_s"
                                  : pneumarm::identify::PistonUnknowns(nominal)[i].name;
-    state.counters[name] = counted[i] > 0 ? static_cast<double>(covered[i]) / counted[i] : 0.0;
-    all += covered[i];
-    all_counted += counted[i];
+    state.counters[name] = tally.counted[i] > 0
+                               ? static_cast<double>(tally.covered[i]) / tally.counted[i]
+                               : 0.0;
   }
-  state.counters["all"] = all_counted > 0 ? static_cast<double>(all) / all_counted : 0.0;
+  state.counters["all"] = tally.Share();
+  state.counters["covered"] = tally.Covered();
+  state.counters["counted"] = tally.Counted();
 }
-BENCHMARK(BM_PistonCoverage)->Arg(12)->Arg(40)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_PistonCoverage)
+    ->Args({12, 0})
+    ->Args({40, 0})
+    ->ArgsProduct({{1, 2, 4}, benchmark::CreateDenseRange(0, 39, 1)})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../support/excitation_log.hpp"
+#include "../support/piston_coverage.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
 #include "pneumarm/sim/linearization.hpp"
@@ -281,6 +282,29 @@ TEST(PistonFit, TheSimulatorAndTheFitAgreeOnADelayedStep) {
   std::printf("delayed step: simulator vs fit %.1f Pa, 8.6 vs 9.4 ms %.1f Pa\n", agree, apart);
   EXPECT_GT(apart, 1000.0);
   EXPECT_LT(agree, 0.1 * apart);
+}
+
+// The coverage study's small version (tests/support/piston_coverage; the full one is
+// BM_PistonCoverage): the first rigs of the prior, on short logs of the PRBS excitation,
+// fitted from robot.yaml's values; the 95 % intervals must hold the truth in at least
+// kCoverageRequired of the counted cases (docs/identify.md, "Coverage of the intervals").
+// Before the fit stepped the coupling of the pneumatic and the rigid step as the
+// simulator does (pneumatics::StateAtPosition), intervals of a width the data allow
+// missed errors of the two integrations' difference
+constexpr int kCoverageRigs = 2;
+constexpr double kCoverageLog_s = 8.0;
+constexpr double kCoverageRequired = 0.8;
+TEST(PistonFit, TheIntervalsHoldTheTruthOnRigsOfThePrior) {
+  const pneumatics::ActuatorParams nominal = PrbsExcitation(1.0).pneumatics;
+  pneumarm::testing::CoverageTally tally;
+  for (const pneumarm::testing::CoverageRig& rig :
+       pneumarm::testing::CoverageRigs(0, kCoverageRigs, kCoverageLog_s)) {
+    const LogSignals log = RunLog(rig.spec, "coverage rig " + std::to_string(rig.index));
+    tally.Add(rig, FitPistonModel(log, nominal, LogMass_kg(log)));
+  }
+  std::printf("intervals holding the truth: %d of %d\n", tally.Covered(), tally.Counted());
+  EXPECT_GE(tally.Counted(), 4 * kCoverageRigs);  // most estimates are off their bounds
+  EXPECT_GE(tally.Share(), kCoverageRequired);
 }
 
 }  // namespace

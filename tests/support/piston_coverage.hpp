@@ -1,0 +1,106 @@
+#pragma once
+// The coverage study of the piston fit's 95 % intervals, shared by its small version in
+// the suite (tests/identify/piston_coverage_test.cpp) and the full one
+// (bench/identify_bench.cpp, BM_PistonCoverage): rigs drawn from a seeded prior of the
+// model class (the project's simulator, config/robot.yaml's plant with flow scale
+// 0.7-1.4, dead zones 3-7 % per side, F_c 15-35 N, F_s - F_c 5-25 N, C_f 180-400 N s/m,
+// loop delay 2-12 ms, uniform), each run as the PRBS excitation at 134 kg (seed: the
+// rig's number + 1) and fitted from robot.yaml's values with no delay; a tally of the
+// intervals that hold the truth. Header only: bench/ includes it as well as tests/.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "excitation_log.hpp"
+#include "pneumarm/identify/piston_fit.hpp"
+
+namespace pneumarm::testing {
+
+// the unknowns and the loop delay
+inline constexpr int kCoverageShown = identify::kPistonUnknowns + 1;
+
+struct CoverageRig {
+  int index = 0;                          // its number in the prior's stream
+  experiment::ExperimentSpec spec;        // the run that makes its log
+  std::array<double, kCoverageShown> truth{};  // in the order of PistonUnknowns, then the delay [s]
+};
+
+// rigs first..first+count-1 of the prior, `duration_s` long each: rig r's draws are the
+// same whatever is run (the stream is drawn from rig 0 on)
+inline std::vector<CoverageRig> CoverageRigs(int first, int count, double duration_s) {
+  std::mt19937_64 rng(20261223);
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  std::vector<CoverageRig> out;
+  for (int r = 0; r < first + count; ++r) {
+    CoverageRig rig;
+    rig.index = r;
+    rig.spec = PrbsExcitation(duration_s);
+    rig.spec.seed = static_cast<std::uint64_t>(r + 1);
+    pneumatics::ActuatorParams& p = rig.spec.pneumatics;
+    const double scale = uniform(0.7, 1.4);
+    p.valve.sonic_conductance_m3_per_s_pa *= scale;
+    p.valve.leak_conductance_supply_m3_per_s_pa *= scale;
+    p.valve.leak_conductance_exhaust_m3_per_s_pa *= scale;
+    p.valve.flow_gain_kg_per_s_v *= scale;
+    p.valve.dead_zone_fraction = uniform(0.03, 0.07);
+    p.valve.dead_zone_negative_fraction = uniform(0.03, 0.07);
+    p.friction.coulomb_n = uniform(15.0, 35.0);
+    p.friction.static_n = p.friction.coulomb_n + uniform(5.0, 25.0);
+    p.friction.viscous_n_s_per_m = uniform(180.0, 400.0);
+    p.loop_delay_s = uniform(2e-3, 12e-3);
+    rig.truth = {scale,
+                 p.valve.dead_zone_fraction,
+                 p.valve.dead_zone_negative_fraction,
+                 p.friction.coulomb_n,
+                 p.friction.static_n - p.friction.coulomb_n,
+                 p.friction.viscous_n_s_per_m,
+                 p.loop_delay_s};
+    if (r >= first) out.push_back(rig);
+  }
+  return out;
+}
+
+// the intervals that hold the truth, per unknown (and the delay); an estimate on a bound
+// is not counted (its interval is not meaningful)
+struct CoverageTally {
+  std::array<int, kCoverageShown> covered{};
+  std::array<int, kCoverageShown> counted{};
+
+  // adds one rig's fit; prints each estimate, its interval and the truth
+  void Add(const CoverageRig& rig, const identify::PistonFit& fit) {
+    for (int i = 0; i < kCoverageShown; ++i) {
+      const bool delay = i == identify::kPistonUnknowns;
+      const double v = delay ? fit.delay_s : fit.values[i];
+      const double half = fit.t_quantile * (delay ? fit.delay_std_error_s : fit.std_error[i]);
+      if (delay ? fit.delay_at_bound : fit.at_bound[i]) continue;
+      const bool holds = std::abs(v - rig.truth[i]) <= half;
+      ++counted[i];
+      covered[i] += holds;
+      std::printf("rig %d %-28s truth %.5g fit %.5g +- %.3g (%+.2f %%)%s\n", rig.index,
+                  delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), rig.truth[i], v, half,
+                  100.0 * (v / rig.truth[i] - 1.0), holds ? "" : "  MISS");
+    }
+    std::printf("rig %d cost / noise floor %.3g (first fit %.3g), restarts %d, kept %d\n",
+                rig.index, fit.cost_ratio, fit.cost_ratio_first, fit.restarts, fit.restart_kept);
+  }
+  int Covered() const {
+    int n = 0;
+    for (int c : covered) n += c;
+    return n;
+  }
+  int Counted() const {
+    int n = 0;
+    for (int c : counted) n += c;
+    return n;
+  }
+  double Share() const { return Counted() > 0 ? static_cast<double>(Covered()) / Counted() : 0.0; }
+};
+
+}  // namespace pneumarm::testing
