@@ -334,7 +334,8 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                       {"cost_ratio", f.cost_ratio},
                       {"cost_ratio_first_fit", f.cost_ratio_first},
                       {"restarts", f.restarts},
-                      {"restart_kept", f.restart_kept}};
+                      {"restart_kept", f.restart_kept},
+                      {"model_mismatch", f.cost_mismatch}};
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   j["iterations"] = f.iterations;
@@ -389,8 +390,11 @@ std::string PistonReportText(const PistonReport& r) {
       kStartShiftNoiseMultiple,
       f.start_mismatch ? ": MODEL MISMATCH, the starts absorb what the model does not describe"
                        : "");
-  s += Printf("  cost %.3g x the sensors' noise floor (first fit %.3g; %d restarts, kept %d)\n",
-              f.cost_ratio, f.cost_ratio_first, f.restarts, f.restart_kept);
+  s += Printf("  cost %.3g x the sensors' noise floor (first fit %.3g; %d restarts, kept %d)%s\n",
+              f.cost_ratio, f.cost_ratio_first, f.restarts, f.restart_kept,
+              f.cost_mismatch ? ": MODEL MISMATCH, the residuals are not the sensors' noise and "
+                                "the intervals do not hold"
+                              : "");
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

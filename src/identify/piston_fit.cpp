@@ -572,6 +572,7 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
     final_cost = kept_cost;
   }
   fit.cost_ratio = fit.noise_floor_cost > 0.0 ? final_cost / fit.noise_floor_cost : 0.0;
+  fit.cost_mismatch = fit.cost_ratio > options.restart_cost_ratio;
   fit.converged = converged;
   fit.delay_s = std::clamp(delay[0] * kDelayScale, 0.0, max_delay);
   fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));

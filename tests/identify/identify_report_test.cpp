@@ -195,6 +195,33 @@ TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
       << text;
 }
 
+// a fit whose cost stays above the restart ratio x the noise floor is flagged as a
+// model mismatch in the JSON and the text; one at the floor is not
+TEST(PistonReport, ACostAboveTheNoiseFloorIsAModelMismatch) {
+  PistonReport r;
+  r.profile_file = "robot.yaml";
+  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
+  r.fit.params = base.pneumatics;
+  r.fit.unknowns = PistonUnknowns(base.pneumatics);
+  r.fit.values = {1.0, 0.05, 0.05, 25.0, 15.0, 266.0};
+  r.fit.cost_ratio = 1.2;
+  EXPECT_FALSE(PistonReportJson(r)["noise_floor"]["model_mismatch"].get<bool>());
+  EXPECT_EQ(PistonReportText(r).find("the residuals are not the sensors' noise"),
+            std::string::npos);
+  r.fit.cost_ratio = 7.7;
+  r.fit.cost_ratio_first = 8.3;
+  r.fit.restarts = 3;
+  r.fit.cost_mismatch = true;
+  const nlohmann::ordered_json j = PistonReportJson(r);
+  EXPECT_TRUE(j["noise_floor"]["model_mismatch"].get<bool>());
+  EXPECT_EQ(j["noise_floor"]["restarts"].get<int>(), 3);
+  const std::string text = PistonReportText(r);
+  EXPECT_NE(text.find("cost 7.7 x the sensors' noise floor (first fit 8.3; 3 restarts, kept 0): "
+                      "MODEL MISMATCH"),
+            std::string::npos)
+      << text;
+}
+
 TEST(PistonProfile, RefusesABaseWithAControllerDesignBeforeAnyFit) {
   PistonReport r;
   r.profile_file = "identified.yaml";

@@ -145,6 +145,9 @@ struct PistonFit {
   double noise_floor_cost = 0.0;
   double cost_ratio = 0.0;
   double cost_ratio_first = 0.0;
+  // the final cost still above restart_cost_ratio x the noise floor: the model does not
+  // describe the log (or every start found a local minimum), the intervals do not hold
+  bool cost_mismatch = false;
   int restarts = 0;      // restarts tried
   int restart_kept = 0;  // the restart kept (0: the first fit)
 };
