@@ -1,0 +1,163 @@
+#!/usr/bin/python3
+"""Coverage and accuracy of `pneumarm identify --model piston` on logs of the reference rig.
+
+Draws N rigs from rig.PRIOR (seeded), writes each one's log and truth, identifies each
+log with the piston model, and prints per unknown the share of 95 % intervals holding
+the truth (estimates on a bound not counted) and the errors, against the targets of
+the issue: dead zones and viscous friction within 10 %, Coulomb friction within 15 %,
+the loop delay within half a period (0.9 ms).
+
+    /usr/bin/python3 tests/reference_rig/coverage.py --rigs 12 --seed 1 --duration 20 \
+        --pneumarm build/bin/pneumarm --out /tmp/refrig_study
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rig as reference  # noqa: E402
+
+# unknown -> (relative target or None, absolute target or None, unit shown)
+TARGETS = {
+    "flow_gain_scale": (None, None),
+    "dead_zone_positive_fraction": (0.10, None),
+    "dead_zone_negative_fraction": (0.10, None),
+    "coulomb_n": (0.15, None),
+    "static_excess_n": (None, None),
+    "static_n": (None, None),
+    "viscous_n_s_per_m": (0.10, None),
+    "null_offset_v": (None, None),
+    "loop_delay_s": (None, 0.5 * reference.CONTROL_PERIOD_S),
+}
+
+
+def truth_key(name, estimates):
+    """The truth an estimate is judged against: with a null offset in the fit, its dead
+    zones are the valve's overlaps about that null; without, the command-referred ones."""
+    if "null_offset_v" in estimates:
+        return {"dead_zone_positive_fraction": "overlap_positive_fraction",
+                "dead_zone_negative_fraction": "overlap_negative_fraction"}.get(name, name)
+    return name
+
+
+def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=()):
+    """Simulates rig `index`, identifies its log; returns one record per judged unknown."""
+    rig = reference.draw_rig(index, seed)
+    folder = os.path.join(out_dir, f"rig_{index:02d}")
+    os.makedirs(folder, exist_ok=True)
+    rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
+    log = os.path.join(folder, "log.csv")
+    reference.write_log(log, rows)
+    reference.write_truth(os.path.join(folder, "truth.json"), rig, seed, rows)
+    with open(os.path.join(folder, "truth.json")) as f:
+        truth = json.load(f)["truth"]
+    result = subprocess.run([pneumarm, "identify", log, "--model", "piston", "--out",
+                             os.path.join(folder, "id"), *extra_args],
+                            capture_output=True, text=True)
+    if result.returncode != 0:
+        return {"index": index, "mass_kg": rig["mass_kg"], "failed": result.stderr.strip()[-400:],
+                "records": []}
+    with open(os.path.join(folder, "id", "report.json")) as f:
+        report = json.load(f)
+    estimates = report["piston"]["estimates"] if "piston" in report else report["estimates"]
+    records = []
+    for name, e in estimates.items():
+        key = truth_key(name, estimates)
+        if key not in truth or name not in TARGETS:
+            continue
+        t = truth[key]["value"]
+        lo, hi = e["ci95"]
+        records.append({
+            "unknown": name, "truth": t, "value": e["value"], "ci95": [lo, hi],
+            "identified": not e.get("at_bound", False),
+            "holds": lo <= t <= hi,
+            "error": e["value"] - t,
+            "relative_error": (e["value"] - t) / t if t != 0 else None,
+            "maps": truth[key]["maps"]})
+    return {"index": index, "mass_kg": rig["mass_kg"], "records": records,
+            "nrmse_y_validation": report.get("piston", report).get("nrmse_y_validation")}
+
+
+def meets(name, record):
+    rel, absolute = TARGETS[name]
+    if rel is not None:
+        return abs(record["relative_error"]) <= rel
+    if absolute is not None:
+        return abs(record["error"]) <= absolute
+    return None
+
+
+def summarise(rigs):
+    """Per unknown: intervals holding the truth, errors, targets met (identified estimates)."""
+    table = {}
+    for r in rigs:
+        for rec in r["records"]:
+            row = table.setdefault(rec["unknown"], {"n": 0, "holds": 0, "at_bound": 0, "errors": [],
+                                                     "met": 0, "judged": 0})
+            if not rec["identified"]:
+                row["at_bound"] += 1
+                continue
+            row["n"] += 1
+            row["holds"] += rec["holds"]
+            row["errors"].append(rec["error"] if rec["unknown"] == "loop_delay_s"
+                                 else rec["relative_error"])
+            m = meets(rec["unknown"], rec)
+            if m is not None:
+                row["judged"] += 1
+                row["met"] += m
+    total_n = sum(v["n"] for v in table.values())
+    total_holds = sum(v["holds"] for v in table.values())
+    return table, total_holds, total_n
+
+
+def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
+    failed = [r for r in rigs if "failed" in r]
+    print(f"rigs: {len(rigs)} ({len(failed)} refused or failed)", file=out)
+    for r in failed:
+        print(f"  rig {r['index']}: {r['failed']}", file=out)
+    print(f"{'unknown':30s} {'holds':>8s} {'bound':>5s} {'target met':>10s}  errors", file=out)
+    for name, row in table.items():
+        if name == "loop_delay_s":
+            errs = ", ".join(f"{1e3 * e:+.2f}" for e in row["errors"]) + " ms"
+        else:
+            errs = ", ".join(f"{100 * e:+.1f}" for e in row["errors"]) + " %"
+        met = f"{row['met']}/{row['judged']}" if row["judged"] else "-"
+        print(f"{name:30s} {row['holds']:>3d}/{row['n']:<4d} {row['at_bound']:>5d} {met:>10s}  {errs}",
+              file=out)
+    share = total_holds / total_n if total_n else float("nan")
+    print(f"{'all':30s} {total_holds:>3d}/{total_n:<4d} = {100 * share:.0f} % of the 95 % intervals "
+          "hold the truth (target >= 80 %)", file=out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--rigs", type=int, default=12, help="how many rigs to draw")
+    ap.add_argument("--first", type=int, default=0, help="the first rig's index")
+    ap.add_argument("--seed", type=int, default=1, help="the study's seed (the prior's draws)")
+    ap.add_argument("--duration", type=float, default=20.0, help="each log's length [s]")
+    ap.add_argument("--pneumarm", default="build/bin/pneumarm", help="the CLI to judge")
+    ap.add_argument("--out", required=True, help="folder for the logs, truths and fits")
+    args = ap.parse_args()
+    if args.rigs < 1 or args.duration < 2.0:
+        ap.error("--rigs must be at least 1 and --duration at least 2 s")
+    if not os.access(args.pneumarm, os.X_OK):
+        ap.error(f"--pneumarm {args.pneumarm}: not an executable")
+    os.makedirs(args.out, exist_ok=True)
+    rigs = []
+    for i in range(args.first, args.first + args.rigs):
+        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out)
+        rigs.append(r)
+        status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
+        print(f"rig {i} ({r['mass_kg']} kg): {status}", file=sys.stderr, flush=True)
+    table, holds, n = summarise(rigs)
+    print_table(rigs, table, holds, n)
+    with open(os.path.join(args.out, "summary.json"), "w") as f:
+        json.dump({"args": vars(args), "rigs": rigs,
+                   "table": table, "holds": holds, "judged": n}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
