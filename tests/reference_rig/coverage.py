@@ -83,7 +83,7 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=()):
 
 def meets(name, record):
     rel, absolute = TARGETS[name]
-    if rel is not None:
+    if rel is not None and record["relative_error"] is not None:
         return abs(record["relative_error"]) <= rel
     if absolute is not None:
         return abs(record["error"]) <= absolute
@@ -102,8 +102,9 @@ def summarise(rigs):
                 continue
             row["n"] += 1
             row["holds"] += rec["holds"]
-            row["errors"].append(rec["error"] if rec["unknown"] == "loop_delay_s"
-                                 else rec["relative_error"])
+            relative = rec["relative_error"]
+            row["errors"].append(rec["error"] if relative is None or rec["unknown"] == "loop_delay_s"
+                                 else relative)
             m = meets(rec["unknown"], rec)
             if m is not None:
                 row["judged"] += 1
@@ -120,8 +121,9 @@ def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
         print(f"  rig {r['index']}: {r['failed']}", file=out)
     print(f"{'unknown':30s} {'holds':>8s} {'bound':>5s} {'target met':>10s}  errors", file=out)
     for name, row in table.items():
-        if name == "loop_delay_s":
-            errs = ", ".join(f"{1e3 * e:+.2f}" for e in row["errors"]) + " ms"
+        if name in ("loop_delay_s", "null_offset_v"):
+            errs = ", ".join(f"{1e3 * e:+.2f}" for e in row["errors"]) + (
+                " ms" if name == "loop_delay_s" else " mV")
         else:
             errs = ", ".join(f"{100 * e:+.1f}" for e in row["errors"]) + " %"
         met = f"{row['met']}/{row['judged']}" if row["judged"] else "-"

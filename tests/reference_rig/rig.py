@@ -5,9 +5,9 @@ logs of a plant that is not its own model class.
 What differs from pneumarm's piston model (docs/identify.md, "The reference rig"):
 - valve: a 5/3 proportional valve whose spool is a second-order system, with a null
   offset, an overlap per side, a smooth (quadratic) opening curve past each overlap,
-  supply and exhaust metering edges of different areas, leakage across the lands;
-- flow: the isentropic (Saint-Venant) orifice with a discharge coefficient folded into
-  the effective area (critical ratio 0.528), linear below 0.5 % of pressure drop;
+  supply and exhaust metering edges of different conductances, leakage across the lands;
+- flow: the ISO 6358-1:2013 form with its own critical ratio b and subsonic index m per
+  rig (pneumarm: b = 0.3, m = 0.5), linear over the last 0.5 % of pressure drop;
 - chambers: mass and energy balance with wall heat transfer (temperature states);
 - friction: an exponential Stribeck curve plus viscous friction, exact stiction by an
   implicit (set-valued) friction step; end stops as stiff spring-dampers;
@@ -47,25 +47,20 @@ ISO_RHO0 = 1.185                        # kg/m3 at 293.15 K (ISO 8778)
 ISO_T0 = 293.15
 
 CONTROL_PERIOD_S = 0.0018
-CHOKED_RATIO = (2.0 / (GAMMA + 1.0)) ** (GAMMA / (GAMMA - 1.0))   # 0.528
 LAMINAR_RATIO = 0.995
-# choked mass flow per unit effective area and upstream pressure at T [kg/(s m2 Pa)] * sqrt(T)
-CHOKED_K = math.sqrt(GAMMA / GAS_R) * (2.0 / (GAMMA + 1.0)) ** ((GAMMA + 1.0) / (2.0 * (GAMMA - 1.0)))
-SUBSONIC_K = math.sqrt(2.0 * GAMMA / (GAS_R * (GAMMA - 1.0)))
-
-# effective area that passes the same choked flow as pneumarm's full-open edge [m2]
-REFERENCE_AREA_M2 = PNEUMARM_SONIC_CONDUCTANCE * ISO_RHO0 * math.sqrt(ISO_T0) / CHOKED_K
 
 # the prior the study draws rigs from (uniform in each range; stated in docs/identify.md)
 PRIOR = {
-    "supply_area_scale": (0.75, 1.3),      # supply edges' area / REFERENCE_AREA_M2
-    "exhaust_to_supply": (0.85, 1.2),      # exhaust edges' area / supply edges'
+    "supply_conductance_scale": (0.75, 1.3),   # supply edges' C / pneumarm's 5.911e-8
+    "exhaust_to_supply": (0.85, 1.2),      # exhaust edges' C / supply edges'
+    "critical_ratio": (0.25, 0.4),         # ISO 6358 b (pneumarm: 0.30)
+    "subsonic_index": (0.45, 0.6),         # ISO 6358-1:2013 m (pneumarm: 0.5)
     "overlap_pos": (0.035, 0.065),         # P->A and B->R overlap, fraction of spool stroke
     "overlap_neg": (0.035, 0.065),         # P->B and A->R overlap
     "null_offset_v": (-0.05, 0.05),
     "knee_half_width": (0.004, 0.01),      # the opening curve's quadratic blend, spool fraction
-    "leak_supply": (0.004, 0.006),         # leak area / supply edge area
-    "leak_exhaust": (0.006, 0.008),        # leak area / supply edge area
+    "leak_supply": (0.004, 0.006),         # leak conductance / supply edge's
+    "leak_exhaust": (0.006, 0.008),        # leak conductance / supply edge's
     "spool_hz": (110.0, 160.0),            # second-order spool natural frequency
     "spool_zeta": (0.6, 0.9),
     "coulomb_n": (15.0, 35.0),
@@ -90,19 +85,22 @@ def draw_rig(index, seed):
 
 
 # ----- flow through one metering edge -----
-def orifice_flow(area_m2, p_up, t_up, p_down):
-    """Mass flow [kg/s] from p_up to p_down (negative when p_down > p_up: reverse flow)."""
+def orifice_flow(rig, conductance, p_up, t_up, p_down):
+    """Mass flow [kg/s] through an edge of sonic conductance C [m3/(s Pa)] from p_up to
+    p_down (negative when p_down > p_up: reverse flow), the ISO 6358-1:2013 form with the
+    rig's own critical ratio b and subsonic index m, linear in the pressure drop over
+    its last 0.5 % (a laminar end; the square root's slope is infinite at no drop)."""
     if p_down > p_up:
-        return -orifice_flow(area_m2, p_down, t_up, p_up)
+        return -orifice_flow(rig, conductance, p_down, t_up, p_up)
+    b, m = rig["critical_ratio"], rig["subsonic_index"]
+    k = conductance * p_up * ISO_RHO0 * math.sqrt(ISO_T0 / t_up)
     r = p_down / p_up
-    if r <= CHOKED_RATIO:
-        return area_m2 * p_up * CHOKED_K / math.sqrt(t_up)
+    if r <= b:
+        return k
     if r <= LAMINAR_RATIO:
-        psi = math.sqrt(r ** (2.0 / GAMMA) - r ** ((GAMMA + 1.0) / GAMMA))
-        return area_m2 * p_up * SUBSONIC_K * psi / math.sqrt(t_up)
-    rl = LAMINAR_RATIO
-    psi = math.sqrt(rl ** (2.0 / GAMMA) - rl ** ((GAMMA + 1.0) / GAMMA))
-    return area_m2 * p_up * SUBSONIC_K * psi / math.sqrt(t_up) * (1.0 - r) / (1.0 - rl)
+        return k * (1.0 - ((r - b) / (1.0 - b)) ** 2) ** m
+    psi_l = (1.0 - ((LAMINAR_RATIO - b) / (1.0 - b)) ** 2) ** m
+    return k * psi_l * (1.0 - r) / (1.0 - LAMINAR_RATIO)
 
 
 def smooth_ramp(s, w):
@@ -133,15 +131,15 @@ def wall_area_m2(volume_m3):
 
 def chamber_flows(rig, spool, pa, ta, pb, tb):
     """Net mass flow into A and B [kg/s], the enthalpy flow in per cp [kg K/s] of each."""
-    a_s = rig["supply_area_scale"] * REFERENCE_AREA_M2
+    a_s = rig["supply_conductance_scale"] * PNEUMARM_SONIC_CONDUCTANCE
     a_e = a_s * rig["exhaust_to_supply"]
     leak_s = rig["leak_supply"] * a_s
     leak_e = rig["leak_exhaust"] * a_s
     pos, neg = edge_openings(rig, spool)
     out = []
     for p, t, supply_open, exhaust_open in ((pa, ta, pos, neg), (pb, tb, neg, pos)):
-        q_in = orifice_flow(leak_s + a_s * supply_open, SUPPLY_PA, SUPPLY_T_K if p < SUPPLY_PA else t, p)
-        q_out = orifice_flow(leak_e + a_e * exhaust_open, p, t if p > EXHAUST_PA else SUPPLY_T_K,
+        q_in = orifice_flow(rig, leak_s + a_s * supply_open, SUPPLY_PA, SUPPLY_T_K if p < SUPPLY_PA else t, p)
+        q_out = orifice_flow(rig, leak_e + a_e * exhaust_open, p, t if p > EXHAUST_PA else SUPPLY_T_K,
                              EXHAUST_PA)
         # the gas's temperature where it comes from: supply or exhaust side, or the chamber
         h_in = q_in * (SUPPLY_T_K if q_in > 0.0 else t)
@@ -168,17 +166,30 @@ class State:
 def pneumatic_rates(rig, spool_ref, x, xd, pa, ta, pb, tb, y, v):
     """Time derivatives of (x, x', pa, Ta, pb, Tb, ma, mb) with the piston at y moving at v."""
     wn = 2.0 * math.pi * rig["spool_hz"]
-    xdd = wn * wn * (spool_ref - x) - 2.0 * rig["spool_zeta"] * wn * xd
+    if rig.get("spool_order", 2) == 1:      # a first-order spool (the cross-check's, not the prior's)
+        xd = wn * (spool_ref - x)
+        xdd = 0.0
+    else:
+        xdd = wn * wn * (spool_ref - x) - 2.0 * rig["spool_zeta"] * wn * xd
     spool = max(-1.0, min(1.0, x))
+    if rig.get("thermo", "energy") == "polytropic":
+        ta = SUPPLY_T_K * (pa / P0_PA) ** ((GAMMA - 1.0) / GAMMA)
+        tb = SUPPLY_T_K * (pb / P0_PA) ** ((GAMMA - 1.0) / GAMMA)
     (qa, ha), (qb, hb) = chamber_flows(rig, spool, pa, ta, pb, tb)
     va, vb = volumes(y)
     rates = [xd, xdd]
     for p, t, vol, dvol, q, hq in ((pa, ta, va, AREA_M2 * v, qa, ha), (pb, tb, vb, -AREA_M2 * v, qb, hb)):
-        heat = rig["wall_heat_w_per_m2_k"] * wall_area_m2(vol) * (SUPPLY_T_K - t)
-        # energy: d(p V)/dt / (gamma - 1) = cp (sum of T q over the ports) - p dV/dt + heat
-        dp = (GAMMA * GAS_R * hq + (GAMMA - 1.0) * heat - GAMMA * p * dvol) / vol
-        m = p * vol / (GAS_R * t)
-        dt = t * (dp / p + dvol / vol - q / m)
+        if rig.get("thermo", "energy") == "polytropic":
+            # the cross-check's adiabatic process (not the prior's): the gas at the
+            # temperature of an isentrope through (P0, supply temperature), whatever flows in
+            dp = GAMMA * (GAS_R * t * q - p * dvol) / vol
+            dt = 0.0
+        else:
+            heat = rig["wall_heat_w_per_m2_k"] * wall_area_m2(vol) * (SUPPLY_T_K - t)
+            # energy: d(p V)/dt / (gamma - 1) = cp (sum of T q over the ports) - p dV/dt + heat
+            dp = (GAMMA * GAS_R * hq + (GAMMA - 1.0) * heat - GAMMA * p * dvol) / vol
+            m = p * vol / (GAS_R * t)
+            dt = t * (dp / p + dvol / vol - q / m)
         rates += [dp, dt]
     rates += [qa, qb]
     return rates
@@ -232,12 +243,15 @@ def step(rig, s, spool_ref, h):
     s.v = v
 
 
-def prbs_doublet(seed, bits):
-    """A doublet PRBS: each random bit (+-1) followed by its negative."""
+def prbs_doublet(seed, bits, low_v, high_v):
+    """A multi-level doublet PRBS [V]: each bit of random sign and a random level in
+    [low_v, high_v], followed by its negative. The levels matter: under a binary PRBS the
+    valve is seen at two openings only, where a larger dead zone and a larger flow gain
+    give the same flow, so the two trade against each other along a ridge."""
     rng = random.Random(seed)
     out = []
     for _ in range(bits):
-        b = 1.0 if rng.random() < 0.5 else -1.0
+        b = (1.0 if rng.random() < 0.5 else -1.0) * rng.uniform(low_v, high_v)
         out += [b, -b]
     return out
 
@@ -249,8 +263,10 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
     The loop: at each sample instant t_k = k T + jitter the controller reads position
     and pressures as they were sensor_delay_s earlier (noise, quantisation), computes
     u = PRBS + k_hold (y_mid - y), and the command reaches the valve command_delay_s
-    later. Excitation: 0.5 s at rest, then a doublet PRBS of +-0.6 V with 40 ms bits
-    under a position hold of 0.5 V/m (the identification experiment of docs/identify.md).
+    later. Excitation: 0.5 s at rest, then a multi-level doublet PRBS of 0.3..0.9 V with
+    40 ms bits under a position hold of 1 V/m with an integral of 2 V/(m s) (the hold
+    cancels the valve's asymmetry, which a proportional hold alone lets drift by tens of
+    millimetres; the piston stays within about 50 mm of mid-stroke).
     """
     rng = random.Random(seed)
     T = CONTROL_PERIOD_S
@@ -259,9 +275,8 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
     jitter_s = 15e-6
     hold_v_per_m = 1.0
     hold_integral_v_per_m_s = 2.0
-    amplitude_v = 0.6
     bit_rows = int(round(0.04 / T))
-    prbs = prbs_doublet(seed + 7, n // bit_rows + 2)
+    prbs = prbs_doublet(seed + 7, n // bit_rows + 2, 0.3, 0.9)
     y_noise_m, y_res_m = 3.0e-6, 5.0e-6
     p_noise_pa, p_res_pa = 400.0, 10.0e5 / 4096.0
     d_sensor, d_cmd = rig["sensor_delay_s"], rig["command_delay_s"]
@@ -317,7 +332,7 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
         bit = prbs[(k - int(round(0.5 / T))) // bit_rows] if t_nominal >= 0.5 else 0.0
         error_m = 0.5 * STROKE_M - y_meas
         integral_m_s += error_m * T
-        u = amplitude_v * bit + hold_v_per_m * error_m + hold_integral_v_per_m_s * integral_m_s
+        u = bit + hold_v_per_m * error_m + hold_integral_v_per_m_s * integral_m_s
         u = max(-MAX_COMMAND_V, min(MAX_COMMAND_V, u))
         ref = max(-1.0, min(1.0, (u - rig["null_offset_v"]) / MAX_COMMAND_V))
         pending.append((t_target + d_cmd, ref))
@@ -336,11 +351,11 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
 def rest_pressure(rig):
     """The closed valve's equilibrium: supply leak into a chamber = its exhaust leak (bisection)."""
     lo, hi = EXHAUST_PA, SUPPLY_PA
-    a_s = rig["supply_area_scale"] * REFERENCE_AREA_M2
+    a_s = rig["supply_conductance_scale"] * PNEUMARM_SONIC_CONDUCTANCE
     for _ in range(80):
         p = 0.5 * (lo + hi)
-        net = orifice_flow(rig["leak_supply"] * a_s, SUPPLY_PA, SUPPLY_T_K, p) - orifice_flow(
-            rig["leak_exhaust"] * a_s, p, SUPPLY_T_K, EXHAUST_PA)
+        net = orifice_flow(rig, rig["leak_supply"] * a_s, SUPPLY_PA, SUPPLY_T_K, p) - orifice_flow(
+            rig, rig["leak_exhaust"] * a_s, p, SUPPLY_T_K, EXHAUST_PA)
         lo, hi = (p, hi) if net > 0.0 else (lo, p)
     return 0.5 * (lo + hi)
 
@@ -361,11 +376,11 @@ def iso_psi(ratio, b):
     return 1.0 if ratio <= b else math.sqrt(1.0 - ((ratio - b) / (1.0 - b)) ** 2)
 
 
-def orifice_gain(area_supply_m2, area_exhaust_m2, p_pa):
+def orifice_gain(rig, c_supply, c_exhaust, p_pa):
     """The mean of the supply edge's (supply -> p) and the exhaust edge's (p -> exhaust)
     mass flow per unit opening [kg/s], the rig's flow law."""
-    return 0.5 * (orifice_flow(area_supply_m2, SUPPLY_PA, SUPPLY_T_K, p_pa) +
-                  orifice_flow(area_exhaust_m2, p_pa, SUPPLY_T_K, EXHAUST_PA))
+    return 0.5 * (orifice_flow(rig, c_supply, SUPPLY_PA, SUPPLY_T_K, p_pa) +
+                  orifice_flow(rig, c_exhaust, p_pa, SUPPLY_T_K, EXHAUST_PA))
 
 
 def truth(rig, p_op_pa=P0_PA):
@@ -375,16 +390,17 @@ def truth(rig, p_op_pa=P0_PA):
     u0_frac = rig["null_offset_v"] / MAX_COMMAND_V
     dz_pos = rig["overlap_pos"] + u0_frac
     dz_neg = rig["overlap_neg"] - u0_frac
-    a_s = rig["supply_area_scale"] * REFERENCE_AREA_M2
+    a_s = rig["supply_conductance_scale"] * PNEUMARM_SONIC_CONDUCTANCE
     # flow gain per unit of spool travel just past the overlap, at P0, mean of both sides' edges
-    rig_gain = orifice_gain(a_s, a_s * rig["exhaust_to_supply"], p_op_pa) / (
+    rig_gain = orifice_gain(rig, a_s, a_s * rig["exhaust_to_supply"], p_op_pa) / (
         1.0 - 0.5 * (rig["overlap_pos"] + rig["overlap_neg"]))
     k_iso = PNEUMARM_SONIC_CONDUCTANCE * ISO_RHO0 * math.sqrt(ISO_T0 / SUPPLY_T_K)
     pn_gain = k_iso * 0.5 * (SUPPLY_PA * iso_psi(p_op_pa / SUPPLY_PA, PNEUMARM_CRITICAL_RATIO) +
                              p_op_pa * iso_psi(EXHAUST_PA / p_op_pa, PNEUMARM_CRITICAL_RATIO)) / (
         1.0 - 0.5 * (dz_pos + dz_neg))
     # the spool's low-frequency lag beyond pneumarm's first-order spool acts as a delay
-    spool_lag = 2.0 * rig["spool_zeta"] / (2.0 * math.pi * rig["spool_hz"]) - 1.0 / (
+    order2 = rig.get("spool_order", 2) == 2
+    spool_lag = (2.0 * rig["spool_zeta"] if order2 else 1.0) / (2.0 * math.pi * rig["spool_hz"]) - 1.0 / (
         2.0 * math.pi * PNEUMARM_SPOOL_HZ)
     loop = rig["sensor_delay_s"] + rig["command_delay_s"]
     return {
@@ -404,7 +420,7 @@ def truth(rig, p_op_pa=P0_PA):
             "value": rig_gain / pn_gain, "maps": "approximate",
             "how": "the mean of the supply and exhaust edges' flow gain just past the overlap at "
                    "the log's mean chamber pressure over pneumarm's at the same dead zones; the flow laws differ in shape "
-                   "(critical ratio 0.528 against 0.3), the edges in area, the opening in its knee"},
+                   "(the rig's b and m against 0.3 and 0.5), the edges in conductance, the opening in its knee"},
         "coulomb_n": {"value": rig["coulomb_n"], "maps": "exact",
                       "how": "the sliding friction's limit at high speed"},
         "static_excess_n": {"value": rig["static_excess_n"], "maps": "exact",
