@@ -60,6 +60,17 @@ add_test(NAME docs.command_blocks_run
                  --tmp ${CMAKE_BINARY_DIR}/test_tmp/docs)
 set_tests_properties(docs.command_blocks_run PROPERTIES TIMEOUT 900)
 
+# the reference rig (tests/reference_rig, Debian's interpreter, the standard library
+# only): its own physics checked (chamber mass against the integrated flow, the
+# isentrope), then two of its 8 s logs identified by the CLI's piston model
+# (docs/identify.md, "The reference rig")
+add_test(NAME reference_rig.physics_and_identification
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/reference_rig/rig_test.py
+                 --pneumarm $<TARGET_FILE:pneumarm_cli>
+                 --tmp ${CMAKE_BINARY_DIR}/test_tmp/reference_rig)
+set_tests_properties(reference_rig.physics_and_identification PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
 # the Python package: each tests/python/<stem>_test.py run by pytest under the
 # interpreter the package is built for, on the build tree's package
 if(PNEUMARM_BUILD_PYTHON)
