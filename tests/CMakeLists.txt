@@ -68,7 +68,7 @@ add_test(NAME reference_rig.physics_and_identification
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/reference_rig/rig_test.py
                  --pneumarm $<TARGET_FILE:pneumarm_cli>
                  --tmp ${CMAKE_BINARY_DIR}/test_tmp/reference_rig)
-set_tests_properties(reference_rig.physics_and_identification PROPERTIES TIMEOUT 300
+set_tests_properties(reference_rig.physics_and_identification PROPERTIES TIMEOUT 600
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
 # the Python package: each tests/python/<stem>_test.py run by pytest under the

@@ -9,8 +9,6 @@ issue's targets where it does not reach them: docs/identify.md lists which it mi
 """
 
 import argparse
-import json
-import math
 import os
 import sys
 import unittest
@@ -78,7 +76,8 @@ class Physics(unittest.TestCase):
 
 
 class Identification(unittest.TestCase):
-    """Two 8 s logs identified; the bounds are today's figures with a margin."""
+    """Two 8 s logs identified: the issue's targets where the fit meets them, else
+    today's errors with a margin."""
 
     def identify(self, name, rig):
         folder = os.path.join(ARGS.tmp, name)
@@ -92,28 +91,30 @@ class Identification(unittest.TestCase):
         self.assertNotIn("failed", result)
         return {r["unknown"]: r for r in result["records"]}, result
 
+    def check(self, records, bounds):
+        for name, bound in bounds.items():
+            r = records[name]
+            self.assertTrue(r["identified"], name + " on its bound")
+            error = r["error"] if name == "loop_delay_s" else r["relative_error"]
+            self.assertLess(abs(error), bound, f"{name}: {r['value']:.6g} against {r['truth']:.6g}")
+
     def test_a_rig_near_pneumarms_class(self):
-        records, result = self.identify("near", near_class(reference.draw_rig(1, 1)))
-        print("near class:", {k: round(v["relative_error"] or v["error"], 4) for k, v in records.items()},
-              file=sys.stderr)
-        self.assertLess(abs(records["loop_delay_s"]["error"]), 0.9e-3)
-        for name in ("dead_zone_positive_fraction", "dead_zone_negative_fraction", "flow_gain_scale"):
-            self.assertLess(abs(records[name]["relative_error"]), NEAR_BOUNDS[name], name)
+        # measured: flow -0.6 %, dead zones +0.4 / +0.3 %, F_c +0.9 %, C_f -2.1 %,
+        # delay +0.05 ms, validation NRMSE of y 0.035
+        records, _ = self.identify("near", near_class(reference.draw_rig(1, 1)))
+        self.check(records, {"flow_gain_scale": 0.03, "dead_zone_positive_fraction": 0.03,
+                             "dead_zone_negative_fraction": 0.03, "coulomb_n": 0.10,
+                             "viscous_n_s_per_m": 0.10, "loop_delay_s": 0.3e-3})
 
     def test_a_rig_of_the_prior(self):
-        records, result = self.identify("prior", reference.draw_rig(1, 1))
-        print("prior rig:", {k: round(v["relative_error"] or v["error"], 4) for k, v in records.items()},
-              file=sys.stderr)
-        self.assertLess(abs(records["loop_delay_s"]["error"]), PRIOR_BOUNDS["loop_delay_s"])
-        for name in ("dead_zone_positive_fraction", "dead_zone_negative_fraction", "flow_gain_scale"):
-            self.assertLess(abs(records[name]["relative_error"]), PRIOR_BOUNDS[name], name)
-
-
-# today's errors on these two logs, with a margin (docs/identify.md has the measured values)
-NEAR_BOUNDS = {"dead_zone_positive_fraction": 0.15, "dead_zone_negative_fraction": 0.15,
-               "flow_gain_scale": 0.10}
-PRIOR_BOUNDS = {"dead_zone_positive_fraction": 0.25, "dead_zone_negative_fraction": 0.25,
-                "flow_gain_scale": 0.15, "loop_delay_s": 1.8e-3}
+        # rig 1 of seed 1 (134 kg). Measured: flow -8.2 %, dead zones -10.4 / -10.3 %
+        # (target 10 %: not met), F_c +2.4 % (target 15 %: met), C_f +39 % (target
+        # 10 %: not met), delay -0.58 ms (target 0.9 ms: met), NRMSE of y 0.085. The
+        # bounds not met are today's errors with a margin: a regression fails them.
+        records, _ = self.identify("prior", reference.draw_rig(1, 1))
+        self.check(records, {"flow_gain_scale": 0.15, "dead_zone_positive_fraction": 0.15,
+                             "dead_zone_negative_fraction": 0.15, "coulomb_n": 0.15,
+                             "viscous_n_s_per_m": 0.60, "loop_delay_s": 0.9e-3})
 
 
 if __name__ == "__main__":
