@@ -286,7 +286,6 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
     s = State(0.5 * STROKE_M, p_rest, p_rest)
     history = [(0.0, s.y, s.pa, s.pb)]     # the true signals at every step, for the sensors
     t_now = 0.0
-    reference = (0.0, 0.0)                 # (time it reached the valve, spool reference)
     pending = []                           # commands on their way to the valve
     samples = [k * T + max(-4 * jitter_s, min(4 * jitter_s, rng.gauss(0.0, jitter_s))) for k in range(n)]
     samples[0] = 0.0
