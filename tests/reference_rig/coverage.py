@@ -43,9 +43,12 @@ def truth_key(name, estimates):
     return name
 
 
-def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=()):
-    """Simulates rig `index`, identifies its log; returns one record per judged unknown."""
+def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False):
+    """Simulates rig `index` (moved into pneumarm's class with `near`), identifies its
+    log; returns one record per judged unknown."""
     rig = reference.draw_rig(index, seed)
+    if near:
+        rig = reference.near_class(rig)
     folder = os.path.join(out_dir, f"rig_{index:02d}")
     os.makedirs(folder, exist_ok=True)
     rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
@@ -142,6 +145,9 @@ def main():
     ap.add_argument("--duration", type=float, default=20.0, help="each log's length [s]")
     ap.add_argument("--pneumarm", default="build/bin/pneumarm", help="the CLI to judge")
     ap.add_argument("--out", required=True, help="folder for the logs, truths and fits")
+    ap.add_argument("--near-class", action="store_true",
+                    help="each rig moved next to pneumarm's model class (rig.near_class): "
+                         "what the fit does when only friction, delay side and noise differ")
     args = ap.parse_args()
     if args.rigs < 1 or args.duration < 2.0:
         ap.error("--rigs must be at least 1 and --duration at least 2 s")
@@ -150,7 +156,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rigs = []
     for i in range(args.first, args.first + args.rigs):
-        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out)
+        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, near=args.near_class)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
         print(f"rig {i} ({r['mass_kg']} kg): {status}", file=sys.stderr, flush=True)

@@ -84,6 +84,20 @@ def draw_rig(index, seed):
     return rig
 
 
+def near_class(rig):
+    """The rig moved next to pneumarm's own model class: its flow law's b and m, equal
+    edges, a sharp opening, no null offset, a first-order 100 Hz spool, pneumarm's leaks,
+    polytropic gas, no Stribeck excess. What still differs: the friction law and its
+    integration, the sensor-side delay, jitter, noise and the integrator."""
+    near = dict(rig)
+    near.update(critical_ratio=0.3, subsonic_index=0.5, exhaust_to_supply=1.0,
+                knee_half_width=1e-4, null_offset_v=0.0, spool_order=1, spool_hz=100.0,
+                leak_supply=3.0e-10 / PNEUMARM_SONIC_CONDUCTANCE,
+                leak_exhaust=4.0806e-10 / PNEUMARM_SONIC_CONDUCTANCE,
+                wall_heat_w_per_m2_k=0.0, static_excess_n=0.0, thermo="polytropic")
+    return near
+
+
 # ----- flow through one metering edge -----
 def orifice_flow(rig, conductance, p_up, t_up, p_down):
     """Mass flow [kg/s] through an edge of sonic conductance C [m3/(s Pa)] from p_up to
