@@ -137,6 +137,25 @@ def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
           "hold the truth (target >= 80 %)", file=out)
 
 
+def markdown_table(table, total_holds, total_n):
+    """The table of docs/identify.md: per unknown, intervals holding the truth, the
+    target met, median and largest absolute error."""
+    lines = ["| unknown | 95 % intervals holding the truth | on a bound | target met | median abs. error | largest |",
+             "|---|---|---|---|---|---|"]
+    for name, row in table.items():
+        errors = sorted(abs(e) for e in row["errors"])
+        scale, unit = (1e3, " ms") if name in ("loop_delay_s", "null_offset_v") else (100.0, " %")
+        if name == "null_offset_v":
+            unit = " mV"
+        median = f"{scale * errors[len(errors) // 2]:.2f}{unit}" if errors else "-"
+        largest = f"{scale * errors[-1]:.2f}{unit}" if errors else "-"
+        met = f"{row['met']} / {row['judged']}" if row["judged"] else "-"
+        lines.append(f"| `{name}` | {row['holds']} / {row['n']} | {row['at_bound']} | {met} | {median} | {largest} |")
+    share = 100.0 * total_holds / total_n if total_n else float("nan")
+    lines.append(f"| all | **{total_holds} / {total_n} = {share:.0f} %** | | | | |")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--rigs", type=int, default=12, help="how many rigs to draw")
@@ -162,6 +181,8 @@ def main():
         print(f"rig {i} ({r['mass_kg']} kg): {status}", file=sys.stderr, flush=True)
     table, holds, n = summarise(rigs)
     print_table(rigs, table, holds, n)
+    print()
+    print(markdown_table(table, holds, n))
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump({"args": vars(args), "rigs": rigs,
                    "table": table, "holds": holds, "judged": n}, f, indent=1)
