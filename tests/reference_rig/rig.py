@@ -49,7 +49,10 @@ ISO_T0 = 293.15
 CONTROL_PERIOD_S = 0.0018
 LAMINAR_RATIO = 0.995
 
-# the prior the study draws rigs from (uniform in each range; stated in docs/identify.md)
+# the prior the study draws rigs from (uniform in each range; stated in docs/identify.md).
+# Assumptions: ranges about config/robot.yaml's values (dead zone 5 %, F_c 25 N, F_s 40 N,
+# C_f 266.55 N s/m) as wide as the spread between valves and seals of one catalogue
+# class; the delays those of a PC in the loop with a field bus on the sensor side
 PRIOR = {
     "supply_conductance_scale": (0.75, 1.3),   # supply edges' C / pneumarm's 5.911e-8
     "exhaust_to_supply": (0.85, 1.2),      # exhaust edges' C / supply edges'
@@ -57,12 +60,12 @@ PRIOR = {
     "subsonic_index": (0.45, 0.6),         # ISO 6358-1:2013 m (pneumarm: 0.5)
     "overlap_pos": (0.035, 0.065),         # P->A and B->R overlap, fraction of spool stroke
     "overlap_neg": (0.035, 0.065),         # P->B and A->R overlap
-    "null_offset_v": (-0.05, 0.05),
+    "null_offset_v": (-0.05, 0.05),        # the command at which the spool is centred [V]
     "knee_half_width": (0.004, 0.01),      # the opening curve's quadratic blend, spool fraction
     "leak_supply": (0.004, 0.006),         # leak conductance / supply edge's
     "leak_exhaust": (0.006, 0.008),        # leak conductance / supply edge's
-    "spool_hz": (110.0, 160.0),            # second-order spool natural frequency
-    "spool_zeta": (0.6, 0.9),
+    "spool_hz": (110.0, 160.0),            # second-order spool natural frequency [Hz]
+    "spool_zeta": (0.6, 0.9),              # its damping ratio [-]
     "coulomb_n": (15.0, 35.0),
     "static_excess_n": (5.0, 20.0),
     "stribeck_velocity_m_per_s": (0.005, 0.03),
