@@ -106,7 +106,9 @@ def summarise(rigs):
             row["n"] += 1
             row["holds"] += rec["holds"]
             relative = rec["relative_error"]
-            row["errors"].append(rec["error"] if relative is None or rec["unknown"] == "loop_delay_s"
+            if relative is None:            # a truth of 0 (F_s = F_c): the error itself
+                row["absolute"] = True
+            row["errors"].append(rec["error"] if row.get("absolute") or rec["unknown"] == "loop_delay_s"
                                  else relative)
             m = meets(rec["unknown"], rec)
             if m is not None:
@@ -127,6 +129,8 @@ def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
         if name in ("loop_delay_s", "null_offset_v"):
             errs = ", ".join(f"{1e3 * e:+.2f}" for e in row["errors"]) + (
                 " ms" if name == "loop_delay_s" else " mV")
+        elif row.get("absolute"):
+            errs = ", ".join(f"{e:+.3g}" for e in row["errors"]) + " (absolute, the truth is 0)"
         else:
             errs = ", ".join(f"{100 * e:+.1f}" for e in row["errors"]) + " %"
         met = f"{row['met']}/{row['judged']}" if row["judged"] else "-"
@@ -145,6 +149,8 @@ def markdown_table(table, total_holds, total_n):
     for name, row in table.items():
         errors = sorted(abs(e) for e in row["errors"])
         scale, unit = (1e3, " ms") if name in ("loop_delay_s", "null_offset_v") else (100.0, " %")
+        if row.get("absolute"):
+            scale, unit = 1.0, " N (absolute, the truth is 0)"
         if name == "null_offset_v":
             unit = " mV"
         median = f"{scale * errors[len(errors) // 2]:.2f}{unit}" if errors else "-"
