@@ -5,7 +5,8 @@ target_include_directories(pneumarm_config PRIVATE ${PNEUMARM_LIBCSV_INCLUDE_DIR
 pneumarm_add_module(pneumatics)
 pneumarm_add_module(inertia DEPS pneumarm::config)
 # control/ holds the frozen-loop analysis too (Eigen: the closed-loop matrix, header only)
-pneumarm_add_module(control DEPS pneumarm::inertia Eigen3::Eigen)
+# (and the controller plugins' loader: dlopen)
+pneumarm_add_module(control DEPS pneumarm::inertia Eigen3::Eigen PRIVATE_DEPS ${CMAKE_DL_LIBS})
 # the schema: experiments and robot profiles as plain structs, every key declared once
 pneumarm_add_module(spec DEPS pneumarm::pneumatics pneumarm::control pneumarm::config)
 target_compile_definitions(pneumarm_config PRIVATE

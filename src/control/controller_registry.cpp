@@ -3,6 +3,7 @@
 #include "pneumarm/control/cascade_controller.hpp"
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/control/pid_controller.hpp"
+#include "pneumarm/control/plugin_controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/sliding_mode_controller.hpp"
 
@@ -37,6 +38,9 @@ std::unique_ptr<Controller> MakePid(const CycleSpec& spec) {
 std::unique_ptr<Controller> MakeCascade(const CycleSpec& spec) {
   return std::make_unique<CascadeController>(spec.pva, spec.cascade);
 }
+std::unique_ptr<Controller> MakePlugin(const CycleSpec& spec) {
+  return std::make_unique<PluginController>(spec.pva, spec.plugin, spec.max_command_v);
+}
 
 }  // namespace
 
@@ -56,6 +60,8 @@ const std::vector<ControllerEntry>& ControllerTable() {
        MassSource::kSteiner, &MakePid},
       {"cascade", ControllerKind::kCascade, "force loop inside a position loop, friction "
        "compensated", MassSource::kSteiner, &MakeCascade},
+      {"plugin", ControllerKind::kPlugin, "a law from a shared library (`library`, `params`; "
+       "docs/controllers.md)", MassSource::kSteiner, &MakePlugin},
   };
   return table;
 }

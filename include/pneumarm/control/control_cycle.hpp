@@ -14,6 +14,7 @@
 #include "pneumarm/control/external_controller.hpp"
 #include "pneumarm/control/controller_registry.hpp"
 #include "pneumarm/control/pid_controller.hpp"
+#include "pneumarm/control/plugin_controller.hpp"
 #include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/sliding_mode_controller.hpp"
 #include "pneumarm/control/sample.hpp"
@@ -32,6 +33,7 @@ struct CycleSpec {
   SlidingModeConfig sliding_mode;                 // sliding_mode only
   PidConfig pid;                                  // pid only
   CascadeConfig cascade;                          // cascade only
+  PluginConfig plugin;                            // plugin only
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to +-max_command_v, that keeps an excitation near the

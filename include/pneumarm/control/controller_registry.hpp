@@ -23,6 +23,7 @@ enum class ControllerKind {
   kSlidingMode,  // sliding mode on the third-order model, with a boundary layer
   kPid,          // PID with anti-windup and the dead-zone inverse
   kCascade,      // force loop inside a position loop, friction compensated
+  kPlugin,       // a law from a shared library loaded at run time (plugin_controller.hpp)
 };
 
 // the mass the cycle hands a law in ControllerInput::mass_kg
@@ -46,7 +47,8 @@ struct ControllerEntry {
 const std::vector<ControllerEntry>& ControllerTable();
 // the row of `kind` (every kind has one)
 const ControllerEntry& ControllerEntryOf(ControllerKind kind) noexcept;
-// "spva", "ppva", "ppva_mujoco", "open_loop", "pva_ff", "sliding_mode", "pid", "cascade"
+// "spva", "ppva", "ppva_mujoco", "open_loop", "pva_ff", "sliding_mode", "pid", "cascade",
+// "plugin"
 const char* ControllerName(ControllerKind kind) noexcept;
 // "name (doc) | name (doc) | ...", the schema's documentation of `controller.type`
 const std::string& ControllerTypeDoc();
