@@ -60,8 +60,8 @@ const std::vector<ControllerEntry>& ControllerTable() {
        MassSource::kSteiner, &MakePid},
       {"cascade", ControllerKind::kCascade, "force loop inside a position loop, friction "
        "compensated", MassSource::kSteiner, &MakeCascade},
-      {"plugin", ControllerKind::kPlugin, "a law from a shared library (`library`, `params`; "
-       "docs/controllers.md)", MassSource::kSteiner, &MakePlugin},
+      {"plugin", ControllerKind::kPlugin, "a law from a shared library, `library` and "
+       "`params`", MassSource::kSteiner, &MakePlugin},
   };
   return table;
 }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/control/plugin_library.hpp"
 #include "pneumarm/control/table2.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/spec/field_paths.hpp"
@@ -161,6 +162,43 @@ bool SectionDiffersFromDefaults(const ControllerSettings& c, const std::string& 
   return false;
 }
 
+// a plugin's library (resolved against the experiment's folder) and its parameters,
+// read as declared keys from the declarations the library itself holds: the same reader,
+// ranges and messages as a built-in law's section
+control::PluginConfig ReadPlugin(const ControllerSettings& c, const std::filesystem::path& origin) {
+  if (c.library.empty()) {
+    Fail(origin, "controller.library",
+         "a controller of type plugin needs its shared library (a path, relative to the "
+         "experiment file's folder)");
+  }
+  std::filesystem::path path(c.library);
+  if (path.is_relative()) path = origin.parent_path() / path;
+  control::PluginConfig plugin;
+  plugin.library = path.lexically_normal().string();
+  std::shared_ptr<const control::PluginLibrary> library;
+  try {
+    library = control::PluginLibrary::Open(plugin.library);
+  } catch (const InputError& e) {
+    Fail(origin, "controller.library", e.what());
+  }
+  if (c.params.node.IsDefined() && !c.params.node.IsMap()) {
+    Fail(origin, "controller.params", "expected a mapping of the plugin's parameters");
+  }
+  const pneumarm_plugin_table& t = library->table();
+  const std::string reason = std::string("the range plugin '") + t.name + "' declares";
+  YamlSection holder = PartSection(c.params, "params", origin, "controller");
+  YamlSection params = holder.OptionalSection("params");
+  YamlReader reader(params);
+  for (std::size_t i = 0; i < t.param_count; ++i) {
+    const pneumarm_plugin_param& d = t.params[i];
+    double value = d.default_value;
+    reader.Number({d.name, d.unit, d.min, d.max, reason.c_str(), d.doc, Origin::kSetting}, value);
+    plugin.params.push_back(value);
+  }
+  params.Finish();
+  return plugin;
+}
+
 }  // namespace
 
 std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
@@ -264,6 +302,16 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
            "only a controller of type open_loop holds the position this way");
     }
   }
+  if (c.type == ControllerKind::kPlugin) {
+    spec.plugin = ReadPlugin(c, origin);
+  } else {
+    if (!c.library.empty()) {
+      Fail(origin, "controller.library", "only a controller of type plugin loads a library");
+    }
+    if (c.params.node.IsDefined()) {
+      Fail(origin, "controller.params", "only a controller of type plugin reads params");
+    }
+  }
   // a law's own section set for another law would be ignored: refused instead
   // (a section left at its defaults cannot be told from an absent one, and changes nothing)
   for (const auto& [section, law] :
@@ -284,6 +332,8 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
     check.sliding_mode = spec.sliding_mode;
     check.pid = spec.pid;
     check.cascade = spec.cascade;
+    check.plugin = spec.plugin;
+    check.max_command_v = spec.pneumatics.valve.max_command_v;
     if (c.type == ControllerKind::kOpenLoop) {
       control::PvaController model_check(pva);
     } else {
@@ -317,6 +367,7 @@ control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {
   c.sliding_mode = spec.sliding_mode;
   c.pid = spec.pid;
   c.cascade = spec.cascade;
+  c.plugin = spec.plugin;
   c.valve_schedule = spec.valve_schedule;
   c.joint1 = spec.joint1;
   c.joint3 = spec.joint3;

@@ -51,9 +51,11 @@ TEST(ControllerRegistry, EveryKindHasOneRowAndItsName) {
     EXPECT_EQ(&ControllerEntryOf(e.kind), &e);
     EXPECT_STREQ(ControllerName(e.kind), e.name);
   }
-  // the enumeration's last kind is kCascade: every kind up to it has its row
-  EXPECT_EQ(kinds.size(), static_cast<std::size_t>(ControllerKind::kCascade) + 1);
-  for (const char* law : {"pva_ff", "sliding_mode", "pid", "cascade"}) EXPECT_EQ(names.count(law), 1u);
+  // the enumeration's last kind is kPlugin: every kind up to it has its row
+  EXPECT_EQ(kinds.size(), static_cast<std::size_t>(ControllerKind::kPlugin) + 1);
+  for (const char* law : {"pva_ff", "sliding_mode", "pid", "cascade", "plugin"}) {
+    EXPECT_EQ(names.count(law), 1u);
+  }
 }
 
 TEST(ControllerRegistry, TheSchemaOffersExactlyTheTable) {
@@ -70,6 +72,7 @@ TEST(ControllerRegistry, EveryLawBuildsAndStepsWithoutAllocating) {
   for (const ControllerEntry& e : ControllerTable()) {
     CycleSpec spec;
     spec.controller = e.kind;
+    spec.plugin.library = PNEUMARM_EXAMPLE_PLUGIN;  // read by the plugin row only
     spec.pva.differentiator.acceleration_filter = {LowPassOrder::kButterworth2, 25.0};
     std::unique_ptr<Controller> c = MakeController(spec);
     if (e.kind == ControllerKind::kOpenLoop) {
@@ -101,6 +104,7 @@ TEST(ControllerRegistry, ResetRepeatsTheSameCommands) {
     if (!e.make) continue;
     CycleSpec spec;
     spec.controller = e.kind;
+    spec.plugin.library = PNEUMARM_EXAMPLE_PLUGIN;
     std::unique_ptr<Controller> c = MakeController(spec);
     auto run = [&] {
       double sum = 0.0;

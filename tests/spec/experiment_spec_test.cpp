@@ -99,5 +99,66 @@ TEST(ExperimentFile, OpenLoopKeysUnderAFeedbackControllerAreRefused) {
   }
 }
 
+// the message resolving `text` (read from `origin`) is refused with, or "" if accepted
+std::string Refusal(const std::string& text, const std::string& origin) {
+  try {
+    ResolveExperiment(Read(text, origin), origin, RobotProfile{}, "robot.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// a plugin's library is found relative to the experiment's folder, and its parameters
+// are read against the declarations the library holds, defaults where absent
+TEST(ExperimentFile, PluginLibraryRelativeToTheFileAndItsParamsAsDeclared) {
+  const std::filesystem::path library(PNEUMARM_EXAMPLE_PLUGIN);
+  const std::string origin = (library.parent_path() / "sub" / "e.yaml").string();
+  const ExperimentFile f = Read("controller:\n  type: plugin\n  library: ../" +
+                                    library.filename().string() +
+                                    "\n  params: {feedforward_scale: 0.5}\n",
+                                origin);
+  const ExperimentSpec spec = ResolveExperiment(f, origin, RobotProfile{}, "robot.yaml");
+  EXPECT_EQ(spec.controller, ControllerKind::kPlugin);
+  EXPECT_EQ(std::filesystem::path(spec.plugin.library), library.lexically_normal());
+  EXPECT_EQ(spec.plugin.params, (std::vector<double>{1.0, 0.5}));
+  EXPECT_EQ(CycleSpecOf(spec).plugin.params, spec.plugin.params);
+  // written and read back as the same document
+  const std::string written = WriteYaml(f, {});
+  EXPECT_EQ(WriteYaml(Read(written, origin), {}), written);
+}
+
+// each refusal names the file and the key, before any run
+TEST(ExperimentFile, PluginRefusalsNameTheFileAndTheKey) {
+  const std::string lib = PNEUMARM_EXAMPLE_PLUGIN;
+  const std::string head = "controller:\n  type: plugin\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {head, "e.yaml: controller.library: a controller of type plugin needs its shared library"},
+      {head + "  library: /nonexistent/lib.so\n",
+       "e.yaml: controller.library: /nonexistent/lib.so: no such controller plugin"},
+      {head + "  library: " + PNEUMARM_TEST_PLUGIN_NO_ENTRY + "\n",
+       "e.yaml: controller.library: " + std::string(PNEUMARM_TEST_PLUGIN_NO_ENTRY) +
+           ": no entry point pneumarm_controller_plugin"},
+      {head + "  library: " + PNEUMARM_TEST_PLUGIN_OTHER_ABI + "\n",
+       "e.yaml: controller.library: " + std::string(PNEUMARM_TEST_PLUGIN_OTHER_ABI) +
+           ": built for the plugin ABI version 2, this pneumarm loads version 1"},
+      {head + "  library: " + lib + "\n  params: {gain_scale: 4.5}\n",
+       "e.yaml: controller.params.gain_scale: expected a number in [0.25, 4] - (the range plugin "
+       "'pva_ff_example' declares), got 4.5"},
+      {head + "  library: " + lib + "\n  params: {gain: 1}\n",
+       "e.yaml: controller.params.gain: unknown key"},
+      {head + "  library: " + lib + "\n  params: [1, 2]\n",
+       "e.yaml: controller.params: expected a mapping"},
+      {"controller:\n  type: ppva\n  library: " + lib + "\n",
+       "e.yaml: controller.library: only a controller of type plugin loads a library"},
+      {"controller:\n  type: ppva\n  params: {gain_scale: 1}\n",
+       "e.yaml: controller.params: only a controller of type plugin reads params"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string message = Refusal(text, "e.yaml");
+    EXPECT_EQ(message.rfind(expected, 0), 0u) << text << "\n -> " << message;
+  }
+}
+
 }  // namespace
 }  // namespace pneumarm::spec

@@ -71,6 +71,8 @@ struct ControllerSettings {
   control::SlidingModeConfig sliding_mode;  // sliding_mode only
   control::PidConfig pid;                   // pid only
   control::CascadeConfig cascade;           // cascade only
+  std::string library;  // plugin only: the shared library, relative to the file
+  RawYaml params;       // plugin only: its parameters, read against its declarations
 };
 
 // the keys of an experiment file as written
@@ -110,6 +112,7 @@ struct ExperimentSpec {
   control::SlidingModeConfig sliding_mode;  // sliding_mode only
   control::PidConfig pid;                   // pid only
   control::CascadeConfig cascade;           // cascade only
+  control::PluginConfig plugin;             // plugin only (the library's path resolved)
   std::vector<ValveScheduleSegment> valve_schedule;  // open loop only
   // open loop only: a slow position loop added to the schedule, u = schedule +
   // gain (y_d - y), clamped to the valve's range, that keeps an excitation near the
@@ -291,6 +294,16 @@ void Visit(V& v, ControllerSettings& p) {
                         Origin::kAssumption},
                        p.cascade.friction_velocity_band_m_per_s);
             });
+  v.Text({"library", "", 0, 0, "",
+          "plugin only: the controller plugin's shared library (control/plugin_abi.h), "
+          "relative to the experiment file's folder",
+          Origin::kSetting},
+         p.library);
+  v.Raw({"params", "", 0, 0, "",
+         "plugin only: the plugin's parameters, each checked against the name, unit and "
+         "range its library declares (docs/controllers.md, \"Writing a controller plugin\")",
+         Origin::kSetting},
+        p.params);
 }
 
 template <class V>
