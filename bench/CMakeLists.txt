@@ -7,6 +7,12 @@ if(bench_sources)
   target_link_libraries(pneumarm_bench PRIVATE pneumarm benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(pneumarm_bench PRIVATE PNEUMARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                     PNEUMARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # the plugin row's benchmark loads the example plugin (tests/CMakeLists.txt builds it)
+  if(TARGET pneumarm_example_plugin)
+    target_compile_definitions(pneumarm_bench PRIVATE
+      PNEUMARM_EXAMPLE_PLUGIN="$<TARGET_FILE:pneumarm_example_plugin>")
+    add_dependencies(pneumarm_bench pneumarm_example_plugin)
+  endif()
   # the Slurm benchmark runs the built program, locally and as array tasks
   if(TARGET pneumarm_cli)
     add_dependencies(pneumarm_bench pneumarm_cli)

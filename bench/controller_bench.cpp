@@ -1,4 +1,6 @@
-// Cost of one control period of every registered law (target: under 1 us a call).
+// Cost of one control period of every registered law (target: under 1 us a call); the
+// plugin row runs the example plugin (docs/examples/plugin, pva_ff's math through the
+// plugin ABI), so BM_ControllerStep/plugin is the ABI's cost beside BM_ControllerStep/pva_ff.
 
 #include <benchmark/benchmark.h>
 
@@ -21,6 +23,9 @@ using pneumarm::control::TrajectoryPoint;
 void BM_ControllerStep(benchmark::State& state, ControllerKind kind) {
   pneumarm::control::CycleSpec spec;
   spec.controller = kind;
+#ifdef PNEUMARM_EXAMPLE_PLUGIN
+  spec.plugin.library = PNEUMARM_EXAMPLE_PLUGIN;
+#endif
   spec.pva.differentiator.velocity_filter = {pneumarm::control::LowPassOrder::kButterworth2,
                                              30.0};
   spec.pva.differentiator.acceleration_filter = {
@@ -49,6 +54,9 @@ void BM_ControllerStep(benchmark::State& state, ControllerKind kind) {
 const bool kRegistered = [] {
   for (const ControllerEntry& entry : pneumarm::control::ControllerTable()) {
     if (!entry.make) continue;
+#ifndef PNEUMARM_EXAMPLE_PLUGIN
+    if (entry.kind == ControllerKind::kPlugin) continue;  // built without the tests' plugin
+#endif
     benchmark::RegisterBenchmark((std::string("BM_ControllerStep/") + entry.name).c_str(),
                                  BM_ControllerStep, entry.kind);
   }

@@ -54,6 +54,13 @@ add_test(NAME install.consumer_builds_against_installed_package
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES TIMEOUT 600)
 
+# a controller plugin built against the installed package, outside the tree, runs in
+# `run`, `deploy --plant sim` and `deploy` against the emulator as the built-in law it copies
+add_test(NAME install.plugin_consumer_runs_in_run_and_deploy
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/data/plugin_consumer/run.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.plugin_consumer_runs_in_run_and_deploy PROPERTIES TIMEOUT 600)
+
 # the hardware side alone: a consumer of pneumarm::io_hw builds and links without MuJoCo
 add_test(NAME install.hw_consumer_builds_without_mujoco
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/hw_consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

@@ -44,6 +44,27 @@ TEST(RunCli, BadInputIsExitCode2AndLeavesNoOutputFolder) {
   }
 }
 
+// a controller plugin that cannot be loaded is refused before any work, exit 2, the
+// message naming the experiment file and controller.library
+TEST(RunCli, APluginThatIsNoneIsExitCode2NamingFileAndKey) {
+  const std::filesystem::path dir = pneumarm::testing::FreshTempDir("pneumarm_run_plugin");
+  for (const auto& [library, problem] :
+       {std::pair<std::string, std::string>{"missing.so", "no such controller plugin"},
+        {PNEUMARM_TEST_PLUGIN_NO_ENTRY, "no entry point pneumarm_controller_plugin"},
+        {PNEUMARM_TEST_PLUGIN_OTHER_ABI, "built for the plugin ABI version"}}) {
+    std::ofstream(dir / "plugin.yaml") << "controller: {type: plugin, library: " << library
+                                       << "}\n";
+    const pneumarm::testing::CommandResult r = pneumarm::testing::RunPneumarm(
+        "run " + (dir / "plugin.yaml").string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << library;
+    EXPECT_NE(r.out.find((dir / "plugin.yaml").string() + ": controller.library: "),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find(problem), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  }
+}
+
 TEST(RunCli, AYamlAliasBombIsExitCode2BeforeAnyWork) {
   // nine lines of nine aliases (422 bytes standing for 9^9 nodes) kept `run` busy
   // for ever, deaf to SIGTERM; the process is given a generous deadline, and killed
