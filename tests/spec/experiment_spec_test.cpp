@@ -149,6 +149,9 @@ TEST(ExperimentFile, PluginRefusalsNameTheFileAndTheKey) {
        "e.yaml: controller.params.gain: unknown key"},
       {head + "  library: " + lib + "\n  params: [1, 2]\n",
        "e.yaml: controller.params: expected a mapping"},
+      {head + "  library: " + PNEUMARM_TEST_PLUGIN_REFUSING + "\n",
+       "e.yaml: controller: " + std::string(PNEUMARM_TEST_PLUGIN_REFUSING) +
+           ": plugin 'refusing' refused its settings: period_s 0.001800 s is not the 1 s"},
       {"controller:\n  type: ppva\n  library: " + lib + "\n",
        "e.yaml: controller.library: only a controller of type plugin loads a library"},
       {"controller:\n  type: ppva\n  params: {gain_scale: 1}\n",
