@@ -1,13 +1,13 @@
 include(GoogleTest)
 # controller plugins (control/plugin_abi.h): the example of docs/examples/plugin built in
-# the tree (its own CMakeLists.txt builds it against the installed package), two
+# the tree (its own CMakeLists.txt builds it against the installed package), three
 # libraries the loader must refuse and one whose law refuses its settings; the tests and the benchmark find them by these paths
 add_library(pneumarm_example_plugin MODULE ${CMAKE_SOURCE_DIR}/docs/examples/plugin/pva_ff_plugin.cpp)
 target_include_directories(pneumarm_example_plugin PRIVATE ${CMAKE_SOURCE_DIR}/include)
 set_target_properties(pneumarm_example_plugin PROPERTIES CXX_VISIBILITY_PRESET hidden)
 set(pneumarm_plugin_definitions
     PNEUMARM_EXAMPLE_PLUGIN="$<TARGET_FILE:pneumarm_example_plugin>")
-foreach(bad no_entry other_abi refusing)
+foreach(bad no_entry other_abi twice_declared refusing)
   add_library(pneumarm_test_plugin_${bad} MODULE ${CMAKE_SOURCE_DIR}/tests/data/plugins/${bad}.cpp)
   target_include_directories(pneumarm_test_plugin_${bad} PRIVATE ${CMAKE_SOURCE_DIR}/include)
   string(TOUPPER ${bad} bad_upper)
@@ -45,7 +45,8 @@ foreach(suite test_control test_spec test_cli)
   if(TARGET ${suite})
     target_compile_definitions(${suite} PRIVATE ${pneumarm_plugin_definitions})
     add_dependencies(${suite} pneumarm_example_plugin pneumarm_test_plugin_no_entry
-                     pneumarm_test_plugin_other_abi pneumarm_test_plugin_refusing)
+                     pneumarm_test_plugin_other_abi pneumarm_test_plugin_twice_declared
+                     pneumarm_test_plugin_refusing)
   endif()
 endforeach()
 

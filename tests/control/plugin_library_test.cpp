@@ -1,6 +1,7 @@
 // The plugin loader: the example plugin's table read through dlopen; a missing file, a
-// file that is no library, a library without the entry point and one of another ABI
-// version each refused with a message naming the file and what is wrong.
+// file that is no library, a library without the entry point, one of another ABI
+// version and one declaring a parameter twice each refused with a message naming the
+// file and what is wrong.
 
 #include "pneumarm/control/plugin_library.hpp"
 
@@ -67,6 +68,12 @@ TEST(PluginLibrary, RefusesAnotherAbiVersionBeforeReadingTheTable) {
                          std::to_string(PNEUMARM_PLUGIN_ABI_VERSION)),
             std::string::npos)
       << message;
+}
+
+TEST(PluginLibrary, RefusesAMalformedTableNamingWhatIsWrong) {
+  const std::string message = Refusal(PNEUMARM_TEST_PLUGIN_TWICE_DECLARED);
+  EXPECT_EQ(message, std::string(PNEUMARM_TEST_PLUGIN_TWICE_DECLARED) +
+                         ": plugin 'twice_declared': parameter 'gain' declared twice");
 }
 
 }  // namespace
