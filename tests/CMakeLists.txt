@@ -1,4 +1,19 @@
 include(GoogleTest)
+# controller plugins (control/plugin_abi.h): the example of docs/examples/plugin built in
+# the tree (its own CMakeLists.txt builds it against the installed package), three
+# libraries the loader must refuse and one whose law refuses its settings; the tests and the benchmark find them by these paths
+add_library(pneumarm_example_plugin MODULE ${CMAKE_SOURCE_DIR}/docs/examples/plugin/pva_ff_plugin.cpp)
+target_include_directories(pneumarm_example_plugin PRIVATE ${CMAKE_SOURCE_DIR}/include)
+set_target_properties(pneumarm_example_plugin PROPERTIES CXX_VISIBILITY_PRESET hidden)
+set(pneumarm_plugin_definitions
+    PNEUMARM_EXAMPLE_PLUGIN="$<TARGET_FILE:pneumarm_example_plugin>")
+foreach(bad no_entry other_abi twice_declared refusing)
+  add_library(pneumarm_test_plugin_${bad} MODULE ${CMAKE_SOURCE_DIR}/tests/data/plugins/${bad}.cpp)
+  target_include_directories(pneumarm_test_plugin_${bad} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+  string(TOUPPER ${bad} bad_upper)
+  list(APPEND pneumarm_plugin_definitions
+       PNEUMARM_TEST_PLUGIN_${bad_upper}="$<TARGET_FILE:pneumarm_test_plugin_${bad}>")
+endforeach()
 pneumarm_add_tests(pneumatics pneumarm::pneumatics)
 pneumarm_add_tests(inertia pneumarm::inertia pneumarm::sim)
 # the cycle's tests run the shipped experiments' controllers (read through experiment/)
@@ -25,10 +40,27 @@ if(TARGET test_sweep)
   add_dependencies(test_sweep pneumarm_cli)
 endif()
 
+# the suites that load the plugins above
+foreach(suite test_control test_spec test_cli)
+  if(TARGET ${suite})
+    target_compile_definitions(${suite} PRIVATE ${pneumarm_plugin_definitions})
+    add_dependencies(${suite} pneumarm_example_plugin pneumarm_test_plugin_no_entry
+                     pneumarm_test_plugin_other_abi pneumarm_test_plugin_twice_declared
+                     pneumarm_test_plugin_refusing)
+  endif()
+endforeach()
+
 # the installed package: a consumer project builds against it with find_package(pneumarm)
 add_test(NAME install.consumer_builds_against_installed_package
          COMMAND ${CMAKE_SOURCE_DIR}/tests/data/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES TIMEOUT 600)
+
+# a controller plugin built against the installed package, outside the tree, runs in
+# `run`, `deploy --plant sim` and `deploy` against the emulator as the built-in law it copies
+add_test(NAME install.plugin_consumer_runs_in_run_and_deploy
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/data/plugin_consumer/run.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.plugin_consumer_runs_in_run_and_deploy PROPERTIES TIMEOUT 600)
 
 # the hardware side alone: a consumer of pneumarm::io_hw builds and links without MuJoCo
 add_test(NAME install.hw_consumer_builds_without_mujoco
