@@ -382,10 +382,15 @@ TEST_P(DeployEveryLaw, RunsUnchangedAgainstTheUnitWithTheInProcessFigures) {
   EXPECT_NEAR(unit.tracking_avg_mm, reference.tracking_avg_mm, 0.05 * reference.tracking_avg_mm);
 }
 
+// the laws with a factory of their own; the plugin's row (a law from a library built
+// outside the tree) is run in deploy by the installed-package consumer test
+// (tests/data/plugin_consumer), against the example plugin
 std::vector<std::string> FeedbackLaws() {
   std::vector<std::string> names;
   for (const control::ControllerEntry& e : control::ControllerTable()) {
-    if (e.make != nullptr) names.emplace_back(e.name);
+    if (e.make != nullptr && e.kind != control::ControllerKind::kPlugin) {
+      names.emplace_back(e.name);
+    }
   }
   return names;
 }
