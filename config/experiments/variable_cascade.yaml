@@ -11,7 +11,9 @@ seed: 1
 controller:
   type: cascade
   nominal_mass_kg: 134       # the mass before the first valid Steiner mass
-  cascade: {coulomb_friction_n: 0}  # the model's viscous friction only
+  # the nominal profile's Coulomb friction F_c (config/robot.yaml), compensated along the
+  # position loop's reference velocity (control/cascade_controller.hpp)
+  cascade: {coulomb_friction_n: 25}
   differentiator:
     # the second difference of a 5 um position signal at 1.8 ms is +-1.5 m/s^2 of
     # noise; a 25 Hz 2nd-order low-pass (5x the 4.6 Hz third pole) keeps it out of u

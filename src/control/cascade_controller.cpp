@@ -52,7 +52,11 @@ double CascadeController::Step(const ControllerInput& in) noexcept {
   const double de = in.dy_d_m_per_s - est.velocity;
   const double dde = in.ddy_d_m_per_s2 - est.acceleration;
   const double band = law_.friction_velocity_band_m_per_s;
-  const double coulomb = law_.coulomb_friction_n * std::tanh(in.dy_d_m_per_s / band);
+  // along the reference velocity of the position loop's surface, v_r = dy_d + (kp/kv) e:
+  // on a move the reference's direction, at rest the error's, so that a piston stuck
+  // off its target is pushed by the Coulomb estimate too (Slotine and Li 1991, sec. 8.1)
+  const double v_r = in.dy_d_m_per_s + (kp_ / kv_) * e;
+  const double coulomb = law_.coulomb_friction_n * std::tanh(v_r / band);
   const double f_d = m * (in.ddy_d_m_per_s2 + kv_ * de + kp_ * e) + c_f * est.velocity + coulomb;
   // its time derivative from the estimates (the reference's jerk taken as 0; the
   // Coulomb term's, which is zero off the reversals, left out)

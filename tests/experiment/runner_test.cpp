@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/control/pole_placement.hpp"
 #include "pneumarm/input_error.hpp"
 
 #include "pneumarm/experiment/metrics.hpp"
@@ -185,6 +186,30 @@ TEST(RunExperiment, FeedForwardLawsTrackTheVariableMassMoveCloserThanPpva) {
   for (const RunMetrics* m : {&ppva, &ff, &smc}) {
     EXPECT_LT(m->after_move_steady_state_max_mm, 0.5);
   }
+}
+
+// the cascade's position loop has no integral: a piston the breakaway force F_s holds
+// stays where the force the loop asks, m kp e plus the Coulomb estimate F_c^ pushed along
+// the surface's reference velocity, is below F_s, so on a plateau |e| < (F_s - F_c^) /
+// (m kp), largest at the lightest mass (5.4 mm at 86.5 kg with F_c^ = F_c = 25 N);
+// without the estimate the bound is F_s / (m kp), 14.3 mm
+TEST(RunExperiment, CascadeHoldsThePlateausWithinTheFrictionItLeaves) {
+  ExperimentSpec spec = LoadExperiment(kDir + "variable_cascade.yaml");
+  const sim::ArmModel model = BuildArmModel(spec);
+  const control::DominantPair pair = control::DesignDominantPair(spec.pva.poles);
+  const double kp = pair.natural_frequency_rad_s * pair.natural_frequency_rad_s;
+  const double f_s = spec.pneumatics.friction.static_n;
+  const double m_min = 86.5;
+  ASSERT_GT(spec.cascade.coulomb_friction_n, 0.0);
+  const double bound_mm = 1e3 * (f_s - spec.cascade.coulomb_friction_n) / (m_min * kp);
+  const RunMetrics compensated = ComputeMetrics(RunExperiment(spec, model), spec.joint1);
+  spec.cascade.coulomb_friction_n = 0.0;
+  const RunMetrics plain = ComputeMetrics(RunExperiment(spec, model), spec.joint1);
+  // observed (seed 1): 3.7 mm against the bound's 5.4, and 12.7 mm against 14.3
+  EXPECT_LT(compensated.steady_state_max_mm, bound_mm);
+  EXPECT_LT(plain.steady_state_max_mm, 1e3 * f_s / (m_min * kp));
+  EXPECT_GT(plain.steady_state_max_mm, 2.0 * compensated.steady_state_max_mm);
+  EXPECT_LT(compensated.tracking_max_mm, 0.5 * plain.tracking_max_mm);
 }
 
 }  // namespace

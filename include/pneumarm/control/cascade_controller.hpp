@@ -3,9 +3,12 @@
 // "Cascade controlled pneumatic positioning system with LuGre model based friction
 // compensation", J. Braz. Soc. Mech. Sci. & Eng. 28(1), 2006, and their earlier work):
 // the arm's motion and the chambers' force as two subsystems.
-//   position loop: F_d = m (ddy_d + kv e' + kp e) + C_f v + F_c tanh(dy_d / v_band)
+//   position loop: F_d = m (ddy_d + kv e' + kp e) + C_f v + F_c tanh(v_r / v_band),
+//                  v_r = dy_d + (kp / kv) e
 //     (the force the mechanics m y'' + C_f y' + friction = F needs for e'' + kv e' + kp e = 0,
-//      with the model's viscous friction and a Coulomb estimate compensated)
+//      with the model's viscous friction and a Coulomb estimate compensated along the
+//      reference velocity v_r of the surface e' + (kp/kv) e: on a move the reference's
+//      direction, at rest the error's, so that a stuck piston is pushed too)
 //   force loop:    u = (gamma v + dF_d + k_f (F_d - F)) / beta,   F = A (p_a - p_b)
 //     (the force dynamics of eq. 5's derivation, F' = beta u - gamma y', with
 //      beta = b0 m = 4 A r R T k_q / V and gamma = a1 m = 4 r A^2 P0 / V, so that the force
@@ -16,6 +19,10 @@
 // acceleration is read from the measured chamber pressures instead of the position's
 // second difference. m is the scheduling mass (nominal_mass_kg until a valid one).
 // dF_d is differentiated analytically from the estimates (the reference's jerk is 0).
+// What the design predicts on the rig: the position loop has no integral, so a piston
+// held by the breakaway force F_s stays put while m kp |e| < F_s - F_c: on a plateau
+// |e| < (F_s - F_c) / (m kp) (5.4 mm at 86.5 kg with the nominal profile's F_s = 40 N and
+// F_c = 25 N compensated; F_s / (m kp), 14.3 mm, with none).
 
 #include "pneumarm/control/controller.hpp"
 #include "pneumarm/control/dead_zone_compensator.hpp"
@@ -28,10 +35,10 @@ namespace pneumarm::control {
 
 // the law's own settings (a plain struct filled from YAML)
 struct CascadeConfig {
-  // Coulomb friction estimate compensated along the reference's direction [N];
-  // assumption: 0 (the design model's viscous C_f only) unless the rig's is known
+  // Coulomb friction estimate compensated along v_r's direction [N]; assumption: 0
+  // (the design model's viscous C_f only) unless the rig's is known
   double coulomb_friction_n = 0.0;
-  // reference speed over which the Coulomb term reaches its value (tanh) [m/s];
+  // speed of v_r over which the Coulomb term reaches its value (tanh) [m/s];
   // assumption: 1 mm/s
   double friction_velocity_band_m_per_s = 1e-3;
 };
