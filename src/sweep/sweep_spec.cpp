@@ -127,10 +127,13 @@ void MakeCases(SweepSpec& s, std::size_t sampled_cases, YamlSection& root) {
   }
   std::mt19937_64 rng(s.sampling_seed);
   const std::size_t n = sampled_cases;
-  // Latin hypercube: for each parameter a random order of the n strata (Fisher-Yates)
+  // Latin hypercube: for each sampled parameter a random order of the n strata
+  // (Fisher-Yates). A fixed parameter draws nothing, here or below: adding one leaves the
+  // sample as it was (a comparison's controllers are fixed columns over one sample)
   std::vector<std::vector<std::size_t>> strata(np, std::vector<std::size_t>(n));
   if (s.design == Design::kLatinHypercube) {
     for (std::size_t j = 0; j < np; ++j) {
+      if (!s.parameters[j].sampled) continue;
       for (std::size_t i = 0; i < n; ++i) strata[j][i] = i;
       for (std::size_t i = n; i-- > 1;) {
         const auto k = static_cast<std::size_t>(Uniform(rng) * static_cast<double>(i + 1));
@@ -141,6 +144,10 @@ void MakeCases(SweepSpec& s, std::size_t sampled_cases, YamlSection& root) {
   for (std::size_t i = 0; i < n; ++i) {
     std::vector<std::string> row(np);
     for (std::size_t j = 0; j < np; ++j) {
+      if (!s.parameters[j].sampled) {
+        row[j] = s.parameters[j].values.front();
+        continue;
+      }
       const double u = Uniform(rng);
       const double t = s.design == Design::kLatinHypercube
                            ? (static_cast<double>(strata[j][i]) + u) / static_cast<double>(n)

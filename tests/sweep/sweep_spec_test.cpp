@@ -229,6 +229,17 @@ TEST(SweepSpec, LatinHypercubeHitsEveryStratumOnceAndRepeats) {
   std::string other = body;
   other.replace(other.find("seed: 7"), 7, "seed: 8");
   EXPECT_NE(LoadSweep(WriteSweep(other)).cases, s.cases);
+  // fixed parameters draw nothing: with one before and one after, the sample is the same
+  const SweepSpec fixed = LoadSweep(WriteSweep(
+      "design: latin_hypercube\ncases: 10\nseed: 7\nparameters:\n"
+      "  - {path: controller.type, value: spva}\n"
+      "  - {path: controller.nominal_mass_kg, range: [85, 185]}\n"
+      "  - {path: seed, range: [1, 10], integer: true}\n"
+      "  - {path: controller.mass_estimate_scale, value: 1.2}\n"));
+  ASSERT_EQ(fixed.cases.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(fixed.cases[i], (std::vector<std::string>{"spva", s.cases[i][0], s.cases[i][1], "1.2"}));
+  }
 }
 
 TEST(SweepSpec, MonteCarloStaysInItsRanges) {
