@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/spec/comparison_file.hpp"
 #include "pneumarm/spec/field_paths.hpp"
 #include "pneumarm/spec/experiment_spec.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
@@ -64,6 +65,12 @@ std::string KeyTableMarkdown() {
       "(`trajectories`, the open-loop `controller.schedule`) are not single values and no\n"
       "sweep varies them. An empty default means the key is absent unless given.\n\n";
   md += Rows(Flatten(ExperimentFile{}));
+  md +=
+      "\n## Comparison (`config/comparisons/*.yaml`)\n\n"
+      "What `pneumarm compare` reads (docs/controllers.md, \"Comparison under uncertainty\").\n"
+      "Each entry of `controllers` is a `controller:` section of the experiment above, read\n"
+      "over the rig base's own.\n\n";
+  md += Rows(Flatten(ComparisonFile{}));
   return md;
 }
 

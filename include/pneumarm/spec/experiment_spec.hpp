@@ -280,14 +280,14 @@ void Visit(V& v, ControllerSettings& p) {
             [&](auto& s) {
               s.Number({"coulomb_friction_n", "N", 0.0, 2000.0,
                         "up to six times the cylinder's 310 N at 3.85 bar",
-                        "Coulomb friction compensated along the reference (0: the model's "
-                        "viscous C_f only; assumption)",
+                        "Coulomb friction compensated along the reference velocity "
+                        "dy_d + (kp/kv) e (0: the model's viscous C_f only; assumption)",
                         Origin::kAssumption},
                        p.cascade.coulomb_friction_n);
               s.Number({"friction_velocity_band_m_per_s", "m/s", 1e-5, 0.1,
                         "from a sensor step per period to a tenth of the stroke per second",
-                        "reference speed at which the Coulomb term reaches 76 % (tanh; 1 mm/s, "
-                        "assumption)",
+                        "speed of the reference velocity dy_d + (kp/kv) e at which the "
+                        "Coulomb term reaches 76 % (tanh; 1 mm/s, assumption)",
                         Origin::kAssumption},
                        p.cascade.friction_velocity_band_m_per_s);
             });
