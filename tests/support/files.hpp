@@ -34,13 +34,14 @@ inline std::vector<std::string> Listing(const std::filesystem::path& dir) {
 
 // the PNG signature and a size well above a near-empty canvas (~6 kB with axes and one
 // short line; the figures of the tests are 50-150 kB)
-inline void ExpectPng(const std::filesystem::path& file) {
+// `file` is a PNG of more than `min_bytes` (a figure with something drawn in it)
+inline void ExpectPng(const std::filesystem::path& file, std::uintmax_t min_bytes = 20000) {
   ASSERT_TRUE(std::filesystem::is_regular_file(file)) << file;
   std::ifstream in(file, std::ios::binary);
   char signature[8] = {};
   in.read(signature, 8);
   EXPECT_EQ(std::string(signature, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << file;
-  EXPECT_GT(std::filesystem::file_size(file), 20000u) << file;
+  EXPECT_GT(std::filesystem::file_size(file), min_bytes) << file;
 }
 
 // an empty folder `name` in gtest's temporary folder, emptied if it existed

@@ -1,0 +1,18 @@
+# The laws of docs/controllers.md on the sampled rigs of the variable-mass study
+# (config/sweeps/variable_ppva_uncertainty_lhs.yaml: the nominal profile, the PPVA's mass
+# estimate scale, the valve's dead zone and its estimate, the Coulomb friction and the
+# noise seed sampled by a Latin hypercube), every law with the settings of its shipped
+# config/experiments/variable_<law>.yaml. `pneumarm compare` runs each law on the same
+# rigs and compares them case by case (docs/controllers.md, "Comparison under uncertainty").
+name: variable_uncertainty
+rigs: ../sweeps/variable_ppva_uncertainty_lhs.yaml
+cases: 200
+trace_case: 0
+controllers:
+  - {type: spva}
+  - {type: ppva}
+  - {type: pva_ff, pva_ff: {gains: scheduled}}
+  - {type: sliding_mode, sliding_mode: {settling_time_s: 1.4, reaching_pole_ratio: 10, switching_gain_v: 1.0}}
+  - {type: pid, pid: {design_mass_kg: 180.5, natural_frequency_rad_s: 3.5, integral_limit_v: 2}}
+  # the nominal profile's Coulomb friction F_c
+  - {type: cascade, cascade: {coulomb_friction_n: 25}}
