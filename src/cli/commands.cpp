@@ -21,6 +21,7 @@ void BuildApp(CLI::App& app, Runner& run) {
   RegisterSweep(app, run);
   RegisterCalibrate(app, run);
   RegisterRobustness(app, run);
+  RegisterCompare(app, run);
   RegisterKeys(app, run);
 }
 

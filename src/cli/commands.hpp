@@ -77,5 +77,6 @@ void RegisterSweep(CLI::App& app, Runner& run);
 void RegisterCalibrate(CLI::App& app, Runner& run);
 void RegisterRobustness(CLI::App& app, Runner& run);
 void RegisterKeys(CLI::App& app, Runner& run);
+void RegisterCompare(CLI::App& app, Runner& run);
 
 }  // namespace pneumarm::cli

@@ -63,6 +63,8 @@ std::vector<OutputOption> MakeTable() {
       folder("sweep analyze", "--out"),
       file("calibrate", "--out", {kRigProfile}),
       folder("robustness", "--out"),
+      // with --slurm the jobs' folder, filled in place by their tasks
+      folder("compare", "--out"),
   };
 }
 
