@@ -39,6 +39,13 @@ std::string Short(double v) {
   return text;
 }
 
+// a law's name in gnuplot's enhanced text (its '_' not a subscript)
+std::string EnhancedName(const std::string& name) {
+  std::string out;
+  for (char c : name) out += c == '_' ? std::string("\\_") : std::string(1, c);
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& ComparedMetrics() {
@@ -237,11 +244,11 @@ void WriteErrorTraces(const fs::path& file, const std::string& title,
       throw InputError("WriteErrorTraces: " + t.label +
                        " has times and errors of different lengths");
     }
-    plot::Curve curve{t.label, plot::kStyleBlue, {}};
+    plot::Curve curve{EnhancedName(t.label), plot::kStyleBlue, {}};
     for (std::size_t i : plot::MinMaxDecimation(t.e_mm, plot::kMaxPointsPerCurve)) {
       curve.points.emplace_back(t.t_s[i], t.e_mm[i]);
     }
-    figure.panels.push_back({t.label + ": e = y_d - y", "e [mm]", {curve}, 0.0});
+    figure.panels.push_back({EnhancedName(t.label) + ": e = y_d - y", "e [mm]", {curve}, 0.0});
   }
   if (!figure.HasData()) throw InputError(file.string() + ": no finite error to plot");
   plot::DrawFigures(file.parent_path().empty() ? fs::path(".") : file.parent_path(), {figure});

@@ -74,6 +74,9 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"calibrate", "--algorithm"},
     {"robustness", "--robot"},
     {"robustness", "--experiment"},
+    {"compare", "comparison"},
+    {"compare", "--shard"},
+    {"compare", "--shards"},
 };
 
 TEST(Commands, EveryTextOptionIsATableOutputOrAListedInput) {

@@ -76,6 +76,9 @@ std::vector<Invocation> Invocations(const fs::path& inputs) {
       {"sweep analyze", "--out", "sweep analyze " + folder + " --out @", "my.txt"},
       {"calibrate", "--out", "calibrate --out @", "my.yaml"},
       {"robustness", "--out", "robustness --out @", "my.txt"},
+      {"compare", "--out",
+       "compare " + kSource + "/config/comparisons/variable_uncertainty.yaml --jobs 1 --out @",
+       "my.txt"},
   };
 }
 
