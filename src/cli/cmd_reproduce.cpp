@@ -23,6 +23,9 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     unsigned jobs = 0;
     bool video = false;
     std::string robot;
+    // 10: the floor for a spread; the seed standard deviations of the Table 3
+    // figures are 11-25 % of their means (docs/results.md), so one seed says little
+    int seeds = 10;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -45,6 +48,14 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                   "the paper with the 134 kg calibration rows marked and the held-out "
                   "prediction error per column")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", opt->seeds,
+                  "Noise seeds of the eight Table 3 runs: each at its experiment's seed s and "
+                  "at s+1 .. s+N-1, every run independent; DIR/table3_seeds.{csv,json} and the "
+                  "report give each figure's mean and standard deviation over them, the "
+                  "claims at how many seeds they hold (logs, figures and table3.* are seed "
+                  "s's)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cmd->add_flag("--video", opt->video,
                 "Also render DIR/variable_ppva.mp4, the variable-mass PPVA run (overview camera, "
                 "640x480, 30 fps; see pneumarm render for other views)");
@@ -56,6 +67,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       options.experiments_dir = opt->experiments.empty() ? config::DataPath("config/experiments")
                                                          : std::filesystem::path(opt->experiments);
       options.jobs = opt->jobs;
+      options.seeds = opt->seeds;
       const std::filesystem::path paper_file =
           config::DataPath(experiment::kPaperTable3RelativePath);
       const experiment::PaperTable3 paper = experiment::LoadPaperTable3(paper_file);
@@ -107,21 +119,29 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       if (rig_options) {
         rig = experiment::RunReproduction(*rig_options);
         experiment::WriteReproduction(out.path() / "rig", *rig, paper);
-        comparison = experiment::FormatProfileComparison(
-            r.paper_runs, rig->paper_runs, paper, {{"134", "ppva"}, {"134", "spva"}},
+        // over the seeds: each figure's mean
+        if (r.seeds.size() > 1) {
+          comparison = "Each figure the mean over " + std::to_string(r.seeds.size()) +
+                       " noise seeds (run seeds " + std::to_string(r.seeds.front()) + ".." +
+                       std::to_string(r.seeds.back()) + "); max |u| the largest.\n";
+        }
+        comparison += experiment::FormatProfileComparison(
+            experiment::MeanOverSeeds(r.paper_runs_by_seed),
+            experiment::MeanOverSeeds(rig->paper_runs_by_seed), paper, {{"134", "ppva"}, {"134", "spva"}},
             std::filesystem::path(opt->robot).stem().string());
         config::WriteFileAtomically(out.path() / "profiles.txt", comparison);
       }
       config::ThrowIfInterrupted();
       out.Commit();
-      std::cout << experiment::FormatTable3Report(r.paper_runs, paper);
+      std::cout << experiment::FormatReproductionReport(r, paper);
       if (rig) {
         std::cout << "\nWith " << opt->robot << ":\n"
-                  << experiment::FormatTable3Report(rig->paper_runs, paper) << "\n"
-                  << comparison;
+                  << experiment::FormatReproductionReport(*rig, paper) << "\n";
+        std::cout << comparison;
       }
-      std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",
-                  r.specs.size(), r.specs.front().duration_s, r.wall_time_s, opt->out.c_str());
+      const std::size_t runs = r.specs.size() + (r.seeds.size() - 1) * r.paper_runs.size();
+      std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n", runs,
+                  r.specs.front().duration_s, r.wall_time_s, opt->out.c_str());
       return 0;
     };
   });

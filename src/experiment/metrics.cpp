@@ -159,13 +159,13 @@ RunMetrics ComputeMetrics(const std::vector<io::LogRow>& rows,
   // the last row stands for one more period
   const double t_run_end = t_last + (t_last - rows[rows.size() - 2].t_s);
 
-  ErrorPool steady;
   ErrorPool tracking;
   ErrorPool starting;
   ErrorPool after_move;
-  std::vector<SegmentError> unused;
   double creep_sum = 0.0;
   std::size_t creep_windows = 0;
+  double peak_ratio_sum = 0.0;
+  std::size_t peak_ratio_windows = 0;
   for (const Interval& iv : Split(joint1_reference)) {
     const double begin = std::max(iv.t_begin_s, t_first);
     const double end = std::min(iv.t_end_s, t_run_end);
@@ -178,11 +178,15 @@ RunMetrics ComputeMetrics(const std::vector<io::LogRow>& rows,
     } else if (end - begin >= kSteadyStateWindow_s - kTimeSlack_s) {
       const double window_begin = end - kSteadyStateWindow_s;
       const auto range = RowsIn(rows, window_begin, end);
-      AddWindow(rows, range, false, window_begin, end, steady, m.segments);
       if (m.moves_used == 0) {
-        AddWindow(rows, range, false, window_begin, end, starting, unused);
+        AddWindow(rows, range, false, window_begin, end, starting, m.segments);
       } else {
-        AddWindow(rows, range, false, window_begin, end, after_move, unused);
+        AddWindow(rows, range, false, window_begin, end, after_move, m.segments);
+        const SegmentError& window = m.segments.back();
+        if (window.samples > 0 && window.mean_abs_e_mm > 0.0) {
+          peak_ratio_sum += window.max_abs_e_mm / window.mean_abs_e_mm;
+          ++peak_ratio_windows;
+        }
         const double slope = ErrorSlope(rows, range);
         if (std::isfinite(slope)) {
           creep_sum += std::abs(slope);
@@ -192,12 +196,18 @@ RunMetrics ComputeMetrics(const std::vector<io::LogRow>& rows,
       ++m.plateaus_used;
     }
   }
-  m.steady_state_max_mm = steady.MaxMm();
-  m.steady_state_avg_mm = steady.MeanMm();
+  // Table 3's steady state: the plateaus after a move (a run starts at rest exactly on
+  // target, so its starting plateau measures the start, not a positioning); a run
+  // without a move has only its starting plateau(s)
+  const ErrorPool& table3_steady = after_move.count > 0 ? after_move : starting;
+  m.steady_state_max_mm = table3_steady.MaxMm();
+  m.steady_state_avg_mm = table3_steady.MeanMm();
   m.starting_plateau_max_mm = starting.MaxMm();
   m.starting_plateau_avg_mm = starting.MeanMm();
   m.after_move_steady_state_max_mm = after_move.MaxMm();
   m.after_move_steady_state_avg_mm = after_move.MeanMm();
+  m.window_max_over_mean =
+      peak_ratio_windows ? peak_ratio_sum / static_cast<double>(peak_ratio_windows) : kNaN;
   m.creep_rate_mm_per_s =
       creep_windows ? creep_sum / static_cast<double>(creep_windows) * kMmPerM : kNaN;
   m.tracking_max_mm = tracking.MaxMm();
@@ -230,6 +240,7 @@ nlohmann::ordered_json MetricsToJson(const RunMetrics& m) {
   j["after_move_steady_state_max_mm"] = Number(m.after_move_steady_state_max_mm);
   j["after_move_steady_state_avg_mm"] = Number(m.after_move_steady_state_avg_mm);
   j["creep_rate_mm_per_s"] = Number(m.creep_rate_mm_per_s);
+  j["window_max_over_mean"] = Number(m.window_max_over_mean);
   j["tracking_max_mm"] = Number(m.tracking_max_mm);
   j["tracking_avg_mm"] = Number(m.tracking_avg_mm);
   j["tracking_rms_mm"] = Number(m.tracking_rms_mm);

@@ -12,6 +12,7 @@
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/input_error.hpp"
 
 namespace pneumarm::experiment {
 namespace {
@@ -21,6 +22,13 @@ RunKey KeyOf(const ExperimentSpec& spec) {
 }
 
 }  // namespace
+
+std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first) {
+  if (count < 1) throw InputError("noise seeds: at least 1, got " + std::to_string(count));
+  std::vector<std::uint64_t> seeds;
+  for (int k = 0; k < count; ++k) seeds.push_back(first + static_cast<std::uint64_t>(k));
+  return seeds;
+}
 
 Reproduction RunReproduction(const ReproductionOptions& options) {
   Reproduction r;
@@ -40,20 +48,40 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
     model_of.push_back(slot.get());
   }
 
-  std::vector<std::vector<io::LogRow>> logs(r.specs.size());
-  std::vector<std::exception_ptr> errors(r.specs.size());
+  // job j < specs.size(): spec j at its own seed, its log kept; beyond: a paper run at a
+  // later seed, its metrics only (the logs of every seed would not fit a small machine)
+  const std::size_t n = r.specs.size();
+  r.seeds = NoiseSeeds(options.seeds, n > 0 ? r.specs.front().seed : 1);
+  struct Job {
+    std::size_t spec;
+    std::size_t seed_offset;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t i = 0; i < n; ++i) jobs.push_back({i, 0});
+  for (std::size_t k = 1; k < r.seeds.size(); ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (IsPaperRun(KeyOf(r.specs[i]))) jobs.push_back({i, k});
+    }
+  }
+  std::vector<std::vector<io::LogRow>> logs(n);
+  std::vector<RunMetrics> metrics(jobs.size());
+  std::vector<std::exception_ptr> errors(jobs.size());
   std::atomic<std::size_t> next{0};
-  const unsigned jobs =
+  const unsigned threads =
       options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> workers;
-  for (unsigned w = 0; w < std::min<std::size_t>(jobs, r.specs.size()); ++w) {
+  for (unsigned w = 0; w < std::min<std::size_t>(threads, jobs.size()); ++w) {
     workers.emplace_back([&] {
-      for (std::size_t i = next++; i < r.specs.size(); i = next++) {
+      for (std::size_t j = next++; j < jobs.size(); j = next++) {
         try {
-          logs[i] = RunExperiment(r.specs[i], *model_of[i]);
+          ExperimentSpec spec = r.specs[jobs[j].spec];
+          spec.seed += jobs[j].seed_offset;
+          std::vector<io::LogRow> log = RunExperiment(spec, *model_of[jobs[j].spec]);
+          metrics[j] = ComputeMetrics(log, spec.joint1);
+          if (jobs[j].seed_offset == 0) logs[jobs[j].spec] = std::move(log);
         } catch (...) {
-          errors[i] = std::current_exception();
+          errors[j] = std::current_exception();
         }
       }
     });
@@ -64,13 +92,24 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
     if (e) std::rethrow_exception(e);
   }
 
-  for (std::size_t i = 0; i < r.specs.size(); ++i) {
-    const RunKey key = KeyOf(r.specs[i]);
-    const RunMetrics metrics = ComputeMetrics(logs[i], r.specs[i].joint1);
-    (IsPaperRun(key) ? r.paper_runs : r.extra_runs)[key] = metrics;
-    r.logs[key] = std::move(logs[i]);
+  r.paper_runs_by_seed.assign(r.seeds.size(), {});
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const RunKey key = KeyOf(r.specs[jobs[j].spec]);
+    if (IsPaperRun(key)) {
+      r.paper_runs_by_seed[jobs[j].seed_offset][key] = metrics[j];
+    } else {
+      r.extra_runs[key] = metrics[j];
+    }
+    if (jobs[j].seed_offset == 0) r.logs[key] = std::move(logs[jobs[j].spec]);
   }
+  r.paper_runs = r.paper_runs_by_seed.front();
   return r;
+}
+
+std::string FormatReproductionReport(const Reproduction& r, const PaperTable3& paper) {
+  std::string text = FormatTable3Report(r.paper_runs, paper);
+  if (r.seeds.size() > 1) text += "\n" + FormatTable3OverSeeds(r.paper_runs_by_seed, r.seeds, paper);
+  return text;
 }
 
 void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
@@ -84,8 +123,9 @@ void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
     WriteMetricsJson(run_dir / "metrics.json", ComputeMetrics(rows, spec.joint1));
   }
   WriteTable3(dir, r.paper_runs);
+  WriteTable3OverSeeds(dir, r.paper_runs_by_seed, r.seeds, paper);
   WriteExtraRuns(dir / "extra_runs.json", r.extra_runs);
-  config::WriteFileAtomically(dir / "report.txt", FormatTable3Report(r.paper_runs, paper));
+  config::WriteFileAtomically(dir / "report.txt", FormatReproductionReport(r, paper));
   WritePaperFigures(dir / "figures", r.logs);
 }
 

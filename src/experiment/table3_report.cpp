@@ -419,6 +419,229 @@ std::string FormatProfileComparison(const MetricsByRun& nominal, const MetricsBy
   return out.str();
 }
 
+namespace {
+
+// the figures summarised over seeds, with the paper's column where it has one
+struct SeedFigure {
+  const char* name;
+  double RunMetrics::*ours;
+  double PaperTable3Row::*paper;
+};
+const SeedFigure kSeedFigures[] = {
+    {"steady_state_max_mm", &RunMetrics::steady_state_max_mm, &PaperTable3Row::steady_state_max_mm},
+    {"steady_state_avg_mm", &RunMetrics::steady_state_avg_mm, &PaperTable3Row::steady_state_avg_mm},
+    {"tracking_max_mm", &RunMetrics::tracking_max_mm, &PaperTable3Row::tracking_max_mm},
+    {"tracking_avg_mm", &RunMetrics::tracking_avg_mm, &PaperTable3Row::tracking_avg_mm},
+    {"starting_plateau_avg_mm", &RunMetrics::starting_plateau_avg_mm, nullptr},
+    {"creep_rate_mm_per_s", &RunMetrics::creep_rate_mm_per_s, nullptr},
+    {"window_max_over_mean", &RunMetrics::window_max_over_mean, nullptr},
+    {"chattering_v_per_s", &RunMetrics::chattering_v_per_s, nullptr},
+    {"u_power_share_above_10hz", &RunMetrics::u_power_share_above_10hz, nullptr},
+    {"u_max_abs_v", &RunMetrics::u_max_abs_v, nullptr},
+};
+
+const SeedFigure& FindSeedFigure(const std::string& name) {
+  for (const SeedFigure& f : kSeedFigures) {
+    if (name == f.name) return f;
+  }
+  throw InputError("table 3 over seeds: no figure '" + name + "'");
+}
+
+SeedSpread SpreadAt(const MetricsBySeed& runs, const RunKey& key, const SeedFigure& f) {
+  return SpreadOf(FigureOverSeeds(runs, key, f.name));
+}
+
+Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// "mean +- sd", "-" where undefined
+std::string MeanSd(const SeedSpread& s, const char* format) {
+  if (s.n == 0) return "-";
+  return Format(format, s.mean) + (s.n > 1 ? " +- " + Format(format, s.sd) : std::string());
+}
+
+}  // namespace
+
+SeedSpread SpreadOf(const std::vector<double>& values) {
+  SeedSpread s;
+  double sum = 0.0;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++s.n;
+  }
+  if (s.n == 0) return {NAN, NAN, 0};
+  s.mean = sum / static_cast<double>(s.n);
+  double squares = 0.0;
+  for (double v : values) {
+    if (std::isfinite(v)) squares += (v - s.mean) * (v - s.mean);
+  }
+  s.sd = s.n > 1 ? std::sqrt(squares / static_cast<double>(s.n - 1)) : NAN;
+  return s;
+}
+
+std::vector<std::string> SeedFigureNames() {
+  std::vector<std::string> names;
+  for (const SeedFigure& f : kSeedFigures) names.emplace_back(f.name);
+  return names;
+}
+
+std::vector<double> FigureOverSeeds(const MetricsBySeed& runs, const RunKey& key,
+                                    const std::string& figure) {
+  const SeedFigure& f = FindSeedFigure(figure);
+  std::vector<double> values;
+  for (const MetricsByRun& at_seed : runs) {
+    const auto it = at_seed.find(key);
+    values.push_back(it == at_seed.end() ? NAN : it->second.*f.ours);
+  }
+  return values;
+}
+
+MetricsByRun MeanOverSeeds(const MetricsBySeed& runs) {
+  if (runs.empty()) return {};
+  MetricsByRun mean = runs.front();
+  for (auto& [key, metrics] : mean) {
+    for (const SeedFigure& f : kSeedFigures) {
+      const std::vector<double> values = FigureOverSeeds(runs, key, f.name);
+      if (f.ours == &RunMetrics::u_max_abs_v) {
+        double largest = NAN;
+        for (double v : values) {
+          if (std::isfinite(v) && !(v <= largest)) largest = v;
+        }
+        metrics.*f.ours = largest;
+      } else {
+        metrics.*f.ours = SpreadOf(values).mean;
+      }
+    }
+  }
+  return mean;
+}
+
+std::vector<ClaimOverSeeds> CheckPaperClaimsOverSeeds(const MetricsBySeed& runs,
+                                                      const PaperTable3& paper) {
+  std::vector<ClaimOverSeeds> out;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::vector<ClaimCheck> checks = CheckPaperClaims(runs[k], paper);
+    if (out.empty()) {
+      for (const ClaimCheck& c : checks) out.push_back({c.claim, c.paper, 0, 0});
+    }
+    for (std::size_t i = 0; i < checks.size(); ++i) {
+      if (!checks[i].ours) continue;
+      ++out[i].decided;
+      if (*checks[i].ours) ++out[i].holds;
+    }
+  }
+  return out;
+}
+
+Json Table3OverSeedsJson(const MetricsBySeed& runs, const std::vector<std::uint64_t>& seeds,
+                         const PaperTable3& paper) {
+  Json j;
+  j["seeds"] = seeds;
+  Json rows = Json::array();
+  for (const RunKey& key : PaperRunKeys()) {
+    bool present = false;
+    for (const MetricsByRun& at_seed : runs) present = present || at_seed.count(key) > 0;
+    if (!present) continue;
+    const PaperTable3Row* p = paper.Find(key);
+    Json row;
+    row["mass_case"] = MassCaseJson(key.mass_case);
+    row["controller"] = key.controller;
+    for (const SeedFigure& f : kSeedFigures) {
+      const SeedSpread s = SpreadAt(runs, key, f);
+      Json cell;
+      cell["mean"] = NumberOrNull(s.mean);
+      cell["sd"] = NumberOrNull(s.sd);
+      cell["n"] = s.n;
+      if (f.paper != nullptr && p != nullptr) cell["paper"] = p->*f.paper;
+      row[f.name] = std::move(cell);
+    }
+    rows.push_back(std::move(row));
+  }
+  j["rows"] = std::move(rows);
+  Json claims = Json::array();
+  for (const ClaimOverSeeds& c : CheckPaperClaimsOverSeeds(runs, paper)) {
+    Json jc;
+    jc["claim"] = c.claim;
+    jc["holds"] = c.holds;
+    jc["seeds"] = c.decided;
+    jc["paper"] = c.paper ? Json(*c.paper) : Json(nullptr);
+    claims.push_back(std::move(jc));
+  }
+  j["claims"] = std::move(claims);
+  return j;
+}
+
+void WriteTable3OverSeeds(const std::filesystem::path& dir, const MetricsBySeed& runs,
+                          const std::vector<std::uint64_t>& seeds, const PaperTable3& paper) {
+  for (const MetricsByRun& at_seed : runs) CheckPaperKeysOnly(at_seed);
+  std::string csv = "mass_case,controller";
+  for (const SeedFigure& f : kSeedFigures) {
+    csv += std::string(",") + f.name + "_mean," + f.name + "_sd";
+  }
+  csv += '\n';
+  for (const RunKey& key : PaperRunKeys()) {
+    bool present = false;
+    for (const MetricsByRun& at_seed : runs) present = present || at_seed.count(key) > 0;
+    if (!present) continue;
+    csv += key.mass_case + "," + key.controller;
+    for (const SeedFigure& f : kSeedFigures) {
+      const SeedSpread s = SpreadAt(runs, key, f);
+      csv += "," + (std::isfinite(s.mean) ? Format("%.6g", s.mean) : std::string()) + "," +
+             (std::isfinite(s.sd) ? Format("%.6g", s.sd) : std::string());
+    }
+    csv += '\n';
+  }
+  config::WriteFileAtomically(dir / "table3_seeds.csv", csv);
+  config::WriteFileAtomically(dir / "table3_seeds.json",
+                              Table3OverSeedsJson(runs, seeds, paper).dump(2) + "\n");
+}
+
+std::string FormatTable3OverSeeds(const MetricsBySeed& runs,
+                                  const std::vector<std::uint64_t>& seeds,
+                                  const PaperTable3& paper) {
+  for (const MetricsByRun& at_seed : runs) CheckPaperKeysOnly(at_seed);
+  std::ostringstream out;
+  out << "Table 3 over " << seeds.size() << " noise seed(s) (run seeds";
+  for (std::uint64_t s : seeds) out << " " << s;
+  out << "): ours mean +- sd / paper [mm]; ss max/mean: pooled (ours / paper) and within a "
+         "window (ours; 1 is a frozen offset); chattering [V/s]\n";
+  char line[400];
+  std::snprintf(line, sizeof line, "%-9s %-5s %-19s %-19s %-19s %-19s %-11s %-14s %s\n", "mass",
+                "ctrl", "ss max", "ss avg", "track max", "track avg", "ss max/avg",
+                "window max/avg", "chat V/s");
+  out << line;
+  for (const RunKey& key : PaperRunKeys()) {
+    const PaperTable3Row* p = paper.Find(key);
+    std::string cells[kErrorColumns];
+    SeedSpread spread[kErrorColumns];
+    for (std::size_t i = 0; i < kErrorColumns; ++i) {
+      spread[i] = SpreadAt(runs, key, kSeedFigures[i]);
+      cells[i] = MeanSd(spread[i], "%.2f") + " / " +
+                 (p ? Format("%.2f", p->*kSeedFigures[i].paper) : "-");
+    }
+    const std::string ratio =
+        Format("%.2f", spread[0].mean / spread[1].mean) + " / " +
+        (p && p->steady_state_avg_mm > 0.0
+             ? Format("%.2f", p->steady_state_max_mm / p->steady_state_avg_mm)
+             : "-");
+    const std::string window = MeanSd(SpreadAt(runs, key, FindSeedFigure("window_max_over_mean")), "%.2f");
+    const std::string chattering =
+        MeanSd(SpreadAt(runs, key, FindSeedFigure("chattering_v_per_s")), "%.1f");
+    std::snprintf(line, sizeof line, "%-9s %-5s %-19s %-19s %-19s %-19s %-11s %-14s %s\n",
+                  key.mass_case.c_str(), ControllerLabel(key.controller).c_str(),
+                  cells[0].c_str(), cells[1].c_str(), cells[2].c_str(), cells[3].c_str(),
+                  ratio.c_str(), window.c_str(), chattering.c_str());
+    out << line;
+  }
+  out << "\nThe paper's claims over the seeds (PASS at k of n seeds on our numbers):\n";
+  for (const ClaimOverSeeds& c : CheckPaperClaimsOverSeeds(runs, paper)) {
+    std::snprintf(line, sizeof line, "  %2zu of %-2zu (paper %-4s)  ", c.holds, c.decided,
+                  Verdict(c.paper));
+    out << line << c.claim << "\n";
+  }
+  return out.str();
+}
+
 void WriteExtraRuns(const std::filesystem::path& file, const MetricsByRun& extra) {
   Json runs = Json::array();
   for (const auto& [key, metrics] : extra) {

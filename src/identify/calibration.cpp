@@ -44,13 +44,6 @@ const char* ResultName(nlopt::result r) {
 
 }  // namespace
 
-std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first) {
-  if (count < 1) throw InputError("NoiseSeeds: at least 1 seed, got " + std::to_string(count));
-  std::vector<std::uint64_t> seeds;
-  for (int k = 0; k < count; ++k) seeds.push_back(first + static_cast<std::uint64_t>(k));
-  return seeds;
-}
-
 std::string SearchAlgorithmName(SearchAlgorithm a) {
   switch (a) {
     case SearchAlgorithm::kCrs2:

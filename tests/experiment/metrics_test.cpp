@@ -148,8 +148,33 @@ TEST(Metrics, StartingPlateauApartAndCreepRateAfterTheMoves) {
   const double mean_3 = 0.5 - 0.02 * 9.5;  // mm, the three 10 s plateaus
   const double mean_last = 0.5 - 0.02 * 7.5;
   EXPECT_NEAR(m.after_move_steady_state_avg_mm, (3.0 * mean_3 + mean_last) / 4.0, 1e-4);
-  // the pooled figure keeps its meaning: all five windows, the start's zeros included
-  EXPECT_NEAR(m.steady_state_avg_mm, (3.0 * mean_3 + mean_last) / 5.0, 1e-4);
+  // Table 3's steady state is the after-move windows' alone: the start's zeros, where
+  // the run begins exactly on target, are not pooled into it
+  EXPECT_EQ(m.steady_state_avg_mm, m.after_move_steady_state_avg_mm);
+  EXPECT_EQ(m.steady_state_max_mm, m.after_move_steady_state_max_mm);
+  EXPECT_NEAR(m.steady_state_max_mm, 0.5 - 0.02 * 7.0, 1e-4);
+  // a creeping error over a window: max over mean is (0.5 - 0.14) / (0.5 - 0.15) for the
+  // last window and 0.32 / 0.31 for the others, averaged over the four
+  EXPECT_NEAR(m.window_max_over_mean, (3.0 * 0.32 / 0.31 + 0.36 / 0.35) / 4.0, 1e-3);
+}
+
+// a frozen offset gives a window max over mean of 1; a piston hunting about the target
+// (a triangle wave of |e| between 0 and a) gives 2
+TEST(Metrics, WindowMaxOverMeanTellsAFrozenOffsetFromHunting) {
+  const Trajectory ref = control::Table2Joint1();
+  const RunMetrics frozen = ComputeMetrics(
+      Synthetic(ref, 60.0, [](double) { return 0.2e-3; }, SquareWave), ref);
+  EXPECT_NEAR(frozen.window_max_over_mean, 1.0, 1e-12);
+  const RunMetrics hunting = ComputeMetrics(
+      Synthetic(ref, 60.0,
+                [](double t) {
+                  // |e| a triangle of 0.1 s period, 0..0.4 mm
+                  const double phase = std::fmod(t, 0.1) / 0.1;
+                  return 0.4e-3 * (phase < 0.5 ? 2.0 * phase : 2.0 - 2.0 * phase);
+                },
+                SquareWave),
+      ref);
+  EXPECT_NEAR(hunting.window_max_over_mean, 2.0, 0.02);
 }
 
 // a log of 0-30 s (as shorter runs give): the plateau cut at 30 s still has its
@@ -163,7 +188,9 @@ TEST(Metrics, TruncatedRunUsesWhatItCovers) {
   EXPECT_EQ(m.plateaus_used, 3u);
   EXPECT_EQ(m.moves_used, 2u);
   EXPECT_NEAR(m.steady_state_max_mm, 0.9, 1e-12);
-  EXPECT_NEAR(m.steady_state_avg_mm, (0.3 + 0.3 + 0.9) / 3.0, 1e-12);
+  // the after-move windows 22-23 and 29-30 s; the starting plateau's 9-10 s apart
+  EXPECT_NEAR(m.steady_state_avg_mm, (0.3 + 0.9) / 2.0, 1e-12);
+  EXPECT_NEAR(m.starting_plateau_avg_mm, 0.3, 1e-12);
   EXPECT_NEAR(m.tracking_max_mm, 5.0, 1e-9);
   EXPECT_EQ(m.chattering_v_per_s, 0.0);
   EXPECT_EQ(m.u_power_share_above_10hz, 0.0);
@@ -188,8 +215,10 @@ TEST(Metrics, ShortPlateausSkippedEqualOnesMerged) {
   const RunMetrics m = ComputeMetrics(rows, ref);
   EXPECT_EQ(m.plateaus_used, 2u);
   EXPECT_EQ(m.moves_used, 2u);
+  // the after-move plateau's window (5-6 s); the merged starting plateau's (1-2 s) apart
   EXPECT_NEAR(m.steady_state_max_mm, 0.4, 1e-12);
-  EXPECT_NEAR(m.steady_state_avg_mm, 0.3, 1e-12);
+  EXPECT_NEAR(m.steady_state_avg_mm, 0.4, 1e-12);
+  EXPECT_NEAR(m.starting_plateau_avg_mm, 0.2, 1e-12);
   EXPECT_NEAR(m.tracking_max_mm, 1.0, 1e-12);
   EXPECT_NEAR(m.tracking_avg_mm, 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(m.segments.front().t_begin_s, 1.0);

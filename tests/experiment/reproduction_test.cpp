@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -58,6 +59,35 @@ TEST(RunReproduction, ParallelRunsEqualTheRunsOneAtATime) {
   }
 }
 
+// over three seeds: the paper's runs at seeds 1, 2, 3 (the files' 1 and the next two),
+// each the run made alone at that seed; the extra run and the logs at the first only
+TEST(RunReproduction, ThePapersRunsOverSeedsAreEachTheRunAtItsSeed) {
+  ReproductionOptions options;
+  options.experiments_dir = testing::ShortExperiments("repro_seeds", kFiles, kShortDuration_s);
+  options.experiment_files = kFiles;
+  options.jobs = 2;
+  options.seeds = 3;
+  const Reproduction r = RunReproduction(options);
+  ASSERT_EQ(r.seeds, (std::vector<std::uint64_t>{1, 2, 3}));
+  ASSERT_EQ(r.paper_runs_by_seed.size(), 3u);
+  EXPECT_EQ(r.logs.size(), 3u);
+  EXPECT_EQ(r.extra_runs.size(), 1u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(r.paper_runs_by_seed[k].size(), 2u);
+  ExperimentSpec spec = r.specs[1];  // 134 kg PPVA
+  const RunKey key{"134", "ppva"};
+  // 0.5 s runs: no move, no plateau of 1 s yet; the valve command's figures are defined
+  EXPECT_EQ(r.paper_runs.at(key).chattering_v_per_s,
+            r.paper_runs_by_seed[0].at(key).chattering_v_per_s);
+  spec.seed = 3;
+  const RunMetrics alone = ComputeMetrics(RunExperiment(spec, BuildArmModel(spec)), spec.joint1);
+  EXPECT_EQ(r.paper_runs_by_seed[2].at(key).u_max_abs_v, alone.u_max_abs_v);
+  EXPECT_EQ(r.paper_runs_by_seed[2].at(key).chattering_v_per_s, alone.chattering_v_per_s);
+  // another seed is another noise draw
+  EXPECT_NE(r.paper_runs_by_seed[1].at(key).chattering_v_per_s,
+            r.paper_runs_by_seed[2].at(key).chattering_v_per_s);
+  EXPECT_THROW(NoiseSeeds(0), InputError);
+}
+
 TEST(RunReproduction, ABadFileFailsBeforeAnyRun) {
   ReproductionOptions options;
   options.experiments_dir =
@@ -101,7 +131,8 @@ TEST(WriteReproduction, WritesEveryRunsLogAndTheReports) {
     EXPECT_EQ(io::FormatLogRow(back.back()), io::FormatLogRow(r.logs.at(key).back())) << spec.name;
     EXPECT_TRUE(std::filesystem::exists(out / "runs" / spec.name / "metrics.json"));
   }
-  for (const char* f : {"table3.csv", "table3.json", "extra_runs.json", "report.txt"}) {
+  for (const char* f : {"table3.csv", "table3.json", "table3_seeds.csv", "table3_seeds.json",
+                        "extra_runs.json", "report.txt"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   }
 }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -271,6 +273,75 @@ TEST(Table3Report, MassCaseJsonSpelling) {
   EXPECT_EQ(MassCaseJson("134").dump(), "134");
   EXPECT_EQ(MassCaseJson("variable"), "variable");
   EXPECT_EQ(MassCaseJson("134kg"), "134kg");
+}
+
+
+// the sample standard deviation (n - 1) of known values; undefined figures left out
+TEST(Table3OverSeeds, SpreadIsTheSampleMeanAndDeviation) {
+  const SeedSpread s = SpreadOf({1.0, 2.0, 3.0, 4.0, NAN});
+  EXPECT_EQ(s.n, 4u);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.sd, std::sqrt(5.0 / 3.0), 1e-15);
+  const SeedSpread one = SpreadOf({0.7});
+  EXPECT_EQ(one.n, 1u);
+  EXPECT_DOUBLE_EQ(one.mean, 0.7);
+  EXPECT_TRUE(std::isnan(one.sd));
+  EXPECT_EQ(SpreadOf({NAN}).n, 0u);
+}
+
+// three seeds: the paper's numbers scaled by 0.9, 1.0 and 1.1 give the paper's as the
+// mean and 0.1 of it as the deviation; the claims are counted per seed
+TEST(Table3OverSeeds, MeanAndDeviationBesideThePapersAndClaimsCountedPerSeed) {
+  const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
+  MetricsBySeed runs = {FromPaper(paper, 0.9), FromPaper(paper, 1.0), FromPaper(paper, 1.1)};
+  // at the third seed PPVA's 180.5 kg steady state rises above SPVA's
+  runs[2][{"180.5", "ppva"}].steady_state_avg_mm = 1.0;
+  const std::vector<std::uint64_t> seeds = {1, 2, 3};
+  const RunKey key{"134", "ppva"};
+  const std::vector<double> values = FigureOverSeeds(runs, key, "tracking_max_mm");
+  ASSERT_EQ(values.size(), 3u);
+  EXPECT_DOUBLE_EQ(values[1], 5.42);
+  EXPECT_THROW(FigureOverSeeds(runs, key, "no_such_figure"), InputError);
+
+  const Json j = Table3OverSeedsJson(runs, seeds, paper);
+  EXPECT_EQ(j.at("seeds").size(), 3u);
+  ASSERT_EQ(j.at("rows").size(), 8u);
+  const Json& row = j.at("rows").at(4);  // 134 kg PPVA in the paper's order
+  EXPECT_EQ(row.at("mass_case"), 134);
+  EXPECT_EQ(row.at("controller"), "ppva");
+  EXPECT_NEAR(row.at("tracking_max_mm").at("mean").get<double>(), 5.42, 1e-12);
+  EXPECT_NEAR(row.at("tracking_max_mm").at("sd").get<double>(), 0.542, 1e-12);
+  EXPECT_EQ(row.at("tracking_max_mm").at("paper").get<double>(), 5.42);
+  EXPECT_EQ(row.at("tracking_max_mm").at("n"), 3);
+  EXPECT_FALSE(row.at("chattering_v_per_s").contains("paper"));
+  const Json& claim = j.at("claims").at(0);  // 180.5 kg steady state
+  EXPECT_EQ(claim.at("holds"), 2);
+  EXPECT_EQ(claim.at("seeds"), 3);
+  EXPECT_EQ(claim.at("paper"), true);
+
+  const std::string text = FormatTable3OverSeeds(runs, seeds, paper);
+  EXPECT_NE(text.find("5.42 +- 0.54 / 5.42"), std::string::npos) << text;
+  EXPECT_NE(text.find(" 2 of 3  (paper PASS)  PPVA steady-state error below SPVA's at 180.5"),
+            std::string::npos)
+      << text;
+
+  // the means, max |u| the largest
+  runs[0][key].u_max_abs_v = 0.3;
+  runs[1][key].u_max_abs_v = 0.5;
+  runs[2][key].u_max_abs_v = 0.4;
+  const MetricsByRun mean = MeanOverSeeds(runs);
+  EXPECT_NEAR(mean.at(key).steady_state_avg_mm, 0.24, 1e-12);
+  EXPECT_EQ(mean.at(key).u_max_abs_v, 0.5);
+
+  const fs::path dir = TempDir("seeds");
+  WriteTable3OverSeeds(dir, runs, seeds, paper);
+  EXPECT_EQ(Json::parse(ReadText(dir / "table3_seeds.json")),
+            Table3OverSeedsJson(runs, seeds, paper));
+  const std::string csv = ReadText(dir / "table3_seeds.csv");
+  EXPECT_EQ(csv.rfind("mass_case,controller,steady_state_max_mm_mean,steady_state_max_mm_sd,", 0),
+            0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
 }
 
 }  // namespace

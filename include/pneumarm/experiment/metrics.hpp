@@ -4,14 +4,16 @@
 //  - plateau: a maximal stretch where the reference is constant (adjacent constant
 //    segments of equal value and the holds before and after the trajectory merge);
 //    its part covered by the log is used only if it lasts >= kSteadyStateWindow_s
-//  - steady-state error: max and mean |e| over the rows in the last
-//    kSteadyStateWindow_s of each used plateau, all windows pooled
-//  - the same split by what precedes the plateau: the starting plateau(s), where the run
-//    begins at rest on target before any move, apart from the plateaus that follow a
-//    move (the paper's "steady state" after a positioning); and beside the latter the
-//    creep rate: the least-squares slope of e over each such window, |slope| averaged
-//    over the windows [mm/s] (an unfinished settling shows as a rate, a settled piston
-//    as ~0)
+//  - steady-state error (Table 3's columns): max and mean |e| over the rows in the last
+//    kSteadyStateWindow_s of each used plateau that follows a move (the paper's "steady
+//    state" after a positioning), those windows pooled; a run without a move: over its
+//    starting plateau's window. The starting plateau(s), where the run begins at rest
+//    exactly on target before any move, are reported apart and not pooled: they measure
+//    the start, not a positioning. Beside the after-move windows: the creep rate, the
+//    least-squares slope of e over each window, |slope| averaged over the windows [mm/s]
+//    (an unfinished settling shows as a rate, a settled piston as ~0), and the window's
+//    max |e| over its mean |e|, averaged over the windows (1 for a frozen offset; a
+//    piston that hunts or is dithered by noise gives more)
 //  - tracking error: max, mean and RMS of |e| over the rows in moving (non-constant)
 //    segments, all moves pooled
 //  - chattering: total variation of u per second, sum_k |u_k - u_(k-1)| / (t_last -
@@ -51,7 +53,7 @@ struct SegmentError {
 struct RunMetrics {
   std::size_t rows = 0;
   double duration_s = 0.0;            // t_last - t_first
-  double steady_state_max_mm = 0.0;   // max |e|, last second of the plateaus
+  double steady_state_max_mm = 0.0;   // max |e|, last second of the after-move plateaus
   double steady_state_avg_mm = 0.0;   // mean |e|, same rows
   std::size_t plateaus_used = 0;
   double starting_plateau_max_mm = 0.0;     // max |e|, windows before the first move
@@ -59,6 +61,7 @@ struct RunMetrics {
   double after_move_steady_state_max_mm = 0.0;  // max |e|, windows after a move
   double after_move_steady_state_avg_mm = 0.0;  // mean |e|, same rows
   double creep_rate_mm_per_s = 0.0;         // mean |de/dt| fitted per after-move window
+  double window_max_over_mean = 0.0;        // mean over after-move windows of max / mean |e|
   double tracking_max_mm = 0.0;       // max |e| on the moving segments
   double tracking_avg_mm = 0.0;       // mean |e|, same rows
   double tracking_rms_mm = 0.0;       // sqrt(mean e^2), same rows

@@ -3,6 +3,7 @@
 // PPVA) and the extra PPVA scheduled on MuJoCo's inertia, in parallel over the cores,
 // then Table 3 beside the paper's numbers, the claims, and Figs. 4-9.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -24,22 +25,41 @@ struct ReproductionOptions {
   // another robot profile for every run (e.g. config/robot_rig.yaml); empty: each
   // experiment's own (config/robot.yaml)
   std::filesystem::path robot_file;
+  // noise seeds of the paper's eight runs: each run at its experiment's own seed s and at
+  // s + 1, ..., s + seeds - 1 (NoiseSeeds); every run independent and deterministic. The
+  // other runs, the logs and the figures are the first seed's
+  int seeds = 1;
 };
+
+// the run seeds of `count` noise seeds counted from `first` (an experiment's own seed, 1
+// in the shipped files): first, first + 1, ..., first + count - 1; fixed, so the same
+// command twice gives the same figures; throws InputError for count < 1
+std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first = 1);
 
 struct Reproduction {
   std::vector<ExperimentSpec> specs;  // in the order of experiment_files
   RunSet logs;                        // by (mass case, controller)
-  MetricsByRun paper_runs;            // the eight runs of Table 3
+  MetricsByRun paper_runs;            // the eight runs of Table 3 (at the first seed)
+  // the eight at every seed: element k at seed offset k (paper_runs_by_seed[0] is
+  // paper_runs), and the run seeds of the first spec
+  MetricsBySeed paper_runs_by_seed;
+  std::vector<std::uint64_t> seeds;
   MetricsByRun extra_runs;            // the others
   double wall_time_s = 0.0;           // simulation time of all runs, wall clock
 };
 
-// loads every spec first (so bad input fails before any run), then runs them
+// loads every spec first (so bad input fails before any run), then runs them, the
+// paper's eight at every seed
 Reproduction RunReproduction(const ReproductionOptions& options);
 
-// writes into `dir`: runs/<name>/{log.csv,metrics.json}, table3.csv, table3.json,
-// extra_runs.json, report.txt (the text of FormatTable3Report) and figures/*.png
+// writes into `dir`: runs/<name>/{log.csv,metrics.json}, table3.csv, table3.json (the
+// first seed), table3_seeds.csv, table3_seeds.json (over the seeds), extra_runs.json,
+// report.txt (FormatReproductionReport) and figures/*.png
 void WriteReproduction(const std::filesystem::path& dir, const Reproduction& r,
                        const PaperTable3& paper);
+
+// the text report: FormatTable3Report of the first seed, then, for more than one seed,
+// FormatTable3OverSeeds
+std::string FormatReproductionReport(const Reproduction& r, const PaperTable3& paper);
 
 }  // namespace pneumarm::experiment

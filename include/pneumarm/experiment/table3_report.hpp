@@ -4,6 +4,7 @@
 // text table "ours / paper" per column, and the paper's claims checked on our numbers.
 // Runs beyond the paper's eight (e.g. "ppva_mujoco") go to a file of their own.
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -91,6 +92,64 @@ std::string FormatProfileComparison(const MetricsByRun& nominal, const MetricsBy
                                     const PaperTable3& paper,
                                     const std::vector<RunKey>& calibration_rows,
                                     const std::string& other_name);
+
+// ---- Table 3 over noise seeds ---------------------------------------------------------
+
+// the paper's runs at each noise seed: element k holds the runs at the k-th seed
+using MetricsBySeed = std::vector<MetricsByRun>;
+
+// the sample mean and standard deviation (n - 1) of one figure over the seeds that
+// define it (NaN figures left out); sd is NaN for fewer than two
+struct SeedSpread {
+  double mean = 0.0;
+  double sd = 0.0;
+  std::size_t n = 0;  // seeds with a defined figure
+};
+SeedSpread SpreadOf(const std::vector<double>& values);
+
+// the figures summarised over seeds: the four Table 3 columns, the steady state's
+// starting plateau apart, creep rate and window max over mean, chattering (total
+// variation and the power share above 10 Hz) and max |u|, by their metrics.json names
+std::vector<std::string> SeedFigureNames();
+
+// `figure` (one of SeedFigureNames()) of `key` at every seed of `runs`, in seed order;
+// NaN where a seed lacks the run
+std::vector<double> FigureOverSeeds(const MetricsBySeed& runs, const RunKey& key,
+                                    const std::string& figure);
+
+// per run, every figure of SeedFigureNames() replaced by its mean over the seeds (max |u|
+// by its largest), the rest as at the first seed: what the one-seed tables and the
+// profile comparison show for several seeds
+MetricsByRun MeanOverSeeds(const MetricsBySeed& runs);
+
+// per claim of CheckPaperClaims, at how many of the seeds it holds on our numbers
+struct ClaimOverSeeds {
+  std::string claim;
+  std::optional<bool> paper;  // on the paper's numbers
+  std::size_t holds = 0;      // seeds where it holds
+  std::size_t decided = 0;    // seeds where it could be evaluated
+};
+std::vector<ClaimOverSeeds> CheckPaperClaimsOverSeeds(const MetricsBySeed& runs,
+                                                      const PaperTable3& paper);
+
+// Table 3 over the seeds as JSON: {"seeds": [...], "rows": [{"mass_case", "controller",
+// "<figure>": {"mean", "sd", "n", "paper"?}, ...}], "claims": [{"claim", "holds",
+// "seeds", "paper"}]}; sd null for one seed
+nlohmann::ordered_json Table3OverSeedsJson(const MetricsBySeed& runs,
+                                           const std::vector<std::uint64_t>& seeds,
+                                           const PaperTable3& paper);
+
+// writes DIR/table3_seeds.json (Table3OverSeedsJson) and DIR/table3_seeds.csv (one row
+// per run: mass_case, controller, then <figure>_mean, <figure>_sd per figure) atomically
+void WriteTable3OverSeeds(const std::filesystem::path& dir, const MetricsBySeed& runs,
+                          const std::vector<std::uint64_t>& seeds, const PaperTable3& paper);
+
+// the text: per paper run "mean +- sd / paper" for the four columns, the steady state's
+// max over mean (pooled, and within a window) beside the paper's pooled ratio, the
+// chattering's mean +- sd; then each claim with the seeds it holds at
+std::string FormatTable3OverSeeds(const MetricsBySeed& runs,
+                                  const std::vector<std::uint64_t>& seeds,
+                                  const PaperTable3& paper);
 
 // writes `file` (e.g. DIR/extra_runs.json) atomically: [{"mass_case", "controller",
 // ...MetricsToJson}] for runs outside the paper's eight, sorted by key

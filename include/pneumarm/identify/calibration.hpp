@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
 #include "pneumarm/experiment/table3_report.hpp"
 #include "pneumarm/input_error.hpp"
@@ -52,10 +53,9 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
 double Table3Objective(const experiment::MetricsByRun& ours, const experiment::PaperTable3& paper,
                        const std::vector<experiment::RunKey>& rows);
 
-// the run seeds of an objective over `count` noise seeds: the experiments' own seed
-// (`first`, 1 in the shipped files) and the next count - 1 (1, 2, ..., count); fixed, so
-// the same calibration run twice gives the same result
-std::vector<std::uint64_t> NoiseSeeds(int count, std::uint64_t first = 1);
+// the run seeds of an objective over `count` noise seeds (experiment::NoiseSeeds): the
+// experiments' own seed and the next count - 1
+using experiment::NoiseSeeds;
 
 // one evaluation of the objective
 struct Evaluation {
