@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "output_options.hpp"
@@ -21,24 +24,35 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     std::string out = "config/robot_rig.yaml";
     std::string robot;
     std::string experiments;
-    // CRS2 over 500 evaluations (3000 runs, about 10 min on 2 cores) wrote the shipped
-    // profile; BOBYQA stops after about 50 on the rough objective
-    int max_evaluations = 500;
+    // CRS2 over 200 evaluations of the two free unknowns (its population is 30) wrote
+    // the shipped profile; BOBYQA stops after about 50 on the rough objective
+    int max_evaluations = 200;
     std::string unknowns = "static-ratio";
     // 3: the roughness of a fine scan of the valve conductance falls from 0.019 (sd) at
     // one seed to 0.015 at three and 0.014 at five (docs/sensitivity.md, "The rig
     // objective's roughness"): three take most of what five give, at 3/5 of the cost
     int seeds = 3;
     std::string algorithm = "crs2";
+    // the free unknowns only (flow gain scale and true dead zone by default), the
+    // loop delay and the dry friction held (identify::RigFixedUnknowns)
+    bool fit_all = false;
+    // 9 points over each unknown's bounds: steps of 1/8 of the box, fine enough to see
+    // where the objective leaves the roughness, at 9 x 5 evaluations
+    int profile_points = 9;
+    // 10 seeds for the roughness and the fitted point's Table 3 rows
+    int report_seeds = 10;
+    std::string report;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Fit the rig profile: five physical unknowns (flow gain scale, Coulomb friction, "
-      "static/Coulomb ratio or valve hysteresis, loop delay, true valve dead zone) within "
-      "their bounds to the two 134 kg rows of Table 3 only (NLopt BOBYQA, CRS2 or MLSL; each "
-      "evaluation's runs in parallel, averaged over fixed noise seeds), and write the profile "
-      "with comments recording the fit");
+      "Fit the rig profile to the two 134 kg rows of Table 3 only: the unknowns Table 3 "
+      "pins (flow gain scale, true valve dead zone) within their bounds, the loop delay and "
+      "the dry friction held at stated values (--fit-all: all five; NLopt BOBYQA, CRS2 or "
+      "MLSL; each evaluation's runs in parallel, averaged over fixed noise seeds); then each "
+      "unknown's identifiability (the objective profiled over its bounds, the range within "
+      "the roughness over seeds) and the 134 kg rows over --report-seeds seeds; writes the "
+      "profile with comments recording all of it");
   AddOutputOption(cmd, "--out", opt->out,
                   "Rig profile to write (replaced when complete; it replaces only a rig profile "
                   "pneumarm calibrate wrote, never config/robot.yaml)")
@@ -72,10 +86,29 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
                   "searches)")
       ->check(CLI::IsMember({"bobyqa", "crs2", "mlsl"}))
       ->capture_default_str();
+  cmd->add_flag("--fit-all", opt->fit_all,
+                "Fit all five unknowns; by default the loop delay and the dry friction (F_c, "
+                "F_s/F_c), which Table 3 does not pin (the identifiability profile), are held at "
+                "stated values (1.8 ms, 25 N, 1.6) and only the others fitted");
+  cmd->add_option("--profile-points", opt->profile_points,
+                  "Identifiability: evaluations of the objective over each unknown's bounds, "
+                  "the others held at the fit (0: no profile)")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
+  cmd->add_option("--report-seeds", opt->report_seeds,
+                  "Noise seeds the fitted point is evaluated at for the objective's roughness "
+                  "(the tolerance of the identifiability ranges) and its Table 3 rows (mean "
+                  "and sd)")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
+  AddOutputOption(cmd, "--report", opt->report,
+                  "Also write the fit, the roughness, each unknown's profile and identifiable "
+                  "range, and the 134 kg rows over the report's seeds as JSON to this file");
   cmd->callback([opt, &run] {
     run = [opt] {
       // the output (its default included) before anything is read or fitted
       config::CheckOutput(OutputOf("calibrate", "--out"), opt->out);
+      if (!opt->report.empty()) config::CheckOutput(OutputOf("calibrate", "--report"), opt->report);
       const std::filesystem::path base = opt->robot.empty() ? config::DataPath("config/robot.yaml")
                                                             : std::filesystem::path(opt->robot);
       const std::filesystem::path dir = opt->experiments.empty()
@@ -96,8 +129,23 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       const std::vector<identify::CalibrationUnknown> unknowns =
           opt->unknowns == "hysteresis" ? identify::RigUnknownsWithHysteresis()
                                         : identify::RigUnknowns();
-      // the output is checked before the work starts
+      // the loop delay and the dry friction held, where the set has them
+      std::vector<identify::FixedUnknown> fixed;
+      if (!opt->fit_all) {
+        for (const identify::FixedUnknown& f : identify::RigFixedUnknowns()) {
+          for (const identify::CalibrationUnknown& u : unknowns) {
+            if (u.name == f.name) fixed.push_back(f);
+          }
+        }
+      }
+      const std::vector<identify::CalibrationUnknown> free = identify::FreeUnknowns(unknowns, fixed);
+      std::vector<experiment::ExperimentSpec> held = specs;
+      for (experiment::ExperimentSpec& s : held) {
+        s.pneumatics = identify::ApplyFixed(s.pneumatics, fixed);
+      }
+      // the outputs are checked before the work starts
       { config::AtomicFile probe(opt->out); }
+      if (!opt->report.empty()) { config::AtomicFile probe(opt->report); }
 
       identify::CalibrationOptions options;
       options.max_evaluations = opt->max_evaluations;
@@ -110,27 +158,50 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       }
       options.progress = [&](const identify::Evaluation& e, const identify::Evaluation& best) {
         std::fprintf(stderr, "[%3d/%d] ", e.index, opt->max_evaluations);
-        for (std::size_t i = 0; i < unknowns.size(); ++i) {
-          std::fprintf(stderr, "%s=%.4g ", unknowns[i].name.c_str(), e.values[i]);
+        for (std::size_t i = 0; i < free.size(); ++i) {
+          std::fprintf(stderr, "%s=%.4g ", free[i].name.c_str(), e.values[i]);
         }
         std::fprintf(stderr, "J=%.4f (best %.4f) %.1f s\n", e.objective, best.objective,
                      e.wall_s);
       };
       const identify::CalibrationResult result =
-          identify::Calibrate(specs, unknowns, paper, options);
+          identify::Calibrate(held, free, paper, options);
+      const std::vector<double> values = identify::MergeValues(unknowns, fixed, result.best.values);
       const pneumatics::ActuatorParams fitted =
-          identify::ApplyUnknowns(specs.front().pneumatics, unknowns, result.best.values);
+          identify::ApplyUnknowns(specs.front().pneumatics, unknowns, values);
       std::ostringstream command;
       command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
       if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
+      if (opt->fit_all) command << " --fit-all";
       command << " --seeds " << opt->seeds;
       command << " --algorithm " << opt->algorithm;
+      if (opt->profile_points != 9) command << " --profile-points " << opt->profile_points;
+      if (opt->report_seeds != 10) command << " --report-seeds " << opt->report_seeds;
       command << " --out " << opt->out;
-      const std::string text =
-          identify::RigProfileText(base_profile, unknowns, fitted, result, command.str());
+      std::optional<identify::IdentifiabilityReport> report;
+      if (opt->profile_points > 0) {
+        report = identify::ProfileIdentifiability(
+            specs, unknowns, fixed, values, paper,
+            experiment::NoiseSeeds(opt->seeds, result.first_seed),
+            experiment::NoiseSeeds(opt->report_seeds, result.first_seed), opt->profile_points,
+            [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+      }
+      const std::string text = identify::RigProfileText(base_profile, free, fitted, result,
+                                                        command.str(), fixed,
+                                                        report ? &*report : nullptr);
       config::AtomicFile out(opt->out);
       out.stream() << text;
       out.Commit();
+      if (!opt->report.empty()) {
+        config::AtomicFile json(opt->report);
+        json.stream() << identify::CalibrationReportJson(free, fixed, result,
+                                                         report ? &*report : nullptr, paper,
+                                                         command.str())
+                             .dump(2)
+                      << "\n";
+        json.Commit();
+      }
+      if (report) std::cout << identify::FormatIdentifiability(*report, paper);
       std::printf("%d evaluations (%s); best objective %.4f; wrote %s\n", result.evaluations,
                   result.stop_reason.c_str(), result.best.objective, opt->out.c_str());
       return 0;

@@ -36,6 +36,11 @@ const OutputFileKind kIdentifiedProfile{"a robot profile written by pneumarm ide
 const OutputFileKind kRigProfile{"a rig profile written by pneumarm calibrate", 0,
                                  "# pneumarm rig profile: ", ""};
 
+// calibrate --report: identify::CalibrationReportJson's first bytes (its "kind")
+const OutputFileKind kCalibrationReport{"a calibration report of pneumarm calibrate", 0,
+                                        "{\n  \"kind\": \"pneumarm calibration report\"",
+                                        ".json"};
+
 std::vector<OutputOption> MakeTable() {
   const auto folder = [](const char* command, const char* flag) {
     return OutputOption{command, flag, OutputShape::kFolder, {}};
@@ -62,6 +67,7 @@ std::vector<OutputOption> MakeTable() {
       folder("sweep gather", "--out"),
       folder("sweep analyze", "--out"),
       file("calibrate", "--out", {kRigProfile}),
+      file("calibrate", "--report", {kCalibrationReport}),
       folder("robustness", "--out"),
   };
 }

@@ -1,6 +1,7 @@
 #include "pneumarm/identify/calibration.hpp"
 
 #include <nlopt.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -104,6 +105,86 @@ std::vector<CalibrationUnknown> RigUnknownsWithHysteresis() {
          "keeps the base profile's ratio"};
   }
   return u;
+}
+
+std::vector<FixedUnknown> RigFixedUnknowns() {
+  return {
+      {"coulomb_n", 25.0,
+       "config/robot.yaml's F_c (an assumption there: about 5 % of A * p_supply for a "
+       "lubricated 32 mm seal); Table 3 does not pin it (calibrate's identifiability)"},
+      {"static_to_coulomb_ratio", 1.6,
+       "config/robot.yaml's F_s / F_c = 40 / 25 (an assumption there); Table 3 does not pin "
+       "it"},
+      {"loop_delay_s", 0.0018,
+       "one control period of the paper's 1.8 ms dSPACE cycle (the command computed from a "
+       "sample goes out at the next tick): an assumption, as no log of the paper's rig exists "
+       "to identify it from; 0 to 15 ms move the 134 kg rows within the roughness"},
+  };
+}
+
+std::vector<CalibrationUnknown> FreeUnknowns(const std::vector<CalibrationUnknown>& unknowns,
+                                             const std::vector<FixedUnknown>& fixed) {
+  std::vector<CalibrationUnknown> free;
+  for (const CalibrationUnknown& u : unknowns) {
+    const bool is_fixed = std::any_of(fixed.begin(), fixed.end(),
+                                      [&](const FixedUnknown& f) { return f.name == u.name; });
+    if (!is_fixed) free.push_back(u);
+  }
+  return free;
+}
+
+std::vector<double> MergeValues(const std::vector<CalibrationUnknown>& unknowns,
+                                const std::vector<FixedUnknown>& fixed,
+                                const std::vector<double>& free_values) {
+  for (const FixedUnknown& f : fixed) {
+    if (std::none_of(unknowns.begin(), unknowns.end(),
+                     [&](const CalibrationUnknown& u) { return u.name == f.name; })) {
+      throw InputError("calibrate: the fixed unknown '" + f.name + "' is not one of the unknowns");
+    }
+  }
+  std::vector<double> values;
+  std::size_t next = 0;
+  for (const CalibrationUnknown& u : unknowns) {
+    const auto it = std::find_if(fixed.begin(), fixed.end(),
+                                 [&](const FixedUnknown& f) { return f.name == u.name; });
+    if (it != fixed.end()) {
+      values.push_back(it->value);
+    } else {
+      if (next >= free_values.size()) break;
+      values.push_back(free_values[next++]);
+    }
+  }
+  if (values.size() != unknowns.size() || next != free_values.size()) {
+    throw InputError("calibrate: " + std::to_string(free_values.size()) +
+                     " fitted values for " + std::to_string(FreeUnknowns(unknowns, fixed).size()) +
+                     " free unknowns");
+  }
+  return values;
+}
+
+pneumatics::ActuatorParams ApplyFixed(const pneumatics::ActuatorParams& params,
+                                      const std::vector<FixedUnknown>& fixed) {
+  // every unknown either set names, the default set's order first
+  std::vector<CalibrationUnknown> all = RigUnknowns();
+  for (const CalibrationUnknown& u : RigUnknownsWithHysteresis()) {
+    if (std::none_of(all.begin(), all.end(),
+                     [&](const CalibrationUnknown& a) { return a.name == u.name; })) {
+      all.push_back(u);
+    }
+  }
+  std::vector<CalibrationUnknown> set;
+  std::vector<double> values;
+  for (const CalibrationUnknown& u : all) {
+    for (const FixedUnknown& f : fixed) {
+      if (f.name != u.name) continue;
+      set.push_back(u);
+      values.push_back(f.value);
+    }
+  }
+  if (set.size() != fixed.size()) {
+    throw InputError("calibrate: a fixed unknown is not one of the calibration's unknowns");
+  }
+  return ApplyUnknowns(params, set, values);
 }
 
 pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nominal,
@@ -226,6 +307,7 @@ Evaluation Evaluate(const std::vector<experiment::ExperimentSpec>& specs,
     e.seed_objectives.push_back(Table3Objective(by_run, paper, keys));
     sum += e.seed_objectives.back();
     if (k == 0) e.metrics = by_run;
+    e.metrics_by_seed.push_back(std::move(by_run));
   }
   e.objective = sum / static_cast<double>(seeds.size());
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -324,6 +406,221 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   return result;
 }
 
+std::string IdentifiabilityVerdict(double within_lower, double within_upper, double lower,
+                                   double upper) {
+  const bool at_lower = within_lower <= lower;
+  const bool at_upper = within_upper >= upper;
+  if (at_lower && at_upper) return "not identifiable";
+  if (at_lower) return "bounded above";
+  if (at_upper) return "bounded below";
+  return "pinned";
+}
+
+IdentifiabilityReport ProfileIdentifiability(
+    const std::vector<experiment::ExperimentSpec>& specs,
+    const std::vector<CalibrationUnknown>& unknowns, const std::vector<FixedUnknown>& fixed,
+    const std::vector<double>& values, const experiment::PaperTable3& paper,
+    const std::vector<std::uint64_t>& search_seeds,
+    const std::vector<std::uint64_t>& report_seeds, int points,
+    const std::function<void(const std::string&)>& progress) {
+  if (values.size() != unknowns.size()) {
+    throw InputError("ProfileIdentifiability: " + std::to_string(values.size()) +
+                     " values for " + std::to_string(unknowns.size()) + " unknowns");
+  }
+  if (points < 2) throw InputError("ProfileIdentifiability: at least 2 points per unknown");
+  if (report_seeds.size() < 2) {
+    throw InputError("ProfileIdentifiability: the roughness needs at least 2 report seeds");
+  }
+  IdentifiabilityReport report;
+  report.search_seeds = search_seeds;
+  report.report_seeds = report_seeds;
+  const Evaluation centre = Evaluate(specs, unknowns, values, paper, search_seeds);
+  report.objective = centre.objective;
+  report.at_report_seeds = Evaluate(specs, unknowns, values, paper, report_seeds);
+  const std::vector<double>& j = report.at_report_seeds.seed_objectives;
+  double mean = 0.0;
+  for (double x : j) mean += x / static_cast<double>(j.size());
+  double squares = 0.0;
+  for (double x : j) squares += (x - mean) * (x - mean);
+  report.seed_sd = std::sqrt(squares / static_cast<double>(j.size() - 1));
+  report.tolerance =
+      2.0 * report.seed_sd / std::sqrt(static_cast<double>(search_seeds.size()));
+  if (progress) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "profile: objective %.4f at the point (%zu seeds), %.4f +- %.4f (sd) over "
+                  "%zu seeds; tolerance %.4f",
+                  report.objective, search_seeds.size(), report.at_report_seeds.objective,
+                  report.seed_sd, report_seeds.size(), report.tolerance);
+    progress(line);
+  }
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const CalibrationUnknown& u = unknowns[i];
+    UnknownProfile p;
+    p.name = u.name;
+    p.unit = u.unit;
+    p.fixed = std::any_of(fixed.begin(), fixed.end(),
+                          [&](const FixedUnknown& f) { return f.name == u.name; });
+    p.value = values[i];
+    p.lower = u.lower;
+    p.upper = u.upper;
+    p.points.push_back({values[i], centre.objective});
+    // evenly over the bounds, and 1 % and 3 % of the box either side of the point (a
+    // steep unknown leaves the tolerance between two grid points)
+    std::vector<double> at_values;
+    for (int k = 0; k < points; ++k) {
+      at_values.push_back(u.lower + (u.upper - u.lower) * k / (points - 1));
+    }
+    for (double step : {-0.03, -0.01, 0.01, 0.03}) {
+      const double v = values[i] + step * (u.upper - u.lower);
+      if (v > u.lower && v < u.upper) at_values.push_back(v);
+    }
+    for (const double v : at_values) {
+      if (v == values[i]) continue;
+      std::vector<double> at = values;
+      at[i] = v;
+      const Evaluation e = Evaluate(specs, unknowns, at, paper, search_seeds);
+      p.points.push_back({v, e.objective});
+      if (progress) {
+        char line[200];
+        std::snprintf(line, sizeof line, "profile %s = %.6g: objective %.4f", u.name.c_str(), v,
+                      e.objective);
+        progress(line);
+      }
+    }
+    std::sort(p.points.begin(), p.points.end(),
+              [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
+    double best = std::numeric_limits<double>::infinity();
+    for (const ProfilePoint& q : p.points) best = std::min(best, q.objective);
+    p.within_lower = std::numeric_limits<double>::infinity();
+    p.within_upper = -std::numeric_limits<double>::infinity();
+    for (const ProfilePoint& q : p.points) {
+      if (q.objective <= best + report.tolerance) {
+        p.within_lower = std::min(p.within_lower, q.value);
+        p.within_upper = std::max(p.within_upper, q.value);
+      }
+    }
+    p.verdict = IdentifiabilityVerdict(p.within_lower, p.within_upper, p.lower, p.upper);
+    report.unknowns.push_back(std::move(p));
+  }
+  return report;
+}
+
+namespace {
+
+// the 134 kg rows (or whatever the evaluation ran) over the report's seeds
+std::string Table3RowsOverSeeds(const IdentifiabilityReport& r,
+                                const experiment::PaperTable3& paper) {
+  const std::string table =
+      experiment::FormatTable3OverSeeds(r.at_report_seeds.metrics_by_seed, r.report_seeds, paper);
+  // only the rows of the runs evaluated (the others print as "-")
+  std::istringstream in(table);
+  std::ostringstream out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("- / ") != std::string::npos) continue;   // a row without our runs
+    if (line.find("The paper's claims") != std::string::npos) break;
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string FormatIdentifiability(const IdentifiabilityReport& r,
+                                  const experiment::PaperTable3& paper) {
+  std::ostringstream out;
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "Identifiability: each unknown profiled over its bounds (evenly, and 1 % and 3 % of the box either side), the others held; the "
+                "objective's roughness: sd %.4f over %zu seeds, so the tolerance on a mean over "
+                "%zu seed(s) is 2 sd / sqrt(%zu) = %.4f (objective at the point %.4f)\n",
+                r.seed_sd, r.report_seeds.size(), r.search_seeds.size(), r.search_seeds.size(),
+                r.tolerance, r.objective);
+  out << line;
+  std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-30s %-18s %s\n", "unknown", "", "value",
+                "within tolerance", "verdict", "profile min..max");
+  out << line;
+  for (const UnknownProfile& p : r.unknowns) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const ProfilePoint& q : p.points) {
+      lo = std::min(lo, q.objective);
+      hi = std::max(hi, q.objective);
+    }
+    char range[96];
+    std::snprintf(range, sizeof range, "[%.4g, %.4g] of [%.4g, %.4g]", p.within_lower,
+                  p.within_upper, p.lower, p.upper);
+    char value[64];
+    std::snprintf(value, sizeof value, "%.6g %s", p.value, p.unit.c_str());
+    char span[64];
+    std::snprintf(span, sizeof span, "%.3f..%.3f", lo, hi);
+    std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-30s %-18s %s\n", p.name.c_str(),
+                  p.fixed ? "fixed" : "fitted", value, range, p.verdict.c_str(), span);
+    out << line;
+  }
+  out << "The fitted point over " << r.report_seeds.size() << " seeds:\n"
+      << Table3RowsOverSeeds(r, paper);
+  return out.str();
+}
+
+nlohmann::ordered_json CalibrationReportJson(const std::vector<CalibrationUnknown>& unknowns,
+                                             const std::vector<FixedUnknown>& fixed,
+                                             const CalibrationResult& result,
+                                             const IdentifiabilityReport* report,
+                                             const experiment::PaperTable3& paper,
+                                             const std::string& command) {
+  using Json = nlohmann::ordered_json;
+  Json j;
+  j["kind"] = kCalibrationReportKind;
+  j["command"] = command;
+  Json fx = Json::array();
+  for (const FixedUnknown& f : fixed) {
+    fx.push_back({{"name", f.name}, {"value", f.value}, {"source", f.source}});
+  }
+  j["fixed"] = std::move(fx);
+  Json fitted = Json::array();
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const CalibrationUnknown& u = unknowns[i];
+    fitted.push_back({{"name", u.name},
+                      {"unit", u.unit},
+                      {"value", result.best.values.at(i)},
+                      {"lower", u.lower},
+                      {"upper", u.upper},
+                      {"bounds_source", u.bounds_source}});
+  }
+  j["fitted"] = std::move(fitted);
+  j["search"] = {{"algorithm", SearchAlgorithmNloptName(result.algorithm)},
+                 {"evaluations", result.evaluations},
+                 {"stop_reason", result.stop_reason},
+                 {"seeds", NoiseSeeds(result.seeds, result.first_seed)},
+                 {"best_objective", result.best.objective},
+                 {"best_seed_objectives", result.best.seed_objectives}};
+  if (report != nullptr) {
+    j["roughness"] = {{"report_seeds", report->report_seeds},
+                      {"seed_objectives", report->at_report_seeds.seed_objectives},
+                      {"seed_sd", report->seed_sd},
+                      {"tolerance", report->tolerance},
+                      {"objective_at_point", report->objective}};
+    Json profiles = Json::array();
+    for (const UnknownProfile& p : report->unknowns) {
+      Json pts = Json::array();
+      for (const ProfilePoint& q : p.points) pts.push_back({q.value, q.objective});
+      profiles.push_back({{"name", p.name},
+                          {"unit", p.unit},
+                          {"fixed", p.fixed},
+                          {"value", p.value},
+                          {"bounds", {p.lower, p.upper}},
+                          {"within_tolerance", {p.within_lower, p.within_upper}},
+                          {"verdict", p.verdict},
+                          {"points", std::move(pts)}});
+    }
+    j["identifiability"] = std::move(profiles);
+    j["table3_over_seeds"] = experiment::Table3OverSeedsJson(
+        report->at_report_seeds.metrics_by_seed, report->report_seeds, paper);
+  }
+  return j;
+}
+
 std::map<std::string, std::string> ChangedKeyNotes(const spec::RobotProfile& base,
                                                    const spec::RobotProfile& changed,
                                                    const std::string& how) {
@@ -350,16 +647,30 @@ std::vector<std::string> CommentLines(const std::string& text) {
 std::string RigProfileText(const spec::RobotProfile& base,
                            const std::vector<CalibrationUnknown>& unknowns,
                            const pneumatics::ActuatorParams& fitted,
-                           const CalibrationResult& result, const std::string& command) {
+                           const CalibrationResult& result, const std::string& command,
+                           const std::vector<FixedUnknown>& fixed,
+                           const IdentifiabilityReport* report) {
   spec::RobotProfile rig = base;
   rig.pneumatics = fitted;
-  const std::map<std::string, std::string> notes =
+  std::map<std::string, std::string> notes =
       ChangedKeyNotes(base, rig, "fitted by pneumarm calibrate");
+  if (!fixed.empty()) {
+    // the keys the fixed unknowns set are held, not fitted
+    spec::RobotProfile held = base;
+    held.pneumatics = ApplyFixed(base.pneumatics, fixed);
+    for (const auto& [path, note] :
+         ChangedKeyNotes(base, held, "held at a stated value by pneumarm calibrate")) {
+      notes[path] = note;
+    }
+  }
   std::ostringstream head;
   head << "# pneumarm rig profile: config/robot.yaml (the paper's design model) with "
        << unknowns.size() << " physical\n"
        << "# unknowns fitted to the two 134 kg rows of the paper's Table 3 ONLY (PPVA and "
-          "SPVA); the\n# other six rows are predictions. Written by:\n#   "
+          "SPVA)";
+  if (!fixed.empty()) head << ", " << fixed.size() << " held at stated values";
+  head << "; the\n# other six rows are checked (their tracking columns follow from eq. 5's "
+          "mass scaling).\n# Written by:\n#   "
        << command << "\n"
        << "# Objective: the mean over " << result.seeds << " noise seed(s) (run seeds "
        << result.first_seed << ".."
@@ -375,6 +686,32 @@ std::string RigProfileText(const spec::RobotProfile& base,
     head << "#   " << u.name << " = " << RoundTripText(result.best.values[i]) << " " << u.unit
          << "  [" << RoundTripText(u.lower) << ", " << RoundTripText(u.upper) << "]; start "
          << RoundTripText(u.start) << "; " << u.bounds_source << "\n";
+  }
+  if (!fixed.empty()) {
+    head << "# Held at stated values (Table 3 does not pin them; the profile below):\n";
+    for (const FixedUnknown& f : fixed) {
+      head << "#   " << f.name << " = " << RoundTripText(f.value) << "; " << f.source << "\n";
+    }
+  }
+  if (report != nullptr) {
+    std::istringstream lines(FormatIdentifiability(*report, experiment::PaperTable3{}));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("The fitted point over", 0) == 0) break;
+      head << "# " << line << "\n";
+    }
+    head << "# Over the report's seeds, 134 kg [mm] (mean +- sd):\n";
+    for (const auto& [key, unused] : report->at_report_seeds.metrics) {
+      head << "#   " << key.mass_case << " " << key.controller << ":";
+      for (const char* figure :
+           {"steady_state_max_mm", "steady_state_avg_mm", "tracking_max_mm", "tracking_avg_mm"}) {
+        const experiment::SeedSpread sp = experiment::SpreadOf(experiment::FigureOverSeeds(
+            report->at_report_seeds.metrics_by_seed, key, figure));
+        char cell[80];
+        std::snprintf(cell, sizeof cell, " %s %.3f +- %.3f", figure, sp.mean, sp.sd);
+        head << cell;
+      }
+      head << "\n";
+    }
   }
   head << "# The best evaluation's figures at run seed " << result.first_seed
        << " [mm] (the paper's are in\n"

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "../support/files.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/experiment/metrics.hpp"
@@ -313,6 +315,107 @@ TEST(Calibration, TheGlobalSearchRepeatsFromItsFixedStream) {
     farthest = std::max(farthest, std::abs(p[1] - u[1].start) / (u[1].upper - u[1].lower));
   }
   EXPECT_GT(farthest, 0.3);
+}
+
+// the default fixes the loop delay and the dry friction at stated values and fits the
+// flow gain and the true dead zone; the values merge back in the unknowns' order
+TEST(Calibration, TheDelayAndTheDryFrictionAreHeldTheRestFitted) {
+  const std::vector<CalibrationUnknown> u = RigUnknowns();
+  const std::vector<FixedUnknown> fixed = RigFixedUnknowns();
+  for (const FixedUnknown& f : fixed) EXPECT_FALSE(f.source.empty()) << f.name;
+  const std::vector<CalibrationUnknown> free = FreeUnknowns(u, fixed);
+  ASSERT_EQ(free.size(), 2u);
+  EXPECT_EQ(free[0].name, "flow_gain_scale");
+  EXPECT_EQ(free[1].name, "dead_zone_fraction");
+  const std::vector<double> values = MergeValues(u, fixed, {0.4, 0.052});
+  EXPECT_EQ(values, (std::vector<double>{0.4, 25.0, 1.6, 0.0018, 0.052}));
+  EXPECT_THROW(MergeValues(u, fixed, {0.4}), InputError);
+  EXPECT_THROW(MergeValues(u, {{"viscous_gain", 1.0, "x"}}, {0.4, 0.052}), InputError);
+  // held on the plant as the fit's would be: F_c before F_s / F_c, whatever the order given
+  pneumatics::ActuatorParams base;
+  base.friction.coulomb_n = 10.0;
+  base.friction.static_n = 10.0;
+  const pneumatics::ActuatorParams held =
+      ApplyFixed(base, {fixed[2], fixed[1], fixed[0]});
+  EXPECT_EQ(held.loop_delay_s, 0.0018);
+  EXPECT_EQ(held.friction.coulomb_n, 25.0);
+  EXPECT_NEAR(held.friction.static_n, 40.0, 1e-12);
+  EXPECT_EQ(ApplyUnknowns(base, u, values).friction.static_n, held.friction.static_n);
+  // the written profile names them held, not fitted, with their sources
+  const spec::RobotProfile profile =
+      spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot.yaml");
+  CalibrationResult result;
+  result.best.values = {0.4, 0.052};
+  result.best.objective = 0.3;
+  const std::string text =
+      RigProfileText(profile, free, ApplyUnknowns(profile.pneumatics, u, values), result,
+                     "pneumarm calibrate", fixed);
+  EXPECT_NE(text.find("held at a stated value by pneumarm calibrate; nominal 0"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("#   loop_delay_s = 0.0018; one control period"), std::string::npos);
+  EXPECT_NE(text.find("dead_zone_fraction = 0.052 -  [0.03, 0.07]"), std::string::npos);
+}
+
+TEST(Calibration, TheVerdictSaysWhichSidesTable3Sets) {
+  EXPECT_EQ(IdentifiabilityVerdict(0.4, 0.5, 0.2, 1.0), "pinned");
+  EXPECT_EQ(IdentifiabilityVerdict(0.2, 0.5, 0.2, 1.0), "bounded above");
+  EXPECT_EQ(IdentifiabilityVerdict(0.4, 1.0, 0.2, 1.0), "bounded below");
+  EXPECT_EQ(IdentifiabilityVerdict(0.2, 1.0, 0.2, 1.0), "not identifiable");
+}
+
+// on 20 s runs (one plateau after a move): a dead zone 2 % wider than the driver's
+// estimate (0.1 V left uncompensated, about 5 mm of rest error at kp = 17.9 V/m) is
+// far outside the roughness of the best, so the profile pins the dead zone from above
+TEST(Calibration, TheProfileSeesTheDeadZoneAndReportsItsRoughness) {
+  std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));
+  for (experiment::ExperimentSpec& s : specs) s.duration_s = 20.0;
+  const std::vector<CalibrationUnknown> u = FreeUnknowns(RigUnknowns(), RigFixedUnknowns());
+  for (experiment::ExperimentSpec& s : specs) {
+    s.pneumatics = ApplyFixed(s.pneumatics, RigFixedUnknowns());
+  }
+  const std::vector<double> values = {0.4, 0.05};
+  const experiment::PaperTable3 paper = PaperFile();
+  int lines = 0;
+  const IdentifiabilityReport r = ProfileIdentifiability(
+      specs, u, {}, values, paper, NoiseSeeds(1), NoiseSeeds(2), 3,
+      [&](const std::string&) { ++lines; });
+  ASSERT_EQ(r.unknowns.size(), 2u);
+  ASSERT_EQ(r.at_report_seeds.seed_objectives.size(), 2u);
+  const double d = r.at_report_seeds.seed_objectives[1] - r.at_report_seeds.seed_objectives[0];
+  EXPECT_NEAR(r.seed_sd, std::abs(d) / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(r.tolerance, 2.0 * r.seed_sd, 1e-12);
+  // the report's first seed is the search's: the same runs
+  EXPECT_EQ(r.at_report_seeds.seed_objectives[0], r.objective);
+  for (const UnknownProfile& p : r.unknowns) {
+    SCOPED_TRACE(p.name);
+    // the bounds, the point, and 1 % and 3 % either side where inside
+    EXPECT_GE(p.points.size(), 6u);
+    EXPECT_EQ(p.points.front().value, p.lower);
+    EXPECT_EQ(p.points.back().value, p.upper);
+    for (std::size_t k = 1; k < p.points.size(); ++k) {
+      EXPECT_LT(p.points[k - 1].value, p.points[k].value);
+    }
+    EXPECT_LE(p.within_lower, p.within_upper);
+    EXPECT_EQ(p.verdict, IdentifiabilityVerdict(p.within_lower, p.within_upper, p.lower, p.upper));
+  }
+  const UnknownProfile& dz = r.unknowns[1];
+  EXPECT_GT(dz.points.back().objective, r.objective + r.tolerance + 1.0);
+  EXPECT_LT(dz.within_upper, dz.upper);
+  EXPECT_GT(lines, 10);
+  // the JSON: its kind first, the roughness and each profile
+  CalibrationResult fit;
+  fit.best.values = values;
+  const nlohmann::ordered_json j = CalibrationReportJson(u, {}, fit, &r, paper, "pneumarm calibrate");
+  EXPECT_EQ(j.begin().key(), "kind");
+  EXPECT_EQ(j.at("kind"), kCalibrationReportKind);
+  EXPECT_EQ(j.at("identifiability").size(), 2u);
+  EXPECT_EQ(j.at("identifiability").at(1).at("verdict"), dz.verdict);
+  EXPECT_EQ(j.at("roughness").at("tolerance").get<double>(), r.tolerance);
+  EXPECT_EQ(j.at("table3_over_seeds").at("rows").size(), 2u);
+  const std::string text = FormatIdentifiability(r, paper);
+  EXPECT_NE(text.find("dead_zone_fraction"), std::string::npos) << text;
+  EXPECT_NE(text.find("134       PPVA"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
@@ -39,6 +41,35 @@ std::vector<CalibrationUnknown> RigUnknowns();
 // base profile's
 std::vector<CalibrationUnknown> RigUnknownsWithHysteresis();
 
+// an unknown Table 3 cannot see (its identifiability profile spans the bounds within the
+// objective's roughness), held at a stated value instead of fitted
+struct FixedUnknown {
+  std::string name;    // one of RigUnknowns()'s (or RigUnknownsWithHysteresis()'s)
+  double value = 0.0;  // [the unknown's unit]
+  std::string source;  // where the value comes from
+};
+
+// the default fixed set: the loop delay at one control period, the dry friction (F_c and
+// F_s / F_c) at config/robot.yaml's values; the sources in the code
+std::vector<FixedUnknown> RigFixedUnknowns();
+
+// `unknowns` without those named in `fixed`, in their order
+std::vector<CalibrationUnknown> FreeUnknowns(const std::vector<CalibrationUnknown>& unknowns,
+                                             const std::vector<FixedUnknown>& fixed);
+
+// the values of all `unknowns`: each fixed one's stated value, the free ones' from
+// `free_values` (in FreeUnknowns' order); throws InputError for a fixed name that is not
+// an unknown, or a count mismatch
+std::vector<double> MergeValues(const std::vector<CalibrationUnknown>& unknowns,
+                                const std::vector<FixedUnknown>& fixed,
+                                const std::vector<double>& free_values);
+
+// `params` with each fixed unknown at its value (in RigUnknowns()' order, so that F_c
+// comes before F_s / F_c); throws InputError for a name no unknown has or a value
+// outside its bounds
+pneumatics::ActuatorParams ApplyFixed(const pneumatics::ActuatorParams& params,
+                                      const std::vector<FixedUnknown>& fixed);
+
 // `nominal` with the unknowns at `values` (same order as `unknowns`: those of
 // RigUnknowns() or RigUnknownsWithHysteresis(), or dead_zone_positive_fraction,
 // dead_zone_negative_fraction (one side each), static_excess_n (F_s = F_c + it, after
@@ -64,6 +95,7 @@ struct Evaluation {
   double objective = 0.0;      // mean of seed_objectives
   std::vector<double> seed_objectives;  // Table3Objective of each seed's runs, in seed order
   experiment::MetricsByRun metrics;     // of the runs at the first seed (what reproduce runs)
+  experiment::MetricsBySeed metrics_by_seed;  // of the runs at every seed, in seed order
   double wall_s = 0.0;                  // wall time of the runs
 };
 
@@ -116,6 +148,77 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
                             const experiment::PaperTable3& paper,
                             const CalibrationOptions& options);
 
+// ---- identifiability ---------------------------------------------------------------
+
+// one evaluation of a profile: the unknown at `value`, the others at the profiled point
+struct ProfilePoint {
+  double value = 0.0;
+  double objective = 0.0;  // mean over the search's seeds
+};
+
+// how far one unknown is pinned: the objective profiled over its bounds with the others
+// held, and the values whose objective lies within the roughness of the best
+struct UnknownProfile {
+  std::string name;
+  std::string unit;
+  bool fixed = false;         // held at a stated value, not fitted
+  double value = 0.0;         // at the profiled point
+  double lower = 0.0;         // its bounds
+  double upper = 0.0;
+  std::vector<ProfilePoint> points;  // increasing value, the profiled point among them
+  double within_lower = 0.0;  // the smallest and largest value of the points within
+  double within_upper = 0.0;  //   tolerance of the profile's best
+  // "pinned" (the range touches neither bound), "bounded below" / "bounded above" (it
+  // reaches one bound: Table 3 sets only the other side) or "not identifiable" (both)
+  std::string verdict;
+};
+
+struct IdentifiabilityReport {
+  std::vector<std::uint64_t> search_seeds;  // what each profile point averages over
+  double objective = 0.0;                   // at the profiled point, over search_seeds
+  // the roughness: the objective at the profiled point at each of the report's seeds,
+  // their sample sd, and the tolerance 2 sd / sqrt(search seeds) (two standard errors of
+  // a mean over the search's seeds)
+  Evaluation at_report_seeds;
+  std::vector<std::uint64_t> report_seeds;
+  double seed_sd = 0.0;
+  double tolerance = 0.0;
+  std::vector<UnknownProfile> unknowns;
+};
+
+// the profile of every one of `unknowns` (fixed ones too: that is the evidence for
+// fixing them) about `values`, `points` evaluations evenly over its bounds plus the point
+// itself, each over `search_seeds`; the roughness from `report_seeds` (at least 2).
+// `progress`, if set, is called after each evaluation with a line of text
+IdentifiabilityReport ProfileIdentifiability(
+    const std::vector<experiment::ExperimentSpec>& specs,
+    const std::vector<CalibrationUnknown>& unknowns, const std::vector<FixedUnknown>& fixed,
+    const std::vector<double>& values, const experiment::PaperTable3& paper,
+    const std::vector<std::uint64_t>& search_seeds,
+    const std::vector<std::uint64_t>& report_seeds, int points,
+    const std::function<void(const std::string&)>& progress = {});
+
+// the verdict of UnknownProfile from its range and bounds
+std::string IdentifiabilityVerdict(double within_lower, double within_upper, double lower,
+                                   double upper);
+
+// the text: the roughness, then per unknown its value, the range within tolerance, the
+// verdict, and whether it is fitted or fixed (with the source); then the 134 kg rows of
+// Table 3 over the report's seeds
+std::string FormatIdentifiability(const IdentifiabilityReport& report,
+                                  const experiment::PaperTable3& paper);
+
+// calibrate --report's JSON: "kind" first (what the output check recognises), the
+// command, the fixed and the fitted unknowns, the search, the roughness, the profiles and
+// the 134 kg rows over the report's seeds (Table3OverSeedsJson)
+inline constexpr const char* kCalibrationReportKind = "pneumarm calibration report";
+nlohmann::ordered_json CalibrationReportJson(const std::vector<CalibrationUnknown>& unknowns,
+                                             const std::vector<FixedUnknown>& fixed,
+                                             const CalibrationResult& result,
+                                             const IdentifiabilityReport* report,
+                                             const experiment::PaperTable3& paper,
+                                             const std::string& command);
+
 // the notes of WriteRobotProfile for every key whose value differs between `base` and
 // `changed`: "<how>; nominal <base's value>"
 std::map<std::string, std::string> ChangedKeyNotes(const spec::RobotProfile& base,
@@ -129,9 +232,14 @@ std::vector<std::string> CommentLines(const std::string& text);
 // the one writer (spec/robot_profile.hpp), each changed key marked as fitted with its
 // nominal value, under a header recording what was fitted, the bounds, the objective,
 // the result and `command`
+// `unknowns` are the fitted ones (result.best.values' order); `fixed` those held at
+// stated values; `report`, if given, adds each unknown's identifiability and the 134 kg
+// rows over the report's seeds
 std::string RigProfileText(const spec::RobotProfile& base,
                            const std::vector<CalibrationUnknown>& unknowns,
                            const pneumatics::ActuatorParams& fitted,
-                           const CalibrationResult& result, const std::string& command);
+                           const CalibrationResult& result, const std::string& command,
+                           const std::vector<FixedUnknown>& fixed = {},
+                           const IdentifiabilityReport* report = nullptr);
 
 }  // namespace pneumarm::identify
