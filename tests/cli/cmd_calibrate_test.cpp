@@ -64,4 +64,21 @@ TEST(CalibrateCli, AnUnwritableOutputIsRefusedBeforeAnyRun) {
   EXPECT_NE(r.out.find("/nonexistent_folder"), std::string::npos) << r.out;
 }
 
+// --report replaces only a report calibrate wrote: a user's JSON file is refused before
+// any run, and the profile is not written
+TEST(CalibrateCli, AReportOverAnotherFileIsRefusedBeforeAnyRun) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("calibrate_cli_report");
+  {
+    std::ofstream mine(dir / "notes.json");
+    mine << "{\"mine\": true}\n";
+  }
+  const auto r = RunPneumarm("calibrate --report " + (dir / "notes.json").string() + " --out " +
+                             (dir / "rig.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--report"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "rig.yaml"));
+  const auto points = RunPneumarm("calibrate --profile-points 1 --out " + (dir / "rig.yaml").string());
+  EXPECT_EQ(points.exit_code, 2) << points.out;
+}
+
 }  // namespace

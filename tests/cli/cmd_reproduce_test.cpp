@@ -28,10 +28,11 @@ TEST(ReproduceCli, WritesTheDocumentedOutputs) {
   const fs::path experiments =
       pneumarm::testing::ShortExperiments("reproduce_cli_short", kNineFiles, 0.5);
   const fs::path out = pneumarm::testing::FreshTempDir("reproduce_cli_out") / "result";
-  const auto r = RunPneumarm("reproduce --jobs 2 --experiments " + experiments.string() +
+  const auto r = RunPneumarm("reproduce --jobs 2 --seeds 2 --experiments " + experiments.string() +
                              " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f : {"table3.csv", "table3.json", "extra_runs.json", "report.txt",
+  for (const char* f : {"table3.csv", "table3.json", "table3_seeds.csv", "table3_seeds.json",
+                        "extra_runs.json", "report.txt",
                         "runs/variable_ppva/log.csv", "runs/variable_ppva_mujoco/metrics.json",
                         "figures/fig6_equivalent_mass.png", "figures/fig9_tracking_errors.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -42,7 +43,13 @@ TEST(ReproduceCli, WritesTheDocumentedOutputs) {
   ASSERT_FALSE(report.empty());
   EXPECT_NE(r.out.find(report), std::string::npos);
   EXPECT_EQ(r.out.find("wall time"), r.out.rfind("wall time"));
-  EXPECT_NE(r.out.find("9 runs"), std::string::npos) << r.out;
+  // the nine at seed 1, the eight of Table 3 again at seed 2
+  EXPECT_NE(r.out.find("17 runs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Table 3 over 2 noise seed(s) (run seeds 1 2)"), std::string::npos) << r.out;
+  EXPECT_EQ(RunPneumarm("reproduce --seeds 0 --experiments " + experiments.string() + " --out " +
+                        out.string())
+                .exit_code,
+            2);
   EXPECT_EQ(std::distance(fs::directory_iterator(out.parent_path()), fs::directory_iterator{}),
             1);  // the staging folder is gone
 }
