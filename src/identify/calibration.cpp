@@ -531,7 +531,8 @@ std::string FormatIdentifiability(const IdentifiabilityReport& r,
   std::ostringstream out;
   char line[400];
   std::snprintf(line, sizeof line,
-                "Identifiability: each unknown profiled over its bounds (evenly, and 1 % and 3 % of the box either side), the others held; the "
+                "Identifiability: each unknown sliced over its bounds (evenly, and 1 %% and 3 %% "
+                "of the box either side), the others held at the fit; the "
                 "objective's roughness: sd %.4f over %zu seeds, so the tolerance on a mean over "
                 "%zu seed(s) is 2 sd / sqrt(%zu) = %.4f (objective at the point %.4f)\n",
                 r.seed_sd, r.report_seeds.size(), r.search_seeds.size(), r.search_seeds.size(),
