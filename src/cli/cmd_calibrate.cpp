@@ -2,6 +2,7 @@
 // and writes it (config/robot_rig.yaml).
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -93,7 +94,15 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
   cmd->add_option("--profile-points", opt->profile_points,
                   "Identifiability: evaluations of the objective over each unknown's bounds, "
                   "the others held at the fit (0: no profile)")
-      ->check(CLI::Range(0, 50))
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const int n = std::atoi(text.c_str());
+            if (text != std::to_string(n) || n == 1 || n < 0 || n > 50) {
+              return "0 (no profile) or 2 to 50 points, got '" + text + "'";
+            }
+            return "";
+          },
+          "0|2..50"))
       ->capture_default_str();
   cmd->add_option("--report-seeds", opt->report_seeds,
                   "Noise seeds the fitted point is evaluated at for the objective's roughness "

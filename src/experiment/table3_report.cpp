@@ -433,6 +433,7 @@ const SeedFigure kSeedFigures[] = {
     {"tracking_max_mm", &RunMetrics::tracking_max_mm, &PaperTable3Row::tracking_max_mm},
     {"tracking_avg_mm", &RunMetrics::tracking_avg_mm, &PaperTable3Row::tracking_avg_mm},
     {"starting_plateau_avg_mm", &RunMetrics::starting_plateau_avg_mm, nullptr},
+    {"after_move_steady_state_avg_mm", &RunMetrics::after_move_steady_state_avg_mm, nullptr},
     {"creep_rate_mm_per_s", &RunMetrics::creep_rate_mm_per_s, nullptr},
     {"window_max_over_mean", &RunMetrics::window_max_over_mean, nullptr},
     {"chattering_v_per_s", &RunMetrics::chattering_v_per_s, nullptr},

@@ -108,7 +108,7 @@ struct SeedSpread {
 SeedSpread SpreadOf(const std::vector<double>& values);
 
 // the figures summarised over seeds: the four Table 3 columns, the steady state's
-// starting plateau apart, creep rate and window max over mean, chattering (total
+// starting plateau apart, the after-move mean (the profile comparison's), creep rate and window max over mean, chattering (total
 // variation and the power share above 10 Hz) and max |u|, by their metrics.json names
 std::vector<std::string> SeedFigureNames();
 
