@@ -75,6 +75,7 @@ std::vector<Invocation> Invocations(const fs::path& inputs) {
       {"sweep gather", "--out", "sweep gather " + folder + " --out @", "my.txt"},
       {"sweep analyze", "--out", "sweep analyze " + folder + " --out @", "my.txt"},
       {"calibrate", "--out", "calibrate --out @", "my.yaml"},
+      {"calibrate", "--report", "calibrate --out rig.yaml --report @", "my.json"},
       {"robustness", "--out", "robustness --out @", "my.txt"},
   };
 }
