@@ -20,6 +20,9 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     unsigned jobs = 0;
     bool video = false;
     std::string robot;
+    // 10: the floor for a spread; the seed standard deviations of the Table 3
+    // figures are 11-25 % of their means (docs/results.md), so one seed says little
+    int seeds = 10;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -42,6 +45,14 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                   "the paper with the 134 kg calibration rows marked and the held-out "
                   "prediction error per column")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", opt->seeds,
+                  "Noise seeds of the eight Table 3 runs: each at its experiment's seed s and "
+                  "at s+1 .. s+N-1, every run independent; DIR/table3_seeds.{csv,json} and the "
+                  "report give each figure's mean and standard deviation over them, the "
+                  "claims at how many seeds they hold (logs, figures and table3.* are seed "
+                  "s's)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cmd->add_flag("--video", opt->video,
                 "Also render DIR/variable_ppva.mp4, the variable-mass PPVA run (overview camera, "
                 "640x480, 30 fps; see pneumarm render for other views)");
@@ -54,6 +65,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                                             ? config::DataPath("config/experiments")
                                             : std::filesystem::path(opt->experiments);
       request.options.jobs = opt->jobs;
+      request.options.seeds = opt->seeds;
       request.out = opt->out;
       request.robot_file = opt->robot;
       if (opt->video) {
@@ -64,9 +76,10 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       if (r.rig) {
         std::cout << "\nWith " << opt->robot << ":\n" << r.rig_report << "\n" << r.comparison;
       }
-      std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n",
-                  r.nominal.specs.size(), r.nominal.specs.front().duration_s,
-                  r.nominal.wall_time_s, opt->out.c_str());
+      const std::size_t runs =
+          r.nominal.specs.size() + (r.nominal.seeds.size() - 1) * r.nominal.paper_runs.size();
+      std::printf("\n%zu runs of %g s simulated in %.1f s wall time; outputs in %s\n", runs,
+                  r.nominal.specs.front().duration_s, r.nominal.wall_time_s, opt->out.c_str());
       return 0;
     };
   });
