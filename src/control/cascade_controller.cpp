@@ -1,6 +1,8 @@
 #include "pneumarm/control/cascade_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <string>
 
 #include "pneumarm/input_error.hpp"
@@ -21,6 +23,14 @@ const CascadeConfig& Checked(const PvaConfig& base, const CascadeConfig& law) {
     fail("friction_velocity_band_m_per_s must be > 0, got " +
          std::to_string(law.friction_velocity_band_m_per_s));
   }
+  // the position and force loops' poles: the PVA's design poles
+  double fastest = 0.0;
+  for (const std::complex<double>& pole :
+       DesiredPoles(DesignDominantPair(base.poles), base.poles.third_pole_ratio)) {
+    fastest = std::max(fastest, std::abs(pole));
+  }
+  RequireFollowedByTheLoop("cascade controller", fastest, base.differentiator.period_s,
+                           "poles.settling_time_s (longer) or poles.third_pole_ratio (smaller)");
   return law;
 }
 

@@ -30,6 +30,16 @@ const PidConfig& Checked(const PvaConfig& base, const PidConfig& law) {
          " kg: it must be at least " +
          std::to_string(std::sqrt((m.a1 - m.a2 * m.a2 / 4.0) / 2.0)) + " rad/s");
   }
+  {
+    // the repeated pair s^2 + a2/2 s + wn^2: |s| = wn when complex, else its faster root
+    const LinearModel m = Eq5(base.plant, law.design_mass_kg);
+    const double half_a2 = m.a2 / 2.0;
+    const double wn = law.natural_frequency_rad_s;
+    const double discriminant = half_a2 * half_a2 - 4.0 * wn * wn;
+    const double fastest = discriminant <= 0.0 ? wn : (half_a2 + std::sqrt(discriminant)) / 2.0;
+    RequireFollowedByTheLoop("PID controller", fastest, base.differentiator.period_s,
+                             "pid.natural_frequency_rad_s (smaller)");
+  }
   return law;
 }
 

@@ -1,6 +1,7 @@
 #include "pneumarm/control/pole_placement.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,20 @@ double OvershootForDampingRatio(double damping_ratio) {
   Require(damping_ratio > 0.0 && damping_ratio < 1.0,
           "damping ratio must be in (0, 1), got " + std::to_string(damping_ratio));
   return std::exp(-kPi * damping_ratio / std::sqrt(1.0 - damping_ratio * damping_ratio));
+}
+
+double FastestFollowedPole_rad_s(double period_s) noexcept { return kPi / (2.0 * period_s); }
+
+void RequireFollowedByTheLoop(const std::string& law, double fastest_pole_rad_s,
+                              double period_s, const std::string& keys) {
+  const double limit = FastestFollowedPole_rad_s(period_s);
+  if (fastest_pole_rad_s <= limit) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the design's fastest pole, %.4g rad/s, is beyond what a loop of %.4g ms "
+                "follows (|s| T <= pi/2: %.4g rad/s); change %s",
+                fastest_pole_rad_s, 1e3 * period_s, limit, keys.c_str());
+  throw InputError(law + ": " + text);
 }
 
 DominantPair DesignDominantPair(const PoleSpec& spec) {

@@ -1,6 +1,8 @@
 #include "pneumarm/control/pva_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +33,10 @@ PvaController::PvaController(const PvaConfig& config)
       nominal_gains_(GainsFromModel(nominal_model_, desired_)),
       differentiator_(config.differentiator),
       dead_zone_(config.dead_zone) {
+  double fastest = 0.0;
+  for (const std::complex<double>& pole : poles_) fastest = std::max(fastest, std::abs(pole));
+  RequireFollowedByTheLoop("PVA controller", fastest, config.differentiator.period_s,
+                           "poles.settling_time_s (longer) or poles.third_pole_ratio (smaller)");
   Reset();
 }
 

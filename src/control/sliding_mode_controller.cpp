@@ -26,6 +26,12 @@ const SlidingModeConfig& Checked(const PvaConfig& base, const SlidingModeConfig&
   if (!(law.switching_gain_v > 0.0) || !std::isfinite(law.switching_gain_v)) {
     fail("switching_gain_v must be > 0 V, got " + std::to_string(law.switching_gain_v));
   }
+  // the boundary layer's pole, the design's fastest
+  RequireFollowedByTheLoop(
+      "sliding-mode controller",
+      law.reaching_pole_ratio * kCriticalSettlingConstants / law.settling_time_s,
+      base.differentiator.period_s,
+      "sliding_mode.settling_time_s (longer) or sliding_mode.reaching_pole_ratio (smaller)");
   return law;
 }
 

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <complex>
+#include <string>
 
 #include "pneumarm/control/plant_model.hpp"
 
@@ -60,6 +61,17 @@ DominantPair DesignDominantPair(const PoleSpec& spec);
 Poles DesiredPoles(const DominantPair& pair, double third_pole_ratio);
 // eqs. 8-10; the imaginary parts cancel for a conjugate pair and are dropped
 DesiredCoefficients CoefficientsFromPoles(const Poles& poles);
+
+// the fastest a continuous design pole may be for a discrete loop of period T to follow
+// it: |s| T <= pi/2, the pole at half the Nyquist frequency pi/T (beyond it the
+// zero-order hold's phase lag of |s| T / 2 and the backward differences' error grow
+// past a design on the continuous plant) [rad/s]
+double FastestFollowedPole_rad_s(double period_s) noexcept;
+
+// throws InputError "<law>: ..." when `fastest_pole_rad_s` (of the design `keys` name)
+// is beyond FastestFollowedPole_rad_s(period_s), naming the pole, the limit and the keys
+void RequireFollowedByTheLoop(const std::string& law, double fastest_pole_rad_s,
+                              double period_s, const std::string& keys);
 // DesiredCoefficients of the spec: DesignDominantPair, DesiredPoles, eqs. 8-10
 DesiredCoefficients DesignCoefficients(const PoleSpec& spec);
 
