@@ -1,5 +1,7 @@
 #include "pneumarm/experiment/experiment_spec.hpp"
 
+#include <cstdio>
+
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
@@ -31,7 +33,16 @@ ExperimentSpec ReadExperimentSpec(const std::filesystem::path& file) {
   YamlSection root = YamlSection::LoadFile(file);
   const spec::ExperimentFile doc = spec::ReadExperimentFile(root);
   const std::filesystem::path robot_file = spec::RobotFileOf(doc, file);
-  return MakeExperimentSpec(doc, file, spec::ReadRobotProfile(robot_file), robot_file);
+  ExperimentSpec spec =
+      MakeExperimentSpec(doc, file, spec::ReadRobotProfile(robot_file), robot_file);
+  ReportUnusedKeys(spec);
+  return spec;
+}
+
+void ReportUnusedKeys(const ExperimentSpec& spec) {
+  for (const std::string& message : spec.unused_keys) {
+    std::fprintf(stderr, "pneumarm: warning: %s\n", message.c_str());
+  }
 }
 
 void CheckAgainstModel(const ExperimentSpec& spec) {
@@ -53,6 +64,7 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Nod
   YamlSection robot = TopLevel(robot_tree(robot_file), robot_file);
   ExperimentSpec spec =
       MakeExperimentSpec(doc, file, spec::ReadRobotProfile(robot), robot_file);
+  ReportUnusedKeys(spec);
   CheckAgainstModel(spec);
   return spec;
 }
@@ -60,6 +72,7 @@ ExperimentSpec LoadExperiment(const std::filesystem::path& file, const YAML::Nod
 void ApplyRobotProfile(const std::filesystem::path& robot_file, ExperimentSpec* spec) {
   *spec = MakeExperimentSpec(spec->document, spec->file, spec::ReadRobotProfile(robot_file),
                              robot_file);
+  ReportUnusedKeys(*spec);
 }
 
 }  // namespace pneumarm::experiment

@@ -144,23 +144,6 @@ YamlSection PartSection(const RawYaml& raw, const std::string& key,
   return YamlSection(holder, origin.string(), parent);
 }
 
-// true when a key of `section` of the controller settings holds another value than its
-// default: the section's keys are the schema's declarations, not a list kept here
-bool SectionDiffersFromDefaults(const ControllerSettings& c, const std::string& section) {
-  const std::vector<FlatField> set = Flatten(c);
-  const std::vector<FlatField> defaults = Flatten(ControllerSettings{});
-  const std::string prefix = section + ".";
-  for (std::size_t i = 0; i < set.size(); ++i) {
-    if (set[i].path.compare(0, prefix.size(), prefix) != 0) continue;
-    const bool differs = set[i].kind == FieldKind::kNumber
-                             ? std::strtod(set[i].value.c_str(), nullptr) !=
-                                   std::strtod(defaults[i].value.c_str(), nullptr)
-                             : set[i].value != defaults[i].value;
-    if (differs) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 std::vector<ValveScheduleSegment> PrbsSegments(const PrbsExcitation& prbs) {
@@ -259,22 +242,14 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
     if (c.schedule.node.IsDefined()) {
       Fail(origin, "controller.schedule", "only a controller of type open_loop follows a schedule");
     }
-    if (c.position_hold_gain_v_per_m != 0.0) {
-      Fail(origin, "controller.position_hold_gain_v_per_m",
-           "only a controller of type open_loop holds the position this way");
-    }
   }
-  // a law's own section set for another law would be ignored: refused instead
-  // (a section left at its defaults cannot be told from an absent one, and changes nothing)
-  for (const auto& [section, law] :
-       {std::pair<const char*, ControllerKind>{"pva_ff", ControllerKind::kPvaFf},
-        {"sliding_mode", ControllerKind::kSlidingMode},
-        {"pid", ControllerKind::kPid},
-        {"cascade", ControllerKind::kCascade}}) {
-    if (c.type != law && SectionDiffersFromDefaults(c, section)) {
-      Fail(origin, std::string("controller.") + section,
-           std::string("only a controller of type ") + ControllerName(law) + " reads it");
-    }
+  // a key only another law reads (its section, the open-loop hold gain) would be
+  // ignored: refused instead, from the declarations' UsedWhen (a key left at its
+  // default cannot be told from an absent one, and changes nothing)
+  for (const UnusedKey& k : UnusedKeys(c)) {
+    if (k.used_when.rfind("controller.type is ", 0) != 0) continue;  // reported below
+    Fail(origin, "controller." + k.path,
+         "set to " + k.value + ", but it is read only when " + k.used_when);
   }
   // the controller checks its own settings; report them against the file
   try {
@@ -307,7 +282,25 @@ ExperimentSpec ResolveExperiment(const ExperimentFile& f, const std::filesystem:
   spec.joint4 = ReadTrajectory(traj, "joint4", &control::Table2Joint4);
   spec.joint5 = ReadTrajectory(traj, "joint5", nullptr);
   traj.Finish();
+  spec.unused_keys = UnusedKeyMessages(f, origin, robot, robot_file);
   return spec;
+}
+
+std::vector<std::string> UnusedKeyMessages(const ExperimentFile& file,
+                                           const std::filesystem::path& origin,
+                                           const RobotProfile& robot,
+                                           const std::filesystem::path& robot_file) {
+  std::vector<std::string> messages;
+  const auto add = [&](const std::filesystem::path& where, const std::vector<UnusedKey>& keys) {
+    for (const UnusedKey& k : keys) {
+      messages.push_back(where.string() + ": " + k.path + ": set to " + k.value +
+                         ", but this run does not use it (it is read only when " + k.used_when +
+                         ")");
+    }
+  };
+  add(origin, UnusedKeys(file));
+  add(robot_file, UnusedKeys(robot));
+  return messages;
 }
 
 control::CycleSpec CycleSpecOf(const ExperimentSpec& spec) {

@@ -27,7 +27,10 @@ void YamlReader::Text(const Key& k, std::string& value) {
   value = k.required ? section_->String(k.name) : section_->String(k.name, value);
 }
 
-void YamlReader::Raw(const Key& k, RawYaml& value) { value.node = section_->Raw(k.name); }
+void YamlReader::Raw(const Key& k, RawYaml& value) {
+  if (k.required && !section_->Has(k.name)) section_->Fail(k.name, "missing required key");
+  value.node = section_->Raw(k.name);
+}
 
 void YamlReader::Integer(const Key& k, int& value) {
   value = section_->Integer(k.name, value, static_cast<int>(k.min), static_cast<int>(k.max));

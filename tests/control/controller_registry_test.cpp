@@ -31,6 +31,7 @@ struct ChoiceCollector {
   void Text(const pneumarm::spec::Key&, std::string&) {}
   void OptionalNumber(const pneumarm::spec::Key&, bool&, double&) {}
   void Raw(const pneumarm::spec::Key&, pneumarm::spec::RawYaml&) {}
+  void UsedWhen(bool, const char*) {}
   template <class Body>
   void Section(const pneumarm::spec::SectionKey&, Body&& body) { body(*this); }
   template <class Body>

@@ -91,7 +91,10 @@ TEST(ExperimentSpec, ALawsSectionUnderAnotherLawIsRefused) {
   const std::string msg =
       ErrorOf("controller: {type: ppva, pid: {natural_frequency_rad_s: 6}}\n");
   EXPECT_NE(msg.find("controller.pid"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("only a controller of type pid"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("controller.pid.natural_frequency_rad_s: set to 6, but it is read only "
+                     "when controller.type is pid"),
+            std::string::npos)
+      << msg;
   const std::string ff = ErrorOf("controller: {type: spva, pva_ff: {gains: fixed}}\n");
   EXPECT_NE(ff.find("controller.pva_ff"), std::string::npos) << ff;
 }

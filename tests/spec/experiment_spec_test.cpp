@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -96,6 +98,151 @@ TEST(ExperimentFile, OpenLoopKeysUnderAFeedbackControllerAreRefused) {
                                          "open_loop"),
               std::string::npos)
         << e.what();
+  }
+}
+
+// every law's design is bounded by what its discrete loop follows (|s| T <= pi/2, the
+// fastest pole at half the Nyquist frequency), whatever the control period: the key
+// ranges hold at the paper's 1.8 ms, the check across keys at every period
+TEST(ExperimentFile, EveryLawsDesignIsBoundedByWhatItsLoopFollows) {
+  const auto error = [](const std::string& text) {
+    try {
+      ResolveExperiment(Read(text, "e.yaml"), "e.yaml", RobotProfile{}, "robot.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string slow = "control_period_s: 0.1\nphysics_timestep_s: 0.001\n";
+  for (const char* law : {"spva", "ppva", "pva_ff", "cascade"}) {
+    // the defaults at 1.8 ms; at 100 ms the third pole (28.6 rad/s) is beyond 15.7 rad/s
+    EXPECT_EQ(error(std::string("controller: {type: ") + law + "}\n"), "") << law;
+    const std::string refused = error(slow + "controller: {type: " + law + "}\n");
+    EXPECT_NE(refused.find("e.yaml: controller: "), std::string::npos) << refused;
+    EXPECT_NE(refused.find("fastest pole, 28.57 rad/s, is beyond what a loop of 100 ms follows "
+                           "(|s| T <= pi/2: 15.71 rad/s); change poles.settling_time_s"),
+              std::string::npos)
+        << law << ": " << refused;
+    EXPECT_EQ(error(slow + "controller: {type: " + law + ", poles: {settling_time_s: 3}}\n"), "")
+        << law;
+  }
+  // the sliding surface's boundary-layer pole: 30 x 5.834 / 0.2 s = 875 rad/s against the
+  // 1.8 ms loop's 872.7 rad/s; 29 x gives 846 rad/s
+  EXPECT_NE(error("controller: {type: sliding_mode, sliding_mode: {settling_time_s: 0.2, "
+                  "reaching_pole_ratio: 30}}\n")
+                .find("change sliding_mode.settling_time_s"),
+            std::string::npos);
+  EXPECT_EQ(error("controller: {type: sliding_mode, sliding_mode: {settling_time_s: 0.2, "
+                  "reaching_pole_ratio: 29}}\n"),
+            "");
+  // the PID's repeated pair: 3.5 rad/s follows even at 100 ms, 20 rad/s does not
+  EXPECT_EQ(error(slow + "controller: {type: pid}\n"), "");
+  EXPECT_NE(error(slow + "controller: {type: pid, pid: {natural_frequency_rad_s: 20}}\n")
+                .find("PID controller: the design's fastest pole, 20 rad/s"),
+            std::string::npos);
+}
+
+// the defaults of T and every single choice of T set to each of its names
+template <class T>
+std::vector<T> ChoiceVariants() {
+  std::vector<T> variants{T{}};
+  for (const FlatField& f : Flatten(T{})) {
+    if (f.kind != FieldKind::kChoice) continue;
+    for (const std::string& name : f.choices) {
+      T t;
+      SetField(t, f.path, YAML::Node(name), "variant");
+      variants.push_back(t);
+    }
+  }
+  return variants;
+}
+
+// another value of `f` than its default, inside its range
+YAML::Node OtherValue(const FlatField& f) {
+  if (f.kind == FieldKind::kChoice) {
+    return YAML::Node(f.choices.front() == f.value ? f.choices.back() : f.choices.front());
+  }
+  const double mid = 0.5 * (f.key.min + f.key.max);
+  return YAML::Node(RoundTripNumber(RoundTripNumber(mid) == f.value ? f.key.max : mid));
+}
+
+// for each key of T whose declaration says when a run reads it: a T (the defaults, or one
+// choice changed) where it is not read, with the key set to another value than its
+// default; `resolve` writes it to a file, reads it back and returns the run's reports
+template <class T, class Resolve>
+int CheckEveryConditionalKeyIsReported(const std::string& file, Resolve&& resolve) {
+  int conditional = 0;
+  for (const FlatField& f : Flatten(T{})) {
+    if (f.used_when.empty()) continue;
+    ++conditional;
+    bool found = false;
+    for (T variant : ChoiceVariants<T>()) {
+      const std::vector<FlatField> fields = Flatten(variant);
+      const auto it = std::find_if(fields.begin(), fields.end(),
+                                   [&](const FlatField& g) { return g.path == f.path; });
+      if (it == fields.end() || it->in_use) continue;
+      found = true;
+      SetField(variant, f.path, OtherValue(f), "test");
+      const std::vector<std::string> reports = resolve(variant);
+      const std::string expected = file + ": " + f.path + ": set to ";
+      const bool reported = std::any_of(reports.begin(), reports.end(), [&](const std::string& r) {
+        return r.find(expected) != std::string::npos && r.find(f.used_when) != std::string::npos;
+      });
+      EXPECT_TRUE(reported) << f.path << " set where unused (" << f.used_when
+                            << ") is not reported";
+      break;
+    }
+    EXPECT_TRUE(found) << f.path << ": no setting of one choice leaves it unused";
+  }
+  return conditional;
+}
+
+// every key a run reads only under some setting (a flexible belt's stiffness, a supply
+// line's volume, a filter's order, another law's section): set in a file where the run
+// does not read it, it is reported naming the file and the key (another law's key:
+// refused); the shipped profiles set none of them
+TEST(UnusedKeys, EveryConditionalKeySetWhereTheRunDoesNotReadItIsReported) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "pneumarm_unused_keys";
+  std::filesystem::create_directories(dir);
+  const std::string robot_file = (dir / "robot.yaml").string();
+  const std::string experiment_file = (dir / "experiment.yaml").string();
+  const int profile_keys = CheckEveryConditionalKeyIsReported<RobotProfile>(
+      robot_file, [&](const RobotProfile& p) {
+        std::ofstream(robot_file) << WriteRobotProfile(p, {"a test's profile"});
+        return ResolveExperiment(ExperimentFile{}, experiment_file, ReadRobotProfile(robot_file),
+                                 robot_file)
+            .unused_keys;
+      });
+  const int experiment_keys = CheckEveryConditionalKeyIsReported<ExperimentFile>(
+      experiment_file, [&](const ExperimentFile& e) {
+        std::ofstream(experiment_file) << WriteYaml(e, {"a test's experiment"});
+        config::YamlSection root = config::YamlSection::LoadFile(experiment_file);
+        try {
+          return ResolveExperiment(ReadExperimentFile(root), experiment_file, RobotProfile{},
+                                   robot_file)
+              .unused_keys;
+        } catch (const InputError& refused) {  // another law's key: refused
+          return std::vector<std::string>{refused.what()};
+        }
+      });
+  EXPECT_GE(profile_keys, 15);
+  // the two filters' order, and the keys of the other laws (refused): the hold gain of
+  // open_loop, pva_ff's gains, sliding_mode's 3, pid's 3, cascade's 2
+  EXPECT_EQ(experiment_keys, 12);
+  // a key in use is not reported, and neither is one left at its default
+  RobotProfile flexible;
+  flexible.belt.model = BeltModel::kFlexible;
+  flexible.belt.stiffness_n_per_m = 8.2e5;
+  EXPECT_TRUE(ResolveExperiment(ExperimentFile{}, "e.yaml", flexible, "r.yaml").unused_keys.empty());
+  EXPECT_TRUE(ResolveExperiment(ExperimentFile{}, "e.yaml", RobotProfile{}, "r.yaml").unused_keys.empty());
+  for (const char* name : {"robot.yaml", "robot_rig.yaml"}) {
+    const RobotProfile shipped =
+        ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/" + name);
+    for (const UnusedKey& k : UnusedKeys(shipped)) {
+      ADD_FAILURE() << name << ": " << k.path << " = " << k.value << " unused (" << k.used_when
+                    << ")";
+    }
   }
 }
 

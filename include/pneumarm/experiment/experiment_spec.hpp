@@ -34,8 +34,13 @@ ExperimentSpec MakeExperimentSpec(const spec::ExperimentFile& file,
                                   const std::filesystem::path& robot_file);
 
 // reads an experiment file and the robot profile it names into a run, checked in every
-// way that needs no model: what a controller on hardware loads (no MJCF opened)
+// way that needs no model: what a controller on hardware loads (no MJCF opened); the
+// keys it sets but does not use are reported on stderr (ReportUnusedKeys)
 ExperimentSpec ReadExperimentSpec(const std::filesystem::path& file);
+
+// prints spec.unused_keys (the keys set in its files that the run does not read) to
+// stderr, one warning each; the loaders above and below call it
+void ReportUnusedKeys(const ExperimentSpec& spec);
 
 // the checks of `spec` against its compiled MJCF (sim::CheckAgainstModel): compiles
 // spec.model_file

@@ -127,6 +127,10 @@ struct ExperimentSpec {
   // later, a sweep's case, and a Python edit resolve again from these)
   ExperimentFile document;
   RobotProfile profile;
+  // the keys of the experiment file and of the profile set to another value than their
+  // default that this run does not read (a rigid belt's stiffness), one message each
+  // naming the file and the key (UnusedKeys); the front ends print them as warnings
+  std::vector<std::string> unused_keys;
 };
 
 // ---- the declarations -------------------------------------------------------------
@@ -140,6 +144,7 @@ void Visit(V& v, control::LowPassConfig& p) {
   Choice(v, {"order", "", 0, 0, "", "first | butterworth2", Origin::kSetting}, p.order,
          {{"first", control::LowPassOrder::kFirst},
           {"butterworth2", control::LowPassOrder::kButterworth2}});
+  v.UsedWhen(p.cutoff_hz > 0.0, "the filter's cutoff_hz is above 0");
 }
 
 template <class V>
@@ -174,7 +179,9 @@ void Visit(V& v, ControllerSettings& p) {
                        p.poles.max_overshoot);
               s.Number({"settling_time_s", "s", 0.05, 60.0,
                         "at least some 28 control periods of 1.8 ms: a discrete loop cannot "
-                        "settle faster than its samples and delays allow",
+                        "settle faster than its samples and delays allow (with "
+                        "third_pole_ratio, the fastest pole is checked against the period: "
+                        "|s| T <= pi/2)",
                         "2 % settling time of the dominant pair (1.4 s)", Origin::kPaper},
                        p.poles.settling_time_s);
               s.Number({"third_pole_ratio", "-", 1.0, 100.0,
@@ -214,6 +221,7 @@ void Visit(V& v, ControllerSettings& p) {
             "open loop: 1 kV/m is a closed loop of its own",
             "open loop: a slow position loop added to the schedule (0: none)", Origin::kSetting},
            p.position_hold_gain_v_per_m);
+  v.UsedWhen(p.type == ControllerKind::kOpenLoop, "controller.type is open_loop");
   v.Raw({"schedule", "", 0, 0, "",
          "open loop: the valve's voltage segments (u_v, or u_begin_v..u_end_v, or prbs)",
          Origin::kSetting},
@@ -228,6 +236,7 @@ void Visit(V& v, ControllerSettings& p) {
                      p.pva_ff_gains,
                      {{"fixed", control::PvaMode::kFixed},
                       {"scheduled", control::PvaMode::kScheduled}});
+              s.UsedWhen(p.type == ControllerKind::kPvaFf, "controller.type is pva_ff");
             });
   v.Section({"sliding_mode",
              "sliding_mode only: the surface and boundary layer "
@@ -235,22 +244,26 @@ void Visit(V& v, ControllerSettings& p) {
              false, false},
             [&](auto& s) {
               s.Number({"settling_time_s", "s", 0.2, 60.0,
-                        "lambda = 5.834 / t_s; at 0.2 s and the ratio's 30 the fastest pole "
-                        "(875 rad/s) stays under half the 1.8 ms loop's Nyquist 1745 rad/s",
+                        "lambda = 5.834 / t_s; with reaching_pole_ratio the fastest pole is "
+                        "checked against the period (|s| T <= pi/2: 873 rad/s at 1.8 ms, so "
+                        "at 0.2 s a ratio up to 29)",
                         "2 % settling of the surface's double pole -lambda (1.4 s, the PVA's)",
                         Origin::kSetting},
                        p.sliding_mode.settling_time_s);
+              s.UsedWhen(p.type == ControllerKind::kSlidingMode, "controller.type is sliding_mode");
               s.Number({"reaching_pole_ratio", "-", 1.5, 30.0,
                         "beyond the surface's pole, at most a decade and a half (the loop's "
                         "bandwidth, see settling_time_s)",
                         "the boundary layer's pole over lambda (10, the PVA's third pole)",
                         Origin::kSetting},
                        p.sliding_mode.reaching_pole_ratio);
+              s.UsedWhen(p.type == ControllerKind::kSlidingMode, "controller.type is sliding_mode");
               s.Number({"switching_gain_v", "V", 0.01, 5.0, "up to the valve's 5 V range",
                         "the switching term's amplitude K; the layer is phi = b0 K / r (1 V, "
                         "assumption)",
                         Origin::kAssumption},
                        p.sliding_mode.switching_gain_v);
+              s.UsedWhen(p.type == ControllerKind::kSlidingMode, "controller.type is sliding_mode");
             });
   v.Section({"pid", "pid only: the repeated-pair design (control/pid_controller.hpp)", false,
              false},
@@ -261,17 +274,21 @@ void Visit(V& v, ControllerSettings& p) {
                         "heaviest of the run (180.5 kg, Table 2's)",
                         Origin::kSetting},
                        p.pid.design_mass_kg);
+              s.UsedWhen(p.type == ControllerKind::kPid, "controller.type is pid");
               s.Number({"natural_frequency_rad_s", "rad/s", 0.5, 100.0,
-                        "a pair well inside the 1.8 ms loop's Nyquist 1745 rad/s; the design "
-                        "refuses one that needs a negative kd (under 3.2 rad/s at 180.5 kg)",
+                        "a pair well inside the 1.8 ms loop's Nyquist 1745 rad/s (checked "
+                        "against the period: |s| T <= pi/2); the design refuses one that needs "
+                        "a negative kd (under 3.2 rad/s at 180.5 kg)",
                         "wn of the repeated pair (s^2 + a2/2 s + wn^2)^2 (3.5 rad/s, "
                         "assumption)",
                         Origin::kAssumption},
                        p.pid.natural_frequency_rad_s);
+              s.UsedWhen(p.type == ControllerKind::kPid, "controller.type is pid");
               s.Number({"integral_limit_v", "V", 0.0, 5.0, "at most the valve's 5 V range",
                         "bound on the integrator's share of the command (2 V, assumption)",
                         Origin::kAssumption},
                        p.pid.integral_limit_v);
+              s.UsedWhen(p.type == ControllerKind::kPid, "controller.type is pid");
             });
   v.Section({"cascade",
              "cascade only: the friction compensation (control/cascade_controller.hpp; its "
@@ -284,12 +301,14 @@ void Visit(V& v, ControllerSettings& p) {
                         "viscous C_f only; assumption)",
                         Origin::kAssumption},
                        p.cascade.coulomb_friction_n);
+              s.UsedWhen(p.type == ControllerKind::kCascade, "controller.type is cascade");
               s.Number({"friction_velocity_band_m_per_s", "m/s", 1e-5, 0.1,
                         "from a sensor step per period to a tenth of the stroke per second",
                         "reference speed at which the Coulomb term reaches 76 % (tanh; 1 mm/s, "
                         "assumption)",
                         Origin::kAssumption},
                        p.cascade.friction_velocity_band_m_per_s);
+              s.UsedWhen(p.type == ControllerKind::kCascade, "controller.type is cascade");
             });
 }
 
@@ -354,6 +373,14 @@ ExperimentFile ReadExperimentFile(config::YamlSection& root);
 ExperimentSpec ResolveExperiment(const ExperimentFile& file, const std::filesystem::path& origin,
                                  const RobotProfile& robot,
                                  const std::filesystem::path& robot_file);
+
+// the messages of ExperimentSpec::unused_keys: every key of `file` (read from `origin`)
+// and of `robot` (from `robot_file`) whose UsedWhen is false, set to another value than
+// its default
+std::vector<std::string> UnusedKeyMessages(const ExperimentFile& file,
+                                           const std::filesystem::path& origin,
+                                           const RobotProfile& robot,
+                                           const std::filesystem::path& robot_file);
 
 // the robot profile file an experiment file names, resolved against its folder
 std::filesystem::path RobotFileOf(const ExperimentFile& file, const std::filesystem::path& origin);

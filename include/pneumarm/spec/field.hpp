@@ -15,9 +15,16 @@
 //   void Raw(const Key& k, RawYaml& value);  // a structured part read when resolved
 //   template <class Body> void Section(const SectionKey& k, Body&& body);
 //   template <class Body> void OptionalSection(const SectionKey& k, bool& present, Body&& body);
+//   void UsedWhen(bool in_use, const char* condition);  // of the key declared just before
 // where Body is called with the visitor of the section's keys (`body(v)`). A number
 // whose absence means "as another key" (a symmetric valve's second dead zone) passes
 // that key's value as `default_from`.
+//
+// A key that a run reads only under some setting (a flexible belt's stiffness, a supply
+// line's volume) is followed by `v.UsedWhen(<that setting holds>, "<the setting>")`,
+// evaluated on the object being visited: the lister records it (FlatField::in_use), the
+// key table prints it, and UnusedKeys (field_paths.hpp) finds every key set to another
+// value than its default that the object does not use.
 
 #include <cstdint>
 #include <initializer_list>
@@ -53,7 +60,8 @@ struct Key {
 // open-loop schedule): kept as the parsed YAML, with its lines, read when the document
 // is resolved (spec/experiment_spec.hpp)
 struct RawYaml {
-  YAML::Node node;  // undefined when absent
+  // undefined when absent (a default-constructed YAML::Node is a defined null)
+  YAML::Node node{YAML::NodeType::Undefined};
 };
 
 // a mapping of keys

@@ -27,6 +27,10 @@ struct FlatField {
   std::string value;                 // its value as the writer writes it
   bool changes_model = false;        // inside a section written into the compiled model
   std::string section_doc;           // the doc of the section holding it
+  // the key's UsedWhen (field.hpp): empty for a key every run reads; else the setting
+  // under which it is read, and whether the visited object has that setting
+  std::string used_when;
+  bool in_use = true;
 };
 
 // the visitor behind Flatten
@@ -51,6 +55,10 @@ class FieldLister {
     Add(k, FieldKind::kNumber, {}, present ? RoundTripNumber(value) : std::string());
   }
   void Raw(const Key& k, RawYaml&) { Add(k, FieldKind::kRaw, {}, ""); }
+  void UsedWhen(bool in_use, const char* condition) {
+    out_->back().in_use = in_use;
+    out_->back().used_when = condition;
+  }
   template <class Body>
   void Section(const SectionKey& k, Body&& body) {
     const std::string outer_prefix = prefix_;
@@ -73,7 +81,7 @@ class FieldLister {
  private:
   void Add(const Key& k, FieldKind kind, std::vector<std::string> choices, std::string value) {
     out_->push_back({prefix_ + k.name, k, kind, std::move(choices), std::move(value),
-                     model_ || k.changes_model, doc_});
+                     model_ || k.changes_model, doc_, "", true});
   }
   std::vector<FlatField>* out_;
   std::string prefix_;
@@ -88,6 +96,28 @@ std::vector<FlatField> Flatten(T object) {
   FieldLister lister(&fields);
   Visit(lister, object);
   return fields;
+}
+
+// a key of `object` set to another value than its default although `object` does not
+// use it (its UsedWhen is false): the path, the value and the setting it needs
+struct UnusedKey {
+  std::string path;
+  std::string value;
+  std::string used_when;
+};
+
+// every such key of `object`, in declaration order (a key left at its default changes
+// nothing and cannot be told from an absent one)
+template <class T>
+std::vector<UnusedKey> UnusedKeys(const T& object) {
+  const std::vector<FlatField> set = Flatten(object);
+  const std::vector<FlatField> defaults = Flatten(T{});
+  std::vector<UnusedKey> unused;
+  for (std::size_t i = 0; i < set.size() && i < defaults.size(); ++i) {
+    if (set[i].in_use || set[i].value == defaults[i].value) continue;
+    unused.push_back({set[i].path, set[i].value, set[i].used_when});
+  }
+  return unused;
 }
 
 // the visitor behind SetField: reads the one key at `path` from a one-key mapping
@@ -116,6 +146,7 @@ class FieldSetter {
   }
   // a structured part is no single value: a sweep cannot set it
   void Raw(const Key&, RawYaml&) {}
+  void UsedWhen(bool, const char*) {}
   template <class Body>
   void Section(const SectionKey& k, Body&& body) {
     const std::string outer = prefix_;

@@ -134,6 +134,7 @@ void Visit(V& v, pneumatics::ValveParams& p) {
             "a spool ringing below 0.05 or creeping beyond 5 is no valve of this class",
             "damping ratio of the 2nd-order spool", Origin::kAssumption},
            p.spool_damping_ratio);
+  v.UsedWhen(p.spool_order == 2, "pneumatics.valve.spool_order is 2");
   v.Number({"sonic_conductance_m3_per_s_pa", "m^3/(s Pa)", 1e-11, 1e-5,
             "0.001 to 1000 l/(s bar): an order of magnitude beyond the valves that feed "
             "cylinders of 6-320 mm",
@@ -168,6 +169,7 @@ void Visit(V& v, pneumatics::ValveParams& p) {
             "either limit",
             Origin::kAssumption},
            p.linear_limit_band_fraction);
+  v.UsedWhen(p.flow_model == ValveFlowModel::kLinear, "pneumatics.valve.flow_model is linear");
   v.Number({"supply_pressure_pa", "Pa", 1.2e5, 2.0e6,
             "absolute; shop air is 4-10 bar, pneumatic components are rated to 10-16 bar",
             "supply pressure, absolute (6 bar shop air)", Origin::kAssumption},
@@ -194,10 +196,13 @@ void Visit(V& v, pneumatics::ThermoParams& p) {
             "between an isothermal process and a monatomic gas",
             "ratio of specific heats r (Table 1; energy model)", Origin::kPaper},
            p.heat_capacity_ratio);
+  v.UsedWhen(p.model == ThermoModel::kEnergy, "pneumatics.thermodynamics.model is energy");
   v.Number({"polytropic_exponent", "-", 1.0, 1.67,
             "between isothermal (1) and a monatomic gas's adiabat",
             "polytropic exponent (Table 1 r: adiabatic)", Origin::kPaper},
            p.polytropic_exponent);
+  v.UsedWhen(p.model == ThermoModel::kPolytropic,
+             "pneumatics.thermodynamics.model is polytropic");
   v.Number({"supply_temperature_k", "K", 230.0, 370.0,
             "-40 to +100 C, the operating range of pneumatic components",
             "supply air temperature (Table 1 T)", Origin::kPaper},
@@ -206,11 +211,13 @@ void Visit(V& v, pneumatics::ThermoParams& p) {
             "-40 to +100 C, the operating range of pneumatic components",
             "cylinder wall temperature (ambient)", Origin::kAssumption},
            p.wall_temperature_k);
+  v.UsedWhen(p.model == ThermoModel::kEnergy, "pneumatics.thermodynamics.model is energy");
   v.Number({"wall_heat_transfer_w_per_m2_k", "W/(m^2 K)", 0.0, 1000.0,
             "the literature's 10-50 for cylinder chambers; 1000 is forced convection in water",
             "wall heat transfer coefficient (energy model; 10-50 in the literature)",
             Origin::kAssumption},
            p.wall_heat_transfer_w_per_m2_k);
+  v.UsedWhen(p.model == ThermoModel::kEnergy, "pneumatics.thermodynamics.model is energy");
   v.Number({"initial_pressure_pa", "Pa", 5.0e4, 2.0e6,
             "absolute; between the exhaust and the supply of any rig of this kind",
             "both chambers' pressure at the start (Table 1 P0)", Origin::kPaper},
@@ -232,32 +239,43 @@ void Visit(V& v, pneumatics::FrictionParams& p) {
             "10 kN is beyond the seals' share (a few %) of the largest cylinders' force",
             "Coulomb friction F_c (32 mm rodless cylinder: ~3 % of A x 1 bar)", Origin::kAssumption},
            p.coulomb_n);
+  v.UsedWhen(p.model != FrictionModel::kViscous,
+             "pneumatics.friction.model is lugre or stribeck");
   v.Number({"static_n", "N", 0.0, 1e4,
             "beyond the breakaway force of any cylinder of this kind",
             "static (breakaway) friction F_s, at least F_c (1.6 x Coulomb)", Origin::kAssumption},
            p.static_n);
+  v.UsedWhen(p.model != FrictionModel::kViscous,
+             "pneumatics.friction.model is lugre or stribeck");
   v.Number({"stribeck_velocity_m_per_s", "m/s", 1e-5, 1.0,
             "the Stribeck dip lies at mm/s to cm/s for lip seals",
             "Stribeck velocity", Origin::kAssumption},
            p.stribeck_velocity_m_per_s);
+  v.UsedWhen(p.model != FrictionModel::kViscous,
+             "pneumatics.friction.model is lugre or stribeck");
   v.Number({"bristle_stiffness_n_per_m", "N/m", 1e3, 1e9,
             "presliding of 1 mm to 10 nm at 10 N: beyond seals either way",
             "LuGre bristle stiffness sigma0 (40 um presliding at F_s)", Origin::kAssumption},
            p.bristle_stiffness_n_per_m);
+  v.UsedWhen(p.model == FrictionModel::kLuGre, "pneumatics.friction.model is lugre");
   v.Number({"bristle_damping_n_s_per_m", "N s/m", 0.0, 1e6,
             "beyond critical damping of the stuck piston at the stiffest bristle",
             "LuGre bristle damping sigma1 (the stuck piston at zeta ~ 0.15)", Origin::kAssumption},
            p.bristle_damping_n_s_per_m);
+  v.UsedWhen(p.model == FrictionModel::kLuGre, "pneumatics.friction.model is lugre");
   v.Number({"smoothing_velocity_m_per_s", "m/s", 1e-6, 0.1,
             "a tanh width beyond 0.1 m/s is no dry friction",
             "tanh width of the Stribeck map", Origin::kAssumption},
            p.smoothing_velocity_m_per_s);
+  v.UsedWhen(p.model == FrictionModel::kStribeck, "pneumatics.friction.model is stribeck");
   v.Number({"pressure_coefficient_n_per_pa", "N/Pa", 0.0, 1e-3,
             "1e-3 N/Pa is 100 N per bar, beyond lip seals of this size",
             "rise of F_c and F_s per Pa of summed chamber gauge pressure (0: none; Belforte et "
             "al. 2003: about linear)",
             Origin::kAssumption},
            p.pressure_coefficient_n_per_pa);
+  v.UsedWhen(p.model != FrictionModel::kViscous,
+             "pneumatics.friction.model is lugre or stribeck");
 }
 
 template <class V>
@@ -272,11 +290,13 @@ void Visit(V& v, pneumatics::SupplyParams& p) {
             "1 cm^3 to a 1 m^3 receiver",
             "line: hose and base profiles (~3 m of 8 mm hose)", Origin::kAssumption},
            p.volume_m3);
+  v.UsedWhen(p.model == SupplyModel::kLine, "pneumatics.supply.model is line");
   v.Number({"regulator_conductance_m3_per_s_pa", "m^3/(s Pa)", 1e-10, 1e-5,
             "0.01 to 1000 l/(s bar)",
             "line: the regulator's sonic conductance (1/8\" regulator, ~1000 Nl/min)",
             Origin::kAssumption},
            p.regulator_conductance_m3_per_s_pa);
+  v.UsedWhen(p.model == SupplyModel::kLine, "pneumatics.supply.model is line");
 }
 
 template <class V>
@@ -318,11 +338,13 @@ void Visit(V& v, BeltParams& p) {
             "flexible: the two branches' stiffness at the piston (HTD 5M, 2 c_spec / 0.55 m)",
             Origin::kAssumption},
            p.stiffness_n_per_m);
+  v.UsedWhen(p.model == BeltModel::kFlexible, "belt.model is flexible");
   v.Number({"damping_n_s_per_m", "N s/m", 0.0, 1e5,
             "beyond critical damping of the stiffest mode",
             "flexible: the belt's damping at the piston (damping ratio ~0.05 at 134 kg)",
             Origin::kAssumption},
            p.damping_n_s_per_m);
+  v.UsedWhen(p.model == BeltModel::kFlexible, "belt.model is flexible");
 }
 
 template <class V>

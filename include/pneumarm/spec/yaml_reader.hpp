@@ -24,6 +24,7 @@ class YamlReader {
   void Text(const Key& k, std::string& value);
   void OptionalNumber(const Key& k, bool& present, double& value);
   void Raw(const Key& k, RawYaml& value);
+  void UsedWhen(bool, const char*) {}  // reported after the read (UnusedKeys)
 
   template <class Body>
   void Section(const SectionKey& k, Body&& body) {

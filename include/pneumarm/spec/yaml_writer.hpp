@@ -29,6 +29,7 @@ class YamlWriter {
   void Text(const Key& k, std::string& value);
   void OptionalNumber(const Key& k, bool& present, double& value);
   void Raw(const Key& k, RawYaml& value);
+  void UsedWhen(bool, const char*) {}  // every key is written, used or not
 
   template <class Body>
   void Section(const SectionKey& k, Body&& body) {
