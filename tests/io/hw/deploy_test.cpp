@@ -365,11 +365,12 @@ UnitTiming ReadUnitTiming(const std::filesystem::path& file) {
 }
 
 // the loopback run replayed in this process: the same unit (DeviceModel on the wall
-// clock), the same control cycle (with config/steiner.yaml, as deploy reads it for a
+// clock, serving `experiment`), the same control cycle (with config/steiner.yaml, as deploy reads it for a
 // hardware plant) and the same register path, each sample served and each command
 // received at the run time the unit recorded for it
-std::vector<io::LogRow> ReplayAtTheUnitsTimes(const UnitTiming& timing, std::size_t periods) {
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(proc::kVariablePpva);
+std::vector<io::LogRow> ReplayAtTheUnitsTimes(const UnitTiming& timing, std::size_t periods,
+                                              const std::string& experiment = proc::kVariablePpva) {
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(experiment);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   DeviceOptions options;
   options.watchdog_timeout_s = 1e3;
@@ -471,12 +472,21 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
   // on its exact grid, move by move, where the loop kept its period. A late sample or
   // command changes the run (the test above shows that the timing is all): a CI run
   // with every command within 5 ms of its deadline, yet several 2-5 ms late in the
-  // first move, had its maximum error at 3.67 mm against 3.04 mm. A move is compared
-  // when, through it and the design's settling time (1.4 s) before it, every sample was
-  // served within one control period of its place on the controller's grid (k periods
-  // after the first, on the unit's clock) and every command came within one period of
-  // its sample, as the rig's real-time controller guarantees; with none, the test
-  // reports itself skipped
+  // first move, had its maximum error at 3.67 mm against 3.04 mm.
+  //
+  // Whether the loop kept its period is measured by the physics, not guessed from the
+  // lateness: the in-process unit and cycle replayed at the times this run had (the
+  // test above: that replay is the loopback run, row for row). A move is compared when
+  // that replay's move is within kTimingEffect of the in-process run on the exact grid,
+  // i.e. when the timing this run got moved it by less than that; the loopback move must
+  // then lie within kTolerance of the in-process one, which a right loop meets (it is
+  // the replay) and a wrong one (a command, a register, a clock off) does not. With no
+  // move compared the test reports itself skipped: a busy machine skips it, it never
+  // fails it. Whatever the timing, each loopback move is the replay's (within 1 %): a
+  // wrong loop fails that on a busy machine too. (The decision was a bound on the
+  // lateness, every sample and command within a period of its place; that is no bound
+  // on the effect: beside two busy loops a move with one period off by more than a
+  // period moved by 11 %, and lateness within a period acts as a loop delay.)
   //
   // Both sides at a physics step of a quarter period: the shipped experiment takes one
   // 1.8 ms step per period, and a unit on the wall clock applies a command at its next
@@ -484,7 +494,8 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
   // delay that lowered this run's mean error by 23 % at 1.8 ms. At 0.45 ms the unit
   // stands for the continuous plant it replaces, as a rig does
   constexpr double kDuration_s = 27.0;
-  constexpr double kSettling_s = 1.4;
+  constexpr double kTimingEffect = 0.08;
+  constexpr double kTolerance = 0.2;
   const std::string fine =
       (FreshTempDir("io-deploy-e2e-experiment") / "variable_ppva.yaml").string();
   {
@@ -501,15 +512,20 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
   const LoopbackRun run = RunLoopback("io-deploy-e2e", kDuration_s, fine);
   ASSERT_EQ(run.timing.read_s.size(), run.rows.size() + 1);
   const experiment::RunMetrics loopback = LogMetrics(run.rows);
+  const experiment::RunMetrics replayed =
+      LogMetrics(ReplayAtTheUnitsTimes(run.timing, run.rows.size(), fine));
   std::printf("tracking max |e| %.3f mm (in process %.3f mm), mean |e| %.3f mm (%.3f mm)\n",
               loopback.tracking_max_mm, reference.tracking_max_mm, loopback.tracking_avg_mm,
               reference.tracking_avg_mm);
   EXPECT_EQ(loopback.moves_used, 2u);
 
-  // the first sample is taken right after the enabling write: the grid's origin
+  // how far from its place each period's sample and command came, for the report: the
+  // periods whose sample was served more than a period off its place on the grid (k
+  // periods after the first, on the unit's clock) or whose command came more than a
+  // period after its sample
   const double origin_s = run.timing.read_s[0];
-  std::vector<double> late_t_s;  // the periods that did not keep time
   double worst_s = 0.0;
+  std::vector<double> late_t_s;
   for (std::size_t k = 0; k < run.rows.size(); ++k) {
     const double slip_s = std::fabs(run.timing.read_s[k] - origin_s - run.rows[k].t_s);
     const double delay_s = run.timing.write_s[k] - run.timing.read_s[k];
@@ -517,31 +533,44 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
     if (slip_s > kPeriod_s || delay_s > kPeriod_s) late_t_s.push_back(run.rows[k].t_s);
   }
   const std::vector<experiment::SegmentError> moves = Moves(loopback);
+  const std::vector<experiment::SegmentError> replayed_moves = Moves(replayed);
   const std::vector<experiment::SegmentError> reference_moves = Moves(reference);
   ASSERT_EQ(moves.size(), reference_moves.size());
+  ASSERT_EQ(replayed_moves.size(), reference_moves.size());
+  const auto relative = [](double a, double b) { return std::fabs(a - b) / b; };
   std::size_t compared = 0;
   for (std::size_t i = 0; i < moves.size(); ++i) {
+    const experiment::SegmentError& ref = reference_moves[i];
+    const double effect = std::max(relative(replayed_moves[i].max_abs_e_mm, ref.max_abs_e_mm),
+                                   relative(replayed_moves[i].mean_abs_e_mm, ref.mean_abs_e_mm));
+    EXPECT_NEAR(moves[i].max_abs_e_mm, replayed_moves[i].max_abs_e_mm,
+                0.01 * replayed_moves[i].max_abs_e_mm)
+        << "move " << i << ": the loopback run is not the in-process unit at its own times";
+    EXPECT_NEAR(moves[i].mean_abs_e_mm, replayed_moves[i].mean_abs_e_mm,
+                0.01 * replayed_moves[i].mean_abs_e_mm)
+        << "move " << i;
+    const bool kept = effect <= kTimingEffect;
     const long late = std::count_if(late_t_s.begin(), late_t_s.end(), [&](double t_s) {
-      return t_s >= moves[i].t_begin_s - kSettling_s && t_s < moves[i].t_end_s;
+      return t_s >= moves[i].t_begin_s - 1.4 && t_s < moves[i].t_end_s;
     });
     std::printf(
-        "move %zu at %.1f-%.1f s: max |e| %.3f mm (in process %.3f), mean %.3f mm (%.3f); "
-        "%ld periods off time by more than a period%s\n",
-        i, moves[i].t_begin_s, moves[i].t_end_s, moves[i].max_abs_e_mm,
-        reference_moves[i].max_abs_e_mm, moves[i].mean_abs_e_mm, reference_moves[i].mean_abs_e_mm,
-        late, late > 0 ? ", not compared" : "");
-    if (late > 0) continue;
+        "move %zu at %.1f-%.1f s: max |e| %.3f mm (in process %.3f, replayed at this run's "
+        "times %.3f), mean %.3f mm (%.3f, %.3f); %ld periods more than a period off in it "
+        "and the 1.4 s before; the timing moved it by %.1f %%%s\n",
+        i, moves[i].t_begin_s, moves[i].t_end_s, moves[i].max_abs_e_mm, ref.max_abs_e_mm,
+        replayed_moves[i].max_abs_e_mm, moves[i].mean_abs_e_mm, ref.mean_abs_e_mm,
+        replayed_moves[i].mean_abs_e_mm, late, 100.0 * effect, kept ? "" : ", not compared");
+    if (!kept) continue;
     ++compared;
-    EXPECT_NEAR(moves[i].max_abs_e_mm, reference_moves[i].max_abs_e_mm,
-                0.2 * reference_moves[i].max_abs_e_mm)
+    EXPECT_NEAR(moves[i].max_abs_e_mm, ref.max_abs_e_mm, kTolerance * ref.max_abs_e_mm)
         << "move " << i;
-    EXPECT_NEAR(moves[i].mean_abs_e_mm, reference_moves[i].mean_abs_e_mm,
-                0.2 * reference_moves[i].mean_abs_e_mm)
+    EXPECT_NEAR(moves[i].mean_abs_e_mm, ref.mean_abs_e_mm, kTolerance * ref.mean_abs_e_mm)
         << "move " << i;
   }
   if (compared == 0) {
-    GTEST_SKIP() << "the loop did not keep its period around any move (worst sample or "
-                 << "command " << worst_s * 1e3 << " ms off time)";
+    GTEST_SKIP() << "the timing this run got moved every move by more than "
+                 << 100.0 * kTimingEffect << " % (worst sample or command " << worst_s * 1e3
+                 << " ms off its place)";
   }
 }
 
