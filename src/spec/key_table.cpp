@@ -6,6 +6,7 @@
 #include "pneumarm/spec/field_paths.hpp"
 #include "pneumarm/spec/experiment_spec.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
+#include "pneumarm/spec/sweep_file.hpp"
 
 namespace pneumarm::spec {
 namespace {
@@ -16,14 +17,14 @@ std::string Cell(std::string text) {
   return out;
 }
 
-std::string Rows(const std::vector<FlatField>& fields) {
+std::string Rows(const std::vector<FlatField>& fields, const std::string& prefix = "") {
   std::string t =
       "| key | unit | range | default | kind | what it is |\n"
       "|---|---|---|---|---|---|\n";
   for (const FlatField& f : fields) {
     std::string range;
     if (f.kind == FieldKind::kRaw) {
-      range = "structured, as in config/experiments/*.yaml";
+      range = "structured, as in the shipped files";
     } else if (f.kind == FieldKind::kText) {
       range = "a name or a path";
     } else if (f.kind == FieldKind::kChoice) {
@@ -33,9 +34,11 @@ std::string Rows(const std::vector<FlatField>& fields) {
       range = "[" + RoundTripNumber(f.key.min) + ", " + RoundTripNumber(f.key.max) + "]: " +
               f.key.range_reason;
     }
-    t += "| `" + f.path + "` | " + Cell(f.key.unit) + " | " + Cell(range) + " | " +
+    const std::string used =
+        f.used_when.empty() ? std::string() : "; read only when " + f.used_when;
+    t += "| `" + prefix + f.path + "` | " + Cell(f.key.unit) + " | " + Cell(range) + " | " +
          Cell(f.value) + " | " + OriginName(f.key.origin) + (f.changes_model ? ", model" : "") +
-         " | " + Cell(f.key.doc) + " |\n";
+         " | " + Cell(f.key.doc + used) + " |\n";
   }
   return t;
 }
@@ -64,6 +67,20 @@ std::string KeyTableMarkdown() {
       "(`trajectories`, the open-loop `controller.schedule`) are not single values and no\n"
       "sweep varies them. An empty default means the key is absent unless given.\n\n";
   md += Rows(Flatten(ExperimentFile{}));
+  md +=
+      "\n## Sweep (`config/sweeps/*.yaml`)\n\n"
+      "A sweep file's own keys, then the keys of each entry of its `parameters` list. An\n"
+      "entry's `value`, `values` or `range` holds values of the key its `path` names: each\n"
+      "grid value and both ends of a range are checked against that key's range above when\n"
+      "the sweep is loaded, before any case runs. A key its design does not read is\n"
+      "refused. The robustness study (`pneumarm robustness`) has no file of its own: it\n"
+      "reads an experiment and its robot profile.\n\n";
+  md += Rows(Flatten(SweepFile{}));
+  md += "\n";
+  md += Rows(Flatten(SweepParameterEntry{}), "parameters[].");
+  md +=
+      "\nA key whose row says *read only when* is reported on stderr when a file sets it to another\n"
+      "value than its default and the run does not read it (a sweep file's: refused).\n";
   return md;
 }
 

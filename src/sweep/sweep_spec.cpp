@@ -13,6 +13,7 @@
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/spec/field_paths.hpp"
+#include "pneumarm/spec/sweep_file.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -20,8 +21,8 @@ namespace {
 using config::Range;
 using config::YamlSection;
 
-// the prefix of paths into the robot file the experiment names
-const std::string kRobotPrefix = "robot.";
+using spec::IsRobotPath;
+using spec::PathInFile;
 
 std::string ReadText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -29,21 +30,6 @@ std::string ReadText(const std::filesystem::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// the path inside its file: a robot.* path without the prefix, else the path itself
-bool IsRobotPath(const std::string& path) { return path.rfind(kRobotPrefix, 0) == 0; }
-std::string PathInFile(const std::string& path) {
-  return IsRobotPath(path) ? path.substr(kRobotPrefix.size()) : path;
-}
-
-// the key `path` names in its document (the experiment's or the profile's), if any
-const spec::FlatField* FindField(const std::vector<spec::FlatField>& fields,
-                                 const std::string& path) {
-  for (const spec::FlatField& f : fields) {
-    if (f.path == path) return &f;
-  }
-  return nullptr;
 }
 
 // the key of the compiled model: every key declared as written into the model (the
@@ -111,7 +97,9 @@ void MakeCases(SweepSpec& s, std::size_t sampled_cases, YamlSection& root) {
     std::size_t total = 1;
     for (const Parameter& p : s.parameters) {
       total *= p.values.size();
-      if (total > 1000000) root.Fail("parameters", "the grid has more than 1000000 cases");
+      if (total > static_cast<std::size_t>(spec::kMaxSweepCases)) {
+        root.Fail("parameters", "the grid has more than " + std::to_string(spec::kMaxSweepCases) + " cases");
+      }
     }
     for (std::size_t i = 0; i < total; ++i) {
       std::vector<std::string> row(np);
@@ -151,25 +139,6 @@ void MakeCases(SweepSpec& s, std::size_t sampled_cases, YamlSection& root) {
   }
 }
 
-// refuses a path that is no key of the schema, or a structured part no single value sets
-void CheckPath(const SweepSpec& s, const Parameter& p, std::size_t j) {
-  const std::string where =
-      s.file.string() + ": parameters[" + std::to_string(j) + "].path: '" + p.path + "': ";
-  const std::vector<spec::FlatField> fields = IsRobotPath(p.path)
-                                                  ? spec::Flatten(s.base.profile)
-                                                  : spec::Flatten(s.base.document);
-  const spec::FlatField* f = FindField(fields, PathInFile(p.path));
-  if (f == nullptr) {
-    throw InputError(where + "not a parameter the experiment reads (" +
-                     (IsRobotPath(p.path) ? "in its robot profile " + s.base.robot_file.string() + "; "
-                                          : std::string()) +
-                     "docs/keys.md lists them; robot parameters start with 'robot.')");
-  }
-  if (f->kind == spec::FieldKind::kRaw) {
-    throw InputError(where + "a structured part of the experiment, not one value a sweep can set");
-  }
-}
-
 }  // namespace
 
 std::string TextHash(const std::string& text) {
@@ -194,11 +163,9 @@ std::string CaseSpecHash(const experiment::ExperimentSpec& spec) {
 }
 
 bool NumericPath(const std::string& path) {
-  const spec::FlatField* f = nullptr;
-  const std::vector<spec::FlatField> fields = IsRobotPath(path)
-                                                  ? spec::Flatten(spec::RobotProfile{})
-                                                  : spec::Flatten(spec::ExperimentFile{});
-  f = FindField(fields, PathInFile(path));
+  const std::vector<spec::FlatField> experiment_fields = spec::Flatten(spec::ExperimentFile{});
+  const std::vector<spec::FlatField> robot_fields = spec::Flatten(spec::RobotProfile{});
+  const spec::FlatField* f = spec::SweepTarget(path, experiment_fields, robot_fields);
   return f != nullptr && (f->kind == spec::FieldKind::kNumber ||
                           f->kind == spec::FieldKind::kInteger ||
                           f->kind == spec::FieldKind::kSeed);
@@ -219,68 +186,27 @@ const char* DesignName(Design design) {
 SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& validated_hash) {
   const std::string text = ReadText(file);
   YamlSection root = YamlSection::LoadString(text, file.string());
+  const spec::SweepFile f = spec::ReadSweepFile(root);
   SweepSpec s;
   s.file = file;
-  s.name = root.String("name", file.stem().string());
+  s.name = f.name.empty() ? file.stem().string() : f.name;
   s.base_file = root.ResolvePath("base");
-  const std::string design =
-      root.Choice("design", {"grid", "latin_hypercube", "monte_carlo"}, "grid");
-  s.design = design == "grid"              ? Design::kGrid
-             : design == "latin_hypercube" ? Design::kLatinHypercube
-                                           : Design::kMonteCarlo;
-  std::size_t sampled_cases = 0;
-  if (s.design != Design::kGrid) {
-    sampled_cases = static_cast<std::size_t>(root.Integer("cases", 0, 1, 1000000));
-    if (!root.Has("cases")) root.Fail("cases", "missing required key (a sampled design's N)");
-    s.sampling_seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1 << 30));
-  }
-  for (YamlSection& ps : root.List("parameters")) {
-    Parameter p;
-    p.path = ps.String("path");
-    for (const Parameter& q : s.parameters) {
-      if (q.path == p.path) ps.Fail("path", "'" + p.path + "' is listed twice");
-    }
-    const int given = ps.Has("value") + ps.Has("values") + ps.Has("range");
-    if (given != 1) ps.Fail("path", "needs exactly one of value, values (grid) or range (sampled)");
-    if (ps.Has("value")) {
-      p.values = {ps.String("value")};
-    } else if (ps.Has("values")) {
-      if (s.design != Design::kGrid) ps.Fail("values", "lists belong to design: grid; use range");
-      p.values = ps.Strings("values");
-    } else {
-      if (s.design == Design::kGrid) ps.Fail("range", "ranges belong to sampled designs; use values");
-      const std::vector<double> range = ps.Numbers("range", Range::kAny, "");
-      if (range.size() != 2 || !(range[1] > range[0])) {
-        ps.Fail("range", "expected [min, max] with max > min");
-      }
-      p.min = range[0];
-      p.max = range[1];
-      p.sampled = true;
-      p.integer = ps.Boolean("integer", false);
-      if (p.integer && (p.min != std::floor(p.min) || p.max != std::floor(p.max))) {
-        ps.Fail("range", "an integer parameter needs integer bounds");
-      }
-    }
-    for (const std::string& v : p.values) {
-      // results.csv holds the values as written, unquoted
-      if (v.find_first_of(",\"\n\r") != std::string::npos) {
-        ps.Fail(ps.Has("value") ? "value" : "values",
-                "'" + v + "': a value may not hold commas, quotes or line breaks");
-      }
-    }
-    ps.Finish();
-    s.parameters.push_back(std::move(p));
-  }
-  if (s.parameters.empty()) root.Fail("parameters", "expected at least one parameter");
-  root.Finish();
+  s.design = f.design;
+  const std::size_t sampled_cases = s.design == Design::kGrid ? 0 : static_cast<std::size_t>(f.cases);
+  s.sampling_seed = f.seed;
+  s.parameters = spec::ReadSweepParameters(f, file.string());
 
   try {
     s.base = experiment::ReadExperimentSpec(s.base_file);
   } catch (const InputError& e) {
     throw InputError(file.string() + ": base: " + e.what());
   }
+  // every value against its key's declaration before any case is made
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+    spec::CheckSweepValues(s.parameters[j], j, s.base.document, s.base.profile,
+                           s.base.robot_file.string(), file.string());
+  }
   MakeCases(s, sampled_cases, root);
-  for (std::size_t j = 0; j < s.parameters.size(); ++j) CheckPath(s, s.parameters[j], j);
 
   s.hash = TextHash(text + '\0' + ReadText(s.base_file) + '\0' + ReadText(s.base.robot_file) +
                     '\0');

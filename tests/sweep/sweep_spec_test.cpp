@@ -115,6 +115,19 @@ TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
   }
 }
 
+// every shipped sweep file reads through the schema: its keys, every grid value and
+// every sampled range within its key's declared range
+TEST(SweepSpec, EveryShippedSweepLoadsThroughTheSchema) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSweeps)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".yaml" || name.find("base") != std::string::npos) continue;
+    ++files;
+    EXPECT_NO_THROW(LoadSweep(entry.path())) << name;
+  }
+  EXPECT_GE(files, 20);
+}
+
 TEST(SweepSpec, UnknownPathsAreRefusedByName) {
   const std::string experiment = ErrorOf(
       "parameters:\n  - {path: controller.nominal_mass_gk, values: [100]}\n");
@@ -189,22 +202,33 @@ TEST(SweepSpec, ASweepFileIsBoundedLikeEveryYamlFile) {
             std::string::npos);
 }
 
-// a value the loader refuses is the case's error, found when the case is built
-TEST(SweepSpec, BadValuesFailTheirCaseOnly) {
-  const SweepSpec s =
-      LoadSweep(WriteSweep("parameters:\n  - {path: controller.nominal_mass_kg, values: [-1, 134]}\n"));
+// a value outside its key's range is the sweep file's error, found when it is loaded;
+// a value the checks across keys refuse (F_s below F_c) is its case's, found when the
+// case is built
+TEST(SweepSpec, BadValuesAreRefusedAtLoadOrFailTheirCaseOnly) {
+  const std::string load =
+      ErrorOf("parameters:\n  - {path: controller.nominal_mass_kg, values: [-1, 134]}\n");
+  EXPECT_NE(load.find(".yaml: parameters[0]: controller.nominal_mass_kg: expected a number in "
+                      "[10, 2000] kg"),
+            std::string::npos)
+      << load;
+  const std::string range = ErrorOf(
+      "design: latin_hypercube\ncases: 4\nparameters:\n"
+      "  - {path: robot.pneumatics.cylinder.area_m2, range: [1e-12, 1e-3]}\n");
+  EXPECT_NE(range.find(".yaml: parameters[0].range: 1e-12 outside "
+                       "robot.pneumatics.cylinder.area_m2's range [1e-05, 0.1] m^2"),
+            std::string::npos)
+      << range;
+  const SweepSpec s = LoadSweep(
+      WriteSweep("parameters:\n  - {path: robot.pneumatics.friction.static_n, values: [10, 40]}\n"));
   ASSERT_EQ(s.cases.size(), 2u);
   try {
     BuildCase(s, 0);
-    ADD_FAILURE() << "a negative mass was accepted";
+    ADD_FAILURE() << "a breakaway force below the Coulomb force was accepted";
   } catch (const InputError& e) {
-    // the value is the sweep file's, its key the experiment's
-    EXPECT_NE(std::string(e.what()).find(".yaml: controller.nominal_mass_kg: expected a number in "
-                                         "[10, 2000] kg"),
-              std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("static_n"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(BuildCase(s, 1).spec.pva.nominal_mass_kg, 134.0);
+  EXPECT_EQ(BuildCase(s, 1).spec.pneumatics.friction.static_n, 40.0);
 }
 
 TEST(SweepSpec, LatinHypercubeHitsEveryStratumOnceAndRepeats) {

@@ -14,25 +14,14 @@
 #include <vector>
 
 #include "pneumarm/experiment/experiment_spec.hpp"
+#include "pneumarm/spec/sweep_file.hpp"
 
 namespace pneumarm::sweep {
 
-// how the cases are made
-enum class Design {
-  kGrid,            // every combination of the `values` lists, the last path fastest
-  kLatinHypercube,  // `cases` samples, each range cut into `cases` strata hit once
-  kMonteCarlo,      // `cases` independent uniform samples
-};
-
-// one varied (or fixed) parameter
-struct Parameter {
-  std::string path;                 // dotted YAML path, e.g. controller.nominal_mass_kg
-  std::vector<std::string> values;  // grid: the values as written; a single one is fixed
-  double min = 0.0;                 // sampled designs: the range [min, max]
-  double max = 0.0;
-  bool integer = false;             // sampled designs: rounded to an integer (e.g. seed)
-  bool sampled = false;             // a range (sampled designs), else `values`
-};
+// how the cases are made, and one varied (or fixed) parameter: as the sweep file's
+// declarations read them (spec/sweep_file.hpp)
+using Design = spec::SweepDesign;
+using Parameter = spec::SweepParameter;
 
 struct SweepSpec {
   std::string name;                   // the file's stem unless `name:` is given
@@ -72,9 +61,11 @@ bool NumericPath(const std::string& path);
 // "grid", "latin_hypercube", "monte_carlo"
 const char* DesignName(Design design);
 
-// reads and validates a sweep file: the base experiment must load, every path must be
-// a key of the schema (else an InputError naming the sweep file and the path); the
-// case values themselves are checked only when a case is built. `validated_hash`: the
+// reads and validates a sweep file: its keys through the schema (spec/sweep_file.hpp),
+// the base experiment must load, every path must be a key of the schema and every
+// value (a grid's values, a sampled range's ends) within that key's declared range
+// (else an InputError naming the sweep file, the entry and the key); the checks across
+// keys of a case (F_s >= F_c, the controller's design) are made when it is built. `validated_hash`: the
 // spec hash of the same files as already loaded by this program (a job array's tasks
 // get the submitting command's): when the files still hash to it, the base's check
 // against its compiled model (one MJCF compiled) is not repeated
