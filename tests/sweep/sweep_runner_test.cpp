@@ -131,13 +131,14 @@ TEST(SweepRunner, AFailingCaseIsItsErrorAndTheOthersRun) {
       std::filesystem::path(::testing::TempDir()) / "sweep_runner_failing.yaml";
   std::ofstream(file) << "base: " << kSweeps << "smoke_base.yaml\n"
                       << "parameters:\n"
-                      << "  - {path: controller.nominal_mass_kg, values: [-1, 134]}\n"
+                      // F_s below F_c: a check across keys, made when the case is built
+                      << "  - {path: robot.pneumatics.friction.static_n, values: [10, 40]}\n"
                       << "  - {path: duration_s, value: 0.5}\n";
   const SweepSpec s = LoadSweep(file);
   const std::vector<CaseResult> r = RunCases(s, {0, 1}, 2);
   ASSERT_EQ(r.size(), 2u);
   EXPECT_FALSE(r[0].ok);
-  EXPECT_NE(r[0].error.find("controller.nominal_mass_kg"), std::string::npos) << r[0].error;
+  EXPECT_NE(r[0].error.find("static_n"), std::string::npos) << r[0].error;
   EXPECT_EQ(r[0].error.find('\n'), std::string::npos);
   EXPECT_EQ(r[0].failure, CaseFailure::kInput);  // by the error's type
   EXPECT_TRUE(r[1].ok) << r[1].error;
