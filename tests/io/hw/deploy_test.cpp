@@ -485,8 +485,10 @@ TEST(DeployRealTime, WhereTheLoopKeptItsPeriodItTracksLikeTheInProcessSimulation
   // fails it. Whatever the timing, each loopback move is the replay's (within 1 %): a
   // wrong loop fails that on a busy machine too. (The decision was a bound on the
   // lateness, every sample and command within a period of its place; that is no bound
-  // on the effect: beside two busy loops a move with one period off by more than a
-  // period moved by 11 %, and lateness within a period acts as a loop delay.)
+  // on the effect: beside two busy loops, a run with no period off by more than a
+  // period in either move had them moved by 9.8 and 12.9 %, lateness within a period
+  // acting as a loop delay; the 20 % it compared against then stood between a pass and
+  // a failure by chance.)
   //
   // Both sides at a physics step of a quarter period: the shipped experiment takes one
   // 1.8 ms step per period, and a unit on the wall clock applies a command at its next
