@@ -20,9 +20,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     unsigned jobs = 0;
     bool video = false;
     std::string robot;
-    // 10: the floor for a spread; the seed standard deviations of the Table 3
-    // figures are 11-25 % of their means (docs/results.md), so one seed says little
-    int seeds = 10;
+    int seeds = experiment::kDefaultReproductionSeeds;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(

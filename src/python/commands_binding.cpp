@@ -64,8 +64,9 @@ py::dict Runs(const experiment::Reproduction& r) {
 // reproduce: the eight Table 3 runs and the extra one (and with `robot` the same on
 // that profile); {report, table3, runs, wall_time_s} (and rig, comparison)
 py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<fs::path> out,
-                   std::optional<fs::path> robot, bool video) {
+                   std::optional<fs::path> robot, bool video, int seeds) {
   experiment::ReproduceRequest request;
+  request.options.seeds = seeds;
   request.options.experiments_dir =
       experiments ? *experiments : config::DataPath("config/experiments");
   request.options.jobs = DefaultJobs(jobs);
@@ -195,8 +196,10 @@ py::object Inertia(std::optional<fs::path> model_file) {
 }  // namespace
 
 void BindCommands(py::module_& m) {
+  m.attr("DEFAULT_REPRODUCTION_SEEDS") = experiment::kDefaultReproductionSeeds;
   m.def("reproduce", &Reproduce, py::arg("experiments") = py::none(), py::arg("jobs") = 0,
-        py::arg("out") = py::none(), py::arg("robot") = py::none(), py::arg("video") = false);
+        py::arg("out") = py::none(), py::arg("robot") = py::none(), py::arg("video") = false,
+        py::arg("seeds") = experiment::kDefaultReproductionSeeds);
   m.def("sweep", &Sweep, py::arg("path"), py::arg("jobs") = 0);
   m.def("identify", &Identify, py::arg("log"), py::arg("model") = "linear",
         py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pneumarm/spec/robot_profile.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -33,10 +35,13 @@ TEST(RobustnessCli, RigProfileMapsAndJson) {
   const nlohmann::json written =
       nlohmann::json::parse(pneumarm::testing::ReadText(out / "robustness.json"));
   EXPECT_EQ(printed, written);
-  // the rig's 9.58 ms loop delay and its 0.40 x k_q are the true plant's
-  EXPECT_NEAR(written["delay_s"].get<double>(), 0.009584991503603608, 1e-12);
-  EXPECT_NEAR(written["truth"]["flow_gain_kg_per_s_v"].get<double>(), 0.002649055685013097,
-              1e-12);
+  // the rig's loop delay and its fitted k_q are the true plant's, as the profile holds them
+  const pneumarm::spec::RobotProfile rig =
+      pneumarm::spec::ReadRobotProfile(kSource + "/config/robot_rig.yaml");
+  EXPECT_GT(rig.pneumatics.loop_delay_s, 0.0);
+  EXPECT_NEAR(written["delay_s"].get<double>(), rig.pneumatics.loop_delay_s, 1e-12);
+  EXPECT_NEAR(written["truth"]["flow_gain_kg_per_s_v"].get<double>(),
+              rig.pneumatics.valve.flow_gain_kg_per_s_v, 1e-12);
   ASSERT_EQ(written["maps"].size(), 10u);
   ASSERT_EQ(written["masses_kg"].size(), 201u);
   for (const auto& m : written["maps"]) {

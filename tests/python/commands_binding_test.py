@@ -62,7 +62,7 @@ def test_reproduce_runs_the_papers_experiments_as_run_does(tmp):
         text = source.read_text()
         assert "duration_s: 60" in text, source
         (folder / source.name).write_text(text.replace("duration_s: 60", "duration_s: 12"))
-    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out")
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", seeds=1)
     assert len(r["runs"]) == 9
     assert (tmp / "out" / "table3.json").exists()
     single = pneumarm.run(folder / "mass_134_spva.yaml")
@@ -84,9 +84,12 @@ def short_copies(folder, duration_s):
 def test_reproduce_on_another_robot_profile_is_the_command_lines(tmp):
     folder = short_copies(tmp / "experiments", 0.5)
     rig = SOURCE_DIR / "config" / "robot_rig.yaml"
-    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", robot=rig)
+    # two seeds, given to both: the comparison of the seeds' means
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", robot=rig, seeds=2)
     subprocess.run([str(CLI), "reproduce", "--jobs", "2", "--experiments", str(folder), "--robot",
-                    str(rig), "--out", str(tmp / "cli")], check=True, capture_output=True)
+                    str(rig), "--seeds", "2", "--out", str(tmp / "cli")], check=True,
+                   capture_output=True)
+    assert "mean over 2 noise seeds" in r["comparison"]
     # the folder the command writes, the rig's runs and the comparison included
     assert (tmp / "out" / "profiles.txt").read_text() == r["comparison"]
     assert r["comparison"] == (tmp / "cli" / "profiles.txt").read_text()
@@ -103,16 +106,16 @@ def test_reproduce_on_another_robot_profile_is_the_command_lines(tmp):
     assert rig_run.log.tobytes() != r["runs"]["mass_134_ppva"].log.tobytes()
     assert r["rig"]["table3"] != r["table3"]
     # without a profile there is no rig part
-    assert "rig" not in pneumarm.reproduce(experiments=folder, jobs=2)
+    assert "rig" not in pneumarm.reproduce(experiments=folder, jobs=2, seeds=1)
 
 
 def test_reproduce_renders_the_variable_mass_ppva_run_as_the_command_line(tmp):
     folder = short_copies(tmp / "experiments", 0.5)
-    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", video=True)
+    r = pneumarm.reproduce(experiments=folder, jobs=2, out=tmp / "out", video=True, seeds=1)
     video = (tmp / "out" / "variable_ppva.mp4").read_bytes()
     assert video[4:8] == b"ftyp"  # an MP4 (ISO base media) file
     subprocess.run([str(CLI), "reproduce", "--jobs", "2", "--experiments", str(folder), "--video",
-                    "--out", str(tmp / "cli")], check=True, capture_output=True)
+                    "--seeds", "1", "--out", str(tmp / "cli")], check=True, capture_output=True)
     assert video == (tmp / "cli" / "variable_ppva.mp4").read_bytes()
     assert len(r["runs"]) == 9
     # the video needs the folder; and it renders the variable-mass PPVA run only: both

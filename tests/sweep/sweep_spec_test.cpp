@@ -12,6 +12,7 @@
 
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/input_error.hpp"
+#include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::sweep {
 namespace {
@@ -98,8 +99,12 @@ TEST(SweepSpec, StudyPairsSampleTheSameRigsOnTheirBaseAndProfile) {
         << name;
     const bool rig = file.rfind("rig_", 0) == 0;
     EXPECT_EQ(c.spec.robot_file.filename(), rig ? "robot_rig.yaml" : "robot.yaml") << name;
-    // the rig profile's fitted 9.58 ms loop delay stays; its fitted dead zone does not
-    EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? 0.009584991503603608 : 0.0) << name;
+    // the rig profile's loop delay stays; its fitted dead zone does not
+    const double rig_delay_s =
+        spec::ReadRobotProfile(std::string(PNEUMARM_SOURCE_DIR) + "/config/robot_rig.yaml")
+            .pneumatics.loop_delay_s;
+    ASSERT_GT(rig_delay_s, 0.0);
+    EXPECT_EQ(c.spec.pneumatics.loop_delay_s, rig ? rig_delay_s : 0.0) << name;
     EXPECT_EQ(c.spec.pneumatics.valve.dead_zone_fraction, std::stod(s.cases[7][1])) << name;
     if (rig) {
       // the rig pair's base files repeat config/experiments/variable_*.yaml: still equal

@@ -34,6 +34,11 @@ struct ReproductionOptions {
   int seeds = 1;
 };
 
+// the noise seeds `pneumarm reproduce` and the Python reproduce() run when not told: 10,
+// the floor for a spread; the seed standard deviations of the Table 3 steady-state figures
+// are 2-14 % of their means (docs/results.md), so one seed says little
+inline constexpr int kDefaultReproductionSeeds = 10;
+
 // the run seeds of `count` noise seeds counted from `first` (an experiment's own seed, 1
 // in the shipped files): first, first + 1, ..., first + count - 1; fixed, so the same
 // command twice gives the same figures; throws InputError for count < 1

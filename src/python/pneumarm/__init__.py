@@ -80,7 +80,8 @@ def run(experiment, controller=None):
     return Run(_pneumarm.run_experiment(experiment, controller))
 
 
-def reproduce(experiments=None, jobs=0, out=None, robot=None, video=False):
+def reproduce(experiments=None, jobs=0, out=None, robot=None, video=False,
+              seeds=_pneumarm.DEFAULT_REPRODUCTION_SEEDS):
     """The paper's eight Table 3 runs and the PPVA on MuJoCo's inertia, in parallel on
     ``jobs`` threads (0: one per core), as ``pneumarm reproduce``: a dict with "report"
     (Table 3 beside the paper's, as printed), "table3" (as table3.json), "runs" (a Run per
@@ -88,11 +89,13 @@ def reproduce(experiments=None, jobs=0, out=None, robot=None, video=False):
     ``robot`` (a robot profile's path, as ``--robot``) also runs them on that profile:
     "rig" (the same four entries for those runs; with ``out``, written to out/rig) and
     "comparison" (out/profiles.txt: both profiles beside the paper). ``video=True`` (as
-    ``--video``, needs ``out``) renders out/variable_ppva.mp4."""
+    ``--video``, needs ``out``) renders out/variable_ppva.mp4. ``seeds`` (as ``--seeds``,
+    the same default) runs the eight at that many noise seeds: the report gives each
+    figure's mean and standard deviation over them."""
     r = _pneumarm.reproduce(
         None if experiments is None else os.fspath(experiments), jobs,
         None if out is None else os.fspath(out), None if robot is None else os.fspath(robot),
-        video)
+        video, seeds)
     r["runs"] = {name: Run(result) for name, result in r["runs"].items()}
     if "rig" in r:
         r["rig"]["runs"] = {name: Run(result) for name, result in r["rig"]["runs"].items()}
