@@ -423,7 +423,11 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_SCHUR;
-  solver.num_threads = options.threads;
+  // one thread: Ceres sums the residual blocks' costs and the Schur complement's
+  // contributions in the order its threads finish, so on two threads the same log gave
+  // estimates that differed in the fourth digit run to run; the intervals' Jacobians
+  // below are parallel over segments in a fixed order instead
+  solver.num_threads = 1;
   solver.parameter_tolerance = 1e-7;
   // the projected line search that keeps the bounded steps useful interpolates the cost
   // alone: the default (cubic) asks for a gradient, a whole numeric Jacobian, at every

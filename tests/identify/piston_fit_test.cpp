@@ -161,6 +161,33 @@ LogSignals SyntheticLog(std::size_t rows, bool pressures) {
   return s;
 }
 
+// the same log fitted twice on two threads gives the same estimates, intervals and
+// delay to the last bit (Ceres' solve on several threads summed in the order its threads
+// finished: the fourth digit moved run to run)
+TEST(PistonFit, TheSameLogTwiceGivesTheSameFitToTheBit) {
+  // the ideal plant with k_q x1.5 at 134 kg (PistonIdealPlant/2's case, 4 s): a fit of
+  // about a second
+  experiment::ExperimentSpec spec = PrbsExcitation(4.0);
+  spec.joint3 = control::Trajectory::Constant(0.25);
+  spec.joint4 = control::Trajectory::Constant(2.817);
+  const pneumatics::ActuatorParams start = sim::IdealisedParams(spec.pneumatics);
+  spec.pneumatics = start;
+  spec.pneumatics.valve.flow_gain_kg_per_s_v *= 1.5;
+  pneumarm::testing::UseSmallPrbs(&spec);
+  const LogSignals log = RunLog(spec, "ideal plant");
+  PistonFitOptions options;
+  options.threads = 2;
+  const PistonFit a = FitPistonModel(log, start, LogMass_kg(log), options);
+  const PistonFit b = FitPistonModel(log, start, LogMass_kg(log), options);
+  for (int i = 0; i < kPistonUnknowns; ++i) {
+    EXPECT_EQ(a.values[i], b.values[i]) << a.unknowns[i].name;
+    EXPECT_EQ(a.std_error[i], b.std_error[i]) << a.unknowns[i].name;
+  }
+  EXPECT_EQ(a.delay_s, b.delay_s);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.nrmse_y_validation, b.nrmse_y_validation);
+}
+
 TEST(PistonFit, RefusesALogWithoutPressures) {
   const pneumatics::ActuatorParams p = ConfiguredPlant();
   try {

@@ -73,7 +73,7 @@ struct PistonFitOptions {
   // (each delay tried is fitted on these; the final fit at the best uses all)
   int coarse_segments = 6;
   int profile_iterations = 5;  // Levenberg-Marquardt iterations of each of those fits
-  int threads = 2;             // Ceres threads over the segments
+  int threads = 2;             // threads of the intervals' Jacobians over the segments (the solve runs on one, for reproducible estimates)
   // restarts when the fit's cost exceeds restart_cost_ratio times the noise floor (the
   // cost the sensors' noise alone gives, PistonFit::noise_floor_cost): a local minimum,
   // or a model that does not describe the log; each restart profiles and fits again
