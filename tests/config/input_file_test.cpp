@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/files.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::config {
@@ -24,15 +25,10 @@ std::string ErrorOf(const fs::path& file) {
   return "";
 }
 
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using pneumarm::testing::FreshTempDir;
 
 TEST(InputFile, ReadsARegularFileAndItsLink) {
-  const fs::path dir = Fresh("input_file_regular");
+  const fs::path dir = FreshTempDir("input_file_regular");
   std::ofstream(dir / "a.yaml", std::ios::binary) << "a: 1\n";
   fs::create_symlink(dir / "a.yaml", dir / "link.yaml");
   EXPECT_EQ(ReadInputFile(dir / "a.yaml", "test file"), "a: 1\n");
@@ -40,7 +36,7 @@ TEST(InputFile, ReadsARegularFileAndItsLink) {
 }
 
 TEST(InputFile, RefusesWhatIsNotARegularFile) {
-  const fs::path dir = Fresh("input_file_special");
+  const fs::path dir = FreshTempDir("input_file_special");
   // devices that never end or block, a FIFO that blocks the read, a folder
   for (const char* device : {"/dev/zero", "/dev/urandom", "/dev/null"}) {
     const std::string e = ErrorOf(device);
@@ -57,7 +53,7 @@ TEST(InputFile, RefusesWhatIsNotARegularFile) {
 }
 
 TEST(InputFile, RefusesFilesAboveTheSizeLimit) {
-  const fs::path dir = Fresh("input_file_size");
+  const fs::path dir = FreshTempDir("input_file_size");
   {
     std::ofstream out(dir / "limit.csv", std::ios::binary);
     out << std::string(kMaxInputFileBytes, 'x');

@@ -17,14 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-// a fresh folder under the test temp dir
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("pneumarm_plots_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 // a 60 s run at 1.8 ms on Table 2's joint 1: an error proportional to the reference
 // velocity, a valve command with (seeded) chattering, a slowly varying mass
 std::vector<io::LogRow> SyntheticRun(double chatter_v, unsigned seed) {
@@ -56,7 +48,7 @@ TEST(Plots, PaperFiguresFromEightRuns) {
   for (const RunKey& key : PaperRunKeys()) {
     runs[key] = SyntheticRun(key.controller == "spva" ? 1.5 : 0.2, seed++);
   }
-  const fs::path dir = TempDir("paper");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_paper");
   const auto start = std::chrono::steady_clock::now();
   const auto written = WritePaperFigures(dir, runs);
   const double elapsed_s =
@@ -79,18 +71,18 @@ TEST(Plots, PaperFiguresFromEightRuns) {
 TEST(Plots, MissingRunsLeaveTheirFiguresOut) {
   RunSet runs;
   runs[{"86.5", "spva"}] = SyntheticRun(1.5, 3);
-  const fs::path dir = TempDir("partial");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_partial");
   const auto written = WritePaperFigures(dir, runs);
   EXPECT_EQ(Listing(dir), (std::vector<std::string>{"fig4_tracking_86.5kg.png",
                                                     "fig5_control_86.5kg.png",
                                                     "fig9_tracking_errors.png"}));
   EXPECT_EQ(written.size(), 3u);
-  EXPECT_TRUE(WritePaperFigures(TempDir("none"), {}).empty());
+  EXPECT_TRUE(WritePaperFigures(pneumarm::testing::FreshTempDir("pneumarm_plots_none"), {}).empty());
   fs::remove_all(dir);
 }
 
 TEST(Plots, RunFigureWithAnAwkwardTitle) {
-  const fs::path dir = TempDir("run");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_run");
   const fs::path file = dir / "run.png";
   WriteRunFigure(file, SyntheticRun(0.5, 4), "it's run_1 {variable} @ 134 kg");
   ExpectPng(file);

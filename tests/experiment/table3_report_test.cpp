@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/files.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::experiment {
@@ -20,20 +21,7 @@ using Json = nlohmann::ordered_json;
 
 const fs::path kPaperCsv = fs::path(PNEUMARM_SOURCE_DIR) / kPaperTable3RelativePath;
 
-// a fresh folder under the test temp dir
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("pneumarm_table3_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using pneumarm::testing::ReadText;
 
 // our metrics set to the paper's numbers (scaled), chattering given per run
 MetricsByRun FromPaper(const PaperTable3& paper, double scale) {
@@ -68,7 +56,7 @@ TEST(Table3Report, LoadsThePapersTable) {
 }
 
 TEST(Table3Report, RejectsBadTables) {
-  const fs::path dir = TempDir("bad");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_table3_bad");
   const std::string good = ReadText(kPaperCsv);
   auto expect_error = [&](const std::string& text, const std::string& fragment) {
     const fs::path file = dir / "t.csv";
@@ -100,7 +88,7 @@ TEST(Table3Report, WritesCsvAndJsonInThePapersOrder) {
   const PaperTable3 paper = LoadPaperTable3(kPaperCsv);
   MetricsByRun ours = FromPaper(paper, 0.5);
   ours[{"134", "spva"}].steady_state_max_mm = std::nan("");
-  const fs::path dir = TempDir("write");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_table3_write");
   WriteTable3(dir, ours);
 
   std::ifstream json_in(dir / "table3.json");
@@ -251,7 +239,7 @@ TEST(Table3Report, ProfileComparisonMarksTheCalibrationRowsAndScoresTheOthers) {
 }
 
 TEST(Table3Report, ExtraRunsCarryTheirFullMetrics) {
-  const fs::path dir = TempDir("extra");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_table3_extra");
   RunMetrics m;
   m.tracking_rms_mm = 1.25;
   m.steady_state_max_mm = std::nan("");
@@ -333,7 +321,7 @@ TEST(Table3OverSeeds, MeanAndDeviationBesideThePapersAndClaimsCountedPerSeed) {
   EXPECT_NEAR(mean.at(key).steady_state_avg_mm, 0.24, 1e-12);
   EXPECT_EQ(mean.at(key).u_max_abs_v, 0.5);
 
-  const fs::path dir = TempDir("seeds");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_table3_seeds");
   WriteTable3OverSeeds(dir, runs, seeds, paper);
   EXPECT_EQ(Json::parse(ReadText(dir / "table3_seeds.json")),
             Table3OverSeedsJson(runs, seeds, paper));

@@ -24,14 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-// a fresh folder under the test temp dir
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("pneumarm_plots_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 // one figure of two panels of 60 s sampled at 1.8 ms (decimated as the toolkit's
 // callers decimate): a sine against a dashed reference, and a cosine
 std::vector<Figure> SineFigures() {
@@ -73,7 +65,7 @@ class ScopedPath {
 };
 
 TEST(Gnuplot, FiguresWithDataAreDrawnAndRenamedIntoPlace) {
-  const fs::path dir = TempDir("figures");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_figures");
   std::vector<Figure> figures = SineFigures();
   figures.push_back({"empty.png", "no curve", true, 1, 1, 400, 300, {{"none", "v", {}, 0.0}}});
   const std::vector<fs::path> written = DrawFigures(dir, figures);
@@ -88,7 +80,7 @@ TEST(Gnuplot, FiguresWithDataAreDrawnAndRenamedIntoPlace) {
 // a stop signal while gnuplot draws: gnuplot (in its own process group) is killed and
 // reaped, nothing is left in the folder, and the signal comes out as Interrupted
 TEST(Gnuplot, AStopSignalEndsGnuplotAndLeavesNothing) {
-  const fs::path dir = TempDir("interrupted");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_interrupted");
   const config::InterruptionScope scope;
   ASSERT_EQ(std::raise(SIGTERM), 0);  // received before gnuplot could finish
   try {
@@ -125,8 +117,8 @@ TEST(Gnuplot, SignalFigureOfPanelsAndCurves) {
 }
 
 TEST(Gnuplot, MissingGnuplotIsAClearError) {
-  const fs::path dir = TempDir("no_gnuplot");
-  const fs::path empty_bin = TempDir("empty_bin");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_no_gnuplot");
+  const fs::path empty_bin = pneumarm::testing::FreshTempDir("pneumarm_plots_empty_bin");
   {
     const ScopedPath path(empty_bin.string());
     try {
@@ -144,8 +136,8 @@ TEST(Gnuplot, MissingGnuplotIsAClearError) {
 
 // a gnuplot that fails: its status and messages reach the error, no image is left
 TEST(Gnuplot, FailingGnuplotIsReported) {
-  const fs::path dir = TempDir("failing");
-  const fs::path bin = TempDir("failing_bin");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_failing");
+  const fs::path bin = pneumarm::testing::FreshTempDir("pneumarm_plots_failing_bin");
   {
     std::ofstream script(bin / "gnuplot");
     script << "#!/bin/sh\necho 'broken plotter' >&2\nexit 3\n";
@@ -169,7 +161,7 @@ TEST(Gnuplot, FailingGnuplotIsReported) {
 // a caller's script: its data and outputs by relative names, only the listed outputs
 // moved into place, the temporary folder gone; a missing output is an error
 TEST(Gnuplot, GnuplotJobRunsACallersScript) {
-  const fs::path dir = TempDir("job");
+  const fs::path dir = pneumarm::testing::FreshTempDir("pneumarm_plots_job");
   const std::string script = GnuplotPngTerminal(400, 300) +
                              "set output 'a.png'\nplot 'line.dat' using 1:2 with lines\nset output\n";
   const std::vector<fs::path> written =

@@ -6,11 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <cstring>
 #include <memory>
 
+#include "../support/inline_mjcf.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/model.hpp"
 #include "render_test_support.hpp"
@@ -97,16 +96,9 @@ TEST_F(ArmFrameTest, TransmissionGeomsTravelWithThePiston) {
 TEST_F(ArmFrameTest, MissingGeomIsAnInputError) {
   const char* xml = R"(<mujoco><worldbody><geom name="floor" type="plane" size="1 1 1"/>
     </worldbody></mujoco>)";
-  std::array<char, 512> error{};
-  auto vfs = std::make_unique<mjVFS>();  // ~2 MB: not on the stack
-  mj_defaultVFS(vfs.get());
-  mj_makeEmptyFileVFS(vfs.get(), "bare.xml", static_cast<int>(std::strlen(xml)));
-  std::memcpy(vfs->filedata[vfs->nfile - 1], xml, std::strlen(xml));
-  mjModel* bare = mj_loadXML("bare.xml", vfs.get(), error.data(), error.size());
-  mj_deleteVFS(vfs.get());
-  ASSERT_NE(bare, nullptr) << error.data();
-  EXPECT_THROW(ArmFrame(bare, layout_, "bare.xml"), InputError);
-  mj_deleteModel(bare);
+  const pneumarm::testing::MjModelPtr bare = pneumarm::testing::CompileInlineMjcf(xml, "bare.xml");
+  ASSERT_NE(bare, nullptr);
+  EXPECT_THROW(ArmFrame(bare.get(), layout_, "bare.xml"), InputError);
 }
 
 TEST(RowOverlay, ShowsTimeControllerMassErrorAndVoltage) {

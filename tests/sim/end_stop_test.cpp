@@ -9,9 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <string>
+
+#include "../support/inline_mjcf.hpp"
 
 namespace pneumarm::sim {
 namespace {
@@ -20,14 +21,8 @@ constexpr double kMass_kg = 100.0;
 constexpr double kDt_s = 1.8e-3;  // the Table 3 runs' physics step
 constexpr double kRange_m = 0.2;  // the slide's stops at +-0.2 m
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using ModelPtr = pneumarm::testing::MjModelPtr;
+using DataPtr = pneumarm::testing::MjDataPtr;
 
 // a 100 kg slide with stops at +-0.2 m, driven by a motor of 1 N per unit of ctrl
 ModelPtr Slide() {
@@ -41,15 +36,7 @@ ModelPtr Slide() {
   </worldbody>
   <actuator><motor joint="slide" gear="1" ctrllimited="false"/></actuator>
 </mujoco>)";
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  mj_makeEmptyFileVFS(vfs.get(), "slide.xml", static_cast<int>(xml.size()));
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "slide.xml")], xml.data(), xml.size());
-  char error[1000] = "";
-  mjModel* m = mj_loadXML("slide.xml", vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
-  EXPECT_NE(m, nullptr) << error;
-  return ModelPtr(m);
+  return pneumarm::testing::CompileInlineMjcf(xml, "slide.xml");
 }
 
 // one semi-implicit Euler step with the stops held (the stages of mj_forward, with

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/inline_mjcf.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::sim {
@@ -53,27 +54,12 @@ const char* kBlock = R"(
     <general name="cylinder_piston_position" joint="joint1" gear="0" dyntype="user"
              gainprm="0"/>)";
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using ModelPtr = pneumarm::testing::MjModelPtr;
+using DataPtr = pneumarm::testing::MjDataPtr;
 
 // compiles an inline MJCF; fails the test on a compile error or warning
 ModelPtr Compile(const std::string& xml) {
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  mj_makeEmptyFileVFS(vfs.get(), "arm.xml", static_cast<int>(xml.size()));
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "arm.xml")], xml.data(), xml.size());
-  char error[1000] = "";
-  mjModel* m = mj_loadXML("arm.xml", vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
-  EXPECT_NE(m, nullptr) << error;
-  EXPECT_STREQ(error, "");
-  return ModelPtr(m);
+  return pneumarm::testing::CompileInlineMjcf(xml, "arm.xml", /*no_warnings=*/true);
 }
 
 void ExpectNoWarnings(const mjData* d) {
