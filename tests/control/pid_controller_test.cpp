@@ -15,13 +15,8 @@
 namespace pneumarm::control {
 namespace {
 
+using pneumarm::testing::LinearPlantBase;
 using pneumarm::testing::SimulateLinearLoop;
-
-PvaConfig LinearPlantBase() {
-  PvaConfig base;
-  base.dead_zone.dead_zone_estimate_v = 0.0;
-  return base;
-}
 
 // eigenvalues of eq. 5 with the integrator state z' = -y under
 // u = -(kp y + kd y') + ki z  (x = [y, y', y'', z], reference 0)

@@ -9,9 +9,18 @@
 
 #include "pneumarm/control/controller.hpp"
 #include "pneumarm/control/plant_model.hpp"
+#include "pneumarm/control/pva_controller.hpp"
 #include "pneumarm/control/trajectory.hpp"
 
 namespace pneumarm::testing {
+
+// a law's shared settings for this plant: the defaults, with no dead-zone inverse (the
+// linear plant has no dead zone)
+inline control::PvaConfig LinearPlantBase() {
+  control::PvaConfig base;
+  base.dead_zone.dead_zone_estimate_v = 0.0;
+  return base;
+}
 
 // the plant at `mass_kg` under `controller`, tracking `reference` from y0_m at rest;
 // returns the error history y_d - y [m], one entry per control period
