@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -88,11 +87,6 @@ void WriteAnalysis(const fs::path& dir, const sweep::ComparisonSpec& c,
   std::fputs(markdown.c_str(), stdout);
 }
 
-int DefaultJobs() {
-  const unsigned n = std::thread::hardware_concurrency();
-  return n == 0 ? 1 : static_cast<int>(n);
-}
-
 int RunLocal(const CompareOptions& o, const sweep::ComparisonSpec& c) {
   const sweep::Shard shard =
       o.shard.empty() ? sweep::Shard{} : sweep::ParseShard(o.shard, "--shard");
@@ -104,7 +98,7 @@ int RunLocal(const CompareOptions& o, const sweep::ComparisonSpec& c) {
   for (std::size_t k = 0; k < c.controllers.size(); ++k) {
     const sweep::SweepSpec s = sweep::LoadSweep(files[k]);
     std::vector<sweep::CaseResult> cases = sweep::RunCases(
-        s, sweep::ShardCases(s.cases.size(), shard), o.jobs ? o.jobs : DefaultJobs());
+        s, sweep::ShardCases(s.cases.size(), shard), o.jobs);
     config::ThrowIfInterrupted();
     std::size_t failed = 0;
     for (const sweep::CaseResult& r : cases) failed += r.ok ? 0 : 1;

@@ -9,7 +9,6 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -58,11 +57,6 @@ sweep::Progress ProgressBar() {
     if (done == total) std::fputc('\n', stderr);
     std::fflush(stderr);
   };
-}
-
-int DefaultJobs() {
-  const unsigned n = std::thread::hardware_concurrency();
-  return n == 0 ? 1 : static_cast<int>(n);
 }
 
 int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
@@ -124,7 +118,7 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
   std::vector<sweep::CaseResult> results =
-      sweep::RunCases(s, indices, o.jobs ? o.jobs : DefaultJobs(), ProgressBar(), claim);
+      sweep::RunCases(s, indices, o.jobs, ProgressBar(), claim);
   config::ThrowIfInterrupted();
   std::sort(results.begin(), results.end(),
             [](const sweep::CaseResult& a, const sweep::CaseResult& b) { return a.index < b.index; });

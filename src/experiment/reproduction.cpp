@@ -10,6 +10,7 @@
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/worker_threads.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/experiment/metrics.hpp"
@@ -70,7 +71,7 @@ Reproduction RunReproduction(const ReproductionOptions& options) {
   std::vector<std::exception_ptr> errors(jobs.size());
   std::atomic<std::size_t> next{0};
   const unsigned threads =
-      options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+      static_cast<unsigned>(config::WorkerThreads(static_cast<int>(options.jobs)));
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> workers;
   for (unsigned w = 0; w < std::min<std::size_t>(threads, jobs.size()); ++w) {

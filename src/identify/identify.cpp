@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <thread>
 #include <vector>
 
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/worker_threads.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/linearization.hpp"
 
@@ -162,9 +162,7 @@ IdentifyResult Identify(const IdentifyInputs& in) {
     PistonFitOptions o;
     o.validation_fraction = in.request.validation_fraction;
     o.segment_s = in.request.segment_s;
-    o.threads = in.request.threads > 0
-                    ? in.request.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.threads = config::WorkerThreads(in.request.threads);
     r.piston = IdentifyPiston(in.log, params, in.profile_file, in.mass_kg, o);
     r.profile_text = PistonProfileText(r.piston, in.profile);
   } else {

@@ -14,13 +14,13 @@
 #include <memory>
 #include <limits>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
 #include "pneumarm/config/data_paths.hpp"
+#include "pneumarm/config/worker_threads.hpp"
 #include "pneumarm/experiment/reproduction.hpp"
 #include "pneumarm/identify/identify.hpp"
 #include "pneumarm/render/reproduction_video.hpp"
@@ -40,11 +40,6 @@ namespace fs = std::filesystem;
 // a JSON document as Python objects
 py::object FromJson(const nlohmann::ordered_json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
-}
-
-unsigned DefaultJobs(int jobs) {
-  if (jobs > 0) return static_cast<unsigned>(jobs);
-  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 // a reproduction's runs as Python runs, by experiment name
@@ -69,7 +64,7 @@ py::dict Reproduce(std::optional<fs::path> experiments, int jobs, std::optional<
   request.options.seeds = seeds;
   request.options.experiments_dir =
       experiments ? *experiments : config::DataPath("config/experiments");
-  request.options.jobs = DefaultJobs(jobs);
+  request.options.jobs = static_cast<unsigned>(config::WorkerThreads(jobs));
   request.out = out;
   request.out_option = "out";
   if (robot) request.robot_file = *robot;
@@ -123,7 +118,7 @@ py::dict Sweep(const fs::path& file, int jobs) {
     const sweep::SweepSpec s = sweep::LoadSweep(file);
     std::vector<std::size_t> indices(s.cases.size());
     for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
-    results = sweep::RunCases(s, indices, static_cast<int>(DefaultJobs(jobs)));
+    results = sweep::RunCases(s, indices, config::WorkerThreads(jobs));
     config::ThrowIfInterrupted();
     table = sweep::MakeTable(s, sweep::Shard{}, results);
   });

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "pneumarm/config/interruption.hpp"
+#include "pneumarm/config/worker_threads.hpp"
 #include "pneumarm/experiment/runner.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/sim/mujoco_messages.hpp"
@@ -200,7 +201,7 @@ std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::
     }
   };
   const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), indices.size());
+      std::min<std::size_t>(static_cast<std::size_t>(config::WorkerThreads(jobs)), indices.size());
   std::vector<std::thread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

@@ -72,7 +72,8 @@ using Progress = std::function<void(std::size_t done, std::size_t total, std::si
 // takes the case, false when another took it
 using Claim = std::function<bool(std::size_t index)>;
 
-// runs the cases `indices` of `sweep` on `jobs` threads (>= 1); results in the order of
+// runs the cases `indices` of `sweep` on `jobs` threads (0: one per core, config/
+// worker_threads.hpp); results in the order of
 // `indices`, the same whatever `jobs` is. With `claim`, only the cases it grants are run
 // and returned (in the order of `indices`)
 std::vector<CaseResult> RunCases(const SweepSpec& sweep, const std::vector<std::size_t>& indices,
