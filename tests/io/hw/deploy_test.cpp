@@ -67,12 +67,13 @@ struct Outcome {
 
 std::vector<std::string> DeployArgs(const std::string& url, const std::filesystem::path& out,
                                     double duration_s, double timeout_s = kTimeout_s,
-                                    double stale_s = kStale_s, long max_overruns = 50) {
+                                    double stale_s = kStale_s, long max_overruns = 50,
+                                    const std::string& experiment = proc::kVariablePpva) {
   return {"deploy",
           "--plant",
           url,
           "--experiment",
-          proc::kVariablePpva,
+          experiment,
           "--out",
           out.string(),
           "--duration",
@@ -352,8 +353,8 @@ TEST_P(DeployEveryLaw, RunsUnchangedAgainstTheUnitWithTheInProcessFigures) {
   constexpr double kDuration_s = 16.0;
   const auto dir = FreshTempDir("io-deploy-law-" + GetParam());
   Emulator emu(dir, {"--lockstep"}, experiment);
-  std::vector<std::string> args = DeployArgs(emu.url(), dir / "out", kDuration_s);
-  args[4] = experiment;  // DeployArgs' --experiment value
+  std::vector<std::string> args =
+      DeployArgs(emu.url(), dir / "out", kDuration_s, kTimeout_s, kStale_s, 50, experiment);
   args.push_back("--unpaced");
   PneumarmProcess deploy(args, dir, "deploy");
   const int code = deploy.Wait(120.0);
