@@ -37,6 +37,11 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     // the free unknowns only (flow gain scale and true dead zone by default), the
     // loop delay and the dry friction held (identify::RigFixedUnknowns)
     bool fit_all = false;
+    // the unknowns held (--fix), comma-separated; empty: the default set where the
+    // unknowns have it (identify::RigFixedUnknowns); "none": fit all
+    std::string fix;
+    // a robot profile the held unknowns' values are read from (identify::StatedFromProfile)
+    std::string fixed_values;
     // 9 points over each unknown's bounds: steps of 1/8 of the box, fine enough to see
     // where the objective leaves the roughness, at 9 x 5 evaluations
     int profile_points = 9;
@@ -91,6 +96,18 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
                 "Fit all five unknowns; by default the loop delay and the dry friction (F_c, "
                 "F_s/F_c), which Table 3 does not pin (the identifiability profile), are held at "
                 "stated values (1.8 ms, 25 N, 1.6) and only the others fitted");
+  cmd->add_option("--fix", opt->fix,
+                  "The unknowns held at stated values instead of fitted, comma-separated "
+                  "(names as in the identifiability table), or none (as --fit-all); default "
+                  "loop_delay_s,coulomb_n,static_to_coulomb_ratio, where the unknowns have "
+                  "them. The identifiability profile says whether each choice agrees with what "
+                  "Table 3 pins")
+      ->excludes("--fit-all");
+  cmd->add_option("--fixed-values", opt->fixed_values,
+                  "Robot profile the held unknowns' values are read from (for example one "
+                  "pneumarm identify wrote from the rig's logs); default: the stated values of "
+                  "the default set (1.8 ms, 25 N, 1.6), each with its source")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--profile-points", opt->profile_points,
                   "Identifiability: evaluations of the objective over each unknown's bounds, "
                   "the others held at the fit (0: no profile)")
@@ -138,14 +155,30 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       const std::vector<identify::CalibrationUnknown> unknowns =
           opt->unknowns == "hysteresis" ? identify::RigUnknownsWithHysteresis()
                                         : identify::RigUnknowns();
-      // the loop delay and the dry friction held, where the set has them
-      std::vector<identify::FixedUnknown> fixed;
-      if (!opt->fit_all) {
+      // the held set: --fix's names, or the loop delay and the dry friction where the set
+      // has them; their values stated in the code or read from --fixed-values
+      std::vector<std::string> names;
+      if (opt->fix.empty()) {
         for (const identify::FixedUnknown& f : identify::RigFixedUnknowns()) {
           for (const identify::CalibrationUnknown& u : unknowns) {
-            if (u.name == f.name) fixed.push_back(f);
+            if (u.name == f.name) names.push_back(f.name);
           }
         }
+      } else if (opt->fix != "none") {
+        std::istringstream list(opt->fix);
+        for (std::string name; std::getline(list, name, ',');) names.push_back(name);
+      }
+      if (opt->fit_all) names.clear();
+      const std::vector<identify::FixedUnknown> stated =
+          opt->fixed_values.empty()
+              ? identify::RigFixedUnknowns()
+              : identify::StatedFromProfile(
+                    unknowns, spec::ReadRobotProfile(opt->fixed_values).pneumatics,
+                    specs.front().pneumatics, opt->fixed_values);
+      const std::vector<identify::FixedUnknown> fixed =
+          identify::SelectFixed(unknowns, names, stated);
+      if (fixed.size() == unknowns.size()) {
+        throw InputError("calibrate --fix: every unknown held, nothing left to fit");
       }
       const std::vector<identify::CalibrationUnknown> free = identify::FreeUnknowns(unknowns, fixed);
       std::vector<experiment::ExperimentSpec> held = specs;
@@ -182,6 +215,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
       if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
       if (opt->fit_all) command << " --fit-all";
+      if (!opt->fix.empty()) command << " --fix " << opt->fix;
+      if (!opt->fixed_values.empty()) command << " --fixed-values " << opt->fixed_values;
       command << " --seeds " << opt->seeds;
       command << " --algorithm " << opt->algorithm;
       if (opt->profile_points != 9) command << " --profile-points " << opt->profile_points;

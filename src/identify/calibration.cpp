@@ -1,5 +1,6 @@
 #include "pneumarm/identify/calibration.hpp"
 
+#include <Eigen/Dense>
 #include <nlopt.hpp>
 #include <nlohmann/json.hpp>
 
@@ -120,6 +121,75 @@ std::vector<FixedUnknown> RigFixedUnknowns() {
        "sample goes out at the next tick): an assumption, as no log of the paper's rig exists "
        "to identify it from; 0 to 15 ms move the 134 kg rows within the roughness"},
   };
+}
+
+std::vector<FixedUnknown> SelectFixed(const std::vector<CalibrationUnknown>& unknowns,
+                                      const std::vector<std::string>& names,
+                                      const std::vector<FixedUnknown>& stated) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::none_of(unknowns.begin(), unknowns.end(),
+                     [&](const CalibrationUnknown& u) { return u.name == names[i]; })) {
+      std::string known;
+      for (const CalibrationUnknown& u : unknowns) known += (known.empty() ? "" : ", ") + u.name;
+      throw InputError("calibrate --fix: '" + names[i] + "' is not one of the unknowns (" + known +
+                       ")");
+    }
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) !=
+        names.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError("calibrate --fix: '" + names[i] + "' named twice");
+    }
+  }
+  std::vector<FixedUnknown> fixed;
+  for (const CalibrationUnknown& u : unknowns) {
+    if (std::find(names.begin(), names.end(), u.name) == names.end()) continue;
+    const auto it = std::find_if(stated.begin(), stated.end(),
+                                 [&](const FixedUnknown& f) { return f.name == u.name; });
+    if (it == stated.end()) {
+      throw InputError("calibrate --fix: no stated value for '" + u.name +
+                       "' (give --fixed-values PROFILE to read it from a robot profile)");
+    }
+    if (!(it->value >= u.lower && it->value <= u.upper)) {
+      throw InputError("calibrate --fix: " + u.name + " = " + RoundTripText(it->value) + " (" +
+                       it->source + ") is outside the calibration's bounds [" +
+                       RoundTripText(u.lower) + ", " + RoundTripText(u.upper) + "]");
+    }
+    fixed.push_back(*it);
+  }
+  return fixed;
+}
+
+std::vector<FixedUnknown> StatedFromProfile(const std::vector<CalibrationUnknown>& unknowns,
+                                            const pneumatics::ActuatorParams& from,
+                                            const pneumatics::ActuatorParams& base,
+                                            const std::string& file) {
+  std::vector<FixedUnknown> stated;
+  const std::string where = file + ": pneumatics.";
+  for (const CalibrationUnknown& u : unknowns) {
+    FixedUnknown f{u.name, 0.0, ""};
+    if (u.name == "flow_gain_scale") {
+      f.value = from.valve.sonic_conductance_m3_per_s_pa / base.valve.sonic_conductance_m3_per_s_pa;
+      f.source = where + "valve.sonic_conductance_m3_per_s_pa over the base profile's";
+    } else if (u.name == "coulomb_n") {
+      f.value = from.friction.coulomb_n;
+      f.source = where + "friction.coulomb_n";
+    } else if (u.name == "static_to_coulomb_ratio") {
+      f.value = from.friction.static_n / from.friction.coulomb_n;
+      f.source = where + "friction.static_n over friction.coulomb_n";
+    } else if (u.name == "loop_delay_s") {
+      f.value = from.loop_delay_s;
+      f.source = where + "loop_delay_s";
+    } else if (u.name == "dead_zone_fraction") {
+      f.value = from.valve.dead_zone_fraction;
+      f.source = where + "valve.dead_zone_fraction";
+    } else if (u.name == "hysteresis_fraction") {
+      f.value = from.valve.hysteresis_fraction;
+      f.source = where + "valve.hysteresis_fraction";
+    } else {
+      continue;  // not one calibrate offers
+    }
+    stated.push_back(f);
+  }
+  return stated;
 }
 
 std::vector<CalibrationUnknown> FreeUnknowns(const std::vector<CalibrationUnknown>& unknowns,
@@ -420,6 +490,149 @@ std::string IdentifiabilityVerdict(double within_lower, double within_upper, dou
   return "pinned";
 }
 
+namespace {
+
+// what ProfileSlices needs, checked before any evaluation
+void CheckSliceArguments(const std::vector<CalibrationUnknown>& unknowns,
+                         const std::vector<double>& values, int points) {
+  if (values.size() != unknowns.size()) {
+    throw InputError("ProfileIdentifiability: " + std::to_string(values.size()) +
+                     " values for " + std::to_string(unknowns.size()) + " unknowns");
+  }
+  if (points < 2) throw InputError("ProfileIdentifiability: at least 2 points per unknown");
+}
+
+}  // namespace
+
+SliceRoughness RoughnessNearPoint(const std::vector<ProfilePoint>& points, double value,
+                                  double lower, double upper) {
+  const double box = upper - lower;
+  std::vector<double> x;
+  std::vector<double> y;
+  for (const ProfilePoint& q : points) {
+    const double s = (q.value - value) / box;
+    // a little past the window, so that the farthest near point is not lost to rounding
+    if (std::abs(s) <= kRoughnessWindow * (1.0 + 1e-9) && std::isfinite(q.objective)) {
+      x.push_back(s);
+      y.push_back(q.objective);
+    }
+  }
+  SliceRoughness r;
+  r.points = static_cast<int>(x.size());
+  if (x.size() < 4) return r;
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
+  Eigen::MatrixXd design(n, 3);
+  Eigen::VectorXd rhs(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    design(k, 0) = 1.0;
+    design(k, 1) = x[static_cast<std::size_t>(k)];
+    design(k, 2) = x[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(k)];
+    rhs(k) = y[static_cast<std::size_t>(k)];
+  }
+  const Eigen::VectorXd coef = design.colPivHouseholderQr().solve(rhs);
+  const Eigen::VectorXd residual = rhs - design * coef;
+  r.sd = std::sqrt(residual.squaredNorm() / static_cast<double>(n - 3));
+  r.at_point = coef(0);
+  return r;
+}
+
+std::vector<UnknownProfile> ProfileSlices(const std::vector<CalibrationUnknown>& unknowns,
+                                          const std::vector<FixedUnknown>& fixed,
+                                          const std::vector<double>& values,
+                                          double objective_at_point, double seed_noise,
+                                          int points, const PointObjective& objective,
+                                          const std::function<void(const std::string&)>& progress) {
+  CheckSliceArguments(unknowns, values, points);
+  std::vector<UnknownProfile> profiles;
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const CalibrationUnknown& u = unknowns[i];
+    UnknownProfile p;
+    p.name = u.name;
+    p.unit = u.unit;
+    p.fixed = std::any_of(fixed.begin(), fixed.end(),
+                          [&](const FixedUnknown& f) { return f.name == u.name; });
+    p.value = values[i];
+    p.lower = u.lower;
+    p.upper = u.upper;
+    p.points.push_back({values[i], objective_at_point});
+    // evenly over the bounds, and 1 % to 4 % of the box either side of the point: a steep
+    // unknown leaves the tolerance between two grid points, and the near points are what
+    // the roughness is measured on
+    std::vector<double> at_values;
+    for (int k = 0; k < points; ++k) {
+      at_values.push_back(u.lower + (u.upper - u.lower) * k / (points - 1));
+    }
+    for (double step : {-0.04, -0.03, -0.02, -0.01, 0.01, 0.02, 0.03, 0.04}) {
+      const double v = values[i] + step * (u.upper - u.lower);
+      if (v > u.lower && v < u.upper) at_values.push_back(v);
+    }
+    for (const double v : at_values) {
+      if (v == values[i]) continue;
+      std::vector<double> at = values;
+      at[i] = v;
+      const double j = objective(at);
+      p.points.push_back({v, j});
+      if (progress) {
+        char line[200];
+        std::snprintf(line, sizeof line, "profile %s = %.6g: objective %.4f", u.name.c_str(), v, j);
+        progress(line);
+      }
+    }
+    std::sort(p.points.begin(), p.points.end(),
+              [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
+    p.slice = RoughnessNearPoint(p.points, p.value, p.lower, p.upper);
+    p.roughness = std::max(p.slice.sd, seed_noise);
+    p.roughness_from = p.slice.sd > seed_noise ? "slice" : "seeds";
+    p.tolerance = kToleranceInRoughness * p.roughness;
+    p.reference = std::isfinite(p.slice.at_point) ? p.slice.at_point : objective_at_point;
+    p.within_lower = std::numeric_limits<double>::infinity();
+    p.within_upper = -std::numeric_limits<double>::infinity();
+    for (const ProfilePoint& q : p.points) {
+      if (q.objective <= p.reference + p.tolerance) {
+        p.within_lower = std::min(p.within_lower, q.value);
+        p.within_upper = std::max(p.within_upper, q.value);
+      }
+    }
+    p.verdict = IdentifiabilityVerdict(p.within_lower, p.within_upper, p.lower, p.upper);
+    if (progress) {
+      char line[300];
+      std::snprintf(line, sizeof line,
+                    "profile %s: roughness %.4f (slice sd %.4f over %d points, seed noise %.4f), "
+                    "%.4f + tolerance %.4f, within [%.6g, %.6g]: %s",
+                    u.name.c_str(), p.roughness, p.slice.sd, p.slice.points, seed_noise,
+                    p.reference, p.tolerance, p.within_lower, p.within_upper, p.verdict.c_str());
+      progress(line);
+    }
+    profiles.push_back(std::move(p));
+  }
+  return profiles;
+}
+
+std::string VerdictAdvice(const UnknownProfile& p) {
+  const ProfilePoint* lowest = nullptr;
+  for (const ProfilePoint& q : p.points) {
+    if (lowest == nullptr || q.objective < lowest->objective) lowest = &q;
+  }
+  if (lowest != nullptr && lowest->objective < p.reference - p.tolerance) {
+    char where[200];
+    std::snprintf(where, sizeof where,
+                  "%s, but the slice is lower at %.6g (%.4f against %.4f) by more than the "
+                  "tolerance: the value is not the slice's best",
+                  p.fixed ? "held" : "fitted", lowest->value, lowest->objective, p.reference);
+    return where;
+  }
+  if (p.fixed && p.verdict == "pinned") {
+    return "held, but Table 3 pins it: fit it (leave it out of --fix)";
+  }
+  if (!p.fixed && p.verdict == "not identifiable") {
+    return "fitted, but Table 3 does not pin it: hold it at a stated value (--fix)";
+  }
+  if (!p.fixed && p.verdict != "pinned") {
+    return "fitted, but Table 3 sets only one side of it: the fitted value is one of a range";
+  }
+  return "";
+}
+
 IdentifiabilityReport ProfileIdentifiability(
     const std::vector<experiment::ExperimentSpec>& specs,
     const std::vector<CalibrationUnknown>& unknowns, const std::vector<FixedUnknown>& fixed,
@@ -427,11 +640,7 @@ IdentifiabilityReport ProfileIdentifiability(
     const std::vector<std::uint64_t>& search_seeds,
     const std::vector<std::uint64_t>& report_seeds, int points,
     const std::function<void(const std::string&)>& progress) {
-  if (values.size() != unknowns.size()) {
-    throw InputError("ProfileIdentifiability: " + std::to_string(values.size()) +
-                     " values for " + std::to_string(unknowns.size()) + " unknowns");
-  }
-  if (points < 2) throw InputError("ProfileIdentifiability: at least 2 points per unknown");
+  CheckSliceArguments(unknowns, values, points);
   if (report_seeds.size() < 2) {
     throw InputError("ProfileIdentifiability: the roughness needs at least 2 report seeds");
   }
@@ -447,66 +656,22 @@ IdentifiabilityReport ProfileIdentifiability(
   double squares = 0.0;
   for (double x : j) squares += (x - mean) * (x - mean);
   report.seed_sd = std::sqrt(squares / static_cast<double>(j.size() - 1));
-  report.tolerance =
-      2.0 * report.seed_sd / std::sqrt(static_cast<double>(search_seeds.size()));
+  report.seed_noise = report.seed_sd / std::sqrt(static_cast<double>(search_seeds.size()));
   if (progress) {
     char line[200];
     std::snprintf(line, sizeof line,
                   "profile: objective %.4f at the point (%zu seeds), %.4f +- %.4f (sd) over "
-                  "%zu seeds; tolerance %.4f",
+                  "%zu seeds; seed noise of a %zu-seed mean %.4f",
                   report.objective, search_seeds.size(), report.at_report_seeds.objective,
-                  report.seed_sd, report_seeds.size(), report.tolerance);
+                  report.seed_sd, report_seeds.size(), search_seeds.size(), report.seed_noise);
     progress(line);
   }
-  for (std::size_t i = 0; i < unknowns.size(); ++i) {
-    const CalibrationUnknown& u = unknowns[i];
-    UnknownProfile p;
-    p.name = u.name;
-    p.unit = u.unit;
-    p.fixed = std::any_of(fixed.begin(), fixed.end(),
-                          [&](const FixedUnknown& f) { return f.name == u.name; });
-    p.value = values[i];
-    p.lower = u.lower;
-    p.upper = u.upper;
-    p.points.push_back({values[i], centre.objective});
-    // evenly over the bounds, and 1 % and 3 % of the box either side of the point (a
-    // steep unknown leaves the tolerance between two grid points)
-    std::vector<double> at_values;
-    for (int k = 0; k < points; ++k) {
-      at_values.push_back(u.lower + (u.upper - u.lower) * k / (points - 1));
-    }
-    for (double step : {-0.03, -0.01, 0.01, 0.03}) {
-      const double v = values[i] + step * (u.upper - u.lower);
-      if (v > u.lower && v < u.upper) at_values.push_back(v);
-    }
-    for (const double v : at_values) {
-      if (v == values[i]) continue;
-      std::vector<double> at = values;
-      at[i] = v;
-      const Evaluation e = Evaluate(specs, unknowns, at, paper, search_seeds);
-      p.points.push_back({v, e.objective});
-      if (progress) {
-        char line[200];
-        std::snprintf(line, sizeof line, "profile %s = %.6g: objective %.4f", u.name.c_str(), v,
-                      e.objective);
-        progress(line);
-      }
-    }
-    std::sort(p.points.begin(), p.points.end(),
-              [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
-    double best = std::numeric_limits<double>::infinity();
-    for (const ProfilePoint& q : p.points) best = std::min(best, q.objective);
-    p.within_lower = std::numeric_limits<double>::infinity();
-    p.within_upper = -std::numeric_limits<double>::infinity();
-    for (const ProfilePoint& q : p.points) {
-      if (q.objective <= best + report.tolerance) {
-        p.within_lower = std::min(p.within_lower, q.value);
-        p.within_upper = std::max(p.within_upper, q.value);
-      }
-    }
-    p.verdict = IdentifiabilityVerdict(p.within_lower, p.within_upper, p.lower, p.upper);
-    report.unknowns.push_back(std::move(p));
-  }
+  report.unknowns = ProfileSlices(
+      unknowns, fixed, values, centre.objective, report.seed_noise, points,
+      [&](const std::vector<double>& at) {
+        return Evaluate(specs, unknowns, at, paper, search_seeds).objective;
+      },
+      progress);
   return report;
 }
 
@@ -533,17 +698,21 @@ std::string Table3RowsOverSeeds(const IdentifiabilityReport& r,
 std::string FormatIdentifiability(const IdentifiabilityReport& r,
                                   const experiment::PaperTable3& paper) {
   std::ostringstream out;
-  char line[400];
+  char line[600];
   std::snprintf(line, sizeof line,
-                "Identifiability: each unknown sliced over its bounds (evenly, and 1 %% and 3 %% "
-                "of the box either side), the others held at the fit; the "
-                "objective's roughness: sd %.4f over %zu seeds, so the tolerance on a mean over "
-                "%zu seed(s) is 2 sd / sqrt(%zu) = %.4f (objective at the point %.4f)\n",
-                r.seed_sd, r.report_seeds.size(), r.search_seeds.size(), r.search_seeds.size(),
-                r.tolerance, r.objective);
+                "Identifiability: each unknown sliced over its bounds (evenly, and 1 %% to 4 %% "
+                "of the box either side), the others held at the fit (objective %.4f there). "
+                "A slice's roughness is the sd of its points within %.0f %% of the box of the "
+                "fit about a quadratic through them, at least the seed noise (one seed's sd "
+                "%.4f over %zu seeds / sqrt(%zu) = %.4f); a value is within the roughness of "
+                "the best if its objective exceeds the quadratic's value at the fit by less "
+                "than %.2f x the roughness (the tolerance)\n",
+                r.objective, 100.0 * kRoughnessWindow, r.seed_sd, r.report_seeds.size(),
+                r.search_seeds.size(), r.seed_noise, kToleranceInRoughness);
   out << line;
-  std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-30s %-18s %s\n", "unknown", "", "value",
-                "within tolerance", "verdict", "profile min..max");
+  std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-15s %-17s %-32s %-17s %s\n", "unknown",
+                "", "value", "roughness", "best + tolerance", "within tolerance", "verdict",
+                "profile min..max");
   out << line;
   for (const UnknownProfile& p : r.unknowns) {
     double lo = std::numeric_limits<double>::infinity();
@@ -557,11 +726,20 @@ std::string FormatIdentifiability(const IdentifiabilityReport& r,
                   p.within_upper, p.lower, p.upper);
     char value[64];
     std::snprintf(value, sizeof value, "%.6g %s", p.value, p.unit.c_str());
+    char rough[64];
+    std::snprintf(rough, sizeof rough, "%.4f (%s)", p.roughness, p.roughness_from.c_str());
     char span[64];
     std::snprintf(span, sizeof span, "%.3f..%.3f", lo, hi);
-    std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-30s %-18s %s\n", p.name.c_str(),
-                  p.fixed ? "fixed" : "fitted", value, range, p.verdict.c_str(), span);
+    char best[64];
+    std::snprintf(best, sizeof best, "%.4f + %.4f", p.reference, p.tolerance);
+    std::snprintf(line, sizeof line, "  %-24s %-7s %-14s %-15s %-17s %-32s %-17s %s\n",
+                  p.name.c_str(), p.fixed ? "fixed" : "fitted", value, rough, best, range,
+                  p.verdict.c_str(), span);
     out << line;
+  }
+  for (const UnknownProfile& p : r.unknowns) {
+    const std::string advice = VerdictAdvice(p);
+    if (!advice.empty()) out << "  " << p.name << ": " << advice << "\n";
   }
   out << "The fitted point over " << r.report_seeds.size() << " seeds:\n"
       << Table3RowsOverSeeds(r, paper);
@@ -601,11 +779,12 @@ nlohmann::ordered_json CalibrationReportJson(const std::vector<CalibrationUnknow
                  {"best_objective", result.best.objective},
                  {"best_seed_objectives", result.best.seed_objectives}};
   if (report != nullptr) {
-    j["roughness"] = {{"report_seeds", report->report_seeds},
-                      {"seed_objectives", report->at_report_seeds.seed_objectives},
-                      {"seed_sd", report->seed_sd},
-                      {"tolerance", report->tolerance},
-                      {"objective_at_point", report->objective}};
+    j["seed_noise"] = {{"report_seeds", report->report_seeds},
+                       {"seed_objectives", report->at_report_seeds.seed_objectives},
+                       {"seed_sd", report->seed_sd},
+                       {"search_seeds", report->search_seeds.size()},
+                       {"seed_noise", report->seed_noise},
+                       {"objective_at_point", report->objective}};
     Json profiles = Json::array();
     for (const UnknownProfile& p : report->unknowns) {
       Json pts = Json::array();
@@ -615,8 +794,17 @@ nlohmann::ordered_json CalibrationReportJson(const std::vector<CalibrationUnknow
                           {"fixed", p.fixed},
                           {"value", p.value},
                           {"bounds", {p.lower, p.upper}},
+                          {"roughness",
+                           {{"slice_sd", p.slice.sd},
+                            {"slice_points", p.slice.points},
+                            {"seed_noise", report->seed_noise},
+                            {"sd", p.roughness},
+                            {"from", p.roughness_from}}},
+                          {"reference", p.reference},
+                          {"tolerance", p.tolerance},
                           {"within_tolerance", {p.within_lower, p.within_upper}},
                           {"verdict", p.verdict},
+                          {"advice", VerdictAdvice(p)},
                           {"points", std::move(pts)}});
     }
     j["identifiability"] = std::move(profiles);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -357,11 +358,196 @@ TEST(Calibration, TheDelayAndTheDryFrictionAreHeldTheRestFitted) {
   EXPECT_NE(text.find("dead_zone_fraction = 0.052 -  [0.03, 0.07]"), std::string::npos);
 }
 
+// --fix names the held set; the values are the stated ones, or a robot profile's
+TEST(Calibration, TheHeldSetIsNamedAndItsValuesStatedOrReadOffAProfile) {
+  const std::vector<CalibrationUnknown> u = RigUnknowns();
+  const std::vector<FixedUnknown> delay_only = SelectFixed(u, {"loop_delay_s"}, RigFixedUnknowns());
+  ASSERT_EQ(delay_only.size(), 1u);
+  EXPECT_EQ(delay_only[0].value, 0.0018);
+  // in the unknowns' order, whatever the order named
+  const std::vector<FixedUnknown> two =
+      SelectFixed(u, {"loop_delay_s", "coulomb_n"}, RigFixedUnknowns());
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].name, "coulomb_n");
+  EXPECT_TRUE(SelectFixed(u, {}, RigFixedUnknowns()).empty());
+  EXPECT_THROW(SelectFixed(u, {"viscous_gain"}, RigFixedUnknowns()), InputError);
+  EXPECT_THROW(SelectFixed(u, {"coulomb_n", "coulomb_n"}, RigFixedUnknowns()), InputError);
+  try {  // no stated value for the dead zone without a profile
+    SelectFixed(u, {"dead_zone_fraction"}, RigFixedUnknowns());
+    FAIL() << "held the dead zone without a value";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--fixed-values"), std::string::npos) << e.what();
+  }
+  // read off a profile: the delay, the friction and its ratio, the conductance's scale
+  pneumatics::ActuatorParams base;
+  pneumatics::ActuatorParams rig = base;
+  rig.loop_delay_s = 0.0054;
+  rig.friction.coulomb_n = 30.0;
+  rig.friction.static_n = 45.0;
+  rig.valve.sonic_conductance_m3_per_s_pa = 0.4 * base.valve.sonic_conductance_m3_per_s_pa;
+  rig.valve.dead_zone_fraction = 0.055;
+  const std::vector<FixedUnknown> read = StatedFromProfile(u, rig, base, "rig.yaml");
+  const std::vector<FixedUnknown> all = SelectFixed(
+      u, {"flow_gain_scale", "coulomb_n", "static_to_coulomb_ratio", "loop_delay_s",
+          "dead_zone_fraction"},
+      read);
+  ASSERT_EQ(all.size(), 5u);
+  EXPECT_NEAR(all[0].value, 0.4, 1e-12);
+  EXPECT_EQ(all[1].value, 30.0);
+  EXPECT_EQ(all[2].value, 1.5);
+  EXPECT_EQ(all[3].value, 0.0054);
+  EXPECT_EQ(all[4].value, 0.055);
+  EXPECT_EQ(all[3].source, "rig.yaml: pneumatics.loop_delay_s");
+  // a value outside the calibration's bounds is refused when held, naming its source
+  rig.loop_delay_s = 0.05;
+  try {
+    SelectFixed(u, {"loop_delay_s"}, StatedFromProfile(u, rig, base, "rig.yaml"));
+    FAIL() << "held a delay outside the bounds";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.yaml: pneumatics.loop_delay_s"), std::string::npos)
+        << e.what();
+  }
+  // but only when held: the friction alone is read from the same profile
+  EXPECT_EQ(SelectFixed(u, {"coulomb_n"}, StatedFromProfile(u, rig, base, "rig.yaml"))[0].value,
+            30.0);
+}
+
+// the profile's word on the held set: a held unknown Table 3 pins, a fitted one it does
+// not, and a value outside its own range are flagged; the rest agree
+TEST(Calibration, TheAdviceFlagsAHeldSetTheVerdictsDisagreeWith) {
+  UnknownProfile p;
+  p.value = 0.5;
+  p.within_lower = 0.4;
+  p.within_upper = 0.6;
+  p.verdict = "pinned";
+  EXPECT_EQ(VerdictAdvice(p), "");
+  p.fixed = true;
+  EXPECT_NE(VerdictAdvice(p).find("fit it"), std::string::npos);
+  p.verdict = "not identifiable";
+  EXPECT_EQ(VerdictAdvice(p), "");
+  p.verdict = "bounded above";
+  EXPECT_EQ(VerdictAdvice(p), "");
+  p.fixed = false;
+  EXPECT_NE(VerdictAdvice(p).find("one side"), std::string::npos);
+  p.verdict = "not identifiable";
+  EXPECT_NE(VerdictAdvice(p).find("hold it"), std::string::npos);
+  // a slice lower elsewhere by more than the tolerance: the value is not its best
+  p.reference = 1.0;
+  p.tolerance = 0.1;
+  p.points = {{0.1, 0.95}, {0.5, 1.0}, {0.9, 1.05}};
+  EXPECT_NE(VerdictAdvice(p).find("hold it"), std::string::npos);
+  p.points.push_back({0.2, 0.85});
+  EXPECT_NE(VerdictAdvice(p).find("lower at 0.2"), std::string::npos) << VerdictAdvice(p);
+}
+
 TEST(Calibration, TheVerdictSaysWhichSidesTable3Sets) {
   EXPECT_EQ(IdentifiabilityVerdict(0.4, 0.5, 0.2, 1.0), "pinned");
   EXPECT_EQ(IdentifiabilityVerdict(0.2, 0.5, 0.2, 1.0), "bounded above");
   EXPECT_EQ(IdentifiabilityVerdict(0.4, 1.0, 0.2, 1.0), "bounded below");
   EXPECT_EQ(IdentifiabilityVerdict(0.2, 1.0, 0.2, 1.0), "not identifiable");
+}
+
+// the roughness of a slice is the scatter about a quadratic through its near points: a
+// quadratic alone has none, a quadratic with alternating +-h has sd h sqrt(n / (n - 3))
+// at most (exactly, were the alternation orthogonal to the quadratic), and the points
+// outside 4 % of the box are left out
+TEST(Calibration, TheSliceRoughnessIsTheScatterAboutAQuadraticNearThePoint) {
+  std::vector<ProfilePoint> smooth;
+  std::vector<ProfilePoint> rough;
+  int k = 0;
+  for (const double s : {-0.04, -0.03, -0.02, -0.01, 0.0, 0.01, 0.02, 0.03, 0.04}) {
+    const double v = 10.0 + 20.0 * s;  // the box [0, 20] about the point 10
+    smooth.push_back({v, 3.0 + 50.0 * s + 400.0 * s * s});
+    rough.push_back({v, smooth.back().objective + ((k++ % 2) == 0 ? 0.1 : -0.1)});
+  }
+  for (std::vector<ProfilePoint>* pts : {&smooth, &rough}) {
+    pts->push_back({0.0, 1e3});  // far points: not near, whatever their value
+    pts->push_back({20.0, -1e3});
+  }
+  const SliceRoughness a = RoughnessNearPoint(smooth, 10.0, 0.0, 20.0);
+  EXPECT_EQ(a.points, 9);
+  EXPECT_LT(a.sd, 1e-9);
+  const SliceRoughness b = RoughnessNearPoint(rough, 10.0, 0.0, 20.0);
+  EXPECT_EQ(b.points, 9);
+  EXPECT_GT(b.sd, 0.08);
+  EXPECT_LE(b.sd, 0.1 * std::sqrt(9.0 / 6.0) + 1e-12);
+  // too few near points: not measured
+  EXPECT_EQ(RoughnessNearPoint({{10.0, 1.0}, {10.2, 2.0}, {0.0, 5.0}}, 10.0, 0.0, 20.0).sd, 0.0);
+}
+
+// a synthetic objective through the same slices: `flat` changes it by nothing but
+// roughness (an independent draw at every point, sd 0.05, ten times the seed noise, as
+// the stick-slip makes every change of the plant a new draw of the rest error), `sharp`
+// pins it (20 (x - 0.5)^2), `one_sided` raises it only above 0.6. Over 20 draws of the
+// roughness the verdicts follow the roughness along each slice; a tolerance of the seed
+// noise alone above the slice's lowest point (what calibrate used before) calls the flat
+// unknown identifiable in nearly every draw
+TEST(Calibration, AFlatUnknownIsNotIdentifiableAndASharpOneIsPinned) {
+  const std::vector<CalibrationUnknown> u = {{"flat", "-", 0.0, 1.0, 0.5, "test"},
+                                             {"sharp", "-", 0.0, 1.0, 0.5, "test"},
+                                             {"one_sided", "-", 0.0, 1.0, 0.3, "test"}};
+  const auto smooth = [](const std::vector<double>& v) {
+    const double above = std::max(0.0, v[2] - 0.6);
+    return 0.7 + 20.0 * (v[1] - 0.5) * (v[1] - 0.5) + 20.0 * above * above;
+  };
+  const std::vector<double> at = {0.43, 0.5, 0.3};
+  const double seed_noise = 0.005;
+  int flat_not_identifiable = 0;
+  int sharp_pinned = 0;
+  int one_sided_bounded_above = 0;
+  int flat_identifiable_by_seed_noise = 0;
+  for (std::uint64_t draw = 1; draw <= 20; ++draw) {
+    SCOPED_TRACE(draw);
+    std::mt19937_64 rng(draw);
+    std::normal_distribution<double> roughness(0.0, 0.05);
+    const PointObjective objective = [&](const std::vector<double>& v) {
+      return smooth(v) + roughness(rng);
+    };
+    const std::vector<UnknownProfile> p =
+        ProfileSlices(u, {{"flat", 0.43, "test"}}, at, objective(at), seed_noise, 9, objective);
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_TRUE(p[0].fixed);
+    EXPECT_FALSE(p[1].fixed);
+    for (const UnknownProfile& x : p) {
+      SCOPED_TRACE(x.name);
+      // 9 over the box, 8 near, the point (0.5 is a grid point)
+      EXPECT_EQ(x.points.size(), x.name == "sharp" ? 17u : 18u);
+      EXPECT_EQ(x.slice.points, 9);
+      // the slice's roughness is measured, of the synthetic sd's order, and used
+      EXPECT_GT(x.slice.sd, 0.01);
+      EXPECT_LT(x.slice.sd, 0.1);
+      EXPECT_EQ(x.roughness_from, "slice");
+      EXPECT_EQ(x.tolerance, kToleranceInRoughness * x.slice.sd);
+      EXPECT_NEAR(x.reference, 0.7, 0.1);  // the quadratic through nine points at the point
+    }
+    flat_not_identifiable += p[0].verdict == "not identifiable";
+    sharp_pinned += p[1].verdict == "pinned";
+    // 20 (x - 0.5)^2 is 0.31 at 0.125 from 0.5, 1.25 at 0.25
+    EXPECT_GE(p[1].within_lower, 0.375);
+    EXPECT_LE(p[1].within_upper, 0.625);
+    one_sided_bounded_above += p[2].verdict == "bounded above";
+    EXPECT_LT(p[2].within_upper, 0.75);  // 20 x 0.15^2 = 0.45 above 0.75
+    // the defect this replaces
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const ProfilePoint& q : p[0].points) lowest = std::min(lowest, q.objective);
+    double lo = 1.0;
+    double hi = 0.0;
+    for (const ProfilePoint& q : p[0].points) {
+      if (q.objective <= lowest + 2.0 * seed_noise) {
+        lo = std::min(lo, q.value);
+        hi = std::max(hi, q.value);
+      }
+    }
+    flat_identifiable_by_seed_noise += IdentifiabilityVerdict(lo, hi, 0.0, 1.0) != "not identifiable";
+  }
+  std::printf("of 20 draws: flat not identifiable %d, sharp pinned %d, one-sided bounded above "
+              "%d; the seed-noise tolerance calls the flat one identifiable in %d\n",
+              flat_not_identifiable, sharp_pinned, one_sided_bounded_above,
+              flat_identifiable_by_seed_noise);
+  EXPECT_GE(flat_not_identifiable, 16);
+  EXPECT_EQ(sharp_pinned, 20);
+  EXPECT_GE(one_sided_bounded_above, 16);
+  EXPECT_GE(flat_identifiable_by_seed_noise, 18);
 }
 
 // on 20 s runs (one plateau after a move): a dead zone 2 % wider than the driver's
@@ -384,7 +570,7 @@ TEST(Calibration, TheProfileSeesTheDeadZoneAndReportsItsRoughness) {
   ASSERT_EQ(r.at_report_seeds.seed_objectives.size(), 2u);
   const double d = r.at_report_seeds.seed_objectives[1] - r.at_report_seeds.seed_objectives[0];
   EXPECT_NEAR(r.seed_sd, std::abs(d) / std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(r.tolerance, 2.0 * r.seed_sd, 1e-12);
+  EXPECT_NEAR(r.seed_noise, r.seed_sd, 1e-12);  // of a one-seed search
   // the report's first seed is the search's: the same runs
   EXPECT_EQ(r.at_report_seeds.seed_objectives[0], r.objective);
   for (const UnknownProfile& p : r.unknowns) {
@@ -397,10 +583,12 @@ TEST(Calibration, TheProfileSeesTheDeadZoneAndReportsItsRoughness) {
       EXPECT_LT(p.points[k - 1].value, p.points[k].value);
     }
     EXPECT_LE(p.within_lower, p.within_upper);
+    EXPECT_GE(p.roughness, r.seed_noise);
+    EXPECT_EQ(p.tolerance, kToleranceInRoughness * p.roughness);
     EXPECT_EQ(p.verdict, IdentifiabilityVerdict(p.within_lower, p.within_upper, p.lower, p.upper));
   }
   const UnknownProfile& dz = r.unknowns[1];
-  EXPECT_GT(dz.points.back().objective, r.objective + r.tolerance + 1.0);
+  EXPECT_GT(dz.points.back().objective, r.objective + dz.tolerance + 1.0);
   EXPECT_LT(dz.within_upper, dz.upper);
   EXPECT_GT(lines, 10);
   // the JSON: its kind first, the roughness and each profile
@@ -411,7 +599,10 @@ TEST(Calibration, TheProfileSeesTheDeadZoneAndReportsItsRoughness) {
   EXPECT_EQ(j.at("kind"), kCalibrationReportKind);
   EXPECT_EQ(j.at("identifiability").size(), 2u);
   EXPECT_EQ(j.at("identifiability").at(1).at("verdict"), dz.verdict);
-  EXPECT_EQ(j.at("roughness").at("tolerance").get<double>(), r.tolerance);
+  EXPECT_EQ(j.at("seed_noise").at("seed_noise").get<double>(), r.seed_noise);
+  EXPECT_EQ(j.at("identifiability").at(1).at("tolerance").get<double>(), dz.tolerance);
+  EXPECT_EQ(j.at("identifiability").at(1).at("roughness").at("slice_points").get<int>(),
+            dz.slice.points);
   EXPECT_EQ(j.at("table3_over_seeds").at("rows").size(), 2u);
   const std::string text = FormatIdentifiability(r, paper);
   EXPECT_NE(text.find("dead_zone_fraction"), std::string::npos) << text;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -52,6 +53,22 @@ struct FixedUnknown {
 // the default fixed set: the loop delay at one control period, the dry friction (F_c and
 // F_s / F_c) at config/robot.yaml's values; the sources in the code
 std::vector<FixedUnknown> RigFixedUnknowns();
+
+// the fixed set `names` selects (calibrate --fix), in `unknowns`' order, each at its
+// value in `stated` (RigFixedUnknowns(), or StatedFromProfile's); throws InputError for a
+// name that is not one of `unknowns`, one named twice, one `stated` gives no value, or a
+// value outside the unknown's bounds
+std::vector<FixedUnknown> SelectFixed(const std::vector<CalibrationUnknown>& unknowns,
+                                      const std::vector<std::string>& names,
+                                      const std::vector<FixedUnknown>& stated);
+
+// every one of `unknowns` read off the actuator `from` of a robot profile (for example one
+// `pneumarm identify` wrote from a rig's logs) named `file`, the flow gain scale as its
+// sonic conductance over `base`'s; each value's source names the file and the key
+std::vector<FixedUnknown> StatedFromProfile(const std::vector<CalibrationUnknown>& unknowns,
+                                            const pneumatics::ActuatorParams& from,
+                                            const pneumatics::ActuatorParams& base,
+                                            const std::string& file);
 
 // `unknowns` without those named in `fixed`, in their order
 std::vector<CalibrationUnknown> FreeUnknowns(const std::vector<CalibrationUnknown>& unknowns,
@@ -156,7 +173,23 @@ struct ProfilePoint {
   double objective = 0.0;  // mean over the search's seeds
 };
 
-// how far one unknown is pinned: the objective profiled over its bounds with the others
+// the objective's roughness along one slice near the profiled point: a least-squares
+// quadratic in the scaled value (0 at the lower bound, 1 at the upper) through the slice's
+// points within kRoughnessWindow of the box of the point, the sample sd of the residuals
+// (n - 3 degrees of freedom), and the quadratic's value at the point; fewer than 4 points
+// give sd 0 and no value (not measured)
+struct SliceRoughness {
+  double sd = 0.0;  // [the objective's unit]
+  int points = 0;   // the slice's points the quadratic went through
+  // the objective at the point smoothed over its neighbours (a fitted point's own value
+  // is the lowest of a search's rough evaluations, biased low)
+  double at_point = std::numeric_limits<double>::quiet_NaN();
+};
+inline constexpr double kRoughnessWindow = 0.04;
+SliceRoughness RoughnessNearPoint(const std::vector<ProfilePoint>& points, double value,
+                                  double lower, double upper);
+
+// how far one unknown is pinned: the objective sliced over its bounds with the others
 // held, and the values whose objective lies within the roughness of the best
 struct UnknownProfile {
   std::string name;
@@ -166,30 +199,59 @@ struct UnknownProfile {
   double lower = 0.0;         // its bounds
   double upper = 0.0;
   std::vector<ProfilePoint> points;  // increasing value, the profiled point among them
+  SliceRoughness slice;       // the roughness along this slice near the point
+  // the roughness used: the larger of slice.sd and the seed noise of the searched
+  // objective (IdentifiabilityReport::seed_noise), and which one it is ("slice", "seeds")
+  double roughness = 0.0;
+  std::string roughness_from;
+  // the best the slice is measured from: the objective at the point smoothed
+  // (slice.at_point), or its own value where the slice has too few near points
+  double reference = 0.0;
+  // kToleranceInRoughness x roughness: a value lies within the roughness of the best if
+  // its objective exceeds `reference` by less than the 95 % band of the difference of two
+  // values each as rough (2 sqrt(2) sd)
+  double tolerance = 0.0;
   double within_lower = 0.0;  // the smallest and largest value of the points within
-  double within_upper = 0.0;  //   tolerance of the profile's best
+  double within_upper = 0.0;  //   tolerance of `reference`
   // "pinned" (the range touches neither bound), "bounded below" / "bounded above" (it
   // reaches one bound: Table 3 sets only the other side) or "not identifiable" (both)
   std::string verdict;
 };
+inline constexpr double kToleranceInRoughness = 2.8284271247461903;  // 2 sqrt(2)
 
 struct IdentifiabilityReport {
   std::vector<std::uint64_t> search_seeds;  // what each profile point averages over
   double objective = 0.0;                   // at the profiled point, over search_seeds
-  // the roughness: the objective at the profiled point at each of the report's seeds,
-  // their sample sd, and the tolerance 2 sd / sqrt(search seeds) (two standard errors of
-  // a mean over the search's seeds)
+  // the seed noise: the objective at the profiled point at each of the report's seeds,
+  // their sample sd, and the standard error of a mean over the search's seeds,
+  // sd / sqrt(search seeds): the least roughness any slice is given
   Evaluation at_report_seeds;
   std::vector<std::uint64_t> report_seeds;
   double seed_sd = 0.0;
-  double tolerance = 0.0;
+  double seed_noise = 0.0;
   std::vector<UnknownProfile> unknowns;
 };
 
+// the objective of a point of all the unknowns (ProfileIdentifiability's: the runs over
+// the search's seeds)
+using PointObjective = std::function<double(const std::vector<double>& values)>;
+
+// the slices behind ProfileIdentifiability, over any objective: each of `unknowns` about
+// `values` (whose objective is `objective_at_point`), `points` evaluations evenly over its
+// bounds and 1 % to 4 % of the box either side of the point (inside the bounds), the others
+// held; each slice's roughness (RoughnessNearPoint, at least `seed_noise`), tolerance, range
+// and verdict. `progress`, if set, is called after each evaluation with a line of text
+std::vector<UnknownProfile> ProfileSlices(const std::vector<CalibrationUnknown>& unknowns,
+                                          const std::vector<FixedUnknown>& fixed,
+                                          const std::vector<double>& values,
+                                          double objective_at_point, double seed_noise,
+                                          int points, const PointObjective& objective,
+                                          const std::function<void(const std::string&)>& progress = {});
+
 // the profile of every one of `unknowns` (fixed ones too: that is the evidence for
-// fixing them) about `values`, `points` evaluations evenly over its bounds plus the point
-// itself, each over `search_seeds`; the roughness from `report_seeds` (at least 2).
-// `progress`, if set, is called after each evaluation with a line of text
+// fixing them) about `values` (ProfileSlices), each point over `search_seeds`; the seed
+// noise from `report_seeds` (at least 2). `progress`, if set, is called after each
+// evaluation with a line of text
 IdentifiabilityReport ProfileIdentifiability(
     const std::vector<experiment::ExperimentSpec>& specs,
     const std::vector<CalibrationUnknown>& unknowns, const std::vector<FixedUnknown>& fixed,
@@ -202,9 +264,15 @@ IdentifiabilityReport ProfileIdentifiability(
 std::string IdentifiabilityVerdict(double within_lower, double within_upper, double lower,
                                    double upper);
 
-// the text: the roughness, then per unknown its value, the range within tolerance, the
-// verdict, and whether it is fitted or fixed (with the source); then the 134 kg rows of
-// Table 3 over the report's seeds
+// whether fitting or holding the unknown agrees with its verdict: "" where it does (a
+// fitted unknown pinned, a held one not identifiable or bounded on one side, no point of
+// the slice lower than the reference by more than the tolerance), else what the profile
+// says to change
+std::string VerdictAdvice(const UnknownProfile& p);
+
+// the text: the seed noise, then per unknown its value, its roughness (and from what), the
+// tolerance, the range within it, the verdict, and whether it is fitted or fixed; then the
+// 134 kg rows of Table 3 over the report's seeds
 std::string FormatIdentifiability(const IdentifiabilityReport& report,
                                   const experiment::PaperTable3& paper);
 
