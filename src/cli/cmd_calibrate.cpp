@@ -54,10 +54,12 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       "calibrate",
       "Fit the rig profile to the two 134 kg rows of Table 3 only: the unknowns Table 3 "
       "pins (flow gain scale, true valve dead zone) within their bounds, the loop delay and "
-      "the dry friction held at stated values (--fit-all: all five; NLopt BOBYQA, CRS2 or "
-      "MLSL; each evaluation's runs in parallel, averaged over fixed noise seeds); then each "
-      "unknown's identifiability (the objective profiled over its bounds, the range within "
-      "the roughness over seeds) and the 134 kg rows over --report-seeds seeds; writes the "
+      "the dry friction held at stated values (--fix, --fixed-values; --fit-all: all five; "
+      "NLopt BOBYQA, CRS2 or MLSL; each evaluation's runs in parallel, averaged over fixed "
+      "noise seeds); then each unknown's identifiability (the objective sliced over its "
+      "bounds, the range within the objective's roughness along the slice, the verdict and "
+      "whether holding or fitting it agrees) and the 134 kg rows over --report-seeds seeds; "
+      "writes the "
       "profile with comments recording all of it");
   AddOutputOption(cmd, "--out", opt->out,
                   "Rig profile to write (replaced when complete; it replaces only a rig profile "
@@ -93,15 +95,17 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"bobyqa", "crs2", "mlsl"}))
       ->capture_default_str();
   cmd->add_flag("--fit-all", opt->fit_all,
-                "Fit all five unknowns; by default the loop delay and the dry friction (F_c, "
-                "F_s/F_c), which Table 3 does not pin (the identifiability profile), are held at "
-                "stated values (1.8 ms, 25 N, 1.6) and only the others fitted");
+                "Fit all five unknowns (as --fix none); by default the loop delay and the dry "
+                "friction (F_c, F_s/F_c), which Table 3 does not pin (the identifiability "
+                "profile), are held at stated values (1.8 ms, 25 N, 1.6) and only the others "
+                "fitted");
   cmd->add_option("--fix", opt->fix,
                   "The unknowns held at stated values instead of fitted, comma-separated "
-                  "(names as in the identifiability table), or none (as --fit-all); default "
-                  "loop_delay_s,coulomb_n,static_to_coulomb_ratio, where the unknowns have "
-                  "them. The identifiability profile says whether each choice agrees with what "
-                  "Table 3 pins")
+                  "(names as in the identifiability table), none (as --fit-all) or all (no "
+                  "search: the identifiability of the stated point, for example a profile "
+                  "given by --fixed-values); default loop_delay_s,coulomb_n,"
+                  "static_to_coulomb_ratio, where the unknowns have them. The identifiability "
+                  "profile says whether each choice agrees with what Table 3 pins")
       ->excludes("--fit-all");
   cmd->add_option("--fixed-values", opt->fixed_values,
                   "Robot profile the held unknowns' values are read from (for example one "
@@ -122,9 +126,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
           "0|2..50"))
       ->capture_default_str();
   cmd->add_option("--report-seeds", opt->report_seeds,
-                  "Noise seeds the fitted point is evaluated at for the objective's roughness "
-                  "(the tolerance of the identifiability ranges) and its Table 3 rows (mean "
-                  "and sd)")
+                  "Noise seeds the fitted point is evaluated at for the seed noise (the least "
+                  "roughness of an identifiability slice) and its Table 3 rows (mean and sd)")
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
   AddOutputOption(cmd, "--report", opt->report,
@@ -164,6 +167,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
             if (u.name == f.name) names.push_back(f.name);
           }
         }
+      } else if (opt->fix == "all") {
+        for (const identify::CalibrationUnknown& u : unknowns) names.push_back(u.name);
       } else if (opt->fix != "none") {
         std::istringstream list(opt->fix);
         for (std::string name; std::getline(list, name, ',');) names.push_back(name);
@@ -177,9 +182,7 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
                     specs.front().pneumatics, opt->fixed_values);
       const std::vector<identify::FixedUnknown> fixed =
           identify::SelectFixed(unknowns, names, stated);
-      if (fixed.size() == unknowns.size()) {
-        throw InputError("calibrate --fix: every unknown held, nothing left to fit");
-      }
+
       const std::vector<identify::CalibrationUnknown> free = identify::FreeUnknowns(unknowns, fixed);
       std::vector<experiment::ExperimentSpec> held = specs;
       for (experiment::ExperimentSpec& s : held) {

@@ -177,7 +177,7 @@ std::vector<FixedUnknown> StatedFromProfile(const std::vector<CalibrationUnknown
       f.source = where + "friction.static_n over friction.coulomb_n";
     } else if (u.name == "loop_delay_s") {
       f.value = from.loop_delay_s;
-      f.source = where + "loop_delay_s";
+      f.source = where + "loop_delay.valve_command_s";
     } else if (u.name == "dead_zone_fraction") {
       f.value = from.valve.dead_zone_fraction;
       f.source = where + "valve.dead_zone_fraction";
@@ -393,9 +393,7 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
                             const experiment::PaperTable3& paper,
                             const CalibrationOptions& options) {
   const std::size_t n = unknowns.size();
-  if (n == 0 || n > 5) {
-    throw InputError("Calibrate: 1 to 5 unknowns, got " + std::to_string(n));
-  }
+  if (n > 5) throw InputError("Calibrate: 0 to 5 unknowns, got " + std::to_string(n));
   CalibrationResult result;
   result.best.objective = std::numeric_limits<double>::infinity();
   result.seeds = options.seeds;
@@ -411,6 +409,14 @@ CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs
   }
   result.first_seed = specs.empty() ? 1 : specs.front().seed;
   const std::vector<std::uint64_t> seeds = NoiseSeeds(options.seeds, result.first_seed);
+  if (n == 0) {
+    // every unknown held: the one point, evaluated (what the profile is then taken about)
+    result.best = Evaluate(specs, unknowns, {}, paper, seeds);
+    result.best.index = result.evaluations = 1;
+    result.stop_reason = "nothing to fit (every unknown held)";
+    if (options.progress) options.progress(result.best, result.best);
+    return result;
+  }
   auto unscale = [&](const std::vector<double>& s) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -81,4 +81,30 @@ TEST(CalibrateCli, AReportOverAnotherFileIsRefusedBeforeAnyRun) {
   EXPECT_EQ(points.exit_code, 2) << points.out;
 }
 
+// --fix names unknowns of the set, each with a stated value, before any run
+TEST(CalibrateCli, ABadHeldSetIsExitCode2BeforeAnyRun) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("calibrate_cli_fix");
+  const std::string out = " --out " + (dir / "rig.yaml").string();
+  const auto unknown = RunPneumarm("calibrate --fix viscous_gain" + out);
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("'viscous_gain' is not one of the unknowns"), std::string::npos)
+      << unknown.out;
+  const auto no_value = RunPneumarm("calibrate --fix loop_delay_s,dead_zone_fraction" + out);
+  EXPECT_EQ(no_value.exit_code, 2) << no_value.out;
+  EXPECT_NE(no_value.out.find("--fixed-values"), std::string::npos) << no_value.out;
+  const auto both = RunPneumarm("calibrate --fix none --fit-all" + out);
+  EXPECT_EQ(both.exit_code, 2) << both.out;
+  // a profile whose delay lies outside the calibration's bounds, held
+  {
+    std::ofstream slow(dir / "slow.yaml");
+    slow << "pneumatics:\n  loop_delay: {valve_command_s: 0.05}\nsensors: {}\n";
+  }
+  const auto outside = RunPneumarm("calibrate --fix loop_delay_s --fixed-values " +
+                                   (dir / "slow.yaml").string() + out);
+  EXPECT_EQ(outside.exit_code, 2) << outside.out;
+  EXPECT_NE(outside.out.find("slow.yaml: pneumatics.loop_delay.valve_command_s"), std::string::npos)
+      << outside.out;
+  EXPECT_FALSE(fs::exists(dir / "rig.yaml"));
+}
+
 }  // namespace

@@ -72,6 +72,8 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"calibrate", "--experiments"},
     {"calibrate", "--unknowns"},
     {"calibrate", "--algorithm"},
+    {"calibrate", "--fix"},
+    {"calibrate", "--fixed-values"},
     {"robustness", "--robot"},
     {"robustness", "--experiment"},
     {"compare", "comparison"},

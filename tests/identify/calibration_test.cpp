@@ -397,14 +397,15 @@ TEST(Calibration, TheHeldSetIsNamedAndItsValuesStatedOrReadOffAProfile) {
   EXPECT_EQ(all[2].value, 1.5);
   EXPECT_EQ(all[3].value, 0.0054);
   EXPECT_EQ(all[4].value, 0.055);
-  EXPECT_EQ(all[3].source, "rig.yaml: pneumatics.loop_delay_s");
+  EXPECT_EQ(all[3].source, "rig.yaml: pneumatics.loop_delay.valve_command_s");
   // a value outside the calibration's bounds is refused when held, naming its source
   rig.loop_delay_s = 0.05;
   try {
     SelectFixed(u, {"loop_delay_s"}, StatedFromProfile(u, rig, base, "rig.yaml"));
     FAIL() << "held a delay outside the bounds";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("rig.yaml: pneumatics.loop_delay_s"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("rig.yaml: pneumatics.loop_delay.valve_command_s"),
+              std::string::npos)
         << e.what();
   }
   // but only when held: the friction alone is read from the same profile
@@ -414,6 +415,21 @@ TEST(Calibration, TheHeldSetIsNamedAndItsValuesStatedOrReadOffAProfile) {
 
 // the profile's word on the held set: a held unknown Table 3 pins, a fitted one it does
 // not, and a value outside its own range are flagged; the rest agree
+// every unknown held (calibrate --fix all): no search, the one point evaluated
+TEST(Calibration, NothingToFitEvaluatesTheHeldPointOnce) {
+  std::vector<experiment::ExperimentSpec> specs = Specs134(SourceFile("config/robot.yaml"));
+  for (experiment::ExperimentSpec& s : specs) s.duration_s = 6.0;  // the first move
+  const experiment::PaperTable3 paper = PaperFile();
+  CalibrationOptions options;
+  options.max_evaluations = 12;
+  options.seeds = 2;
+  const CalibrationResult r = Calibrate(specs, {}, paper, options);
+  EXPECT_EQ(r.evaluations, 1);
+  EXPECT_EQ(r.stop_reason, "nothing to fit (every unknown held)");
+  EXPECT_TRUE(r.best.values.empty());
+  EXPECT_EQ(r.best.objective, Evaluate(specs, {}, {}, paper, NoiseSeeds(2)).objective);
+}
+
 TEST(Calibration, TheAdviceFlagsAHeldSetTheVerdictsDisagreeWith) {
   UnknownProfile p;
   p.value = 0.5;

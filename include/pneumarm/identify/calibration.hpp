@@ -159,7 +159,8 @@ inline std::string RoundTripText(double value) { return spec::RoundTripNumber(va
 
 // the chosen NLopt algorithm over the unknowns scaled to [0, 1] (the local ones from their
 // starts), each evaluation over options.seeds noise seeds counted from the experiments'
-// own seed (NoiseSeeds); throws InputError if the experiments' seeds differ
+// own seed (NoiseSeeds); no unknowns: the one point evaluated; throws InputError if the
+// experiments' seeds differ
 CalibrationResult Calibrate(const std::vector<experiment::ExperimentSpec>& specs,
                             const std::vector<CalibrationUnknown>& unknowns,
                             const experiment::PaperTable3& paper,
