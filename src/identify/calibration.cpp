@@ -112,14 +112,16 @@ std::vector<FixedUnknown> RigFixedUnknowns() {
   return {
       {"coulomb_n", 25.0,
        "config/robot.yaml's F_c (an assumption there: about 5 % of A * p_supply for a "
-       "lubricated 32 mm seal); Table 3 does not pin it (calibrate's identifiability)"},
+       "lubricated 32 mm seal); Table 3 sets it only together with the true dead zone (the "
+       "rest error sees both), so it is held and the dead zone fitted given it"},
       {"static_to_coulomb_ratio", 1.6,
        "config/robot.yaml's F_s / F_c = 40 / 25 (an assumption there); Table 3 does not pin "
        "it"},
       {"loop_delay_s", 0.0018,
        "one control period of the paper's 1.8 ms dSPACE cycle (the command computed from a "
        "sample goes out at the next tick): an assumption, as no log of the paper's rig exists "
-       "to identify it from; 0 to 15 ms move the 134 kg rows within the roughness"},
+       "to identify it from; over 0 to 15 ms the 134 kg objective stays within its "
+       "roughness along the delay (calibrate's identifiability: not identifiable)"},
   };
 }
 
@@ -628,7 +630,8 @@ std::string VerdictAdvice(const UnknownProfile& p) {
     return where;
   }
   if (p.fixed && p.verdict == "pinned") {
-    return "held, but Table 3 pins it: fit it (leave it out of --fix)";
+    return "held, but its slice (the others held) pins it: fit it (leave it out of --fix), "
+           "or refit the others at other values of it to see whether they trade off";
   }
   if (!p.fixed && p.verdict == "not identifiable") {
     return "fitted, but Table 3 does not pin it: hold it at a stated value (--fix)";
