@@ -37,6 +37,11 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     // the free unknowns only (flow gain scale and true dead zone by default), the
     // loop delay and the dry friction held (identify::RigFixedUnknowns)
     bool fit_all = false;
+    // the unknowns held (--fix), comma-separated; empty: the default set where the
+    // unknowns have it (identify::RigFixedUnknowns); "none": fit all
+    std::string fix;
+    // a robot profile the held unknowns' values are read from (identify::StatedFromProfile)
+    std::string fixed_values;
     // 9 points over each unknown's bounds: steps of 1/8 of the box, fine enough to see
     // where the objective leaves the roughness, at 9 x 5 evaluations
     int profile_points = 9;
@@ -49,10 +54,12 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       "calibrate",
       "Fit the rig profile to the two 134 kg rows of Table 3 only: the unknowns Table 3 "
       "pins (flow gain scale, true valve dead zone) within their bounds, the loop delay and "
-      "the dry friction held at stated values (--fit-all: all five; NLopt BOBYQA, CRS2 or "
-      "MLSL; each evaluation's runs in parallel, averaged over fixed noise seeds); then each "
-      "unknown's identifiability (the objective profiled over its bounds, the range within "
-      "the roughness over seeds) and the 134 kg rows over --report-seeds seeds; writes the "
+      "the dry friction held at stated values (--fix, --fixed-values; --fit-all: all five; "
+      "NLopt BOBYQA, CRS2 or MLSL; each evaluation's runs in parallel, averaged over fixed "
+      "noise seeds); then each unknown's identifiability (the objective sliced over its "
+      "bounds, the range within the objective's roughness along the slice, the verdict and "
+      "whether holding or fitting it agrees) and the 134 kg rows over --report-seeds seeds; "
+      "writes the "
       "profile with comments recording all of it");
   AddOutputOption(cmd, "--out", opt->out,
                   "Rig profile to write (replaced when complete; it replaces only a rig profile "
@@ -88,9 +95,23 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"bobyqa", "crs2", "mlsl"}))
       ->capture_default_str();
   cmd->add_flag("--fit-all", opt->fit_all,
-                "Fit all five unknowns; by default the loop delay and the dry friction (F_c, "
-                "F_s/F_c), which Table 3 does not pin (the identifiability profile), are held at "
-                "stated values (1.8 ms, 25 N, 1.6) and only the others fitted");
+                "Fit all five unknowns (as --fix none); by default the loop delay and the dry "
+                "friction (F_c, F_s/F_c), which Table 3 does not pin (the identifiability "
+                "profile), are held at stated values (1.8 ms, 25 N, 1.6) and only the others "
+                "fitted");
+  cmd->add_option("--fix", opt->fix,
+                  "The unknowns held at stated values instead of fitted, comma-separated "
+                  "(names as in the identifiability table), none (as --fit-all) or all (no "
+                  "search: the identifiability of the stated point, for example a profile "
+                  "given by --fixed-values); default loop_delay_s,coulomb_n,"
+                  "static_to_coulomb_ratio, where the unknowns have them. The identifiability "
+                  "profile says whether each choice agrees with what Table 3 pins")
+      ->excludes("--fit-all");
+  cmd->add_option("--fixed-values", opt->fixed_values,
+                  "Robot profile the held unknowns' values are read from (for example one "
+                  "pneumarm identify wrote from the rig's logs); default: the stated values of "
+                  "the default set (1.8 ms, 25 N, 1.6), each with its source")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--profile-points", opt->profile_points,
                   "Identifiability: evaluations of the objective over each unknown's bounds, "
                   "the others held at the fit (0: no profile)")
@@ -105,9 +126,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
           "0|2..50"))
       ->capture_default_str();
   cmd->add_option("--report-seeds", opt->report_seeds,
-                  "Noise seeds the fitted point is evaluated at for the objective's roughness "
-                  "(the tolerance of the identifiability ranges) and its Table 3 rows (mean "
-                  "and sd)")
+                  "Noise seeds the fitted point is evaluated at for the seed noise (the least "
+                  "roughness of an identifiability slice) and its Table 3 rows (mean and sd)")
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
   AddOutputOption(cmd, "--report", opt->report,
@@ -138,15 +158,31 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       const std::vector<identify::CalibrationUnknown> unknowns =
           opt->unknowns == "hysteresis" ? identify::RigUnknownsWithHysteresis()
                                         : identify::RigUnknowns();
-      // the loop delay and the dry friction held, where the set has them
-      std::vector<identify::FixedUnknown> fixed;
-      if (!opt->fit_all) {
+      // the held set: --fix's names, or the loop delay and the dry friction where the set
+      // has them; their values stated in the code or read from --fixed-values
+      std::vector<std::string> names;
+      if (opt->fix.empty()) {
         for (const identify::FixedUnknown& f : identify::RigFixedUnknowns()) {
           for (const identify::CalibrationUnknown& u : unknowns) {
-            if (u.name == f.name) fixed.push_back(f);
+            if (u.name == f.name) names.push_back(f.name);
           }
         }
+      } else if (opt->fix == "all") {
+        for (const identify::CalibrationUnknown& u : unknowns) names.push_back(u.name);
+      } else if (opt->fix != "none") {
+        std::istringstream list(opt->fix);
+        for (std::string name; std::getline(list, name, ',');) names.push_back(name);
       }
+      if (opt->fit_all) names.clear();
+      const std::vector<identify::FixedUnknown> stated =
+          opt->fixed_values.empty()
+              ? identify::RigFixedUnknowns()
+              : identify::StatedFromProfile(
+                    unknowns, spec::ReadRobotProfile(opt->fixed_values).pneumatics,
+                    specs.front().pneumatics, opt->fixed_values);
+      const std::vector<identify::FixedUnknown> fixed =
+          identify::SelectFixed(unknowns, names, stated);
+
       const std::vector<identify::CalibrationUnknown> free = identify::FreeUnknowns(unknowns, fixed);
       std::vector<experiment::ExperimentSpec> held = specs;
       for (experiment::ExperimentSpec& s : held) {
@@ -182,6 +218,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       command << "pneumarm calibrate --max-evaluations " << opt->max_evaluations;
       if (opt->unknowns != "static-ratio") command << " --unknowns " << opt->unknowns;
       if (opt->fit_all) command << " --fit-all";
+      if (!opt->fix.empty()) command << " --fix " << opt->fix;
+      if (!opt->fixed_values.empty()) command << " --fixed-values " << opt->fixed_values;
       command << " --seeds " << opt->seeds;
       command << " --algorithm " << opt->algorithm;
       if (opt->profile_points != 9) command << " --profile-points " << opt->profile_points;
