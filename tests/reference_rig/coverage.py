@@ -48,11 +48,14 @@ def truth_key(name, estimates):
 
 
 def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False):
-    """Simulates rig `index` (moved into pneumarm's class with `near`), identifies its
-    log; returns one record per judged unknown."""
+    """Simulates rig `index` (moved into pneumarm's class with `near`: True for every
+    part of rig.NEAR_PARTS, or a list of their names), identifies its log; returns one
+    record per judged unknown."""
     rig = reference.draw_rig(index, seed)
-    if near:
+    if near is True:
         rig = reference.near_class(rig)
+    elif near:
+        rig = reference.near_class(rig, near)
     folder = os.path.join(out_dir, f"rig_{index:02d}")
     os.makedirs(folder, exist_ok=True)
     rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
@@ -88,6 +91,7 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
     switched = {c["name"]: c for c in piston.get("optional_unknowns", {}).get("candidates", [])}
     return {"index": index, "mass_kg": rig["mass_kg"], "records": records,
             "nrmse_y_validation": piston.get("nrmse_y_validation"),
+            "loop_delay_truth": {k: truth["loop_delay_s"][k] for k in ("loop_only_s", "spool_lag_beyond_pneumarm_s")},
             "optional": {k: {"switched_on": c["switched_on"], "value_when_free": c["value_when_free"],
                              "ci95_when_free": c["ci95_when_free"],
                              "truth": truth.get(k, {}).get("value")} for k, c in switched.items()}}
@@ -182,7 +186,19 @@ def main():
     ap.add_argument("--near-class", action="store_true",
                     help="each rig moved next to pneumarm's model class (rig.near_class): "
                          "what the fit does when only friction, delay side and noise differ")
+    ap.add_argument("--near", default="",
+                    help="a comma-separated list of rig.NEAR_PARTS (" + ", ".join(reference.NEAR_PARTS) +
+                         "): each rig moved next to pneumarm's class in these parts only (the "
+                         "ablation; --near-class is all of them)")
     args = ap.parse_args()
+    parts = [p for p in args.near.split(",") if p]
+    unknown = [p for p in parts if p not in reference.NEAR_PARTS]
+    if unknown:
+        ap.error(f"--near {args.near}: unknown part(s) {', '.join(unknown)} "
+                 f"(one of {', '.join(reference.NEAR_PARTS)})")
+    if parts and args.near_class:
+        ap.error("--near and --near-class exclude each other (--near-class is every part)")
+    near = True if args.near_class else parts
     if args.rigs < 1 or args.duration < 2.0:
         ap.error("--rigs must be at least 1 and --duration at least 2 s")
     if not os.access(args.pneumarm, os.X_OK):
@@ -190,7 +206,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rigs = []
     for i in range(args.first, args.first + args.rigs):
-        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, near=args.near_class)
+        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, near=near)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
         for k, c in r.get("optional", {}).items():

@@ -87,17 +87,33 @@ def draw_rig(index, seed):
     return rig
 
 
-def near_class(rig):
-    """The rig moved next to pneumarm's own model class: its flow law's b and m, equal
-    edges, a sharp opening, no null offset, a first-order 100 Hz spool, pneumarm's leaks,
-    polytropic gas, no Stribeck excess. What still differs: the friction law and its
+# the rig's differences from pneumarm's piston model that the cross-check can remove,
+# one at a time (`near_class(rig, parts)`; the ablation of docs/identify.md, "The
+# reference rig"): each part's values those of pneumarm's config/robot.yaml
+NEAR_PARTS = {
+    "spool": dict(spool_order=1, spool_hz=100.0),           # first order, 100 Hz
+    "knee": dict(knee_half_width=1e-4),                      # a sharp opening at the overlap
+    "flow": dict(critical_ratio=0.3, subsonic_index=0.5),    # pneumarm's ISO b and m
+    "edges": dict(exhaust_to_supply=1.0,                     # equal edges, pneumarm's leaks
+                  leak_supply=3.0e-10 / PNEUMARM_SONIC_CONDUCTANCE,
+                  leak_exhaust=4.0806e-10 / PNEUMARM_SONIC_CONDUCTANCE),
+    "null": dict(null_offset_v=0.0),                         # the spool centred at 0 V
+    "gas": dict(wall_heat_w_per_m2_k=0.0, thermo="polytropic"),  # polytropic, no wall heat
+    "stribeck": dict(static_excess_n=0.0),                   # F_s = F_c: no Stribeck curve
+}
+
+
+def near_class(rig, parts=tuple(NEAR_PARTS)):
+    """The rig moved next to pneumarm's own model class in `parts` (NEAR_PARTS' names;
+    all of them by default): its flow law's b and m, equal edges, a sharp opening, no
+    null offset, a first-order 100 Hz spool, pneumarm's leaks, polytropic gas, no
+    Stribeck excess. What still differs with all parts: the friction law and its
     integration, the sensor-side delay, jitter, noise and the integrator."""
     near = dict(rig)
-    near.update(critical_ratio=0.3, subsonic_index=0.5, exhaust_to_supply=1.0,
-                knee_half_width=1e-4, null_offset_v=0.0, spool_order=1, spool_hz=100.0,
-                leak_supply=3.0e-10 / PNEUMARM_SONIC_CONDUCTANCE,
-                leak_exhaust=4.0806e-10 / PNEUMARM_SONIC_CONDUCTANCE,
-                wall_heat_w_per_m2_k=0.0, static_excess_n=0.0, thermo="polytropic")
+    for part in parts:
+        if part not in NEAR_PARTS:
+            raise ValueError(f"near_class: unknown part {part!r} (one of {', '.join(NEAR_PARTS)})")
+        near.update(NEAR_PARTS[part])
     return near
 
 
