@@ -33,6 +33,7 @@ struct IdentifyOptions {
   double segment_s = 1.0;
   double validation_fraction = 0.25;
   double time_tolerance = identify::SignalRequirements{}.time_tolerance;
+  std::vector<std::string> optional;  // optional unknowns tried beside the default
   bool json = false;
 };
 
@@ -46,6 +47,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   request.segment_s = opt.segment_s;
   request.validation_fraction = opt.validation_fraction;
   request.time_tolerance = opt.time_tolerance;
+  request.optional = opt.optional;
   // everything that can be refused is refused before the fit: the inputs, then the outputs
   const identify::IdentifyInputs inputs = identify::ReadIdentifyInputs(request);
   if (!opt.robot_out.empty()) {
@@ -129,6 +131,12 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "the linear model on the longest piece resampled")
       ->check(CLI::Range(1e-6, 0.5))
       ->capture_default_str();
+  cmd->add_option("--optional", opt->optional,
+                  "With --model piston or both: optional unknowns tried beside the exhaust "
+                  "edges' ratio, each kept where its 95 % interval excludes the --robot "
+                  "profile's value: null_offset_v, polytropic_exponent (the polytropic model's; "
+                  "comma-separated)")
+      ->delimiter(',');
   cmd->add_flag("--json", opt->json, "Print the report as JSON (SI units)");
   cmd->callback([opt, &run] {
     run = NamingFlags({{"mass_kg", "--mass"}}, [opt] { return RunIdentify(*opt); });

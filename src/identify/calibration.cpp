@@ -233,6 +233,8 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
       p.valve.exhaust_edge_ratio = v;
     } else if (u.name == "null_offset_v") {
       p.valve.null_offset_v = v;
+    } else if (u.name == "polytropic_exponent") {
+      p.thermo.polytropic_exponent = v;
     } else {
       throw InputError("ApplyUnknowns: unknown '" + u.name + "'");
     }

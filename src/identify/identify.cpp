@@ -98,11 +98,26 @@ nlohmann::ordered_json Validate(const IdentifyInputs& in, const IdentifyResult& 
 
 }  // namespace
 
+void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOptions* options) {
+  for (const std::string& name : names) {
+    if (name == "null_offset_v") {
+      options->optional_null_offset = true;
+    } else if (name == "polytropic_exponent") {
+      options->optional_polytropic_exponent = true;
+    } else if (name != "exhaust_edge_ratio") {
+      throw InputError("--optional: unknown optional unknown '" + name +
+                       "' (exhaust_edge_ratio, null_offset_v or polytropic_exponent)");
+    }
+  }
+}
+
 IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
   const std::string& model = request.model;
   if (model != "linear" && model != "piston" && model != "both") {
     throw InputError("model: expected linear, piston or both, got '" + model + "'");
   }
+  PistonFitOptions tried;
+  ApplyOptionalRequest(request.optional, &tried);  // the names checked before any work
   IdentifyInputs in;
   in.request = request;
   in.linear = model != "piston";
@@ -163,6 +178,7 @@ IdentifyResult Identify(const IdentifyInputs& in) {
     o.validation_fraction = in.request.validation_fraction;
     o.segment_s = in.request.segment_s;
     o.threads = config::WorkerThreads(in.request.threads);
+    ApplyOptionalRequest(in.request.optional, &o);
     r.piston = IdentifyPiston(in.log, params, in.profile_file, in.mass_kg, o);
     r.profile_text = PistonProfileText(r.piston, in.profile);
   } else {

@@ -23,12 +23,13 @@ namespace {
 
 // Ceres works on the unknowns divided by these, so that all are of order 1 (flow scale,
 // dead zones, F_c [N], F_s - F_c [N], C_f [N s/m], the exhaust edges' ratio, the null
-// offset [V])
+// offset [V], the chambers' polytropic exponent)
 constexpr std::pair<const char*, double> kScales[] = {
     {"flow_gain_scale", 1.0},      {"dead_zone_positive_fraction", 0.05},
     {"dead_zone_negative_fraction", 0.05}, {"coulomb_n", 25.0},
     {"static_excess_n", 15.0},     {"viscous_n_s_per_m", 266.55},
-    {"exhaust_edge_ratio", 1.0},   {"null_offset_v", 0.05}};
+    {"exhaust_edge_ratio", 1.0},   {"null_offset_v", 0.05},
+    {"polytropic_exponent", 1.0}};
 
 double ScaleOf(const CalibrationUnknown& u) {
   for (const auto& [name, scale] : kScales) {
@@ -225,7 +226,27 @@ std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::Actuato
        "range)"},
       {"null_offset_v", "V", -0.25, 0.25, v.null_offset_v,
        "the command at which the spool is centred: +-0.25 V is the whole nominal overlap"},
+      {"polytropic_exponent", "-", 1.0, 1.67, base.thermo.polytropic_exponent,
+       "the chambers' polytropic exponent (the key's range: isothermal to a monatomic "
+       "adiabat); a wall exchanging heat puts a chamber between 1 and 1.4, above it the "
+       "exponent stands for a chamber balance the polytropic model lacks"},
   };
+}
+
+std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParams& base,
+                                                 const PistonFitOptions& options) {
+  std::vector<CalibrationUnknown> out;
+  if (!options.optional_unknowns) return out;
+  for (CalibrationUnknown& u : PistonOptionalUnknowns(base)) {
+    const bool polytropic = base.thermo.model == pneumatics::ThermoModel::kPolytropic;
+    const bool tried = u.name == "exhaust_edge_ratio"    ? true
+                       : u.name == "null_offset_v"       ? options.optional_null_offset
+                       : u.name == "polytropic_exponent" ? options.optional_polytropic_exponent &&
+                                                               polytropic
+                                                         : false;
+    if (tried) out.push_back(std::move(u));
+  }
+  return out;
 }
 
 PistonPrediction PredictPistonLog(const LogSignals& log, const pneumatics::ActuatorParams& p,
@@ -820,18 +841,11 @@ std::vector<CalibrationUnknown> Joined(std::vector<CalibrationUnknown> a,
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
                          double mass_kg, const PistonFitOptions& options) {
   PistonFit fit = FitStage(log, base, mass_kg, options, PistonUnknowns(base), nullptr);
-  if (!options.optional_unknowns) return fit;
   // every candidate freed at once from the fit without them (the final fit alone), then
   // each judged by its cluster-robust 95 % interval: switched on where it excludes the
   // profile's value (a Wald test at 5 % on the sandwich covariance; docs/identify.md)
-  std::vector<CalibrationUnknown> candidates = PistonOptionalUnknowns(base);
-  if (!options.optional_null_offset) {
-    candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                    [](const CalibrationUnknown& u) {
-                                      return u.name == "null_offset_v";
-                                    }),
-                     candidates.end());
-  }
+  const std::vector<CalibrationUnknown> candidates = PistonCandidates(base, options);
+  if (candidates.empty()) return fit;
   const PistonFit extended =
       FitStage(log, base, mass_kg, options, Joined(fit.unknowns, candidates), &fit);
   std::vector<OptionalUnknown> decisions;

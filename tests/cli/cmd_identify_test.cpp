@@ -147,6 +147,11 @@ TEST(IdentifyCli, BadLogsAreExitCode2WithTheReasonAndNoOutput) {
   r = pneumarm::testing::RunPneumarm("identify " + log + " --robot-out /nonexistent/dir/f.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("--robot-out"), std::string::npos) << r.out;
+  // an optional unknown the piston fit does not have: refused before the fit, named
+  r = pneumarm::testing::RunPneumarm("identify " + log + " --model piston --optional "
+                                     "polytropic_exponent,spool_mass --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("'spool_mass'"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -131,6 +131,60 @@ TEST(PistonFit, UnequalEdgesSwitchTheExhaustRatioOn) {
   EXPECT_EQ(fit.params.valve.exhaust_edge_ratio, ratio);
 }
 
+// the fit with one optional unknown tried (`name`; restarts off: the start is the truth
+// but for that unknown, so the fit starts near its minimum), on an 8 s log of `truth`
+// from `start`
+PistonFit FitWithCandidate(const pneumatics::ActuatorParams& truth,
+                           const pneumatics::ActuatorParams& start, const std::string& name) {
+  const LogSignals log = PrbsLog(truth, 8.0);
+  PistonFitOptions options;
+  options.restarts = 0;
+  options.optional_polytropic_exponent = name == "polytropic_exponent";
+  const PistonFit fit = FitPistonModel(log, start, LogMass_kg(log), options);
+  for (const OptionalUnknown& o : fit.optional) {
+    std::printf("optional %s: %s, free %.5g in [%.5g, %.5g]; %s\n", o.name.c_str(),
+                o.switched_on ? "on" : "off", o.value, o.ci95_low, o.ci95_high, o.reason.c_str());
+  }
+  return fit;
+}
+
+// the candidate `name` of `fit`, or null
+const OptionalUnknown* Candidate(const PistonFit& fit, const std::string& name) {
+  for (const OptionalUnknown& o : fit.optional) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+// the chambers' gas exchanging heat with the walls, as a polytropic exponent of 1.2 in
+// the plant, fitted from the profile's adiabatic 1.4: the log supports it, it is
+// switched on, comes back within its interval and reaches the fitted profile
+TEST(PistonFit, APolytropicExponentBelowTheAdiabatIsSwitchedOnAndGivenBack) {
+  pneumatics::ActuatorParams truth = ConfiguredPlant();
+  truth.thermo.polytropic_exponent = 1.2;
+  const PistonFit fit = FitWithCandidate(truth, ConfiguredPlant(), "polytropic_exponent");
+  const OptionalUnknown* n = Candidate(fit, "polytropic_exponent");
+  ASSERT_NE(n, nullptr);
+  EXPECT_TRUE(n->switched_on) << n->reason;
+  ASSERT_EQ(fit.unknowns.back().name, "polytropic_exponent");
+  const double value = fit.values.back();
+  const double half_width = fit.t_quantile * fit.std_error.back();
+  std::printf("polytropic_exponent %.5g +- %.2g, delay %.4g ms\n", value, half_width,
+              fit.delay_s * 1e3);
+  EXPECT_LE(std::abs(value - 1.2), half_width);
+  EXPECT_NEAR(value, 1.2, 0.05);
+  EXPECT_EQ(fit.params.thermo.polytropic_exponent, value);
+}
+
+// the configured plant's adiabatic chambers: the exponent is not switched on
+TEST(PistonFit, TheAdiabaticPlantKeepsItsPolytropicExponent) {
+  const PistonFit fit = FitWithCandidate(ConfiguredPlant(), ConfiguredPlant(), "polytropic_exponent");
+  const OptionalUnknown* n = Candidate(fit, "polytropic_exponent");
+  ASSERT_NE(n, nullptr);
+  EXPECT_FALSE(n->switched_on) << n->reason;
+  EXPECT_EQ(fit.params.thermo.polytropic_exponent, 1.4);
+}
+
 struct Pose {
   double mass_kg;
   double q3_m;

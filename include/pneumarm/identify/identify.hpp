@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,9 @@ struct IdentifyRequest {
   double validation_fraction = 0.25;  // last part of the log kept out of the fit [-]
   double time_tolerance = SignalRequirements{}.time_tolerance;  // [-]
   int threads = 0;                 // the piston fit's threads; 0: one per core
+  // the piston fit's optional unknowns tried beside the default ones (names of
+  // PistonOptionalUnknowns; docs/identify.md)
+  std::vector<std::string> optional;
 };
 
 // a request's inputs, read and checked
@@ -42,6 +46,10 @@ struct IdentifyInputs {
   double mass_kg = 0.0;          // the piston model's mass [kg] (0 without it)
   double validate_mass_kg = 0.0;  // the mass the validation log is predicted at [kg]; 0: none
 };
+
+// sets the options' switches of the optional unknowns `names` (PistonOptionalUnknowns'
+// names; exhaust_edge_ratio is always tried); throws InputError for another name
+void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOptions* options);
 
 // reads the profile and the logs and checks them (the log's time base and saturation,
 // the chamber pressures the piston model needs, the profile the piston fit will write);

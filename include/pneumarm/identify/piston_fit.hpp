@@ -55,10 +55,15 @@ inline constexpr int kPistonUnknowns = 6;
 // starts at the base profile's values
 std::vector<CalibrationUnknown> PistonUnknowns(const pneumatics::ActuatorParams& base);
 
-// the valve's unknowns fitted only where the log supports them: exhaust_edge_ratio
-// (pneumatics.valve.exhaust_edge_ratio [-]) and null_offset_v [V], starting at (and
-// judged against) the base profile's values
+// the unknowns fitted only where the log supports them, starting at (and judged against)
+// the base profile's values: exhaust_edge_ratio (pneumatics.valve.exhaust_edge_ratio
+// [-]), null_offset_v [V], polytropic_exponent (pneumatics.thermodynamics' [-])
 std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::ActuatorParams& base);
+
+struct PistonFitOptions;
+// those of PistonOptionalUnknowns that `options` tries (none without optional_unknowns)
+std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParams& base,
+                                                 const PistonFitOptions& options);
 
 // an optional unknown, fitted with the others, and whether the log supports it
 struct OptionalUnknown {
@@ -110,6 +115,10 @@ struct PistonFitOptions {
   // and moved the P->A dead zone 6.5 % off (nearly degenerate with the two dead zones;
   // docs/identify.md)
   bool optional_null_offset = false;
+  // the chambers' polytropic exponent among them (with the polytropic model only): off
+  // by default; on the reference rig it absorbs the chambers' energy balance (above 1.4,
+  // docs/identify.md, "The reference rig")
+  bool optional_polytropic_exponent = false;
   unsigned restart_seed = 1;        // the starts' random stream
 };
 
