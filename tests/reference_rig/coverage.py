@@ -186,6 +186,11 @@ def main():
     ap.add_argument("--near-class", action="store_true",
                     help="each rig moved next to pneumarm's model class (rig.near_class): "
                          "what the fit does when only friction, delay side and noise differ")
+    ap.add_argument("--optional", default="",
+                    help="passed to `identify --optional`: optional unknowns tried beside the default")
+    ap.add_argument("--robot", default="",
+                    help="passed to `identify --robot`: the base profile the fit starts from "
+                         "(default: config/robot.yaml)")
     ap.add_argument("--near", default="",
                     help="a comma-separated list of rig.NEAR_PARTS (" + ", ".join(reference.NEAR_PARTS) +
                          "): each rig moved next to pneumarm's class in these parts only (the "
@@ -206,12 +211,15 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rigs = []
     for i in range(args.first, args.first + args.rigs):
-        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, near=near)
+        extra = (["--optional", args.optional] if args.optional else []) + (
+            ["--robot", args.robot] if args.robot else [])
+        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, extra_args=extra, near=near)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
         for k, c in r.get("optional", {}).items():
+            truth = "none in the rig's terms" if c["truth"] is None else f"{c['truth']:.4g}"
             status += (f"; {k} {'ON' if c['switched_on'] else 'off'} (free {c['value_when_free']:.4g} "
-                       f"in [{c['ci95_when_free'][0]:.4g}, {c['ci95_when_free'][1]:.4g}], truth {c['truth']:.4g})")
+                       f"in [{c['ci95_when_free'][0]:.4g}, {c['ci95_when_free'][1]:.4g}], truth {truth})")
         print(f"rig {i} ({r['mass_kg']} kg): {status}", file=sys.stderr, flush=True)
     table, holds, n = summarise(rigs)
     print_table(rigs, table, holds, n)
