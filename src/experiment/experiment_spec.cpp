@@ -2,8 +2,6 @@
 
 #include <cstdio>
 
-#include "pneumarm/config/input_file.hpp"
-#include "pneumarm/config/yaml_document.hpp"
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/io/hw/run_log.hpp"
@@ -33,34 +31,6 @@ ExperimentSpec MakeExperimentSpec(const spec::ExperimentFile& file,
   return spec::ResolveExperiment(file, origin, robot, robot_file);
 }
 
-namespace {
-
-// the profile of `robot_file` with the robot keys of `set` written into the file's tree,
-// read again by the one reader: the file with those keys written, so that a key whose
-// absence means "as another" (dead_zone_negative_fraction) follows that one as it would
-spec::RobotProfile ProfileWithValues(const std::filesystem::path& robot_file,
-                                     const KeyValues& set) {
-  YAML::Node tree = config::ParseYaml(config::ReadInputFile(robot_file, "YAML file"),
-                                      robot_file.string());
-  for (const KeyValue& kv : set.values) {
-    if (!spec::IsRobotPath(kv.path)) continue;
-    const std::string path = spec::PathInFile(kv.path);
-    YAML::Node at = tree;
-    std::size_t begin = 0;
-    for (std::size_t dot = path.find('.'); dot != std::string::npos;
-         begin = dot + 1, dot = path.find('.', begin)) {
-      const std::string section = path.substr(begin, dot - begin);
-      if (!at[section].IsMap()) at[section] = YAML::Node(YAML::NodeType::Map);
-      at.reset(at[section]);
-    }
-    at[path.substr(begin)] = kv.value;
-  }
-  YamlSection root(tree, robot_file.string(), "");
-  return spec::ReadRobotProfile(root);
-}
-
-}  // namespace
-
 ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set) {
   spec::ExperimentFile document = base.document;
   // the experiment's own keys first: one may name another robot profile
@@ -75,18 +45,14 @@ ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set) {
   bool robot_keys = false;
   for (const KeyValue& kv : set.values) {
     if (!spec::IsRobotPath(kv.path)) continue;
-    // each value checked against its declaration first, naming set.origin
+    // each value checked against its declaration, naming set.origin; a key that
+    // follows another while absent (spec::Follows) follows it as in the file
     spec::SetField(profile, spec::PathInFile(kv.path), kv.value,
                    set.origin + " (robot " + robot_file.string() + ")");
     robot_keys = true;
   }
-  if (robot_keys) {
-    try {
-      profile = ProfileWithValues(robot_file, set);
-    } catch (const InputError& e) {
-      throw InputError(set.origin + ": " + e.what());
-    }
-  }
+  // the checks across keys, as the reader makes them
+  if (robot_keys) spec::Validate(profile, set.origin + " (robot " + robot_file.string() + ")");
   return MakeExperimentSpec(document, base.file, profile, robot_file);
 }
 

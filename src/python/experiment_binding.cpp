@@ -90,20 +90,15 @@ YAML::Node Scalar(py::handle value) {
   return YAML::Node(py::str(value).cast<std::string>());
 }
 
-// sets the key at `path` through the reader's checks and resolves the run again (its
-// checks against the model included); the experiment is unchanged if refused
+// sets the key at `path` by the path of `--set` and of a sweep's case
+// (experiment::WithValues: the reader's checks, a key that follows another while absent
+// following it) and resolves the run again (its checks against the model included); the
+// experiment is unchanged if refused
 void Set(ExperimentSpec& e, Part part, const std::string& path, py::handle value) {
-  const YAML::Node scalar = Scalar(value);
+  const experiment::KeyValues set{
+      {{part == Part::kExperiment ? path : "robot." + path, Scalar(value)}}, e.file.string()};
   CallLibrary([&] {
-    spec::ExperimentFile document = e.document;
-    spec::RobotProfile profile = e.profile;
-    if (part == Part::kExperiment) {
-      spec::SetField(document, path, scalar, e.file.string());
-    } else {
-      spec::SetField(profile, path, scalar, e.robot_file.string());
-      spec::Validate(profile, e.robot_file.string());
-    }
-    ExperimentSpec resolved = experiment::MakeExperimentSpec(document, e.file, profile, e.robot_file);
+    ExperimentSpec resolved = experiment::WithValues(e, set);
     experiment::CheckAgainstModel(resolved);
     e = std::move(resolved);
   });

@@ -4,10 +4,12 @@
 
 namespace pneumarm::spec {
 
-void YamlReader::Number(const Key& k, double& value, const double* default_from) {
-  if (!section_->Has(k.name)) {
+void YamlReader::Number(const Key& k, double& value, Follows follows) {
+  const bool given = section_->Has(k.name);
+  if (follows.given != nullptr) *follows.given = given;
+  if (!given) {
     section_->Number(k.name, 0.0, config::Range::kAny, k.unit);  // marks the key as read
-    if (default_from != nullptr) value = *default_from;
+    if (follows.key != nullptr) value = *follows.key;
     return;
   }
   const double read = section_->Number(k.name, config::Range::kAny, k.unit);

@@ -10,7 +10,12 @@ void YamlWriter::Scalar(const Key& k, const std::string& text) {
   *out_ << YAML::Key << k.name << YAML::Value << text << YAML::Comment(comment);
 }
 
-void YamlWriter::Number(const Key& k, double& value, const double*) {
+void YamlWriter::Number(const Key& k, double& value, Follows follows) {
+  // a number that follows another is absent from the file while it does
+  if (follows.key != nullptr && follows.given != nullptr && !*follows.given &&
+      value == *follows.key) {
+    return;
+  }
   Scalar(k, RoundTripNumber(value));
 }
 

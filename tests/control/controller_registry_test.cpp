@@ -26,7 +26,7 @@ void* volatile g_probe = nullptr;
 // collects the `controller.type` choice list of the schema
 struct ChoiceCollector {
   std::vector<std::string> type_names;
-  void Number(const pneumarm::spec::Key&, double&, const double* = nullptr) {}
+  void Number(const pneumarm::spec::Key&, double&, pneumarm::spec::Follows = {}) {}
   void Integer(const pneumarm::spec::Key&, int&) {}
   void Seed(const pneumarm::spec::Key&, std::uint64_t&) {}
   void Choice(const pneumarm::spec::Key& k, const std::vector<std::string>& names, int&) {

@@ -13,6 +13,8 @@
 #include <utility>
 
 #include "pneumarm/input_error.hpp"
+#include "../support/files.hpp"
+#include "pneumarm/spec/field_paths.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
 
 namespace pneumarm::experiment {
@@ -403,6 +405,68 @@ TEST(ControllerDesign, TheProfileSectionSetsThePvaDesignModel) {
               std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace pneumarm::experiment
+
+namespace pneumarm::experiment {
+namespace {
+
+// the P->B dead zone of a symmetric valve follows dead_zone_fraction on every path that
+// sets it: the file with the key written and read again, the sweep's and --set's
+// WithValues (which Python's setters call) and a SetField on the profile in memory give
+// the same profile; given, the key no longer follows; written, the profile still does
+TEST(WithValues, TheSymmetricValvesSecondDeadZoneFollowsAsInTheFile) {
+  const ExperimentSpec base = ReadExperimentSpec(kDir + "mass_134_ppva.yaml");
+  ASSERT_FALSE(base.profile.pneumatics.valve.dead_zone_negative_given);
+  const std::string robot = pneumarm::testing::ReadText(base.robot_file);
+  const std::string from = "dead_zone_fraction: 0.05";
+  ASSERT_NE(robot.find(from), std::string::npos);
+  ASSERT_EQ(robot.find("dead_zone_negative_fraction"), std::string::npos);
+  std::string edited = robot;
+  edited.replace(edited.find(from), from.size(), "dead_zone_fraction: 0.08");
+  const spec::RobotProfile in_file = spec::ReadRobotProfile(WriteTemp("follow_robot.yaml", edited));
+
+  const KeyValues set{{{"robot.pneumatics.valve.dead_zone_fraction", YAML::Node("0.08")}},
+                      "--set"};
+  const ExperimentSpec with = WithValues(base, set);
+  spec::RobotProfile in_memory = base.profile;
+  spec::SetField(in_memory, "pneumatics.valve.dead_zone_fraction", YAML::Node("0.08"), "test");
+  for (const spec::RobotProfile* p : {&in_file, &with.profile, &in_memory}) {
+    EXPECT_EQ(p->pneumatics.valve.dead_zone_negative_fraction, 0.08);
+    EXPECT_FALSE(p->pneumatics.valve.dead_zone_negative_given);
+    EXPECT_EQ(spec::WriteRobotProfile(*p, {"t"}), spec::WriteRobotProfile(in_file, {"t"}));
+  }
+  // the run's valve is the profile's: both sides at 8 %
+  EXPECT_EQ(with.pneumatics.valve.dead_zone_negative_fraction, 0.08);
+  // WithValues twice keeps the first's: the second sets on the first's profile
+  const ExperimentSpec twice =
+      WithValues(with, {{{"robot.pneumatics.valve.null_offset_v", YAML::Node("0.01")}}, "--set"});
+  EXPECT_EQ(twice.profile.pneumatics.valve.dead_zone_fraction, 0.08);
+  EXPECT_EQ(twice.profile.pneumatics.valve.dead_zone_negative_fraction, 0.08);
+
+  // written, the key is absent and the profile read back follows
+  const std::string written = spec::WriteRobotProfile(with.profile, {"t"});
+  EXPECT_EQ(written.find("dead_zone_negative_fraction"), std::string::npos);
+  // given, it stays when the other is set, and is written
+  const ExperimentSpec given = WithValues(
+      base, {{{"robot.pneumatics.valve.dead_zone_negative_fraction", YAML::Node("0.03")},
+              {"robot.pneumatics.valve.dead_zone_fraction", YAML::Node("0.06")}},
+             "--set"});
+  EXPECT_EQ(given.profile.pneumatics.valve.dead_zone_fraction, 0.06);
+  EXPECT_EQ(given.profile.pneumatics.valve.dead_zone_negative_fraction, 0.03);
+  EXPECT_TRUE(given.profile.pneumatics.valve.dead_zone_negative_given);
+  EXPECT_NE(spec::WriteRobotProfile(given.profile, {"t"}).find("dead_zone_negative_fraction: 0.03"),
+            std::string::npos);
+  // a fraction set in memory without the flag (a fit's) differs, so it neither follows
+  // nor is left out
+  spec::RobotProfile fitted = base.profile;
+  fitted.pneumatics.valve.dead_zone_negative_fraction = 0.04;
+  spec::SetField(fitted, "pneumatics.valve.dead_zone_fraction", YAML::Node("0.07"), "test");
+  EXPECT_EQ(fitted.pneumatics.valve.dead_zone_negative_fraction, 0.04);
+  EXPECT_NE(spec::WriteRobotProfile(fitted, {"t"}).find("dead_zone_negative_fraction: 0.04"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -76,3 +76,32 @@ def test_another_profile_by_path():
     assert rig.robot_file.name == "robot_rig.yaml" and e.robot_file.name == "robot.yaml"
     e.robot = str(SOURCE_DIR / "config" / "robot_rig.yaml")
     assert e.robot_file.name == "robot_rig.yaml"
+
+
+def test_the_p_to_b_dead_zone_follows_as_in_the_file_and_as_set_on_the_command_line(tmp):
+    # config/robot.yaml gives no dead_zone_negative_fraction: the valve is symmetric, its
+    # P->B overlap the dead_zone_fraction, also when that is set
+    e = load()
+    valve = e.robot.pneumatics.valve
+    e.robot.pneumatics.valve.dead_zone_fraction = 0.08
+    assert valve.dead_zone_negative_fraction == 0.08
+    # the profile written with that key, read by the reader: the same profile and run
+    text = (SOURCE_DIR / "config" / "robot.yaml").read_text()
+    assert "dead_zone_negative_fraction" not in text
+    (tmp / "robot.yaml").write_text(
+        text.replace("dead_zone_fraction: 0.05", "dead_zone_fraction: 0.08", 1))
+    in_file = pneumarm.load_experiment(str(EXPERIMENTS / "mass_134_spva.yaml")).with_robot(
+        tmp / "robot.yaml")
+    assert {k["path"]: k["value"] for k in in_file.robot.keys()} == {
+        k["path"]: k["value"] for k in e.robot.keys()}
+    e.duration_s = in_file.duration_s = 2
+    assert pneumarm.run(e).log.tobytes() == pneumarm.run(in_file).log.tobytes()
+    # saved, the profile still follows; given, the key no longer does
+    e.save(tmp / "saved.yaml", robot_path=tmp / "saved_robot.yaml")
+    assert "dead_zone_negative_fraction" not in (tmp / "saved_robot.yaml").read_text()
+    e.robot.pneumatics.valve.dead_zone_negative_fraction = 0.03
+    e.robot.pneumatics.valve.dead_zone_fraction = 0.06
+    assert (valve.dead_zone_fraction, valve.dead_zone_negative_fraction) == (0.06, 0.03)
+    e.save(tmp / "saved2.yaml", robot_path=tmp / "saved_robot2.yaml")
+    again = pneumarm.load_experiment(str(tmp / "saved2.yaml"))
+    assert again.robot.pneumatics.valve.dead_zone_negative_fraction == 0.03

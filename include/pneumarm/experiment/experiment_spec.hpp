@@ -42,12 +42,13 @@ using spec::KeyValues;
 // `base` (read from files) with `set` applied, the run of its files with those keys
 // written: the one implementation of "a key path gets a value". Each value is read by
 // the one reader (spec::SetField: the key's type and declared range), the experiment's
-// keys first (one may name another robot profile, which is then read); the robot keys
-// are then written into the profile file's tree and the file read again (a key whose
-// absence means "as another", dead_zone_negative_fraction, follows it as in a file,
-// and the checks across keys are made); the run resolved again (MakeExperimentSpec).
-// Compiles nothing. Throws InputError naming set.origin and the key: a path that is no
-// key of the schema, a value the reader refuses
+// keys first (one may name another robot profile, which is then read), then the robot
+// keys on base's profile, in memory (a key whose absence means "as another",
+// dead_zone_negative_fraction, follows it as in a file: spec::Follows) and the checks
+// across keys (spec::Validate); the run resolved again (MakeExperimentSpec). The same
+// profile as the file with those keys written, read again; earlier edits of base (a
+// Python setter's) kept. Compiles nothing. Throws InputError naming set.origin and the
+// key: a path that is no key of the schema, a value the reader refuses
 ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set);
 
 // reads an experiment file and the robot profile it names into a run, checked in every

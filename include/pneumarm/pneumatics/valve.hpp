@@ -26,6 +26,10 @@ struct ValveParams {
   // for a symmetric valve (the nominal assumption), different for a real spool whose
   // lands are ground unevenly
   double dead_zone_negative_fraction = 0.05;
+  // whether the profile gave dead_zone_negative_fraction (false: it is absent and
+  // follows dead_zone_fraction, also when that is set by its path; spec::Follows). The
+  // valve itself reads only the two fractions
+  bool dead_zone_negative_given = false;
   // null offset: the command [V] at which the spool sits centred; a real valve's
   // electrical zero drifts by a few 10 mV (nominal: 0, an ideal valve)
   double null_offset_v = 0.0;

@@ -6,7 +6,7 @@
 // docs/keys.md and the paths a sweep may vary are visitors over those declarations.
 //
 // A visitor is a class with these members (yaml_reader.hpp is the reference):
-//   void Number(const Key& k, double& value, const double* default_from = nullptr);
+//   void Number(const Key& k, double& value, Follows follows = {});
 //   void Integer(const Key& k, int& value);
 //   void Seed(const Key& k, std::uint64_t& value);
 //   void Choice(const Key& k, const std::vector<std::string>& names, int& index);
@@ -18,7 +18,7 @@
 //   void UsedWhen(bool in_use, const char* condition);  // of the key declared just before
 // where Body is called with the visitor of the section's keys (`body(v)`). A number
 // whose absence means "as another key" (a symmetric valve's second dead zone) passes
-// that key's value as `default_from`.
+// that key's value and its own presence flag as `Follows` (below).
 //
 // A key that a run reads only under some setting (a flexible belt's stiffness, a supply
 // line's volume) is followed by `v.UsedWhen(<that setting holds>, "<the setting>")`,
@@ -62,6 +62,19 @@ struct Key {
 struct RawYaml {
   // undefined when absent (a default-constructed YAML::Node is a defined null)
   YAML::Node node{YAML::NodeType::Undefined};
+};
+
+// of a number whose absence from a file means "as another key" (the P->B dead zone of a
+// symmetric valve, dead_zone_negative_fraction): the key it follows and a flag in the
+// struct, whether the number was given. The reader sets the flag from the file (absent:
+// the number takes the other's value); SetField sets it when the number itself is set
+// and, while it is not given, sets the number with the key it follows; the writer leaves
+// a number that is not given and equals the other out, so a profile written again
+// follows too. A struct edited in memory (Python's setters) thus holds what the file
+// with the same keys would: the flag is the file's absence, not a guess from values
+struct Follows {
+  const double* key = nullptr;  // the value the number takes while not given
+  bool* given = nullptr;        // whether the number was given (by a file or a setter)
 };
 
 // a mapping of keys

@@ -38,7 +38,7 @@ class FieldLister {
  public:
   explicit FieldLister(std::vector<FlatField>* out) : out_(out) {}
 
-  void Number(const Key& k, double& value, const double* = nullptr) {
+  void Number(const Key& k, double& value, Follows = {}) {
     Add(k, FieldKind::kNumber, {}, RoundTripNumber(value));
   }
   void Integer(const Key& k, int& value) {
@@ -126,8 +126,19 @@ class FieldSetter {
   FieldSetter(std::string path, config::YamlSection* single)
       : path_(std::move(path)), single_(single) {}
 
-  void Number(const Key& k, double& value, const double* = nullptr) {
-    if (Match(k)) YamlReader(*single_).Number(Renamed(k), value);
+  // the number set is given; a number that follows it and is not given takes its value
+  void Number(const Key& k, double& value, Follows follows = {}) {
+    if (Match(k)) {
+      set_before_ = value;
+      YamlReader(*single_).Number(Renamed(k), value);
+      if (follows.given != nullptr) *follows.given = true;
+      set_ = &value;
+      return;
+    }
+    if (follows.key != nullptr && follows.key == set_ && follows.given != nullptr &&
+        !*follows.given && value == set_before_) {
+      value = *follows.key;
+    }
   }
   void Integer(const Key& k, int& value) {
     if (Match(k)) YamlReader(*single_).Integer(Renamed(k), value);
@@ -182,6 +193,8 @@ class FieldSetter {
   config::YamlSection* single_;
   std::string prefix_;
   bool found_ = false;
+  const double* set_ = nullptr;  // the number set, once visited
+  double set_before_ = 0.0;      // its value before
 };
 
 // sets the key at `path` of `object` to `value` (a YAML scalar), checked as the reader

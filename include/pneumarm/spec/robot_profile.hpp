@@ -107,7 +107,7 @@ void Visit(V& v, pneumatics::ValveParams& p) {
             "an overlap beyond half the spool's half stroke leaves no metering range",
             "overlap toward the P->B edges; absent: as dead_zone_fraction (a symmetric valve)",
             Origin::kAssumption},
-           p.dead_zone_negative_fraction, &p.dead_zone_fraction);
+           p.dead_zone_negative_fraction, {&p.dead_zone_fraction, &p.dead_zone_negative_given});
   v.Number({"null_offset_v", "V", -1.0, 1.0,
             "a valve's electrical zero drifts by some 10 mV; 1 V is a fifth of the stroke",
             "the command at which the spool sits centred (0: an ideal valve)", Origin::kAssumption},

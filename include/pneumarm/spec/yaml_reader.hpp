@@ -17,7 +17,7 @@ class YamlReader {
  public:
   explicit YamlReader(config::YamlSection& section) : section_(&section) {}
 
-  void Number(const Key& k, double& value, const double* default_from = nullptr);
+  void Number(const Key& k, double& value, Follows follows = {});
   void Integer(const Key& k, int& value);
   void Seed(const Key& k, std::uint64_t& value);
   void Choice(const Key& k, const std::vector<std::string>& names, int& index);

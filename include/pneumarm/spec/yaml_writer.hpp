@@ -22,7 +22,7 @@ class YamlWriter {
  public:
   YamlWriter(YAML::Emitter& out, const KeyNotes& notes) : out_(&out), notes_(&notes) {}
 
-  void Number(const Key& k, double& value, const double* default_from = nullptr);
+  void Number(const Key& k, double& value, Follows follows = {});
   void Integer(const Key& k, int& value);
   void Seed(const Key& k, std::uint64_t& value);
   void Choice(const Key& k, const std::vector<std::string>& names, int& index);
