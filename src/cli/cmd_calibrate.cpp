@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "output_options.hpp"
+#include "set_option.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -43,6 +44,7 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
     // 10 seeds for the roughness and the fitted point's Table 3 rows
     int report_seeds = 10;
     std::string report;
+    SetOption set;  // --set KEY=VALUE over both experiments and the base profile
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -113,8 +115,10 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
   AddOutputOption(cmd, "--report", opt->report,
                   "Also write the fit, the roughness, each unknown's profile and identifiable "
                   "range, and the 134 kg rows over the report's seeds as JSON to this file");
+  AddSetOption(cmd, opt->set);
   cmd->callback([opt, &run] {
     run = [opt] {
+      const experiment::KeyValues set = opt->set.Values();
       // the output (its default included) before anything is read or fitted
       config::CheckOutput(OutputOf("calibrate", "--out"), opt->out);
       if (!opt->report.empty()) config::CheckOutput(OutputOf("calibrate", "--report"), opt->report);
@@ -127,12 +131,18 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       for (const char* name : {"mass_134_ppva.yaml", "mass_134_spva.yaml"}) {
         specs.push_back(experiment::LoadExperiment(dir / name));
         experiment::ApplyRobotProfile(base, &specs.back());
+        // the values on each experiment and the base profile, checked as a run's are
+        if (!set.values.empty()) {
+          specs.back() = experiment::WithValues(specs.back(), set);
+          experiment::CheckAgainstModel(specs.back());
+        }
         if (specs.back().mass_case != "134") {
           throw InputError((dir / name).string() + ": calibration needs mass case 134, found '" +
                            specs.back().mass_case + "'");
         }
       }
-      const spec::RobotProfile base_profile = spec::ReadRobotProfile(base);
+      // the base profile with the values set (the profile both runs are on)
+      const spec::RobotProfile base_profile = specs.front().profile;
       const experiment::PaperTable3 paper =
           experiment::LoadPaperTable3(config::DataPath(experiment::kPaperTable3RelativePath));
       const std::vector<identify::CalibrationUnknown> unknowns =
@@ -187,6 +197,8 @@ void RegisterCalibrate(CLI::App& app, Runner& run) {
       if (opt->profile_points != 9) command << " --profile-points " << opt->profile_points;
       if (opt->report_seeds != 10) command << " --report-seeds " << opt->report_seeds;
       command << " --out " << opt->out;
+      // --set recorded in the profile's command line (its output is no folder)
+      for (const std::string& kv : opt->set.given) command << " " << kSetFlag << " '" << kv << "'";
       std::optional<identify::IdentifiabilityReport> report;
       if (opt->profile_points > 0) {
         report = identify::ProfileIdentifiability(

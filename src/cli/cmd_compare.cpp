@@ -25,7 +25,7 @@ struct CompareOptions {
   std::size_t array = 0;
   double wait_timeout_s = 86400.0;
   std::vector<std::string> shards;
-  std::vector<std::string> set;  // --set KEY=VALUE over the comparison file
+  SetOption set;  // --set KEY=VALUE over the comparison file
 };
 
 }  // namespace
@@ -62,7 +62,7 @@ void RegisterCompare(CLI::App& app, Runner& run) {
   cmd->add_option("--wait-timeout", opt->wait_timeout_s,
                   "With --slurm: give up after this many seconds per job (default 86400)")
       ->check(CLI::PositiveNumber);
-  AddSetOption(cmd, opt->set, "the comparison file's (cases, trace_case, rigs, name)");
+  AddSetOption(cmd, opt->set);
   cmd->callback([opt, &run] {
     const FlagNames slurm_job{
         {"dir", "--out"}, {"sweep_file", "the comparison's sweeps"}, {"program", "the pneumarm program"}};
@@ -76,11 +76,8 @@ void RegisterCompare(CLI::App& app, Runner& run) {
       request.slurm = opt->slurm;
       request.array = opt->array;
       request.wait_timeout_s = opt->wait_timeout_s;
-      request.set = SetValues(opt->set);
-      if (!request.set.values.empty()) {
-        request.records.emplace_back(kSetRecordFile,
-                                     SetRecordYaml("compare", request.file, request.set));
-      }
+      request.set = opt->set.Values();
+      request.records = opt->set.Records(request.file);
       request.progress = [](const std::string& line) {
         std::printf("%s\n", line.c_str());
         std::fflush(stdout);

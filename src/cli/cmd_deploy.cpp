@@ -26,7 +26,7 @@ struct DeployFlags {
   io::DeployOptions options;
   std::filesystem::path experiment;  // EXPERIMENT.yaml
   std::filesystem::path steiner;     // exported Steiner parameters (hardware plants)
-  std::vector<std::string> set;      // --set KEY=VALUE
+  SetOption set;                     // --set KEY=VALUE
 };
 
 // prints how the run ended; returns its exit code
@@ -60,7 +60,7 @@ int Deploy(DeployFlags& flags) {
   const io::PlantUrl url = io::ParsePlantUrl(o.plant);
   const bool simulated = url.kind == io::PlantUrl::Kind::kSim;
   // on hardware the spec is read without its MJCF: nothing compiles, no model is opened
-  const experiment::KeyValues set = SetValues(flags.set);
+  const experiment::KeyValues set = flags.set.Values();
   const experiment::ExperimentSpec spec =
       simulated ? experiment::LoadExperiment(flags.experiment, set)
                 : experiment::ReadExperimentSpec(flags.experiment, set);
@@ -74,9 +74,7 @@ int Deploy(DeployFlags& flags) {
   setup.stroke_m = pneumatics::Stroke_m(spec.pneumatics.cylinder);
   setup.inputs = {spec.file, spec.robot_file};
   if (simulated) setup.inputs.push_back(spec.model_file);
-  if (!set.values.empty()) {
-    setup.records.emplace_back(kSetRecordFile, SetRecordYaml("deploy", flags.experiment, set));
-  }
+  setup.records = flags.set.Records(flags.experiment);
   o.on_warning = [](const std::string& why) {
     std::cerr << "pneumarm deploy: warning: running without real-time guarantees: " << why << "\n";
   };
@@ -122,7 +120,7 @@ void RegisterDeploy(CLI::App& app, Runner& run) {
       "5 timeout, 6 stale data, 7 overruns, 8 soft limit, 9 NaN, 10 unit fault");
   cmd->add_option("--plant", opt->plant, "sim | modbus-tcp://HOST:PORT")->capture_default_str();
   cmd->add_option("--experiment", flags->experiment, "Experiment YAML")->required();
-  AddSetOption(cmd, flags->set, "the experiment's");
+  AddSetOption(cmd, flags->set);
   cmd->add_option("--steiner", flags->steiner,
                   "Steiner parameters exported from the MJCF (pneumarm inertia --export-steiner), "
                   "for hardware plants")

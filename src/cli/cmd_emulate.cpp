@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "output_options.hpp"
+#include "set_option.hpp"
 #include "pneumarm/config/interruption.hpp"
 #include "pneumarm/emulator/device_emulator.hpp"
 
@@ -17,11 +18,13 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
   auto watchdog_ms = std::make_shared<double>(opt->device.watchdog_timeout_s * 1e3);
   auto delay_ms = std::make_shared<double>(0.0);
   auto map_version = std::make_shared<int>(opt->device.map_version);
+  auto set = std::make_shared<SetOption>();
   CLI::App* cmd = app.add_subcommand(
       "emulate",
       "Serve an experiment's simulation as the valve/sensor I/O unit on the Modbus TCP "
       "register map (docs/register_map.md), in real time, until SIGINT/SIGTERM");
   cmd->add_option("experiment", opt->experiment, "Experiment YAML")->required();
+  AddSetOption(cmd, *set);
   cmd->add_option("--listen", opt->listen,
                   "HOST:PORT to listen on (loopback by default; port 0: any free port). "
                   "Modbus TCP has no authentication: beyond loopback, a dedicated network only "
@@ -61,7 +64,7 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
   cmd->add_option("--map-version", *map_version,
                   "Test hook: the register map version the unit claims")
       ->check(CLI::Range(0, 65535));
-  cmd->callback([opt, watchdog_ms, delay_ms, map_version, no_realtime, &run] {
+  cmd->callback([opt, watchdog_ms, delay_ms, map_version, no_realtime, set, &run] {
     opt->realtime = !*no_realtime;
     opt->device.watchdog_timeout_s = *watchdog_ms * 1e-3;
     opt->faults.reply_delay_s = *delay_ms * 1e-3;
@@ -81,10 +84,11 @@ void RegisterEmulate(CLI::App& app, Runner& run) {
                        {"faults.drop_after_s", "--drop-after"},
                        {"exit_after_s", "--exit-after"},
                        {"connections.idle_timeout_s", "--idle-timeout"}},
-                      [opt] {
+                      [opt, set] {
                         // a stop signal while the unit starts is kept: it stops as soon as it
                         // serves
                         const config::InterruptionScope signals;
+                        opt->set = set->Values();
                         emulator::EmulatorCallbacks callbacks;
                         callbacks.on_listening = [](const std::string& host, int port) {
                           std::cout << "pneumarm emulate: listening on " << host << ":" << port

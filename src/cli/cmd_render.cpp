@@ -34,7 +34,7 @@ struct RenderCommand {
   std::optional<double> to_s;
   std::optional<double> frame_s;
   std::string replay;
-  std::vector<std::string> set;
+  SetOption set;
   bool no_shadows = false;
   bool no_reflections = false;
 };
@@ -70,7 +70,7 @@ render::ProgressReport ProgressBar() {
 int RunRender(const RenderCommand& cmd) {
   // SIGINT / SIGTERM stop the run and the frames; the temporary video goes
   const config::InterruptionScope signals;
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(cmd.experiment, SetValues(cmd.set));
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(cmd.experiment, cmd.set.Values());
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   const std::string controller =
       experiment::ControllerLabel(experiment::ControllerName(spec.controller));
@@ -134,7 +134,7 @@ void RegisterRender(CLI::App& app, Runner& run) {
       ->excludes(to);
   sub->add_option("--replay", cmd->replay,
                   "Render the rows of DIR/log.csv (a finished run) instead of running");
-  AddSetOption(sub, cmd->set, "the experiment's");
+  AddSetOption(sub, cmd->set);
   sub->add_flag("--no-shadows", cmd->no_shadows, "Draw without shadows (faster)");
   sub->add_flag("--no-reflections", cmd->no_reflections, "Draw without floor reflections");
   sub->callback([cmd, &run] {

@@ -23,7 +23,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
     bool video = false;
     std::string robot;
     int seeds = experiment::kDefaultReproductionSeeds;
-    std::vector<std::string> set;
+    SetOption set;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -54,7 +54,7 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
                   "s's)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  AddSetOption(cmd, opt->set, "every experiment's");
+  AddSetOption(cmd, opt->set);
   cmd->add_flag("--video", opt->video,
                 "Also render DIR/variable_ppva.mp4, the variable-mass PPVA run (overview camera, "
                 "640x480, 30 fps; see pneumarm render for other views)");
@@ -70,16 +70,8 @@ void RegisterReproduce(CLI::App& app, Runner& run) {
       request.options.seeds = opt->seeds;
       request.out = opt->out;
       request.robot_file = opt->robot;
-      request.options.set = SetValues(opt->set);
-      if (!request.options.set.values.empty()) {
-        const std::string record = SetRecordYaml("reproduce", request.options.experiments_dir,
-                                                 request.options.set);
-        request.outputs.push_back(
-            {[](const std::filesystem::path&) {},
-             [record](const std::filesystem::path& dir, const experiment::Reproduction&) {
-               config::WriteFileAtomically(dir / kSetRecordFile, record);
-             }});
-      }
+      request.options.set = opt->set.Values();
+      request.records = opt->set.Records(request.options.experiments_dir);
       if (opt->video) {
         request.outputs.push_back(render::ReproductionVideo(request.options.experiments_dir));
       }

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "output_options.hpp"
+#include "set_option.hpp"
 #include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/config/data_paths.hpp"
 #include "pneumarm/input_error.hpp"
@@ -28,6 +29,7 @@ struct RobustnessOptions {
   std::string robot;
   std::string experiment;
   bool json = false;
+  SetOption set;  // --set KEY=VALUE over the experiment (robot.<key>: the true plant's)
 };
 
 // the nearest grid index to `value`
@@ -84,17 +86,25 @@ int RunRobustness(const RobustnessOptions& opt) {
   const fs::path experiment_file = opt.experiment.empty()
                                        ? config::DataPath("config/experiments/mass_180_5_ppva.yaml")
                                        : fs::path(opt.experiment);
+  const experiment::KeyValues set = opt.set.Values();
   experiment::ExperimentSpec spec = experiment::LoadExperiment(experiment_file);
+  if (!opt.robot.empty()) experiment::ApplyRobotProfile(opt.robot, &spec);
+  // the values on the profile analysed (--robot's, else the experiment's), checked as
+  // a run's are
+  if (!set.values.empty()) {
+    spec = experiment::WithValues(spec, set);
+    experiment::CheckAgainstModel(spec);
+  }
   if (spec.controller == experiment::ControllerKind::kOpenLoop) {
     throw InputError(experiment_file.string() +
                      ": controller.type: the robustness study needs "
                      "a PVA controller (spva or ppva), not open_loop");
   }
-  if (!opt.robot.empty()) experiment::ApplyRobotProfile(opt.robot, &spec);
   plot::FindGnuplot();
   std::vector<fs::path> inputs{experiment_file, spec.robot_file};
   if (!opt.robot.empty()) inputs.emplace_back(opt.robot);
-  config::StagingDir out(opt.out, "--out", "robustness", inputs);
+  config::StagingDir out(opt.out, "--out", "robustness", inputs,
+                         opt.set.Records(experiment_file));
   // SIGINT / SIGTERM: the study ends, the staging folder goes and gnuplot is ended
   const config::InterruptionScope signals;
 
@@ -141,6 +151,7 @@ void RegisterRobustness(CLI::App& app, Runner& run) {
                   "Experiment whose controller settings (SPVA design mass, poles, filters, period) "
                   "are analysed (default: config/experiments/mass_180_5_ppva.yaml)")
       ->check(CLI::ExistingFile);
+  AddSetOption(cmd, opt->set);
   cmd->add_flag("--json", opt->json, "Print robustness.json instead of the summary");
   cmd->callback([opt, &run] { run = [opt] { return RunRobustness(*opt); }; });
 }

@@ -18,7 +18,7 @@ void RegisterRun(CLI::App& app, Runner& run) {
   struct Options {
     std::string experiment;
     std::string out;
-    std::vector<std::string> set;
+    SetOption set;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -32,21 +32,21 @@ void RegisterRun(CLI::App& app, Runner& run) {
                   "Output folder: new, empty, or an earlier pneumarm output folder (replaced "
                   "when complete)")
       ->required();
-  AddSetOption(cmd, opt->set, "the experiment's");
+  AddSetOption(cmd, opt->set);
   cmd->callback([opt, &run] {
     run = [opt] {
       // SIGINT / SIGTERM end the run with config::Interrupted; the staging folder goes
       const config::InterruptionScope signals;
-      const experiment::KeyValues set = SetValues(opt->set);
-      const experiment::ExperimentSpec spec = experiment::LoadExperiment(opt->experiment, set);
+      const experiment::ExperimentSpec spec =
+          experiment::LoadExperiment(opt->experiment, opt->set.Values());
       // --out is checked (and staged) before the model is built or anything runs
       config::StagingDir out(opt->out, "--out", "run",
-                             {spec.file, spec.robot_file, spec.model_file});
+                             {spec.file, spec.robot_file, spec.model_file},
+                             opt->set.Records(opt->experiment));
       const sim::ArmModel model = experiment::BuildArmModel(spec);
       const std::vector<io::LogRow> rows = experiment::RunExperiment(spec, model);
       const experiment::RunMetrics metrics = experiment::ComputeMetrics(rows, spec.joint1);
       experiment::WriteRunFiles(out.path(), rows, metrics);
-      WriteSetRecord(out.path(), "run", opt->experiment, set);
       config::ThrowIfInterrupted();
       out.Commit();
       std::printf("%s (%s, mass case %s):", spec.name.c_str(),

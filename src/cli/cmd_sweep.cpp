@@ -45,7 +45,7 @@ struct Options {
   std::string gather_out;
   std::vector<std::string> analyze_dirs;
   std::string analyze_out;
-  std::vector<std::string> set;  // --set KEY=VALUE over the sweep file
+  SetOption set;  // --set KEY=VALUE over the sweep file
 };
 
 // a bar on stderr when it is a terminal: [#####.....] done/total cases, failed
@@ -74,7 +74,7 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
                      std::to_string(s.cases.size()) + " cases of " + o.sweep_file);
   }
   job.jobs_per_task = o.jobs ? o.jobs : 1;
-  job.set = o.set;
+  job.set = o.set.given;
   sweep::WriteSlurmScript(job);
   std::printf("%s: %zu cases in %zu array tasks: %s/sweep.sbatch, the last task gathers -> %s\n",
               s.name.c_str(), s.cases.size(), job.array, job.dir.c_str(),
@@ -116,7 +116,8 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   if (task) config::MakeOutputFolderInPlace(o.job_dir, "--job-dir", "sweep", {s.file, s.base_file});
   const std::filesystem::path target =
       task ? sweep::ShardDir(o.job_dir, shard.index) : std::filesystem::path(o.out);
-  config::StagingDir out(target, task ? "--job-dir" : "--out", "sweep", {s.file, s.base_file});
+  config::StagingDir out(target, task ? "--job-dir" : "--out", "sweep", {s.file, s.base_file},
+                         o.set.Records(s.file));
   // SIGINT / SIGTERM stop the cases (a stopped case would be a row with its error:
   // the sweep as a whole is refused instead, and the staging folder goes)
   const config::InterruptionScope signals;
@@ -128,7 +129,6 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   sweep::ResultsTable table = sweep::MakeTable(s, shard, results);
   table.claimed = task;
   sweep::WriteTable(out.path(), table);
-  WriteSetRecord(out.path(), "sweep", s.file, s.set);
   out.Commit();
   std::size_t failed = 0;
   for (const sweep::CaseResult& r : results) failed += r.ok ? 0 : 1;
@@ -216,7 +216,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
                   "array in this folder (claim cases, slice K first, into DIR/shards/K; the "
                   "last task to finish gathers the N shards into DIR/result)");
   cmd->add_option("--job-id", opt->job_id, "With --job-dir: the job array's id");
-  AddSetOption(cmd, opt->set, "the sweep file's (cases, seed, base, design, name)");
+  AddSetOption(cmd, opt->set);
 
   CLI::App* gather = cmd->add_subcommand(
       "gather", "Merge the shard folders of one sweep into the unsharded DIR/results.csv and "
@@ -287,7 +287,7 @@ void RegisterSweep(CLI::App& app, Runner& run) {
         throw InputError("--shard and --slurm: the job array runs every shard");
       }
       const sweep::SweepSpec s =
-          sweep::LoadSweep(opt->sweep_file, opt->spec_hash, SetValues(opt->set));
+          sweep::LoadSweep(opt->sweep_file, opt->spec_hash, opt->set.Values());
       return opt->slurm ? RunSlurm(*opt, s) : RunLocal(*opt, s);
     });
   });

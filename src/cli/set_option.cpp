@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "pneumarm/config/atomic_file.hpp"
+#include <stdexcept>
+
+#include "output_options.hpp"
 #include "pneumarm/input_error.hpp"
 
 namespace pneumarm::cli {
@@ -28,12 +30,43 @@ std::string SplitProblem(const std::string& text, std::string* key, YAML::Node* 
 
 }  // namespace
 
-CLI::Option* AddSetOption(CLI::App* cmd, std::vector<std::string>& given, const std::string& what) {
+const std::vector<SetCommand>& SetCommands() {
+  static const std::vector<SetCommand> table = {
+      {"run", "the experiment's", "--out", nullptr},
+      {"render", "the experiment's", nullptr,
+       "none: its output is one video or image file (--out), no folder to hold set.yaml; "
+       "the values are those of the command line"},
+      {"deploy", "the experiment's", "--out", nullptr},
+      {"emulate", "the experiment's", nullptr,
+       "none: it serves until stopped and writes no folder (--report and --timing are "
+       "single files); the values are those of the command line"},
+      {"reproduce", "every experiment's", "--out", nullptr},
+      {"sweep", "the sweep file's (cases, seed, base, design, name)", "--out", nullptr},
+      {"compare", "the comparison file's (cases, trace_case, rigs, name)", "--out", nullptr},
+      {"robustness", "the experiment's", "--out", nullptr},
+      {"calibrate", "both experiments' (and, as robot.<key>, the base profile's)", nullptr,
+       "the written rig profile's command line (its header comment and the report's "
+       "\"command\") holds each --set KEY=VALUE"},
+  };
+  return table;
+}
+
+const SetCommand& SetCommandOf(const std::string& command) {
+  for (const SetCommand& c : SetCommands()) {
+    if (c.command == command) return c;
+  }
+  throw std::logic_error(command + " --set: a command missing from the table of "
+                         "src/cli/set_option.cpp");
+}
+
+CLI::Option* AddSetOption(CLI::App* cmd, SetOption& set) {
+  set.command = CommandPath(cmd);
+  const SetCommand& entry = SetCommandOf(set.command);
   return cmd
-      ->add_option(kSetFlag, given,
-                   "Set one of " + what + " keys, by its path in docs/keys.md (robot profile keys "
-                   "as robot.<key>), to a YAML value, checked as the file's would be; "
-                   "repeatable, e.g. --set duration_s=5 --set "
+      ->add_option(kSetFlag, set.given,
+                   std::string("Set one of ") + entry.what + " keys, by its path in docs/keys.md "
+                   "(robot profile keys as robot.<key>), to a YAML value, checked as the file's "
+                   "would be; repeatable, e.g. --set duration_s=5 --set "
                    "robot.pneumatics.valve.dead_zone_fraction=0.06")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
@@ -45,7 +78,7 @@ CLI::Option* AddSetOption(CLI::App* cmd, std::vector<std::string>& given, const 
       ->allow_extra_args(false);
 }
 
-experiment::KeyValues SetValues(const std::vector<std::string>& given) {
+experiment::KeyValues SetOption::Values() const {
   experiment::KeyValues set{{}, kSetFlag};
   for (const std::string& text : given) {
     experiment::KeyValue kv;
@@ -76,10 +109,10 @@ std::string SetRecordYaml(const std::string& command, const std::filesystem::pat
          out.c_str() + "\n";
 }
 
-void WriteSetRecord(const std::filesystem::path& dir, const std::string& command,
-                    const std::filesystem::path& input, const experiment::KeyValues& set) {
-  if (set.values.empty()) return;
-  config::WriteFileAtomically(dir / kSetRecordFile, SetRecordYaml(command, input, set));
+config::FolderRecords SetOption::Records(const std::filesystem::path& input) const {
+  const experiment::KeyValues set = Values();
+  if (set.values.empty()) return {};
+  return {{kSetRecordFile, SetRecordYaml(command, input, set)}};
 }
 
 }  // namespace pneumarm::cli

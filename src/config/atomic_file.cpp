@@ -47,9 +47,10 @@ void AtomicFile::Commit() {
 }
 
 StagingDir::StagingDir(std::filesystem::path target, std::string option, const std::string& command,
-                       const std::vector<std::filesystem::path>& inputs)
+                       const std::vector<std::filesystem::path>& inputs, FolderRecords records)
     : target_(std::move(target)),
       option_(std::move(option)),
+      records_(std::move(records)),
       temp_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
   CheckOutputFolder(option_, target_, inputs);
   // a staging folder left by an earlier process of the same id goes only if it is ours
@@ -77,6 +78,7 @@ StagingDir::~StagingDir() {
 }
 
 void StagingDir::Commit() {
+  WriteRecords(temp_, records_);
   // what appeared at the target since the start is not replaced unless it is ours
   CheckReplaceableFolder(option_, target_);
   std::error_code ec;
@@ -101,6 +103,10 @@ void WriteFileAtomically(const std::filesystem::path& target, const std::string&
   AtomicFile file(target);
   file.stream() << text;
   file.Commit();
+}
+
+void WriteRecords(const std::filesystem::path& dir, const FolderRecords& records) {
+  for (const auto& [name, text] : records) WriteFileAtomically(dir / name, text);
 }
 
 void MakeOutputFolderInPlace(const std::filesystem::path& target, const std::string& option,

@@ -181,7 +181,7 @@ EmulatorResult RunEmulator(const EmulatorOptions& options, const EmulatorCallbac
     if (callbacks.on_warning) callbacks.on_warning(text);
   };
   const io::PlantUrl where = io::ParseHostPort(options.listen, "listen", true);
-  const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment);
+  const experiment::ExperimentSpec spec = experiment::LoadExperiment(options.experiment, options.set);
   const sim::ArmModel model = experiment::BuildArmModel(spec);
   DeviceModel device(spec, model, options.device);
   const std::unique_ptr<ModbusServer> listening =

@@ -142,14 +142,14 @@ ReproduceResult Reproduce(const ReproduceRequest& request) {
   result.paper = LoadPaperTable3(paper_file);
   // bad input is refused before the runs: the output folder (staged), the further
   // outputs, the second profile
-  if (!request.out && !request.outputs.empty()) {
+  if (!request.out && (!request.outputs.empty() || !request.records.empty())) {
     throw InputError(request.out_option + ": the reproduction's further outputs (the video) "
                      "are written into its output folder: give one");
   }
   std::optional<config::StagingDir> out;
   if (request.out) {
     out.emplace(*request.out, request.out_option, "reproduce",
-                std::vector<fs::path>{options.experiments_dir, paper_file});
+                std::vector<fs::path>{options.experiments_dir, paper_file}, request.records);
     for (const ReproductionOutput& o : request.outputs) o.check(out->path());
   }
   std::optional<ReproductionOptions> rig_options;

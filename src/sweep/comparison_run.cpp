@@ -71,18 +71,12 @@ std::string WriteAnalysis(const fs::path& dir, const ComparisonSpec& c,
   return markdown;
 }
 
-// the caller's records (CompareRequest::records) into the output folder
-void WriteRecords(const fs::path& dir, const CompareRequest& o) {
-  for (const auto& [name, text] : o.records) config::WriteFileAtomically(dir / name, text);
-}
-
 CompareResult RunLocal(const CompareRequest& o, const ComparisonSpec& c) {
   const Shard shard = o.shard.empty() ? Shard{} : ParseShard(o.shard, "--shard");
   if (shard.count == 1) plot::FindGnuplot();
-  config::StagingDir out(o.out, "--out", "compare", Inputs(c));
+  config::StagingDir out(o.out, "--out", "compare", Inputs(c), o.records);
   const config::InterruptionScope signals;
   const std::vector<fs::path> files = WriteControllerSweeps(out.path(), c);
-  WriteRecords(out.path(), o);
   std::vector<ControllerResults> results;
   for (std::size_t k = 0; k < c.controllers.size(); ++k) {
     const SweepSpec s = LoadSweep(files[k]);
@@ -122,10 +116,9 @@ CompareResult RunGather(const CompareRequest& o, const ComparisonSpec& c) {
   plot::FindGnuplot();
   std::vector<fs::path> inputs = Inputs(c);
   inputs.insert(inputs.end(), o.shards.begin(), o.shards.end());
-  config::StagingDir out(o.out, "--out", "compare", inputs);
+  config::StagingDir out(o.out, "--out", "compare", inputs, o.records);
   const config::InterruptionScope signals;
   const std::vector<fs::path> files = WriteControllerSweeps(out.path(), c);
-  WriteRecords(out.path(), o);
   for (std::size_t k = 0; k < files.size(); ++k) {
     if (LoadSweep(files[k]).hash != results[k].table.hash) {
       throw InputError("--shards: the slices of " + c.controllers[k].label + " are of another "
@@ -149,7 +142,7 @@ CompareResult RunSlurm(const CompareRequest& o, const ComparisonSpec& c) {
   const fs::path dir = fs::absolute(o.out).lexically_normal();
   config::MakeOutputFolderInPlace(dir, "--out", "compare --slurm", Inputs(c));
   const std::vector<fs::path> files = WriteControllerSweeps(dir, c);
-  WriteRecords(dir, o);
+  config::WriteRecords(dir, o.records);
   std::vector<SubmittedJob> submitted;
   for (std::size_t k = 0; k < c.controllers.size(); ++k) {
     const SweepSpec s = LoadSweep(files[k]);

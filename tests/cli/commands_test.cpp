@@ -84,6 +84,9 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"render", "--set"},
     {"sweep", "--set"},
     {"compare", "--set"},
+    {"emulate", "--set"},
+    {"robustness", "--set"},
+    {"calibrate", "--set"},
 };
 
 TEST(Commands, EveryTextOptionIsATableOutputOrAListedInput) {

@@ -5,9 +5,16 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pneumarm::config {
+
+// files a command hands to its output folder beside the outputs its writers make,
+// (name, text): how the folder was made (the command line's DIR/set.yaml,
+// cli/set_option.hpp). The folder writes them with the rest: a StagingDir when it is
+// committed, an in-place folder by WriteRecords once made
+using FolderRecords = std::vector<std::pair<std::string, std::string>>;
 
 class AtomicFile {
  public:
@@ -38,21 +45,23 @@ class StagingDir {
   // checks `target` by CheckOutputFolder(option, target, inputs), creates the staging
   // folder with the marker in it; throws InputError if refused or the parent is not
   // writable. `option`: the field or flag that gave `target`, for messages
+  // `records` are written into it by Commit(), with the outputs
   StagingDir(std::filesystem::path target, std::string option, const std::string& command,
-             const std::vector<std::filesystem::path>& inputs);
+             const std::vector<std::filesystem::path>& inputs, FolderRecords records = {});
   ~StagingDir();
   StagingDir(const StagingDir&) = delete;
   StagingDir& operator=(const StagingDir&) = delete;
 
   // where to write the outputs until Commit()
   const std::filesystem::path& path() const { return temp_; }
-  // replaces `target` by the staging folder, after checking again that what is there
-  // may be replaced; throws InputError if not
+  // writes the records into the staging folder and replaces `target` by it, after
+  // checking again that what is there may be replaced; throws InputError if not
   void Commit();
 
  private:
   std::filesystem::path target_;
   std::string option_;
+  FolderRecords records_;
   std::filesystem::path temp_;
   bool committed_ = false;
 };
@@ -69,5 +78,9 @@ void MakeOutputFolderInPlace(const std::filesystem::path& target, const std::str
 
 // writes `text` to `target` atomically
 void WriteFileAtomically(const std::filesystem::path& target, const std::string& text);
+
+// writes each of `records` into the folder `dir`, each atomically (WriteFileAtomically):
+// StagingDir::Commit's, and an in-place folder's (MakeOutputFolderInPlace) once made
+void WriteRecords(const std::filesystem::path& dir, const FolderRecords& records);
 
 }  // namespace pneumarm::config

@@ -15,12 +15,15 @@
 #include "pneumarm/config/output_target.hpp"
 #include "pneumarm/emulator/device_model.hpp"
 #include "pneumarm/emulator/modbus_server.hpp"
+#include "pneumarm/spec/field_paths.hpp"
 
 namespace pneumarm::emulator {
 
 // the command line of `emulate`
 struct EmulatorOptions {
   std::filesystem::path experiment;       // EXPERIMENT.yaml
+  // its keys set over it (emulate --set; experiment::WithValues): the plant served
+  spec::KeyValues set;
   std::string listen = "127.0.0.1:1502";  // HOST:PORT, port 0 for any free port
   DeviceOptions device;
   ServerFaults faults;

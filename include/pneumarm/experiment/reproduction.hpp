@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/experiment/plots.hpp"
 #include "pneumarm/experiment/table3_report.hpp"
@@ -88,6 +89,9 @@ struct ReproduceRequest {
   std::filesystem::path robot_file;
   std::string robot_option = "--robot";  // the option that gave `robot_file`
   std::vector<ReproductionOutput> outputs;  // written into `out` (required with any)
+  // further files written into `out` with the rest: how it was made (the command line's
+  // set.yaml); refused without `out`
+  config::FolderRecords records;
 };
 
 struct ReproduceResult {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/spec/field_paths.hpp"
 
 namespace pneumarm::sweep {
@@ -36,9 +37,9 @@ struct CompareRequest {
   // the comparison file's own keys set over it (`compare --set cases=20`), read as the
   // same keys in the file would be (LoadComparison)
   spec::KeyValues set;
-  // files written into the output folder beside the outputs, (name, text): the caller's
-  // record of how the folder was made (the command line's set.yaml)
-  std::vector<std::pair<std::string, std::string>> records;
+  // files written into the output folder beside the outputs: the caller's record of how
+  // the folder was made (the command line's set.yaml)
+  config::FolderRecords records;
 };
 
 struct CompareResult {

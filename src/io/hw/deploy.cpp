@@ -91,7 +91,7 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
   control::ControlCycle cycle(setup.cycle, setup.steiner);
   // the outputs go to a staging folder, moved into place when written: an unwritable
   // place is refused before anything moves, and bad input leaves no folder behind
-  config::StagingDir staging(options.out_dir, "out_dir", "deploy", setup.inputs);
+  config::StagingDir staging(options.out_dir, "out_dir", "deploy", setup.inputs, setup.records);
 
   DeployOutcome outcome;
   outcome.configure_error = plant.Configure();
@@ -117,9 +117,6 @@ DeployOutcome RunDeployment(Plant& plant, bool simulated, const DeploySetup& set
   WriteLogCsv(staging.path() / "log.csv", outcome.loop.rows);
   config::WriteFileAtomically(staging.path() / "rt.json", Json(outcome.loop, options.plant));
   WriteTimingCsv(staging.path() / "timing.csv", outcome.loop.timing, lo.period_s);
-  for (const auto& [name, text] : setup.records) {
-    config::WriteFileAtomically(staging.path() / name, text);
-  }
   staging.Commit();
   outcome.exit_code = SafeStopExitCode(outcome.loop.reason);
   return outcome;

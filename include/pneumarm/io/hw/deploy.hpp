@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "pneumarm/config/atomic_file.hpp"
 #include "pneumarm/control/control_cycle.hpp"
 #include "pneumarm/inertia/steiner_model.hpp"
 #include "pneumarm/io/hw/modbus_tcp_plant.hpp"
@@ -66,9 +67,9 @@ struct DeploySetup {
   double stroke_m = 0.45;    // the cylinder's stroke [m] (soft limits)
   // the files the run reads: the output folder may not be or contain their folders
   std::vector<std::filesystem::path> inputs;
-  // further files written into DIR with the run's (name, text): how it was made (the
-  // command line's DIR/set.yaml)
-  std::vector<std::pair<std::string, std::string>> records;
+  // further files written into DIR with the run's: how it was made (the command line's
+  // DIR/set.yaml)
+  config::FolderRecords records;
 };
 
 // how it ended
