@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "pneumarm/input_error.hpp"
 #include "../support/files.hpp"
@@ -433,7 +434,8 @@ TEST(WithValues, TheSymmetricValvesSecondDeadZoneFollowsAsInTheFile) {
   const ExperimentSpec with = WithValues(base, set);
   spec::RobotProfile in_memory = base.profile;
   spec::SetField(in_memory, "pneumatics.valve.dead_zone_fraction", YAML::Node("0.08"), "test");
-  for (const spec::RobotProfile* p : {&in_file, &with.profile, &in_memory}) {
+  for (const spec::RobotProfile* p :
+       std::vector<const spec::RobotProfile*>{&in_file, &with.profile, &in_memory}) {
     EXPECT_EQ(p->pneumatics.valve.dead_zone_negative_fraction, 0.08);
     EXPECT_FALSE(p->pneumatics.valve.dead_zone_negative_given);
     EXPECT_EQ(spec::WriteRobotProfile(*p, {"t"}), spec::WriteRobotProfile(in_file, {"t"}));
