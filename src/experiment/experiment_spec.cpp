@@ -31,11 +31,34 @@ ExperimentSpec MakeExperimentSpec(const spec::ExperimentFile& file,
   return spec::ResolveExperiment(file, origin, robot, robot_file);
 }
 
+bool IsPluginParameter(const std::string& path) {
+  const std::string prefix = kPluginParameters;
+  return path.size() > prefix.size() && path.compare(0, prefix.size(), prefix) == 0;
+}
+
 ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set) {
   spec::ExperimentFile document = base.document;
+  bool plugin_parameters = false;
   // the experiment's own keys first: one may name another robot profile
   for (const KeyValue& kv : set.values) {
-    if (!spec::IsRobotPath(kv.path)) spec::SetField(document, kv.path, kv.value, set.origin);
+    if (spec::IsRobotPath(kv.path)) continue;
+    if (!IsPluginParameter(kv.path)) {
+      spec::SetField(document, kv.path, kv.value, set.origin);
+      continue;
+    }
+    // a plugin's parameter: into a copy of the file's params mapping (the base's is
+    // shared), read against the library's declaration when the run is resolved below
+    spec::RawYaml& params = document.controller.params;
+    if (!plugin_parameters) {
+      params.node = params.node.IsDefined() ? YAML::Clone(params.node)
+                                            : YAML::Node(YAML::NodeType::Map);
+    }
+    if (!params.node.IsMap()) {
+      throw InputError(set.origin + ": " + kv.path + ": the file's controller.params is no "
+                       "mapping");
+    }
+    params.node[kv.path.substr(std::string(kPluginParameters).size())] = kv.value;
+    plugin_parameters = true;
   }
   const std::filesystem::path robot_file = document.robot == base.document.robot
                                                ? base.robot_file
@@ -53,7 +76,13 @@ ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set) {
   }
   // the checks across keys, as the reader makes them
   if (robot_keys) spec::Validate(profile, set.origin + " (robot " + robot_file.string() + ")");
-  return MakeExperimentSpec(document, base.file, profile, robot_file);
+  if (!plugin_parameters) return MakeExperimentSpec(document, base.file, profile, robot_file);
+  try {
+    return MakeExperimentSpec(document, base.file, profile, robot_file);
+  } catch (const InputError& e) {
+    // the plugin's reader names the file and controller.params.<name>: and the values'
+    throw InputError(set.origin + ": " + e.what());
+  }
 }
 
 ExperimentSpec ReadExperimentSpec(const std::filesystem::path& file, const KeyValues& set) {

@@ -159,8 +159,9 @@ std::string CaseSpecHash(const experiment::ExperimentSpec& spec) {
   for (const spec::FlatField& f : spec::Flatten(spec.profile)) {
     text += "robot." + f.path + "=" + f.value + "\n";
   }
-  // the structured parts (Flatten lists them without a value)
-  for (const spec::RawYaml* raw : {&spec.document.trajectories, &spec.document.controller.schedule}) {
+  // the structured parts (Flatten lists them without a value), a plugin's parameters too
+  for (const spec::RawYaml* raw : {&spec.document.trajectories, &spec.document.controller.schedule,
+                                   &spec.document.controller.params}) {
     if (raw->node.IsDefined()) text += YAML::Dump(raw->node) + "\n";
   }
   return TextHash(text);
@@ -169,6 +170,8 @@ std::string CaseSpecHash(const experiment::ExperimentSpec& spec) {
 bool NumericPath(const std::string& path) {
   const std::vector<spec::FlatField> experiment_fields = spec::Flatten(spec::ExperimentFile{});
   const std::vector<spec::FlatField> robot_fields = spec::Flatten(spec::RobotProfile{});
+  // a plugin's parameters are numbers (control/plugin_abi.h)
+  if (experiment::IsPluginParameter(path)) return true;
   const spec::FlatField* f = spec::SweepTarget(path, experiment_fields, robot_fields);
   return f != nullptr && (f->kind == spec::FieldKind::kNumber ||
                           f->kind == spec::FieldKind::kInteger ||
@@ -211,8 +214,20 @@ SweepSpec LoadSweep(const std::filesystem::path& file, const std::string& valida
   }
   // every value against its key's declaration before any case is made
   for (std::size_t j = 0; j < s.parameters.size(); ++j) {
-    spec::CheckSweepValues(s.parameters[j], j, s.base.document, s.base.profile,
-                           s.base.robot_file.string(), file.string());
+    const spec::SweepParameter& p = s.parameters[j];
+    if (!experiment::IsPluginParameter(p.path)) {
+      spec::CheckSweepValues(p, j, s.base.document, s.base.profile, s.base.robot_file.string(),
+                             file.string());
+      continue;
+    }
+    // a plugin's parameter, declared by its library: each value, or a range's two ends
+    // (the declared range is an interval), set on the base as a case will set it
+    const std::string where = file.string() + ": parameters[" + std::to_string(j) + "]";
+    std::vector<std::string> values = p.values;
+    if (p.sampled) values = {spec::RoundTripNumber(p.min), spec::RoundTripNumber(p.max)};
+    for (const std::string& v : values) {
+      experiment::WithValues(s.base, {{{p.path, YAML::Node(v)}}, where});
+    }
   }
   MakeCases(s, sampled_cases, root);
 

@@ -85,7 +85,7 @@ TEST(SetOption, TheRecordHoldsTheCommandTheInputAndTheValues) {
   EXPECT_EQ(back["set"]["robot.pneumatics.valve.dead_zone_fraction"].as<double>(), 0.06);
   // the same values, the same text but for the command and the input
   EXPECT_EQ(records[0].second, SetRecordYaml("run", "exp.yaml", set.Values()));
-  EXPECT_TRUE(SetOption{"run", {}}.Records("exp.yaml").empty());
+  EXPECT_TRUE((SetOption{"run", {}}.Records("exp.yaml").empty()));
 }
 
 // the files the commands run on: short experiments, the smoke sweep, a small comparison
@@ -230,6 +230,64 @@ TEST(SetOption, RobustnessAnalysesTheLoopWithTheValues) {
                              " --set robot.pneumatics.loop_delay.valve_command_s=0.004 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("delay 4.00 ms"), std::string::npos) << r.out;
+}
+
+// a plugin controller's parameters, declared by its library, by the same path:
+// controller.params.<name> on the command line is the file's params with that value
+// (the same log, byte for byte), checked against the library's declaration; a sweep
+// varies them and refuses a range beyond the declared one before any case
+TEST(SetOption, APluginsParametersAreSetAndSweptAsItsLibraryDeclaresThem) {
+  const fs::path dir = pneumarm::testing::FreshTempDir("set_plugin_params");
+  const fs::path source = fs::path(kSource) / "config" / "experiments" / "mass_134_ppva.yaml";
+  const std::string lib = PNEUMARM_EXAMPLE_PLUGIN;
+  const fs::path plain = pneumarm::testing::WriteYamlWithValues(
+      source, {{"duration_s", "0.5"}, {"controller.type", "plugin"}, {"controller.library", lib}},
+      dir / "plugin.yaml");
+  YAML::Node tree = YAML::LoadFile(plain.string());
+  tree["controller"]["params"]["gain_scale"] = 2;
+  const fs::path doubled = dir / "plugin_x2.yaml";
+  std::ofstream(doubled) << YAML::Dump(tree) << "\n";
+  const auto in_file = RunPneumarm("run " + doubled.string() + " --out " + (dir / "file").string());
+  ASSERT_EQ(in_file.exit_code, 0) << in_file.out;
+  const auto set = RunPneumarm("run " + plain.string() + " --out " + (dir / "set").string() +
+                               " --set controller.params.gain_scale=2");
+  ASSERT_EQ(set.exit_code, 0) << set.out;
+  EXPECT_EQ(ReadText(dir / "set" / "log.csv"), ReadText(dir / "file" / "log.csv"));
+  const auto nominal = RunPneumarm("run " + plain.string() + " --out " + (dir / "one").string());
+  ASSERT_EQ(nominal.exit_code, 0) << nominal.out;
+  EXPECT_NE(ReadText(dir / "one" / "log.csv"), ReadText(dir / "set" / "log.csv"));
+  for (const auto& [value, says] :
+       {std::pair<std::string, std::string>{"gain_scale=9",
+                                            "controller.params.gain_scale: expected a number "
+                                            "in [0.25, 4]"},
+        {"no_such=1", "controller.params.no_such"}}) {
+    const auto r = RunPneumarm("run " + plain.string() + " --out " + (dir / "bad").string() +
+                               " --set controller.params." + value);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--set: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+  // a sweep over the parameter: each case the run of its value
+  std::ofstream(dir / "sweep.yaml") << "base: plugin.yaml\ndesign: grid\nparameters:\n"
+                                    << "  - {path: controller.params.gain_scale, values: [1, 2]}\n";
+  const auto sweep = RunPneumarm("sweep " + (dir / "sweep.yaml").string() + " --jobs 2 --out " +
+                                 (dir / "sweep").string());
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.out;
+  const std::string results = ReadText(dir / "sweep" / "results.csv");
+  EXPECT_NE(results.find("controller.params.gain_scale"), std::string::npos) << results;
+  EXPECT_NE(sweep.out.find("0 failed"), std::string::npos) << sweep.out;
+  std::ofstream(dir / "wide.yaml") << "base: plugin.yaml\ndesign: latin_hypercube\ncases: 2\n"
+                                   << "parameters:\n"
+                                   << "  - {path: controller.params.gain_scale, range: [0.1, 2]}\n";
+  const auto wide = RunPneumarm("sweep " + (dir / "wide.yaml").string() + " --out " +
+                                (dir / "wide").string());
+  EXPECT_EQ(wide.exit_code, 2) << wide.out;
+  EXPECT_NE(wide.out.find("parameters[0]: " + (dir / "plugin.yaml").string() +
+                          ": controller.params.gain_scale: expected a number in [0.25, 4]"),
+            std::string::npos)
+      << wide.out;
+  EXPECT_FALSE(fs::exists(dir / "wide"));
 }
 
 }  // namespace

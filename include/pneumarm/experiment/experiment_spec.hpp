@@ -49,7 +49,16 @@ using spec::KeyValues;
 // profile as the file with those keys written, read again; earlier edits of base (a
 // Python setter's) kept. Compiles nothing. Throws InputError naming set.origin and the
 // key: a path that is no key of the schema, a value the reader refuses
+// A path controller.params.<name> sets a plugin controller's parameter: written into
+// the file's controller.params mapping and read, when the run is resolved, against the
+// declaration the plugin's library holds (name, unit, range: no key of the schema), as
+// the file's own value would be; refused as there for an undeclared name, a value out of
+// the declared range, or a controller that is no plugin.
 ExperimentSpec WithValues(const ExperimentSpec& base, const KeyValues& set);
+
+// the prefix of a plugin controller's parameters' paths, and whether `path` is one
+inline constexpr const char* kPluginParameters = "controller.params.";
+bool IsPluginParameter(const std::string& path);
 
 // reads an experiment file and the robot profile it names into a run, checked in every
 // way that needs no model: what a controller on hardware loads (no MJCF opened); `set`
