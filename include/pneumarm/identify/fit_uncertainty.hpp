@@ -1,0 +1,86 @@
+#pragma once
+// The intervals of a multiple-shooting least-squares fit whose data fall into clusters
+// (the piston fit's segments, each with its own start parameters), at the optimum and
+// from the clusters' Jacobians alone (no refit):
+// - the cluster-robust sandwich, G/(G-1) H^-1 (sum_s g_s g_s') H^-1, which holds the
+//   clusters' scatter (residuals correlated within a cluster, a misfit that varies
+//   from cluster to cluster);
+// - the delete-one-cluster jackknife, each deletion one Gauss-Newton step from the
+//   optimum, theta_(-s) - theta = (H - H_s)^-1 g_s: the sandwich with each cluster's
+//   score undone of its own leverage (the scores at the optimum are shrunk by the
+//   cluster's share of the information, which the sandwich's G/(G-1) does not undo
+//   when few clusters carry a parameter);
+// - a model-mismatch term, a specification test in Hausman's spirit: the data split in
+//   two parts (by channel, by time, by speed), the one-step estimates each part alone
+//   gives from the optimum, theta_k = theta - H_k^-1 g_k. A model that describes the
+//   data makes them agree within their noise (the contrast's own cluster scatter); what
+//   they disagree by beyond it is a model error the two parts see differently, and the
+//   full estimate, between them, is judged off the truth by its distance to either.
+// What no split can see is a bias every part shares equally: the mismatch term is a
+// lower bound of the model error, not its measure.
+//
+// Every matrix is over the q free parameters, in the fit's (scaled) units.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace pneumarm::identify {
+
+// one cluster's Gauss-Newton information J'J and score J'r over the free parameters,
+// its own start parameters eliminated (Schur complement)
+struct ClusterScore {
+  Eigen::MatrixXd information;
+  Eigen::VectorXd score;
+};
+
+// from a cluster's residuals r, their Jacobian jp over the free parameters and jb over
+// the cluster's own start parameters (any rows: all of the cluster's, or one channel's);
+// start parameters the rows do not see (a null direction of jb' jb) are left out
+ClusterScore EliminatedScore(const Eigen::MatrixXd& jp, const Eigen::MatrixXd& jb,
+                             const Eigen::VectorXd& r);
+
+// the data split in two parts: per cluster each part's contribution (a zero one where
+// the cluster lies in the other part) and the group within which the contrast's
+// per-cluster terms are centred (a split of clusters: the part; a split of each
+// cluster's rows: one group)
+struct DataSplit {
+  std::string name;
+  std::vector<ClusterScore> first;   // one per cluster
+  std::vector<ClusterScore> second;  // one per cluster
+  std::vector<int> group;            // one per cluster
+};
+
+// a split's verdict, per free parameter
+struct SplitMismatch {
+  std::string name;
+  Eigen::VectorXd contrast;        // theta_first - theta_second, one step each [scaled]
+  Eigen::VectorXd contrast_noise;  // its standard deviation from the clusters' scatter
+  Eigen::VectorXd variance;        // the mismatch variance of the full estimate
+};
+
+struct FitUncertainty {
+  Eigen::MatrixXd sandwich;   // cluster-robust, G/(G-1) H^-1 M H^-1
+  Eigen::MatrixXd jackknife;  // delete-one-cluster, one Gauss-Newton step each
+  Eigen::MatrixXd white;      // H^-1 (times the residuals' variance by the caller)
+  std::vector<SplitMismatch> splits;
+  Eigen::VectorXd mismatch_variance;  // per parameter, the largest over the splits
+};
+
+// the part of a split's disagreement beyond its noise counts where it exceeds this many
+// standard deviations of the noise: the contrast's square less this multiple squared of
+// its noise variance (1.96: what the noise alone exceeds in 5 % of the fits; a smaller
+// one makes a model of the class widen its intervals by chance, docs/identify.md)
+inline constexpr double kMismatchNoiseMultiple = 1.96;
+
+// the sandwich, the jackknife and each split's mismatch variance over the clusters
+// `whole` (at least 2); an empty split list gives a zero mismatch
+FitUncertainty EstimateFitUncertainty(const std::vector<ClusterScore>& whole,
+                                      const std::vector<DataSplit>& splits);
+
+// the clusters split by a per-cluster flag (true: the first part), grouped by part
+DataSplit SplitOfClusters(const std::string& name, const std::vector<ClusterScore>& whole,
+                          const std::vector<bool>& in_first);
+
+}  // namespace pneumarm::identify

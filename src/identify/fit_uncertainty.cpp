@@ -1,0 +1,159 @@
+#include "pneumarm/identify/fit_uncertainty.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace pneumarm::identify {
+namespace {
+
+// the pseudo-inverse of a symmetric positive semi-definite matrix, eigenvalues below
+// `floor` left out (directions the matrix does not see)
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& a, double floor) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (a + a.transpose()));
+  const Eigen::VectorXd& l = eig.eigenvalues();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(l.size());
+  for (Eigen::Index i = 0; i < l.size(); ++i) {
+    if (l(i) > floor) inv(i) = 1.0 / l(i);
+  }
+  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+// eigenvalues below this share of the whole information's largest are directions a
+// part (or the data less one cluster) does not see [-]
+constexpr double kRelativeFloor = 1e-10;
+
+double FloorOf(const Eigen::MatrixXd& information) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information, Eigen::EigenvaluesOnly);
+  const double largest = eig.eigenvalues().size() > 0 ? eig.eigenvalues().maxCoeff() : 0.0;
+  return kRelativeFloor * std::max(largest, 0.0);
+}
+
+// the covariance of a sum of per-cluster terms from their scatter about each group's
+// mean, n/(n-1) per group (a group of one cluster gives nothing)
+Eigen::MatrixXd GroupedScatter(const std::vector<Eigen::VectorXd>& terms,
+                               const std::vector<int>& group) {
+  const Eigen::Index q = terms.empty() ? 0 : terms.front().size();
+  std::map<int, std::vector<std::size_t>> members;
+  for (std::size_t s = 0; s < terms.size(); ++s) members[group[s]].push_back(s);
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(q, q);
+  for (const auto& [g, list] : members) {
+    if (list.size() < 2) continue;
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(q);
+    for (std::size_t s : list) mean += terms[s];
+    mean /= static_cast<double>(list.size());
+    Eigen::MatrixXd part = Eigen::MatrixXd::Zero(q, q);
+    for (std::size_t s : list) part += (terms[s] - mean) * (terms[s] - mean).transpose();
+    const double n = static_cast<double>(list.size());
+    v += n / (n - 1.0) * part;
+  }
+  return v;
+}
+
+SplitMismatch MismatchOf(const DataSplit& split, double floor) {
+  const std::size_t clusters = split.first.size();
+  const Eigen::Index q = clusters > 0 ? split.first.front().information.rows() : 0;
+  Eigen::MatrixXd h1 = Eigen::MatrixXd::Zero(q, q), h2 = h1;
+  for (std::size_t s = 0; s < clusters; ++s) {
+    h1 += split.first[s].information;
+    h2 += split.second[s].information;
+  }
+  const Eigen::MatrixXd p1 = PseudoInverse(h1, floor), p2 = PseudoInverse(h2, floor);
+  // each cluster's term of the contrast theta_1 - theta_2 = -H_1^-1 g_1 + H_2^-1 g_2
+  // (the full estimate's own error cancels in it to first order)
+  std::vector<Eigen::VectorXd> terms(clusters);
+  Eigen::VectorXd contrast = Eigen::VectorXd::Zero(q);
+  for (std::size_t s = 0; s < clusters; ++s) {
+    terms[s] = -p1 * split.first[s].score + p2 * split.second[s].score;
+    contrast += terms[s];
+  }
+  const Eigen::MatrixXd noise = GroupedScatter(terms, split.group);
+  // the full estimate lies between the parts' (information-weighted): its distance to
+  // the first is W_2 D, to the second -W_1 D, W_k = (H_1 + H_2)^-1 H_k
+  const Eigen::MatrixXd p12 = PseudoInverse(h1 + h2, floor);
+  const Eigen::MatrixXd w1 = p12 * h1, w2 = p12 * h2;
+  const double k2 = kMismatchNoiseMultiple * kMismatchNoiseMultiple;
+  SplitMismatch out;
+  out.name = split.name;
+  out.contrast = contrast;
+  out.contrast_noise = noise.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.variance = Eigen::VectorXd::Zero(q);
+  for (const Eigen::MatrixXd* w : {&w2, &w1}) {
+    const Eigen::VectorXd distance = *w * contrast;
+    const Eigen::VectorXd distance_noise = (*w * noise * w->transpose()).diagonal();
+    for (Eigen::Index i = 0; i < q; ++i) {
+      out.variance(i) += 0.5 * std::max(0.0, distance(i) * distance(i) - k2 * distance_noise(i));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ClusterScore EliminatedScore(const Eigen::MatrixXd& jp, const Eigen::MatrixXd& jb,
+                             const Eigen::VectorXd& r) {
+  const Eigen::MatrixXd a = jp.transpose() * jp;
+  const Eigen::MatrixXd b = jp.transpose() * jb;
+  const Eigen::MatrixXd c = jb.transpose() * jb;
+  const Eigen::MatrixXd c_inv = PseudoInverse(c, FloorOf(c));
+  ClusterScore out;
+  out.information = a - b * c_inv * b.transpose();
+  out.score = jp.transpose() * r - b * c_inv * (jb.transpose() * r);
+  return out;
+}
+
+DataSplit SplitOfClusters(const std::string& name, const std::vector<ClusterScore>& whole,
+                          const std::vector<bool>& in_first) {
+  DataSplit split;
+  split.name = name;
+  for (std::size_t s = 0; s < whole.size(); ++s) {
+    ClusterScore none{Eigen::MatrixXd::Zero(whole[s].information.rows(),
+                                            whole[s].information.cols()),
+                      Eigen::VectorXd::Zero(whole[s].score.size())};
+    split.first.push_back(in_first[s] ? whole[s] : none);
+    split.second.push_back(in_first[s] ? none : whole[s]);
+    split.group.push_back(in_first[s] ? 0 : 1);
+  }
+  return split;
+}
+
+FitUncertainty EstimateFitUncertainty(const std::vector<ClusterScore>& whole,
+                                      const std::vector<DataSplit>& splits) {
+  const Eigen::Index q = whole.empty() ? 0 : whole.front().information.rows();
+  FitUncertainty out;
+  out.sandwich = Eigen::MatrixXd::Zero(q, q);
+  out.jackknife = out.sandwich;
+  out.white = out.sandwich;
+  out.mismatch_variance = Eigen::VectorXd::Zero(q);
+  const double g = static_cast<double>(whole.size());
+  if (q == 0 || whole.size() < 2) return out;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(q, q), meat = h;
+  for (const ClusterScore& c : whole) {
+    h += c.information;
+    meat += c.score * c.score.transpose();
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver(h);
+  const Eigen::MatrixXd hinv = solver.pseudoInverse();
+  out.white = hinv;
+  out.sandwich = g / (g - 1.0) * hinv * meat * hinv;
+  // one Gauss-Newton step from the optimum without cluster s: the others' score there
+  // is -g_s, their information H - H_s
+  const double floor = FloorOf(h);
+  std::vector<Eigen::VectorXd> deleted(whole.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(q);
+  for (std::size_t s = 0; s < whole.size(); ++s) {
+    deleted[s] = PseudoInverse(h - whole[s].information, floor) * whole[s].score;
+    mean += deleted[s];
+  }
+  mean /= g;
+  for (const Eigen::VectorXd& d : deleted) {
+    out.jackknife += (g - 1.0) / g * (d - mean) * (d - mean).transpose();
+  }
+  for (const DataSplit& split : splits) {
+    out.splits.push_back(MismatchOf(split, floor));
+    out.mismatch_variance = out.mismatch_variance.cwiseMax(out.splits.back().variance);
+  }
+  return out;
+}
+
+}  // namespace pneumarm::identify

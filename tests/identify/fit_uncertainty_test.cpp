@@ -1,0 +1,190 @@
+// The intervals' parts on least-squares problems whose answer is known in closed form: a
+// line fitted to clustered data, each cluster with its own offset (the piston fit's
+// segments with their start parameters). The jackknife's one Gauss-Newton step is the
+// exact delete-one-cluster refit of a linear model; two channels that see the same line
+// with a bias between them (a model error every cluster shares) leave the cluster-robust
+// interval narrow around a wrong value, and the channel split's mismatch part holds the
+// truth; a model that describes its data keeps its intervals nearly as narrow as the
+// sandwich's.
+
+#include "pneumarm/identify/fit_uncertainty.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace pneumarm::identify {
+namespace {
+
+// rows of one cluster: y = theta0 + theta1 x + offset z + bias (channel B only) + noise,
+// the offset a start error that decays along the cluster, z = exp(-k / 3) at its row k
+struct Cluster {
+  std::vector<double> x, z, y;
+  std::vector<int> channel;  // 0: channel A, 1: channel B
+};
+
+// clusters of `rows` rows per channel, x spread over [-1, 1] with a random shift per
+// cluster; each cluster a random offset (its start parameter)
+std::vector<Cluster> MakeClusters(int clusters, int rows, double bias, double noise,
+                                  std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Cluster> out(clusters);
+  for (Cluster& c : out) {
+    const double offset = n(rng), shift = 0.3 * n(rng);
+    for (int ch = 0; ch < 2; ++ch) {
+      for (int k = 0; k < rows; ++k) {
+        const double x = shift - 1.0 + 2.0 * k / (rows - 1.0);
+        const double z = std::exp(-k / 3.0);
+        c.x.push_back(x);
+        c.z.push_back(z);
+        c.y.push_back(1.0 + 2.0 * x + offset * z + (ch == 1 ? bias : 0.0) + noise * n(rng));
+        c.channel.push_back(ch);
+      }
+    }
+  }
+  return out;
+}
+
+// the joint least-squares fit of theta (2) and each cluster's offset, without the bias
+Eigen::VectorXd JointFit(const std::vector<Cluster>& cs, std::vector<double>* offsets) {
+  int m = 0;
+  for (const Cluster& c : cs) m += static_cast<int>(c.x.size());
+  const int g = static_cast<int>(cs.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m, 2 + g);
+  Eigen::VectorXd b(m);
+  int row = 0;
+  for (int s = 0; s < g; ++s) {
+    for (std::size_t k = 0; k < cs[s].x.size(); ++k, ++row) {
+      a(row, 0) = 1.0;
+      a(row, 1) = cs[s].x[k];
+      a(row, 2 + s) = cs[s].z[k];
+      b(row) = cs[s].y[k];
+    }
+  }
+  const Eigen::VectorXd sol = a.colPivHouseholderQr().solve(b);
+  if (offsets != nullptr) {
+    offsets->assign(g, 0.0);
+    for (int s = 0; s < g; ++s) (*offsets)[s] = sol(2 + s);
+  }
+  return sol.head(2);
+}
+
+// the cluster's score and information at (theta, offset), of the rows of `channel`
+// (-1: all rows), the offset eliminated
+ClusterScore ScoreOf(const Cluster& c, const Eigen::VectorXd& theta, double offset, int channel) {
+  std::vector<int> rows;
+  for (std::size_t k = 0; k < c.x.size(); ++k) {
+    if (channel < 0 || c.channel[k] == channel) rows.push_back(static_cast<int>(k));
+  }
+  const int m = static_cast<int>(rows.size());
+  Eigen::MatrixXd jp(m, 2), jb(m, 1);
+  Eigen::VectorXd r(m);
+  for (int i = 0; i < m; ++i) {
+    const int k = rows[i];
+    jp(i, 0) = 1.0;
+    jp(i, 1) = c.x[k];
+    jb(i, 0) = c.z[k];
+    r(i) = theta(0) + theta(1) * c.x[k] + offset * c.z[k] - c.y[k];
+  }
+  return EliminatedScore(jp, jb, r);
+}
+
+struct Fitted {
+  Eigen::VectorXd theta;
+  FitUncertainty u;
+};
+
+Fitted FitAndEstimate(const std::vector<Cluster>& cs) {
+  std::vector<double> offsets;
+  Fitted f;
+  f.theta = JointFit(cs, &offsets);
+  std::vector<ClusterScore> whole;
+  DataSplit channels{"channels", {}, {}, {}};
+  std::vector<bool> early;
+  for (std::size_t s = 0; s < cs.size(); ++s) {
+    whole.push_back(ScoreOf(cs[s], f.theta, offsets[s], -1));
+    channels.first.push_back(ScoreOf(cs[s], f.theta, offsets[s], 0));
+    channels.second.push_back(ScoreOf(cs[s], f.theta, offsets[s], 1));
+    channels.group.push_back(0);
+    early.push_back(2 * s < cs.size());
+  }
+  f.u = EstimateFitUncertainty(whole, {channels, SplitOfClusters("halves", whole, early)});
+  return f;
+}
+
+TEST(FitUncertainty, TheJackknifeIsTheDeleteOneClusterRefitOfALinearModel) {
+  std::mt19937_64 rng(7);
+  const std::vector<Cluster> cs = MakeClusters(8, 15, 0.0, 0.2, rng);
+  const Fitted f = FitAndEstimate(cs);
+  // at the optimum the clusters' eliminated scores sum to zero
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(2);
+  std::vector<double> offsets;
+  JointFit(cs, &offsets);
+  for (std::size_t s = 0; s < cs.size(); ++s) sum += ScoreOf(cs[s], f.theta, offsets[s], -1).score;
+  EXPECT_LT(sum.norm(), 1e-9);
+  // the jackknife by refits: each cluster left out, the rest fitted anew
+  std::vector<Eigen::VectorXd> refits;
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(2);
+  for (std::size_t s = 0; s < cs.size(); ++s) {
+    std::vector<Cluster> rest = cs;
+    rest.erase(rest.begin() + static_cast<long>(s));
+    refits.push_back(JointFit(rest, nullptr));
+    mean += refits.back();
+  }
+  const double g = static_cast<double>(cs.size());
+  mean /= g;
+  Eigen::MatrixXd by_refits = Eigen::MatrixXd::Zero(2, 2);
+  for (const Eigen::VectorXd& t : refits) by_refits += (g - 1.0) / g * (t - mean) * (t - mean).transpose();
+  EXPECT_LT((f.u.jackknife - by_refits).norm(), 1e-9 * by_refits.norm()) << f.u.jackknife << "\n"
+                                                                          << by_refits;
+  // few clusters: the jackknife is wider than the sandwich (the leverage undone)
+  EXPECT_GT(f.u.jackknife(1, 1), f.u.sandwich(1, 1));
+}
+
+TEST(FitUncertainty, ABiasBetweenTheChannelsIsAMismatchTheSandwichCannotSee) {
+  std::mt19937_64 rng(11);
+  const double bias = 0.5;  // channel B reads 0.5 high, in every cluster
+  const Fitted f = FitAndEstimate(MakeClusters(16, 30, bias, 0.1, rng));
+  const double error = f.theta(0) - 1.0;  // the joint fit splits the bias: about bias / 2
+  EXPECT_NEAR(error, 0.5 * bias, 0.05);
+  const double sandwich = std::sqrt(f.u.sandwich(0, 0));
+  const double mismatch = std::sqrt(f.u.mismatch_variance(0));
+  EXPECT_GT(std::abs(error), 3.0 * sandwich);  // the robust interval lies
+  ASSERT_EQ(f.u.splits.size(), 2u);
+  EXPECT_NEAR(f.u.splits[0].contrast(0), -bias, 0.05);  // channel A alone minus B alone
+  EXPECT_GT(mismatch, sandwich);                        // the mismatch part dominates
+  EXPECT_LE(std::abs(error), 1.96 * std::hypot(sandwich, mismatch));
+  // the slope is the same in both channels: no mismatch in it
+  EXPECT_LT(std::sqrt(f.u.mismatch_variance(1)), std::sqrt(f.u.sandwich(1, 1)));
+  // a split by time sees nothing of a bias every cluster shares
+  EXPECT_LT(std::sqrt(f.u.splits[1].variance(0)), sandwich);
+}
+
+TEST(FitUncertainty, AModelThatDescribesItsDataKeepsItsIntervalsNarrow) {
+  std::mt19937_64 rng(5);
+  int held = 0, held_sandwich = 0, fits = 0;
+  double widening = 0.0;
+  for (int rep = 0; rep < 300; ++rep) {
+    const Fitted f = FitAndEstimate(MakeClusters(12, 10, 0.0, 0.3, rng));
+    for (int i = 0; i < 2; ++i) {
+      const double truth = i == 0 ? 1.0 : 2.0;
+      const double robust = std::sqrt(std::max(f.u.sandwich(i, i), f.u.jackknife(i, i)));
+      const double total = std::hypot(robust, std::sqrt(f.u.mismatch_variance(i)));
+      const double t = 2.2;  // Student t, 11 degrees of freedom
+      held += std::abs(f.theta(i) - truth) <= t * total;
+      held_sandwich += std::abs(f.theta(i) - truth) <= t * std::sqrt(f.u.sandwich(i, i));
+      widening += total / std::sqrt(f.u.sandwich(i, i));
+      ++fits;
+    }
+  }
+  std::printf("held %d, by the sandwich %d, of %d; mean width over the sandwich's %.3f\n", held,
+              held_sandwich, fits, widening / fits);
+  EXPECT_GE(held, 0.93 * fits);
+  EXPECT_GE(held, held_sandwich);
+  EXPECT_LT(widening / fits, 1.3);
+}
+
+}  // namespace
+}  // namespace pneumarm::identify
