@@ -132,6 +132,7 @@ void BM_PistonCoverage(benchmark::State& state) {
                                : 0.0;
   }
   state.counters["all"] = tally.Share();
+  state.counters["covered_robust"] = tally.CoveredRobust();
   state.counters["covered"] = tally.Covered();
   state.counters["counted"] = tally.Counted();
 }

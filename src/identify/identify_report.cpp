@@ -32,6 +32,37 @@ std::string Printf(const char* fmt, ...) {
   return buf;
 }
 
+// the interval's parts of the fit's parameter i (the unknowns, then the loop delay at
+// their count); a fit built by hand without them: the cluster-robust error alone
+IntervalParts PartsOf(const PistonFit& f, std::size_t i) {
+  if (i < f.interval.size()) return f.interval[i];
+  IntervalParts p;
+  p.sandwich = i < f.unknowns.size() ? EntryOf(f.std_error, i) : f.delay_std_error_s;
+  p.robust = p.total = p.sandwich;
+  return p;
+}
+
+// the interval's parts in the JSON (standard errors in the estimate's unit)
+nlohmann::ordered_json PartsJson(const IntervalParts& p) {
+  nlohmann::ordered_json by_split = nlohmann::ordered_json::object();
+  for (const auto& [name, se] : p.mismatch_by_split) by_split[name] = se;
+  return {{"std_error_total", p.total},
+          {"std_error_robust", p.robust},
+          {"std_error_sandwich", p.sandwich},
+          {"std_error_jackknife", p.jackknife},
+          {"std_error_mismatch", p.mismatch},
+          {"mismatch_by_split", by_split},
+          {"mismatch_dominates", p.mismatch_dominates}};
+}
+
+// the interval's parts in the text: the robust and the mismatch half-widths, and a flag
+// where the mismatch part dominates (empty for a fit without a mismatch part)
+std::string PartsText(const IntervalParts& p, double t) {
+  if (p.mismatch <= 0.0) return "";
+  return Printf("  [robust +- %.2g, mismatch +- %.2g%s]", t * p.robust, t * p.mismatch,
+                p.mismatch_dominates ? ": MISMATCH DOMINATES" : "");
+}
+
 nlohmann::ordered_json ModelJson(const control::LinearModel& m) {
   return {{"b0_m_per_v_s3", m.b0}, {"a1_per_s2", m.a1}, {"a2_per_s", m.a2}};
 }
@@ -281,13 +312,16 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   const double tq = f.t_quantile;
   for (std::size_t i = 0; i < f.unknowns.size(); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
+    const IntervalParts parts = PartsOf(f, i);
     est[u.name] = {
         {"value", EntryOf(f.values, i)},
         {"std_error", EntryOf(f.std_error, i)},
         {"std_error_white", EntryOf(f.std_error_white, i)},
         {"ci95",
-         {EntryOf(f.values, i) - tq * EntryOf(f.std_error, i),
-          EntryOf(f.values, i) + tq * EntryOf(f.std_error, i)}},
+         {EntryOf(f.values, i) - tq * parts.total, EntryOf(f.values, i) + tq * parts.total}},
+        {"ci95_robust",
+         {EntryOf(f.values, i) - tq * parts.robust, EntryOf(f.values, i) + tq * parts.robust}},
+        {"interval", PartsJson(parts)},
         {"unit", u.unit},
         {"bounds", {u.lower, u.upper}},
         {"start", u.start},
@@ -299,22 +333,36 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
           "does not change along it); std_error and ci95 are not meaningful";
     }
   }
+  IntervalParts static_parts = f.static_interval;
+  if (f.interval.empty()) static_parts.sandwich = static_parts.robust = static_parts.total = f.static_std_error_n;
+  const IntervalParts delay_parts = PartsOf(f, f.unknowns.size());
   est["static_n"] = {
       {"value", f.static_n},
       {"std_error", f.static_std_error_n},
-      {"ci95", {f.static_n - tq * f.static_std_error_n, f.static_n + tq * f.static_std_error_n}},
+      {"ci95", {f.static_n - tq * static_parts.total, f.static_n + tq * static_parts.total}},
+      {"ci95_robust", {f.static_n - tq * static_parts.robust, f.static_n + tq * static_parts.robust}},
+      {"interval", PartsJson(static_parts)},
       {"unit", "N"}};
   est["loop_delay_s"] = {
       {"value", f.delay_s},
       {"std_error", f.delay_std_error_s},
       {"std_error_white", f.delay_std_error_white_s},
-      {"ci95", {f.delay_s - tq * f.delay_std_error_s, f.delay_s + tq * f.delay_std_error_s}},
+      {"ci95", {f.delay_s - tq * delay_parts.total, f.delay_s + tq * delay_parts.total}},
+      {"ci95_robust", {f.delay_s - tq * delay_parts.robust, f.delay_s + tq * delay_parts.robust}},
+      {"interval", PartsJson(delay_parts)},
       {"periods", f.delay_s / r.period_s},
       {"at_bound", f.delay_at_bound},
       {"side", "valve command (a transport delay of u)"},
       {"unit", "s"}};
   j["estimates"] = est;
   j["t_quantile"] = tq;
+  j["intervals"] =
+      "ci95 = value +- t_quantile x std_error_total, std_error_total = hypot(robust, mismatch): "
+      "robust the larger of the cluster-robust sandwich and the delete-one-segment jackknife; "
+      "mismatch the largest over three splits of the data (position against pressures, first "
+      "against second half, slow against fast segments) of the distance between the full "
+      "estimate and each part's one-step estimate beyond 1.96 x its noise; ci95_robust without "
+      "the mismatch part. No split sees a bias every part shares equally";
   nlohmann::ordered_json optional = nlohmann::ordered_json::array();
   for (const OptionalUnknown& o : f.optional) {
     optional.push_back({{"name", o.name},
@@ -391,24 +439,34 @@ std::string PistonReportText(const PistonReport& r) {
       r.profile_file.c_str(), f.mass_kg);
   for (std::size_t i = 0; i < f.unknowns.size(); ++i) {
     const CalibrationUnknown& u = f.unknowns[i];
+    const IntervalParts parts = PartsOf(f, i);
     s += Printf(
-        "  %-28s = %.5g +- %.2g %s%s\n", u.name.c_str(), EntryOf(f.values, i),
-        1.96 * EntryOf(f.std_error, i),
-        u.unit.c_str(),
-        EntryOf(f.at_bound, i) ? "  (at its bound: not identified, the interval is not meaningful)" : "");
+        "  %-28s = %.5g +- %.2g %s%s%s\n", u.name.c_str(), EntryOf(f.values, i),
+        f.t_quantile * parts.total, u.unit.c_str(),
+        EntryOf(f.at_bound, i) ? "  (at its bound: not identified, the interval is not meaningful)" : "",
+        PartsText(parts, f.t_quantile).c_str());
   }
   for (const OptionalUnknown& o : f.optional) {
     s += Printf("  optional %-19s %s: free %.5g in [%.5g, %.5g] %s, %s\n", o.name.c_str(),
                 o.switched_on ? "ON " : "off", o.value, o.ci95_low, o.ci95_high, o.unit.c_str(),
                 o.reason.c_str());
   }
-  s += Printf("  %-28s = %.5g +- %.2g N\n", "static_n", f.static_n, 1.96 * f.static_std_error_n);
-  s += Printf("  %-28s = %.4g +- %.2g ms (%.2f control periods, on the valve command)\n",
-              "loop_delay", f.delay_s * 1e3, f.t_quantile * f.delay_std_error_s * 1e3,
-              f.delay_s / r.period_s);
+  {
+    IntervalParts static_parts = f.static_interval;
+    if (f.interval.empty()) static_parts.robust = static_parts.total = f.static_std_error_n;
+    s += Printf("  %-28s = %.5g +- %.2g N%s\n", "static_n", f.static_n,
+                f.t_quantile * static_parts.total, PartsText(static_parts, f.t_quantile).c_str());
+    IntervalParts delay_parts = PartsOf(f, f.unknowns.size());
+    for (double* x : {&delay_parts.robust, &delay_parts.mismatch}) *x *= 1e3;  // [ms]
+    s += Printf("  %-28s = %.4g +- %.2g ms (%.2f control periods, on the valve command)%s\n",
+                "loop_delay", f.delay_s * 1e3, f.t_quantile * delay_parts.total * 1e3,
+                f.delay_s / r.period_s, PartsText(delay_parts, f.t_quantile).c_str());
+  }
   s += Printf(
-      "  (95 %% intervals cluster-robust over %zu segments, t quantile %.3g; %s after %d "
-      "iterations, %d delays profiled)\n",
+      "  (95 %% intervals over %zu segments, t quantile %.3g: robust (the larger of the "
+      "cluster-robust sandwich and the delete-one-segment jackknife) and model mismatch (what "
+      "the position and the pressures, the two halves, slow and fast segments disagree by "
+      "beyond their noise) in quadrature; %s after %d iterations, %d delays profiled)\n",
       f.starts.size(), f.t_quantile, f.converged ? "converged" : "NOT converged", f.iterations,
       f.delays_tried);
   double largest = 0.0;
@@ -477,14 +535,18 @@ std::string PistonProfileText(const PistonReport& r, const spec::RobotProfile& b
   head +=
       "# method: multiple-shooting output-error fit of the piston model to y, p1, p2 "
       "(Ceres,\n#   bounded Levenberg-Marquardt; the loop delay at its value, searched apart)\n";
-  head += "# estimates (95 % intervals, the sandwich covariance over the segments):\n";
+  head +=
+      "# estimates (95 % intervals over the segments: robust and model mismatch in "
+      "quadrature):\n";
   for (std::size_t i = 0; i < f.unknowns.size(); ++i) {
     head += Printf("#   %s = %.5g +- %.2g %s%s\n", f.unknowns[i].name.c_str(), EntryOf(f.values, i),
-                   1.96 * EntryOf(f.std_error, i), f.unknowns[i].unit.c_str(),
+                   f.t_quantile * PartsOf(f, i).total, f.unknowns[i].unit.c_str(),
                    EntryOf(f.at_bound, i) ? " (at its bound: not identified)" : "");
   }
   head += Printf("#   static_n = %.5g +- %.2g N; loop delay %.4g ms (%d physics steps)\n",
-                 f.static_n, 1.96 * f.static_std_error_n, f.delay_s * 1e3, f.delay_steps);
+                 f.static_n,
+                 f.t_quantile * (f.interval.empty() ? f.static_std_error_n : f.static_interval.total),
+                 f.delay_s * 1e3, f.delay_steps);
   head += Printf("# fit: NRMSE of y %.4f fitted, %.4f held out; of p1, p2 %.4f held out\n",
                  f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   return spec::WriteRobotProfile(identified, CommentLines(head), notes);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "pneumarm/control/loop_delay.hpp"
+#include "pneumarm/identify/fit_uncertainty.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/input_error.hpp"
 
@@ -641,11 +642,12 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));
   fit.delay_at_bound = fit.delay_s <= 1e-6 * max_delay || fit.delay_s >= max_delay * (1 - 1e-6);
 
-  // the information and the scores per segment, each segment's start eliminated
+  // the information and the scores per segment, each segment's start eliminated: of all
+  // its rows, and of its position rows and its pressure rows apart (the channel split of
+  // the mismatch term, identify/fit_uncertainty)
   const int kP = nu + 1;  // the unknowns and the delay
-  std::vector<Eigen::MatrixXd> information(segments);
-  std::vector<Eigen::VectorXd> score(segments);
-  std::vector<double> segment_cost(segments, 0.0);
+  std::vector<ClusterScore> whole(segments), position_rows(segments), pressure_rows(segments);
+  std::vector<double> segment_cost(segments, 0.0), segment_speed(segments, 0.0);
   std::vector<char> evaluated(segments, 0);
   const auto jacobians_of = [&](std::size_t s) {
     const int m = costs[s]->num_residuals();
@@ -657,12 +659,25 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     if (!costs[s]->Evaluate(parameters, r.data(), jacobians)) return;
     Eigen::MatrixXd jp(m, kP);
     jp << jt, jd;
-    const Eigen::MatrixXd a = jp.transpose() * jp;
-    const Eigen::MatrixXd b = jp.transpose() * jb;
-    const Eigen::MatrixXd c = jb.transpose() * jb;
-    const Eigen::LDLT<Eigen::MatrixXd> cc(c + 1e-12 * Eigen::MatrixXd::Identity(3, 3));
-    information[s] = a - b * cc.solve(b.transpose());
-    score[s] = jp.transpose() * r - b * cc.solve(jb.transpose() * r);
+    const Eigen::MatrixXd jbd = jb;
+    whole[s] = EliminatedScore(jp, jbd, r);
+    // the residuals interleave y, p_a, p_b row by row
+    const int rows = m / 3;
+    Eigen::MatrixXd jp_y(rows, kP), jb_y(rows, kStartParameters), jp_p(2 * rows, kP),
+        jb_p(2 * rows, kStartParameters);
+    Eigen::VectorXd r_y(rows), r_p(2 * rows);
+    for (int k = 0; k < rows; ++k) {
+      jp_y.row(k) = jp.row(3 * k);
+      jb_y.row(k) = jbd.row(3 * k);
+      r_y(k) = r(3 * k);
+      for (int c = 1; c <= 2; ++c) {
+        jp_p.row(2 * k + c - 1) = jp.row(3 * k + c);
+        jb_p.row(2 * k + c - 1) = jbd.row(3 * k + c);
+        r_p(2 * k + c - 1) = r(3 * k + c);
+      }
+    }
+    position_rows[s] = EliminatedScore(jp_y, jb_y, r_y);
+    pressure_rows[s] = EliminatedScore(jp_p, jb_p, r_p);
     segment_cost[s] = 0.5 * r.squaredNorm();
     evaluated[s] = 1;
   };
@@ -677,16 +692,19 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     }
     for (std::thread& t : pool) t.join();
   }
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(kP, kP);
-  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(kP, kP);
+  // each segment's measured mean speed (the regime split) [m/s]
+  for (std::size_t s = 0; s < segments; ++s) {
+    const auto [b, e] = fit_segments[s];
+    double path = 0.0;
+    for (std::size_t k = b + 1; k < e; ++k) path += std::abs(log.y_m[k] - log.y_m[k - 1]);
+    segment_speed[s] = path / std::max(log.t_s[e - 1] - log.t_s[b], 1e-12);
+  }
   double cost = 0.0;
-  std::size_t used = 0;
+  std::vector<std::size_t> used;
   for (std::size_t s = 0; s < segments; ++s) {
     if (!evaluated[s]) continue;
-    h += information[s];
-    meat += score[s] * score[s].transpose();
     cost += segment_cost[s];
-    ++used;
+    used.push_back(s);
   }
   const double m = static_cast<double>(problem.NumResiduals());
   const double dof = m - static_cast<double>(problem.NumParameters());
@@ -712,32 +730,93 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     if (free[i]) index.push_back(i);
   }
   const int q = static_cast<int>(index.size());
-  Eigen::MatrixXd hf(q, q), mf(q, q);
-  for (int i = 0; i < q; ++i) {
-    for (int j = 0; j < q; ++j) {
-      hf(i, j) = h(index[i], index[j]);
-      mf(i, j) = meat(index[i], index[j]);
-    }
-  }
-  Eigen::MatrixXd robust = Eigen::MatrixXd::Zero(kP, kP), white = robust;
-  const double g = static_cast<double>(used);
-  if (q > 0 && used >= 2) {
-    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver_h(hf);
-    const Eigen::MatrixXd hinv = solver_h.pseudoInverse();
-    const Eigen::MatrixXd rf = g / (g - 1.0) * hinv * mf * hinv;
+  // the free parameters' rows and columns of a segment's information and score
+  const auto free_part = [&](const ClusterScore& c) {
+    ClusterScore out{Eigen::MatrixXd(q, q), Eigen::VectorXd(q)};
     for (int i = 0; i < q; ++i) {
-      for (int j = 0; j < q; ++j) {
-        robust(index[i], index[j]) = rf(i, j);
-        white(index[i], index[j]) = sigma2 * hinv(i, j);
-      }
+      out.score(i) = c.score(index[i]);
+      for (int j = 0; j < q; ++j) out.information(i, j) = c.information(index[i], index[j]);
     }
-    fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
+    return out;
+  };
+  std::vector<ClusterScore> whole_free;
+  DataSplit channels{"position_vs_pressures", {}, {}, {}};
+  std::vector<bool> early, slow;
+  std::vector<double> speeds;
+  for (std::size_t s : used) speeds.push_back(segment_speed[s]);
+  std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
+  const double median_speed = speeds.empty() ? 0.0 : speeds[speeds.size() / 2];
+  for (std::size_t s : used) {
+    whole_free.push_back(free_part(whole[s]));
+    channels.first.push_back(free_part(position_rows[s]));
+    channels.second.push_back(free_part(pressure_rows[s]));
+    channels.group.push_back(0);
+    early.push_back(2 * s < segments);
+    slow.push_back(segment_speed[s] < median_speed);
   }
+  std::vector<DataSplit> splits;
+  if (q > 0 && used.size() >= 2) {
+    splits = {channels, SplitOfClusters("first_vs_second_half", whole_free, early),
+              SplitOfClusters("slow_vs_fast_segments", whole_free, slow)};
+  }
+  const FitUncertainty u = EstimateFitUncertainty(whole_free, splits);
+  // back to all kP parameters (the held ones: zero)
+  const auto full = [&](const Eigen::MatrixXd& c, double k) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(kP, kP);
+    for (int i = 0; i < q && c.rows() == q; ++i) {
+      for (int j = 0; j < q; ++j) out(index[i], index[j]) = k * c(i, j);
+    }
+    return out;
+  };
+  const Eigen::MatrixXd robust = full(u.sandwich, 1.0), white = full(u.white, sigma2),
+                        jackknife = full(u.jackknife, 1.0);
+  Eigen::VectorXd mismatch = Eigen::VectorXd::Zero(kP);
+  std::vector<Eigen::VectorXd> mismatch_by_split(u.splits.size(), mismatch);
+  for (int i = 0; i < q && u.mismatch_variance.size() == q; ++i) {
+    mismatch(index[i]) = u.mismatch_variance(i);
+    for (std::size_t k = 0; k < u.splits.size(); ++k) {
+      mismatch_by_split[k](index[i]) = u.splits[k].variance(i);
+    }
+  }
+  const double g = static_cast<double>(used.size());
+  if (q > 0 && used.size() >= 2) fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
   const auto scale_of = [&](int i) { return i < nu ? scale[i] : kDelayScale; };
   const auto se = [&](const Eigen::MatrixXd& c, int i) {
     const double v = c(i, i) * scale_of(i) * scale_of(i);
     return v > 0.0 ? std::sqrt(v) : 0.0;
   };
+  // one estimate's interval and its parts, from the variances of a linear combination
+  // `w` of the parameters (scaled units) [the estimate's unit]
+  const auto parts_of = [&](const Eigen::VectorXd& w) {
+    IntervalParts p;
+    const auto sd = [&](const Eigen::MatrixXd& c) {
+      const double v = w.dot(c * w);
+      return v > 0.0 ? std::sqrt(v) : 0.0;
+    };
+    // the mismatch variances are per parameter: a combination's is taken as that of
+    // perfectly correlated errors (the larger, |w_i| summed)
+    const auto mismatch_sd = [&](const Eigen::VectorXd& var) {
+      double s = 0.0;
+      for (int i = 0; i < kP; ++i) s += std::abs(w(i)) * std::sqrt(std::max(var(i), 0.0));
+      return s;
+    };
+    p.sandwich = sd(robust);
+    p.jackknife = sd(jackknife);
+    p.robust = std::max(p.sandwich, p.jackknife);
+    p.mismatch = mismatch_sd(mismatch);
+    for (std::size_t k = 0; k < u.splits.size(); ++k) {
+      p.mismatch_by_split.emplace_back(u.splits[k].name, mismatch_sd(mismatch_by_split[k]));
+    }
+    p.total = std::hypot(p.robust, p.mismatch);
+    p.mismatch_dominates = p.mismatch > p.robust;
+    return p;
+  };
+  fit.interval.clear();
+  for (int i = 0; i < kP; ++i) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kP);
+    w(i) = scale_of(i);
+    fit.interval.push_back(parts_of(w));
+  }
   for (int i = 0; i < nu; ++i) {
     fit.std_error[i] = se(robust, i);
     fit.std_error_white[i] = se(white, i);
@@ -746,11 +825,18 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.delay_std_error_white_s = se(white, nu);
   fit.cost = final_cost;
   fit.residuals = static_cast<std::size_t>(problem.NumResiduals());
-  fit.static_n = fit.values[3] + fit.values[4];
-  const double var_fs =
-      (robust(3, 3) * scale[3] * scale[3] + robust(4, 4) * scale[4] * scale[4] +
-       2.0 * robust(3, 4) * scale[3] * scale[4]);
-  fit.static_std_error_n = var_fs > 0.0 ? std::sqrt(var_fs) : 0.0;
+  // F_s = F_c + (F_s - F_c), with the covariance of the two (found by their names)
+  {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kP);
+    for (int i = 0; i < nu; ++i) {
+      if (fit.unknowns[i].name == "coulomb_n" || fit.unknowns[i].name == "static_excess_n") {
+        fit.static_n += fit.values[i];
+        w(i) = scale[i];
+      }
+    }
+    fit.static_interval = parts_of(w);
+    fit.static_std_error_n = fit.static_interval.sandwich;
+  }
   fit.params = Applied(base, fit.unknowns, theta.data());
   const pneumatics::ActuatorParams simulated = Applied(start, fit.unknowns, theta.data());
   fit.params.loop_delay_s = fit.delay_s;

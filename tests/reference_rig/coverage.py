@@ -77,10 +77,14 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
             continue
         t = truth[key]["value"]
         lo, hi = e["ci95"]
+        # the interval without the model-mismatch part (before it was added: the same)
+        rlo, rhi = e.get("ci95_robust", e["ci95"])
         records.append({
             "unknown": name, "truth": t, "value": e["value"], "ci95": [lo, hi],
+            "ci95_robust": [rlo, rhi], "interval": e.get("interval", {}),
             "identified": not e.get("at_bound", False),
             "holds": lo <= t <= hi,
+            "holds_robust": rlo <= t <= rhi,
             "error": e["value"] - t,
             "relative_error": (e["value"] - t) / t if t != 0 else None,
             "maps": truth[key]["maps"]})
@@ -91,6 +95,14 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
             "optional": {k: {"switched_on": c["switched_on"], "value_when_free": c["value_when_free"],
                              "ci95_when_free": c["ci95_when_free"],
                              "truth": truth.get(k, {}).get("value")} for k, c in switched.items()}}
+
+
+def median(values):
+    """The median of a list (nan when empty)."""
+    v = sorted(values)
+    if not v:
+        return float("nan")
+    return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
 
 
 def meets(name, record):
@@ -107,13 +119,22 @@ def summarise(rigs):
     table = {}
     for r in rigs:
         for rec in r["records"]:
-            row = table.setdefault(rec["unknown"], {"n": 0, "holds": 0, "at_bound": 0, "errors": [],
-                                                     "met": 0, "judged": 0})
+            row = table.setdefault(rec["unknown"], {"n": 0, "holds": 0, "holds_robust": 0,
+                                                     "at_bound": 0, "errors": [], "met": 0,
+                                                     "judged": 0, "width_over_error": [],
+                                                     "robust_width_over_error": []})
             if not rec["identified"]:
                 row["at_bound"] += 1
                 continue
             row["n"] += 1
             row["holds"] += rec["holds"]
+            row["holds_robust"] += rec["holds_robust"]
+            # the half-width over the absolute error: at least 1 where the interval holds
+            err = abs(rec["error"])
+            if err > 0:
+                row["width_over_error"].append(0.5 * (rec["ci95"][1] - rec["ci95"][0]) / err)
+                row["robust_width_over_error"].append(
+                    0.5 * (rec["ci95_robust"][1] - rec["ci95_robust"][0]) / err)
             relative = rec["relative_error"]
             if relative is None:            # a truth of 0 (F_s = F_c): the error itself
                 row["absolute"] = True
@@ -133,7 +154,8 @@ def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
     print(f"rigs: {len(rigs)} ({len(failed)} refused or failed)", file=out)
     for r in failed:
         print(f"  rig {r['index']}: {r['failed']}", file=out)
-    print(f"{'unknown':30s} {'holds':>8s} {'bound':>5s} {'target met':>10s}  errors", file=out)
+    print(f"{'unknown':30s} {'holds':>8s} {'robust':>8s} {'bound':>5s} {'target met':>10s}  "
+          "half-width / |error| (median: with mismatch, robust)  errors", file=out)
     for name, row in table.items():
         if name in ("loop_delay_s", "null_offset_v"):
             errs = ", ".join(f"{1e3 * e:+.2f}" for e in row["errors"]) + (
@@ -143,11 +165,13 @@ def print_table(rigs, table, total_holds, total_n, out=sys.stdout):
         else:
             errs = ", ".join(f"{100 * e:+.1f}" for e in row["errors"]) + " %"
         met = f"{row['met']}/{row['judged']}" if row["judged"] else "-"
-        print(f"{name:30s} {row['holds']:>3d}/{row['n']:<4d} {row['at_bound']:>5d} {met:>10s}  {errs}",
-              file=out)
+        widths = f"{median(row['width_over_error']):.3g}, {median(row['robust_width_over_error']):.3g}"
+        print(f"{name:30s} {row['holds']:>3d}/{row['n']:<4d} {row['holds_robust']:>3d}/{row['n']:<4d} "
+              f"{row['at_bound']:>5d} {met:>10s}  {widths}  {errs}", file=out)
     share = total_holds / total_n if total_n else float("nan")
+    robust = sum(v["holds_robust"] for v in table.values())
     print(f"{'all':30s} {total_holds:>3d}/{total_n:<4d} = {100 * share:.0f} % of the 95 % intervals "
-          "hold the truth (target >= 80 %)", file=out)
+          f"hold the truth (target >= 80 %); without the mismatch part {robust}/{total_n}", file=out)
 
 
 def markdown_table(table, total_holds, total_n):

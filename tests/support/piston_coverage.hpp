@@ -72,20 +72,34 @@ inline std::vector<CoverageRig> CoverageRigs(int first, int count, double durati
 struct CoverageTally {
   std::array<int, kCoverageShown> covered{};
   std::array<int, kCoverageShown> counted{};
+  // those held by the cluster-robust sandwich alone (the intervals before the mismatch
+  // part)
+  std::array<int, kCoverageShown> covered_robust{};
 
   // adds one rig's fit; prints each estimate, its interval and the truth
   void Add(const CoverageRig& rig, const identify::PistonFit& fit) {
     for (int i = 0; i < kCoverageShown; ++i) {
       const bool delay = i == identify::kPistonUnknowns;
       const double v = delay ? fit.delay_s : fit.values[i];
-      const double half = fit.t_quantile * (delay ? fit.delay_std_error_s : fit.std_error[i]);
+      // the interval's parts (identify::IntervalParts), the delay's after the unknowns
+      const identify::IntervalParts& parts = fit.interval[delay ? fit.unknowns.size() : i];
+      const double half = fit.t_quantile * parts.total;
       if (delay ? fit.delay_at_bound : fit.at_bound[i]) continue;
-      const bool holds = std::abs(v - rig.truth[i]) <= half;
+      const double error = v - rig.truth[i];
+      const bool holds = std::abs(error) <= half;
+      const bool held_robust = std::abs(error) <= fit.t_quantile * parts.sandwich;
       ++counted[i];
       covered[i] += holds;
+      covered_robust[i] += held_robust;
       std::printf("rig %d %-28s truth %.5g fit %.5g +- %.3g (%+.2f %%)%s\n", rig.index,
                   delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), rig.truth[i], v, half,
                   100.0 * (v / rig.truth[i] - 1.0), holds ? "" : "  MISS");
+      // the error and each part (standard errors, the estimate's unit)
+      std::printf("rig %d %-28s parts: error %.3g sandwich %.3g jackknife %.3g mismatch %.3g",
+                  rig.index, delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), error,
+                  parts.sandwich, parts.jackknife, parts.mismatch);
+      for (const auto& [name, se] : parts.mismatch_by_split) std::printf(" %s %.3g", name.c_str(), se);
+      std::printf("\n");
     }
     std::printf("rig %d cost / noise floor %.3g (first fit %.3g), restarts %d, kept %d\n",
                 rig.index, fit.cost_ratio, fit.cost_ratio_first, fit.restarts, fit.restart_kept);
@@ -98,6 +112,11 @@ struct CoverageTally {
   int Counted() const {
     int n = 0;
     for (int c : counted) n += c;
+    return n;
+  }
+  int CoveredRobust() const {
+    int n = 0;
+    for (int c : covered_robust) n += c;
     return n;
   }
   double Share() const { return Counted() > 0 ? static_cast<double>(Covered()) / Counted() : 0.0; }

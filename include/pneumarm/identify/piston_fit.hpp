@@ -128,6 +128,21 @@ inline constexpr double kStartShiftNoiseMultiple = 3.0;
 // the share of flagged segments above which the fit as a whole is flagged [-]
 inline constexpr double kStartMismatchShare = 0.1;
 
+// one estimate's 95 % interval and its parts, standard errors in the estimate's unit
+// (identify/fit_uncertainty): the interval is value +- t_quantile * total
+struct IntervalParts {
+  double sandwich = 0.0;   // cluster-robust over the segments (PistonFit::std_error)
+  double jackknife = 0.0;  // delete-one-segment, one Gauss-Newton step each
+  double robust = 0.0;     // the robust part the interval uses: the larger of the two
+  // the model-mismatch part: the largest over the splits of the data (position against
+  // pressures, first against second half, slow against fast segments) of what their
+  // one-step estimates disagree by beyond their noise
+  double mismatch = 0.0;
+  std::vector<std::pair<std::string, double>> mismatch_by_split;  // each split's
+  double total = 0.0;               // hypot(robust, mismatch)
+  bool mismatch_dominates = false;  // mismatch > robust
+};
+
 // the fitted actuator and how well it predicts
 struct PistonFit {
   // names, units, bounds, starts: PistonUnknowns, then the optional ones switched on
@@ -135,9 +150,13 @@ struct PistonFit {
   std::vector<double> values;                       // the estimates [their units]
   // one standard error each, cluster-robust (the sandwich over segments)
   std::vector<double> std_error;
+  // (the intervals use IntervalParts::total, which holds this and the mismatch part)
   // one standard error each under white residuals (sigma^2 H^-1), for comparison
   std::vector<double> std_error_white;
   std::vector<bool> at_bound;                       // the estimate sits on a bound
+  // each unknown's interval and its parts, then the loop delay's (the last)
+  std::vector<IntervalParts> interval;
+  IntervalParts static_interval;  // F_s's, with the covariance of F_c and F_s - F_c [N]
   // every optional unknown tried, and whether it was switched on (empty when
   // PistonFitOptions::optional_unknowns is false)
   std::vector<OptionalUnknown> optional;
