@@ -102,6 +102,29 @@ ClusterScore EliminatedScore(const Eigen::MatrixXd& jp, const Eigen::MatrixXd& j
   return out;
 }
 
+std::pair<ClusterScore, ClusterScore> SplitResiduals(const Eigen::MatrixXd& jp,
+                                                     const Eigen::MatrixXd& jb,
+                                                     const Eigen::VectorXd& r,
+                                                     const std::vector<bool>& in_first) {
+  Eigen::Index n1 = 0;
+  for (bool b : in_first) n1 += b;
+  const Eigen::Index n2 = r.size() - n1;
+  Eigen::MatrixXd p1(n1, jp.cols()), b1(n1, jb.cols()), p2(n2, jp.cols()), b2(n2, jb.cols());
+  Eigen::VectorXd r1(n1), r2(n2);
+  for (Eigen::Index k = 0, i1 = 0, i2 = 0; k < r.size(); ++k) {
+    if (in_first[static_cast<std::size_t>(k)]) {
+      p1.row(i1) = jp.row(k);
+      b1.row(i1) = jb.row(k);
+      r1(i1++) = r(k);
+    } else {
+      p2.row(i2) = jp.row(k);
+      b2.row(i2) = jb.row(k);
+      r2(i2++) = r(k);
+    }
+  }
+  return {EliminatedScore(p1, b1, r1), EliminatedScore(p2, b2, r2)};
+}
+
 DataSplit SplitOfClusters(const std::string& name, const std::vector<ClusterScore>& whole,
                           const std::vector<bool>& in_first) {
   DataSplit split;

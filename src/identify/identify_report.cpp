@@ -45,7 +45,11 @@ IntervalParts PartsOf(const PistonFit& f, std::size_t i) {
 // the interval's parts in the JSON (standard errors in the estimate's unit)
 nlohmann::ordered_json PartsJson(const IntervalParts& p) {
   nlohmann::ordered_json by_split = nlohmann::ordered_json::object();
-  for (const auto& [name, se] : p.mismatch_by_split) by_split[name] = se;
+  for (const IntervalParts::Split& sp : p.splits) {
+    by_split[sp.name] = {{"std_error_mismatch", sp.mismatch},
+                         {"contrast", sp.contrast},
+                         {"contrast_noise", sp.contrast_noise}};
+  }
   return {{"std_error_total", p.total},
           {"std_error_robust", p.robust},
           {"std_error_sandwich", p.sandwich},
@@ -359,10 +363,11 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   j["intervals"] =
       "ci95 = value +- t_quantile x std_error_total, std_error_total = hypot(robust, mismatch): "
       "robust the larger of the cluster-robust sandwich and the delete-one-segment jackknife; "
-      "mismatch the largest over three splits of the data (position against pressures, first "
-      "against second half, slow against fast segments) of the distance between the full "
-      "estimate and each part's one-step estimate beyond 1.96 x its noise; ci95_robust without "
-      "the mismatch part. No split sees a bias every part shares equally";
+      "mismatch the largest over five splits of the data (position against pressure residuals, "
+      "rows slower against faster than the median speed, commands smaller against larger than "
+      "the median, extending against retracting, first against second half) of the distance "
+      "between the full estimate and each part's one-step estimate beyond 1.96 x its noise; "
+      "ci95_robust without the mismatch part. No split sees a bias every part shares equally";
   nlohmann::ordered_json optional = nlohmann::ordered_json::array();
   for (const OptionalUnknown& o : f.optional) {
     optional.push_back({{"name", o.name},
@@ -465,8 +470,8 @@ std::string PistonReportText(const PistonReport& r) {
   s += Printf(
       "  (95 %% intervals over %zu segments, t quantile %.3g: robust (the larger of the "
       "cluster-robust sandwich and the delete-one-segment jackknife) and model mismatch (what "
-      "the position and the pressures, the two halves, slow and fast segments disagree by "
-      "beyond their noise) in quadrature; %s after %d iterations, %d delays profiled)\n",
+      "position and pressures, slow and fast rows, small and large commands, extending and "
+      "retracting, the two halves disagree by beyond their noise) in quadrature; %s after %d iterations, %d delays profiled)\n",
       f.starts.size(), f.t_quantile, f.converged ? "converged" : "NOT converged", f.iterations,
       f.delays_tried);
   double largest = 0.0;

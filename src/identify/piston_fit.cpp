@@ -643,11 +643,36 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.delay_at_bound = fit.delay_s <= 1e-6 * max_delay || fit.delay_s >= max_delay * (1 - 1e-6);
 
   // the information and the scores per segment, each segment's start eliminated: of all
-  // its rows, and of its position rows and its pressure rows apart (the channel split of
-  // the mismatch term, identify/fit_uncertainty)
+  // its rows, and of each part of the row splits of the mismatch term apart
+  // (identify/fit_uncertainty): position against pressure residuals; rows of the
+  // measured speed below its median against above (the friction's law); of the
+  // command's magnitude below its median against above (the valve near its overlap
+  // against open); extending against retracting (the two sides of the valve and seals)
   const int kP = nu + 1;  // the unknowns and the delay
-  std::vector<ClusterScore> whole(segments), position_rows(segments), pressure_rows(segments);
-  std::vector<double> segment_cost(segments, 0.0), segment_speed(segments, 0.0);
+  const char* const kRowSplits[] = {"position_vs_pressures", "slow_vs_fast_rows",
+                                    "small_vs_large_commands", "extending_vs_retracting"};
+  constexpr int kRowSplitCount = 4;
+  // the measured speed and the command's magnitude at each row, their medians over the
+  // fitted rows
+  const std::size_t fitted_end = fit_segments.back().second;
+  std::vector<double> speed(fitted_end, 0.0), velocity(fitted_end, 0.0);
+  for (std::size_t k = 0; k < fitted_end; ++k) {
+    const std::size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, fitted_end - 1);
+    velocity[k] = b > a ? (log.y_m[b] - log.y_m[a]) / (log.t_s[b] - log.t_s[a]) : 0.0;
+    speed[k] = std::abs(velocity[k]);
+  }
+  const auto median_of = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> command(log.u_v.begin(), log.u_v.begin() + fitted_end);
+  for (double& c : command) c = std::abs(c);
+  const double median_speed = median_of(speed), median_command = median_of(command);
+  std::vector<ClusterScore> whole(segments);
+  std::vector<std::array<std::pair<ClusterScore, ClusterScore>, kRowSplitCount>> row_parts(
+      segments);
+  std::vector<double> segment_cost(segments, 0.0);
   std::vector<char> evaluated(segments, 0);
   const auto jacobians_of = [&](std::size_t s) {
     const int m = costs[s]->num_residuals();
@@ -662,22 +687,20 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     const Eigen::MatrixXd jbd = jb;
     whole[s] = EliminatedScore(jp, jbd, r);
     // the residuals interleave y, p_a, p_b row by row
-    const int rows = m / 3;
-    Eigen::MatrixXd jp_y(rows, kP), jb_y(rows, kStartParameters), jp_p(2 * rows, kP),
-        jb_p(2 * rows, kStartParameters);
-    Eigen::VectorXd r_y(rows), r_p(2 * rows);
-    for (int k = 0; k < rows; ++k) {
-      jp_y.row(k) = jp.row(3 * k);
-      jb_y.row(k) = jbd.row(3 * k);
-      r_y(k) = r(3 * k);
-      for (int c = 1; c <= 2; ++c) {
-        jp_p.row(2 * k + c - 1) = jp.row(3 * k + c);
-        jb_p.row(2 * k + c - 1) = jbd.row(3 * k + c);
-        r_p(2 * k + c - 1) = r(3 * k + c);
+    const std::size_t begin = fit_segments[s].first;
+    for (int split = 0; split < kRowSplitCount; ++split) {
+      std::vector<bool> first(m);
+      for (int i = 0; i < m; ++i) {
+        const std::size_t k = begin + static_cast<std::size_t>(i / 3);
+        switch (split) {
+          case 0: first[i] = i % 3 == 0; break;
+          case 1: first[i] = speed[k] < median_speed; break;
+          case 2: first[i] = command[k] < median_command; break;
+          default: first[i] = velocity[k] > 0.0; break;
+        }
       }
+      row_parts[s][split] = SplitResiduals(jp, jbd, r, first);
     }
-    position_rows[s] = EliminatedScore(jp_y, jb_y, r_y);
-    pressure_rows[s] = EliminatedScore(jp_p, jb_p, r_p);
     segment_cost[s] = 0.5 * r.squaredNorm();
     evaluated[s] = 1;
   };
@@ -691,13 +714,6 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       });
     }
     for (std::thread& t : pool) t.join();
-  }
-  // each segment's measured mean speed (the regime split) [m/s]
-  for (std::size_t s = 0; s < segments; ++s) {
-    const auto [b, e] = fit_segments[s];
-    double path = 0.0;
-    for (std::size_t k = b + 1; k < e; ++k) path += std::abs(log.y_m[k] - log.y_m[k - 1]);
-    segment_speed[s] = path / std::max(log.t_s[e - 1] - log.t_s[b], 1e-12);
   }
   double cost = 0.0;
   std::vector<std::size_t> used;
@@ -740,25 +756,20 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     return out;
   };
   std::vector<ClusterScore> whole_free;
-  DataSplit channels{"position_vs_pressures", {}, {}, {}};
-  std::vector<bool> early, slow;
-  std::vector<double> speeds;
-  for (std::size_t s : used) speeds.push_back(segment_speed[s]);
-  std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
-  const double median_speed = speeds.empty() ? 0.0 : speeds[speeds.size() / 2];
+  std::vector<DataSplit> splits(kRowSplitCount);
+  std::vector<bool> early;
   for (std::size_t s : used) {
     whole_free.push_back(free_part(whole[s]));
-    channels.first.push_back(free_part(position_rows[s]));
-    channels.second.push_back(free_part(pressure_rows[s]));
-    channels.group.push_back(0);
+    for (int k = 0; k < kRowSplitCount; ++k) {
+      splits[k].first.push_back(free_part(row_parts[s][k].first));
+      splits[k].second.push_back(free_part(row_parts[s][k].second));
+      splits[k].group.push_back(0);
+    }
     early.push_back(2 * s < segments);
-    slow.push_back(segment_speed[s] < median_speed);
   }
-  std::vector<DataSplit> splits;
-  if (q > 0 && used.size() >= 2) {
-    splits = {channels, SplitOfClusters("first_vs_second_half", whole_free, early),
-              SplitOfClusters("slow_vs_fast_segments", whole_free, slow)};
-  }
+  for (int k = 0; k < kRowSplitCount; ++k) splits[k].name = kRowSplits[k];
+  splits.push_back(SplitOfClusters("first_vs_second_half", whole_free, early));
+  if (q == 0 || used.size() < 2) splits.clear();
   const FitUncertainty u = EstimateFitUncertainty(whole_free, splits);
   // back to all kP parameters (the held ones: zero)
   const auto full = [&](const Eigen::MatrixXd& c, double k) {
@@ -805,7 +816,14 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     p.robust = std::max(p.sandwich, p.jackknife);
     p.mismatch = mismatch_sd(mismatch);
     for (std::size_t k = 0; k < u.splits.size(); ++k) {
-      p.mismatch_by_split.emplace_back(u.splits[k].name, mismatch_sd(mismatch_by_split[k]));
+      IntervalParts::Split sp;
+      sp.name = u.splits[k].name;
+      sp.mismatch = mismatch_sd(mismatch_by_split[k]);
+      for (int i = 0; i < q; ++i) {
+        sp.contrast += w(index[i]) * u.splits[k].contrast(i);
+        sp.contrast_noise += std::abs(w(index[i])) * u.splits[k].contrast_noise(i);
+      }
+      p.splits.push_back(sp);
     }
     p.total = std::hypot(p.robust, p.mismatch);
     p.mismatch_dominates = p.mismatch > p.robust;

@@ -124,6 +124,26 @@ TEST(FitUncertainty, TheJackknifeIsTheDeleteOneClusterRefitOfALinearModel) {
   JointFit(cs, &offsets);
   for (std::size_t s = 0; s < cs.size(); ++s) sum += ScoreOf(cs[s], f.theta, offsets[s], -1).score;
   EXPECT_LT(sum.norm(), 1e-9);
+  // a split of a cluster's rows by channel: each part's score as that channel's rows alone
+  // give it
+  {
+    const Cluster& c = cs[0];
+    const int m = static_cast<int>(c.x.size());
+    Eigen::MatrixXd jp(m, 2), jb(m, 1);
+    Eigen::VectorXd r(m);
+    std::vector<bool> first(m);
+    for (int k = 0; k < m; ++k) {
+      jp(k, 0) = 1.0;
+      jp(k, 1) = c.x[k];
+      jb(k, 0) = c.z[k];
+      r(k) = f.theta(0) + f.theta(1) * c.x[k] + offsets[0] * c.z[k] - c.y[k];
+      first[k] = c.channel[k] == 0;
+    }
+    const auto [a, b] = SplitResiduals(jp, jb, r, first);
+    const ClusterScore ca = ScoreOf(c, f.theta, offsets[0], 0), cb = ScoreOf(c, f.theta, offsets[0], 1);
+    EXPECT_LT((a.information - ca.information).norm(), 1e-12 * ca.information.norm());
+    EXPECT_LT((b.score - cb.score).norm(), 1e-12 * (1.0 + cb.score.norm()));
+  }
   // the jackknife by refits: each cluster left out, the rest fitted anew
   std::vector<Eigen::VectorXd> refits;
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(2);

@@ -98,7 +98,10 @@ struct CoverageTally {
       std::printf("rig %d %-28s parts: error %.3g sandwich %.3g jackknife %.3g mismatch %.3g",
                   rig.index, delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), error,
                   parts.sandwich, parts.jackknife, parts.mismatch);
-      for (const auto& [name, se] : parts.mismatch_by_split) std::printf(" %s %.3g", name.c_str(), se);
+      for (const identify::IntervalParts::Split& sp : parts.splits) {
+        std::printf(" %s %.3g (%.3g +- %.3g)", sp.name.c_str(), sp.mismatch, sp.contrast,
+                    sp.contrast_noise);
+      }
       std::printf("\n");
     }
     std::printf("rig %d cost / noise floor %.3g (first fit %.3g), restarts %d, kept %d\n",

@@ -22,6 +22,7 @@
 // Every matrix is over the q free parameters, in the fit's (scaled) units.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -40,6 +41,13 @@ struct ClusterScore {
 // start parameters the rows do not see (a null direction of jb' jb) are left out
 ClusterScore EliminatedScore(const Eigen::MatrixXd& jp, const Eigen::MatrixXd& jb,
                              const Eigen::VectorXd& r);
+
+// a cluster's contribution to each part of a split of its residuals: the residuals
+// with `in_first` true, and the others (each part's start parameters eliminated apart)
+std::pair<ClusterScore, ClusterScore> SplitResiduals(const Eigen::MatrixXd& jp,
+                                                     const Eigen::MatrixXd& jb,
+                                                     const Eigen::VectorXd& r,
+                                                     const std::vector<bool>& in_first);
 
 // the data split in two parts: per cluster each part's contribution (a zero one where
 // the cluster lies in the other part) and the group within which the contrast's

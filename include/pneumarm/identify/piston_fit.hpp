@@ -134,11 +134,20 @@ struct IntervalParts {
   double sandwich = 0.0;   // cluster-robust over the segments (PistonFit::std_error)
   double jackknife = 0.0;  // delete-one-segment, one Gauss-Newton step each
   double robust = 0.0;     // the robust part the interval uses: the larger of the two
-  // the model-mismatch part: the largest over the splits of the data (position against
-  // pressures, first against second half, slow against fast segments) of what their
-  // one-step estimates disagree by beyond their noise
+  // the model-mismatch part: the largest over the splits of the data (identify/
+  // fit_uncertainty; PistonFit's splits: position against pressures, slow against fast
+  // rows, small against large commands, extending against retracting, first against
+  // second half) of what their one-step estimates disagree by beyond their noise
   double mismatch = 0.0;
-  std::vector<std::pair<std::string, double>> mismatch_by_split;  // each split's
+  // each split's: the one-step estimates of its two parts, their difference, that
+  // difference's noise (its segments' scatter) and the mismatch part it gives
+  struct Split {
+    std::string name;
+    double contrast = 0.0;        // the first part's estimate minus the second's
+    double contrast_noise = 0.0;  // its standard deviation from the segments' scatter
+    double mismatch = 0.0;
+  };
+  std::vector<Split> splits;
   double total = 0.0;               // hypot(robust, mismatch)
   bool mismatch_dominates = false;  // mismatch > robust
 };
