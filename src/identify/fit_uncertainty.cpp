@@ -68,8 +68,12 @@ SplitMismatch MismatchOf(const DataSplit& split, double floor) {
     contrast += terms[s];
   }
   const Eigen::MatrixXd noise = GroupedScatter(terms, split.group);
-  // the full estimate lies between the parts' (information-weighted): its distance to
-  // the first is W_2 D, to the second -W_1 D, W_k = (H_1 + H_2)^-1 H_k
+  // the full estimate lies between the parts, their information-weighted mean: its
+  // distance to the first is W_2 D, to the second -W_1 D, W_k = (H_1 + H_2)^-1 H_k. The
+  // mismatch variance is that of the two parts' estimates about it, each weighted by its
+  // share of the information on the parameter (W_k's diagonal, the weights the fit
+  // itself gives them): pi_1 d_1^2 + pi_2 d_2^2, pi_1 pi_2 D^2 for one parameter; a
+  // part that hardly sees a parameter moves it little, however far its own estimate lies
   const Eigen::MatrixXd p12 = PseudoInverse(h1 + h2, floor);
   const Eigen::MatrixXd w1 = p12 * h1, w2 = p12 * h2;
   const double k2 = kMismatchNoiseMultiple * kMismatchNoiseMultiple;
@@ -78,11 +82,13 @@ SplitMismatch MismatchOf(const DataSplit& split, double floor) {
   out.contrast = contrast;
   out.contrast_noise = noise.diagonal().cwiseMax(0.0).cwiseSqrt();
   out.variance = Eigen::VectorXd::Zero(q);
-  for (const Eigen::MatrixXd* w : {&w2, &w1}) {
+  // the distance to the first part, W_2 D, weighted by the first's share W_1; and back
+  for (const auto& [w, share] : {std::pair{&w2, &w1}, std::pair{&w1, &w2}}) {
     const Eigen::VectorXd distance = *w * contrast;
     const Eigen::VectorXd distance_noise = (*w * noise * w->transpose()).diagonal();
     for (Eigen::Index i = 0; i < q; ++i) {
-      out.variance(i) += 0.5 * std::max(0.0, distance(i) * distance(i) - k2 * distance_noise(i));
+      const double pi = std::clamp((*share)(i, i), 0.0, 1.0);
+      out.variance(i) += pi * std::max(0.0, distance(i) * distance(i) - k2 * distance_noise(i));
     }
   }
   return out;

@@ -14,8 +14,9 @@
 //   two parts (by channel, by time, by speed), the one-step estimates each part alone
 //   gives from the optimum, theta_k = theta - H_k^-1 g_k. A model that describes the
 //   data makes them agree within their noise (the contrast's own cluster scatter); what
-//   they disagree by beyond it is a model error the two parts see differently, and the
-//   full estimate, between them, is judged off the truth by its distance to either.
+//   they disagree by beyond it is a model error the two parts see differently: the
+//   mismatch variance is the parts' estimates' spread about the full estimate (their
+//   information-weighted mean), each weighted by its share of the information.
 // What no split can see is a bias every part shares equally: the mismatch term is a
 // lower bound of the model error, not its measure.
 //

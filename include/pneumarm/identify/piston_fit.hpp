@@ -31,7 +31,11 @@
 // quantile with G - 1 degrees of freedom. Residuals correlated within a segment
 // (every model error is) and a model that does not describe the log enter the scores;
 // the white-noise covariance, sigma^2 H^-1, is reported beside it. Both come from
-// per-segment Jacobians: memory linear in the log's length.
+// per-segment Jacobians: memory linear in the log's length. The 95 % intervals
+// (PistonFit::interval) add to the robust part (the larger of that sandwich and the
+// delete-one-segment jackknife) a model-mismatch part in quadrature: how far the
+// one-step estimates of two parts of the data (split by channel, speed, command,
+// direction, time) lie from the fit beyond their noise (identify/fit_uncertainty).
 
 #include <array>
 #include <cstddef>
