@@ -197,6 +197,47 @@ TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
       << text;
 }
 
+// each interval is the robust and the mismatch parts in quadrature; where the mismatch
+// part dominates the text and the JSON say so, and ci95_robust keeps the interval
+// without it
+TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
+  PistonReport r;
+  r.profile_file = "robot.yaml";
+  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
+  r.fit.params = base.pneumatics;
+  r.fit.unknowns = PistonUnknowns(base.pneumatics);
+  r.fit.values = {1.0, 0.05, 0.05, 25.0, 15.0, 266.0};
+  r.fit.std_error = {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0};
+  r.fit.std_error_white.assign(r.fit.unknowns.size(), 0.0);
+  r.fit.at_bound.assign(r.fit.unknowns.size(), false);
+  r.fit.t_quantile = 2.0;
+  for (std::size_t i = 0; i <= r.fit.unknowns.size(); ++i) {
+    IntervalParts p;
+    p.sandwich = p.jackknife = p.robust = p.total = i < r.fit.unknowns.size() ? r.fit.std_error[i] : 1e-5;
+    r.fit.interval.push_back(p);
+  }
+  IntervalParts& flow = r.fit.interval[0];  // robust 0.003, mismatch 0.004: total 0.005
+  flow.mismatch = 0.004;
+  flow.total = 0.005;
+  flow.mismatch_dominates = true;
+  flow.splits.push_back({"small_vs_large_commands", 0.01, 0.002, 0.004});
+  const nlohmann::ordered_json j = PistonReportJson(r);
+  const auto& e = j["estimates"]["flow_gain_scale"];
+  EXPECT_NEAR(e["ci95"][1].get<double>() - e["ci95"][0].get<double>(), 2.0 * 2.0 * 0.005, 1e-12);
+  EXPECT_NEAR(e["ci95_robust"][1].get<double>() - e["ci95_robust"][0].get<double>(),
+              2.0 * 2.0 * 0.003, 1e-12);
+  EXPECT_TRUE(e["interval"]["mismatch_dominates"].get<bool>());
+  EXPECT_DOUBLE_EQ(
+      e["interval"]["mismatch_by_split"]["small_vs_large_commands"]["contrast"].get<double>(), 0.01);
+  EXPECT_FALSE(j["estimates"]["coulomb_n"]["interval"]["mismatch_dominates"].get<bool>());
+  const std::string text = PistonReportText(r);
+  EXPECT_NE(text.find("flow_gain_scale              = 1 +- 0.01 -  [robust +- 0.006, mismatch +- "
+                      "0.008: MISMATCH DOMINATES]"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("coulomb_n                    = 25 +- 2 N  ["), std::string::npos) << text;
+}
+
 // a fit whose cost stays above the restart ratio x the noise floor is flagged as a
 // model mismatch in the JSON and the text; one at the floor is not
 TEST(PistonReport, ACostAboveTheNoiseFloorIsAModelMismatch) {
