@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "pneumarm/control/loop_delay.hpp"
+#include "pneumarm/identify/fit_uncertainty.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/input_error.hpp"
 
@@ -662,10 +663,36 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.delay_steps = static_cast<int>(std::lround(fit.delay_s / step));
   fit.delay_at_bound = fit.delay_s <= 1e-6 * max_delay || fit.delay_s >= max_delay * (1 - 1e-6);
 
-  // the information and the scores per segment, each segment's start eliminated
+  // the information and the scores per segment, each segment's start eliminated: of all
+  // its rows, and of each part of the row splits of the mismatch term apart
+  // (identify/fit_uncertainty): position against pressure residuals; rows of the
+  // measured speed below its median against above (the friction's law); of the
+  // command's magnitude below its median against above (the valve near its overlap
+  // against open); extending against retracting (the two sides of the valve and seals)
   const int kP = nu + 1;  // the unknowns and the delay
-  std::vector<Eigen::MatrixXd> information(segments);
-  std::vector<Eigen::VectorXd> score(segments);
+  const char* const kRowSplits[] = {"position_vs_pressures", "slow_vs_fast_rows",
+                                    "small_vs_large_commands", "extending_vs_retracting"};
+  constexpr int kRowSplitCount = 4;
+  // the measured speed and the command's magnitude at each row, their medians over the
+  // fitted rows
+  const std::size_t fitted_end = fit_segments.back().second;
+  std::vector<double> speed(fitted_end, 0.0), velocity(fitted_end, 0.0);
+  for (std::size_t k = 0; k < fitted_end; ++k) {
+    const std::size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, fitted_end - 1);
+    velocity[k] = b > a ? (log.y_m[b] - log.y_m[a]) / (log.t_s[b] - log.t_s[a]) : 0.0;
+    speed[k] = std::abs(velocity[k]);
+  }
+  const auto median_of = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> command(log.u_v.begin(), log.u_v.begin() + fitted_end);
+  for (double& c : command) c = std::abs(c);
+  const double median_speed = median_of(speed), median_command = median_of(command);
+  std::vector<ClusterScore> whole(segments);
+  std::vector<std::array<std::pair<ClusterScore, ClusterScore>, kRowSplitCount>> row_parts(
+      segments);
   std::vector<double> segment_cost(segments, 0.0);
   std::vector<char> evaluated(segments, 0);
   const auto jacobians_of = [&](std::size_t s) {
@@ -678,12 +705,23 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     if (!costs[s]->Evaluate(parameters, r.data(), jacobians)) return;
     Eigen::MatrixXd jp(m, kP);
     jp << jt, jd;
-    const Eigen::MatrixXd a = jp.transpose() * jp;
-    const Eigen::MatrixXd b = jp.transpose() * jb;
-    const Eigen::MatrixXd c = jb.transpose() * jb;
-    const Eigen::LDLT<Eigen::MatrixXd> cc(c + 1e-12 * Eigen::MatrixXd::Identity(3, 3));
-    information[s] = a - b * cc.solve(b.transpose());
-    score[s] = jp.transpose() * r - b * cc.solve(jb.transpose() * r);
+    const Eigen::MatrixXd jbd = jb;
+    whole[s] = EliminatedScore(jp, jbd, r);
+    // the residuals interleave y, p_a, p_b row by row
+    const std::size_t begin = fit_segments[s].first;
+    for (int split = 0; split < kRowSplitCount; ++split) {
+      std::vector<bool> first(m);
+      for (int i = 0; i < m; ++i) {
+        const std::size_t k = begin + static_cast<std::size_t>(i / 3);
+        switch (split) {
+          case 0: first[i] = i % 3 == 0; break;
+          case 1: first[i] = speed[k] < median_speed; break;
+          case 2: first[i] = command[k] < median_command; break;
+          default: first[i] = velocity[k] > 0.0; break;
+        }
+      }
+      row_parts[s][split] = SplitResiduals(jp, jbd, r, first);
+    }
     segment_cost[s] = 0.5 * r.squaredNorm();
     evaluated[s] = 1;
   };
@@ -698,16 +736,12 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     }
     for (std::thread& t : pool) t.join();
   }
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(kP, kP);
-  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(kP, kP);
   double cost = 0.0;
-  std::size_t used = 0;
+  std::vector<std::size_t> used;
   for (std::size_t s = 0; s < segments; ++s) {
     if (!evaluated[s]) continue;
-    h += information[s];
-    meat += score[s] * score[s].transpose();
     cost += segment_cost[s];
-    ++used;
+    used.push_back(s);
   }
   const double m = static_cast<double>(problem.NumResiduals());
   const double dof = m - static_cast<double>(problem.NumParameters());
@@ -733,32 +767,95 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     if (free[i]) index.push_back(i);
   }
   const int q = static_cast<int>(index.size());
-  Eigen::MatrixXd hf(q, q), mf(q, q);
-  for (int i = 0; i < q; ++i) {
-    for (int j = 0; j < q; ++j) {
-      hf(i, j) = h(index[i], index[j]);
-      mf(i, j) = meat(index[i], index[j]);
-    }
-  }
-  Eigen::MatrixXd robust = Eigen::MatrixXd::Zero(kP, kP), white = robust;
-  const double g = static_cast<double>(used);
-  if (q > 0 && used >= 2) {
-    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver_h(hf);
-    const Eigen::MatrixXd hinv = solver_h.pseudoInverse();
-    const Eigen::MatrixXd rf = g / (g - 1.0) * hinv * mf * hinv;
+  // the free parameters' rows and columns of a segment's information and score
+  const auto free_part = [&](const ClusterScore& c) {
+    ClusterScore out{Eigen::MatrixXd(q, q), Eigen::VectorXd(q)};
     for (int i = 0; i < q; ++i) {
-      for (int j = 0; j < q; ++j) {
-        robust(index[i], index[j]) = rf(i, j);
-        white(index[i], index[j]) = sigma2 * hinv(i, j);
-      }
+      out.score(i) = c.score(index[i]);
+      for (int j = 0; j < q; ++j) out.information(i, j) = c.information(index[i], index[j]);
     }
-    fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
+    return out;
+  };
+  std::vector<ClusterScore> whole_free;
+  std::vector<DataSplit> splits(kRowSplitCount);
+  std::vector<bool> early;
+  for (std::size_t s : used) {
+    whole_free.push_back(free_part(whole[s]));
+    for (int k = 0; k < kRowSplitCount; ++k) {
+      splits[k].first.push_back(free_part(row_parts[s][k].first));
+      splits[k].second.push_back(free_part(row_parts[s][k].second));
+      splits[k].group.push_back(0);
+    }
+    early.push_back(2 * s < segments);
   }
+  for (int k = 0; k < kRowSplitCount; ++k) splits[k].name = kRowSplits[k];
+  splits.push_back(SplitOfClusters("first_vs_second_half", whole_free, early));
+  if (q == 0 || used.size() < 2) splits.clear();
+  const FitUncertainty u = EstimateFitUncertainty(whole_free, splits);
+  // back to all kP parameters (the held ones: zero)
+  const auto full = [&](const Eigen::MatrixXd& c, double k) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(kP, kP);
+    for (int i = 0; i < q && c.rows() == q; ++i) {
+      for (int j = 0; j < q; ++j) out(index[i], index[j]) = k * c(i, j);
+    }
+    return out;
+  };
+  const Eigen::MatrixXd robust = full(u.sandwich, 1.0), white = full(u.white, sigma2),
+                        jackknife = full(u.jackknife, 1.0);
+  Eigen::VectorXd mismatch = Eigen::VectorXd::Zero(kP);
+  std::vector<Eigen::VectorXd> mismatch_by_split(u.splits.size(), mismatch);
+  for (int i = 0; i < q && u.mismatch_variance.size() == q; ++i) {
+    mismatch(index[i]) = u.mismatch_variance(i);
+    for (std::size_t k = 0; k < u.splits.size(); ++k) {
+      mismatch_by_split[k](index[i]) = u.splits[k].variance(i);
+    }
+  }
+  const double g = static_cast<double>(used.size());
+  if (q > 0 && used.size() >= 2) fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
   const auto scale_of = [&](int i) { return i < nu ? scale[i] : kDelayScale; };
   const auto se = [&](const Eigen::MatrixXd& c, int i) {
     const double v = c(i, i) * scale_of(i) * scale_of(i);
     return v > 0.0 ? std::sqrt(v) : 0.0;
   };
+  // one estimate's interval and its parts, from the variances of a linear combination
+  // `w` of the parameters (scaled units) [the estimate's unit]
+  const auto parts_of = [&](const Eigen::VectorXd& w) {
+    IntervalParts p;
+    const auto sd = [&](const Eigen::MatrixXd& c) {
+      const double v = w.dot(c * w);
+      return v > 0.0 ? std::sqrt(v) : 0.0;
+    };
+    // the mismatch variances are per parameter: a combination's is taken as that of
+    // perfectly correlated errors (the larger, |w_i| summed)
+    const auto mismatch_sd = [&](const Eigen::VectorXd& var) {
+      double s = 0.0;
+      for (int i = 0; i < kP; ++i) s += std::abs(w(i)) * std::sqrt(std::max(var(i), 0.0));
+      return s;
+    };
+    p.sandwich = sd(robust);
+    p.jackknife = sd(jackknife);
+    p.robust = std::max(p.sandwich, p.jackknife);
+    p.mismatch = mismatch_sd(mismatch);
+    for (std::size_t k = 0; k < u.splits.size(); ++k) {
+      IntervalParts::Split sp;
+      sp.name = u.splits[k].name;
+      sp.mismatch = mismatch_sd(mismatch_by_split[k]);
+      for (int i = 0; i < q; ++i) {
+        sp.contrast += w(index[i]) * u.splits[k].contrast(i);
+        sp.contrast_noise += std::abs(w(index[i])) * u.splits[k].contrast_noise(i);
+      }
+      p.splits.push_back(sp);
+    }
+    p.total = std::hypot(p.robust, p.mismatch);
+    p.mismatch_dominates = p.mismatch > p.robust;
+    return p;
+  };
+  fit.interval.clear();
+  for (int i = 0; i < kP; ++i) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kP);
+    w(i) = scale_of(i);
+    fit.interval.push_back(parts_of(w));
+  }
   for (int i = 0; i < nu; ++i) {
     fit.std_error[i] = se(robust, i);
     fit.std_error_white[i] = se(white, i);
@@ -767,11 +864,18 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.delay_std_error_white_s = se(white, nu);
   fit.cost = final_cost;
   fit.residuals = static_cast<std::size_t>(problem.NumResiduals());
-  fit.static_n = fit.values[3] + fit.values[4];
-  const double var_fs =
-      (robust(3, 3) * scale[3] * scale[3] + robust(4, 4) * scale[4] * scale[4] +
-       2.0 * robust(3, 4) * scale[3] * scale[4]);
-  fit.static_std_error_n = var_fs > 0.0 ? std::sqrt(var_fs) : 0.0;
+  // F_s = F_c + (F_s - F_c), with the covariance of the two (found by their names)
+  {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kP);
+    for (int i = 0; i < nu; ++i) {
+      if (fit.unknowns[i].name == "coulomb_n" || fit.unknowns[i].name == "static_excess_n") {
+        fit.static_n += fit.values[i];
+        w(i) = scale[i];
+      }
+    }
+    fit.static_interval = parts_of(w);
+    fit.static_std_error_n = fit.static_interval.sandwich;
+  }
   fit.params = Applied(base, fit.unknowns, theta.data());
   const pneumatics::ActuatorParams simulated = Applied(start, fit.unknowns, theta.data());
   fit.params.loop_delay_s = fit.delay_s;
