@@ -93,8 +93,38 @@ struct SegmentCost {
   double max_delay_s;
   double y_scale_m;
   double p_scale_pa;
+  // the last point evaluated and its residuals: Ceres asks for the same point twice in a
+  // row (the bounded step's line search and then the candidate; the accepted candidate
+  // and then its Jacobian's base point), and the segment's simulation is the whole cost
+  // of an evaluation. The solve runs on one thread and the intervals' Jacobians give
+  // each segment to one thread, so no two threads share a segment's cache
+  mutable std::vector<double> last_point;
+  mutable std::vector<double> last_residuals;
+  mutable bool last_usable = false;
 
   bool operator()(double const* const* parameters, double* residuals) const {
+    const std::size_t nu = unknowns->size();
+    const std::size_t rows = 3 * (end - begin);
+    const auto same_point = [&] {
+      if (last_point.size() != nu + 1 + kStartParameters) return false;
+      return std::equal(parameters[0], parameters[0] + nu, last_point.begin()) &&
+             parameters[1][0] == last_point[nu] &&
+             std::equal(parameters[2], parameters[2] + kStartParameters,
+                        last_point.begin() + nu + 1);
+    };
+    if (same_point()) {
+      std::copy(last_residuals.begin(), last_residuals.end(), residuals);
+      return last_usable;
+    }
+    last_point.assign(parameters[0], parameters[0] + nu);
+    last_point.push_back(parameters[1][0]);
+    last_point.insert(last_point.end(), parameters[2], parameters[2] + kStartParameters);
+    last_usable = Simulate(parameters, residuals);
+    last_residuals.assign(residuals, residuals + rows);
+    return last_usable;
+  }
+
+  bool Simulate(double const* const* parameters, double* residuals) const {
     const pneumatics::ActuatorParams p = Applied(*base, *unknowns, parameters[0]);
     const double delay = std::clamp(parameters[1][0] * kDelayScale, 0.0, max_delay_s);
     const std::size_t n = end - begin;
@@ -427,7 +457,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
             new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
                             fit_segments[s].second, options.steps_per_period, options.max_delay_s,
-                            y_scale, p_scale});
+                            y_scale, p_scale, {}, {}, false});
     cost->AddParameterBlock(nu);
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
