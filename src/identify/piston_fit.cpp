@@ -145,6 +145,61 @@ struct SegmentCost {
   }
 };
 
+// a segment's cost that keeps its last Jacobians: the intervals ask for them at the
+// point where the solve ended, where Ceres evaluated them last (the accepted step's;
+// the trial steps after it, rejected or ending the solve, ask for the cost alone), so a
+// fit's intervals simulate nothing anew. One thread per segment, as SegmentCost's cache
+class JacobianKeptCost final : public ceres::CostFunction {
+ public:
+  explicit JacobianKeptCost(std::unique_ptr<ceres::CostFunction> inner)
+      : inner_(std::move(inner)) {
+    *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
+    set_num_residuals(inner_->num_residuals());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (jacobians == nullptr) return inner_->Evaluate(parameters, residuals, nullptr);
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    const std::size_t m = static_cast<std::size_t>(num_residuals());
+    bool hit = kept_;
+    for (std::size_t b = 0, at = 0; hit && b < sizes.size(); at += sizes[b], ++b) {
+      hit = std::equal(parameters[b], parameters[b] + sizes[b], point_.begin() + at) &&
+            (jacobians[b] == nullptr || !jacobians_[b].empty());
+    }
+    if (hit) {
+      std::copy(residuals_.begin(), residuals_.end(), residuals);
+      for (std::size_t b = 0; b < sizes.size(); ++b) {
+        if (jacobians[b] != nullptr) {
+          std::copy(jacobians_[b].begin(), jacobians_[b].end(), jacobians[b]);
+        }
+      }
+      return true;
+    }
+    kept_ = inner_->Evaluate(parameters, residuals, jacobians);
+    if (!kept_) return false;
+    point_.clear();
+    jacobians_.resize(sizes.size());
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      point_.insert(point_.end(), parameters[b], parameters[b] + sizes[b]);
+      if (jacobians[b] != nullptr) {
+        jacobians_[b].assign(jacobians[b], jacobians[b] + m * sizes[b]);
+      } else {
+        jacobians_[b].clear();
+      }
+    }
+    residuals_.assign(residuals, residuals + m);
+    return true;
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  mutable bool kept_ = false;
+  mutable std::vector<double> point_;
+  mutable std::vector<double> residuals_;
+  mutable std::vector<std::vector<double>> jacobians_;
+};
+
 // [begin, end) cut into segments of `length` rows within each piece of the log (none
 // across a gap); a short tail joins the piece's last segment
 std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log, std::size_t begin,
@@ -462,7 +517,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
-    costs.push_back(std::move(cost));
+    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(cost)));
   }
   const std::vector<std::size_t> coarse_segments =
       SpreadSegments(segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
