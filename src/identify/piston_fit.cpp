@@ -643,20 +643,30 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       rises = k * period > best && c > before ? rises + 1 : 0;
       before = c;
     }
-    // then the half periods beside the best: the final fit frees the delay within a
-    // period of it (halving further to a physics step cost 4 coarse fits more and moved
-    // nothing the final fit does not)
+    // the final fit frees the delay within a period of where it starts: from the least
+    // of the parabola through the best and its two neighbours (within half a period of
+    // the best), or the best where it has no neighbour on one side. Fitting the half
+    // periods beside the best instead cost 2 coarse fits more (about 6 % of the fit on a
+    // 60 s log) and moved nothing the final fit does not (docs/identify.md "Cost")
+    double start_delay = best;
     {
-      const double centre = best;
-      for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
-        restore(best_point);
-        profile_at(d);
+      const auto cost_at = [&](double d) {
+        for (const auto& [x, c] : profile) {
+          if (std::abs(x - d) < 1e-3 * step) return c;
+        }
+        return std::numeric_limits<double>::quiet_NaN();
+      };
+      const double below = cost_at(best - period), above = cost_at(best + period);
+      const double curvature = below - 2.0 * best_cost + above;
+      if (std::isfinite(below) && std::isfinite(above) && curvature > 0.0) {
+        start_delay = best + std::clamp(0.5 * period * (below - above) / curvature,
+                                        -0.5 * period, 0.5 * period);
       }
     }
     std::sort(profile.begin(), profile.end());
 
     restore(best_point);
-    return final_fit_at(best);
+    return final_fit_at(start_delay);
   };
   // seeded from an earlier fit: its delay's basin is known, the final fit alone
   double final_cost = from != nullptr ? final_fit_at(from->delay_s) : profile_and_fit();
