@@ -48,6 +48,10 @@ constexpr int kStartParameters = 3;
 constexpr std::size_t kMinSegmentRows = 10;
 // a restart's start: each unknown's start times a factor within 1/this..this [-]
 constexpr double kRestartSpread = 1.5;
+// the delay's profile stops at the first rise past its least to above this times the
+// least [-]: clearly past the minimum (the configured plant's 60 s log: 11 x at the
+// period after the best)
+constexpr double kProfileRise = 2.0;
 
 // `count` indices spread evenly over 0..n-1 (all of them when n <= count)
 std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
@@ -635,13 +639,17 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       return c;
     };
     // whole periods up from 0 until the profile has risen at two periods in a row past
-    // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
-    // bits: a longer delay only shifts the response further from the log)
+    // its least, or once to more than kProfileRise times it (one minimum in
+    // 0..max_delay_s, which is shorter than the excitation's bits: a longer delay only
+    // shifts the response further from the log; the second rise after such a step was
+    // one coarse fit, about 5 % of the fit on a 60 s log, that the final fit's start,
+    // the best and its neighbours, does not use)
     double before = 0.0;
     for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
       const double c = profile_at(k * period);
       rises = k * period > best && c > before ? rises + 1 : 0;
       before = c;
+      if (rises > 0 && c > kProfileRise * best_cost) break;
     }
     // the final fit frees the delay within a period of where it starts: from the least
     // of the parabola through the best and its two neighbours (within half a period of
