@@ -583,8 +583,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   // segments' starts are fitted (from the previous delay's fit) and the delay of least
   // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
-  // (docs/identify.md). Whole periods first, then the half periods beside the best; the
-  // final fit then frees the delay from there.
+  // (docs/identify.md). Whole periods up from 0; the final fit then frees the delay
+  // from the least of the parabola through the best and its neighbours.
   struct Point {
     std::vector<double> theta;
     std::vector<std::array<double, kStartParameters>> starts;
