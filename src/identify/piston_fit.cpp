@@ -50,6 +50,10 @@ constexpr int kStartParameters = 3;
 constexpr std::size_t kMinSegmentRows = 10;
 // a restart's start: each unknown's start times a factor within 1/this..this [-]
 constexpr double kRestartSpread = 1.5;
+// the delay's profile stops at the first rise past its least to above this times the
+// least [-]: clearly past the minimum (the configured plant's 60 s log: 11 x at the
+// period after the best)
+constexpr double kProfileRise = 2.0;
 
 // `count` indices spread evenly over 0..n-1 (all of them when n <= count)
 std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
@@ -95,8 +99,38 @@ struct SegmentCost {
   double max_delay_s;
   double y_scale_m;
   double p_scale_pa;
+  // the last point evaluated and its residuals: Ceres asks for the same point twice in a
+  // row (the bounded step's line search and then the candidate; the accepted candidate
+  // and then its Jacobian's base point), and the segment's simulation is the whole cost
+  // of an evaluation. The solve runs on one thread and the intervals' Jacobians give
+  // each segment to one thread, so no two threads share a segment's cache
+  mutable std::vector<double> last_point;
+  mutable std::vector<double> last_residuals;
+  mutable bool last_usable = false;
 
   bool operator()(double const* const* parameters, double* residuals) const {
+    const std::size_t nu = unknowns->size();
+    const std::size_t rows = 3 * (end - begin);
+    const auto same_point = [&] {
+      if (last_point.size() != nu + 1 + kStartParameters) return false;
+      return std::equal(parameters[0], parameters[0] + nu, last_point.begin()) &&
+             parameters[1][0] == last_point[nu] &&
+             std::equal(parameters[2], parameters[2] + kStartParameters,
+                        last_point.begin() + nu + 1);
+    };
+    if (same_point()) {
+      std::copy(last_residuals.begin(), last_residuals.end(), residuals);
+      return last_usable;
+    }
+    last_point.assign(parameters[0], parameters[0] + nu);
+    last_point.push_back(parameters[1][0]);
+    last_point.insert(last_point.end(), parameters[2], parameters[2] + kStartParameters);
+    last_usable = Simulate(parameters, residuals);
+    last_residuals.assign(residuals, residuals + rows);
+    return last_usable;
+  }
+
+  bool Simulate(double const* const* parameters, double* residuals) const {
     const pneumatics::ActuatorParams p = Applied(*base, *unknowns, parameters[0]);
     const double delay = std::clamp(parameters[1][0] * kDelayScale, 0.0, max_delay_s);
     const std::size_t n = end - begin;
@@ -115,6 +149,61 @@ struct SegmentCost {
     }
     return true;
   }
+};
+
+// a segment's cost that keeps its last Jacobians: the intervals ask for them at the
+// point where the solve ended, where Ceres evaluated them last (the accepted step's;
+// the trial steps after it, rejected or ending the solve, ask for the cost alone), so a
+// fit's intervals simulate nothing anew. One thread per segment, as SegmentCost's cache
+class JacobianKeptCost final : public ceres::CostFunction {
+ public:
+  explicit JacobianKeptCost(std::unique_ptr<ceres::CostFunction> inner)
+      : inner_(std::move(inner)) {
+    *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
+    set_num_residuals(inner_->num_residuals());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (jacobians == nullptr) return inner_->Evaluate(parameters, residuals, nullptr);
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    const std::size_t m = static_cast<std::size_t>(num_residuals());
+    bool hit = kept_;
+    for (std::size_t b = 0, at = 0; hit && b < sizes.size(); at += sizes[b], ++b) {
+      hit = std::equal(parameters[b], parameters[b] + sizes[b], point_.begin() + at) &&
+            (jacobians[b] == nullptr || !jacobians_[b].empty());
+    }
+    if (hit) {
+      std::copy(residuals_.begin(), residuals_.end(), residuals);
+      for (std::size_t b = 0; b < sizes.size(); ++b) {
+        if (jacobians[b] != nullptr) {
+          std::copy(jacobians_[b].begin(), jacobians_[b].end(), jacobians[b]);
+        }
+      }
+      return true;
+    }
+    kept_ = inner_->Evaluate(parameters, residuals, jacobians);
+    if (!kept_) return false;
+    point_.clear();
+    jacobians_.resize(sizes.size());
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      point_.insert(point_.end(), parameters[b], parameters[b] + sizes[b]);
+      if (jacobians[b] != nullptr) {
+        jacobians_[b].assign(jacobians[b], jacobians[b] + m * sizes[b]);
+      } else {
+        jacobians_[b].clear();
+      }
+    }
+    residuals_.assign(residuals, residuals + m);
+    return true;
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  mutable bool kept_ = false;
+  mutable std::vector<double> point_;
+  mutable std::vector<double> residuals_;
+  mutable std::vector<std::vector<double>> jacobians_;
 };
 
 // [begin, end) cut into segments of `length` rows within each piece of the log (none
@@ -449,12 +538,12 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
             new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
                             fit_segments[s].second, options.steps_per_period, options.max_delay_s,
-                            y_scale, p_scale});
+                            y_scale, p_scale, {}, {}, false});
     cost->AddParameterBlock(nu);
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
-    costs.push_back(std::move(cost));
+    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(cost)));
   }
   const std::vector<std::size_t> coarse_segments =
       SpreadSegments(segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
@@ -516,8 +605,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   // segments' starts are fitted (from the previous delay's fit) and the delay of least
   // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
-  // (docs/identify.md). Whole periods first, then the half periods beside the best; the
-  // final fit then frees the delay from there.
+  // (docs/identify.md). Whole periods up from 0; the final fit then frees the delay
+  // from the least of the parabola through the best and its neighbours.
   struct Point {
     std::vector<double> theta;
     std::vector<std::array<double, kStartParameters>> starts;
@@ -572,28 +661,42 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       return c;
     };
     // whole periods up from 0 until the profile has risen at two periods in a row past
-    // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
-    // bits: a longer delay only shifts the response further from the log)
+    // its least, or once to more than kProfileRise times it (one minimum in
+    // 0..max_delay_s, which is shorter than the excitation's bits: a longer delay only
+    // shifts the response further from the log; the second rise after such a step was
+    // one coarse fit, about 5 % of the fit on a 60 s log, that the final fit's start,
+    // the best and its neighbours, does not use)
     double before = 0.0;
     for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
       const double c = profile_at(k * period);
       rises = k * period > best && c > before ? rises + 1 : 0;
       before = c;
+      if (rises > 0 && c > kProfileRise * best_cost) break;
     }
-    // then the half periods beside the best: the final fit frees the delay within a
-    // period of it (halving further to a physics step cost 4 coarse fits more and moved
-    // nothing the final fit does not)
+    // the final fit frees the delay within a period of where it starts: from the least
+    // of the parabola through the best and its two neighbours (within half a period of
+    // the best), or the best where it has no neighbour on one side. Fitting the half
+    // periods beside the best instead cost 2 coarse fits more (about 6 % of the fit on a
+    // 60 s log) and moved nothing the final fit does not (docs/identify.md "Cost")
+    double start_delay = best;
     {
-      const double centre = best;
-      for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
-        restore(best_point);
-        profile_at(d);
+      const auto cost_at = [&](double d) {
+        for (const auto& [x, c] : profile) {
+          if (std::abs(x - d) < 1e-3 * step) return c;
+        }
+        return std::numeric_limits<double>::quiet_NaN();
+      };
+      const double below = cost_at(best - period), above = cost_at(best + period);
+      const double curvature = below - 2.0 * best_cost + above;
+      if (std::isfinite(below) && std::isfinite(above) && curvature > 0.0) {
+        start_delay = best + std::clamp(0.5 * period * (below - above) / curvature,
+                                        -0.5 * period, 0.5 * period);
       }
     }
     std::sort(profile.begin(), profile.end());
 
     restore(best_point);
-    return final_fit_at(best);
+    return final_fit_at(start_delay);
   };
   // seeded from an earlier fit: its delay's basin is known, the final fit alone
   double final_cost = from != nullptr ? final_fit_at(from->delay_s) : profile_and_fit();
