@@ -62,6 +62,7 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"identify", "--robot"},
     {"identify", "--validate"},
     {"identify", "--model"},
+    {"identify", "--optional"},
     {"sweep", "sweep"},
     {"sweep", "--shard"},
     {"sweep", "--spec-hash"},
