@@ -26,6 +26,22 @@ LogSignals ModelLog(const control::LinearModel& model) {
   return pneumarm::testing::LinearModelLog("model.csv", model, 2500, {30, 60, 0.05, -0.05});
 }
 
+// a piston report on the PRBS experiment's profile with the six fixed unknowns at
+// `values` [flow scale, dead zones, N, N, N s/m] and their standard errors, none on a
+// bound
+PistonReport PrbsPistonReport(std::vector<double> values, std::vector<double> std_error) {
+  PistonReport r;
+  r.profile_file = "robot.yaml";
+  const experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
+  r.fit.params = base.pneumatics;
+  r.fit.unknowns = PistonUnknowns(base.pneumatics);
+  r.fit.values = std::move(values);
+  r.fit.std_error = std::move(std_error);
+  r.fit.std_error_white.assign(r.fit.unknowns.size(), 0.0);
+  r.fit.at_bound.assign(r.fit.unknowns.size(), false);
+  return r;
+}
+
 TEST(IdentifyReport, ImpliedValuesAndGainsAreThoseOfTheModel) {
   const control::PlantModelParams table1;
   const control::LinearModel truth = control::Eq5(table1, 150.0);
@@ -175,15 +191,8 @@ TEST(PistonRoundTrip, IdentifiedProfilePredictsHeldOutClosedLoopTracking) {
 // an estimate on its bound is said not to be identified, in the JSON and the text; the
 // others are identified
 TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
-  PistonReport r;
-  r.profile_file = "robot.yaml";
-  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
-  r.fit.params = base.pneumatics;
-  r.fit.unknowns = PistonUnknowns(base.pneumatics);
-  r.fit.values = {1.0, 0.05, 0.05, 0.5, 40.0, 170.0};
-  r.fit.std_error = {0.01, 1e-4, 1e-4, 14.0, 1.0, 30.0};
-  r.fit.std_error_white.assign(r.fit.unknowns.size(), 0.0);
-  r.fit.at_bound.assign(r.fit.unknowns.size(), false);
+  PistonReport r = PrbsPistonReport({1.0, 0.05, 0.05, 0.5, 40.0, 170.0},
+                                    {0.01, 1e-4, 1e-4, 14.0, 1.0, 30.0});
   r.fit.at_bound[3] = true;  // F_c at 0.5 N, its lower bound
   const nlohmann::ordered_json j = PistonReportJson(r);
   EXPECT_FALSE(j["estimates"]["coulomb_n"]["identified"].get<bool>());
@@ -201,15 +210,8 @@ TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
 // part dominates the text and the JSON say so, and ci95_robust keeps the interval
 // without it
 TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
-  PistonReport r;
-  r.profile_file = "robot.yaml";
-  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
-  r.fit.params = base.pneumatics;
-  r.fit.unknowns = PistonUnknowns(base.pneumatics);
-  r.fit.values = {1.0, 0.05, 0.05, 25.0, 15.0, 266.0};
-  r.fit.std_error = {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0};
-  r.fit.std_error_white.assign(r.fit.unknowns.size(), 0.0);
-  r.fit.at_bound.assign(r.fit.unknowns.size(), false);
+  PistonReport r = PrbsPistonReport({1.0, 0.05, 0.05, 25.0, 15.0, 266.0},
+                                    {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0});
   r.fit.t_quantile = 2.0;
   for (std::size_t i = 0; i <= r.fit.unknowns.size(); ++i) {
     IntervalParts p;
@@ -241,15 +243,8 @@ TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
 // a fit whose cost stays above the restart ratio x the noise floor is flagged as a
 // model mismatch in the JSON and the text; one at the floor is not
 TEST(PistonReport, ACostAboveTheNoiseFloorIsAModelMismatch) {
-  PistonReport r;
-  r.profile_file = "robot.yaml";
-  experiment::ExperimentSpec base = pneumarm::testing::PrbsExcitation(1.0);
-  r.fit.params = base.pneumatics;
-  r.fit.unknowns = PistonUnknowns(base.pneumatics);
-  r.fit.values = {1.0, 0.05, 0.05, 25.0, 15.0, 266.0};
-  r.fit.std_error.assign(r.fit.unknowns.size(), 0.0);
-  r.fit.std_error_white.assign(r.fit.unknowns.size(), 0.0);
-  r.fit.at_bound.assign(r.fit.unknowns.size(), false);
+  PistonReport r =
+      PrbsPistonReport({1.0, 0.05, 0.05, 25.0, 15.0, 266.0}, std::vector<double>(6, 0.0));
   r.fit.cost_ratio = 1.2;
   EXPECT_FALSE(PistonReportJson(r)["noise_floor"]["model_mismatch"].get<bool>());
   EXPECT_EQ(PistonReportText(r).find("the residuals are not the sensors' noise"),
