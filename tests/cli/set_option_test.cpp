@@ -200,11 +200,22 @@ TEST_P(SetCommandTest, ABadValueIsRefusedBeforeAnyWork) {
   EXPECT_TRUE(fs::is_empty(dir)) << c.command << " wrote into " << dir;
 }
 
+// the commands of the table that write an output folder (the others say where their
+// values are recorded instead: the table's test above)
+std::vector<SetCommand> FolderCommands() {
+  std::vector<SetCommand> with;
+  for (const SetCommand& c : SetCommands()) {
+    if (c.folder != nullptr) with.push_back(c);
+  }
+  return with;
+}
+
+class SetRecordTest : public ::testing::TestWithParam<SetCommand> {};
+
 // a command with an output folder writes DIR/set.yaml, the one record's text for the
-// values given; without --set none
-TEST_P(SetCommandTest, AFolderHoldsTheRecordOfTheValues) {
+// values given (without --set none: run's own test)
+TEST_P(SetRecordTest, AFolderHoldsTheRecordOfTheValues) {
   const SetCommand& c = GetParam();
-  if (c.folder == nullptr) GTEST_SKIP() << c.command << ": " << c.elsewhere;
   const Invocation how = InvocationOf(c.command);
   if (how.args.empty()) return;
   const fs::path dir = pneumarm::testing::FreshTempDir(std::string("set_record_") + c.command);
@@ -217,10 +228,14 @@ TEST_P(SetCommandTest, AFolderHoldsTheRecordOfTheValues) {
   EXPECT_EQ(back["set"].size(), how.values.size());
 }
 
+std::string CommandName(const ::testing::TestParamInfo<SetCommand>& info) {
+  return info.param.command;
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryCommand, SetCommandTest, ::testing::ValuesIn(SetCommands()),
-                         [](const ::testing::TestParamInfo<SetCommand>& info) {
-                           return std::string(info.param.command);
-                         });
+                         CommandName);
+INSTANTIATE_TEST_SUITE_P(EveryFolderCommand, SetRecordTest,
+                         ::testing::ValuesIn(FolderCommands()), CommandName);
 
 // robustness: a value reaches the loop it analyses (the loop delay it prints)
 TEST(SetOption, RobustnessAnalysesTheLoopWithTheValues) {
