@@ -50,10 +50,6 @@ constexpr int kStartParameters = 3;
 constexpr std::size_t kMinSegmentRows = 10;
 // a restart's start: each unknown's start times a factor within 1/this..this [-]
 constexpr double kRestartSpread = 1.5;
-// the delay's profile stops at the first rise past its least to above this times the
-// least [-]: clearly past the minimum (the configured plant's 60 s log: 11 x at the
-// period after the best)
-constexpr double kProfileRise = 2.0;
 
 // `count` indices spread evenly over 0..n-1 (all of them when n <= count)
 std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
@@ -605,8 +601,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   // segments' starts are fitted (from the previous delay's fit) and the delay of least
   // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
-  // (docs/identify.md). Whole periods up from 0; the final fit then frees the delay
-  // from the least of the parabola through the best and its neighbours.
+  // (docs/identify.md). Whole periods first, then the half periods beside the best; the
+  // final fit then frees the delay from there.
   struct Point {
     std::vector<double> theta;
     std::vector<std::array<double, kStartParameters>> starts;
@@ -661,42 +657,28 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       return c;
     };
     // whole periods up from 0 until the profile has risen at two periods in a row past
-    // its least, or once to more than kProfileRise times it (one minimum in
-    // 0..max_delay_s, which is shorter than the excitation's bits: a longer delay only
-    // shifts the response further from the log; the second rise after such a step was
-    // one coarse fit, about 5 % of the fit on a 60 s log, that the final fit's start,
-    // the best and its neighbours, does not use)
+    // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
+    // bits: a longer delay only shifts the response further from the log)
     double before = 0.0;
     for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
       const double c = profile_at(k * period);
       rises = k * period > best && c > before ? rises + 1 : 0;
       before = c;
-      if (rises > 0 && c > kProfileRise * best_cost) break;
     }
-    // the final fit frees the delay within a period of where it starts: from the least
-    // of the parabola through the best and its two neighbours (within half a period of
-    // the best), or the best where it has no neighbour on one side. Fitting the half
-    // periods beside the best instead cost 2 coarse fits more (about 6 % of the fit on a
-    // 60 s log) and moved nothing the final fit does not (docs/identify.md "Cost")
-    double start_delay = best;
+    // then the half periods beside the best: the final fit frees the delay within a
+    // period of it (halving further to a physics step cost 4 coarse fits more and moved
+    // nothing the final fit does not)
     {
-      const auto cost_at = [&](double d) {
-        for (const auto& [x, c] : profile) {
-          if (std::abs(x - d) < 1e-3 * step) return c;
-        }
-        return std::numeric_limits<double>::quiet_NaN();
-      };
-      const double below = cost_at(best - period), above = cost_at(best + period);
-      const double curvature = below - 2.0 * best_cost + above;
-      if (std::isfinite(below) && std::isfinite(above) && curvature > 0.0) {
-        start_delay = best + std::clamp(0.5 * period * (below - above) / curvature,
-                                        -0.5 * period, 0.5 * period);
+      const double centre = best;
+      for (double d : {centre - 0.5 * period, centre + 0.5 * period}) {
+        restore(best_point);
+        profile_at(d);
       }
     }
     std::sort(profile.begin(), profile.end());
 
     restore(best_point);
-    return final_fit_at(start_delay);
+    return final_fit_at(best);
   };
   // seeded from an earlier fit: its delay's basin is known, the final fit alone
   double final_cost = from != nullptr ? final_fit_at(from->delay_s) : profile_and_fit();

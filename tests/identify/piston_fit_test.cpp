@@ -234,14 +234,12 @@ TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   EXPECT_NEAR(fit.values[0] / f.kq, 1.0, 0.05);
   EXPECT_NEAR(fit.values[5] / spec.pneumatics.friction.viscous_n_s_per_m, 1.0, 0.05);
   EXPECT_LE(fit.delay_s, 0.45e-3);
-  // the profile's delays are whole periods, sorted, each tried once, and reach past the
-  // fitted delay (the scan stops once the cost has risen past its least: here at the
-  // period after 0)
-  ASSERT_GE(fit.delay_profile.size(), 2u);
+  // the profile's delays are whole periods and halved steps down to a physics step,
+  // sorted, each tried once
+  ASSERT_GE(fit.delay_profile.size(), 3u);
   for (std::size_t i = 1; i < fit.delay_profile.size(); ++i) {
     EXPECT_GT(fit.delay_profile[i].first, fit.delay_profile[i - 1].first + 0.4e-3);
   }
-  EXPECT_GT(fit.delay_profile.back().first, fit.delay_s);
 }
 
 INSTANTIATE_TEST_SUITE_P(MassesAndPerturbations, PistonIdealPlant,

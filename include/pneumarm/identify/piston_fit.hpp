@@ -18,10 +18,10 @@
 // multiple-shooting output-error fit on the log's own time stamps (each row's interval
 // in steps_per_period physics steps). The held-out segments start from the measured
 // state alone. The loop delay is continuous (control::LoopDelay, the command's mean
-// over each physics step): profiled first (whole periods; each delay tried with the
-// unknowns fitted at it on a few segments, since the cost has local minima in it),
-// then fitted with the other unknowns on all segments from the best's fit, the delay
-// from the least of the parabola through the best and its neighbours. Bristle stiffness and damping, the Stribeck velocity, the chambers, the
+// over each physics step): profiled first (whole periods, then half periods; each
+// delay tried with the unknowns fitted at it on a few segments, since the cost has
+// local minima in it), then fitted with the other unknowns on all segments from the
+// best. Bristle stiffness and damping, the Stribeck velocity, the chambers, the
 // cylinder and the spool dynamics stay at the profile's values.
 //
 // The intervals are cluster-robust (a sandwich estimator over the segments): the
