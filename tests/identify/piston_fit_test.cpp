@@ -110,13 +110,7 @@ TEST(PistonFit, UnequalEdgesSwitchTheExhaustRatioOn) {
   start.valve.exhaust_edge_ratio = 1.0;
   PistonFitOptions options;
   options.optional_null_offset = true;
-  // no restarts: the fit without the ratio stays above the noise floor because it lacks
-  // the ratio, which no restart from another start mends (they were 3 more profiles and
-  // final fits, most of the test's cost)
-  options.restarts = 0;
   const PistonFit fit = FitPistonModel(log, start, LogMass_kg(log), options);
-  std::printf("cost %.4g x the noise floor (first fit %.4g), %d iterations\n", fit.cost_ratio,
-              fit.cost_ratio_first, fit.iterations);
   ASSERT_EQ(fit.optional.size(), 2u);
   for (const OptionalUnknown& o : fit.optional) {
     std::printf("optional %s: %s, free %.5g in [%.5g, %.5g]; %s\n", o.name.c_str(),
