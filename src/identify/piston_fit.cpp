@@ -223,6 +223,14 @@ std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log,
   return out;
 }
 
+// the element at index n / 2 of the sorted values (the median of an odd count, the upper
+// of the two middle ones of an even count); 0 for none
+double UpperMedian(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 // the pressure sensors' noise (NoiseStd), the lesser of the two chambers [Pa]
 // the noise of a sampled signal: the median absolute second difference of the samples
 // (a slope cancels), as a standard deviation (MAD / 0.6745 / sqrt 6); the signal's
@@ -232,9 +240,7 @@ double NoiseStd(const std::vector<double>& v) {
   for (std::size_t k = 1; k + 1 < v.size(); ++k) {
     d.push_back(std::abs(v[k + 1] - 2.0 * v[k] + v[k - 1]));
   }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2] / 0.6745 / std::sqrt(6.0);
+  return UpperMedian(std::move(d)) / 0.6745 / std::sqrt(6.0);
 }
 
 double PressureNoise_pa(const LogSignals& log) {
@@ -323,13 +329,12 @@ std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParam
                                                  const PistonFitOptions& options) {
   std::vector<CalibrationUnknown> out;
   if (!options.optional_unknowns) return out;
+  const bool polytropic = base.thermo.model == pneumatics::ThermoModel::kPolytropic;
   for (CalibrationUnknown& u : PistonOptionalUnknowns(base)) {
-    const bool polytropic = base.thermo.model == pneumatics::ThermoModel::kPolytropic;
-    const bool tried = u.name == "exhaust_edge_ratio"    ? true
-                       : u.name == "null_offset_v"       ? options.optional_null_offset
-                       : u.name == "polytropic_exponent" ? options.optional_polytropic_exponent &&
-                                                               polytropic
-                                                         : false;
+    const bool tried =
+        u.name == "exhaust_edge_ratio" ||
+        (u.name == "null_offset_v" && options.optional_null_offset) ||
+        (u.name == "polytropic_exponent" && options.optional_polytropic_exponent && polytropic);
     if (tried) out.push_back(std::move(u));
   }
   return out;
@@ -767,14 +772,9 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     velocity[k] = b > a ? (log.y_m[b] - log.y_m[a]) / (log.t_s[b] - log.t_s[a]) : 0.0;
     speed[k] = std::abs(velocity[k]);
   }
-  const auto median_of = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   std::vector<double> command(log.u_v.begin(), log.u_v.begin() + fitted_end);
   for (double& c : command) c = std::abs(c);
-  const double median_speed = median_of(speed), median_command = median_of(command);
+  const double median_speed = UpperMedian(speed), median_command = UpperMedian(command);
   std::vector<ClusterScore> whole(segments);
   std::vector<std::array<std::pair<ClusterScore, ClusterScore>, kRowSplitCount>> row_parts(
       segments);
