@@ -160,36 +160,89 @@ std::vector<FixedUnknown> SelectFixed(const std::vector<CalibrationUnknown>& unk
   return fixed;
 }
 
+const std::vector<UnknownField>& UnknownFields() {
+  using P = pneumatics::ActuatorParams;
+  static const std::vector<UnknownField> fields = {
+      {"flow_gain_scale",
+       [](const P& from, const P& base) {
+         return from.valve.sonic_conductance_m3_per_s_pa / base.valve.sonic_conductance_m3_per_s_pa;
+       },
+       [](P& p, double v) {
+         // a smaller valve: every conductance (metering edges and leaks) and the linear gain
+         p.valve.sonic_conductance_m3_per_s_pa *= v;
+         p.valve.leak_conductance_supply_m3_per_s_pa *= v;
+         p.valve.leak_conductance_exhaust_m3_per_s_pa *= v;
+         p.valve.flow_gain_kg_per_s_v *= v;
+       },
+       "valve.sonic_conductance_m3_per_s_pa over the base profile's"},
+      {"coulomb_n", [](const P& from, const P&) { return from.friction.coulomb_n; },
+       [](P& p, double v) {
+         const double ratio = p.friction.static_n / p.friction.coulomb_n;  // F_s / F_c kept
+         p.friction.coulomb_n = v;
+         p.friction.static_n = ratio * v;
+       },
+       "friction.coulomb_n"},
+      {"static_to_coulomb_ratio",
+       [](const P& from, const P&) { return from.friction.static_n / from.friction.coulomb_n; },
+       [](P& p, double v) { p.friction.static_n = v * p.friction.coulomb_n; },
+       "friction.static_n over friction.coulomb_n"},
+      {"loop_delay_s", [](const P& from, const P&) { return from.loop_delay_s; },
+       [](P& p, double v) { p.loop_delay_s = v; }, "loop_delay.valve_command_s"},
+      {"dead_zone_fraction", [](const P& from, const P&) { return from.valve.dead_zone_fraction; },
+       [](P& p, double v) {
+         p.valve.dead_zone_fraction = v;  // both sides: a symmetric valve
+         p.valve.dead_zone_negative_fraction = v;
+       },
+       "valve.dead_zone_fraction"},
+      {"dead_zone_positive_fraction",
+       [](const P& from, const P&) { return from.valve.dead_zone_fraction; },
+       [](P& p, double v) { p.valve.dead_zone_fraction = v; }, "valve.dead_zone_fraction"},
+      {"dead_zone_negative_fraction",
+       [](const P& from, const P&) { return from.valve.dead_zone_negative_fraction; },
+       [](P& p, double v) { p.valve.dead_zone_negative_fraction = v; },
+       "valve.dead_zone_negative_fraction"},
+      {"hysteresis_fraction",
+       [](const P& from, const P&) { return from.valve.hysteresis_fraction; },
+       [](P& p, double v) { p.valve.hysteresis_fraction = v; }, "valve.hysteresis_fraction"},
+      {"static_excess_n",
+       [](const P& from, const P&) { return from.friction.static_n - from.friction.coulomb_n; },
+       [](P& p, double v) { p.friction.static_n = p.friction.coulomb_n + v; },
+       "friction.static_n minus friction.coulomb_n"},
+      {"viscous_n_s_per_m", [](const P& from, const P&) { return from.friction.viscous_n_s_per_m; },
+       [](P& p, double v) { p.friction.viscous_n_s_per_m = v; }, "friction.viscous_n_s_per_m"},
+      {"exhaust_edge_ratio", [](const P& from, const P&) { return from.valve.exhaust_edge_ratio; },
+       [](P& p, double v) { p.valve.exhaust_edge_ratio = v; }, "valve.exhaust_edge_ratio"},
+      {"null_offset_v", [](const P& from, const P&) { return from.valve.null_offset_v; },
+       [](P& p, double v) { p.valve.null_offset_v = v; }, "valve.null_offset_v"},
+      {"polytropic_exponent",
+       [](const P& from, const P&) { return from.thermo.polytropic_exponent; },
+       [](P& p, double v) { p.thermo.polytropic_exponent = v; },
+       "thermodynamics.polytropic_exponent"},
+  };
+  return fields;
+}
+
+namespace {
+
+// the table's entry for `name`; throws InputError naming `context` for a name it lacks
+const UnknownField& FieldOf(const std::string& name, const std::string& context) {
+  const std::vector<UnknownField>& fields = UnknownFields();
+  const auto it = std::find_if(fields.begin(), fields.end(),
+                               [&](const UnknownField& f) { return f.name == name; });
+  if (it == fields.end()) throw InputError(context + ": unknown '" + name + "'");
+  return *it;
+}
+
+}  // namespace
+
 std::vector<FixedUnknown> StatedFromProfile(const std::vector<CalibrationUnknown>& unknowns,
                                             const pneumatics::ActuatorParams& from,
                                             const pneumatics::ActuatorParams& base,
                                             const std::string& file) {
   std::vector<FixedUnknown> stated;
-  const std::string where = file + ": pneumatics.";
   for (const CalibrationUnknown& u : unknowns) {
-    FixedUnknown f{u.name, 0.0, ""};
-    if (u.name == "flow_gain_scale") {
-      f.value = from.valve.sonic_conductance_m3_per_s_pa / base.valve.sonic_conductance_m3_per_s_pa;
-      f.source = where + "valve.sonic_conductance_m3_per_s_pa over the base profile's";
-    } else if (u.name == "coulomb_n") {
-      f.value = from.friction.coulomb_n;
-      f.source = where + "friction.coulomb_n";
-    } else if (u.name == "static_to_coulomb_ratio") {
-      f.value = from.friction.static_n / from.friction.coulomb_n;
-      f.source = where + "friction.static_n over friction.coulomb_n";
-    } else if (u.name == "loop_delay_s") {
-      f.value = from.loop_delay_s;
-      f.source = where + "loop_delay.valve_command_s";
-    } else if (u.name == "dead_zone_fraction") {
-      f.value = from.valve.dead_zone_fraction;
-      f.source = where + "valve.dead_zone_fraction";
-    } else if (u.name == "hysteresis_fraction") {
-      f.value = from.valve.hysteresis_fraction;
-      f.source = where + "valve.hysteresis_fraction";
-    } else {
-      continue;  // not one calibrate offers
-    }
-    stated.push_back(f);
+    const UnknownField& field = FieldOf(u.name, "StatedFromProfile");
+    stated.push_back({u.name, field.read(from, base), file + ": pneumatics." + field.keys});
   }
   return stated;
 }
@@ -274,42 +327,7 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
       throw InputError("ApplyUnknowns: " + u.name + " = " + RoundTripText(v) + " outside [" +
                        RoundTripText(u.lower) + ", " + RoundTripText(u.upper) + "]");
     }
-    if (u.name == "flow_gain_scale") {
-      // a smaller valve: every conductance (metering edges and leaks) and the linear gain
-      p.valve.sonic_conductance_m3_per_s_pa *= v;
-      p.valve.leak_conductance_supply_m3_per_s_pa *= v;
-      p.valve.leak_conductance_exhaust_m3_per_s_pa *= v;
-      p.valve.flow_gain_kg_per_s_v *= v;
-    } else if (u.name == "coulomb_n") {
-      const double ratio = p.friction.static_n / p.friction.coulomb_n;
-      p.friction.coulomb_n = v;
-      p.friction.static_n = ratio * v;
-    } else if (u.name == "static_to_coulomb_ratio") {
-      p.friction.static_n = v * p.friction.coulomb_n;
-    } else if (u.name == "loop_delay_s") {
-      p.loop_delay_s = v;
-    } else if (u.name == "dead_zone_fraction") {
-      p.valve.dead_zone_fraction = v;
-      p.valve.dead_zone_negative_fraction = v;
-    } else if (u.name == "dead_zone_positive_fraction") {
-      p.valve.dead_zone_fraction = v;
-    } else if (u.name == "dead_zone_negative_fraction") {
-      p.valve.dead_zone_negative_fraction = v;
-    } else if (u.name == "hysteresis_fraction") {
-      p.valve.hysteresis_fraction = v;
-    } else if (u.name == "static_excess_n") {
-      p.friction.static_n = p.friction.coulomb_n + v;
-    } else if (u.name == "viscous_n_s_per_m") {
-      p.friction.viscous_n_s_per_m = v;
-    } else if (u.name == "exhaust_edge_ratio") {
-      p.valve.exhaust_edge_ratio = v;
-    } else if (u.name == "null_offset_v") {
-      p.valve.null_offset_v = v;
-    } else if (u.name == "polytropic_exponent") {
-      p.thermo.polytropic_exponent = v;
-    } else {
-      throw InputError("ApplyUnknowns: unknown '" + u.name + "'");
-    }
+    FieldOf(u.name, "ApplyUnknowns").write(p, v);
   }
   pneumatics::Validate(p);
   return p;

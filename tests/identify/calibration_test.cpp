@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "pneumarm/config/yaml_section.hpp"
 #include "pneumarm/experiment/metrics.hpp"
 #include "pneumarm/experiment/runner.hpp"
+#include "pneumarm/identify/piston_fit.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/pneumatics/valve.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
@@ -41,6 +43,46 @@ TEST(Calibration, AtMostFiveUnknownsEachStartingInsideItsBounds) {
     EXPECT_LE(x.start, x.upper) << x.name;
     EXPECT_FALSE(x.bounds_source.empty()) << x.name;
   }
+}
+
+// the one table of unknowns: every entry written into a profile reads back as written
+// (the same value, bit for bit up to the ratios' rounding), its key names a profile key,
+// and every unknown of either calibration set and of the piston fit is in it
+TEST(Calibration, EveryUnknownFieldWrittenThenReadRoundTrips) {
+  const pneumatics::ActuatorParams base;
+  const std::vector<UnknownField>& fields = UnknownFields();
+  ASSERT_GE(fields.size(), 13u);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const UnknownField& f = fields[i];
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(fields[j].name, f.name) << "named twice";
+    EXPECT_FALSE(f.keys.empty()) << f.name;
+    // a value away from the base's own, so that a write to the wrong field shows
+    const double before = f.read(base, base);
+    const double value = before == 0.0 ? 0.0123 : 0.8 * before;
+    pneumatics::ActuatorParams p = base;
+    f.write(p, value);
+    EXPECT_NEAR(f.read(p, base), value, 1e-12 * std::abs(value)) << f.name;
+    EXPECT_NE(f.read(p, base), before) << f.name;
+    // and through the two functions that use the table
+    const CalibrationUnknown u{f.name, "-", -1e9, 1e9, value, "test"};
+    const std::vector<FixedUnknown> stated =
+        StatedFromProfile({u}, ApplyUnknowns(base, {u}, {value}), base, "rig.yaml");
+    ASSERT_EQ(stated.size(), 1u);
+    EXPECT_NEAR(stated[0].value, value, 1e-12 * std::abs(value)) << f.name;
+    EXPECT_EQ(stated[0].source, "rig.yaml: pneumatics." + f.keys);
+  }
+  std::vector<CalibrationUnknown> all = RigUnknowns();
+  for (const CalibrationUnknown& u : RigUnknownsWithHysteresis()) all.push_back(u);
+  for (const CalibrationUnknown& u : PistonUnknowns(base)) all.push_back(u);
+  for (const CalibrationUnknown& u : PistonOptionalUnknowns(base)) all.push_back(u);
+  for (const CalibrationUnknown& u : all) {
+    EXPECT_TRUE(std::any_of(fields.begin(), fields.end(),
+                            [&](const UnknownField& f) { return f.name == u.name; }))
+        << u.name;
+  }
+  const CalibrationUnknown stray{"viscous_gain", "-", 0.0, 1.0, 0.5, "test"};
+  EXPECT_THROW(StatedFromProfile({stray}, base, base, "rig.yaml"), InputError);
+  EXPECT_THROW(ApplyUnknowns(base, {stray}, {0.5}), InputError);
 }
 
 TEST(Calibration, FlowGainScaleScalesTheValveGainAndKeepsTheCentredEquilibrium) {

@@ -62,9 +62,26 @@ std::vector<FixedUnknown> SelectFixed(const std::vector<CalibrationUnknown>& unk
                                       const std::vector<std::string>& names,
                                       const std::vector<FixedUnknown>& stated);
 
+// how one unknown reaches the actuator's parameters: ApplyUnknowns writes it,
+// StatedFromProfile reads it back, both from this one table, so an unknown cannot be
+// added to the one and forgotten in the other
+struct UnknownField {
+  std::string name;  // a CalibrationUnknown's name, e.g. "coulomb_n"
+  // the unknown's value [its unit] in `from`; a scale (flow_gain_scale) relative to `base`
+  double (*read)(const pneumatics::ActuatorParams& from, const pneumatics::ActuatorParams& base);
+  // `p` with the unknown at `value`; a scale multiplies p's own values, F_c keeps p's
+  // F_s / F_c, and static_to_coulomb_ratio and static_excess_n act on p's F_c
+  void (*write)(pneumatics::ActuatorParams& p, double value);
+  std::string keys;  // the profile's key(s) under pneumatics. it reads, for the source text
+};
+
+// every unknown ApplyUnknowns and StatedFromProfile know, in no particular order
+const std::vector<UnknownField>& UnknownFields();
+
 // every one of `unknowns` read off the actuator `from` of a robot profile (for example one
 // `pneumarm identify` wrote from a rig's logs) named `file`, the flow gain scale as its
-// sonic conductance over `base`'s; each value's source names the file and the key
+// sonic conductance over `base`'s (UnknownFields()' read); each value's source names the
+// file and the key; throws InputError for a name the table lacks
 std::vector<FixedUnknown> StatedFromProfile(const std::vector<CalibrationUnknown>& unknowns,
                                             const pneumatics::ActuatorParams& from,
                                             const pneumatics::ActuatorParams& base,
