@@ -113,7 +113,7 @@ if(PNEUMARM_BUILD_PYTHON)
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${python_test}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(python.${stem} PROPERTIES TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PNEUMARM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PNEUMARM_BINARY_DIR=${CMAKE_BINARY_DIR};TEST_TMPDIR=${CMAKE_BINARY_DIR}/test_tmp;MPLBACKEND=Agg")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PNEUMARM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PNEUMARM_BINARY_DIR=${CMAKE_BINARY_DIR};TEST_TMPDIR=${CMAKE_BINARY_DIR}/test_tmp;MPLBACKEND=Agg;PNEUMARM_EXAMPLE_PLUGIN=$<TARGET_FILE:pneumarm_example_plugin>")
   endforeach()
   # the installed package: `cmake --install` puts it where the interpreter imports it
   add_test(NAME install.python_package_imports_from_the_installed_prefix

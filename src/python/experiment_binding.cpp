@@ -17,6 +17,7 @@
 
 #include "bindings.hpp"
 #include "pneumarm/config/atomic_file.hpp"
+#include "pneumarm/control/plugin_library.hpp"
 #include "pneumarm/experiment/experiment_spec.hpp"
 #include "pneumarm/input_error.hpp"
 #include "pneumarm/spec/field_paths.hpp"
@@ -64,9 +65,66 @@ py::object ValueOf(const spec::FlatField& f) {
                             "the YAML file");
 }
 
+// a plugin controller's parameters (controller.params.<name>): declared by its library,
+// not by the schema, so read off the library's table; `params` (the section) is only a
+// plugin's
+bool IsPluginSection(Part part, const std::string& path) {
+  return part == Part::kExperiment && path + "." == experiment::kPluginParameters;
+}
+
+// the loaded library of a plugin controller; throws AttributeError naming `path` for
+// another law
+std::shared_ptr<const control::PluginLibrary> PluginOf(const ExperimentSpec& e,
+                                                        const std::string& path) {
+  if (e.controller != control::ControllerKind::kPlugin) {
+    throw py::attribute_error(path + ": only a plugin controller has parameters (controller.type "
+                              "is " + experiment::ControllerName(e.controller) + ")");
+  }
+  std::shared_ptr<const control::PluginLibrary> library;
+  CallLibrary([&] { library = control::PluginLibrary::Open(e.plugin.library); });
+  return library;
+}
+
+// the names the plugin declares, for a message
+std::string DeclaredNames(const pneumarm_plugin_table& t) {
+  std::string names;
+  for (std::size_t i = 0; i < t.param_count; ++i) {
+    names += std::string(i == 0 ? "" : ", ") + t.params[i].name;
+  }
+  return names;
+}
+
+// the index of the parameter `name` in the plugin's table; throws `Error` (AttributeError
+// for a read, InputError for a set) naming the path and what the plugin declares
+template <typename Error>
+std::size_t PluginParameterIndex(const pneumarm_plugin_table& t, const std::string& name,
+                                 const std::string& origin) {
+  for (std::size_t i = 0; i < t.param_count; ++i) {
+    if (name == t.params[i].name) return i;
+  }
+  throw Error(origin + std::string(experiment::kPluginParameters) + name + ": plugin '" +
+              t.name + "' declares no such parameter (it declares: " + DeclaredNames(t) + ")");
+}
+
+// a plugin parameter's value as the run has it (the file's, or the declared default)
+py::object PluginParameter(const ExperimentSpec& e, const std::string& path) {
+  const std::shared_ptr<const control::PluginLibrary> library = PluginOf(e, path);
+  const pneumarm_plugin_table& t = library->table();
+  const std::size_t i = PluginParameterIndex<py::attribute_error>(
+      t, path.substr(std::string(experiment::kPluginParameters).size()), "");
+  return py::float_(i < e.plugin.params.size() ? e.plugin.params[i] : t.params[i].default_value);
+}
+
 // the key at `path`, or the section view under it
 py::object Get(py::object owner, Part part, const std::string& path) {
   const ExperimentSpec& e = owner.cast<const ExperimentSpec&>();
+  if (IsPluginSection(part, path)) {
+    PluginOf(e, path);
+    return py::cast(SectionView{owner, part, path + "."});
+  }
+  if (part == Part::kExperiment && experiment::IsPluginParameter(path)) {
+    return PluginParameter(e, path);
+  }
   const std::vector<spec::FlatField> fields = Fields(e, part);
   for (const spec::FlatField& f : fields) {
     if (f.path == path) return ValueOf(f);
@@ -95,6 +153,15 @@ YAML::Node Scalar(py::handle value) {
 // following it) and resolves the run again (its checks against the model included); the
 // experiment is unchanged if refused
 void Set(ExperimentSpec& e, Part part, const std::string& path, py::handle value) {
+  if (part == Part::kExperiment && experiment::IsPluginParameter(path)) {
+    // a name the plugin does not declare: one message naming the file and the path
+    const std::shared_ptr<const control::PluginLibrary> library = PluginOf(e, path);
+    CallLibrary([&] {
+      PluginParameterIndex<InputError>(
+          library->table(), path.substr(std::string(experiment::kPluginParameters).size()),
+          e.file.string() + ": ");
+    });
+  }
   const experiment::KeyValues set{
       {{part == Part::kExperiment ? path : "robot." + path, Scalar(value)}}, e.file.string()};
   CallLibrary([&] {
@@ -123,6 +190,25 @@ py::dict KeyInfo(const spec::FlatField& f) {
 // the declared keys of a part under `prefix`, with their declarations
 py::list Keys(const ExperimentSpec& e, Part part, const std::string& prefix) {
   py::list out;
+  if (part == Part::kExperiment && prefix == experiment::kPluginParameters) {
+    // the plugin's declarations, as its reader checks them
+    const std::shared_ptr<const control::PluginLibrary> library = PluginOf(e, "controller.params");
+    const pneumarm_plugin_table& t = library->table();
+    for (std::size_t i = 0; i < t.param_count; ++i) {
+      const pneumarm_plugin_param& d = t.params[i];
+      py::dict k;
+      k["path"] = prefix + d.name;
+      k["unit"] = std::string(d.unit);
+      k["min"] = d.min;
+      k["max"] = d.max;
+      k["range_reason"] = std::string("the range plugin '") + t.name + "' declares";
+      k["doc"] = std::string(d.doc);
+      k["origin"] = spec::OriginName(spec::Origin::kSetting);
+      k["value"] = PluginParameter(e, prefix + d.name);
+      out.append(k);
+    }
+    return out;
+  }
   for (const spec::FlatField& f : Fields(e, part)) {
     if (f.path.compare(0, prefix.size(), prefix) == 0) out.append(KeyInfo(f));
   }
@@ -132,6 +218,13 @@ py::list Keys(const ExperimentSpec& e, Part part, const std::string& prefix) {
 // the top-level names under `prefix`, for dir()
 py::list Names(const ExperimentSpec& e, Part part, const std::string& prefix) {
   py::list out;
+  if (part == Part::kExperiment && prefix == experiment::kPluginParameters) {
+    const std::shared_ptr<const control::PluginLibrary> library = PluginOf(e, "controller.params");
+    for (std::size_t i = 0; i < library->table().param_count; ++i) {
+      out.append(library->table().params[i].name);
+    }
+    return out;
+  }
   std::string last;
   for (const spec::FlatField& f : Fields(e, part)) {
     if (f.path.compare(0, prefix.size(), prefix) != 0) continue;

@@ -12,6 +12,9 @@ SOURCE_DIR = pathlib.Path(os.environ.get("PNEUMARM_SOURCE_DIR", pathlib.Path(__f
 BINARY_DIR = pathlib.Path(os.environ.get("PNEUMARM_BINARY_DIR", SOURCE_DIR / "build"))
 EXPERIMENTS = SOURCE_DIR / "config" / "experiments"
 CLI = BINARY_DIR / "bin" / "pneumarm"
+# the example controller plugin (docs/examples/plugin), built in the tree
+EXAMPLE_PLUGIN = pathlib.Path(os.environ.get(
+    "PNEUMARM_EXAMPLE_PLUGIN", BINARY_DIR / "tests" / "libpneumarm_example_plugin.so"))
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ to the same run."""
 import pytest
 
 import pneumarm
-from conftest import EXPERIMENTS, SOURCE_DIR
+from conftest import EXAMPLE_PLUGIN, EXPERIMENTS, SOURCE_DIR
 
 
 def load(name="mass_134_spva"):
@@ -105,3 +105,55 @@ def test_the_p_to_b_dead_zone_follows_as_in_the_file_and_as_set_on_the_command_l
     e.save(tmp / "saved2.yaml", robot_path=tmp / "saved_robot2.yaml")
     again = pneumarm.load_experiment(str(tmp / "saved2.yaml"))
     assert again.robot.pneumatics.valve.dead_zone_negative_fraction == 0.03
+
+
+def plugin_experiment(tmp, params="{gain_scale: 1}"):
+    """mass_134_ppva.yaml, 0.5 s, with the example plugin's law in place of ppva."""
+    text = (EXPERIMENTS / "mass_134_ppva.yaml").read_text()
+    text = text.replace("duration_s: 60", "duration_s: 0.5").replace(
+        "  type: ppva\n", "  type: plugin\n  library: %s\n  params: %s\n" % (EXAMPLE_PLUGIN, params))
+    path = tmp / ("plugin_%d.yaml" % len(list(tmp.iterdir())))
+    path.write_text(text)
+    return pneumarm.load_experiment(str(path))
+
+
+def test_a_plugins_parameters_are_read_and_set_by_their_names_as_its_library_declares_them(tmp):
+    e = plugin_experiment(tmp)
+    # the file's value, and the library's default for the one the file leaves out
+    assert e.controller.params.gain_scale == 1.0
+    assert e.controller.params.feedforward_scale == 1.0
+    assert sorted(dir(e.controller.params)) == ["feedforward_scale", "gain_scale"]
+    info = {k["path"]: k for k in e.controller.params.keys()}
+    assert info["controller.params.gain_scale"]["min"] == 0.25
+    assert info["controller.params.gain_scale"]["max"] == 4.0
+    assert "pva_ff" in info["controller.params.gain_scale"]["range_reason"]
+    nominal = pneumarm.run(e).log.tobytes()
+    # set from Python: the run of the file that says so, byte for byte (--set's path)
+    e.controller.params.gain_scale = 2
+    assert e.controller.params.gain_scale == 2.0
+    doubled = plugin_experiment(tmp, "{gain_scale: 2}")
+    assert pneumarm.run(e).log.tobytes() == pneumarm.run(doubled).log.tobytes() != nominal
+    # and saved with the document
+    e.save(tmp / "saved.yaml")
+    assert pneumarm.load_experiment(str(tmp / "saved.yaml")).controller.params.gain_scale == 2.0
+
+
+def test_a_plugin_parameter_the_library_does_not_declare_or_out_of_its_range_is_refused(tmp):
+    e = plugin_experiment(tmp)
+    # an unknown name: one InputError naming the file, the path and the declared names
+    with pytest.raises(pneumarm.InputError) as refused:
+        e.controller.params.no_such = 1
+    message = str(refused.value)
+    assert message.startswith(str(e.file) + ": controller.params.no_such: ")
+    assert "gain_scale, feedforward_scale" in message and message.count(str(e.file)) == 1
+    with pytest.raises(AttributeError, match="controller.params.no_such"):
+        e.controller.params.no_such
+    # a value outside the declared range, as the reader says it
+    with pytest.raises(pneumarm.InputError, match=r"controller.params.gain_scale: expected a "
+                                                  r"number in \[0.25, 4\]"):
+        e.controller.params.gain_scale = 9
+    assert e.controller.params.gain_scale == 1.0
+    # a law that is no plugin has none
+    spva = load()
+    with pytest.raises(AttributeError, match="only a plugin controller"):
+        spva.controller.params
