@@ -89,11 +89,12 @@ int RunSlurm(const Options& o, const sweep::SweepSpec& s) {
   return 0;
 }
 
-// merges the shard folders into `out` (replaced when complete); `option` names `out`
+// merges the shard folders into `out` (replaced when complete); `option` names `out`;
+// `records` go into it with the table (a job array's DIR/result: the tasks' set.yaml)
 void Gather(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
-            const std::string& option) {
+            const std::string& option, config::FolderRecords records = {}) {
   const sweep::ResultsTable table = sweep::GatherShards(dirs);
-  config::StagingDir staged(out, option, "sweep gather", dirs);
+  config::StagingDir staged(out, option, "sweep gather", dirs, std::move(records));
   sweep::WriteTable(staged.path(), table);
   staged.Commit();
   std::printf("%s: %zu cases gathered from %zu shards -> %s\n", table.sweep.c_str(),
@@ -140,7 +141,8 @@ int RunLocal(const Options& o, const sweep::SweepSpec& s) {
   if (task && sweep::MarkShardDone(o.job_dir, o.job_id, shard.index, shard.count)) {
     std::vector<std::filesystem::path> shards;
     for (std::size_t k = 1; k <= shard.count; ++k) shards.push_back(sweep::ShardDir(o.job_dir, k));
-    Gather(shards, sweep::ResultDir(o.job_dir), "--job-dir");
+    // the gathered folder records the job's --set values as each shard's does
+    Gather(shards, sweep::ResultDir(o.job_dir), "--job-dir", o.set.Records(s.file));
   }
   return 0;
 }

@@ -175,12 +175,15 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskLeavesNoResult) {
   if (!why.empty()) GTEST_SKIP() << "no single-node Slurm cluster here: " << why;
 
   const std::filesystem::path root = pneumarm::testing::FreshTempDir("slurm_cluster_sweep");
-  const testing::CommandResult local =
-      testing::RunPneumarm("sweep " + kSmoke + " --out " + (root / "local").string() + " --jobs 2");
+  // both with a --set that leaves the cases as they are (the smoke sweep is a grid), so
+  // that the gathered folder must carry the set.yaml every shard folder has
+  const std::string set = " --set design=grid";
+  const testing::CommandResult local = testing::RunPneumarm(
+      "sweep " + kSmoke + " --out " + (root / "local").string() + " --jobs 2" + set);
   ASSERT_EQ(local.exit_code, 0) << local.out;
   const testing::CommandResult slurm = testing::RunPneumarm(
       "sweep " + kSmoke + " --slurm --array 3 --submit --wait --wait-timeout 240 --out " +
-      (root / "slurm").string());
+      (root / "slurm").string() + set);
   std::string logs;
   for (const char* log : {"shard-1.out", "shard-2.out", "shard-3.out"}) {
     logs += pneumarm::testing::ReadText(root / "slurm" / "logs" / log);
@@ -193,6 +196,14 @@ TEST(SlurmCluster, GatheredArrayEqualsTheLocalRunAndAFailedTaskLeavesNoResult) {
   EXPECT_EQ(pneumarm::testing::ReadText(result / "results.csv"), pneumarm::testing::ReadText(root / "local" / "results.csv"));
   EXPECT_EQ(pneumarm::testing::ReadText(result / "summary.json"), pneumarm::testing::ReadText(root / "local" / "summary.json"));
   EXPECT_TRUE(ReadTable(root / "slurm" / "shards" / "2").claimed);
+  // the --set record: in the gathered folder as in each shard's and the local run's
+  const std::string record = pneumarm::testing::ReadText(root / "local" / "set.yaml");
+  EXPECT_NE(record.find("design: grid"), std::string::npos) << record;
+  EXPECT_EQ(pneumarm::testing::ReadText(result / "set.yaml"), record);
+  for (const char* shard : {"1", "2", "3"}) {
+    EXPECT_EQ(pneumarm::testing::ReadText(root / "slurm" / "shards" / shard / "set.yaml"), record)
+        << shard;
+  }
 
   // the wait returns when the result appears, not at its next poll of scontrol (here
   // never: the poll interval is a day)
