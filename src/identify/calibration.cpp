@@ -680,11 +680,10 @@ IdentifiabilityReport ProfileIdentifiability(
   report.objective = centre.objective;
   report.at_report_seeds = Evaluate(specs, unknowns, values, paper, report_seeds);
   const std::vector<double>& j = report.at_report_seeds.seed_objectives;
-  double mean = 0.0;
-  for (double x : j) mean += x / static_cast<double>(j.size());
-  double squares = 0.0;
-  for (double x : j) squares += (x - mean) * (x - mean);
-  report.seed_sd = std::sqrt(squares / static_cast<double>(j.size() - 1));
+  const experiment::SeedSpread spread = experiment::SpreadOf(j);
+  // a seed whose objective is not finite (a zero figure) leaves the seed noise undefined,
+  // not measured over the others
+  report.seed_sd = spread.n == j.size() ? spread.sd : std::numeric_limits<double>::quiet_NaN();
   report.seed_noise = report.seed_sd / std::sqrt(static_cast<double>(search_seeds.size()));
   if (progress) {
     char line[200];
