@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace pneumarm::identify {
@@ -183,6 +184,48 @@ FitUncertainty EstimateFitUncertainty(const std::vector<ClusterScore>& whole,
     out.mismatch_variance = out.mismatch_variance.cwiseMax(out.splits.back().variance);
   }
   return out;
+}
+
+double MinimaCostTolerance(double noise_variance_per_residual) {
+  return 2.0 * kMinimaNoiseMultiple * kMinimaNoiseMultiple *
+         std::max(noise_variance_per_residual, 0.0);
+}
+
+MinimaSpread EstimateMinimaSpread(const std::vector<FitMinimum>& minima, double tolerance) {
+  MinimaSpread out;
+  out.nearest_outside = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < minima.size(); ++k) {
+    if (std::isfinite(minima[k].cost) &&
+        (out.least < 0 || minima[k].cost < minima[static_cast<std::size_t>(out.least)].cost)) {
+      out.least = static_cast<int>(k);
+    }
+  }
+  if (out.least < 0) return out;
+  const FitMinimum& best = minima[static_cast<std::size_t>(out.least)];
+  out.variance = Eigen::VectorXd::Zero(best.theta.size());
+  for (const FitMinimum& m : minima) {
+    if (!std::isfinite(m.cost) || m.theta.size() != best.theta.size()) continue;
+    const double gap = m.cost - best.cost;
+    if (gap <= tolerance) {
+      out.deviations.push_back(m.theta - best.theta);
+      out.variance += out.deviations.back().cwiseAbs2();
+      ++out.within;
+    } else {
+      out.nearest_outside =
+          std::min(out.nearest_outside, tolerance > 0.0 ? gap / tolerance
+                                                        : std::numeric_limits<double>::infinity());
+    }
+  }
+  out.variance /= static_cast<double>(out.within);
+  return out;
+}
+
+double MinimaVarianceOf(const MinimaSpread& spread, const Eigen::VectorXd& w) {
+  double sum = 0.0;
+  for (const Eigen::VectorXd& d : spread.deviations) {
+    if (d.size() == w.size()) sum += w.dot(d) * w.dot(d);
+  }
+  return spread.deviations.empty() ? 0.0 : sum / static_cast<double>(spread.deviations.size());
 }
 
 }  // namespace pneumarm::identify

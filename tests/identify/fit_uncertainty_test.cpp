@@ -11,9 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include <unsupported/Eigen/Polynomials>
 
 namespace pneumarm::identify {
 namespace {
@@ -204,6 +207,101 @@ TEST(FitUncertainty, AModelThatDescribesItsDataKeepsItsIntervalsNarrow) {
   EXPECT_GE(held, 0.93 * fits);
   EXPECT_GE(held, held_sandwich);
   EXPECT_LT(widening / fits, 1.3);
+}
+
+// a problem with two minima known in closed form: rows y = theta^2 x (channel A) and
+// y = theta z (channel B, of weight `weight`), truth theta = -1, with noise. The cost
+// 0.5 [sum (theta^2 x - y)^2 + sum (theta z - y)^2] is a quartic in theta: its
+// stationary points are the real roots of the cubic derivative, the minima those of
+// positive curvature. With weight 0 the sign of theta is unseen: two minima of equal cost
+// at +-|theta|; channel B lifts the one near +1 by about 2 weight^2 sum z^2
+struct TwoMinima {
+  std::vector<FitMinimum> minima;  // by theta, ascending
+  std::vector<double> curvature;   // the cost's second derivative at each
+  double noise = 0.0;
+};
+TwoMinima TwoMinimaProblem(double weight, double noise, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, noise);
+  // sums of the cost 0.5 sum (theta^2 x - y)^2 + 0.5 sum (theta z - y)^2
+  double sxx = 0.0, sxy = 0.0, szz = 0.0, szy = 0.0, syy = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double x = 0.5 + k / 200.0, z = weight * x;
+    const double ya = x + n(rng), yb = -z + n(rng);  // theta = -1
+    sxx += x * x, sxy += x * ya, szz += z * z, szy += z * yb, syy += ya * ya + yb * yb;
+  }
+  const auto cost = [&](double t) {
+    return 0.5 * (t * t * t * t * sxx - 2.0 * t * t * sxy + t * t * szz - 2.0 * t * szy + syy);
+  };
+  // d cost / d theta = 2 sxx theta^3 + (szz - 2 sxy) theta - szy
+  Eigen::Vector4d coefficients(-szy, szz - 2.0 * sxy, 0.0, 2.0 * sxx);
+  Eigen::PolynomialSolver<double, 3> solver(coefficients);
+  std::vector<double> roots;
+  solver.realRoots(roots);
+  std::sort(roots.begin(), roots.end());
+  TwoMinima out;
+  out.noise = noise;
+  for (double t : roots) {
+    const double c2 = 6.0 * sxx * t * t + szz - 2.0 * sxy;
+    if (c2 <= 0.0) continue;
+    out.minima.push_back(FitMinimum{cost(t), Eigen::VectorXd::Constant(1, t)});
+    out.curvature.push_back(c2);
+  }
+  return out;
+}
+
+TEST(FitUncertainty, TwoMinimaWithinTheNoiseWidenTheKeptOnesIntervalToTheOther) {
+  std::mt19937_64 rng(3);
+  const double noise = 0.05;
+  const TwoMinima p = TwoMinimaProblem(0.0, noise, rng);
+  ASSERT_EQ(p.minima.size(), 2u);
+  // the two of equal cost at -+|theta|; the fit kept the one near +1 (found first)
+  EXPECT_NEAR(p.minima[0].cost, p.minima[1].cost, 1e-9 * p.minima[0].cost);
+  const std::vector<FitMinimum> found = {p.minima[1], p.minima[0]};
+  const double kept = found[0].theta(0), truth = -1.0;
+  // its local interval (white noise: sigma^2 / curvature) lies far from the truth
+  const double local = noise / std::sqrt(p.curvature[1]);
+  EXPECT_GT(std::abs(kept - truth), 100.0 * local);
+  const MinimaSpread spread = EstimateMinimaSpread(found, MinimaCostTolerance(noise * noise));
+  EXPECT_EQ(spread.least, 0);
+  EXPECT_EQ(spread.within, 2);
+  // the mean square distance of the two from the kept: (2 |theta|)^2 / 2
+  EXPECT_NEAR(spread.variance(0), 2.0 * kept * kept, 1e-12);
+  const double total = std::hypot(local, std::sqrt(spread.variance(0)));
+  EXPECT_LE(std::abs(kept - truth), 1.96 * total);
+  EXPECT_TRUE(std::isinf(spread.nearest_outside));
+}
+
+TEST(FitUncertainty, AMinimumAboveTheNoiseOfTheLeastAddsNothing) {
+  const double noise = 0.05, sigma2 = noise * noise;
+  const double tolerance = MinimaCostTolerance(sigma2);
+  EXPECT_NEAR(tolerance, 2.0 * 1.96 * 1.96 * sigma2, 1e-15);
+  // channel B's weight sets the other minimum's cost above the least: where the gap is
+  // below the tolerance the two count, above it the part is zero and the least is the
+  // minimum near the truth
+  int within = 0, outside = 0;
+  for (double weight : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1}) {
+    std::mt19937_64 rng(4);
+    const TwoMinima p = TwoMinimaProblem(weight, noise, rng);
+    ASSERT_EQ(p.minima.size(), 2u) << weight;
+    const MinimaSpread spread = EstimateMinimaSpread(p.minima, tolerance);
+    const double gap = std::abs(p.minima[1].cost - p.minima[0].cost);
+    const int least = p.minima[0].cost < p.minima[1].cost ? 0 : 1;
+    EXPECT_EQ(spread.least, least);
+    if (gap <= tolerance) {
+      ++within;
+      EXPECT_EQ(spread.within, 2) << weight;
+      EXPECT_GT(spread.variance(0), 1.0) << weight;  // (2 |theta|)^2 / 2, about 2
+    } else {
+      ++outside;
+      EXPECT_EQ(spread.within, 1) << weight;
+      EXPECT_EQ(spread.variance(0), 0.0) << weight;
+      EXPECT_NEAR(spread.nearest_outside, gap / tolerance, 1e-9 * gap / tolerance);
+      EXPECT_LT(p.minima[least].theta(0), 0.0);  // the least is the truth's
+    }
+  }
+  // both verdicts met over the weights (else the problem does not test the tolerance)
+  EXPECT_GE(within, 1);
+  EXPECT_GE(outside, 1);
 }
 
 }  // namespace

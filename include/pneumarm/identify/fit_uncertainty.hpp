@@ -88,6 +88,50 @@ inline constexpr double kMismatchNoiseMultiple = 1.96;
 FitUncertainty EstimateFitUncertainty(const std::vector<ClusterScore>& whole,
                                       const std::vector<DataSplit>& splits);
 
+// a minimum a fit ended in from one of its starts (the first fit, each restart, each
+// probe about the kept minimum): its cost and parameters [the fit's (scaled) units]
+struct FitMinimum {
+  double cost = 0.0;  // 0.5 sum of squared residuals [-]
+  Eigen::VectorXd theta;
+};
+
+// two minima are within the noise of each other when their costs differ by less than
+// the noise makes of the difference. Two fits of the same rows whose predictions differ
+// by d (per residual) differ in cost by Delta = 0.5 |d|^2 - d'e, e the sensors' noise of
+// variance sigma^2 per residual: Delta's noise is sigma |d| = sigma sqrt(2 Delta) (the
+// model part), so a Delta below kMinimaNoiseMultiple sigma sqrt(2 Delta), that is
+// Delta < 2 kMinimaNoiseMultiple^2 sigma^2, is one the noise alone gives (in its 5 %
+// tail at 1.96); 2 Delta / sigma^2 < 15.4 is the likelihood ratio test of the two at
+// about 5 % with 7 parameters (chi^2(7) 95 %: 14.1). White noise assumed: residuals
+// correlated along a segment make the true tolerance larger
+inline constexpr double kMinimaNoiseMultiple = 1.96;
+
+// the cost difference within the noise [the cost's units], from the noise's variance
+// per residual in the cost's units (the noise floor's cost 2 C_0 / N over its N residuals)
+double MinimaCostTolerance(double noise_variance_per_residual);
+
+// the multiple-minima part: of the minima whose cost lies within `tolerance` of the
+// least's (the least among them, at zero distance), the mean squared distance of their
+// parameters from the least's, per parameter. It is the variance about the kept estimate
+// of a choice among minima the data cannot tell apart, each as likely: where two are
+// within the noise, the kept one's interval reaches the other (its half-width t
+// |d| / sqrt(2) > |d| for t > 1.41)
+struct MinimaSpread {
+  Eigen::VectorXd variance;  // per parameter [scaled units squared]
+  // the minima within the tolerance, each one's parameters less the least's (the least's
+  // own, zero, among them): a combination w's variance is the mean of (w' d)^2
+  std::vector<Eigen::VectorXd> deviations;
+  int within = 0;            // the minima within the tolerance, the least included
+  int least = -1;            // the index of the least cost (-1: no minimum)
+  // the least cost gap above the least's of a minimum outside the tolerance, over the
+  // tolerance (infinity where there is none) [-]
+  double nearest_outside = 0.0;
+};
+MinimaSpread EstimateMinimaSpread(const std::vector<FitMinimum>& minima, double tolerance);
+// the multiple-minima variance of the combination w' theta (scaled units): the mean of
+// (w' d)^2 over the minima within the tolerance
+double MinimaVarianceOf(const MinimaSpread& spread, const Eigen::VectorXd& w);
+
 // the clusters split by a per-cluster flag (true: the first part), grouped by part
 DataSplit SplitOfClusters(const std::string& name, const std::vector<ClusterScore>& whole,
                           const std::vector<bool>& in_first);
