@@ -55,6 +55,7 @@ nlohmann::ordered_json PartsJson(const IntervalParts& p) {
           {"std_error_sandwich", p.sandwich},
           {"std_error_jackknife", p.jackknife},
           {"std_error_mismatch", p.mismatch},
+          {"std_error_minima", p.minima},
           {"mismatch_by_split", by_split},
           {"mismatch_dominates", p.mismatch_dominates}};
 }
@@ -62,9 +63,10 @@ nlohmann::ordered_json PartsJson(const IntervalParts& p) {
 // the interval's parts in the text: the robust and the mismatch half-widths, and a flag
 // where the mismatch part dominates (empty for a fit without a mismatch part)
 std::string PartsText(const IntervalParts& p, double t) {
-  if (p.mismatch <= 0.0) return "";
-  return Printf("  [robust +- %.2g, mismatch +- %.2g%s]", t * p.robust, t * p.mismatch,
-                p.mismatch_dominates ? ": MISMATCH DOMINATES" : "");
+  if (p.mismatch <= 0.0 && p.minima <= 0.0) return "";
+  const std::string minima = p.minima > 0.0 ? Printf(", minima +- %.2g", t * p.minima) : "";
+  return Printf("  [robust +- %.2g, mismatch +- %.2g%s%s]", t * p.robust, t * p.mismatch,
+                minima.c_str(), p.mismatch_dominates ? ": MISMATCH DOMINATES" : "");
 }
 
 nlohmann::ordered_json ModelJson(const control::LinearModel& m) {
@@ -367,7 +369,10 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
       "rows slower against faster than the median speed, commands smaller against larger than "
       "the median, extending against retracting, first against second half) of the distance "
       "between the full estimate and each part's one-step estimate beyond 1.96 x its noise; "
-      "ci95_robust without the mismatch part. No split sees a bias every part shares equally";
+      "ci95_robust without the mismatch part. No split sees a bias every part shares equally. "
+      "Where the first fit and its restarts ended in minima whose costs lie within the noise of "
+      "the least's (below noise_floor.minima.tolerance), std_error_total holds in quadrature "
+      "their spread about the kept estimate, std_error_minima";
   nlohmann::ordered_json optional = nlohmann::ordered_json::array();
   for (const OptionalUnknown& o : f.optional) {
     optional.push_back({{"name", o.name},
@@ -415,6 +420,20 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                       {"restarts", f.restarts},
                       {"restart_kept", f.restart_kept},
                       {"model_mismatch", f.cost_mismatch}};
+  {
+    // the minima the first fit and its restarts ended in, their costs over the floor
+    nlohmann::ordered_json costs = nlohmann::ordered_json::array();
+    for (const PistonFit::Minimum& m : f.minima) {
+      costs.push_back(f.noise_floor_cost > 0.0 ? m.cost / f.noise_floor_cost : 0.0);
+    }
+    j["noise_floor"]["minima"] = {
+        {"cost_ratios", costs},
+        {"tolerance", f.minima_tolerance},
+        {"within_noise", f.minima_within},
+        {"nearest_outside_over_tolerance", std::isfinite(f.minima_nearest_outside)
+                                               ? nlohmann::ordered_json(f.minima_nearest_outside)
+                                               : nlohmann::ordered_json(nullptr)}};
+  }
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   j["iterations"] = f.iterations;
@@ -490,6 +509,11 @@ std::string PistonReportText(const PistonReport& r) {
               f.cost_mismatch ? ": MODEL MISMATCH, the residuals are not the sensors' noise and "
                                 "the intervals do not hold"
                               : "");
+  if (f.minima.size() > 1) {
+    s += Printf("  minima of the first fit and its restarts: %d of %zu within the noise of the least "
+                "(cost difference below %.3g), their spread a part of each interval\n",
+                f.minima_within, f.minima.size(), f.minima_tolerance);
+  }
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

@@ -694,6 +694,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     fit.cost_ratio_first = from->cost_ratio_first;
     fit.restarts = from->restarts;
     fit.restart_kept = from->restart_kept;
+    fit.minima = from->minima;
   }
 
   // a fit far above the noise floor is a local minimum or a model that does not describe
@@ -705,8 +706,20 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   fit.noise_floor_cost =
       0.5 * rows *
       (y_noise * y_noise / (y_scale * y_scale) + 2.0 * p_noise * p_noise / (p_scale * p_scale));
+  // a minimum's record: its cost and estimates
+  const auto minimum_at = [&](double c) {
+    PistonFit::Minimum out;
+    out.cost = c;
+    for (int i = 0; i < nu; ++i) {
+      out.values.push_back(std::clamp(theta[i] * scale[i], fit.unknowns[i].lower,
+                                      fit.unknowns[i].upper));
+    }
+    out.delay_s = std::clamp(delay[0] * kDelayScale, 0.0, options.max_delay_s);
+    return out;
+  };
   if (from == nullptr) {
     fit.cost_ratio_first = fit.noise_floor_cost > 0.0 ? final_cost / fit.noise_floor_cost : 0.0;
+    fit.minima.push_back(minimum_at(final_cost));
   }
   if (from == nullptr && options.restarts > 0 &&
       final_cost > options.restart_cost_ratio * fit.noise_floor_cost) {
@@ -734,6 +747,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       }
       ++fit.restarts;
       const double c = profile_and_fit();
+      fit.minima.push_back(minimum_at(c));
       if (c < kept_cost) {
         kept_cost = c;
         kept = Kept{save(), delay[0], fit.delay_profile, converged};
@@ -895,6 +909,23 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       mismatch_by_split[k](index[i]) = u.splits[k].variance(i);
     }
   }
+  // the multiple-minima part: the minima of the first fit and its restarts (the first
+  // stage's unknowns are the first of every stage's; an unknown it lacks, and so the
+  // same in all, adds nothing) whose costs lie within the noise of the least's
+  std::vector<FitMinimum> found;
+  for (const PistonFit::Minimum& mm : fit.minima) {
+    FitMinimum f{mm.cost, Eigen::VectorXd::Zero(kP)};
+    for (int i = 0; i < nu && i < static_cast<int>(mm.values.size()); ++i) {
+      f.theta(i) = mm.values[i] / scale[i];
+    }
+    f.theta(nu) = mm.delay_s / kDelayScale;
+    found.push_back(std::move(f));
+  }
+  fit.minima_tolerance = MinimaCostTolerance(
+      m > 0.0 ? 2.0 * fit.noise_floor_cost / m : 0.0);
+  const MinimaSpread minima = EstimateMinimaSpread(found, fit.minima_tolerance);
+  fit.minima_within = minima.within;
+  fit.minima_nearest_outside = minima.nearest_outside;
   const double g = static_cast<double>(used.size());
   if (q > 0 && used.size() >= 2) fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, g - 1.0);
   const auto scale_of = [&](int i) { return i < nu ? scale[i] : kDelayScale; };
@@ -931,7 +962,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       }
       p.splits.push_back(sp);
     }
-    p.total = std::hypot(p.robust, p.mismatch);
+    p.minima = std::sqrt(std::max(MinimaVarianceOf(minima, w), 0.0));
+    p.total = std::sqrt(p.robust * p.robust + p.mismatch * p.mismatch + p.minima * p.minima);
     p.mismatch_dominates = p.mismatch > p.robust;
     return p;
   };

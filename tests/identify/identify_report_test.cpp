@@ -5,6 +5,8 @@
 #include "pneumarm/spec/robot_profile.hpp"
 
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
@@ -238,6 +240,43 @@ TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("coulomb_n                    = 25 +- 2 N  ["), std::string::npos) << text;
+}
+
+// the multiple-minima part is reported in the interval's parts (JSON and text), the
+// minima the restarts ended in under noise_floor.minima
+TEST(PistonReport, AnIntervalShowsItsMultipleMinimaPart) {
+  PistonReport r = PrbsPistonReport({1.0, 0.05, 0.05, 25.0, 15.0, 266.0},
+                                    {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0});
+  r.fit.t_quantile = 2.0;
+  for (std::size_t i = 0; i <= r.fit.unknowns.size(); ++i) {
+    IntervalParts p;
+    p.sandwich = p.jackknife = p.robust = p.total = i < r.fit.unknowns.size() ? r.fit.std_error[i] : 1e-5;
+    r.fit.interval.push_back(p);
+  }
+  IntervalParts& viscous = r.fit.interval[5];  // robust 10, minima 24: total 26
+  viscous.minima = 24.0;
+  viscous.total = 26.0;
+  r.fit.noise_floor_cost = 100.0;
+  r.fit.minima = {{150.0, {}, 0.0}, {71.0, {}, 0.0}, {70.0, {}, 0.0}};
+  r.fit.minima_tolerance = 0.5;
+  r.fit.minima_within = 2;
+  r.fit.minima_nearest_outside = 160.0;
+  const nlohmann::ordered_json j = PistonReportJson(r);
+  const auto& e = j["estimates"]["viscous_n_s_per_m"];
+  EXPECT_DOUBLE_EQ(e["interval"]["std_error_minima"].get<double>(), 24.0);
+  EXPECT_NEAR(e["ci95"][1].get<double>() - e["ci95"][0].get<double>(), 2.0 * 2.0 * 26.0, 1e-9);
+  EXPECT_DOUBLE_EQ(j["estimates"]["coulomb_n"]["interval"]["std_error_minima"].get<double>(), 0.0);
+  const auto& m = j["noise_floor"]["minima"];
+  EXPECT_EQ(m["within_noise"].get<int>(), 2);
+  ASSERT_EQ(m["cost_ratios"].size(), 3u);
+  EXPECT_DOUBLE_EQ(m["cost_ratios"][0].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(m["nearest_outside_over_tolerance"].get<double>(), 160.0);
+  const std::string text = PistonReportText(r);
+  EXPECT_NE(text.find("[robust +- 20, mismatch +- 0, minima +- 48]"), std::string::npos) << text;
+  EXPECT_NE(text.find("2 of 3 within the noise of the least"), std::string::npos) << text;
+  // none outside the tolerance: null, not a number
+  r.fit.minima_nearest_outside = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(PistonReportJson(r)["noise_floor"]["minima"]["nearest_outside_over_tolerance"].is_null());
 }
 
 // a fit whose cost stays above the restart ratio x the noise floor is flagged as a

@@ -75,6 +75,8 @@ struct CoverageTally {
   // those held by the cluster-robust sandwich alone (the intervals before the mismatch
   // part)
   std::array<int, kCoverageShown> covered_robust{};
+  // those held without the multiple-minima part (robust and mismatch in quadrature)
+  std::array<int, kCoverageShown> covered_without_minima{};
 
   // adds one rig's fit; prints each estimate, its interval and the truth
   void Add(const CoverageRig& rig, const identify::PistonFit& fit) {
@@ -88,24 +90,51 @@ struct CoverageTally {
       const double error = v - rig.truth[i];
       const bool holds = std::abs(error) <= half;
       const bool held_robust = std::abs(error) <= fit.t_quantile * parts.sandwich;
+      const bool held_without_minima =
+          std::abs(error) <= fit.t_quantile * std::hypot(parts.robust, parts.mismatch);
       ++counted[i];
       covered[i] += holds;
       covered_robust[i] += held_robust;
+      covered_without_minima[i] += held_without_minima;
       std::printf("rig %d %-28s truth %.5g fit %.5g +- %.3g (%+.2f %%)%s\n", rig.index,
                   delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), rig.truth[i], v, half,
                   100.0 * (v / rig.truth[i] - 1.0), holds ? "" : "  MISS");
       // the error and each part (standard errors, the estimate's unit)
-      std::printf("rig %d %-28s parts: error %.3g sandwich %.3g jackknife %.3g mismatch %.3g",
-                  rig.index, delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), error,
-                  parts.sandwich, parts.jackknife, parts.mismatch);
+      std::printf(
+          "rig %d %-28s parts: error %.3g sandwich %.3g jackknife %.3g mismatch %.3g minima %.3g",
+          rig.index, delay ? "loop_delay_s" : fit.unknowns[i].name.c_str(), error, parts.sandwich,
+          parts.jackknife, parts.mismatch, parts.minima);
       for (const identify::IntervalParts::Split& sp : parts.splits) {
         std::printf(" %s %.3g (%.3g +- %.3g)", sp.name.c_str(), sp.mismatch, sp.contrast,
                     sp.contrast_noise);
       }
       std::printf("\n");
     }
-    std::printf("rig %d cost / noise floor %.3g (first fit %.3g), restarts %d, kept %d\n",
-                rig.index, fit.cost_ratio, fit.cost_ratio_first, fit.restarts, fit.restart_kept);
+    std::printf("rig %d cost / noise floor %.3g (first fit %.3g), restarts %d, kept %d, minima "
+                "within the noise %d (tolerance %.3g)\n",
+                rig.index, fit.cost_ratio, fit.cost_ratio_first, fit.restarts, fit.restart_kept,
+                fit.minima_within, fit.minima_tolerance);
+    // each minimum the first stage ended in: its cost over the noise floor, its cost
+    // above the least's over the noise floor's per-residual variance (2 floor / N), its
+    // estimates' errors
+    double least = 0.0;
+    for (std::size_t k = 0; k < fit.minima.size(); ++k) {
+      if (k == 0 || fit.minima[k].cost < least) least = fit.minima[k].cost;
+    }
+    const double per_residual =
+        fit.residuals > 0 ? 2.0 * fit.noise_floor_cost / static_cast<double>(fit.residuals) : 0.0;
+    for (std::size_t k = 0; k < fit.minima.size(); ++k) {
+      const identify::PistonFit::Minimum& m = fit.minima[k];
+      std::printf("rig %d minimum %zu: cost / floor %.4g, (cost - least) / (2 floor / N) %.4g, errors [%%]",
+                  rig.index, k, m.cost / fit.noise_floor_cost,
+                  per_residual > 0.0 ? (m.cost - least) / per_residual : 0.0);
+      for (int i = 0; i < kCoverageShown; ++i) {
+        const bool delay = i == identify::kPistonUnknowns;
+        const double v = delay ? m.delay_s : m.values[i];
+        std::printf(" %+.3g", 100.0 * (v / rig.truth[i] - 1.0));
+      }
+      std::printf("\n");
+    }
   }
   int Covered() const {
     int n = 0;
@@ -120,6 +149,11 @@ struct CoverageTally {
   int CoveredRobust() const {
     int n = 0;
     for (int c : covered_robust) n += c;
+    return n;
+  }
+  int CoveredWithoutMinima() const {
+    int n = 0;
+    for (int c : covered_without_minima) n += c;
     return n;
   }
   double Share() const { return Counted() > 0 ? static_cast<double>(Covered()) / Counted() : 0.0; }

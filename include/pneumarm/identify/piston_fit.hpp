@@ -161,7 +161,11 @@ struct IntervalParts {
     double mismatch = 0.0;
   };
   std::vector<Split> splits;
-  double total = 0.0;               // hypot(robust, mismatch)
+  // the multiple-minima part: the spread about the kept estimate of the minima the first
+  // fit and its restarts ended in whose costs lie within the noise of the least's
+  // (identify/fit_uncertainty, EstimateMinimaSpread; zero where one minimum is within it)
+  double minima = 0.0;
+  double total = 0.0;               // robust, mismatch and minima in quadrature
   bool mismatch_dominates = false;  // mismatch > robust
 };
 
@@ -230,6 +234,21 @@ struct PistonFit {
   bool cost_mismatch = false;
   int restarts = 0;      // restarts tried
   int restart_kept = 0;  // the restart kept (0: the first fit)
+  // the minima the first fit and its restarts ended in, in the order tried (the first
+  // fit alone where it needed no restart): each one's cost and estimates
+  struct Minimum {
+    double cost = 0.0;           // [-], as `cost`
+    std::vector<double> values;  // the unknowns of the first stage (PistonUnknowns) [their units]
+    double delay_s = 0.0;        // [s]
+  };
+  std::vector<Minimum> minima;
+  // the cost difference within the noise (MinimaCostTolerance of the noise floor's
+  // variance per residual, 2 noise_floor_cost / residuals) [-], the minima within it of
+  // the least (the least included) and the least gap above it of one outside, over the
+  // tolerance (infinity: none outside) [-]
+  double minima_tolerance = 0.0;
+  int minima_within = 0;
+  double minima_nearest_outside = 0.0;
 };
 
 // fits the unknowns to a log checked by CheckLogSignals that has the chamber pressures;
