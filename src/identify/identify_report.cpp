@@ -363,16 +363,17 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   j["estimates"] = est;
   j["t_quantile"] = tq;
   j["intervals"] =
-      "ci95 = value +- t_quantile x std_error_total, std_error_total = hypot(robust, mismatch): "
+      "ci95 = value +- t_quantile x std_error_total, std_error_total = sqrt(robust^2 + "
+      "mismatch^2 + minima^2): "
       "robust the larger of the cluster-robust sandwich and the delete-one-segment jackknife; "
       "mismatch the largest over five splits of the data (position against pressure residuals, "
       "rows slower against faster than the median speed, commands smaller against larger than "
       "the median, extending against retracting, first against second half) of the distance "
       "between the full estimate and each part's one-step estimate beyond 1.96 x its noise; "
-      "ci95_robust without the mismatch part. No split sees a bias every part shares equally. "
+      "ci95_robust the robust part alone. No split sees a bias every part shares equally. "
       "Where the first fit and its restarts ended in minima whose costs lie within the noise of "
       "the least's (below noise_floor.minima.tolerance), std_error_total holds in quadrature "
-      "their spread about the kept estimate, std_error_minima";
+      "their spread about the kept estimate, std_error_minima (zero where one minimum is within)";
   nlohmann::ordered_json optional = nlohmann::ordered_json::array();
   for (const OptionalUnknown& o : f.optional) {
     optional.push_back({{"name", o.name},

@@ -19,6 +19,9 @@
 //   information-weighted mean), each weighted by its share of the information.
 // What no split can see is a bias every part shares equally: the mismatch term is a
 // lower bound of the model error, not its measure.
+// - a multiple-minima term: of the minima the fit ended in from several starts, those
+//   whose costs lie within the noise of the least's, their spread about it (a choice
+//   among minima the data cannot tell apart).
 //
 // Every matrix is over the q free parameters, in the fit's (scaled) units.
 
