@@ -147,6 +147,15 @@ struct SegmentCost {
   }
 };
 
+// a segment's residuals and Jacobians at one point: the unknowns (scaled), the delay
+// (scaled) and the segment's start parameters, in that order; per parameter block its
+// Jacobian, row-major (residuals x the block's size)
+struct KeptJacobians {
+  std::vector<double> point;
+  std::vector<double> residuals;
+  std::vector<std::vector<double>> jacobians;
+};
+
 // a segment's cost that keeps its last Jacobians: the intervals ask for them at the
 // point where the solve ended, where Ceres evaluated them last (the accepted step's;
 // the trial steps after it, rejected or ending the solve, ask for the cost alone), so a
@@ -194,12 +203,108 @@ class JacobianKeptCost final : public ceres::CostFunction {
     return true;
   }
 
+  // moves the last point evaluated with Jacobians, its residuals and Jacobians (a
+  // block's empty where it was not asked for) into `out`; false when none is kept
+  bool TakeKept(KeptJacobians* out) const {
+    if (!kept_) return false;
+    out->point = std::move(point_);
+    out->residuals = std::move(residuals_);
+    out->jacobians = std::move(jacobians_);
+    kept_ = false;
+    return true;
+  }
+
  private:
   std::unique_ptr<ceres::CostFunction> inner_;
   mutable bool kept_ = false;
   mutable std::vector<double> point_;
   mutable std::vector<double> residuals_;
   mutable std::vector<std::vector<double>> jacobians_;
+};
+
+// the optional unknowns' trial fit starts where the fit without them ended, with the
+// candidates at the profile's values: at that point the columns of the unknowns they
+// share, of the delay and of the segment's start are the earlier fit's last Jacobian,
+// column for column (the same simulations, the same forward steps), so only the
+// candidates' columns are differenced. Ceres's forward difference is repeated for them
+// (step max(sqrt(eps), |x| 1e-6), ceres::NumericDiffOptions' default). Used only where
+// the residuals simulated at the point are those kept, to the bit; elsewhere, and at
+// every other point, the numeric cost as it is
+class SeededJacobianCost final : public ceres::CostFunction {
+ public:
+  SeededJacobianCost(std::unique_ptr<ceres::CostFunction> inner, const SegmentCost* functor,
+                     KeptJacobians seed)
+      : inner_(std::move(inner)), functor_(functor), seed_(std::move(seed)) {
+    *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
+    set_num_residuals(inner_->num_residuals());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (jacobians == nullptr || !AtSeed(parameters)) {
+      return inner_->Evaluate(parameters, residuals, jacobians);
+    }
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    const std::size_t m = static_cast<std::size_t>(num_residuals());
+    if (!(*functor_)(parameters, residuals)) return false;
+    if (!std::equal(residuals, residuals + m, seed_.residuals.begin())) {
+      seed_ = KeptJacobians{};  // not the fit's simulation: never again
+      return inner_->Evaluate(parameters, residuals, jacobians);
+    }
+    const std::size_t shared = seed_.jacobians[0].size() / m;
+    const std::size_t nu = static_cast<std::size_t>(sizes[0]);
+    if (jacobians[0] != nullptr) {
+      std::vector<double> x(parameters[0], parameters[0] + nu);
+      std::vector<double> plus(m);
+      std::vector<const double*> at(parameters, parameters + sizes.size());
+      at[0] = x.data();
+      for (std::size_t j = shared; j < nu; ++j) {
+        const double delta = std::max(std::sqrt(std::numeric_limits<double>::epsilon()),
+                                      std::abs(parameters[0][j]) * 1e-6);
+        x[j] = parameters[0][j] + delta;
+        if (!(*functor_)(at.data(), plus.data())) return false;
+        x[j] = parameters[0][j];
+        const double one_over_delta = 1.0 / delta;
+        for (std::size_t i = 0; i < m; ++i) {
+          jacobians[0][i * nu + j] = (plus[i] - residuals[i]) * one_over_delta;
+        }
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        std::copy(seed_.jacobians[0].begin() + i * shared,
+                  seed_.jacobians[0].begin() + (i + 1) * shared, jacobians[0] + i * nu);
+      }
+    }
+    for (std::size_t b = 1; b < sizes.size(); ++b) {
+      if (jacobians[b] != nullptr) {
+        std::copy(seed_.jacobians[b].begin(), seed_.jacobians[b].end(), jacobians[b]);
+      }
+    }
+    seed_ = KeptJacobians{};  // the solve moves on from its start
+    return true;
+  }
+
+ private:
+  // the point is the seed's: its shared unknowns, delay and start to the bit (the
+  // candidates' entries are judged by the residuals)
+  bool AtSeed(double const* const* parameters) const {
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    if (seed_.point.empty() || seed_.jacobians.size() != sizes.size()) return false;
+    const std::size_t m = static_cast<std::size_t>(num_residuals());
+    const std::size_t shared = seed_.jacobians[0].size() / m;
+    if (shared > static_cast<std::size_t>(sizes[0])) return false;
+    for (std::size_t b = 1; b < sizes.size(); ++b) {
+      if (seed_.jacobians[b].size() != m * static_cast<std::size_t>(sizes[b])) return false;
+    }
+    if (seed_.point.size() != shared + sizes[1] + sizes[2]) return false;
+    return std::equal(parameters[0], parameters[0] + shared, seed_.point.begin()) &&
+           std::equal(parameters[1], parameters[1] + sizes[1], seed_.point.begin() + shared) &&
+           std::equal(parameters[2], parameters[2] + sizes[2],
+                      seed_.point.begin() + shared + sizes[1]);
+  }
+
+  std::unique_ptr<ceres::CostFunction> inner_;
+  const SegmentCost* functor_;
+  mutable KeptJacobians seed_;
 };
 
 // [begin, end) cut into segments of `length` rows within each piece of the log (none
@@ -467,10 +572,14 @@ namespace {
 // one fit of `unknowns` (and the delay, and the segments' starts): from the profile's
 // values with the delay profiled and restarts when `from` is null; else the final fit
 // alone from `from`'s estimates, delay and starts (an unknown `from` lacks starts at
-// the profile's value)
+// the profile's value). `kept`, where given, receives each fitted segment's Jacobians
+// at the point where the fit ended; `seed`, where given, is those of `from`'s fit, whose
+// unknowns are the first of `unknowns`: the fit then starts at their point to the bit
+// and takes their columns there (SeededJacobianCost)
 PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base, double mass_kg,
                    const PistonFitOptions& options, std::vector<CalibrationUnknown> unknowns,
-                   const PistonFit* from) {
+                   const PistonFit* from, std::vector<KeptJacobians>* seed = nullptr,
+                   std::vector<KeptJacobians>* kept = nullptr) {
   const std::string where = log.file.string() + ": ";
   if (log.p1_pa.empty() || log.p2_pa.empty()) {
     throw InputError(where +
@@ -531,20 +640,38 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     }
   }
 
+  // started where the seed's fit ended, to the bit (`from`'s estimates, delay and starts
+  // are those rounded through their units)
+  const bool seeded = from != nullptr && seed != nullptr && seed->size() == segments;
+  for (std::size_t s = 0; seeded && s < segments; ++s) {
+    const std::vector<double>& x = (*seed)[s].point;
+    const std::size_t shared = x.size() - 1 - kStartParameters;
+    if (x.empty() || shared > theta.size()) continue;
+    std::copy(x.begin(), x.begin() + shared, theta.begin());
+    delay[0] = x[shared];
+    std::copy(x.begin() + shared + 1, x.end(), v0[s].begin());
+  }
+
   // the cost functions are shared by the full problem and the coarse one, a few
   // segments spread over the fitted part on which the delay is profiled
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<std::unique_ptr<JacobianKeptCost>> costs;
   for (std::size_t s = 0; s < segments; ++s) {
+    auto* functor = new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
+                                    fit_segments[s].second, options.steps_per_period,
+                                    options.max_delay_s, y_scale, p_scale, {}, {}, false};
     auto cost =
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
-            new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
-                            fit_segments[s].second, options.steps_per_period, options.max_delay_s,
-                            y_scale, p_scale, {}, {}, false});
+            functor);
     cost->AddParameterBlock(nu);
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
     cost->SetNumResiduals(static_cast<int>(3 * (fit_segments[s].second - fit_segments[s].first)));
-    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(cost)));
+    std::unique_ptr<ceres::CostFunction> inner = std::move(cost);
+    if (seeded && !(*seed)[s].point.empty()) {
+      inner = std::make_unique<SeededJacobianCost>(std::move(inner), functor,
+                                                   std::move((*seed)[s]));
+    }
+    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(inner)));
   }
   const std::vector<std::size_t> coarse_segments =
       SpreadSegments(segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
@@ -625,8 +752,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   bool converged = false;
   // the final fit, all segments, the delay free from `best` (within a period of it: the
   // profile found its basin)
-  const auto final_fit_at = [&](double best) {
-    delay[0] = best / kDelayScale;
+  const auto final_fit_at = [&](double best, double start_scaled) {
+    delay[0] = start_scaled;
     problem.SetParameterLowerBound(delay.data(), 0, std::max(0.0, best - period) / kDelayScale);
     problem.SetParameterUpperBound(delay.data(), 0,
                                    std::min(max_delay, best + period) / kDelayScale);
@@ -683,10 +810,12 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     std::sort(profile.begin(), profile.end());
 
     restore(best_point);
-    return final_fit_at(best);
+    return final_fit_at(best, best / kDelayScale);
   };
   // seeded from an earlier fit: its delay's basin is known, the final fit alone
-  double final_cost = from != nullptr ? final_fit_at(from->delay_s) : profile_and_fit();
+  double final_cost =
+      from != nullptr ? final_fit_at(from->delay_s, seeded ? delay[0] : from->delay_s / kDelayScale)
+                      : profile_and_fit();
   if (from != nullptr) {
     fit.delay_profile = from->delay_profile;
     fit.delays_tried = from->delays_tried;
@@ -961,6 +1090,10 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     fit.static_interval = parts_of(w);
     fit.static_std_error_n = fit.static_interval.sandwich;
   }
+  if (kept != nullptr) {
+    kept->assign(segments, KeptJacobians{});
+    for (std::size_t s = 0; s < segments; ++s) costs[s]->TakeKept(&(*kept)[s]);
+  }
   fit.params = Applied(base, fit.unknowns, theta.data());
   const pneumatics::ActuatorParams simulated = Applied(start, fit.unknowns, theta.data());
   fit.params.loop_delay_s = fit.delay_s;
@@ -1029,14 +1162,17 @@ std::vector<CalibrationUnknown> Joined(std::vector<CalibrationUnknown> a,
 
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
                          double mass_kg, const PistonFitOptions& options) {
-  PistonFit fit = FitStage(log, base, mass_kg, options, PistonUnknowns(base), nullptr);
-  // every candidate freed at once from the fit without them (the final fit alone), then
-  // each judged by its cluster-robust 95 % interval: switched on where it excludes the
-  // profile's value (a Wald test at 5 % on the sandwich covariance; docs/identify.md)
   const std::vector<CalibrationUnknown> candidates = PistonCandidates(base, options);
+  std::vector<KeptJacobians> kept;
+  PistonFit fit = FitStage(log, base, mass_kg, options, PistonUnknowns(base), nullptr, nullptr,
+                           candidates.empty() ? nullptr : &kept);
+  // every candidate freed at once from the fit without them (the final fit alone, its
+  // first Jacobian the fit's last but for the candidates' columns), then each judged by
+  // its cluster-robust 95 % interval: switched on where it excludes the profile's value
+  // (a Wald test at 5 % on the sandwich covariance; docs/identify.md)
   if (candidates.empty()) return fit;
   const PistonFit extended =
-      FitStage(log, base, mass_kg, options, Joined(fit.unknowns, candidates), &fit);
+      FitStage(log, base, mass_kg, options, Joined(fit.unknowns, candidates), &fit, &kept);
   std::vector<OptionalUnknown> decisions;
   std::vector<CalibrationUnknown> chosen;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
