@@ -50,6 +50,11 @@ constexpr int kStartParameters = 3;
 constexpr std::size_t kMinSegmentRows = 10;
 // a restart's start: each unknown's start times a factor within 1/this..this [-]
 constexpr double kRestartSpread = 1.5;
+// the delay's profile stops at the first rise past its least to above this times the
+// least [-]: clearly past the minimum (the configured plant's 60 s log: 11 x at the
+// period after the best, where the second rise's fit cost 9 passes over the fitted
+// rows of the fit's 207)
+constexpr double kProfileRise = 2.0;
 
 // `count` indices spread evenly over 0..n-1 (all of them when n <= count)
 std::vector<std::size_t> SpreadSegments(std::size_t n, std::size_t count) {
@@ -789,13 +794,17 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       return c;
     };
     // whole periods up from 0 until the profile has risen at two periods in a row past
-    // its least (one minimum in 0..max_delay_s, which is shorter than the excitation's
-    // bits: a longer delay only shifts the response further from the log)
+    // its least, or once to more than kProfileRise times it (one minimum in
+    // 0..max_delay_s, which is shorter than the excitation's bits: a longer delay only
+    // shifts the response further from the log). The fits past the best serve its
+    // choice alone (the half periods start from the best's fit), so stopping early
+    // changes nothing unless a deeper minimum lay beyond such a rise
     double before = 0.0;
     for (int k = 0, rises = 0; k * period <= max_delay + 1e-12 && rises < 2; ++k) {
       const double c = profile_at(k * period);
       rises = k * period > best && c > before ? rises + 1 : 0;
       before = c;
+      if (rises > 0 && c > kProfileRise * best_cost) break;
     }
     // then the half periods beside the best: the final fit frees the delay within a
     // period of it (halving further to a physics step cost 4 coarse fits more and moved
