@@ -167,8 +167,10 @@ struct KeptJacobians {
 // fit's intervals simulate nothing anew. One thread per segment, as SegmentCost's cache
 class JacobianKeptCost final : public ceres::CostFunction {
  public:
-  explicit JacobianKeptCost(std::unique_ptr<ceres::CostFunction> inner)
-      : inner_(std::move(inner)) {
+  // `unused`, where given and set, says that Jacobians asked for now are never used
+  // (LastStepJacobian): they are returned as zeros, the residuals as they are
+  JacobianKeptCost(std::unique_ptr<ceres::CostFunction> inner, const bool* unused)
+      : inner_(std::move(inner)), unused_(unused) {
     *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
     set_num_residuals(inner_->num_residuals());
   }
@@ -178,6 +180,13 @@ class JacobianKeptCost final : public ceres::CostFunction {
     if (jacobians == nullptr) return inner_->Evaluate(parameters, residuals, nullptr);
     const std::vector<int32_t>& sizes = parameter_block_sizes();
     const std::size_t m = static_cast<std::size_t>(num_residuals());
+    if (unused_ != nullptr && *unused_) {
+      if (!inner_->Evaluate(parameters, residuals, nullptr)) return false;
+      for (std::size_t b = 0; b < sizes.size(); ++b) {
+        if (jacobians[b] != nullptr) std::fill(jacobians[b], jacobians[b] + m * sizes[b], 0.0);
+      }
+      return true;
+    }
     bool hit = kept_;
     for (std::size_t b = 0, at = 0; hit && b < sizes.size(); at += sizes[b], ++b) {
       hit = std::equal(parameters[b], parameters[b] + sizes[b], point_.begin() + at) &&
@@ -221,10 +230,34 @@ class JacobianKeptCost final : public ceres::CostFunction {
 
  private:
   std::unique_ptr<ceres::CostFunction> inner_;
+  const bool* unused_;
   mutable bool kept_ = false;
   mutable std::vector<double> point_;
   mutable std::vector<double> residuals_;
   mutable std::vector<std::vector<double>> jacobians_;
+};
+
+// a solve's last Jacobian where it ends at its iteration limit: Ceres differentiates at
+// each accepted point and then checks the limit, so after a step accepted in the last
+// iteration the Jacobian serves nothing (the solve ends with that point and its cost,
+// the limit checked before the gradient). Set after the iteration before the last
+// (Ceres runs the callbacks before its checks); within the last, the bounded step's
+// line search (QUADRATIC) and the candidate ask for costs alone, so the only Jacobian
+// then asked for is that one
+class LastStepJacobian final : public ceres::IterationCallback {
+ public:
+  LastStepJacobian(int iterations, bool* unused) : iterations_(iterations), unused_(unused) {
+    *unused_ = iterations_ <= 0;
+  }
+  ~LastStepJacobian() override { *unused_ = false; }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    *unused_ = s.iteration + 1 >= iterations_;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  int iterations_;
+  bool* unused_;
 };
 
 // the optional unknowns' trial fit starts where the fit without them ended, with the
@@ -659,6 +692,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
 
   // the cost functions are shared by the full problem and the coarse one, a few
   // segments spread over the fitted part on which the delay is profiled
+  // set while the profile's solve is in its last iteration (LastStepJacobian)
+  bool unused_jacobians = false;
   std::vector<std::unique_ptr<JacobianKeptCost>> costs;
   for (std::size_t s = 0; s < segments; ++s) {
     auto* functor = new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
@@ -676,7 +711,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       inner = std::make_unique<SeededJacobianCost>(std::move(inner), functor,
                                                    std::move((*seed)[s]));
     }
-    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(inner)));
+    costs.push_back(std::make_unique<JacobianKeptCost>(std::move(inner), &unused_jacobians));
   }
   const std::vector<std::size_t> coarse_segments =
       SpreadSegments(segments, static_cast<std::size_t>(std::max(options.coarse_segments, 1)));
@@ -722,13 +757,19 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   // trial step
   solver.line_search_interpolation_type = ceres::QUADRATIC;
   ceres::Solver::Summary summary;
+  // `last_jacobian`: whether the Jacobian at the end is used (the final fit's, by the
+  // intervals), else it is not computed where the solve ends at its iteration limit
   const auto solve = [&](ceres::Problem& pr,
                          const std::shared_ptr<ceres::ParameterBlockOrdering>& o, int iterations,
-                         double function_tolerance) {
+                         double function_tolerance, bool last_jacobian) {
     solver.linear_solver_ordering = o;
     solver.max_num_iterations = iterations;
     solver.function_tolerance = function_tolerance;
+    LastStepJacobian last(iterations, &unused_jacobians);
+    solver.callbacks.clear();
+    if (!last_jacobian) solver.callbacks.push_back(&last);
     ceres::Solve(solver, &pr, &summary);
+    solver.callbacks.clear();
     fit.iterations += static_cast<int>(summary.iterations.size()) - 1;
     return summary.IsSolutionUsable() ? summary.final_cost
                                       : std::numeric_limits<double>::infinity();
@@ -763,7 +804,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     problem.SetParameterUpperBound(delay.data(), 0,
                                    std::min(max_delay, best + period) / kDelayScale);
     const double final_cost =
-        solve(problem, ordering, options.max_iterations, options.function_tolerance);
+        solve(problem, ordering, options.max_iterations, options.function_tolerance, true);
     converged = summary.termination_type == ceres::CONVERGENCE;
     return final_cost;
   };
@@ -784,7 +825,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         return std::numeric_limits<double>::quiet_NaN();
       delay[0] = std::clamp(d, 0.0, max_delay) / kDelayScale;
       ++fit.delays_tried;
-      const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6);
+      const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6, false);
       profile.emplace_back(d, c);
       if (c < best_cost) {
         best_cost = c;
