@@ -776,8 +776,9 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
   };
 
   // the loop delay by its profile: at each delay tried, the unknowns and the coarse
-  // segments' starts are fitted (from the previous delay's fit) and the delay of least
-  // fitted cost is kept. A cost compared at fixed parameters favours the delay they were
+  // segments' starts are fitted (from the previous delay's fit, profile_screen_iterations)
+  // and the delay of least fitted cost is kept, its fit then continued
+  // (profile_iterations). A cost compared at fixed parameters favours the delay they were
   // fitted at, since the gain and the segments' start corrections absorb part of a delay
   // (docs/identify.md). Whole periods first, then the half periods beside the best; the
   // final fit then frees the delay from there.
@@ -825,7 +826,8 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         return std::numeric_limits<double>::quiet_NaN();
       delay[0] = std::clamp(d, 0.0, max_delay) / kDelayScale;
       ++fit.delays_tried;
-      const double c = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6, false);
+      const double c =
+          solve(coarse, coarse_ordering, options.profile_screen_iterations, 1e-6, false);
       profile.emplace_back(d, c);
       if (c < best_cost) {
         best_cost = c;
@@ -857,9 +859,20 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         profile_at(d);
       }
     }
-    std::sort(profile.begin(), profile.end());
-
+    // the best delay's fit continued at its delay to profile_iterations: the final fit
+    // starts from a fit at the delay the profile chose (its cost replaces the ranking's
+    // in the profile)
     restore(best_point);
+    delay[0] = best / kDelayScale;
+    const double refit = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6, false);
+    if (refit <= best_cost) {
+      for (auto& [x, c] : profile) {
+        if (std::abs(x - best) < 1e-3 * step) c = refit;
+      }
+    } else {
+      restore(best_point);
+    }
+    std::sort(profile.begin(), profile.end());
     return final_fit_at(best, best / kDelayScale);
   };
   // seeded from an earlier fit: its delay's basin is known, the final fit alone

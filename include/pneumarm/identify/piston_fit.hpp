@@ -103,7 +103,15 @@ struct PistonFitOptions {
   // segments, spread over the fitted part, of the coarse fits that profile the delay
   // (each delay tried is fitted on these; the final fit at the best uses all)
   int coarse_segments = 6;
-  int profile_iterations = 5;  // Levenberg-Marquardt iterations of each of those fits
+  // Levenberg-Marquardt iterations of each of those fits, each from the previous delay's
+  // fit: they rank the delays (BM_IdentifyPiston/60: from 3.6 to 7.2 ms each delay's cost
+  // after 2 iterations within 0.8 % of its cost after 5, neighbouring delays' 3-15 x
+  // apart; on reference rig 2 of seed 1, whose delays' costs lie within 1 %, the same
+  // delay chosen and every estimate within 0.05 of its standard error)
+  int profile_screen_iterations = 2;
+  // and of the best delay's fit, continued at its delay from its ranking fit: the final
+  // fit's start
+  int profile_iterations = 5;
   int threads = 2;             // threads of the intervals' Jacobians over the segments (the solve runs on one, for reproducible estimates)
   // restarts when the fit's cost exceeds restart_cost_ratio times the noise floor (the
   // cost the sensors' noise alone gives, PistonFit::noise_floor_cost): a local minimum,
