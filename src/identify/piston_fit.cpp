@@ -860,16 +860,11 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
       }
     }
     // the best delay's fit continued at its delay to profile_iterations: the final fit
-    // starts from a fit at the delay the profile chose (its cost replaces the ranking's
-    // in the profile)
+    // starts from a fit at the delay the profile chose (the profile keeps the ranking's
+    // costs, all of the same iterations)
     restore(best_point);
     delay[0] = best / kDelayScale;
-    const double refit = solve(coarse, coarse_ordering, options.profile_iterations, 1e-6, false);
-    if (refit <= best_cost) {
-      for (auto& [x, c] : profile) {
-        if (std::abs(x - best) < 1e-3 * step) c = refit;
-      }
-    } else {
+    if (!(solve(coarse, coarse_ordering, options.profile_iterations, 1e-6, false) <= best_cost)) {
       restore(best_point);
     }
     std::sort(profile.begin(), profile.end());
