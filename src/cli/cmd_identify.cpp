@@ -34,6 +34,7 @@ struct IdentifyOptions {
   double validation_fraction = 0.25;
   double time_tolerance = identify::SignalRequirements{}.time_tolerance;
   std::vector<std::string> optional;  // optional unknowns tried beside the default
+  std::string friction_from = "chain";  // the piston fit's friction: chain, pressures, pressures-start
   bool json = false;
 };
 
@@ -48,6 +49,7 @@ int RunIdentify(const IdentifyOptions& opt) {
   request.validation_fraction = opt.validation_fraction;
   request.time_tolerance = opt.time_tolerance;
   request.optional = opt.optional;
+  request.friction_from = opt.friction_from;
   // everything that can be refused is refused before the fit: the inputs, then the outputs
   const identify::IdentifyInputs inputs = identify::ReadIdentifyInputs(request);
   if (!opt.robot_out.empty()) {
@@ -137,6 +139,14 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "profile's value: null_offset_v, polytropic_exponent (the polytropic model's; "
                   "comma-separated)")
       ->delimiter(',');
+  cmd->add_option("--friction-from", opt->friction_from,
+                  "With --model piston or both: where the friction comes from: chain (fitted "
+                  "with the valve by the whole chain), pressures (a mechanical fit of the "
+                  "position driven by the measured chamber pressures, then held while the "
+                  "chain fits the valve and the delay), pressures-start (the chain's fit of "
+                  "all six started from that mechanical fit)")
+      ->check(CLI::IsMember({"chain", "pressures", "pressures-start"}))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print the report as JSON (SI units)");
   cmd->callback([opt, &run] {
     run = NamingFlags({{"mass_kg", "--mass"}}, [opt] { return RunIdentify(*opt); });

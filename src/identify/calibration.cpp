@@ -301,6 +301,10 @@ pneumatics::ActuatorParams ApplyUnknowns(const pneumatics::ActuatorParams& nomin
       p.friction.static_n = p.friction.coulomb_n + v;
     } else if (u.name == "viscous_n_s_per_m") {
       p.friction.viscous_n_s_per_m = v;
+    } else if (u.name == "stribeck_velocity_m_per_s") {
+      p.friction.stribeck_velocity_m_per_s = v;
+    } else if (u.name == "bristle_stiffness_n_per_m") {
+      p.friction.bristle_stiffness_n_per_m = v;
     } else if (u.name == "exhaust_edge_ratio") {
       p.valve.exhaust_edge_ratio = v;
     } else if (u.name == "null_offset_v") {

@@ -111,6 +111,20 @@ void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOption
   }
 }
 
+void ApplyFrictionSource(const std::string& name, PistonFitOptions* options) {
+  using Source = PistonFitOptions::FrictionSource;
+  if (name == "chain") {
+    options->friction_from = Source::kChain;
+  } else if (name == "pressures") {
+    options->friction_from = Source::kPressures;
+  } else if (name == "pressures-start") {
+    options->friction_from = Source::kPressuresStart;
+  } else {
+    throw InputError("--friction-from: expected chain, pressures or pressures-start, got '" +
+                     name + "'");
+  }
+}
+
 IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
   const std::string& model = request.model;
   if (model != "linear" && model != "piston" && model != "both") {
@@ -118,6 +132,7 @@ IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
   }
   PistonFitOptions tried;
   ApplyOptionalRequest(request.optional, &tried);  // the names checked before any work
+  ApplyFrictionSource(request.friction_from, &tried);
   IdentifyInputs in;
   in.request = request;
   in.linear = model != "piston";
@@ -179,6 +194,7 @@ IdentifyResult Identify(const IdentifyInputs& in) {
     o.segment_s = in.request.segment_s;
     o.threads = config::WorkerThreads(in.request.threads);
     ApplyOptionalRequest(in.request.optional, &o);
+    ApplyFrictionSource(in.request.friction_from, &o);
     r.piston = IdentifyPiston(in.log, params, in.profile_file, in.mass_kg, o);
     r.profile_text = PistonProfileText(r.piston, in.profile);
   } else {

@@ -415,6 +415,23 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                       {"restarts", f.restarts},
                       {"restart_kept", f.restart_kept},
                       {"model_mismatch", f.cost_mismatch}};
+  if (f.friction_from == "chain") {
+    j["friction_from"] = {{"source", "chain"},
+                          {"method", "fitted with the valve and the delay by the whole chain"}};
+  } else {
+    j["friction_from"] = {
+        {"source", f.friction_from},
+        {"method",
+         "a mechanical output-error fit of y driven by the measured chamber pressures "
+         "(identify/friction_fit), per segment from the measured position with a fitted start "
+         "velocity; " +
+             std::string(f.friction_from == "pressures"
+                             ? "held at its estimates and intervals in the chain's fit"
+                             : "the chain's fit of all six started from it")},
+        {"cost_ratio", f.friction_cost_ratio},
+        {"nrmse_y_fit", f.friction_nrmse_y},
+        {"segments", f.friction_segments}};
+  }
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   j["iterations"] = f.iterations;

@@ -16,6 +16,7 @@
 
 #include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/identify/fit_uncertainty.hpp"
+#include "pneumarm/identify/friction_fit.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/input_error.hpp"
 
@@ -202,6 +203,8 @@ class JacobianKeptCost final : public ceres::CostFunction {
   mutable std::vector<std::vector<double>> jacobians_;
 };
 
+}  // namespace
+
 // [begin, end) cut into segments of `length` rows within each piece of the log (none
 // across a gap); a short tail joins the piece's last segment
 std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log, std::size_t begin,
@@ -263,6 +266,8 @@ double VelocityAt(const LogSignals& log, std::size_t k) {
   const double den = m * stt - st * st;
   return den > 0.0 ? (m * sty - st * sy) / den : 0.0;
 }
+
+namespace {
 
 double StdDev(const std::vector<double>& v, std::size_t begin, std::size_t end) {
   double mean = 0.0;
@@ -1025,11 +1030,10 @@ std::vector<CalibrationUnknown> Joined(std::vector<CalibrationUnknown> a,
   return a;
 }
 
-}  // namespace
-
-PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
-                         double mass_kg, const PistonFitOptions& options) {
-  PistonFit fit = FitStage(log, base, mass_kg, options, PistonUnknowns(base), nullptr);
+// the whole chain's fit of `unknowns` and the delay, then the optional candidates
+PistonFit FitChain(const LogSignals& log, const pneumatics::ActuatorParams& base, double mass_kg,
+                   const PistonFitOptions& options, std::vector<CalibrationUnknown> unknowns) {
+  PistonFit fit = FitStage(log, base, mass_kg, options, std::move(unknowns), nullptr);
   // every candidate freed at once from the fit without them (the final fit alone), then
   // each judged by its cluster-robust 95 % interval: switched on where it excludes the
   // profile's value (a Wald test at 5 % on the sandwich covariance; docs/identify.md)
@@ -1081,6 +1085,108 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   out.optional = std::move(decisions);
   out.optional_delta_bic_white = delta_bic_white;
   return out;
+}
+
+// the chain's fit of the valve with the friction held at the mechanical fit's: the
+// friction's estimates and intervals put in, in PistonUnknowns' order (the optional
+// unknowns switched on, then the Stribeck velocity if the mechanical fit kept it, after)
+PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
+                       const pneumatics::ActuatorParams& base) {
+  const std::size_t nu = fit.unknowns.size();
+  const IntervalParts delay = nu < fit.interval.size() ? fit.interval[nu] : IntervalParts{};
+  PistonFit out = fit;
+  out.unknowns.clear();
+  out.values.clear();
+  out.std_error.clear();
+  out.std_error_white.clear();
+  out.at_bound.clear();
+  out.interval.clear();
+  const auto take = [&out](const CalibrationUnknown& u, double value, double se, double white,
+                           bool bound, const IntervalParts& parts) {
+    out.unknowns.push_back(u);
+    out.values.push_back(value);
+    out.std_error.push_back(se);
+    out.std_error_white.push_back(white);
+    out.at_bound.push_back(bound);
+    out.interval.push_back(parts);
+  };
+  const auto from_chain = [&](std::size_t i) {
+    take(fit.unknowns[i], fit.values[i], fit.std_error[i], fit.std_error_white[i], fit.at_bound[i],
+         i < fit.interval.size() ? fit.interval[i] : IntervalParts{});
+  };
+  const auto from_friction = [&](std::size_t i) {
+    take(friction.unknowns[i], friction.values[i], friction.std_error[i],
+         friction.std_error_white[i], friction.at_bound[i], friction.interval[i]);
+  };
+  const auto index_of = [](const std::vector<CalibrationUnknown>& list, const std::string& name) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (list[i].name == name) return i;
+    }
+    return list.size();
+  };
+  std::vector<bool> used(nu, false), used_friction(friction.unknowns.size(), false);
+  for (const CalibrationUnknown& u : PistonUnknowns(base)) {
+    const std::size_t i = index_of(fit.unknowns, u.name);
+    const std::size_t j = index_of(friction.unknowns, u.name);
+    if (i < nu) {
+      from_chain(i);
+      used[i] = true;
+    } else if (j < friction.unknowns.size()) {
+      from_friction(j);
+      used_friction[j] = true;
+    }
+  }
+  for (std::size_t i = 0; i < nu; ++i) {
+    if (!used[i]) from_chain(i);
+  }
+  for (std::size_t j = 0; j < friction.unknowns.size(); ++j) {
+    if (!used_friction[j]) from_friction(j);
+  }
+  out.interval.push_back(delay);
+  out.static_n = friction.static_n;
+  out.static_interval = friction.static_interval;
+  out.static_std_error_n = friction.static_interval.sandwich;
+  if (!friction.stribeck.name.empty()) out.optional.push_back(friction.stribeck);
+  out.friction_from = "pressures";
+  out.friction_cost_ratio = friction.cost_ratio;
+  out.friction_nrmse_y = friction.nrmse_y;
+  out.friction_segments = friction.segments;
+  return out;
+}
+
+}  // namespace
+
+PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
+                         double mass_kg, const PistonFitOptions& options) {
+  using Source = PistonFitOptions::FrictionSource;
+  if (options.friction_from == Source::kChain) {
+    return FitChain(log, base, mass_kg, options, PistonUnknowns(base));
+  }
+  FrictionFitOptions mechanical;
+  mechanical.validation_fraction = options.validation_fraction;
+  mechanical.segment_s = options.segment_s;
+  mechanical.steps_per_period = options.steps_per_period;
+  mechanical.threads = options.threads;
+  const FrictionFit friction = FitFrictionFromPressures(log, base, mass_kg, mechanical);
+  pneumatics::ActuatorParams held = base;
+  held.friction = friction.params.friction;
+  if (options.friction_from == Source::kPressuresStart) {
+    PistonFit fit = FitChain(log, held, mass_kg, options, PistonUnknowns(held));
+    if (!friction.stribeck.name.empty()) fit.optional.push_back(friction.stribeck);
+    fit.friction_from = "pressures-start";
+    fit.friction_cost_ratio = friction.cost_ratio;
+    fit.friction_nrmse_y = friction.nrmse_y;
+    fit.friction_segments = friction.segments;
+    return fit;
+  }
+  std::vector<CalibrationUnknown> valve;
+  for (CalibrationUnknown& u : PistonUnknowns(held)) {
+    if (u.name == "flow_gain_scale" || u.name == "dead_zone_positive_fraction" ||
+        u.name == "dead_zone_negative_fraction") {
+      valve.push_back(std::move(u));
+    }
+  }
+  return WithFriction(FitChain(log, held, mass_kg, options, std::move(valve)), friction, base);
 }
 
 }  // namespace pneumarm::identify

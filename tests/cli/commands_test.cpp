@@ -63,6 +63,7 @@ const std::set<std::pair<std::string, std::string>> kNotOutputs = {
     {"identify", "--validate"},
     {"identify", "--model"},
     {"identify", "--optional"},
+    {"identify", "--friction-from"},
     {"sweep", "sweep"},
     {"sweep", "--shard"},
     {"sweep", "--spec-hash"},

@@ -32,6 +32,10 @@ struct IdentifyRequest {
   // the piston fit's optional unknowns tried beside the default ones (names of
   // PistonOptionalUnknowns; docs/identify.md)
   std::vector<std::string> optional;
+  // where the piston fit's friction comes from: "chain" (the whole chain's fit),
+  // "pressures" (the mechanical fit on the measured pressures, held in the chain's fit)
+  // or "pressures-start" (the chain's fit started from it; PistonFitOptions::friction_from)
+  std::string friction_from = "chain";
 };
 
 // a request's inputs, read and checked
@@ -50,6 +54,9 @@ struct IdentifyInputs {
 // sets the options' switches of the optional unknowns `names` (PistonOptionalUnknowns'
 // names; exhaust_edge_ratio is always tried); throws InputError for another name
 void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOptions* options);
+// sets options->friction_from from its name (chain, pressures, pressures-start); throws
+// InputError for another
+void ApplyFrictionSource(const std::string& name, PistonFitOptions* options);
 
 // reads the profile and the logs and checks them (the log's time base and saturation,
 // the chamber pressures the piston model needs, the profile the piston fit will write);

@@ -124,6 +124,14 @@ struct PistonFitOptions {
   // docs/identify.md, "The reference rig")
   bool optional_polytropic_exponent = false;
   unsigned restart_seed = 1;        // the starts' random stream
+  // where the friction (F_c, F_s - F_c, C_f) comes from: kChain, fitted with the rest
+  // by the whole chain (valve -> chambers -> force -> piston); kPressures, the
+  // mechanical fit driven by the measured pressures (identify/friction_fit) and held at
+  // its estimates (with its intervals) while the chain fits the valve and the delay;
+  // kPressuresStart, the chain fit of all six started from the mechanical estimates
+  // (docs/identify.md, "The friction from the measured pressures")
+  enum class FrictionSource { kChain, kPressures, kPressuresStart };
+  FrictionSource friction_from = FrictionSource::kChain;
 };
 
 // one fitted segment's start, against the measured state
@@ -230,6 +238,13 @@ struct PistonFit {
   bool cost_mismatch = false;
   int restarts = 0;      // restarts tried
   int restart_kept = 0;  // the restart kept (0: the first fit)
+  // where the friction came from (PistonFitOptions::friction_from: "chain", "pressures"
+  // or "pressures-start") and, but for "chain", the mechanical fit's cost over its noise
+  // floor, its NRMSE of y and its segments
+  std::string friction_from = "chain";
+  double friction_cost_ratio = 0.0;
+  double friction_nrmse_y = 0.0;
+  std::size_t friction_segments = 0;
 };
 
 // fits the unknowns to a log checked by CheckLogSignals that has the chamber pressures;
@@ -253,6 +268,22 @@ PistonPrediction PredictPistonLog(const LogSignals& log, const pneumatics::Actua
 // throws OptionError (option "mass_kg", the mass a caller gives instead) naming the file
 // when the log has none
 double LogMass_kg(const LogSignals& log);
+
+// what the piston's fits share (this one and identify/friction_fit):
+// [begin, end) cut into segments of `length` rows within each piece of the log (none
+// across a gap, LogPieces; pieces shorter than 10 rows left out), a short tail joined to
+// the piece's last segment
+std::vector<std::pair<std::size_t, std::size_t>> Segments(const LogSignals& log, std::size_t begin,
+                                                          std::size_t end, std::size_t length);
+// the element at index n / 2 of the sorted values; 0 for none
+double UpperMedian(std::vector<double> v);
+// the noise of a sampled signal: the median absolute second difference as a standard
+// deviation (the signal's curvature adds to it) [the signal's unit]
+double NoiseStd(const std::vector<double>& v);
+// the pressure sensors' noise, the lesser of the two chambers' NoiseStd [Pa]
+double PressureNoise_pa(const LogSignals& log);
+// the velocity at row k: the slope of a least-squares line through rows k-5..k+5 [m/s]
+double VelocityAt(const LogSignals& log, std::size_t k);
 
 // the simulated piston over rows [begin, end) of `log` started from the measured state
 // at `begin` with velocity v0 [m/s] and the measured pressures plus the corrections
