@@ -47,7 +47,7 @@ def truth_key(name, estimates):
     return name
 
 
-def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False):
+def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False, reuse=False):
     """Simulates rig `index` (moved into pneumarm's class with `near`: True for every
     part of rig.NEAR_PARTS, or a list of their names), identifies its log; returns one
     record per judged unknown."""
@@ -58,10 +58,18 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
         rig = reference.near_class(rig, near)
     folder = os.path.join(out_dir, f"rig_{index:02d}")
     os.makedirs(folder, exist_ok=True)
-    rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
     log = os.path.join(folder, "log.csv")
-    reference.write_log(log, rows)
-    reference.write_truth(os.path.join(folder, "truth.json"), rig, seed, rows)
+    truth_file = os.path.join(folder, "truth.json")
+    kept = reuse and os.path.exists(log) and os.path.exists(truth_file)
+    if kept:
+        with open(truth_file) as f:
+            kept = json.load(f)["rig"] == rig   # the same draw (the log follows from it)
+        with open(log) as f:                     # and the same length
+            kept = kept and sum(1 for _ in f) - 1 == int(round(duration_s / reference.CONTROL_PERIOD_S))
+    if not kept:
+        rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
+        reference.write_log(log, rows)
+        reference.write_truth(truth_file, rig, seed, rows)
     with open(os.path.join(folder, "truth.json")) as f:
         truth = json.load(f)["truth"]
     result = subprocess.run([pneumarm, "identify", log, "--model", "piston", "--out",
@@ -215,6 +223,12 @@ def main():
     ap.add_argument("--robot", default="",
                     help="passed to `identify --robot`: the base profile the fit starts from "
                          "(default: config/robot.yaml)")
+    ap.add_argument("--reuse-logs", action="store_true",
+                    help="keep a rig's log.csv and truth.json already in --out when they hold the "
+                         "same draw and length (the logs are deterministic), simulate the others")
+    ap.add_argument("--friction-from", default="",
+                    help="passed to `identify --friction-from`: chain, pressures or pressures-start "
+                         "(default: identify's)")
     ap.add_argument("--near", default="",
                     help="a comma-separated list of rig.NEAR_PARTS (" + ", ".join(reference.NEAR_PARTS) +
                          "): each rig moved next to pneumarm's class in these parts only (the "
@@ -236,8 +250,10 @@ def main():
     rigs = []
     for i in range(args.first, args.first + args.rigs):
         extra = (["--optional", args.optional] if args.optional else []) + (
-            ["--robot", args.robot] if args.robot else [])
-        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, extra_args=extra, near=near)
+            ["--robot", args.robot] if args.robot else []) + (
+            ["--friction-from", args.friction_from] if args.friction_from else [])
+        r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, extra_args=extra, near=near,
+                    reuse=args.reuse_logs)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
         for k, c in r.get("optional", {}).items():
