@@ -144,8 +144,9 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "with the valve by the whole chain), pressures (a mechanical fit of the "
                   "position driven by the measured chamber pressures, then held while the "
                   "chain fits the valve and the delay), pressures-start (the chain's fit of "
-                  "all six started from that mechanical fit)")
-      ->check(CLI::IsMember({"chain", "pressures", "pressures-start"}))
+                  "all six started from that mechanical fit), auto (the chain's where its "
+                  "fit describes the log, at most 3 x the noise floor, else pressures)")
+      ->check(CLI::IsMember({"chain", "pressures", "pressures-start", "auto"}))
       ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print the report as JSON (SI units)");
   cmd->callback([opt, &run] {

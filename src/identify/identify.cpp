@@ -119,8 +119,10 @@ void ApplyFrictionSource(const std::string& name, PistonFitOptions* options) {
     options->friction_from = Source::kPressures;
   } else if (name == "pressures-start") {
     options->friction_from = Source::kPressuresStart;
+  } else if (name == "auto") {
+    options->friction_from = Source::kAuto;
   } else {
-    throw InputError("--friction-from: expected chain, pressures or pressures-start, got '" +
+    throw InputError("--friction-from: expected chain, pressures, pressures-start or auto, got '" +
                      name + "'");
   }
 }

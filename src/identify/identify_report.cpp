@@ -416,7 +416,7 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                       {"restart_kept", f.restart_kept},
                       {"model_mismatch", f.cost_mismatch}};
   if (f.friction_from == "chain") {
-    j["friction_from"] = {{"source", "chain"},
+    j["friction_from"] = {{"source", f.friction_from},
                           {"method", "fitted with the valve and the delay by the whole chain"}};
   } else {
     j["friction_from"] = {
@@ -425,7 +425,7 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
          "a mechanical output-error fit of y driven by the measured chamber pressures "
          "(identify/friction_fit), per segment from the measured position with a fitted start "
          "velocity; " +
-             std::string(f.friction_from == "pressures"
+             std::string(f.friction_from != "pressures-start"
                              ? "held at its estimates and intervals in the chain's fit"
                              : "the chain's fit of all six started from it")},
         {"cost_ratio", f.friction_cost_ratio},
@@ -507,6 +507,14 @@ std::string PistonReportText(const PistonReport& r) {
               f.cost_mismatch ? ": MODEL MISMATCH, the residuals are not the sensors' noise and "
                                 "the intervals do not hold"
                               : "");
+  if (f.friction_from != "chain") {
+    s += Printf("  friction from the measured pressures (%s): the mechanical fit's cost %.3g x the "
+                "position's noise floor, NRMSE of y %.4f over %zu segments%s\n",
+                f.friction_from.c_str(), f.friction_cost_ratio, f.friction_nrmse_y,
+                f.friction_segments,
+                f.friction_from != "pressures-start" ? "; held in the chain's fit"
+                                               : "; the chain's fit started from it");
+  }
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

@@ -1159,8 +1159,9 @@ PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
                          double mass_kg, const PistonFitOptions& options) {
   using Source = PistonFitOptions::FrictionSource;
-  if (options.friction_from == Source::kChain) {
-    return FitChain(log, base, mass_kg, options, PistonUnknowns(base));
+  if (options.friction_from == Source::kChain || options.friction_from == Source::kAuto) {
+    PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
+    if (options.friction_from == Source::kChain || !chain.cost_mismatch) return chain;
   }
   FrictionFitOptions mechanical;
   mechanical.validation_fraction = options.validation_fraction;
@@ -1186,7 +1187,9 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
       valve.push_back(std::move(u));
     }
   }
-  return WithFriction(FitChain(log, held, mass_kg, options, std::move(valve)), friction, base);
+  PistonFit out = WithFriction(FitChain(log, held, mass_kg, options, std::move(valve)), friction, base);
+  if (options.friction_from == Source::kAuto) out.friction_from = "pressures (auto)";
+  return out;
 }
 
 }  // namespace pneumarm::identify

@@ -128,9 +128,13 @@ struct PistonFitOptions {
   // by the whole chain (valve -> chambers -> force -> piston); kPressures, the
   // mechanical fit driven by the measured pressures (identify/friction_fit) and held at
   // its estimates (with its intervals) while the chain fits the valve and the delay;
-  // kPressuresStart, the chain fit of all six started from the mechanical estimates
-  // (docs/identify.md, "The friction from the measured pressures")
-  enum class FrictionSource { kChain, kPressures, kPressuresStart };
+  // kPressuresStart, the chain fit of all six started from the mechanical estimates;
+  // kAuto, the chain's where its fit (after its restarts) describes the log (cost at most
+  // restart_cost_ratio x the noise floor), else kPressures: a chain that does not
+  // describe the log makes its friction, the cheapest knob for a force error of the
+  // simulated pressures, absorb the mismatch (docs/identify.md, "The friction from the
+  // measured pressures")
+  enum class FrictionSource { kChain, kPressures, kPressuresStart, kAuto };
   FrictionSource friction_from = FrictionSource::kChain;
 };
 
@@ -238,9 +242,9 @@ struct PistonFit {
   bool cost_mismatch = false;
   int restarts = 0;      // restarts tried
   int restart_kept = 0;  // the restart kept (0: the first fit)
-  // where the friction came from (PistonFitOptions::friction_from: "chain", "pressures"
-  // or "pressures-start") and, but for "chain", the mechanical fit's cost over its noise
-  // floor, its NRMSE of y and its segments
+  // where the friction came from (PistonFitOptions::friction_from: "chain", "pressures",
+  // "pressures-start" or, chosen by kAuto, "pressures (auto)") and, but for "chain", the
+  // mechanical fit's cost over its noise floor, its NRMSE of y and its segments
   std::string friction_from = "chain";
   double friction_cost_ratio = 0.0;
   double friction_nrmse_y = 0.0;
