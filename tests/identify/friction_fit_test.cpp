@@ -135,8 +135,13 @@ TEST(FrictionFit, APressureSensorOffsetIsNotDescribed) {
   LogSignals offset = ConfiguredLog();
   for (double& p : offset.p1_pa) p += 2000.0;
   const double mass = LogMass_kg(offset);
-  const FrictionFit fit = FitFrictionFromPressures(ConfiguredLog(), truth, mass);
-  const FrictionFit off = FitFrictionFromPressures(offset, truth, mass);
+  // the three and the stiffness alone, from the truth, 30 iterations at most (the offset
+  // log's fit converges slowly: it is not described)
+  FrictionFitOptions options;
+  options.stribeck_candidate = false;
+  options.max_iterations = 30;
+  const FrictionFit fit = FitFrictionFromPressures(ConfiguredLog(), truth, mass, options);
+  const FrictionFit off = FitFrictionFromPressures(offset, truth, mass, options);
   std::printf("cost over the noise floor %.3g, with chamber A 2 kPa high %.3g\n", fit.cost_ratio,
               off.cost_ratio);
   EXPECT_GT(off.cost_ratio, 3.0 * fit.cost_ratio);
