@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <thread>
 #include <utility>
@@ -380,12 +381,40 @@ FrictionFit FitFrictionFromPressures(const LogSignals& log, const pneumatics::Ac
     throw InputError(where + "the equivalent mass must be a positive number of kg");
   }
   if (options.steps_per_period < 1) throw InputError(where + "steps per period must be at least 1");
-  std::vector<CalibrationUnknown> unknowns = FrictionUnknowns(base);
-  if (!options.stribeck_candidate) return FitUnknowns(log, base, mass_kg, options, unknowns);
+  // the cost has local minima in the friction (from F_c 15 N, F_s 20 N, C_f 400 N s/m
+  // the configured plant's 30 s log ended at F_c 36 N, C_f 0 and 27000 x the noise floor,
+  // from the profile's at 12 x): the fit from the profile's values and from seeded
+  // starts spread about them, the least cost kept
+  const std::vector<CalibrationUnknown> unknowns = FrictionUnknowns(base);
+  FrictionFit best = FitUnknowns(log, base, mass_kg, options, unknowns);
+  std::mt19937_64 rng(options.restart_seed);
+  std::uniform_real_distribution<double> spread(-std::log(2.0), std::log(2.0));
+  std::uniform_real_distribution<double> decades(-0.5, 1.5);
+  for (int r = 0; r < options.restarts; ++r) {
+    std::vector<CalibrationUnknown> from = unknowns;
+    for (CalibrationUnknown& u : from) {
+      const double origin = u.start > 0.0 ? u.start : 0.1 * ScaleOf(u);
+      const double value = u.name == kStiffness ? u.start * std::pow(10.0, decades(rng))
+                                                : origin * std::exp(spread(rng));
+      u.start = std::clamp(value, u.lower, u.upper);
+    }
+    FrictionFit f = FitUnknowns(log, base, mass_kg, options, from);
+    f.iterations += best.iterations;
+    if (f.cost < best.cost) {
+      f.unknowns = unknowns;  // the profile's starts reported
+      best = std::move(f);
+    } else {
+      best.iterations = f.iterations;
+    }
+  }
+  if (!options.stribeck_candidate) return best;
+  // the Stribeck velocity freed with the rest from the best fit
   std::vector<CalibrationUnknown> with = unknowns;
+  for (std::size_t i = 0; i < with.size(); ++i) with[i].start = best.values[i];
   const CalibrationUnknown candidate = StribeckUnknown(base).front();
   with.push_back(candidate);
   FrictionFit free = FitUnknowns(log, base, mass_kg, options, with);
+  for (std::size_t i = 0; i < unknowns.size(); ++i) free.unknowns[i].start = unknowns[i].start;
   OptionalUnknown d;
   const std::size_t i = with.size() - 1;
   d.name = candidate.name;
@@ -402,8 +431,9 @@ FrictionFit FitFrictionFromPressures(const LogSignals& log, const pneumatics::Ac
              : d.switched_on ? "its 95 % interval excludes the profile's value"
                              : "its 95 % interval holds the profile's value: the log does not "
                                "support it";
-  FrictionFit out = d.switched_on ? std::move(free) : FitUnknowns(log, base, mass_kg, options, unknowns);
-  out.iterations += d.switched_on ? 0 : free.iterations;
+  free.iterations += best.iterations;
+  FrictionFit out = d.switched_on ? std::move(free) : std::move(best);
+  if (!d.switched_on) out.iterations = free.iterations;
   out.stribeck = d;
   return out;
 }

@@ -39,6 +39,11 @@ struct FrictionFitOptions {
   // the Stribeck velocity a candidate: fitted with the three and kept where its 95 %
   // interval excludes the profile's value (the piston fit's optional unknowns' test)
   bool stribeck_candidate = true;
+  // fits from seeded starts beside the profile's (each friction force and C_f times a
+  // log-uniform factor in 1/2..2, the bristle stiffness in 10^-0.5..10^1.5 of it), the
+  // least cost kept: the cost has local minima in the friction
+  int restarts = 3;
+  unsigned restart_seed = 1;
   int threads = 2;  // threads of the intervals' Jacobians over the segments
 };
 
