@@ -435,6 +435,23 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                                                ? nlohmann::ordered_json(f.minima_nearest_outside)
                                                : nlohmann::ordered_json(nullptr)}};
   }
+  if (f.friction_from == "chain") {
+    j["friction_from"] = {{"source", f.friction_from},
+                          {"method", "fitted with the valve and the delay by the whole chain"}};
+  } else {
+    j["friction_from"] = {
+        {"source", f.friction_from},
+        {"method",
+         "a mechanical output-error fit of y driven by the measured chamber pressures "
+         "(identify/friction_fit), per segment from the measured position with a fitted start "
+         "velocity; " +
+             std::string(f.friction_from != "pressures-start"
+                             ? "held at its estimates and intervals in the chain's fit"
+                             : "the chain's fit of all six started from it")},
+        {"cost_ratio", f.friction_cost_ratio},
+        {"nrmse_y_fit", f.friction_nrmse_y},
+        {"segments", f.friction_segments}};
+  }
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   j["iterations"] = f.iterations;
@@ -514,6 +531,14 @@ std::string PistonReportText(const PistonReport& r) {
     s += Printf("  minima of the first fit and its restarts: %d of %zu within the noise of the least "
                 "(cost difference below %.3g), their spread a part of each interval\n",
                 f.minima_within, f.minima.size(), f.minima_tolerance);
+  }
+  if (f.friction_from != "chain") {
+    s += Printf("  friction from the measured pressures (%s): the mechanical fit's cost %.3g x the "
+                "position's noise floor, NRMSE of y %.4f over %zu segments%s\n",
+                f.friction_from.c_str(), f.friction_cost_ratio, f.friction_nrmse_y,
+                f.friction_segments,
+                f.friction_from != "pressures-start" ? "; held in the chain's fit"
+                                               : "; the chain's fit started from it");
   }
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
