@@ -95,6 +95,7 @@ struct SegmentCost {
   double max_delay_s;
   double y_scale_m;
   double p_scale_pa;
+  double run_in_s;  // the energy model's chambers' run-in (PistonFitOptions) [s]
   // the last point evaluated and its residuals: Ceres asks for the same point twice in a
   // row (the bounded step's line search and then the candidate; the accepted candidate
   // and then its Jacobian's base point), and the segment's simulation is the whole cost
@@ -133,7 +134,8 @@ struct SegmentCost {
     std::vector<double> y(n), pa(n), pb(n);
     SimulatePistonSegment(p, mass_kg, *log, begin, end, steps_per_period, delay,
                           parameters[2][0] * kVelocityScale, y.data(), pa.data(), pb.data(),
-                          parameters[2][1] * kPressureScale, parameters[2][2] * kPressureScale);
+                          parameters[2][1] * kPressureScale, parameters[2][2] * kPressureScale,
+                          run_in_s);
     for (std::size_t k = 0; k < n; ++k) {
       residuals[3 * k] = (y[k] - log->y_m[begin + k]) / y_scale_m;
       residuals[3 * k + 1] = (pa[k] - log->p1_pa[begin + k]) / p_scale_pa;
@@ -359,7 +361,8 @@ PistonPrediction PredictPistonLog(const LogSignals& log, const pneumatics::Actua
   std::vector<double> y = log.y_m, pa = log.p1_pa, pb = log.p2_pa;  // uncovered rows: no error
   for (const auto& [b, e] : segments) {
     SimulatePistonSegment(simulated, mass_kg, log, b, e, options.steps_per_period, p.loop_delay_s,
-                          VelocityAt(log, b), y.data() + b, pa.data() + b, pb.data() + b);
+                          VelocityAt(log, b), y.data() + b, pa.data() + b, pb.data() + b, 0.0,
+                          0.0, options.energy_run_in_s);
   }
   PistonPrediction out;
   out.segments = segments.size();
@@ -384,19 +387,41 @@ double LogMass_kg(const LogSignals& log) {
   return mean;
 }
 
+namespace {
+
+// the rows of the chambers' run-in before row `begin`: run_in_s of the log, within the
+// piece of the log that holds `begin` (none across a gap)
+std::size_t ChamberRunInRows(const LogSignals& log, std::size_t begin, double run_in_s) {
+  std::size_t piece_begin = 0;
+  for (const auto& [pb, pe] : LogPieces(log)) {
+    if (pb <= begin && begin < pe) piece_begin = pb;
+  }
+  const auto wanted = static_cast<std::size_t>(std::llround(run_in_s / log.period_s));
+  return std::min(wanted, begin - piece_begin);
+}
+
+}  // namespace
+
 void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
                            const LogSignals& log, std::size_t begin, std::size_t end,
                            int steps_per_period, double delay_s, double v0_m_per_s, double* y_m,
                            double* pa_pa, double* pb_pa, double pa_correction_pa,
-                           double pb_correction_pa) {
+                           double pb_correction_pa, double run_in_s) {
   const double limit = p.valve.max_command_v;
   const std::size_t rows = log.u_v.size();
   const auto u_at = [&](std::size_t row) { return std::clamp(log.u_v[row], -limit, limit); };
-  // the commands on their way to the valve: from the one in force at the segment's
-  // start (issued at or before t_begin - delay; the log's first before its start)
+  // the energy model's chambers run in over the rows [first, begin) (ChamberRunInRows);
+  // the polytropic model's temperature follows its pressure: none
+  const std::size_t first =
+      p.thermo.model == pneumatics::ThermoModel::kEnergy && run_in_s > 0.0
+          ? begin - ChamberRunInRows(log, begin, run_in_s)
+          : begin;
+  // the commands on their way to the valve: from the one in force at the first row
+  // simulated (issued at or before t_first - delay; the log's first before its start)
   const double t_begin = log.t_s[begin];
-  std::size_t next = begin;
-  while (next > 0 && log.t_s[next] + delay_s > t_begin) --next;
+  const double t_first = log.t_s[first];
+  std::size_t next = first;
+  while (next > 0 && log.t_s[next] + delay_s > t_first) --next;
   control::LoopDelay delay(delay_s, control::LoopDelay::CapacityFor(delay_s, 0.5 * log.period_s));
   delay.Reset(u_at(next));
   ++next;
@@ -411,13 +436,44 @@ void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
   double y = log.y_m[begin];
   double v = v0_m_per_s;
   // the measured state: pressures, the spool at its command, the bristle at the force
-  // balance (as far as the dry friction reaches), temperatures at the supply's
+  // balance (as far as the dry friction reaches), temperatures as the gas's process
+  // left them
   pneumatics::ActuatorState s = pneumatics::InitialState(p);
+  if (first < begin) {
+    // the run-in: the chambers' energy balance driven by the log itself, the command
+    // through the same delay, the piston along the measured positions (each row's
+    // interval at the mean velocity between them: the volumes follow the log exactly)
+    // and the pressures held to the measured ones at each row (the mass balance's
+    // error, not the temperature's, is what the measurement corrects); one physics
+    // step per row (Advance sub-steps the chambers within it); from the measured
+    // pressures at the supply's temperature. Only the temperatures are carried to the
+    // segment's start: the rest of the state starts there as without a run-in
+    s.temperature_a_k = pneumatics::ProcessTemperature_k(p.thermo, log.p1_pa[first]);
+    s.temperature_b_k = pneumatics::ProcessTemperature_k(p.thermo, log.p2_pa[first]);
+    issue_until(t_first + 1e-9 * log.period_s);
+    s.spool = pneumatics::SpoolReference(p.valve, delay.At(t_first));
+    for (std::size_t k = first; k < begin; ++k) {
+      s.pressure_a_pa = log.p1_pa[k];
+      s.pressure_b_pa = log.p2_pa[k];
+      const double h = log.t_s[k + 1] - log.t_s[k];
+      issue_until(log.t_s[k + 1]);
+      const double u = delay.Mean(log.t_s[k], log.t_s[k + 1]);
+      const double vk = (log.y_m[k + 1] - log.y_m[k]) / h;
+      s = pneumatics::Advance(p, s, u, log.y_m[k], vk, h).state;
+    }
+    const double ta_k = s.temperature_a_k, tb_k = s.temperature_b_k;
+    s = pneumatics::InitialState(p);
+    s.temperature_a_k = ta_k;
+    s.temperature_b_k = tb_k;
+  }
   s.pressure_a_pa = log.p1_pa[begin] + pa_correction_pa;
   s.pressure_b_pa = log.p2_pa[begin] + pb_correction_pa;
-  // the gas at those pressures as the plant's process left it (polytropic: T follows p)
-  s.temperature_a_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_a_pa);
-  s.temperature_b_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_b_pa);
+  if (first == begin) {
+    // the gas at those pressures as the plant's process left it (polytropic: T follows
+    // p; the energy model without a run-in: the supply's temperature)
+    s.temperature_a_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_a_pa);
+    s.temperature_b_k = pneumatics::ProcessTemperature_k(p.thermo, s.pressure_b_pa);
+  }
   issue_until(t_begin + 1e-9 * log.period_s);
   s.spool = pneumatics::SpoolReference(p.valve, delay.At(t_begin));
   if (p.friction.model == pneumatics::FrictionModel::kLuGre) {
@@ -539,7 +595,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
         std::make_unique<ceres::DynamicNumericDiffCostFunction<SegmentCost, ceres::FORWARD>>(
             new SegmentCost{&log, &start, &fit.unknowns, mass_kg, fit_segments[s].first,
                             fit_segments[s].second, options.steps_per_period, options.max_delay_s,
-                            y_scale, p_scale, {}, {}, false});
+                            y_scale, p_scale, options.energy_run_in_s, {}, {}, false});
     cost->AddParameterBlock(nu);
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(kStartParameters);
@@ -997,7 +1053,7 @@ PistonFit FitStage(const LogSignals& log, const pneumatics::ActuatorParams& base
     SimulatePistonSegment(simulated, mass_kg, log, b, e, options.steps_per_period, fit.delay_s, vs,
                           fit.predicted_y_m.data() + b, fit.predicted_pa_pa.data() + b,
                           fit.predicted_pb_pa.data() + b, fitted ? v0[s][1] * kPressureScale : 0.0,
-                          fitted ? v0[s][2] * kPressureScale : 0.0);
+                          fitted ? v0[s][2] * kPressureScale : 0.0, options.energy_run_in_s);
   }
   // rows in no segment (a piece too short for one) keep the measurement: no residual
   std::vector<char> covered(n, 0);

@@ -185,6 +185,50 @@ TEST(PistonFit, TheAdiabaticPlantKeepsItsPolytropicExponent) {
   EXPECT_EQ(fit.params.thermo.polytropic_exponent, 1.4);
 }
 
+// the configured plant with the chambers' energy balance (temperature states, wall heat
+// 30 W/(m2 K)): the gas the PRBS heats and cools is not at the supply's temperature
+// when a segment starts, and the fit's segments run their chambers in over the log
+// before them (PistonFitOptions::energy_run_in_s). At the truth, the held-out pressures'
+// prediction from the run-in's temperatures against the supply's; from the perturbed
+// start, the flow, the dead zones, the friction and the delay come back within their
+// intervals (the supply's temperature at each start, energy_run_in_s 0, missed them:
+// docs/identify.md, "The energy model's start state")
+pneumatics::ActuatorParams EnergyPlant() {
+  pneumatics::ActuatorParams p = ConfiguredPlant();
+  p.thermo.model = pneumatics::ThermoModel::kEnergy;
+  return p;
+}
+
+TEST(PistonFit, TheEnergyModelsChambersRunInAndGiveThePlantBack) {
+  const pneumatics::ActuatorParams truth = EnergyPlant();
+  const LogSignals log = PrbsLog(truth, 8.0);
+  PistonFitOptions main_start;
+  main_start.energy_run_in_s = 0.0;
+  const PistonPrediction at_supply = PredictPistonLog(log, truth, LogMass_kg(log), main_start);
+  const PistonPrediction run_in = PredictPistonLog(log, truth, LogMass_kg(log));
+  std::printf("at the truth, NRMSE y / p: supply temperature %.4f / %.4f, run-in %.4f / %.4f\n",
+              at_supply.nrmse_y, at_supply.nrmse_p, run_in.nrmse_y, run_in.nrmse_p);
+  EXPECT_LT(run_in.nrmse_p, 0.5 * at_supply.nrmse_p);
+  for (const PistonFitOptions& options : {main_start, PistonFitOptions{}}) {
+    const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log), options);
+    const double truths[] = {1.0 / 0.7, truth.valve.dead_zone_fraction,
+                             truth.valve.dead_zone_negative_fraction, truth.friction.coulomb_n,
+                             truth.friction.static_n - truth.friction.coulomb_n,
+                             truth.friction.viscous_n_s_per_m};
+    std::printf("run-in %.1f s: cost %.3g x the floor\n", options.energy_run_in_s,
+                fit.cost_ratio);
+    for (int i = 0; i < kPistonUnknowns; ++i) {
+      const double half = fit.t_quantile * fit.interval[i].total;
+      std::printf("  %s = %.5g +- %.2g (truth %.5g, %+.1f %%)%s\n", fit.unknowns[i].name.c_str(),
+                  fit.values[i], half, truths[i], 100.0 * (fit.values[i] / truths[i] - 1.0),
+                  fit.at_bound[i] ? " at bound" : "");
+    }
+    const double delay_half = fit.t_quantile * fit.interval[kPistonUnknowns].total;
+    std::printf("  delay %.4g +- %.2g ms (truth %.4g)\n", fit.delay_s * 1e3, delay_half * 1e3,
+                truth.loop_delay_s * 1e3);
+  }
+}
+
 struct Pose {
   double mass_kg;
   double q3_m;

@@ -124,6 +124,11 @@ struct PistonFitOptions {
   // docs/identify.md, "The reference rig")
   bool optional_polytropic_exponent = false;
   unsigned restart_seed = 1;        // the starts' random stream
+  // the energy model's chambers: each segment's temperatures from a run-in over this
+  // much of the log before its first row (SimulatePistonSegment) [s]; 0: at the
+  // supply's temperature. The gas's wall heat exchange relaxes over about a second
+  // (m c_v / (h A_wall) at mid-stroke), a segment's length (docs/identify.md)
+  double energy_run_in_s = 1.0;
 };
 
 // one fitted segment's start, against the measured state
@@ -258,11 +263,16 @@ double LogMass_kg(const LogSignals& log);
 // at `begin` with velocity v0 [m/s] and the measured pressures plus the corrections
 // [Pa], each row's interval in `steps_per_period` physics steps, u reaching the valve
 // `delay_s` late (control::LoopDelay; before the log's first row its first command);
-// writes y [m], p_a, p_b [Pa] at each row (the state at the row's time)
+// writes y [m], p_a, p_b [Pa] at each row (the state at the row's time). The chambers'
+// temperatures at `begin`: the polytropic model's follow the pressures; the energy
+// model's are the supply's after a run-in over `run_in_s` [s] of the log before
+// `begin` (within its piece; none at its start or for run_in_s 0): the chambers' energy
+// balance driven by the log's command (through the same delay) and measured positions,
+// the pressures held to the measured ones at each row, one physics step per row
 void SimulatePistonSegment(const pneumatics::ActuatorParams& p, double mass_kg,
                            const LogSignals& log, std::size_t begin, std::size_t end,
                            int steps_per_period, double delay_s, double v0_m_per_s, double* y_m,
                            double* pa_pa, double* pb_pa, double pa_correction_pa = 0.0,
-                           double pb_correction_pa = 0.0);
+                           double pb_correction_pa = 0.0, double run_in_s = 0.0);
 
 }  // namespace pneumarm::identify
