@@ -202,31 +202,42 @@ pneumatics::ActuatorParams EnergyPlant() {
 TEST(PistonFit, TheEnergyModelsChambersRunInAndGiveThePlantBack) {
   const pneumatics::ActuatorParams truth = EnergyPlant();
   const LogSignals log = PrbsLog(truth, 8.0);
-  PistonFitOptions main_start;
-  main_start.energy_run_in_s = 0.0;
-  const PistonPrediction at_supply = PredictPistonLog(log, truth, LogMass_kg(log), main_start);
+  // at the truth: every segment from the supply's temperature (main's start) against the
+  // run-in's (0.0364 against 0.0174 when written; 1 s run in as far as 3 s does)
+  PistonFitOptions at_supply;
+  at_supply.energy_run_in_s = 0.0;
+  const PistonPrediction from_supply = PredictPistonLog(log, truth, LogMass_kg(log), at_supply);
   const PistonPrediction run_in = PredictPistonLog(log, truth, LogMass_kg(log));
   std::printf("at the truth, NRMSE y / p: supply temperature %.4f / %.4f, run-in %.4f / %.4f\n",
-              at_supply.nrmse_y, at_supply.nrmse_p, run_in.nrmse_y, run_in.nrmse_p);
-  EXPECT_LT(run_in.nrmse_p, 0.5 * at_supply.nrmse_p);
-  for (const PistonFitOptions& options : {main_start, PistonFitOptions{}}) {
-    const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log), options);
-    const double truths[] = {1.0 / 0.7, truth.valve.dead_zone_fraction,
-                             truth.valve.dead_zone_negative_fraction, truth.friction.coulomb_n,
-                             truth.friction.static_n - truth.friction.coulomb_n,
-                             truth.friction.viscous_n_s_per_m};
-    std::printf("run-in %.1f s: cost %.3g x the floor\n", options.energy_run_in_s,
-                fit.cost_ratio);
-    for (int i = 0; i < kPistonUnknowns; ++i) {
-      const double half = fit.t_quantile * fit.interval[i].total;
-      std::printf("  %s = %.5g +- %.2g (truth %.5g, %+.1f %%)%s\n", fit.unknowns[i].name.c_str(),
-                  fit.values[i], half, truths[i], 100.0 * (fit.values[i] / truths[i] - 1.0),
-                  fit.at_bound[i] ? " at bound" : "");
-    }
-    const double delay_half = fit.t_quantile * fit.interval[kPistonUnknowns].total;
-    std::printf("  delay %.4g +- %.2g ms (truth %.4g)\n", fit.delay_s * 1e3, delay_half * 1e3,
-                truth.loop_delay_s * 1e3);
+              from_supply.nrmse_y, from_supply.nrmse_p, run_in.nrmse_y, run_in.nrmse_p);
+  EXPECT_LT(run_in.nrmse_p, 0.6 * from_supply.nrmse_p);
+  EXPECT_LT(run_in.nrmse_y, 0.6 * from_supply.nrmse_y);
+  // the fit from the perturbed start (from the supply's temperature it ended at 5.6 x
+  // the noise floor: flow +5.6 %, dead zones +7.2 / +5.9 %, F_c +26 %, C_f -69 %, the
+  // delay 5.568 ms; within its intervals, which the mismatch had widened 10-30 x)
+  const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log));
+  const double truths[] = {1.0 / 0.7, truth.valve.dead_zone_fraction,
+                           truth.valve.dead_zone_negative_fraction, truth.friction.coulomb_n,
+                           truth.friction.static_n - truth.friction.coulomb_n,
+                           truth.friction.viscous_n_s_per_m};
+  // the relative errors allowed: flow and dead zones 2 %, F_c 10 %, F_s - F_c 20 %, C_f 20 %
+  const double allowed[] = {0.02, 0.02, 0.02, 0.10, 0.20, 0.20};
+  std::printf("cost %.3g x the noise floor\n", fit.cost_ratio);
+  for (int i = 0; i < kPistonUnknowns; ++i) {
+    const double half = fit.t_quantile * fit.interval[i].total;
+    std::printf("%s = %.5g +- %.2g (truth %.5g, %+.1f %%)%s\n", fit.unknowns[i].name.c_str(),
+                fit.values[i], half, truths[i], 100.0 * (fit.values[i] / truths[i] - 1.0),
+                fit.at_bound[i] ? " at bound" : "");
+    EXPECT_FALSE(fit.at_bound[i]) << fit.unknowns[i].name;
+    EXPECT_LE(std::abs(fit.values[i] - truths[i]), half) << fit.unknowns[i].name;
+    EXPECT_NEAR(fit.values[i] / truths[i], 1.0, allowed[i]) << fit.unknowns[i].name;
   }
+  const double delay_half = fit.t_quantile * fit.interval.back().total;  // the delay's, the last
+  std::printf("delay %.4g +- %.2g ms (truth %.4g)\n", fit.delay_s * 1e3, delay_half * 1e3,
+              truth.loop_delay_s * 1e3);
+  EXPECT_LE(std::abs(fit.delay_s - truth.loop_delay_s), delay_half);
+  EXPECT_NEAR(fit.delay_s, truth.loop_delay_s, 0.2e-3);
+  EXPECT_LT(fit.cost_ratio, 2.0);
 }
 
 struct Pose {
