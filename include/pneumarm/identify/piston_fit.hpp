@@ -127,7 +127,9 @@ struct PistonFitOptions {
   // the energy model's chambers: each segment's temperatures from a run-in over this
   // much of the log before its first row (SimulatePistonSegment) [s]; 0: at the
   // supply's temperature. The gas's wall heat exchange relaxes over about a second
-  // (m c_v / (h A_wall) at mid-stroke), a segment's length (docs/identify.md)
+  // (m c_v / (h A_wall) = 0.9 s for a chamber at mid-stroke, 4 bar, 30 W/(m2 K)); on an
+  // 8 s log of the simulator's energy plant 1 s ran in as far as 3 s did
+  // (docs/identify.md, "The energy model's start state")
   double energy_run_in_s = 1.0;
 };
 
