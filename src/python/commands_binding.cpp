@@ -184,16 +184,23 @@ py::dict Sweep(const fs::path& file, int jobs) {
 }
 
 // identify: a log's linear model (eq. 4) and/or the piston model; {report, text, profile}
+// (each keyword the `identify` option of the same name; docs/python.md)
 py::dict Identify(const fs::path& log_file, const std::string& model,
                   std::optional<fs::path> robot, double mass_kg, double segment_s,
-                  double validation_fraction) {
+                  double validation_fraction, std::optional<fs::path> validate,
+                  std::optional<double> time_tolerance, const std::vector<std::string>& optional,
+                  const std::string& friction_from) {
   identify::IdentifyRequest request;
   request.log = log_file;
   if (robot) request.robot = *robot;
+  if (validate) request.validate = *validate;
   request.model = model;
   request.mass_kg = mass_kg;
   request.segment_s = segment_s;
   request.validation_fraction = validation_fraction;
+  if (time_tolerance) request.time_tolerance = *time_tolerance;
+  request.optional = optional;
+  request.friction_from = friction_from;
   identify::IdentifyResult result;
   CallLibrary([&] { result = identify::Identify(identify::ReadIdentifyInputs(request)); });
   py::dict d;
@@ -232,7 +239,9 @@ void BindCommands(py::module_& m) {
         py::arg("slurm") = false, py::arg("array") = 0, py::arg("program") = py::none());
   m.def("identify", &Identify, py::arg("log"), py::arg("model") = "linear",
         py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,
-        py::arg("validation_fraction") = 0.25);
+        py::arg("validation_fraction") = 0.25, py::arg("validate") = py::none(),
+        py::arg("time_tolerance") = py::none(), py::arg("optional") = std::vector<std::string>{},
+        py::arg("friction_from") = "chain");
   m.def("inertia", &Inertia, py::arg("model") = py::none());
 }
 

@@ -150,6 +150,26 @@ def test_identify_prints_and_writes_what_the_command_line_does(tmp):
         pneumarm.identify(tmp / "no_pressures.csv", model="piston")
 
 
+def test_identify_takes_the_command_lines_options(tmp):
+    # --validate and --time-tolerance give the command line's report; the piston fit's
+    # choices are checked by name before any work, as the command checks them
+    e = pneumarm.load_experiment(EXPERIMENTS / "excitation_prbs_134.yaml")
+    e.duration_s = 6
+    pneumarm.run(e).save(tmp / "a")
+    e.seed = e.seed + 1
+    pneumarm.run(e).save(tmp / "b")
+    a, b = tmp / "a" / "log.csv", tmp / "b" / "log.csv"
+    cli = cli_json("identify", str(a), "--validate", str(b), "--time-tolerance", "0.2", "--json")
+    ours = pneumarm.identify(a, validate=b, time_tolerance=0.2)
+    assert ours["report"] == cli
+    assert "validate" in ours["report"]
+    assert ours["report"] != pneumarm.identify(a)["report"]
+    with pytest.raises(pneumarm.InputError, match="friction"):
+        pneumarm.identify(a, model="piston", friction_from="bearings")
+    with pytest.raises(pneumarm.InputError, match="spool_mass"):
+        pneumarm.identify(a, model="piston", optional=["spool_mass"])
+
+
 def test_compare_is_the_command_lines_sequence(tmp):
     # two laws on two rigs of the smoke sweep's 3 s move: the library's sequence writes
     # the folder the command writes
