@@ -43,7 +43,9 @@ pneumatics:  # the pneumatic actuator of joint 1
     flow_model: iso6358  # iso6358 (nonlinear orifices) | linear (k_q, as eq. 5) (setting)
     max_command_v: 5  # [V] command for full spool stroke (paper 5.1: -5 to +5 V) (paper)
     dead_zone_fraction: 0.0519189058689776  # [-] overlap toward the P->A edges, fraction of the half stroke (paper 5.3: about 5 %) (fitted by pneumarm calibrate; nominal 0.05)
-    dead_zone_negative_fraction: 0.0519189058689776  # [-] overlap toward the P->B edges; absent: as dead_zone_fraction (a symmetric valve) (fitted by pneumarm calibrate; nominal 0.05)
+    # dead_zone_negative_fraction (the P->B edges): absent, as dead_zone_fraction: the fit's one
+    # symmetric dead zone (calibrate wrote it as 0.0519189058689776, the same value), left out so
+    # that a sweep or --set of dead_zone_fraction reaches both sides, as on config/robot.yaml
     null_offset_v: 0  # [V] the command at which the spool sits centred (0: an ideal valve) (assumption)
     spool_max_rate_per_s: 0  # [1/s] spool slew-rate limit in half strokes per second (0: none) (assumption)
     hysteresis_fraction: 0  # [-] full width of the play between command and spool, fraction of the half stroke (0: none) (assumption)
