@@ -135,6 +135,12 @@ IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
   PistonFitOptions tried;
   ApplyOptionalRequest(request.optional, &tried);  // the names checked before any work
   ApplyFrictionSource(request.friction_from, &tried);
+  // the piston fit's own choices mean nothing to the linear model: refused, not ignored
+  if (model == "linear" && (!request.optional.empty() || request.friction_from != "chain")) {
+    throw InputError(std::string(!request.optional.empty() ? "--optional" : "--friction-from") +
+                     ": a choice of the piston model's fit, and --model linear fits eq. 4 alone "
+                     "(use --model piston or both)");
+  }
   IdentifyInputs in;
   in.request = request;
   in.linear = model != "piston";

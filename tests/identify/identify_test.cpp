@@ -94,7 +94,19 @@ TEST(Identify, ABadRequestIsRefusedBeforeAnyFit) {
               std::string::npos)
         << model << ": " << what;
   }
+  // the piston fit's choices with the linear model alone: refused, not ignored
   request.model = "linear";
+  request.friction_from = "pressures";
+  EXPECT_NE(Refusal(request).find("--friction-from: a choice of the piston model's fit"),
+            std::string::npos)
+      << Refusal(request);
+  request.friction_from = "chain";
+  request.optional = {"polytropic_exponent"};
+  EXPECT_NE(Refusal(request).find("--optional: a choice of the piston model's fit"),
+            std::string::npos)
+      << Refusal(request);
+  request.optional.clear();
+  EXPECT_EQ(Refusal(request), "");
   request.robot = dir / "missing_robot.yaml";
   EXPECT_NE(Refusal(request).find("missing_robot.yaml"), std::string::npos) << Refusal(request);
 }
