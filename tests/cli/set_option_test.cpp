@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -95,17 +96,28 @@ struct Inputs {
   fs::path comparison;   // two laws on three rigs of the smoke sweep
 };
 
+// a folder name of the running test's own: ctest runs each test in a process of its own,
+// two at a time, and a folder shared by name is wiped by one while the other reads it
+std::string OfThisTest(const std::string& stem) {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = stem + "_" + info->test_suite_name() + "_" + info->name();
+  for (char& ch : name) {
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  return name;
+}
+
 const Inputs& TheInputs() {
   static const Inputs inputs = [] {
     Inputs in;
     in.dir = pneumarm::testing::ShortExperiments(
-        "set_option_experiments",
+        OfThisTest("set_option_experiments"),
         {"variable_ppva.yaml", "variable_spva.yaml", "mass_86_5_ppva.yaml",
          "mass_86_5_spva.yaml", "mass_134_ppva.yaml", "mass_134_spva.yaml",
          "mass_180_5_ppva.yaml", "mass_180_5_spva.yaml", "variable_ppva_mujoco.yaml"},
         0.5);
     in.experiment = in.dir / "mass_134_ppva.yaml";
-    const fs::path c = pneumarm::testing::FreshTempDir("set_option_comparison");
+    const fs::path c = pneumarm::testing::FreshTempDir(OfThisTest("set_option_comparison"));
     std::ofstream(c / "rigs.yaml")
         << "base: " << kSource << "/config/sweeps/smoke_base.yaml\n"
         << "design: latin_hypercube\ncases: 3\nseed: 5\nparameters:\n"
