@@ -1373,6 +1373,16 @@ PistonFit FitChain(const LogSignals& log, const pneumatics::ActuatorParams& base
 // the chain's fit of the valve with the friction held at the mechanical fit's: the
 // friction's estimates and intervals put in, in PistonUnknowns' order (the optional
 // unknowns switched on, then the Stribeck velocity if the mechanical fit kept it, after)
+// records in `fit` where its friction came from: the mechanical fit's figures and its
+// Stribeck decision (where it made one), the source named `source`
+void NoteFrictionSource(PistonFit* fit, const FrictionFit& friction, const std::string& source) {
+  if (!friction.stribeck.name.empty()) fit->optional.push_back(friction.stribeck);
+  fit->friction_from = source;
+  fit->friction_cost_ratio = friction.cost_ratio;
+  fit->friction_nrmse_y = friction.nrmse_y;
+  fit->friction_segments = friction.segments;
+}
+
 PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
                        const pneumatics::ActuatorParams& base) {
   const std::size_t nu = fit.unknowns.size();
@@ -1429,11 +1439,7 @@ PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
   out.static_n = friction.static_n;
   out.static_interval = friction.static_interval;
   out.static_std_error_n = friction.static_interval.sandwich;
-  if (!friction.stribeck.name.empty()) out.optional.push_back(friction.stribeck);
-  out.friction_from = "pressures";
-  out.friction_cost_ratio = friction.cost_ratio;
-  out.friction_nrmse_y = friction.nrmse_y;
-  out.friction_segments = friction.segments;
+  NoteFrictionSource(&out, friction, "pressures");
   return out;
 }
 
@@ -1456,11 +1462,7 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
   held.friction = friction.params.friction;
   if (options.friction_from == Source::kPressuresStart) {
     PistonFit fit = FitChain(log, held, mass_kg, options, PistonUnknowns(held));
-    if (!friction.stribeck.name.empty()) fit.optional.push_back(friction.stribeck);
-    fit.friction_from = "pressures-start";
-    fit.friction_cost_ratio = friction.cost_ratio;
-    fit.friction_nrmse_y = friction.nrmse_y;
-    fit.friction_segments = friction.segments;
+    NoteFrictionSource(&fit, friction, "pressures-start");
     return fit;
   }
   std::vector<CalibrationUnknown> valve;

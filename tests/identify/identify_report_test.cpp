@@ -208,10 +208,9 @@ TEST(PistonReport, AnEstimateAtItsBoundIsNotIdentified) {
       << text;
 }
 
-// each interval is the robust and the mismatch parts in quadrature; where the mismatch
-// part dominates the text and the JSON say so, and ci95_robust keeps the interval
-// without it
-TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
+// the PRBS report with every interval its robust part alone (the estimates' standard
+// errors, the delay's 1e-5 s) and t = 2: the tests below add one part each
+PistonReport RobustOnlyPistonReport() {
   PistonReport r = PrbsPistonReport({1.0, 0.05, 0.05, 25.0, 15.0, 266.0},
                                     {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0});
   r.fit.t_quantile = 2.0;
@@ -220,6 +219,14 @@ TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
     p.sandwich = p.jackknife = p.robust = p.total = i < r.fit.unknowns.size() ? r.fit.std_error[i] : 1e-5;
     r.fit.interval.push_back(p);
   }
+  return r;
+}
+
+// each interval is the robust and the mismatch parts in quadrature; where the mismatch
+// part dominates the text and the JSON say so, and ci95_robust keeps the interval
+// without it
+TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
+  PistonReport r = RobustOnlyPistonReport();
   IntervalParts& flow = r.fit.interval[0];  // robust 0.003, mismatch 0.004: total 0.005
   flow.mismatch = 0.004;
   flow.total = 0.005;
@@ -245,14 +252,7 @@ TEST(PistonReport, AnIntervalShowsItsPartsAndAMismatchThatDominates) {
 // the multiple-minima part is reported in the interval's parts (JSON and text), the
 // minima the restarts ended in under noise_floor.minima
 TEST(PistonReport, AnIntervalShowsItsMultipleMinimaPart) {
-  PistonReport r = PrbsPistonReport({1.0, 0.05, 0.05, 25.0, 15.0, 266.0},
-                                    {0.003, 1e-4, 1e-4, 1.0, 1.0, 10.0});
-  r.fit.t_quantile = 2.0;
-  for (std::size_t i = 0; i <= r.fit.unknowns.size(); ++i) {
-    IntervalParts p;
-    p.sandwich = p.jackknife = p.robust = p.total = i < r.fit.unknowns.size() ? r.fit.std_error[i] : 1e-5;
-    r.fit.interval.push_back(p);
-  }
+  PistonReport r = RobustOnlyPistonReport();
   IntervalParts& viscous = r.fit.interval[5];  // robust 10, minima 24: total 26
   viscous.minima = 24.0;
   viscous.total = 26.0;
