@@ -21,6 +21,11 @@ inline std::string PrbsExperimentFile() {
   return std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/excitation_prbs_134.yaml";
 }
 
+// the shipped excitation for the friction: the same PRBS with 100 ms bits
+inline std::string FrictionExperimentFile() {
+  return std::string(PNEUMARM_SOURCE_DIR) + "/config/experiments/excitation_friction_134.yaml";
+}
+
 // the shipped PRBS excitation, `duration_s` long [s]
 inline experiment::ExperimentSpec PrbsExcitation(double duration_s) {
   experiment::ExperimentSpec spec = experiment::LoadExperiment(PrbsExperimentFile());
