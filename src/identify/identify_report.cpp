@@ -287,6 +287,7 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.duration_s = log.t_s.back() - log.t_s.front();
   r.timing = TimingOf(log);
   r.fit = FitPistonModel(log, base, mass_kg, options);
+  r.friction_shape = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
       p.valve.flow_model == pneumatics::ValveFlowModel::kLinear
@@ -302,6 +303,64 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.gains = control::GainsFromModel(r.design_model, control::DesignCoefficients(r.poles));
   return r;
 }
+
+namespace {
+
+nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
+  nlohmann::ordered_json j = {
+      {"method",
+       "the force balance A (p1 - p2) - m_E y'' on the sliding rows (y', y'' from local "
+       "quadratics), the steady sliding friction fitted by linear least squares for each "
+       "Stribeck exponent with its best Stribeck velocity (identify/friction_shape)"},
+      {"computed", p.computed}};
+  if (!p.computed) {
+    j["reason"] = p.reason;
+    return j;
+  }
+  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
+  for (const FrictionShapeEntry& e : p.shapes) {
+    nlohmann::ordered_json s = {{"exponent", e.exponent}, {"feasible", e.feasible}};
+    if (e.feasible) {
+      s["stribeck_velocity_m_per_s"] = e.stribeck_velocity_m_per_s;
+      s["coulomb_n"] = e.coulomb_n;
+      s["static_excess_n"] = e.static_excess_n;
+      s["viscous_n_s_per_m"] = e.viscous_n_s_per_m;
+      s["cost_increase"] = e.cost_increase;
+      s["admissible"] = e.admissible;
+    }
+    shapes.push_back(s);
+  }
+  j["rows"] = p.rows;
+  j["speed_p50_m_per_s"] = p.speed_p50_m_per_s;
+  j["speed_p99_m_per_s"] = p.speed_p99_m_per_s;
+  j["residual_n"] = p.residual_n;
+  j["correlation_rows"] = p.correlation_rows;
+  j["threshold"] = p.threshold;
+  j["best_exponent"] = p.shapes[p.best].exponent;
+  j["shapes"] = shapes;
+  j["viscous_n_s_per_m_over_admissible"] = {p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m};
+  j["coulomb_n_over_admissible"] = {p.coulomb_low_n, p.coulomb_high_n};
+  j["viscous_pinned"] = p.viscous_pinned;
+  j["advice"] = FrictionShapeAdvice(p);
+  return j;
+}
+
+std::string FrictionShapeText(const FrictionShapeProfile& p) {
+  if (!p.computed) return "  friction's shape against the log: not profiled (" + p.reason + ")\n";
+  const FrictionShapeEntry& best = p.shapes[p.best];
+  std::string s = Printf(
+      "  friction's shape against the log (the force balance on %zu sliding rows, speeds to "
+      "%.0f mm/s): best Stribeck exponent %.3g at %.3g mm/s; over the shapes the log cannot "
+      "tell apart C_f %.4g..%.4g N s/m, F_c %.4g..%.4g N: C_f %s\n",
+      p.rows, 1e3 * p.speed_p99_m_per_s, best.exponent, 1e3 * best.stribeck_velocity_m_per_s,
+      p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m, p.coulomb_low_n, p.coulomb_high_n,
+      p.viscous_pinned ? "pinned" : "not pinned");
+  const std::string advice = FrictionShapeAdvice(p);
+  if (!advice.empty()) s += "  warning: " + advice + "\n";
+  return s;
+}
+
+}  // namespace
 
 nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   const PistonFit& f = r.fit;
@@ -525,6 +584,7 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
         {"nrmse_y_fit", f.friction_nrmse_y},
         {"segments", f.friction_segments}};
   }
+  j["friction_shape"] = FrictionShapeJson(r.friction_shape);
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   // the Gauss-Newton step from the fit's end in standard errors, and those taken
@@ -655,6 +715,7 @@ std::string PistonReportText(const PistonReport& r) {
                 f.friction_from != "pressures-start" ? "; held in the chain's fit"
                                                : "; the chain's fit started from it");
   }
+  s += FrictionShapeText(r.friction_shape);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

@@ -12,6 +12,7 @@
 
 #include "pneumarm/control/plant_model.hpp"
 #include "pneumarm/control/pole_placement.hpp"
+#include "pneumarm/identify/friction_shape.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/log_signals.hpp"
 #include "pneumarm/spec/robot_profile.hpp"
@@ -86,6 +87,9 @@ struct PistonReport {
   double duration_s = 0.0;
   LogTiming timing;  // the log's time base: jitter, gaps (the fit runs on the actual times)
   PistonFit fit;
+  // whether the log pins C_f whatever the Stribeck curve's shape: the force balance on
+  // the measured pressures (identify/friction_shape), beside the fit
+  FrictionShapeProfile friction_shape;
   // eq. 5's k_q of the fitted valve: the mean supply/exhaust edge gain just outside the
   // dead zone at P0 (iso6358), or its linear gain [kg/(s V)]
   double design_flow_gain_kg_per_s_v = 0.0;

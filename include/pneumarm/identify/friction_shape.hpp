@@ -1,0 +1,107 @@
+#pragma once
+// Whether a log pins the viscous friction: the force balance on the measured pressures,
+// profiled over the Stribeck curve's shape.
+//
+// On each row where the piston slides, a local quadratic in time (the log's actual
+// stamps) through the measured position gives y' and y'', and through the chamber force
+// A (p1 - p2) its smoothed value; the friction the row shows is
+//   F_row = A (p1 - p2) - m_E y''.
+// For each Stribeck exponent delta of a list, and the Stribeck velocity v_s on a
+// logarithmic grid, the steady sliding friction
+//   F(v) = sign(v) (F_c + (F_s - F_c) exp(-|v / v_s|^delta)) + C_f v
+// is fitted to the rows by linear least squares in F_c, F_s - F_c and C_f (kept only
+// where all three are non-negative). The grid's shapes (delta, v_s) whose cost lies
+// within the likelihood ratio's 95 % threshold of the best (chi-square, two degrees of
+// freedom) are the ones the log cannot tell apart; the spread of C_f (and F_c) over them
+// says whether the log pins it, whatever the fits that assume one shape report.
+//
+// Why: a log whose piston slides only up to a few Stribeck velocities lets the curve's
+// shape trade with C_f. On the reference rig's 20 s logs under the 40 ms PRBS (speeds
+// below about 50 mm/s) the shapes delta = 0.75..3 fitted the rows alike while C_f
+// spread over -50..+90 % of the truth; under 100 ms bits (speeds to 0.25-0.4 m/s) every
+// shape gave C_f within 5 % (docs/identify.md, "What pins the viscous friction").
+//
+// It is an equation-error formulation, independent of the output-error fits
+// (identify/piston_fit, identify/friction_fit): no simulation, no bristle, no start
+// states; it reads the sliding friction only (rows slower than min_speed_m_per_s, the
+// presliding after each reversal and the stuck piston are left out), so it says nothing
+// of the breakaway or the presliding.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "pneumarm/identify/log_signals.hpp"
+
+namespace pneumarm::identify {
+
+struct FrictionShapeOptions {
+  // rows of the local quadratic, odd (20 ms at 1.8 ms: short against the 40 ms PRBS
+  // bit, long enough that y'' from 3 um of position noise is 0.06 m/s2 per row) [-]
+  int window_rows = 11;
+  // the rows used: sliding at least this fast [m/s] (below, the stuck piston and the
+  // reversals, where the steady sliding law does not hold)
+  double min_speed_m_per_s = 0.005;
+  // and travelled at least this far since the last reversal [m]: the presliding, where
+  // the friction builds up from the other direction's and the steady law does not hold,
+  // left out. An assumption: 5 x the profile's presliding between -F_s and +F_s (2 x
+  // 40 um, pneumatics/friction's bristle at 1e6 N/m); on the configured plant's 40 ms
+  // PRBS log the rows within it had put C_f at 3 x the truth
+  double min_travel_m = 0.4e-3;
+  // the Stribeck exponents profiled (pneumarm's Gaussian is 2, the exponential curve 1)
+  std::vector<double> exponents = {0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0};
+  // the Stribeck velocity's grid, logarithmic [m/s]
+  double min_stribeck_velocity_m_per_s = 0.002;
+  double max_stribeck_velocity_m_per_s = 0.1;
+  int stribeck_velocity_points = 41;
+  // the residuals' correlation length in rows: the overlapping windows make about
+  // rows / this independent rows (an assumption: the window's length) [-]; 0: window_rows
+  double correlation_rows = 0.0;
+  // C_f is pinned when its spread over the shapes the log cannot tell apart is at most
+  // this share of their mid value (the 10 % either way) [-]
+  double pinned_spread = 0.2;
+};
+
+// one Stribeck exponent's best fit over the v_s grid
+struct FrictionShapeEntry {
+  double exponent = 0.0;                   // delta [-]
+  double stribeck_velocity_m_per_s = 0.0;  // v_s of the least cost [m/s]
+  double coulomb_n = 0.0;                  // F_c [N]
+  double static_excess_n = 0.0;            // F_s - F_c [N]
+  double viscous_n_s_per_m = 0.0;          // C_f [N s/m]
+  // (its best cost - the least cost) over the residual variance, per independent row:
+  // the likelihood ratio's statistic [-]
+  double cost_increase = 0.0;
+  bool feasible = false;    // some v_s gave non-negative F_c, F_s - F_c, C_f
+  bool admissible = false;  // feasible and cost_increase within the 95 % threshold
+};
+
+struct FrictionShapeProfile {
+  bool computed = false;
+  std::string reason;       // why not, when not computed
+  std::size_t rows = 0;     // the sliding rows used
+  double residual_n = 0.0;  // the best fit's residual standard deviation [N]
+  double threshold = 0.0;   // the 95 % threshold of cost_increase (chi-square, 2 dof) [-]
+  double correlation_rows = 0.0;
+  double speed_p50_m_per_s = 0.0;          // the sliding rows' median |y'| [m/s]
+  double speed_p99_m_per_s = 0.0;          // and their 99th percentile [m/s]
+  std::vector<FrictionShapeEntry> shapes;  // one per exponent, in the options' order
+  std::size_t best = 0;                    // the least cost's index in shapes
+  // C_f and F_c over the grid's admissible shapes (every v_s, not only each exponent's
+  // best) [N s/m], [N]
+  double viscous_low_n_s_per_m = 0.0, viscous_high_n_s_per_m = 0.0;
+  double coulomb_low_n = 0.0, coulomb_high_n = 0.0;
+  bool viscous_pinned = false;  // the spread of C_f within options.pinned_spread
+};
+
+// the profile of a checked log with p1, p2 and the piston's equivalent mass [kg] and
+// area [m2]; a log without pressures, or with fewer than 200 sliding rows, gives
+// computed = false and the reason (a log the fits accept must not be refused here)
+FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg, double area_m2,
+                                          const FrictionShapeOptions& options = {});
+
+// the advice for a profile that does not pin C_f: what a log that pins it has, in one
+// sentence; empty when pinned or not computed
+std::string FrictionShapeAdvice(const FrictionShapeProfile& profile);
+
+}  // namespace pneumarm::identify

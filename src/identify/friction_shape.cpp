@@ -1,0 +1,252 @@
+#include "pneumarm/identify/friction_shape.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pneumarm::identify {
+namespace {
+
+// the chi-square distribution's 95 % quantile at two degrees of freedom (the shape's
+// exponent and Stribeck velocity) [-]
+constexpr double kChiSquare95TwoDof = 5.991465;
+// fewer sliding rows than this and the profile is not computed [-]
+constexpr std::size_t kMinSlidingRows = 200;
+// exp(-x) below this share of the Stribeck excess counts as zero (x > 40) [-]
+constexpr double kNegligibleExponent = 40.0;
+
+// one sliding row: its speed's sign, |y'| and the friction it shows
+struct SlidingRow {
+  double sign = 0.0;
+  double speed_m_per_s = 0.0;
+  double log_speed = 0.0;   // log(|y'| / 1 m/s)
+  double friction_n = 0.0;  // A (p1 - p2) - m_E y'' [N]
+};
+
+// the local quadratics of the rows whose window lies within one piece of the log, kept
+// where the piston slides and has travelled options.min_travel_m since it last reversed
+std::vector<SlidingRow> SlidingRows(const LogSignals& log, double mass_kg, double area_m2,
+                                    const FrictionShapeOptions& o) {
+  const int half = o.window_rows / 2;
+  std::vector<SlidingRow> rows;
+  std::vector<std::size_t> starts = log.piece_starts;
+  if (starts.empty()) starts.push_back(0);
+  for (std::size_t piece = 0; piece < starts.size(); ++piece) {
+    const std::size_t begin = starts[piece];
+    const std::size_t end = piece + 1 < starts.size() ? starts[piece + 1] : log.t_s.size();
+    double last_sign = 0.0;     // the sign of y' at the previous row
+    double reversal_y_m = 0.0;  // the smoothed position where y' last changed sign
+    bool reversed = false;      // a reversal seen in this piece (else the travel is unknown)
+    for (std::size_t k = begin + half; k + half < end; ++k) {
+      // t - t_k over the window's half-length, so the normal matrix stays well scaled
+      const double scale_s = log.t_s[k + half] - log.t_s[k];
+      if (!(scale_s > 0.0)) continue;
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
+      for (std::size_t i = k - half; i <= k + half; ++i) {
+        const double tau = (log.t_s[i] - log.t_s[k]) / scale_s;
+        const Eigen::Vector3d x(1.0, tau, tau * tau);
+        normal += x * x.transpose();
+        rhs.col(0) += x * log.y_m[i];
+        rhs.col(1) += x * (area_m2 * (log.p1_pa[i] - log.p2_pa[i]));
+      }
+      const Eigen::Matrix<double, 3, 2> c = normal.ldlt().solve(rhs);
+      const double y = c(0, 0);
+      const double v = c(1, 0) / scale_s;
+      const double a = 2.0 * c(2, 0) / (scale_s * scale_s);
+      const double sign = v > 0.0 ? 1.0 : -1.0;
+      if (sign != last_sign) {
+        if (last_sign != 0.0) reversed = true;
+        reversal_y_m = y;
+        last_sign = sign;
+      }
+      if (!(std::abs(v) >= o.min_speed_m_per_s)) continue;
+      if (!reversed || std::abs(y - reversal_y_m) < o.min_travel_m) continue;
+      SlidingRow r;
+      r.sign = sign;
+      r.speed_m_per_s = std::abs(v);
+      r.log_speed = std::log(r.speed_m_per_s);
+      r.friction_n = c(0, 1) - mass_kg * a;
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const std::size_t i = std::min(values.size() - 1, static_cast<std::size_t>(q * values.size()));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values.end());
+  return values[i];
+}
+
+// the fit at one exponent and Stribeck velocity: the coefficients and the cost (sum of
+// squared residuals) [N2]; feasible when all three are non-negative
+struct ShapeFit {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+  bool feasible = false;
+};
+
+// the sums of the shape-independent columns (sign, v) over the rows
+struct FixedSums {
+  double n = 0.0, speed = 0.0, speed2 = 0.0;  // sum s s, s v, v v
+  double sign_f = 0.0, v_f = 0.0, f2 = 0.0;   // sum s F, v F, F F
+};
+
+ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, double exponent,
+                  double log_stribeck) {
+  double e1 = 0.0, e2 = 0.0, ev = 0.0, ef = 0.0;  // sum e, e e, e |v|, s e F
+  for (const SlidingRow& r : rows) {
+    const double x = std::exp(exponent * (r.log_speed - log_stribeck));
+    if (x > kNegligibleExponent) continue;
+    const double e = std::exp(-x);
+    e1 += e;
+    e2 += e * e;
+    ev += e * r.speed_m_per_s;
+    ef += r.sign * e * r.friction_n;
+  }
+  Eigen::Matrix3d normal;
+  normal << fixed.n, e1, fixed.speed, e1, e2, ev, fixed.speed, ev, fixed.speed2;
+  const Eigen::Vector3d rhs(fixed.sign_f, ef, fixed.v_f);
+  ShapeFit out;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt = normal.ldlt();
+  if (ldlt.info() != Eigen::Success || !(e2 > 0.0)) return out;
+  out.c = ldlt.solve(rhs);
+  // sum (F - X c)^2 = sum F^2 - c' X'F at the least-squares solution
+  out.cost = std::max(fixed.f2 - out.c.dot(rhs), 0.0);
+  out.feasible = out.c.allFinite() && (out.c.array() >= 0.0).all();
+  return out;
+}
+
+}  // namespace
+
+FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg, double area_m2,
+                                          const FrictionShapeOptions& o) {
+  FrictionShapeProfile out;
+  if (log.p1_pa.size() != log.t_s.size() || log.p2_pa.size() != log.t_s.size()) {
+    out.reason = "the log has no chamber pressures (p1, p2)";
+    return out;
+  }
+  if (o.window_rows < 5 || o.window_rows % 2 == 0 || o.exponents.empty() ||
+      o.stribeck_velocity_points < 2 ||
+      !(o.min_stribeck_velocity_m_per_s > 0.0 &&
+        o.max_stribeck_velocity_m_per_s > o.min_stribeck_velocity_m_per_s)) {
+    out.reason =
+        "the profile's options are not usable (an odd window of at least 5 rows, "
+        "one exponent, two Stribeck velocities in increasing order)";
+    return out;
+  }
+  const std::vector<SlidingRow> rows = SlidingRows(log, mass_kg, area_m2, o);
+  out.rows = rows.size();
+  if (rows.size() < kMinSlidingRows) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%zu rows slide faster than %.3g m/s, %.3g mm past a reversal (at least %zu "
+                  "needed)",
+                  rows.size(), o.min_speed_m_per_s, 1e3 * o.min_travel_m, kMinSlidingRows);
+    out.reason = buf;
+    return out;
+  }
+  FixedSums fixed;
+  std::vector<double> speeds;
+  speeds.reserve(rows.size());
+  for (const SlidingRow& r : rows) {
+    fixed.n += 1.0;
+    fixed.speed += r.speed_m_per_s;
+    fixed.speed2 += r.speed_m_per_s * r.speed_m_per_s;
+    fixed.sign_f += r.sign * r.friction_n;
+    fixed.v_f += r.sign * r.speed_m_per_s * r.friction_n;
+    fixed.f2 += r.friction_n * r.friction_n;
+    speeds.push_back(r.speed_m_per_s);
+  }
+  out.speed_p50_m_per_s = Quantile(speeds, 0.5);
+  out.speed_p99_m_per_s = Quantile(speeds, 0.99);
+
+  const double log_lo = std::log(o.min_stribeck_velocity_m_per_s);
+  const double log_hi = std::log(o.max_stribeck_velocity_m_per_s);
+  // every feasible (exponent, Stribeck velocity) of the grid, and each exponent's best
+  struct GridPoint {
+    std::size_t shape = 0;
+    ShapeFit fit;
+  };
+  std::vector<GridPoint> grid;
+  std::vector<double> costs;
+  for (std::size_t i = 0; i < o.exponents.size(); ++i) {
+    FrictionShapeEntry entry;
+    entry.exponent = o.exponents[i];
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < o.stribeck_velocity_points; ++j) {
+      const double log_vs = log_lo + (log_hi - log_lo) * j / (o.stribeck_velocity_points - 1);
+      const ShapeFit fit = FitShape(rows, fixed, entry.exponent, log_vs);
+      if (!fit.feasible) continue;
+      grid.push_back({i, fit});
+      if (!(fit.cost < best_cost)) continue;
+      best_cost = fit.cost;
+      entry.feasible = true;
+      entry.stribeck_velocity_m_per_s = std::exp(log_vs);
+      entry.coulomb_n = fit.c(0);
+      entry.static_excess_n = fit.c(1);
+      entry.viscous_n_s_per_m = fit.c(2);
+    }
+    costs.push_back(best_cost);
+    out.shapes.push_back(entry);
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < costs.size(); ++i) {
+    if (costs[i] < costs[best]) best = i;
+  }
+  if (!out.shapes[best].feasible) {
+    out.shapes.clear();
+    out.reason = "no Stribeck shape gave non-negative friction forces";
+    return out;
+  }
+  out.best = best;
+  out.correlation_rows = o.correlation_rows > 0.0 ? o.correlation_rows : o.window_rows;
+  const double variance = costs[best] / std::max(1.0, fixed.n - 4.0);
+  out.residual_n = std::sqrt(variance);
+  out.threshold = kChiSquare95TwoDof;
+  const auto increase = [&](double cost) {
+    return (cost - costs[best]) / (variance * out.correlation_rows);
+  };
+  for (FrictionShapeEntry& e : out.shapes) {
+    if (!e.feasible) continue;
+    e.cost_increase = increase(costs[&e - out.shapes.data()]);
+    e.admissible = e.cost_increase <= out.threshold;
+  }
+  // the spread over every grid point the log cannot tell from the best
+  out.viscous_low_n_s_per_m = out.coulomb_low_n = std::numeric_limits<double>::infinity();
+  out.viscous_high_n_s_per_m = out.coulomb_high_n = -std::numeric_limits<double>::infinity();
+  for (const GridPoint& g : grid) {
+    if (increase(g.fit.cost) > out.threshold) continue;
+    out.viscous_low_n_s_per_m = std::min(out.viscous_low_n_s_per_m, g.fit.c(2));
+    out.viscous_high_n_s_per_m = std::max(out.viscous_high_n_s_per_m, g.fit.c(2));
+    out.coulomb_low_n = std::min(out.coulomb_low_n, g.fit.c(0));
+    out.coulomb_high_n = std::max(out.coulomb_high_n, g.fit.c(0));
+  }
+  const double mid = 0.5 * (out.viscous_low_n_s_per_m + out.viscous_high_n_s_per_m);
+  out.viscous_pinned =
+      mid > 0.0 && out.viscous_high_n_s_per_m - out.viscous_low_n_s_per_m <= o.pinned_spread * mid;
+  out.computed = true;
+  return out;
+}
+
+std::string FrictionShapeAdvice(const FrictionShapeProfile& p) {
+  if (!p.computed || p.viscous_pinned) return {};
+  const FrictionShapeEntry& best = p.shapes[p.best];
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "the log does not pin C_f: its piston slides at %.0f mm/s (99th percentile), "
+                "%.1f x the Stribeck velocity of the best shape (%.0f mm/s), and Stribeck "
+                "shapes it cannot tell apart give C_f %.0f..%.0f N s/m; a log with steady "
+                "sliding to several times the Stribeck velocity pins it (a PRBS of 100 ms "
+                "bits, docs/identify.md)",
+                1e3 * p.speed_p99_m_per_s, p.speed_p99_m_per_s / best.stribeck_velocity_m_per_s,
+                1e3 * best.stribeck_velocity_m_per_s, p.viscous_low_n_s_per_m,
+                p.viscous_high_n_s_per_m);
+  return buf;
+}
+
+}  // namespace pneumarm::identify
