@@ -95,8 +95,8 @@ set_tests_properties(docs.command_blocks_run PROPERTIES TIMEOUT 900)
 
 # the reference rig (tests/reference_rig, Debian's interpreter, the standard library
 # only): its own physics checked (chamber mass against the integrated flow, the
-# isentrope), then two of its 8 s logs identified by the CLI's piston model
-# (docs/identify.md, "The reference rig")
+# isentrope, the excitation's speeds), then three of its 8 s logs identified by the CLI's
+# piston model (docs/identify.md, "The reference rig")
 add_test(NAME reference_rig.physics_and_identification
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/reference_rig/rig_test.py
                  --pneumarm $<TARGET_FILE:pneumarm_cli>

@@ -51,7 +51,8 @@ def truth_key(name, estimates):
     return name
 
 
-def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False, reuse=False):
+def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False, reuse=False,
+            bit_s=0.04):
     """Simulates rig `index` (moved into pneumarm's class with `near`: True for every
     part of rig.NEAR_PARTS, or a list of their names), identifies its log; returns one
     record per judged unknown."""
@@ -67,13 +68,14 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
     kept = reuse and os.path.exists(log) and os.path.exists(truth_file)
     if kept:
         with open(truth_file) as f:
-            kept = json.load(f)["rig"] == rig   # the same draw (the log follows from it)
+            written = json.load(f)             # the same draw and excitation (the log follows)
+            kept = written["rig"] == rig and written.get("bit_s", 0.04) == bit_s
         with open(log) as f:                     # and the same length
             kept = kept and sum(1 for _ in f) - 1 == int(round(duration_s / reference.CONTROL_PERIOD_S))
     if not kept:
-        rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index)
+        rows, _ = reference.simulate(rig, duration_s, seed=1000 * seed + index, bit_s=bit_s)
         reference.write_log(log, rows)
-        reference.write_truth(truth_file, rig, seed, rows)
+        reference.write_truth(truth_file, rig, seed, rows, bit_s=bit_s)
     with open(os.path.join(folder, "truth.json")) as f:
         p_op = json.load(f)["operating_pressure_pa"]
     result = subprocess.run([pneumarm, "identify", log, "--model", "piston", "--out",
@@ -112,7 +114,18 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
             "maps": truth[key]["maps"]})
     piston = report.get("piston", report)
     switched = {c["name"]: c for c in piston.get("optional_unknowns", {}).get("candidates", [])}
+    # whether the log pins C_f whatever the Stribeck shape (the force balance on the
+    # pressures, identify/friction_shape), and whether its spread holds the truth
+    shape = piston.get("friction_shape", {})
+    friction_shape = None
+    if shape.get("computed"):
+        lo, hi = shape["viscous_n_s_per_m_over_admissible"]
+        t = truth["viscous_n_s_per_m"]["value"]
+        friction_shape = {"pinned": shape["viscous_pinned"], "viscous_span": [lo, hi],
+                          "holds_truth": lo <= t <= hi, "speed_p99_m_per_s": shape["speed_p99_m_per_s"],
+                          "best_exponent": shape["best_exponent"]}
     return {"index": index, "mass_kg": rig["mass_kg"], "records": records,
+            "friction_shape": friction_shape,
             "nrmse_y_validation": piston.get("nrmse_y_validation"),
             "loop_delay_truth": {k: truth["loop_delay_s"][k] for k in ("loop_only_s", "spool_lag_beyond_pneumarm_s")},
             "optional": {k: {"switched_on": c["switched_on"], "value_when_free": c["value_when_free"],
@@ -234,6 +247,9 @@ def main():
     ap.add_argument("--robot", default="",
                     help="passed to `identify --robot`: the base profile the fit starts from "
                          "(default: config/robot.yaml)")
+    ap.add_argument("--bit-ms", type=float, default=40.0,
+                    help="the excitation's PRBS bit [ms] (rig.simulate's bit_s): 40 keeps the piston "
+                         "below about 50 mm/s, 100 slides it at up to 0.25-0.4 m/s")
     ap.add_argument("--reuse-logs", action="store_true",
                     help="keep a rig's log.csv and truth.json already in --out when they hold the "
                          "same draw and length (the logs are deterministic), simulate the others")
@@ -255,6 +271,9 @@ def main():
     if parts and args.near_class:
         ap.error("--near and --near-class exclude each other (--near-class is every part)")
     near = True if args.near_class else parts
+    if not 2.0 * 1e3 * reference.CONTROL_PERIOD_S <= args.bit_ms <= 1000.0:
+        ap.error(f"--bit-ms {args.bit_ms}: outside [{2e3 * reference.CONTROL_PERIOD_S:g}, 1000] ms "
+                 "(two control periods to a second)")
     if args.rigs < 1 or args.duration < 2.0:
         ap.error("--rigs must be at least 1 and --duration at least 2 s")
     if not os.access(args.pneumarm, os.X_OK):
@@ -267,9 +286,15 @@ def main():
             ["--friction-from", args.friction_from] if args.friction_from else []) + (
             ["--structure", args.structure] if args.structure else [])
         r = run_rig(i, args.seed, args.duration, args.pneumarm, args.out, extra_args=extra, near=near,
-                    reuse=args.reuse_logs)
+                    reuse=args.reuse_logs, bit_s=1e-3 * args.bit_ms)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
+        if r.get("friction_shape"):
+            fs = r["friction_shape"]
+            status += (f"; C_f {'pinned' if fs['pinned'] else 'NOT pinned'} by the log (over the "
+                       f"Stribeck shapes {fs['viscous_span'][0]:.4g}..{fs['viscous_span'][1]:.4g} N s/m, "
+                       f"{'holds' if fs['holds_truth'] else 'misses'} the truth; speeds to "
+                       f"{1e3 * fs['speed_p99_m_per_s']:.0f} mm/s)")
         for k, c in r.get("optional", {}).items():
             truth = "none in the rig's terms" if c["truth"] is None else f"{c['truth']:.4g}"
             status += (f"; {k} {'ON' if c['switched_on'] else 'off'} (free {c['value_when_free']:.4g} "

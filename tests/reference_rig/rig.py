@@ -291,7 +291,7 @@ def prbs_doublet(seed, bits, low_v, high_v):
     return out
 
 
-def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
+def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False, bit_s=0.04):
     """Runs the rig's closed loop for duration_s; returns the log's rows and, with
     check_mass, the chambers' largest mass-balance error (relative) over the run.
 
@@ -299,9 +299,12 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
     and pressures as they were sensor_delay_s earlier (noise, quantisation), computes
     u = PRBS + k_hold (y_mid - y), and the command reaches the valve command_delay_s
     later. Excitation: 0.5 s at rest, then a multi-level doublet PRBS of 0.3..0.9 V with
-    40 ms bits under a position hold of 1 V/m with an integral of 2 V/(m s) (the hold
-    cancels the valve's asymmetry, which a proportional hold alone lets drift by tens of
-    millimetres; the piston stays within about 50 mm of mid-stroke).
+    bit_s bits (40 ms by default) under a position hold of 1 V/m with an integral of
+    2 V/(m s) (the hold cancels the valve's asymmetry, which a proportional hold alone lets drift by tens of
+    millimetres; the piston stays within about 50 mm of mid-stroke). With 40 ms bits the
+    piston slides below about 50 mm/s, within 1-3 of the prior's Stribeck velocities; with
+    100 ms bits it reaches 0.25-0.4 m/s and stays within about 70 mm of mid-stroke: the
+    steady sliding that tells the viscous friction from the Stribeck curve.
     """
     rng = random.Random(seed)
     T = CONTROL_PERIOD_S
@@ -310,7 +313,9 @@ def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False):
     jitter_s = 15e-6
     hold_v_per_m = 1.0
     hold_integral_v_per_m_s = 2.0
-    bit_rows = int(round(0.04 / T))
+    if not 2 * T <= bit_s <= 1.0:
+        raise ValueError(f"simulate: bit_s {bit_s} s outside [{2 * T}, 1] s")
+    bit_rows = int(round(bit_s / T))
     prbs = prbs_doublet(seed + 7, n // bit_rows + 2, 0.3, 0.9)
     y_noise_m, y_res_m = 3.0e-6, 5.0e-6
     p_noise_pa, p_res_pa = 400.0, 10.0e5 / 4096.0
@@ -519,8 +524,10 @@ def mean_pressure_pa(rows):
     return sum(r[3] + r[4] for r in rows) / (2.0 * len(rows))
 
 
-def write_truth(path, rig, seed, rows):
+def write_truth(path, rig, seed, rows, bit_s=0.04):
+    """The rig's draw, the log's excitation (its PRBS bit, simulate's bit_s [s]) and its
+    truth in pneumarm's terms, as JSON."""
     p_op = mean_pressure_pa(rows)
     with open(path, "w") as f:
-        json.dump({"rig": rig, "seed": seed, "operating_pressure_pa": p_op,
+        json.dump({"rig": rig, "seed": seed, "bit_s": bit_s, "operating_pressure_pa": p_op,
                    "truth": truth(rig, p_op)}, f, indent=1)

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The reference rig tested on its own physics, then `pneumarm identify --model piston`
-judged on two of its short logs (docs/identify.md, "The reference rig").
+judged on three of its short logs (docs/identify.md, "The reference rig").
 
     /usr/bin/python3 tests/reference_rig/rig_test.py --pneumarm build/bin/pneumarm --tmp DIR
 
@@ -61,14 +61,32 @@ class Physics(unittest.TestCase):
         # the sensor delay: the logged position lags the true one
         self.assertGreater(rig["sensor_delay_s"], 1e-3)
 
+    def test_longer_bits_slide_the_piston_faster(self):
+        # the excitation's bit sets how fast the piston slides, what pins the viscous
+        # friction (docs/identify.md, "What pins the viscous friction"); 4 s of rig 1
+        def speeds(bit_s):
+            rows, _ = reference.simulate(reference.draw_rig(1, 1), 4.0, seed=11, bit_s=bit_s)
+            y = [r[6] for r in rows]
+            v = sorted(abs(b - a) / reference.CONTROL_PERIOD_S for a, b in zip(y, y[1:]))
+            return v[int(0.99 * len(v))], min(y), max(y)
+        fast, lo, hi = speeds(0.1)
+        slow, _, _ = speeds(0.04)
+        self.assertGreater(fast, 0.15)                 # measured 0.24 m/s
+        self.assertLess(slow, 0.07)                    # measured 0.05 m/s
+        self.assertGreater(lo, 0.1 * reference.STROKE_M)   # and the piston stays off the stops
+        self.assertLess(hi, 0.9 * reference.STROKE_M)
+        with self.assertRaises(ValueError):
+            reference.simulate(reference.draw_rig(1, 1), 1.0, seed=11, bit_s=0.001)
+
 
 class Identification(unittest.TestCase):
-    """Two 8 s logs identified: the issue's targets where the fit meets them, else
+    """Three 8 s logs identified: the issue's targets where the fit meets them, else
     today's errors with a margin."""
 
-    def identify(self, name, near):
+    def identify(self, name, near, bit_s=0.04):
         # rig 1 of the study's seed 1 (134 kg), 8 s, as coverage.py runs it
-        result = coverage.run_rig(1, 1, 8.0, ARGS.pneumarm, os.path.join(ARGS.tmp, name), near=near)
+        result = coverage.run_rig(1, 1, 8.0, ARGS.pneumarm, os.path.join(ARGS.tmp, name), near=near,
+                                  bit_s=bit_s)
         self.assertNotIn("failed", result)
         return {r["unknown"]: r for r in result["records"]}, result
 
@@ -102,9 +120,29 @@ class Identification(unittest.TestCase):
         # leaks fitted (tried above 3 x the floor): flow +0.4 %, dead zones +0.1 / +0.5 %,
         # delay -0.22 ms; F_c -57 %, C_f +196 %; the near-class log (3.22 x) switches the
         # exhaust leak on, 0.996 in [0.85, 1.14] against its 1 (free 0.949 in [0.898, 0.999]).
-        records, _ = self.identify("prior", False)
+        records, result = self.identify("prior", False)
         self.check(records, {"flow_gain_scale": 0.15, "dead_zone_positive_fraction": 0.10,
                              "dead_zone_negative_fraction": 0.10, "loop_delay_s": 0.9e-3})
+        # and the report says that this log does not pin C_f (the force balance over the
+        # Stribeck shapes), with the truth inside the spread it gives (measured: 108..428
+        # N s/m, truth 201, speeds to 55 mm/s; the fit's F_c -49 %, C_f +181 %)
+        shape = result["friction_shape"]
+        self.assertIsNotNone(shape)
+        self.assertFalse(shape["pinned"], shape)
+        self.assertTrue(shape["holds_truth"], shape)
+
+    def test_a_rig_of_the_prior_under_longer_bits(self):
+        # the same rig and length under 100 ms bits: the piston slides to several Stribeck
+        # velocities, the log pins C_f and the fit meets the issue's friction targets.
+        # Measured: F_c -2.1 %, C_f +1.5 %, flow +0.1 %, dead zones -0.6 / -0.4 %, delay
+        # -0.5 ms; the force balance's C_f 192..221 N s/m (truth 201), speeds to 234 mm/s
+        records, result = self.identify("prior_100ms", False, bit_s=0.1)
+        self.check(records, {"coulomb_n": 0.15, "viscous_n_s_per_m": 0.10,
+                             "dead_zone_positive_fraction": 0.10,
+                             "dead_zone_negative_fraction": 0.10, "loop_delay_s": 0.9e-3})
+        shape = result["friction_shape"]
+        self.assertTrue(shape["pinned"], shape)
+        self.assertTrue(shape["holds_truth"], shape)
 
 
 if __name__ == "__main__":
