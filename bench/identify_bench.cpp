@@ -14,6 +14,7 @@
 
 #include "../tests/support/excitation_log.hpp"
 #include "../tests/support/piston_coverage.hpp"
+#include "pneumarm/identify/friction_shape.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 #include "pneumarm/sim/linearization.hpp"
@@ -97,6 +98,21 @@ BENCHMARK(BM_IdentifyPiston)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->MeasureProcessCPUTime();
+
+// what `identify --model piston` adds to the fit above: the friction's shape against the
+// log (identify/friction_shape) on the same log of state.range(0) s
+void BM_FrictionShape(benchmark::State& state) {
+  const pneumarm::identify::LogSignals log = ConfiguredLog(static_cast<double>(state.range(0)));
+  const double area_m2 = pneumarm::testing::PrbsExcitation(1.0).pneumatics.cylinder.area_m2;
+  for (auto _ : state) {
+    const pneumarm::identify::FrictionShapeProfile p = pneumarm::identify::ProfileFrictionShape(
+        log, pneumarm::identify::LogMass_kg(log), area_m2);
+    benchmark::DoNotOptimize(p.viscous_low_n_s_per_m);
+    state.counters["rows"] = static_cast<double>(p.rows);
+    state.counters["viscous_pinned"] = p.viscous_pinned ? 1.0 : 0.0;
+  }
+}
+BENCHMARK(BM_FrictionShape)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 
