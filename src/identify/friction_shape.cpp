@@ -1,5 +1,7 @@
 #include "pneumarm/identify/friction_shape.hpp"
 
+#include <ceres/ceres.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -82,8 +84,8 @@ double Quantile(std::vector<double> values, double q) {
   return values[i];
 }
 
-// the fit at one exponent and Stribeck velocity: the coefficients and the cost (sum of
-// squared residuals) [N2]; feasible when all three are non-negative
+// the fit at one exponent and Stribeck velocity: the coefficients (non-negative) and the
+// cost (sum of squared residuals) [N2]; feasible when the normal equations were solved
 struct ShapeFit {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   double cost = std::numeric_limits<double>::infinity();
@@ -95,6 +97,52 @@ struct FixedSums {
   double n = 0.0, speed = 0.0, speed2 = 0.0;  // sum s s, s v, v v
   double sign_f = 0.0, v_f = 0.0, f2 = 0.0;   // sum s F, v F, F F
 };
+
+// the least squares of the rows in the form of their normal equations, N = R'R: the
+// residuals R c - R^-T X'F, whose squares sum to the rows' sum of squares less a
+// constant; Ceres keeps c >= 0
+struct NormalResidual {
+  Eigen::Matrix3d r;
+  Eigen::Vector3d d;
+  template <typename T>
+  bool operator()(const T* c, T* residual) const {
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = T(-d(i));
+      for (int j = 0; j < 3; ++j) residual[i] += T(r(i, j)) * c[j];
+    }
+    return true;
+  }
+};
+
+// the non-negative least-squares coefficients of the normal equations (normal, rhs):
+// the unconstrained solution where it is non-negative, else Ceres's with bounds at 0
+bool NonNegativeSolve(const Eigen::Matrix3d& normal, const Eigen::Vector3d& rhs,
+                      Eigen::Vector3d* c) {
+  const Eigen::LLT<Eigen::Matrix3d> llt = normal.llt();
+  if (llt.info() != Eigen::Success) return false;
+  *c = llt.solve(rhs);
+  if (!c->allFinite()) return false;
+  if ((c->array() >= 0.0).all()) return true;
+  NormalResidual f;
+  f.r = llt.matrixU();
+  f.d = f.r.transpose().triangularView<Eigen::Lower>().solve(rhs);
+  double x[3] = {std::max((*c)(0), 0.0), std::max((*c)(1), 0.0), std::max((*c)(2), 0.0)};
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<NormalResidual, 3, 3>(new NormalResidual(f)), nullptr, x);
+  for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(x, i, 0.0);
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.max_num_iterations = 100;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return false;
+  *c = Eigen::Vector3d(x[0], x[1], x[2]);
+  return true;
+}
 
 ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, double exponent,
                   double log_stribeck) {
@@ -112,12 +160,10 @@ ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, d
   normal << fixed.n, e1, fixed.speed, e1, e2, ev, fixed.speed, ev, fixed.speed2;
   const Eigen::Vector3d rhs(fixed.sign_f, ef, fixed.v_f);
   ShapeFit out;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt = normal.ldlt();
-  if (ldlt.info() != Eigen::Success || !(e2 > 0.0)) return out;
-  out.c = ldlt.solve(rhs);
-  // sum (F - X c)^2 = sum F^2 - c' X'F at the least-squares solution
-  out.cost = std::max(fixed.f2 - out.c.dot(rhs), 0.0);
-  out.feasible = out.c.allFinite() && (out.c.array() >= 0.0).all();
+  if (!(e2 > 0.0) || !NonNegativeSolve(normal, rhs, &out.c)) return out;
+  // sum (F - X c)^2 = sum F^2 - 2 c' X'F + c' N c
+  out.cost = std::max(fixed.f2 - 2.0 * out.c.dot(rhs) + out.c.dot(normal * out.c), 0.0);
+  out.feasible = true;
   return out;
 }
 
@@ -200,7 +246,7 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
   }
   if (!out.shapes[best].feasible) {
     out.shapes.clear();
-    out.reason = "no Stribeck shape gave non-negative friction forces";
+    out.reason = "the normal equations of no Stribeck shape could be solved";
     return out;
   }
   out.best = best;

@@ -310,8 +310,9 @@ nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
   nlohmann::ordered_json j = {
       {"method",
        "the force balance A (p1 - p2) - m_E y'' on the sliding rows (y', y'' from local "
-       "quadratics), the steady sliding friction fitted by linear least squares for each "
-       "Stribeck exponent with its best Stribeck velocity (identify/friction_shape)"},
+       "quadratics), the steady sliding friction fitted by least squares (each force and C_f "
+       "non-negative) for each Stribeck exponent with its best Stribeck velocity "
+       "(identify/friction_shape)"},
       {"computed", p.computed}};
   if (!p.computed) {
     j["reason"] = p.reason;

@@ -9,8 +9,8 @@
 // For each Stribeck exponent delta of a list, and the Stribeck velocity v_s on a
 // logarithmic grid, the steady sliding friction
 //   F(v) = sign(v) (F_c + (F_s - F_c) exp(-|v / v_s|^delta)) + C_f v
-// is fitted to the rows by linear least squares in F_c, F_s - F_c and C_f (kept only
-// where all three are non-negative). The grid's shapes (delta, v_s) whose cost lies
+// is fitted to the rows by least squares in F_c, F_s - F_c and C_f, each non-negative
+// (Ceres with bounds where the unconstrained solution has a negative one). The grid's shapes (delta, v_s) whose cost lies
 // within the likelihood ratio's 95 % threshold of the best (chi-square, two degrees of
 // freedom) are the ones the log cannot tell apart; the spread of C_f (and F_c) over them
 // says whether the log pins it, whatever the fits that assume one shape report.
@@ -72,7 +72,7 @@ struct FrictionShapeEntry {
   // (its best cost - the least cost) over the residual variance, per independent row:
   // the likelihood ratio's statistic [-]
   double cost_increase = 0.0;
-  bool feasible = false;    // some v_s gave non-negative F_c, F_s - F_c, C_f
+  bool feasible = false;    // some v_s's normal equations were solved
   bool admissible = false;  // feasible and cost_increase within the 95 % threshold
 };
 
