@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 namespace pneumarm::identify {
 namespace {
@@ -256,6 +257,79 @@ double HeldVarianceOf(const std::vector<HeldConstantPart>& parts, const Eigen::V
     sum += sd * sd;
   }
   return sum;
+}
+
+IntervalParts IntervalPartsOf(const Eigen::VectorXd& w, const FitUncertainty& u,
+                              const std::vector<int>& free, const MinimaSpread& minima,
+                              const std::vector<HeldConstantPart>& held,
+                              const std::vector<std::string>& held_keys,
+                              const IntervalSums& sums) {
+  if (held_keys.size() != held.size()) {
+    throw std::invalid_argument("IntervalPartsOf: " + std::to_string(held_keys.size()) +
+                                " keys for " + std::to_string(held.size()) + " held constants");
+  }
+  const Eigen::Index n = w.size();
+  const int q = static_cast<int>(free.size());
+  IntervalParts p;
+  if (u.sandwich.rows() == q) {
+    // u put back among the n parameters, the held ones' zero: w' C w and the mismatch's
+    // sums run over all n in w's order
+    const auto all = [&](const Eigen::MatrixXd& c) {
+      Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < q; ++i) {
+        for (int j = 0; j < q; ++j) out(free[i], free[j]) = c(i, j);
+      }
+      return out;
+    };
+    const auto all_of = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < q; ++i) out(free[i]) = v(i);
+      return out;
+    };
+    const auto sd = [&](const Eigen::MatrixXd& c) {
+      const double v = w.dot(c * w);
+      return v > 0.0 ? std::sqrt(v) : 0.0;
+    };
+    const auto mismatch_sd = [&](const Eigen::VectorXd& variance) {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        s += std::abs(w(i)) * std::sqrt(std::max(variance(i), 0.0));
+      }
+      return s;
+    };
+    p.sandwich = sd(all(u.sandwich));
+    p.jackknife = sd(all(u.jackknife));
+    p.robust = std::max(p.sandwich, p.jackknife);
+    p.mismatch = mismatch_sd(all_of(u.mismatch_variance));
+    Eigen::VectorXd w_free(q);
+    for (int i = 0; i < q; ++i) w_free(i) = w(free[i]);
+    for (const SplitMismatch& m : u.splits) {
+      IntervalParts::Split sp;
+      sp.name = m.name;
+      sp.mismatch = mismatch_sd(all_of(m.variance));
+      if (sums.contrast_term_by_term) {
+        for (int i = 0; i < q; ++i) {
+          sp.contrast += w_free(i) * m.contrast(i);
+          sp.contrast_noise += std::abs(w_free(i)) * m.contrast_noise(i);
+        }
+      } else {
+        sp.contrast = w_free.dot(m.contrast);
+        sp.contrast_noise = w_free.cwiseAbs().dot(m.contrast_noise);
+      }
+      p.splits.push_back(sp);
+    }
+  }
+  p.minima = std::sqrt(std::max(MinimaVarianceOf(minima, w), 0.0));
+  for (std::size_t c = 0; c < held.size(); ++c) {
+    p.held_by_constant.push_back({held_keys[c], HeldStdErrorOf(held[c], w)});
+  }
+  p.held = std::sqrt(std::max(HeldVarianceOf(held, w), 0.0));
+  p.total = sums.total_by_hypot
+                ? std::hypot(std::hypot(p.robust, p.mismatch), std::hypot(p.minima, p.held))
+                : std::sqrt(p.robust * p.robust + p.mismatch * p.mismatch +
+                            p.minima * p.minima + p.held * p.held);
+  p.mismatch_dominates = p.mismatch > p.robust;
+  return p;
 }
 
 double GaussNewtonStepLength(const std::vector<ClusterScore>& clusters,

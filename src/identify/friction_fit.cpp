@@ -49,6 +49,11 @@ double SlopeOf(const CalibrationUnknown& u, double theta) {
 }
 constexpr double kVelocityScale = 0.01;
 
+// the sums of the intervals' parts: the split's contrast by Eigen's dot products, the
+// robust and mismatch parts by std::hypot (IntervalSums; as the fit's intervals were
+// first written, to the bit)
+constexpr IntervalSums kFrictionSums{false, true};
+
 pneumatics::ActuatorParams Applied(const pneumatics::ActuatorParams& base,
                                    const std::vector<CalibrationUnknown>& unknowns,
                                    const double* theta) {
@@ -230,35 +235,12 @@ FrictionFit FitUnknowns(const LogSignals& log, const pneumatics::ActuatorParams&
   if (q > 0 && used.size() >= 2) {
     fit.t_quantile = gsl_cdf_tdist_Pinv(0.975, static_cast<double>(used.size()) - 1.0);
   }
-  // an estimate's parts from a combination `w` of the free unknowns (scaled units), the
-  // mismatch part of a combination as of perfectly correlated errors
+  // an estimate's parts from a combination `w` of the free unknowns (scaled units): no
+  // minima's or held constants' part, the friction fit's own sums (IntervalSums)
+  std::vector<int> free(q);
+  for (int i = 0; i < q; ++i) free[i] = i;
   const auto parts_of = [&](const Eigen::VectorXd& w) {
-    IntervalParts p;
-    if (u.sandwich.rows() != q || q == 0) return p;
-    const auto sd = [&](const Eigen::MatrixXd& c) {
-      const double v = w.dot(c * w);
-      return v > 0.0 ? std::sqrt(v) : 0.0;
-    };
-    const auto mismatch_sd = [&](const Eigen::VectorXd& var) {
-      double s = 0.0;
-      for (int i = 0; i < q; ++i) s += std::abs(w(i)) * std::sqrt(std::max(var(i), 0.0));
-      return s;
-    };
-    p.sandwich = sd(u.sandwich);
-    p.jackknife = sd(u.jackknife);
-    p.robust = std::max(p.sandwich, p.jackknife);
-    p.mismatch = u.mismatch_variance.size() == q ? mismatch_sd(u.mismatch_variance) : 0.0;
-    for (const SplitMismatch& m : u.splits) {
-      IntervalParts::Split sp;
-      sp.name = m.name;
-      sp.mismatch = mismatch_sd(m.variance);
-      sp.contrast = w.dot(m.contrast);
-      sp.contrast_noise = w.cwiseAbs().dot(m.contrast_noise);
-      p.splits.push_back(sp);
-    }
-    p.total = std::hypot(p.robust, p.mismatch);
-    p.mismatch_dominates = p.mismatch > p.robust;
-    return p;
+    return IntervalPartsOf(w, u, free, MinimaSpread{}, {}, {}, kFrictionSums);
   };
   fit.std_error.assign(nu, 0.0);
   fit.std_error_white.assign(nu, 0.0);

@@ -680,16 +680,7 @@ void FitIntervals(PistonFit* out, const StageEnd& end, const std::vector<Held>& 
     }
     return out;
   };
-  const Eigen::MatrixXd robust = full(u.sandwich, 1.0), white = full(u.white, sigma2),
-                        jackknife = full(u.jackknife, 1.0);
-  Eigen::VectorXd mismatch = Eigen::VectorXd::Zero(kP);
-  std::vector<Eigen::VectorXd> mismatch_by_split(u.splits.size(), mismatch);
-  for (int i = 0; i < q && u.mismatch_variance.size() == q; ++i) {
-    mismatch(index[i]) = u.mismatch_variance(i);
-    for (std::size_t k = 0; k < u.splits.size(); ++k) {
-      mismatch_by_split[k](index[i]) = u.splits[k].variance(i);
-    }
-  }
+  const Eigen::MatrixXd robust = full(u.sandwich, 1.0), white = full(u.white, sigma2);
   // the multiple-minima part: the minima of the first fit and its restarts (the first
   // stage's unknowns are the first of every stage's; an unknown it lacks, and so the
   // same in all, adds nothing) whose costs lie within the noise of the least's
@@ -716,42 +707,10 @@ void FitIntervals(PistonFit* out, const StageEnd& end, const std::vector<Held>& 
   };
   // one estimate's interval and its parts, from the variances of a linear combination
   // `w` of the parameters (scaled units) [the estimate's unit]
+  std::vector<std::string> held_keys;
+  for (std::size_t c = 0; c < held_parts.size(); ++c) held_keys.push_back(held[c].constant->key);
   const auto parts_of = [&](const Eigen::VectorXd& w) {
-    IntervalParts p;
-    const auto sd = [&](const Eigen::MatrixXd& c) {
-      const double v = w.dot(c * w);
-      return v > 0.0 ? std::sqrt(v) : 0.0;
-    };
-    // the mismatch variances are per parameter: a combination's is taken as that of
-    // perfectly correlated errors (the larger, |w_i| summed)
-    const auto mismatch_sd = [&](const Eigen::VectorXd& var) {
-      double s = 0.0;
-      for (int i = 0; i < kP; ++i) s += std::abs(w(i)) * std::sqrt(std::max(var(i), 0.0));
-      return s;
-    };
-    p.sandwich = sd(robust);
-    p.jackknife = sd(jackknife);
-    p.robust = std::max(p.sandwich, p.jackknife);
-    p.mismatch = mismatch_sd(mismatch);
-    for (std::size_t k = 0; k < u.splits.size(); ++k) {
-      IntervalParts::Split sp;
-      sp.name = u.splits[k].name;
-      sp.mismatch = mismatch_sd(mismatch_by_split[k]);
-      for (int i = 0; i < q; ++i) {
-        sp.contrast += w(index[i]) * u.splits[k].contrast(i);
-        sp.contrast_noise += std::abs(w(index[i])) * u.splits[k].contrast_noise(i);
-      }
-      p.splits.push_back(sp);
-    }
-    p.minima = std::sqrt(std::max(MinimaVarianceOf(minima, w), 0.0));
-    for (std::size_t c = 0; c < held_parts.size(); ++c) {
-      p.held_by_constant.push_back({held[c].constant->key, HeldStdErrorOf(held_parts[c], w)});
-    }
-    p.held = std::sqrt(std::max(HeldVarianceOf(held_parts, w), 0.0));
-    p.total = std::sqrt(p.robust * p.robust + p.mismatch * p.mismatch + p.minima * p.minima +
-                        p.held * p.held);
-    p.mismatch_dominates = p.mismatch > p.robust;
-    return p;
+    return IntervalPartsOf(w, u, index, minima, held_parts, held_keys);
   };
   fit.interval.clear();
   for (int i = 0; i < kP; ++i) {

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <unsupported/Eigen/Polynomials>
@@ -504,6 +506,74 @@ TEST(FitUncertainty, ALogThatPinsTheConstantShrinksTheHeldPart) {
   EXPECT_LE(clear.with, 0.985);
   EXPECT_LT(clear.without, 0.5);
   EXPECT_NEAR(clear.rms_error, clear.rms_predicted, 0.12 * clear.rms_error);
+}
+
+
+// an estimate's interval parts by hand: three parameters, the second held on a bound
+// (outside the free parameters' uncertainty), one split, two minima within the noise and
+// one held constant, for the combination w = (2, 7, -1), its free part (2, -1)
+TEST(FitUncertainty, AnIntervalsPartsAreThoseOfItsCombinationByHand) {
+  FitUncertainty u;
+  u.sandwich = (Eigen::MatrixXd(2, 2) << 4.0, 1.0, 1.0, 9.0).finished();
+  u.jackknife = (Eigen::MatrixXd(2, 2) << 1.0, 0.0, 0.0, 16.0).finished();
+  u.white = Eigen::MatrixXd::Identity(2, 2);
+  u.mismatch_variance = Eigen::Vector2d(1.0, 4.0);
+  SplitMismatch split;
+  split.name = "halves";
+  split.contrast = Eigen::Vector2d(0.5, -1.0);
+  split.contrast_noise = Eigen::Vector2d(0.1, 0.2);
+  split.variance = Eigen::Vector2d(0.25, 1.0);
+  u.splits = {split};
+  const std::vector<int> free = {0, 2};
+  MinimaSpread minima;
+  minima.deviations = {Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 1.0, 1.0)};
+  HeldConstantPart held;
+  held.shift = Eigen::Vector3d(0.0, 1.0, 0.5);
+  held.mean = 1.0;
+  held.variance = 3.0;
+  const Eigen::Vector3d w(2.0, 7.0, -1.0);
+  const std::vector<std::string> keys = {"friction.bristle_stiffness_n_per_m"};
+  const IntervalParts p = IntervalPartsOf(w, u, free, minima, {held}, keys);
+  EXPECT_DOUBLE_EQ(p.sandwich, std::sqrt(21.0));  // 4 * 4 - 2 * 2 * 1 + 9 * 1
+  EXPECT_DOUBLE_EQ(p.jackknife, std::sqrt(20.0));  // 1 * 4 + 16 * 1
+  EXPECT_DOUBLE_EQ(p.robust, std::sqrt(21.0));
+  EXPECT_DOUBLE_EQ(p.mismatch, 4.0);  // 2 * 1 + 1 * 2
+  ASSERT_EQ(p.splits.size(), 1u);
+  EXPECT_EQ(p.splits[0].name, "halves");
+  EXPECT_DOUBLE_EQ(p.splits[0].mismatch, 2.0);        // 2 * 0.5 + 1 * 1
+  EXPECT_DOUBLE_EQ(p.splits[0].contrast, 2.0);        // 2 * 0.5 + (-1) (-1)
+  EXPECT_DOUBLE_EQ(p.splits[0].contrast_noise, 0.4);  // 2 * 0.1 + 1 * 0.2
+  EXPECT_DOUBLE_EQ(p.minima, std::sqrt(32.0));  // w' d = 8 and 0: (64 + 0) / 2
+  ASSERT_EQ(p.held_by_constant.size(), 1u);
+  EXPECT_EQ(p.held_by_constant[0].key, keys[0]);
+  EXPECT_DOUBLE_EQ(p.held_by_constant[0].std_error, 13.0);  // sqrt(1 + 3) |7 - 0.5|
+  EXPECT_DOUBLE_EQ(p.held, 13.0);
+  EXPECT_DOUBLE_EQ(p.total, std::sqrt(21.0 + 16.0 + 32.0 + 169.0));
+  EXPECT_FALSE(p.mismatch_dominates);
+
+  // the other sums: the same figures to rounding
+  const IntervalParts h = IntervalPartsOf(w, u, free, minima, {held}, keys, {false, true});
+  ASSERT_EQ(h.splits.size(), 1u);
+  EXPECT_NEAR(h.splits[0].contrast, 2.0, 1e-15);
+  EXPECT_NEAR(h.splits[0].contrast_noise, 0.4, 1e-15);
+  EXPECT_NEAR(h.total, p.total, 1e-14 * p.total);
+
+  // a mismatch above the robust part dominates: 2 * 3 + 1 * 2 = 8 > sqrt(21)
+  u.mismatch_variance = Eigen::Vector2d(9.0, 4.0);
+  const IntervalParts m = IntervalPartsOf(w, u, free, minima, {held}, keys);
+  EXPECT_DOUBLE_EQ(m.mismatch, 8.0);
+  EXPECT_TRUE(m.mismatch_dominates);
+
+  // no cluster (the uncertainty's matrices empty): its parts zero, the minima's and the
+  // held constant's remain; no minima and no held constants: nothing at all
+  const IntervalParts none = IntervalPartsOf(w, FitUncertainty{}, free, minima, {held}, keys);
+  EXPECT_EQ(none.sandwich, 0.0);
+  EXPECT_EQ(none.mismatch, 0.0);
+  EXPECT_TRUE(none.splits.empty());
+  EXPECT_DOUBLE_EQ(none.total, std::sqrt(32.0 + 169.0));
+  const IntervalParts bare = IntervalPartsOf(w, FitUncertainty{}, free, MinimaSpread{}, {}, {});
+  EXPECT_EQ(bare.total, 0.0);
+  EXPECT_THROW(IntervalPartsOf(w, u, free, minima, {held}, {}), std::invalid_argument);
 }
 
 }  // namespace

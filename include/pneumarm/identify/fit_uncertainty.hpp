@@ -188,6 +188,79 @@ std::vector<HeldConstantPart> EstimateHeldParts(
 double HeldVarianceOf(const std::vector<HeldConstantPart>& parts, const Eigen::VectorXd& w);
 // one constant's standard deviation of w' theta: sqrt(mean^2 + variance) |w' shift|
 double HeldStdErrorOf(const HeldConstantPart& part, const Eigen::VectorXd& w);
+
+// one estimate's 95 % interval and its parts, standard errors in the estimate's unit
+// (IntervalPartsOf; the piston fit's and the friction fit's intervals): the interval is
+// value +- t_quantile * total
+struct IntervalParts {
+  double sandwich = 0.0;   // cluster-robust over the segments (PistonFit::std_error)
+  double jackknife = 0.0;  // delete-one-segment, one Gauss-Newton step each
+  double robust = 0.0;     // the robust part the interval uses: the larger of the two
+  // the model-mismatch part: the largest over the splits of the data (identify/
+  // fit_uncertainty; PistonFit's splits: position against pressures, slow against fast
+  // rows, small against large commands, extending against retracting, first against
+  // second half) of what their one-step estimates disagree by beyond their noise
+  double mismatch = 0.0;
+  // each split's: the one-step estimates of its two parts, their difference, that
+  // difference's noise (its segments' scatter) and the mismatch part it gives
+  struct Split {
+    std::string name;
+    double contrast = 0.0;        // the first part's estimate minus the second's
+    double contrast_noise = 0.0;  // its standard deviation from the segments' scatter
+    double mismatch = 0.0;
+  };
+  std::vector<Split> splits;
+  // the multiple-minima part: the spread about the kept estimate of the minima the first
+  // fit and its restarts ended in whose costs lie within the noise of the least's
+  // (identify/fit_uncertainty, EstimateMinimaSpread; zero where one minimum is within it)
+  double minima = 0.0;
+  // the held-constants (consider) part: the estimate's standard deviation from the model
+  // constants the fit holds at the profile's values (identify/held_constants, each
+  // with its stated spread; identify/fit_uncertainty, HeldConstantShifts), the constants
+  // in quadrature, and each one's contribution (its key under pneumatics.)
+  double held = 0.0;
+  struct Held {
+    std::string key;
+    double std_error = 0.0;
+  };
+  std::vector<Held> held_by_constant;
+  double total = 0.0;  // robust, mismatch, minima and held in quadrature
+  bool mismatch_dominates = false;  // mismatch > robust
+};
+
+// how IntervalPartsOf sums. The piston fit's intervals and the friction fit's were
+// written apart and sum the same quantities in different orders; each keeps its own, so
+// that its intervals stay the same to the bit (the two differ in the last bits only)
+struct IntervalSums {
+  // a split's contrast w' c and its noise |w|' n: term by term in the free parameters'
+  // order (true: the piston fit's), or as Eigen's dot products of w's free part (false:
+  // the friction fit's; their vectorised partial sums add in another order)
+  bool contrast_term_by_term = true;
+  // the total: the square root of the four parts' squares summed (false: the piston
+  // fit's), or std::hypot(std::hypot(robust, mismatch), std::hypot(minima, held)) (true:
+  // the friction fit's std::hypot(robust, mismatch), it has no minima or held parts and
+  // hypot(x, 0) is |x|)
+  bool total_by_hypot = false;
+};
+
+// one estimate's interval parts, the estimate a combination w' theta of a fit's n
+// parameters theta (scaled units; w times a parameter's scale along its axis gives that
+// parameter's own interval): `u` over the q free ones, its i-th the fit's parameter
+// free[i] (ascending; the others held on a bound, outside u), the minima's spread and
+// each held constant's shift over all n (an empty spread and no held constants: no such
+// parts), one key in held_keys per held constant. The sandwich's and the jackknife's
+// parts are sqrt(w' C w) (C put back among the n, the held parameters' rows and columns
+// zero), the robust the larger; the mismatch parts are per parameter, a combination's
+// taken as that of perfectly correlated errors (the larger: |w_i| sqrt(variance_i)
+// summed); a split's contrast and its noise w' c and |w|' n over the free parameters; the
+// minima's part the root of MinimaVarianceOf, the held of HeldVarianceOf. Where u is not
+// over q parameters (no cluster: its matrices empty) its parts are zero
+IntervalParts IntervalPartsOf(const Eigen::VectorXd& w, const FitUncertainty& u,
+                              const std::vector<int>& free, const MinimaSpread& minima,
+                              const std::vector<HeldConstantPart>& held,
+                              const std::vector<std::string>& held_keys,
+                              const IntervalSums& sums = {});
+
 // whether a fit has reached its minimum: the Gauss-Newton step from where it ended,
 // delta = -H^-1 g over the clusters' summed information and score, measured in white
 // standard errors, sqrt(delta' H delta / sigma^2) = sqrt(g' H^-1 g / sigma^2) with

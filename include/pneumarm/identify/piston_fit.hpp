@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "pneumarm/identify/calibration.hpp"
+#include "pneumarm/identify/fit_uncertainty.hpp"
 #include "pneumarm/identify/log_signals.hpp"
 #include "pneumarm/identify/piston_structure.hpp"
 #include "pneumarm/pneumatics/pneumatic_actuator.hpp"
@@ -229,44 +230,6 @@ struct SegmentStart {
 inline constexpr double kStartShiftNoiseMultiple = 3.0;
 // the share of flagged segments above which the fit as a whole is flagged [-]
 inline constexpr double kStartMismatchShare = 0.1;
-
-// one estimate's 95 % interval and its parts, standard errors in the estimate's unit
-// (identify/fit_uncertainty): the interval is value +- t_quantile * total
-struct IntervalParts {
-  double sandwich = 0.0;   // cluster-robust over the segments (PistonFit::std_error)
-  double jackknife = 0.0;  // delete-one-segment, one Gauss-Newton step each
-  double robust = 0.0;     // the robust part the interval uses: the larger of the two
-  // the model-mismatch part: the largest over the splits of the data (identify/
-  // fit_uncertainty; PistonFit's splits: position against pressures, slow against fast
-  // rows, small against large commands, extending against retracting, first against
-  // second half) of what their one-step estimates disagree by beyond their noise
-  double mismatch = 0.0;
-  // each split's: the one-step estimates of its two parts, their difference, that
-  // difference's noise (its segments' scatter) and the mismatch part it gives
-  struct Split {
-    std::string name;
-    double contrast = 0.0;        // the first part's estimate minus the second's
-    double contrast_noise = 0.0;  // its standard deviation from the segments' scatter
-    double mismatch = 0.0;
-  };
-  std::vector<Split> splits;
-  // the multiple-minima part: the spread about the kept estimate of the minima the first
-  // fit and its restarts ended in whose costs lie within the noise of the least's
-  // (identify/fit_uncertainty, EstimateMinimaSpread; zero where one minimum is within it)
-  double minima = 0.0;
-  // the held-constants (consider) part: the estimate's standard deviation from the model
-  // constants the fit holds at the profile's values (identify/held_constants, each
-  // with its stated spread; identify/fit_uncertainty, HeldConstantShifts), the constants
-  // in quadrature, and each one's contribution (its key under pneumatics.)
-  double held = 0.0;
-  struct Held {
-    std::string key;
-    double std_error = 0.0;
-  };
-  std::vector<Held> held_by_constant;
-  double total = 0.0;  // robust, mismatch, minima and held in quadrature
-  bool mismatch_dominates = false;  // mismatch > robust
-};
 
 // the fitted actuator and how well it predicts
 struct PistonFit {
