@@ -312,7 +312,8 @@ std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::Actuato
 
 std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParams& base,
                                                  const PistonFitOptions& options,
-                                                 double cost_ratio, CandidateRound round) {
+                                                 double cost_ratio, CandidateRound round,
+                                                 bool chain_friction) {
   std::vector<CalibrationUnknown> out;
   if (!options.optional_unknowns) return out;
   const bool polytropic = base.thermo.model == pneumatics::ThermoModel::kPolytropic;
@@ -324,8 +325,9 @@ std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParam
     // fit does not describe the log
     const bool leaks_gated =
         iso && mismatched && options.optional_leaks == Leaks::kWhereMismatched;
-    // the Stribeck curve's shape, asked for (friction_shape), with a dry-friction law
-    const bool shape = options.friction_shape && mismatched &&
+    // the Stribeck curve's shape, asked for (friction_shape), with a dry-friction law the
+    // chain fits
+    const bool shape = options.friction_shape && mismatched && chain_friction &&
                        base.friction.model != pneumatics::FrictionModel::kViscous;
     for (CalibrationUnknown& u : PistonOptionalUnknowns(base)) {
       if ((u.name == "subsonic_index" && iso && mismatched &&
@@ -1540,18 +1542,13 @@ Stage WithGatedCandidates(const LogSignals& log, const pneumatics::ActuatorParam
   for (const StructureTrial& t : fit.structure.trials) {
     if (t.name == fit.structure.kept) structured = WithStructure(base, t.structure);
   }
-  std::vector<CalibrationUnknown> gated =
-      PistonCandidates(structured, options, fit.cost_ratio, CandidateRound::kAfterStructure);
   // the Stribeck curve's shape only where the friction is the chain's (F_c fitted, not
   // held at the mechanical fit's)
   const bool chain_friction =
       std::any_of(fit.unknowns.begin(), fit.unknowns.end(),
                   [](const CalibrationUnknown& u) { return u.name == "coulomb_n"; });
-  gated.erase(std::remove_if(gated.begin(), gated.end(),
-                             [&](const CalibrationUnknown& u) {
-                               return !chain_friction && u.name.rfind("stribeck_", 0) == 0;
-                             }),
-              gated.end());
+  const std::vector<CalibrationUnknown> gated = PistonCandidates(
+      structured, options, fit.cost_ratio, CandidateRound::kAfterStructure, chain_friction);
   if (gated.empty()) return stage;
   std::vector<OptionalUnknown> decisions = std::move(fit.optional);
   const double delta_bic_white = fit.optional_delta_bic_white;

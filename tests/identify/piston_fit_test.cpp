@@ -282,6 +282,35 @@ TEST(PistonFit, TheLeaksAreTriedWhereTheFitStaysAboveTheFloor) {
   EXPECT_TRUE(PistonCandidates(base, options, 30.0, after).empty());
 }
 
+// the Stribeck curve's shape is a candidate after the structure step where friction_shape
+// asks, the fit stays above restart_cost_ratio x the noise floor and the friction is the
+// chain's: where the chain holds the mechanical fit's friction it is not declared at all;
+// nor with the viscous law (no dry friction to shape)
+TEST(PistonFit, TheStribeckCurvesShapeIsACandidateOnlyWhereTheChainFitsTheFriction) {
+  const pneumatics::ActuatorParams base = ConfiguredPlant();
+  const auto names = [](const std::vector<CalibrationUnknown>& c) {
+    std::string out;
+    for (const CalibrationUnknown& u : c) out += u.name + " ";
+    return out;
+  };
+  const auto after = CandidateRound::kAfterStructure;
+  PistonFitOptions options;  // restart_cost_ratio 3
+  options.optional_leaks = PistonFitOptions::Leaks::kNever;
+  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after)), "subsonic_index ");
+  options.friction_shape = true;
+  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after)),
+            "subsonic_index stribeck_velocity_m_per_s stribeck_exponent ");
+  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after, true)),
+            "subsonic_index stribeck_velocity_m_per_s stribeck_exponent ");
+  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after, false)), "subsonic_index ");
+  EXPECT_EQ(names(PistonCandidates(base, options, 2.9, after, true)), "");
+  // the first round never holds them
+  EXPECT_EQ(names(PistonCandidates(base, options, 30.0)), "exhaust_edge_ratio ");
+  pneumatics::ActuatorParams viscous = base;
+  viscous.friction.model = pneumatics::FrictionModel::kViscous;
+  EXPECT_EQ(names(PistonCandidates(viscous, options, 30.0, after, true)), "subsonic_index ");
+}
+
 // the configured plant's two leaks at 1.5 x the profile's, fitted from the profile's
 // with the leaks tried on every log (restarts off: the start is the truth but for
 // them; the structure step off, the leaks' own test): both are switched on and come

@@ -78,11 +78,14 @@ struct PistonFitOptions;
 // and b, the leaks on every log); kAfterStructure, from the fit in the structure kept,
 // only where its cost over the noise floor `cost_ratio` exceeds
 // options.restart_cost_ratio (the subsonic index's kAuto, the leaks' kWhereMismatched,
-// the Stribeck curve's shape where friction_shape asks)
+// the Stribeck curve's shape where friction_shape asks and `chain_friction` says the fit
+// holds the chain's friction: F_c fitted, not held at the mechanical fit's,
+// PistonFitOptions::friction_from)
 enum class CandidateRound { kWithTheOthers, kAfterStructure };
 std::vector<CalibrationUnknown> PistonCandidates(
     const pneumatics::ActuatorParams& base, const PistonFitOptions& options,
-    double cost_ratio = 0.0, CandidateRound round = CandidateRound::kWithTheOthers);
+    double cost_ratio = 0.0, CandidateRound round = CandidateRound::kWithTheOthers,
+    bool chain_friction = true);
 
 // an optional unknown, fitted with the others, and whether the log supports it
 struct OptionalUnknown {
