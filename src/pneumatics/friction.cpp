@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "parameter_check.hpp"
 
@@ -21,7 +22,9 @@ void Validate(const FrictionParams& p) {
   }
   detail::RequirePositive(p.stribeck_velocity_m_per_s, "friction", "stribeck_velocity_m_per_s");
   if (!(p.stribeck_exponent >= kMinStribeckExponent && p.stribeck_exponent <= kMaxStribeckExponent)) {
-    detail::Reject("friction", "stribeck_exponent", "an exponent in [0.25, 5]", p.stribeck_exponent);
+    std::ostringstream range;
+    range << "an exponent in [" << kMinStribeckExponent << ", " << kMaxStribeckExponent << "]";
+    detail::Reject("friction", "stribeck_exponent", range.str(), p.stribeck_exponent);
   }
   if (p.model == FrictionModel::kLuGre) {
     detail::RequirePositive(p.bristle_stiffness_n_per_m, "friction", "bristle_stiffness_n_per_m");

@@ -152,6 +152,13 @@ TEST(Friction, RejectsStaticBelowCoulomb) {
   EXPECT_THROW(Validate(p), InputError);
   p.stribeck_exponent = 6.0;
   EXPECT_THROW(Validate(p), InputError);
+  // the message's range is kMinStribeckExponent's and kMaxStribeckExponent's
+  try {
+    Validate(p);
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "pneumatics.friction.stribeck_exponent: expected an exponent in "
+                           "[0.25, 5], got 6");
+  }
   p.stribeck_exponent = 1.0;
   EXPECT_NO_THROW(Validate(p));
 }

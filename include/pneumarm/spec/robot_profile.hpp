@@ -283,8 +283,9 @@ void Visit(V& v, pneumatics::FrictionParams& p) {
              "pneumatics.friction.model is lugre or stribeck");
   v.Number({"stribeck_exponent", "-", pneumatics::kMinStribeckExponent,
             pneumatics::kMaxStribeckExponent,
-            "0.25 drops to F_c just above rest, 5 holds F_s nearly to v_s: beyond the 0.5-2 "
-            "the literature fits (Armstrong-Helouvry et al. 1994, Olsson et al. 1998)",
+            "the lower end drops to F_c just above rest, the upper holds F_s nearly to v_s: "
+            "beyond the 0.5-2 the literature fits (Armstrong-Helouvry et al. 1994, Olsson et "
+            "al. 1998)",
             "the Stribeck curve's shape delta in exp(-|v / v_s|^delta): 2 the Gaussian "
             "(the model's curve before the key), 1 the exponential",
             Origin::kAssumption},
