@@ -196,9 +196,9 @@ struct IntervalParts {
   double sandwich = 0.0;   // cluster-robust over the segments (PistonFit::std_error)
   double jackknife = 0.0;  // delete-one-segment, one Gauss-Newton step each
   double robust = 0.0;     // the robust part the interval uses: the larger of the two
-  // the model-mismatch part: the largest over the splits of the data (identify/
-  // fit_uncertainty; PistonFit's splits: position against pressures, slow against fast
-  // rows, small against large commands, extending against retracting, first against
+  // the model-mismatch part: the largest over the splits of the data
+  // (EstimateFitUncertainty; PistonFit's splits: position against pressures, slow against
+  // fast rows, small against large commands, extending against retracting, first against
   // second half) of what their one-step estimates disagree by beyond their noise
   double mismatch = 0.0;
   // each split's: the one-step estimates of its two parts, their difference, that
@@ -212,12 +212,12 @@ struct IntervalParts {
   std::vector<Split> splits;
   // the multiple-minima part: the spread about the kept estimate of the minima the first
   // fit and its restarts ended in whose costs lie within the noise of the least's
-  // (identify/fit_uncertainty, EstimateMinimaSpread; zero where one minimum is within it)
+  // (EstimateMinimaSpread; zero where one minimum is within it)
   double minima = 0.0;
   // the held-constants (consider) part: the estimate's standard deviation from the model
-  // constants the fit holds at the profile's values (identify/held_constants, each
-  // with its stated spread; identify/fit_uncertainty, HeldConstantShifts), the constants
-  // in quadrature, and each one's contribution (its key under pneumatics.)
+  // constants the fit holds at the profile's values (identify/held_constants, each with
+  // its stated spread; EstimateHeldParts), the constants in quadrature, and each one's
+  // contribution (its key under pneumatics.)
   double held = 0.0;
   struct Held {
     std::string key;
@@ -246,9 +246,9 @@ struct IntervalSums {
 // one estimate's interval parts, the estimate a combination w' theta of a fit's n
 // parameters theta (scaled units; w times a parameter's scale along its axis gives that
 // parameter's own interval): `u` over the q free ones, its i-th the fit's parameter
-// free[i] (ascending; the others held on a bound, outside u), the minima's spread and
-// each held constant's shift over all n (an empty spread and no held constants: no such
-// parts), one key in held_keys per held constant. The sandwich's and the jackknife's
+// free[i] (the others held on a bound, outside u), the minima's spread and each held
+// constant's shift over all n (an empty spread and no held constants: no such parts),
+// one key in held_keys per held constant. The sandwich's and the jackknife's
 // parts are sqrt(w' C w) (C put back among the n, the held parameters' rows and columns
 // zero), the robust the larger; the mismatch parts are per parameter, a combination's
 // taken as that of perfectly correlated errors (the larger: |w_i| sqrt(variance_i)
