@@ -287,7 +287,7 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.duration_s = log.t_s.back() - log.t_s.front();
   r.timing = TimingOf(log);
   r.fit = FitPistonModel(log, base, mass_kg, options);
-  r.friction_shape = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
+  r.friction_shape_profile = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
       p.valve.flow_model == pneumatics::ValveFlowModel::kLinear
@@ -585,7 +585,7 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
         {"nrmse_y_fit", f.friction_nrmse_y},
         {"segments", f.friction_segments}};
   }
-  j["friction_shape"] = FrictionShapeJson(r.friction_shape);
+  j["friction_shape_profile"] = FrictionShapeJson(r.friction_shape_profile);
   j["fit_rows"] = f.fit_samples;
   j["converged"] = f.converged;
   // the Gauss-Newton step from the fit's end in standard errors, and those taken
@@ -716,7 +716,7 @@ std::string PistonReportText(const PistonReport& r) {
                 f.friction_from != "pressures-start" ? "; held in the chain's fit"
                                                : "; the chain's fit started from it");
   }
-  s += FrictionShapeText(r.friction_shape);
+  s += FrictionShapeText(r.friction_shape_profile);
   s += Printf("  NRMSE of y: fit %.4f, validation %.4f; of p1, p2: validation %.4f\n",
               f.nrmse_y_fit, f.nrmse_y_validation, f.nrmse_p_validation);
   if (f.nrmse_y_validation > kPoorFitNrmse) {

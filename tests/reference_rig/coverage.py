@@ -116,16 +116,16 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
     switched = {c["name"]: c for c in piston.get("optional_unknowns", {}).get("candidates", [])}
     # whether the log pins C_f whatever the Stribeck shape (the force balance on the
     # pressures, identify/friction_shape), and whether its spread holds the truth
-    shape = piston.get("friction_shape", {})
-    friction_shape = None
+    shape = piston.get("friction_shape_profile", {})
+    shape_profile = None
     if shape.get("computed"):
         lo, hi = shape["viscous_n_s_per_m_over_admissible"]
         t = truth["viscous_n_s_per_m"]["value"]
-        friction_shape = {"pinned": shape["viscous_pinned"], "viscous_span": [lo, hi],
-                          "holds_truth": lo <= t <= hi, "speed_p99_m_per_s": shape["speed_p99_m_per_s"],
-                          "best_exponent": shape["best_exponent"]}
+        shape_profile = {"pinned": shape["viscous_pinned"], "viscous_span": [lo, hi],
+                         "holds_truth": lo <= t <= hi, "speed_p99_m_per_s": shape["speed_p99_m_per_s"],
+                         "best_exponent": shape["best_exponent"]}
     return {"index": index, "mass_kg": rig["mass_kg"], "records": records,
-            "friction_shape": friction_shape,
+            "friction_shape_profile": shape_profile,
             "nrmse_y_validation": piston.get("nrmse_y_validation"),
             "loop_delay_truth": {k: truth["loop_delay_s"][k] for k in ("loop_only_s", "spool_lag_beyond_pneumarm_s")},
             "optional": {k: {"switched_on": c["switched_on"], "value_when_free": c["value_when_free"],
@@ -289,8 +289,8 @@ def main():
                     reuse=args.reuse_logs, bit_s=1e-3 * args.bit_ms)
         rigs.append(r)
         status = "failed" if "failed" in r else f"nrmse_y {r['nrmse_y_validation']:.3f}"
-        if r.get("friction_shape"):
-            fs = r["friction_shape"]
+        if r.get("friction_shape_profile"):
+            fs = r["friction_shape_profile"]
             status += (f"; C_f {'pinned' if fs['pinned'] else 'NOT pinned'} by the log (over the "
                        f"Stribeck shapes {fs['viscous_span'][0]:.4g}..{fs['viscous_span'][1]:.4g} N s/m, "
                        f"{'holds' if fs['holds_truth'] else 'misses'} the truth; speeds to "

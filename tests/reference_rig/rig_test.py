@@ -126,7 +126,7 @@ class Identification(unittest.TestCase):
         # and the report says that this log does not pin C_f (the force balance over the
         # Stribeck shapes), with the truth inside the spread it gives (measured: 108..428
         # N s/m, truth 201, speeds to 55 mm/s; the fit's F_c -49 %, C_f +181 %)
-        shape = result["friction_shape"]
+        shape = result["friction_shape_profile"]
         self.assertIsNotNone(shape)
         self.assertFalse(shape["pinned"], shape)
         self.assertTrue(shape["holds_truth"], shape)
@@ -140,7 +140,7 @@ class Identification(unittest.TestCase):
         self.check(records, {"coulomb_n": 0.15, "viscous_n_s_per_m": 0.10,
                              "dead_zone_positive_fraction": 0.10,
                              "dead_zone_negative_fraction": 0.10, "loop_delay_s": 0.9e-3})
-        shape = result["friction_shape"]
+        shape = result["friction_shape_profile"]
         self.assertTrue(shape["pinned"], shape)
         self.assertTrue(shape["holds_truth"], shape)
 

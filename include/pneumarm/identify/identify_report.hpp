@@ -89,7 +89,7 @@ struct PistonReport {
   PistonFit fit;
   // whether the log pins C_f whatever the Stribeck curve's shape: the force balance on
   // the measured pressures (identify/friction_shape), beside the fit
-  FrictionShapeProfile friction_shape;
+  FrictionShapeProfile friction_shape_profile;
   // eq. 5's k_q of the fitted valve: the mean supply/exhaust edge gain just outside the
   // dead zone at P0 (iso6358), or its linear gain [kg/(s V)]
   double design_flow_gain_kg_per_s_v = 0.0;
