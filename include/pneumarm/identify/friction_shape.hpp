@@ -10,16 +10,18 @@
 // logarithmic grid, the steady sliding friction
 //   F(v) = sign(v) (F_c + (F_s - F_c) exp(-|v / v_s|^delta)) + C_f v
 // is fitted to the rows by least squares in F_c, F_s - F_c and C_f, each non-negative
-// (Ceres with bounds where the unconstrained solution has a negative one). The grid's shapes (delta, v_s) whose cost lies
-// within the likelihood ratio's 95 % threshold of the best (chi-square, two degrees of
-// freedom) are the ones the log cannot tell apart; the spread of C_f (and F_c) over them
-// says whether the log pins it, whatever the fits that assume one shape report.
+// (Ceres with bounds where the unconstrained solution has a negative one). The grid's
+// shapes (delta, v_s) whose cost lies within the likelihood ratio's 95 % threshold of
+// the best (chi-square, two degrees of freedom) are the ones the log cannot tell apart;
+// the spread of C_f (and F_c) over them says whether the log pins it, whatever the fits
+// that assume one shape report.
 //
 // Why: a log whose piston slides only up to a few Stribeck velocities lets the curve's
-// shape trade with C_f. On the reference rig's 20 s logs under the 40 ms PRBS (speeds
-// below about 50 mm/s) the shapes delta = 0.75..3 fitted the rows alike while C_f
-// spread over -50..+90 % of the truth; under 100 ms bits (speeds to 0.25-0.4 m/s) every
-// shape gave C_f within 5 % (docs/identify.md, "What pins the viscous friction").
+// shape trade with C_f. On the reference rig's 20 s logs under the 40 ms PRBS (speeds to
+// 31-86 mm/s, the 99th percentile) C_f spread over as much as 97..517 N s/m (rig 1, truth
+// 201) and no log was pinned; under 100 ms bits (126-325 mm/s) six of the eight were, each
+// spread within -5..+13 % of the truth (docs/identify.md, "What pins the viscous
+// friction").
 //
 // It is an equation-error formulation, independent of the output-error fits
 // (identify/piston_fit, identify/friction_fit): no simulation, no bristle, no start
