@@ -125,13 +125,14 @@ namespace {
 // values with no delay; the counters are the share of intervals that contain the truth,
 // per unknown and over all (target: 0.9), and covered / counted. Not a timing figure:
 // one iteration
-void BM_PistonCoverage(benchmark::State& state) {
+void PistonCoverage(benchmark::State& state, const std::string& experiment_file) {
   const pneumarm::pneumatics::ActuatorParams nominal =
       pneumarm::testing::PrbsExcitation(1.0).pneumatics;
   pneumarm::testing::CoverageTally tally;
   for (auto _ : state) {
     for (const pneumarm::testing::CoverageRig& rig : pneumarm::testing::CoverageRigs(
-             static_cast<int>(state.range(1)), static_cast<int>(state.range(0)), 20.0)) {
+             static_cast<int>(state.range(1)), static_cast<int>(state.range(0)), 20.0,
+             experiment_file)) {
       const pneumarm::identify::LogSignals log =
           pneumarm::testing::RunLog(rig.spec, "coverage rig " + std::to_string(rig.index));
       tally.Add(rig, pneumarm::identify::FitPistonModel(log, nominal,
@@ -154,6 +155,19 @@ void BM_PistonCoverage(benchmark::State& state) {
   state.counters["covered"] = tally.Covered();
   state.counters["counted"] = tally.Counted();
 }
+void BM_PistonCoverage(benchmark::State& state) {
+  PistonCoverage(state, pneumarm::testing::PrbsExperimentFile());
+}
+// the same rigs under the friction's excitation (excitation_friction_134.yaml, 100 ms
+// bits): what the intervals do on the log that pins C_f
+void BM_PistonCoverageFriction(benchmark::State& state) {
+  PistonCoverage(state, pneumarm::testing::FrictionExperimentFile());
+}
+BENCHMARK(BM_PistonCoverageFriction)
+    ->Args({40, 0})
+    ->ArgsProduct({{4}, benchmark::CreateDenseRange(0, 36, 4)})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK(BM_PistonCoverage)
     ->Args({12, 0})
     ->Args({40, 0})

@@ -31,9 +31,12 @@ struct CoverageRig {
   std::array<double, kCoverageShown> truth{};  // in the order of PistonUnknowns, then the delay [s]
 };
 
-// rigs first..first+count-1 of the prior, `duration_s` long each: rig r's draws are the
-// same whatever is run (the stream is drawn from rig 0 on)
-inline std::vector<CoverageRig> CoverageRigs(int first, int count, double duration_s) {
+// rigs first..first+count-1 of the prior, `duration_s` long each, under the shipped
+// excitation `experiment_file` (the 40 ms PRBS by default): rig r's draws are the same
+// whatever is run (the stream is drawn from rig 0 on)
+inline std::vector<CoverageRig> CoverageRigs(int first, int count, double duration_s,
+                                             const std::string& experiment_file =
+                                                 PrbsExperimentFile()) {
   std::mt19937_64 rng(20261223);
   const auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -42,7 +45,8 @@ inline std::vector<CoverageRig> CoverageRigs(int first, int count, double durati
   for (int r = 0; r < first + count; ++r) {
     CoverageRig rig;
     rig.index = r;
-    rig.spec = PrbsExcitation(duration_s);
+    rig.spec = experiment::LoadExperiment(experiment_file);
+    rig.spec.duration_s = duration_s;
     rig.spec.seed = static_cast<std::uint64_t>(r + 1);
     pneumatics::ActuatorParams& p = rig.spec.pneumatics;
     const double scale = uniform(0.7, 1.4);
