@@ -66,7 +66,7 @@ LogSignals SyntheticLog(const Law& law, double amplitude_scale, double duration_
   return log;
 }
 
-TEST(FrictionShape, AFastLogPinsTheViscousFrictionAndTellsTheShape) {
+TEST(FrictionShape, AFastLogPinsTheViscousFrictionWithTheTruthsShapeAdmissible) {
   // speeds to 0.3 m/s, 20 x the Stribeck velocity
   const Law law;
   const FrictionShapeProfile p =
