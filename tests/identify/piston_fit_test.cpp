@@ -245,38 +245,40 @@ TEST(PistonFit, TheAdiabaticPlantKeepsItsPolytropicExponent) {
   EXPECT_EQ(fit.params.thermo.polytropic_exponent, 1.4);
 }
 
+// the candidates' names, each followed by a space
+std::string CandidateNames(const std::vector<CalibrationUnknown>& candidates) {
+  std::string out;
+  for (const CalibrationUnknown& u : candidates) out += u.name + " ";
+  return out;
+}
+
 // the leaks are candidates with the subsonic index after the structure step, where the
 // fit in the structure kept stays above restart_cost_ratio x the noise floor (the
 // structure step's gate), with the others on every log with kAlways, never with kNever;
 // not with the linear flow law (no leaks), nor a leak the profile has none of
 TEST(PistonFit, TheLeaksAreTriedWhereTheFitStaysAboveTheFloor) {
   const pneumatics::ActuatorParams base = ConfiguredPlant();
-  const auto names = [](const std::vector<CalibrationUnknown>& c) {
-    std::string out;
-    for (const CalibrationUnknown& u : c) out += u.name + " ";
-    return out;
-  };
   const auto after = CandidateRound::kAfterStructure;
   PistonFitOptions options;  // restart_cost_ratio 3
-  EXPECT_EQ(names(PistonCandidates(base, options, 2.9)), "exhaust_edge_ratio ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 3.1)), "exhaust_edge_ratio ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 2.9, after)), "");
-  EXPECT_EQ(names(PistonCandidates(base, options, 3.1, after)),
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 2.9)), "exhaust_edge_ratio ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 3.1)), "exhaust_edge_ratio ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 2.9, after)), "");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 3.1, after)),
             "subsonic_index leak_supply_scale leak_exhaust_scale ");
   options.optional_leaks = PistonFitOptions::Leaks::kNever;
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0)), "exhaust_edge_ratio ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after)), "subsonic_index ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0)), "exhaust_edge_ratio ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0, after)), "subsonic_index ");
   options.optional_leaks = PistonFitOptions::Leaks::kAlways;
-  EXPECT_EQ(names(PistonCandidates(base, options, 0.5)),
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 0.5)),
             "exhaust_edge_ratio leak_supply_scale leak_exhaust_scale ");
   pneumatics::ActuatorParams sealed = base;
   sealed.valve.leak_conductance_supply_m3_per_s_pa = 0.0;
-  EXPECT_EQ(names(PistonCandidates(sealed, options, 0.5)),
+  EXPECT_EQ(CandidateNames(PistonCandidates(sealed, options, 0.5)),
             "exhaust_edge_ratio leak_exhaust_scale ");
   pneumatics::ActuatorParams linear = base;
   linear.valve.flow_model = pneumatics::ValveFlowModel::kLinear;
-  EXPECT_EQ(names(PistonCandidates(linear, options, 30.0)), "exhaust_edge_ratio ");
-  EXPECT_EQ(names(PistonCandidates(linear, options, 30.0, after)), "");
+  EXPECT_EQ(CandidateNames(PistonCandidates(linear, options, 30.0)), "exhaust_edge_ratio ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(linear, options, 30.0, after)), "");
   options.optional_unknowns = false;
   EXPECT_TRUE(PistonCandidates(base, options, 30.0).empty());
   EXPECT_TRUE(PistonCandidates(base, options, 30.0, after).empty());
@@ -288,27 +290,22 @@ TEST(PistonFit, TheLeaksAreTriedWhereTheFitStaysAboveTheFloor) {
 // nor with the viscous law (no dry friction to shape)
 TEST(PistonFit, TheStribeckCurvesShapeIsACandidateOnlyWhereTheChainFitsTheFriction) {
   const pneumatics::ActuatorParams base = ConfiguredPlant();
-  const auto names = [](const std::vector<CalibrationUnknown>& c) {
-    std::string out;
-    for (const CalibrationUnknown& u : c) out += u.name + " ";
-    return out;
-  };
   const auto after = CandidateRound::kAfterStructure;
   PistonFitOptions options;  // restart_cost_ratio 3
   options.optional_leaks = PistonFitOptions::Leaks::kNever;
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after)), "subsonic_index ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0, after)), "subsonic_index ");
   options.friction_shape = true;
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after)),
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0, after)),
             "subsonic_index stribeck_velocity_m_per_s stribeck_exponent ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after, true)),
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0, after, true)),
             "subsonic_index stribeck_velocity_m_per_s stribeck_exponent ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0, after, false)), "subsonic_index ");
-  EXPECT_EQ(names(PistonCandidates(base, options, 2.9, after, true)), "");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0, after, false)), "subsonic_index ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 2.9, after, true)), "");
   // the first round never holds them
-  EXPECT_EQ(names(PistonCandidates(base, options, 30.0)), "exhaust_edge_ratio ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(base, options, 30.0)), "exhaust_edge_ratio ");
   pneumatics::ActuatorParams viscous = base;
   viscous.friction.model = pneumatics::FrictionModel::kViscous;
-  EXPECT_EQ(names(PistonCandidates(viscous, options, 30.0, after, true)), "subsonic_index ");
+  EXPECT_EQ(CandidateNames(PistonCandidates(viscous, options, 30.0, after, true)), "subsonic_index ");
 }
 
 // the configured plant's two leaks at 1.5 x the profile's, fitted from the profile's
