@@ -52,7 +52,7 @@ def truth_key(name, estimates):
 
 
 def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=False, reuse=False,
-            bit_s=0.04):
+            bit_s=reference.DEFAULT_BIT_S):
     """Simulates rig `index` (moved into pneumarm's class with `near`: True for every
     part of rig.NEAR_PARTS, or a list of their names), identifies its log; returns one
     record per judged unknown."""
@@ -69,7 +69,7 @@ def run_rig(index, seed, duration_s, pneumarm, out_dir, extra_args=(), near=Fals
     if kept:
         with open(truth_file) as f:
             written = json.load(f)             # the same draw and excitation (the log follows)
-            kept = written["rig"] == rig and written.get("bit_s", 0.04) == bit_s
+            kept = written["rig"] == rig and written.get("bit_s", reference.DEFAULT_BIT_S) == bit_s
         with open(log) as f:                     # and the same length
             kept = kept and sum(1 for _ in f) - 1 == int(round(duration_s / reference.CONTROL_PERIOD_S))
     if not kept:
@@ -247,7 +247,7 @@ def main():
     ap.add_argument("--robot", default="",
                     help="passed to `identify --robot`: the base profile the fit starts from "
                          "(default: config/robot.yaml)")
-    ap.add_argument("--bit-ms", type=float, default=40.0,
+    ap.add_argument("--bit-ms", type=float, default=1e3 * reference.DEFAULT_BIT_S,
                     help="the excitation's PRBS bit [ms] (rig.simulate's bit_s): 40 keeps the piston "
                          "below about 50 mm/s, 100 slides it at up to 0.25-0.4 m/s")
     ap.add_argument("--reuse-logs", action="store_true",

@@ -291,7 +291,12 @@ def prbs_doublet(seed, bits, low_v, high_v):
     return out
 
 
-def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False, bit_s=0.04):
+# the excitation's PRBS bit unless a log says otherwise [s] (simulate's, write_truth's;
+# a truth.json written before the bit was recorded is of this bit)
+DEFAULT_BIT_S = 0.04
+
+
+def simulate(rig, duration_s, seed, steps_per_period=4, check_mass=False, bit_s=DEFAULT_BIT_S):
     """Runs the rig's closed loop for duration_s; returns the log's rows and, with
     check_mass, the chambers' largest mass-balance error (relative) over the run.
 
@@ -524,7 +529,7 @@ def mean_pressure_pa(rows):
     return sum(r[3] + r[4] for r in rows) / (2.0 * len(rows))
 
 
-def write_truth(path, rig, seed, rows, bit_s=0.04):
+def write_truth(path, rig, seed, rows, bit_s=DEFAULT_BIT_S):
     """The rig's draw, the log's excitation (its PRBS bit, simulate's bit_s [s]) and its
     truth in pneumarm's terms, as JSON."""
     p_op = mean_pressure_pa(rows)

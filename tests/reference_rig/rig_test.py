@@ -70,7 +70,7 @@ class Physics(unittest.TestCase):
             v = sorted(abs(b - a) / reference.CONTROL_PERIOD_S for a, b in zip(y, y[1:]))
             return v[int(0.99 * len(v))], min(y), max(y)
         fast, lo, hi = speeds(0.1)
-        slow, _, _ = speeds(0.04)
+        slow, _, _ = speeds(reference.DEFAULT_BIT_S)
         self.assertGreater(fast, 0.15)                 # measured 0.24 m/s
         self.assertLess(slow, 0.07)                    # measured 0.05 m/s
         self.assertGreater(lo, 0.1 * reference.STROKE_M)   # and the piston stays off the stops
@@ -83,7 +83,7 @@ class Identification(unittest.TestCase):
     """Three 8 s logs identified: the issue's targets where the fit meets them, else
     today's errors with a margin."""
 
-    def identify(self, name, near, bit_s=0.04):
+    def identify(self, name, near, bit_s=reference.DEFAULT_BIT_S):
         # rig 1 of the study's seed 1 (134 kg), 8 s, as coverage.py runs it
         result = coverage.run_rig(1, 1, 8.0, ARGS.pneumarm, os.path.join(ARGS.tmp, name), near=near,
                                   bit_s=bit_s)
