@@ -257,9 +257,10 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
   const auto increase = [&](double cost) {
     return (cost - costs[best]) / (variance * out.correlation_rows);
   };
-  for (FrictionShapeEntry& e : out.shapes) {
+  for (std::size_t i = 0; i < out.shapes.size(); ++i) {
+    FrictionShapeEntry& e = out.shapes[i];
     if (!e.feasible) continue;
-    e.cost_increase = increase(costs[&e - out.shapes.data()]);
+    e.cost_increase = increase(costs[i]);
     e.admissible = e.cost_increase <= out.threshold;
   }
   // the spread over every grid point the log cannot tell from the best
