@@ -320,6 +320,11 @@ std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParam
   const bool iso = base.valve.flow_model == pneumatics::ValveFlowModel::kIso6358;
   const bool mismatched = cost_ratio > options.restart_cost_ratio;
   using Leaks = PistonFitOptions::Leaks;
+  // a leak's scale, from a profile whose leak on that edge is above 0 (in either round)
+  const auto profile_leak = [&](const std::string& name) {
+    return (name == "leak_supply_scale" && base.valve.leak_conductance_supply_m3_per_s_pa > 0.0) ||
+           (name == "leak_exhaust_scale" && base.valve.leak_conductance_exhaust_m3_per_s_pa > 0.0);
+  };
   if (round == CandidateRound::kAfterStructure) {
     // the subsonic index's and the leaks' gated tries: in the structure kept, where its
     // fit does not describe the log
@@ -333,10 +338,7 @@ std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParam
       if ((u.name == "subsonic_index" && iso && mismatched &&
            options.optional_subsonic_index == PistonFitOptions::Tried::kAuto) ||
           ((u.name == "stribeck_velocity_m_per_s" || u.name == "stribeck_exponent") && shape) ||
-          (u.name == "leak_supply_scale" && leaks_gated &&
-           base.valve.leak_conductance_supply_m3_per_s_pa > 0.0) ||
-          (u.name == "leak_exhaust_scale" && leaks_gated &&
-           base.valve.leak_conductance_exhaust_m3_per_s_pa > 0.0)) {
+          (profile_leak(u.name) && leaks_gated)) {
         out.push_back(std::move(u));
       }
     }
@@ -352,10 +354,7 @@ std::vector<CalibrationUnknown> PistonCandidates(const pneumatics::ActuatorParam
         (u.name == "polytropic_exponent" && options.optional_polytropic_exponent && polytropic) ||
         (u.name == "subsonic_index" && iso && index_tried) ||
         (u.name == "critical_pressure_ratio" && iso && options.optional_critical_ratio) ||
-        (u.name == "leak_supply_scale" && leaks &&
-         base.valve.leak_conductance_supply_m3_per_s_pa > 0.0) ||
-        (u.name == "leak_exhaust_scale" && leaks &&
-         base.valve.leak_conductance_exhaust_m3_per_s_pa > 0.0);
+        (profile_leak(u.name) && leaks);
     if (tried) out.push_back(std::move(u));
   }
   return out;
