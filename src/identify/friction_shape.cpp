@@ -18,6 +18,8 @@ constexpr double kChiSquare95TwoDof = 5.991465;
 constexpr std::size_t kMinSlidingRows = 200;
 // exp(-x) below this share of the Stribeck excess counts as zero (x > 40) [-]
 constexpr double kNegligibleExponent = 40.0;
+// the normal distribution's two-sided 95 % quantile [-]
+constexpr double kNormal95 = 1.959964;
 
 // one sliding row: its speed's sign, |y'| and the friction it shows
 struct SlidingRow {
@@ -25,6 +27,8 @@ struct SlidingRow {
   double speed_m_per_s = 0.0;
   double log_speed = 0.0;   // log(|y'| / 1 m/s)
   double friction_n = 0.0;  // A (p1 - p2) - m_E y'' [N]
+  double t_s = 0.0;         // its time [s]
+  std::size_t piece = 0;    // the log's piece it lies in
 };
 
 // the local quadratics of the rows whose window lies within one piece of the log, kept
@@ -71,6 +75,8 @@ std::vector<SlidingRow> SlidingRows(const LogSignals& log, double mass_kg, doubl
       r.speed_m_per_s = std::abs(v);
       r.log_speed = std::log(r.speed_m_per_s);
       r.friction_n = c(0, 1) - mass_kg * a;
+      r.t_s = log.t_s[k];
+      r.piece = piece;
       rows.push_back(r);
     }
   }
@@ -88,6 +94,7 @@ double Quantile(std::vector<double> values, double q) {
 // cost (sum of squared residuals) [N2]; feasible when the normal equations were solved
 struct ShapeFit {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();  // X'X of the columns (s, s e, v)
   double cost = std::numeric_limits<double>::infinity();
   bool feasible = false;
 };
@@ -144,13 +151,49 @@ bool NonNegativeSolve(const Eigen::Matrix3d& normal, const Eigen::Vector3d& rhs,
   return true;
 }
 
+// row r's regressors at a shape, the row multiplied by its speed's sign: (1, e, |v|) with
+// e = exp(-|v / v_s|^delta), so that s F = F_c + (F_s - F_c) e + C_f |v|
+Eigen::Vector3d Regressors(const SlidingRow& r, double exponent, double log_stribeck) {
+  const double x = std::exp(exponent * (r.log_speed - log_stribeck));
+  return Eigen::Vector3d(1.0, x > kNegligibleExponent ? 0.0 : std::exp(-x), r.speed_m_per_s);
+}
+
+// the coefficients' cluster-robust covariance at a shape: the rows in blocks of
+// block_s within each piece, N^-1 (sum over blocks of g g') N^-1 with g the block's
+// sum of x (s F - x'c), times B / (B - 1) for B blocks (at least 2 asked)
+Eigen::Matrix3d BlockCovariance(const std::vector<SlidingRow>& rows, const Eigen::Vector3d& c,
+                                const Eigen::Matrix3d& normal, double exponent,
+                                double log_stribeck, double block_s) {
+  Eigen::Matrix3d meat = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  std::size_t blocks = 0;
+  std::size_t piece = 0;
+  double block_start_s = 0.0;
+  bool open = false;
+  for (const SlidingRow& r : rows) {
+    if (!open || r.piece != piece || r.t_s - block_start_s >= block_s) {
+      if (open) meat += g * g.transpose();
+      g.setZero();
+      piece = r.piece;
+      block_start_s = r.t_s;
+      open = true;
+      ++blocks;
+    }
+    const Eigen::Vector3d x = Regressors(r, exponent, log_stribeck);
+    g += x * (r.sign * r.friction_n - x.dot(c));
+  }
+  if (open) meat += g * g.transpose();
+  if (blocks < 2) return Eigen::Matrix3d::Constant(std::numeric_limits<double>::infinity());
+  const Eigen::Matrix3d inverse = normal.inverse();
+  return static_cast<double>(blocks) / (blocks - 1.0) * inverse * meat * inverse;
+}
+
 ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, double exponent,
                   double log_stribeck) {
   double e1 = 0.0, e2 = 0.0, ev = 0.0, ef = 0.0;  // sum e, e e, e |v|, s e F
   for (const SlidingRow& r : rows) {
-    const double x = std::exp(exponent * (r.log_speed - log_stribeck));
-    if (x > kNegligibleExponent) continue;
-    const double e = std::exp(-x);
+    const double e = Regressors(r, exponent, log_stribeck)(1);
+    if (e == 0.0) continue;
     e1 += e;
     e2 += e * e;
     ev += e * r.speed_m_per_s;
@@ -160,6 +203,7 @@ ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, d
   normal << fixed.n, e1, fixed.speed, e1, e2, ev, fixed.speed, ev, fixed.speed2;
   const Eigen::Vector3d rhs(fixed.sign_f, ef, fixed.v_f);
   ShapeFit out;
+  out.normal = normal;
   if (!(e2 > 0.0) || !NonNegativeSolve(normal, rhs, &out.c)) return out;
   // sum (F - X c)^2 = sum F^2 - 2 c' X'F + c' N c
   out.cost = std::max(fixed.f2 - 2.0 * out.c.dot(rhs) + out.c.dot(normal * out.c), 0.0);
@@ -220,6 +264,11 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
   };
   std::vector<GridPoint> grid;
   std::vector<double> costs;
+  struct BestFit {
+    ShapeFit fit;
+    double log_stribeck = 0.0;
+  };
+  std::vector<BestFit> best_fits(o.exponents.size());
   for (std::size_t i = 0; i < o.exponents.size(); ++i) {
     FrictionShapeEntry entry;
     entry.exponent = o.exponents[i];
@@ -231,6 +280,7 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
       grid.push_back({i, fit});
       if (!(fit.cost < best_cost)) continue;
       best_cost = fit.cost;
+      best_fits[i] = {fit, log_vs};
       entry.feasible = true;
       entry.stribeck_velocity_m_per_s = std::exp(log_vs);
       entry.coulomb_n = fit.c(0);
@@ -257,6 +307,18 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
   const auto increase = [&](double cost) {
     return (cost - costs[best]) / (variance * out.correlation_rows);
   };
+  // the best shape's coefficients' covariance, cluster-robust over blocks of the log
+  {
+    const BestFit& b = best_fits[best];
+    const Eigen::Matrix3d covariance = BlockCovariance(
+        rows, b.fit.c, b.fit.normal, o.exponents[best], b.log_stribeck, o.block_s);
+    const auto se = [&](int i) {
+      return covariance(i, i) > 0.0 ? std::sqrt(covariance(i, i)) : 0.0;
+    };
+    out.coulomb_std_error_n = se(0);
+    out.static_excess_std_error_n = se(1);
+    out.viscous_std_error_n_s_per_m = se(2);
+  }
   for (std::size_t i = 0; i < out.shapes.size(); ++i) {
     FrictionShapeEntry& e = out.shapes[i];
     if (!e.feasible) continue;
@@ -277,6 +339,49 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
   out.viscous_pinned =
       mid > 0.0 && out.viscous_high_n_s_per_m - out.viscous_low_n_s_per_m <= o.pinned_spread * mid;
   out.computed = true;
+  return out;
+}
+
+FrictionFit ForceBalanceFriction(const FrictionShapeProfile& p,
+                                 const pneumatics::ActuatorParams& base) {
+  FrictionFit out;
+  out.params = base;
+  if (!p.computed || p.best >= p.shapes.size()) return out;
+  const FrictionShapeEntry& best = p.shapes[p.best];
+  const auto add = [&out](const CalibrationUnknown& u, double value, double std_error, double low,
+                          double high) {
+    const bool at_bound = value <= u.lower;
+    value = std::max(value, u.lower);
+    IntervalParts parts;
+    parts.sandwich = parts.robust = std_error;
+    // the interval holds the shapes' spread: 1.96 x this reaches its farther end
+    parts.mismatch = std::max({value - low, high - value, 0.0}) / kNormal95;
+    parts.splits.push_back({"stribeck_shapes", high - low, 0.0, parts.mismatch});
+    parts.total = std::hypot(parts.robust, parts.mismatch);
+    parts.mismatch_dominates = parts.mismatch > parts.robust;
+    out.unknowns.push_back(u);
+    out.values.push_back(value);
+    out.std_error.push_back(std_error);
+    out.std_error_white.push_back(std_error);
+    out.at_bound.push_back(at_bound);
+    out.interval.push_back(parts);
+    return value;
+  };
+  pneumatics::FrictionParams& f = out.params.friction;
+  for (const CalibrationUnknown& u : PistonUnknowns(base)) {
+    if (u.name == "coulomb_n") {
+      f.coulomb_n =
+          add(u, best.coulomb_n, p.coulomb_std_error_n, p.coulomb_low_n, p.coulomb_high_n);
+    } else if (u.name == "viscous_n_s_per_m") {
+      f.viscous_n_s_per_m = add(u, best.viscous_n_s_per_m, p.viscous_std_error_n_s_per_m,
+                                p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m);
+    }
+  }
+  f.static_n = f.coulomb_n + best.static_excess_n;
+  f.stribeck_velocity_m_per_s = best.stribeck_velocity_m_per_s;
+  f.stribeck_exponent = best.exponent;
+  out.static_n = f.static_n;
+  out.converged = true;
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../support/excitation_log.hpp"
+#include "pneumarm/identify/fit_uncertainty.hpp"
 #include "pneumarm/identify/piston_fit.hpp"
 
 namespace pneumarm::identify {
@@ -36,9 +37,10 @@ struct Law {
 
 // a log whose chamber force is the force balance of a piston on the motion
 // y = mid + sum a_i sin(w_i t) under `law`, with the sensors' noise (3 um, 400 Pa,
-// seeded) and the time stamps jittered by up to 15 us, as a logger writes them
-LogSignals SyntheticLog(const Law& law, double amplitude_scale, double duration_s) {
-  std::mt19937 rng(7);
+// seeded by `seed`) and the time stamps jittered by up to 15 us, as a logger writes them
+LogSignals SyntheticLog(const Law& law, double amplitude_scale, double duration_s,
+                        unsigned seed = 7) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> y_noise(0.0, 3e-6), p_noise(0.0, 400.0);
   std::uniform_real_distribution<double> jitter(-15e-6, 15e-6);
   const double amp[2] = {0.08 * amplitude_scale, 0.025 * amplitude_scale};  // [m]
@@ -145,6 +147,99 @@ TEST(FrictionShape, ALogWithoutPressuresOrSlidingIsNotProfiled) {
   EXPECT_FALSE(p.computed);
   EXPECT_NE(p.reason.find("slide faster"), std::string::npos) << p.reason;
   EXPECT_TRUE(FrictionShapeAdvice(p).empty());
+}
+
+// the best shape's standard errors against the scatter of its estimates over logs of
+// other noise: with the truth's shape the only one profiled (one exponent, v_s on a grid
+// of width 1e-9), C_f's and F_c's standard deviation over 16 seeds is what the profile
+// says each log has, within the spread 16 draws of a standard deviation leave (a
+// chi-square of 15 dof: 0.64..1.37 at 95 %; the bounds below a little wider). The
+// residuals per independent row (correlation_rows) had put them at 10 x the scatter:
+// y'' of a local quadratic is a high-pass of the position's noise, which averages out
+// against regressors that vary slowly; the blocks' sandwich sees that
+TEST(FrictionShape, TheBestShapesStandardErrorsAreTheScatterOverTheNoise) {
+  const Law law;
+  FrictionShapeOptions one;
+  one.exponents = {law.exponent};
+  one.min_stribeck_velocity_m_per_s = law.stribeck_m_per_s;
+  one.max_stribeck_velocity_m_per_s = law.stribeck_m_per_s * (1.0 + 1e-9);
+  constexpr int kSeeds = 16;
+  double sum_cf = 0.0, sum2_cf = 0.0, sum_fc = 0.0, sum2_fc = 0.0, se_cf = 0.0, se_fc = 0.0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const FrictionShapeProfile p =
+        ProfileFrictionShape(SyntheticLog(law, 1.0, 10.0, 100 + seed), kMass_kg, kArea_m2, one);
+    ASSERT_TRUE(p.computed) << p.reason;
+    const FrictionShapeEntry& best = p.shapes[p.best];
+    sum_cf += best.viscous_n_s_per_m;
+    sum2_cf += best.viscous_n_s_per_m * best.viscous_n_s_per_m;
+    sum_fc += best.coulomb_n;
+    sum2_fc += best.coulomb_n * best.coulomb_n;
+    se_cf += p.viscous_std_error_n_s_per_m / kSeeds;
+    se_fc += p.coulomb_std_error_n / kSeeds;
+  }
+  const auto sd = [](double sum, double sum2) {
+    return std::sqrt((sum2 - sum * sum / kSeeds) / (kSeeds - 1));
+  };
+  const double sd_cf = sd(sum_cf, sum2_cf), sd_fc = sd(sum_fc, sum2_fc);
+  std::printf("C_f: sd over the seeds %.3g, standard error %.3g N s/m; F_c: %.3g, %.3g N\n",
+              sd_cf, se_cf, sd_fc, se_fc);
+  EXPECT_GT(sd_cf / se_cf, 0.55);
+  EXPECT_LT(sd_cf / se_cf, 1.6);
+  EXPECT_GT(sd_fc / se_fc, 0.55);
+  EXPECT_LT(sd_fc / se_fc, 1.6);
+  // the mean: a bias the standard errors do not hold, the local quadratic's (it smooths
+  // the force and y'' over 20 ms, and the friction is not linear in the speed): +0.35 %
+  // of C_f and +1.3 % of F_c here, a few of the mean's standard errors; the profile's
+  // interval (ForceBalanceFriction) holds it in the shapes' spread
+  const double bias_cf = sum_cf / kSeeds / law.viscous_n_s_per_m - 1.0;
+  const double bias_fc = sum_fc / kSeeds / law.coulomb_n - 1.0;
+  std::printf("bias over the seeds: C_f %+.2f %%, F_c %+.2f %%\n", 100 * bias_cf, 100 * bias_fc);
+  EXPECT_LT(std::abs(bias_cf), 0.01);
+  EXPECT_LT(std::abs(bias_fc), 0.02);
+}
+
+// the friction the piston fit holds under kForceBalance: the best shape's, with F_c's
+// and C_f's intervals holding the spread over the admissible shapes and the truth
+TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheShapes) {
+  const Law law;
+  const FrictionShapeProfile p =
+      ProfileFrictionShape(SyntheticLog(law, 1.0, 20.0), kMass_kg, kArea_m2);
+  ASSERT_TRUE(p.computed) << p.reason;
+  const FrictionShapeEntry& best = p.shapes[p.best];
+  pneumatics::ActuatorParams base;
+  base.friction.stribeck_exponent = 2.0;
+  const FrictionFit f = ForceBalanceFriction(p, base);
+  EXPECT_EQ(f.params.friction.coulomb_n, best.coulomb_n);
+  EXPECT_EQ(f.params.friction.static_n, best.coulomb_n + best.static_excess_n);
+  EXPECT_EQ(f.params.friction.viscous_n_s_per_m, best.viscous_n_s_per_m);
+  EXPECT_EQ(f.params.friction.stribeck_velocity_m_per_s, best.stribeck_velocity_m_per_s);
+  EXPECT_EQ(f.params.friction.stribeck_exponent, best.exponent);
+  ASSERT_EQ(f.unknowns.size(), 2u);
+  const double spread_low[2] = {p.coulomb_low_n, p.viscous_low_n_s_per_m};
+  const double spread_high[2] = {p.coulomb_high_n, p.viscous_high_n_s_per_m};
+  const double truth[2] = {law.coulomb_n, law.viscous_n_s_per_m};
+  EXPECT_EQ(f.unknowns[0].name, "coulomb_n");
+  EXPECT_EQ(f.unknowns[1].name, "viscous_n_s_per_m");
+  for (int i = 0; i < 2; ++i) {
+    const IntervalParts& parts = f.interval[i];
+    const double half = 1.96 * parts.total;
+    std::printf("%s %.5g +- %.3g (robust %.3g, shapes %.3g); spread %.5g..%.5g, truth %.5g\n",
+                f.unknowns[i].name.c_str(), f.values[i], half, parts.robust, parts.mismatch,
+                spread_low[i], spread_high[i], truth[i]);
+    EXPECT_LE(f.values[i] - half, spread_low[i] + 1e-9);
+    EXPECT_GE(f.values[i] + half, spread_high[i] - 1e-9);
+    EXPECT_LT(std::abs(f.values[i] - truth[i]), half) << f.unknowns[i].name;
+    EXPECT_NEAR(parts.total * parts.total,
+                parts.robust * parts.robust + parts.mismatch * parts.mismatch,
+                1e-12 * parts.total * parts.total);
+    ASSERT_EQ(parts.splits.size(), 1u);
+    EXPECT_EQ(parts.splits[0].name, "stribeck_shapes");
+    EXPECT_FALSE(f.at_bound[i]);
+  }
+  // a profile not computed gives the base's friction and no estimate
+  const FrictionFit none = ForceBalanceFriction(FrictionShapeProfile{}, base);
+  EXPECT_TRUE(none.unknowns.empty());
+  EXPECT_EQ(none.params.friction.coulomb_n, base.friction.coulomb_n);
 }
 
 TEST(FrictionShape, AGapSplitsTheWindows) {

@@ -33,7 +33,9 @@
 #include <string>
 #include <vector>
 
+#include "pneumarm/identify/friction_fit.hpp"
 #include "pneumarm/identify/log_signals.hpp"
+#include "pneumarm/pneumatics/pneumatic_actuator.hpp"
 
 namespace pneumarm::identify {
 
@@ -59,6 +61,10 @@ struct FrictionShapeOptions {
   // the residuals' correlation length in rows: the overlapping windows make about
   // rows / this independent rows (an assumption: the window's length) [-]; 0: window_rows
   double correlation_rows = 0.0;
+  // the blocks of the best shape's cluster-robust standard errors: the sliding rows
+  // within this much of the log's time (and within one piece) are one block, their
+  // residuals free to correlate (the piston fit's 1 s segments) [s]
+  double block_s = 1.0;
   // C_f is pinned when its spread over the shapes the log cannot tell apart is at most
   // this share of their mid value (the 10 % either way) [-]
   double pinned_spread = 0.2;
@@ -94,6 +100,12 @@ struct FrictionShapeProfile {
   double viscous_low_n_s_per_m = 0.0, viscous_high_n_s_per_m = 0.0;
   double coulomb_low_n = 0.0, coulomb_high_n = 0.0;
   bool viscous_pinned = false;  // the spread of C_f within options.pinned_spread
+  // the best shape's F_c, F_s - F_c and C_f standard errors with that shape held:
+  // cluster-robust (the sandwich over blocks of options.block_s; a coefficient on its
+  // bound of 0 keeps the unconstrained one's) [N], [N], [N s/m]
+  double coulomb_std_error_n = 0.0;
+  double static_excess_std_error_n = 0.0;
+  double viscous_std_error_n_s_per_m = 0.0;
 };
 
 // the profile of a checked log with p1, p2 and the piston's equivalent mass [kg] and
@@ -101,6 +113,18 @@ struct FrictionShapeProfile {
 // computed = false and the reason (a log the fits accept must not be refused here)
 FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg, double area_m2,
                                           const FrictionShapeOptions& options = {});
+
+// the friction a computed profile gives, as the piston fit holds it
+// (PistonFitOptions::FrictionSource::kForceBalance): `base` with F_c, F_s = F_c + the
+// excess, C_f and the Stribeck curve's velocity and exponent at the best shape's; the
+// estimates F_c and C_f (PistonUnknowns' definitions; F_c raised to its lower bound, and
+// flagged there, where the best shape has less), each interval's robust part its
+// standard error at the best shape and its mismatch part ("stribeck_shapes") the farther
+// end of its spread over the admissible shapes over 1.96, so that the 95 % interval
+// holds that spread. F_s - F_c is not among them: the force balance leaves out the
+// breakaway, which the chain's fit sees (it fits the excess)
+FrictionFit ForceBalanceFriction(const FrictionShapeProfile& profile,
+                                 const pneumatics::ActuatorParams& base);
 
 // the advice for a profile that does not pin C_f: what a log that pins it has, in one
 // sentence; empty when pinned or not computed
