@@ -34,7 +34,8 @@ struct IdentifyOptions {
   double validation_fraction = 0.25;
   double time_tolerance = identify::SignalRequirements{}.time_tolerance;
   std::vector<std::string> optional;  // optional unknowns tried beside the default
-  std::string friction_from = "chain";  // the piston fit's friction: chain, pressures, pressures-start
+  // the piston fit's friction: a name of identify::FrictionSources()
+  std::string friction_from = identify::IdentifyRequest{}.friction_from;
   // the piston fit's structure chosen from the log: on or off
   std::string structure = identify::PistonFitOptions{}.structure ? "on" : "off";
   bool json = false;
@@ -148,14 +149,15 @@ void RegisterIdentify(CLI::App& app, Runner& run) {
                   "velocity and shape, both, tried after the structure step where the fit stays "
                   "above 3 x the noise floor) (comma-separated)")
       ->delimiter(',');
-  cmd->add_option("--friction-from", opt->friction_from,
-                  "With --model piston or both: where the friction comes from: chain (fitted "
-                  "with the valve by the whole chain), pressures (a mechanical fit of the "
-                  "position driven by the measured chamber pressures, then held while the "
-                  "chain fits the valve and the delay), pressures-start (the chain's fit of "
-                  "all six started from that mechanical fit), auto (the chain's where its "
-                  "fit describes the log, at most 3 x the noise floor, else pressures)")
-      ->check(CLI::IsMember({"chain", "pressures", "pressures-start", "auto"}))
+  std::string friction_help = "With --model piston or both: where the friction comes from:";
+  std::vector<std::string> friction_names;
+  for (const identify::FrictionSourceChoice& c : identify::FrictionSources()) {
+    friction_help +=
+        std::string(friction_names.empty() ? " " : "; ") + c.name + " (" + c.help + ")";
+    friction_names.push_back(c.name);
+  }
+  cmd->add_option("--friction-from", opt->friction_from, friction_help)
+      ->check(CLI::IsMember(friction_names))
       ->capture_default_str();
   cmd->add_option("--structure", opt->structure,
                   "With --model piston or both: the model's structure chosen from the log: the "

@@ -126,20 +126,44 @@ void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOption
   }
 }
 
-void ApplyFrictionSource(const std::string& name, PistonFitOptions* options) {
+const std::vector<FrictionSourceChoice>& FrictionSources() {
   using Source = PistonFitOptions::FrictionSource;
-  if (name == "chain") {
-    options->friction_from = Source::kChain;
-  } else if (name == "pressures") {
-    options->friction_from = Source::kPressures;
-  } else if (name == "pressures-start") {
-    options->friction_from = Source::kPressuresStart;
-  } else if (name == "auto") {
-    options->friction_from = Source::kAuto;
-  } else {
-    throw InputError("--friction-from: expected chain, pressures, pressures-start or auto, got '" +
-                     name + "'");
+  static const std::vector<FrictionSourceChoice> sources = {
+      {"chain", Source::kChain, "fitted with the valve by the whole chain"},
+      {"pressures", Source::kPressures,
+       "a mechanical fit of the position driven by the measured chamber pressures, then held "
+       "while the chain fits the valve and the delay"},
+      {"pressures-start", Source::kPressuresStart,
+       "the chain's fit of all six started from that mechanical fit"},
+      {"auto", Source::kAuto,
+       "the chain's where its fit describes the log, at most 3 x the noise floor, else "
+       "pressures"},
+      {"force-balance", Source::kForceBalance,
+       "where the force balance on the measured pressures pins C_f (the report's "
+       "friction_shape_profile), F_c, C_f and the Stribeck curve's shape from it, held while "
+       "the chain fits the valve, the breakaway and the delay; elsewhere the chain's"},
+  };
+  return sources;
+}
+
+std::string FrictionSourceName(PistonFitOptions::FrictionSource source) {
+  for (const FrictionSourceChoice& c : FrictionSources()) {
+    if (c.source == source) return c.name;
   }
+  return "";
+}
+
+void ApplyFrictionSource(const std::string& name, PistonFitOptions* options) {
+  std::string known;
+  const std::vector<FrictionSourceChoice>& sources = FrictionSources();
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    if (sources[i].name == name) {
+      options->friction_from = sources[i].source;
+      return;
+    }
+    known += (i == 0 ? "" : i + 1 == sources.size() ? " or " : ", ") + std::string(sources[i].name);
+  }
+  throw InputError("--friction-from: expected " + known + ", got '" + name + "'");
 }
 
 IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
@@ -153,10 +177,12 @@ IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
   // the piston fit's own choices mean nothing to the linear model: refused, not ignored
   const bool structure_asked = request.structure != PistonFitOptions{}.structure;
   if (model == "linear" &&
-      (!request.optional.empty() || request.friction_from != "chain" || structure_asked)) {
-    throw InputError(std::string(!request.optional.empty()        ? "--optional"
-                                 : request.friction_from != "chain" ? "--friction-from"
-                                                                    : "--structure") +
+      (!request.optional.empty() || tried.friction_from != PistonFitOptions{}.friction_from ||
+       structure_asked)) {
+    throw InputError(std::string(!request.optional.empty() ? "--optional"
+                                 : tried.friction_from != PistonFitOptions{}.friction_from
+                                     ? "--friction-from"
+                                     : "--structure") +
                      ": a choice of the piston model's fit, and --model linear fits eq. 4 alone "
                      "(use --model piston or both)");
   }

@@ -342,6 +342,10 @@ nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
   j["viscous_n_s_per_m_over_admissible"] = {p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m};
   j["coulomb_n_over_admissible"] = {p.coulomb_low_n, p.coulomb_high_n};
   j["viscous_pinned"] = p.viscous_pinned;
+  j["best_std_error"] = {{"of", "the best shape's, that shape held"},
+                         {"coulomb_n", p.coulomb_std_error_n},
+                         {"static_excess_n", p.static_excess_std_error_n},
+                         {"viscous_n_s_per_m", p.viscous_std_error_n_s_per_m}};
   j["advice"] = FrictionShapeAdvice(p);
   return j;
 }
@@ -568,9 +572,21 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                                                ? nlohmann::ordered_json(f.minima_nearest_outside)
                                                : nlohmann::ordered_json(nullptr)}};
   }
-  if (f.friction_from == "chain") {
+  if (f.friction_from == "chain" || f.friction_from == kFrictionChainNotPinned) {
     j["friction_from"] = {{"source", f.friction_from},
                           {"method", "fitted with the valve and the delay by the whole chain"}};
+  } else if (f.friction_from == "force-balance") {
+    const pneumatics::FrictionParams& held = f.params.friction;
+    j["friction_from"] = {
+        {"source", f.friction_from},
+        {"method",
+         "the force balance on the measured pressures (friction_shape_profile), which pins C_f: "
+         "F_c, C_f and the Stribeck curve's shape at its best shape's, held in the chain's fit "
+         "of the valve, the breakaway's excess F_s - F_c and the delay; F_c's and C_f's "
+         "intervals hold their spread over the admissible shapes (mismatch_by_split."
+         "stribeck_shapes)"},
+        {"stribeck_velocity_m_per_s", held.stribeck_velocity_m_per_s},
+        {"stribeck_exponent", held.stribeck_exponent}};
   } else {
     j["friction_from"] = {
         {"source", f.friction_from},
@@ -708,7 +724,14 @@ std::string PistonReportText(const PistonReport& r) {
     }
     s += "\n";
   }
-  if (f.friction_from != "chain") {
+  if (f.friction_from == kFrictionChainNotPinned) {
+    s += "  friction from the chain: the force balance does not pin C_f (below)\n";
+  } else if (f.friction_from == "force-balance") {
+    s += Printf("  friction from the force balance on the measured pressures (below): F_c, C_f "
+                "and the Stribeck curve (v_s %.3g mm/s, exponent %.3g) held in the chain's fit\n",
+                1e3 * f.params.friction.stribeck_velocity_m_per_s,
+                f.params.friction.stribeck_exponent);
+  } else if (f.friction_from != "chain") {
     s += Printf("  friction from the measured pressures (%s): the mechanical fit's cost %.3g x the "
                 "position's noise floor, NRMSE of y %.4f over %zu segments%s\n",
                 f.friction_from.c_str(), f.friction_cost_ratio, f.friction_nrmse_y,

@@ -16,6 +16,7 @@
 #include "pneumarm/control/loop_delay.hpp"
 #include "pneumarm/identify/fit_uncertainty.hpp"
 #include "pneumarm/identify/friction_fit.hpp"
+#include "pneumarm/identify/friction_shape.hpp"
 #include "pneumarm/identify/held_constants.hpp"
 #include "pneumarm/identify/linear_fit.hpp"
 #include "pneumarm/input_error.hpp"
@@ -1700,7 +1701,7 @@ void NoteFrictionSource(PistonFit* fit, const FrictionFit& friction, const std::
 // friction's estimates and intervals put in, in PistonUnknowns' order (the optional
 // unknowns switched on, then the Stribeck velocity if the mechanical fit kept it, after)
 PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
-                       const pneumatics::ActuatorParams& base) {
+                       const pneumatics::ActuatorParams& base, const std::string& source) {
   const std::size_t nu = fit.unknowns.size();
   const IntervalParts delay = nu < fit.interval.size() ? fit.interval[nu] : IntervalParts{};
   PistonFit out = fit;
@@ -1756,7 +1757,53 @@ PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
   out.static_n = friction.static_n;
   out.static_interval = friction.static_interval;
   out.static_std_error_n = friction.static_interval.sandwich;
-  NoteFrictionSource(&out, friction, "pressures");
+  NoteFrictionSource(&out, friction, source);
+  return out;
+}
+
+// two independent estimates' sum's interval parts: each part in quadrature
+IntervalParts SumOfIndependent(const IntervalParts& a, const IntervalParts& b) {
+  IntervalParts s;
+  s.sandwich = std::hypot(a.sandwich, b.sandwich);
+  s.jackknife = std::hypot(a.jackknife, b.jackknife);
+  s.robust = std::hypot(a.robust, b.robust);
+  s.mismatch = std::hypot(a.mismatch, b.mismatch);
+  s.minima = std::hypot(a.minima, b.minima);
+  s.held = std::hypot(a.held, b.held);
+  s.total = std::hypot(a.total, b.total);
+  s.mismatch_dominates = s.mismatch > s.robust;
+  return s;
+}
+
+// the chain's fit of the valve and the breakaway with the rest of the friction held at
+// the force balance's (identify/friction_shape) where it pins C_f; else the chain's fit
+// of all six, its source saying why
+PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorParams& base,
+                              double mass_kg, const PistonFitOptions& options) {
+  const FrictionShapeProfile profile = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
+  if (!profile.computed || !profile.viscous_pinned) {
+    PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
+    chain.friction_from = kFrictionChainNotPinned;
+    return chain;
+  }
+  const FrictionFit friction = ForceBalanceFriction(profile, base);
+  std::vector<CalibrationUnknown> kept;
+  for (CalibrationUnknown& u : PistonUnknowns(friction.params)) {
+    if (u.name != "coulomb_n" && u.name != "viscous_n_s_per_m") kept.push_back(std::move(u));
+  }
+  PistonFit out = WithFriction(FitChain(log, friction.params, mass_kg, options, std::move(kept)),
+                               friction, base, "force-balance");
+  // F_s: the force balance's F_c and the chain's excess
+  std::size_t coulomb = out.unknowns.size(), excess = out.unknowns.size();
+  for (std::size_t i = 0; i < out.unknowns.size(); ++i) {
+    if (out.unknowns[i].name == "coulomb_n") coulomb = i;
+    if (out.unknowns[i].name == "static_excess_n") excess = i;
+  }
+  if (coulomb < out.unknowns.size() && excess < out.unknowns.size()) {
+    out.static_n = out.values[coulomb] + out.values[excess];
+    out.static_interval = SumOfIndependent(out.interval[coulomb], out.interval[excess]);
+    out.static_std_error_n = out.static_interval.sandwich;
+  }
   return out;
 }
 
@@ -1765,6 +1812,9 @@ PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
                          double mass_kg, const PistonFitOptions& options) {
   using Source = PistonFitOptions::FrictionSource;
+  if (options.friction_from == Source::kForceBalance) {
+    return FitWithForceBalance(log, base, mass_kg, options);
+  }
   if (options.friction_from == Source::kChain || options.friction_from == Source::kAuto) {
     PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
     if (options.friction_from == Source::kChain || !chain.cost_mismatch) return chain;
@@ -1789,7 +1839,9 @@ PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams
       valve.push_back(std::move(u));
     }
   }
-  PistonFit out = WithFriction(FitChain(log, held, mass_kg, options, std::move(valve)), friction, base);
+  PistonFit out =
+      WithFriction(FitChain(log, held, mass_kg, options, std::move(valve)), friction, base,
+                   "pressures");
   if (options.friction_from == Source::kAuto) out.friction_from = "pressures (auto)";
   return out;
 }

@@ -151,5 +151,35 @@ TEST(Identify, TheOptionalNamesSetThePistonFitsSwitches) {
   }
 }
 
+// --friction-from's names: every declared source is taken and names itself back, each
+// source once; another name is refused naming every one
+TEST(Identify, TheFrictionSourcesAreDeclaredOnceAndEachIsTaken) {
+  const std::vector<FrictionSourceChoice>& sources = FrictionSources();
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    PistonFitOptions o;
+    ASSERT_NO_THROW(ApplyFrictionSource(sources[i].name, &o)) << sources[i].name;
+    EXPECT_EQ(o.friction_from, sources[i].source) << sources[i].name;
+    EXPECT_EQ(FrictionSourceName(sources[i].source), sources[i].name);
+    EXPECT_NE(std::string(sources[i].help), "") << sources[i].name;
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_NE(sources[i].source, sources[j].source) << sources[i].name;
+      EXPECT_NE(std::string(sources[i].name), sources[j].name);
+    }
+  }
+  // the request's default is the fit's
+  EXPECT_EQ(IdentifyRequest{}.friction_from, FrictionSourceName(PistonFitOptions{}.friction_from));
+  PistonFitOptions options;
+  try {
+    ApplyFrictionSource("pressure", &options);
+    ADD_FAILURE() << "pressure accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("got 'pressure'"), std::string::npos) << what;
+    for (const FrictionSourceChoice& c : sources) {
+      EXPECT_NE(what.find(c.name), std::string::npos) << c.name << ": " << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pneumarm::identify

@@ -534,6 +534,62 @@ LogSignals SyntheticLog(std::size_t rows, bool pressures) {
 // the same log fitted twice on two threads gives the same estimates, intervals and
 // delay to the last bit (Ceres' solve on several threads summed in the order its threads
 // finished: the fourth digit moved run to run)
+// the friction from the force balance (FrictionSource::kForceBalance): on the configured
+// plant's 20 s log of the friction's excitation (100 ms bits) the force balance pins C_f,
+// and F_c and C_f are its own, their intervals holding the truth, while the chain fits
+// the valve, the breakaway and the delay from a start away from them; on 8 s of the 40 ms
+// PRBS it does not pin C_f and the chain fits all six
+TEST(PistonFit, TheForceBalancesFrictionIsHeldWhereItPinsTheViscousFriction) {
+  experiment::ExperimentSpec spec =
+      experiment::LoadExperiment(pneumarm::testing::FrictionExperimentFile());
+  spec.duration_s = 20.0;
+  const pneumatics::ActuatorParams truth = spec.pneumatics;
+  const LogSignals log = RunLog(spec, "excitation_friction_134");
+  PistonFitOptions options;
+  options.friction_from = PistonFitOptions::FrictionSource::kForceBalance;
+  const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log), options);
+  EXPECT_EQ(fit.friction_from, "force-balance");
+  const auto value_of = [&fit](const std::string& name, double* half) {
+    for (std::size_t i = 0; i < fit.unknowns.size(); ++i) {
+      if (fit.unknowns[i].name != name) continue;
+      *half = fit.t_quantile * fit.interval[i].total;
+      std::printf("%s = %.5g +- %.3g %s\n", name.c_str(), fit.values[i], *half,
+                  fit.unknowns[i].unit.c_str());
+      return fit.values[i];
+    }
+    ADD_FAILURE() << name << " is not among the estimates";
+    return 0.0;
+  };
+  double half = 0.0;
+  const double coulomb = value_of("coulomb_n", &half);
+  EXPECT_NEAR(coulomb / truth.friction.coulomb_n, 1.0, 0.05);
+  EXPECT_LT(std::abs(coulomb - truth.friction.coulomb_n), half);
+  const double viscous = value_of("viscous_n_s_per_m", &half);
+  EXPECT_NEAR(viscous / truth.friction.viscous_n_s_per_m, 1.0, 0.05);
+  EXPECT_LT(std::abs(viscous - truth.friction.viscous_n_s_per_m), half);
+  EXPECT_NEAR(value_of("dead_zone_positive_fraction", &half) / truth.valve.dead_zone_fraction,
+              1.0, 0.10);
+  EXPECT_NEAR(value_of("dead_zone_negative_fraction", &half) /
+                  truth.valve.dead_zone_negative_fraction,
+              1.0, 0.10);
+  EXPECT_NEAR(value_of("flow_gain_scale", &half) * 0.7, 1.0, 0.05);
+  EXPECT_NEAR(fit.delay_s, truth.loop_delay_s, 0.9e-3);
+  // the breakaway: the force balance's F_c with the chain's excess
+  const double excess = value_of("static_excess_n", &half);
+  EXPECT_DOUBLE_EQ(fit.static_n, coulomb + excess);
+  EXPECT_NEAR(fit.static_n / truth.friction.static_n, 1.0, 0.20);
+  // the simulation the fit ends at holds the force balance's friction
+  EXPECT_EQ(fit.params.friction.coulomb_n, coulomb);
+  EXPECT_EQ(fit.params.friction.viscous_n_s_per_m, viscous);
+  EXPECT_LT(fit.nrmse_y_validation, 0.1);
+
+  const LogSignals slow = PrbsLog(truth, 8.0);
+  const PistonFit chain = FitPistonModel(slow, truth, LogMass_kg(slow), options);
+  EXPECT_EQ(chain.friction_from, kFrictionChainNotPinned);
+  EXPECT_EQ(chain.unknowns.size(), static_cast<std::size_t>(kPistonUnknowns));
+  EXPECT_EQ(chain.unknowns[3].name, "coulomb_n");
+}
+
 TEST(PistonFit, TheSameLogTwiceGivesTheSameFitToTheBit) {
   // the ideal plant with k_q x1.5 at 134 kg (PistonIdealPlant/2's case, 4 s): a fit of
   // about a second

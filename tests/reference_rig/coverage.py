@@ -254,8 +254,8 @@ def main():
                     help="keep a rig's log.csv and truth.json already in --out when they hold the "
                          "same draw and length (the logs are deterministic), simulate the others")
     ap.add_argument("--friction-from", default="",
-                    help="passed to `identify --friction-from`: chain, pressures or pressures-start "
-                         "(default: identify's)")
+                    help="passed to `identify --friction-from`: one of the names `identify --help` "
+                         "lists (default: identify's)")
     ap.add_argument("--structure", default="",
                     help="passed to `identify --structure`: on or off (default: identify's)")
     ap.add_argument("--near", default="",

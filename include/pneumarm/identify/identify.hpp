@@ -18,6 +18,17 @@
 
 namespace pneumarm::identify {
 
+// the piston fit's friction sources (PistonFitOptions::FrictionSource), each declared
+// once with the name the command line and the request take and its help text
+struct FrictionSourceChoice {
+  const char* name;
+  PistonFitOptions::FrictionSource source;
+  const char* help;
+};
+const std::vector<FrictionSourceChoice>& FrictionSources();
+// a source's name in FrictionSources()
+std::string FrictionSourceName(PistonFitOptions::FrictionSource source);
+
 // what is identified from which log
 struct IdentifyRequest {
   std::filesystem::path log;       // log.csv of run or deploy
@@ -32,10 +43,9 @@ struct IdentifyRequest {
   // the piston fit's optional unknowns tried beside the default ones (names of
   // PistonOptionalUnknowns; docs/identify.md)
   std::vector<std::string> optional;
-  // where the piston fit's friction comes from: "chain" (the whole chain's fit),
-  // "pressures" (the mechanical fit on the measured pressures, held in the chain's fit)
-  // or "pressures-start" (the chain's fit started from it; PistonFitOptions::friction_from)
-  std::string friction_from = "chain";
+  // where the piston fit's friction comes from: a name of FrictionSources()
+  // (PistonFitOptions::friction_from), the fit's default by default
+  std::string friction_from = FrictionSourceName(PistonFitOptions{}.friction_from);
   // whether the piston fit chooses the model's structure from the log
   // (PistonFitOptions::structure; the command's --structure on|off)
   bool structure = PistonFitOptions{}.structure;
@@ -59,8 +69,8 @@ struct IdentifyInputs {
 // noise floor's threshold: either leak's name tries both on every log); throws InputError
 // for another name
 void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOptions* options);
-// sets options->friction_from from its name (chain, pressures, pressures-start); throws
-// InputError for another
+// sets options->friction_from from its name (FrictionSources()); throws InputError for
+// another
 void ApplyFrictionSource(const std::string& name, PistonFitOptions* options);
 
 // reads the profile and the logs and checks them (the log's time base and saturation,

@@ -71,6 +71,11 @@ std::vector<CalibrationUnknown> PistonUnknowns(const pneumatics::ActuatorParams&
 // after the structure step where PistonFitOptions::friction_shape asks)
 std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::ActuatorParams& base);
 
+// PistonFit::friction_from where kForceBalance found the log does not pin C_f (or the
+// force balance had too few sliding rows) and the chain fitted the friction
+inline constexpr const char kFrictionChainNotPinned[] =
+    "chain (the force balance does not pin C_f)";
+
 struct PistonFitOptions;
 // those of PistonOptionalUnknowns that `options` tries (none without optional_unknowns),
 // in a round (CandidateRound): kWithTheOthers, from the fit in the profile's structure
@@ -207,8 +212,12 @@ struct PistonFitOptions {
   // restart_cost_ratio x the noise floor), else kPressures: a chain that does not
   // describe the log makes its friction, the cheapest knob for a force error of the
   // simulated pressures, absorb the mismatch (docs/identify.md, "The friction from the
-  // measured pressures")
-  enum class FrictionSource { kChain, kPressures, kPressuresStart, kAuto };
+  // measured pressures"); kForceBalance, where the force balance on the measured
+  // pressures pins C_f (identify/friction_shape's profile), F_c, C_f and the Stribeck
+  // curve's shape held at its best shape's (its intervals: ForceBalanceFriction) while
+  // the chain fits the valve, the breakaway's excess and the delay, elsewhere kChain
+  // (docs/identify.md, "The friction from the force balance")
+  enum class FrictionSource { kChain, kPressures, kPressuresStart, kAuto, kForceBalance };
   FrictionSource friction_from = FrictionSource::kChain;
   // the energy model's chambers: each segment's temperatures from a run-in over this
   // much of the log before its first row (SimulatePistonSegment) [s]; 0: at the
@@ -349,8 +358,9 @@ struct PistonFit {
   };
   std::vector<HeldSpread> held_constants;
   // where the friction came from (PistonFitOptions::friction_from: "chain", "pressures",
-  // "pressures-start" or, chosen by kAuto, "pressures (auto)") and, but for "chain", the
-  // mechanical fit's cost over its noise floor, its NRMSE of y and its segments
+  // "pressures-start", "force-balance" or, chosen by kAuto, "pressures (auto)", by
+  // kForceBalance, kFrictionChainNotPinned) and, for the mechanical fit's, its cost over
+  // its noise floor, its NRMSE of y and its segments
   std::string friction_from = "chain";
   double friction_cost_ratio = 0.0;
   double friction_nrmse_y = 0.0;
