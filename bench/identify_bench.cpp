@@ -125,7 +125,8 @@ namespace {
 // values with no delay; the counters are the share of intervals that contain the truth,
 // per unknown and over all (target: 0.9), and covered / counted. Not a timing figure:
 // one iteration
-void PistonCoverage(benchmark::State& state, const std::string& experiment_file) {
+void PistonCoverage(benchmark::State& state, const std::string& experiment_file,
+                    const pneumarm::identify::PistonFitOptions& options = {}) {
   const pneumarm::pneumatics::ActuatorParams nominal =
       pneumarm::testing::PrbsExcitation(1.0).pneumatics;
   pneumarm::testing::CoverageTally tally;
@@ -135,8 +136,8 @@ void PistonCoverage(benchmark::State& state, const std::string& experiment_file)
              experiment_file)) {
       const pneumarm::identify::LogSignals log =
           pneumarm::testing::RunLog(rig.spec, "coverage rig " + std::to_string(rig.index));
-      tally.Add(rig, pneumarm::identify::FitPistonModel(log, nominal,
-                                                        pneumarm::identify::LogMass_kg(log)));
+      tally.Add(rig, pneumarm::identify::FitPistonModel(
+                         log, nominal, pneumarm::identify::LogMass_kg(log), options));
       std::fflush(stdout);
     }
   }
@@ -164,6 +165,18 @@ void BM_PistonCoverageFriction(benchmark::State& state) {
   PistonCoverage(state, pneumarm::testing::FrictionExperimentFile());
 }
 BENCHMARK(BM_PistonCoverageFriction)
+    ->Args({40, 0})
+    ->ArgsProduct({{4}, benchmark::CreateDenseRange(0, 36, 4)})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+// the same with the friction from the force balance (--friction-from force-balance) where
+// it pins C_f
+void BM_PistonCoverageForceBalance(benchmark::State& state) {
+  pneumarm::identify::PistonFitOptions options;
+  options.friction_from = pneumarm::identify::PistonFitOptions::FrictionSource::kForceBalance;
+  PistonCoverage(state, pneumarm::testing::FrictionExperimentFile(), options);
+}
+BENCHMARK(BM_PistonCoverageForceBalance)
     ->Args({40, 0})
     ->ArgsProduct({{4}, benchmark::CreateDenseRange(0, 36, 4)})
     ->Unit(benchmark::kSecond)

@@ -20,6 +20,9 @@ constexpr std::size_t kMinSlidingRows = 200;
 constexpr double kNegligibleExponent = 40.0;
 // the normal distribution's two-sided 95 % quantile [-]
 constexpr double kNormal95 = 1.959964;
+// the best shape's Stribeck excess is seen by the sliding rows beyond this many of its
+// standard errors (a one-sided test at about 2.3 %) [-]
+constexpr double kSeenExcess = 2.0;
 
 // one sliding row: its speed's sign, |y'| and the friction it shows
 struct SlidingRow {
@@ -377,9 +380,18 @@ FrictionFit ForceBalanceFriction(const FrictionShapeProfile& p,
                                 p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m);
     }
   }
-  f.static_n = f.coulomb_n + best.static_excess_n;
-  f.stribeck_velocity_m_per_s = best.stribeck_velocity_m_per_s;
-  f.stribeck_exponent = best.exponent;
+  // the curve where the sliding rows see it: its excess beyond kSeenExcess standard
+  // errors; else the base's curve and excess (the best shape then has none, and its
+  // velocity and exponent say nothing of the speeds below the rows, where the breakaway's
+  // curve lies: on reference rig 0 v_s 2 mm/s with the exponent 3, against the rig's
+  // 5.6 mm/s, and the chain drove the excess to its bound of 300 N)
+  if (best.static_excess_n > kSeenExcess * p.static_excess_std_error_n) {
+    f.static_n = f.coulomb_n + best.static_excess_n;
+    f.stribeck_velocity_m_per_s = best.stribeck_velocity_m_per_s;
+    f.stribeck_exponent = best.exponent;
+  } else {
+    f.static_n = f.coulomb_n + std::max(base.friction.static_n - base.friction.coulomb_n, 0.0);
+  }
   out.static_n = f.static_n;
   out.converged = true;
   return out;

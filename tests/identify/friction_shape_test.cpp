@@ -236,6 +236,23 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
     EXPECT_EQ(parts.splits[0].name, "stribeck_shapes");
     EXPECT_FALSE(f.at_bound[i]);
   }
+  EXPECT_GT(best.static_excess_n, 2.0 * p.static_excess_std_error_n);
+  // a law without a Stribeck excess: the rows see none, and the curve and its excess
+  // stay the base's (the best shape's velocity and exponent say nothing then)
+  Law flat = law;
+  flat.static_excess_n = 0.0;
+  const FrictionShapeProfile q =
+      ProfileFrictionShape(SyntheticLog(flat, 1.0, 20.0), kMass_kg, kArea_m2);
+  ASSERT_TRUE(q.computed) << q.reason;
+  const FrictionFit g = ForceBalanceFriction(q, base);
+  std::printf("no excess: best %.3g +- %.2g N\n", q.shapes[q.best].static_excess_n,
+              q.static_excess_std_error_n);
+  EXPECT_LE(q.shapes[q.best].static_excess_n, 2.0 * q.static_excess_std_error_n);
+  EXPECT_EQ(g.params.friction.stribeck_velocity_m_per_s, base.friction.stribeck_velocity_m_per_s);
+  EXPECT_EQ(g.params.friction.stribeck_exponent, base.friction.stribeck_exponent);
+  EXPECT_NEAR(g.params.friction.static_n - g.params.friction.coulomb_n,
+              base.friction.static_n - base.friction.coulomb_n, 1e-12);
+  EXPECT_EQ(g.params.friction.coulomb_n, q.shapes[q.best].coulomb_n);
   // a profile not computed gives the base's friction and no estimate
   const FrictionFit none = ForceBalanceFriction(FrictionShapeProfile{}, base);
   EXPECT_TRUE(none.unknowns.empty());

@@ -115,8 +115,9 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
                                           const FrictionShapeOptions& options = {});
 
 // the friction a computed profile gives, as the piston fit holds it
-// (PistonFitOptions::FrictionSource::kForceBalance): `base` with F_c, F_s = F_c + the
-// excess, C_f and the Stribeck curve's velocity and exponent at the best shape's; the
+// (PistonFitOptions::FrictionSource::kForceBalance): `base` with F_c and C_f at the best
+// shape's, and F_s = F_c + the excess and the Stribeck curve's velocity and exponent at
+// its too where the rows see its excess (beyond 2 standard errors; else the base's); the
 // estimates F_c and C_f (PistonUnknowns' definitions; F_c raised to its lower bound, and
 // flagged there, where the best shape has less), each interval's robust part its
 // standard error at the best shape and its mismatch part ("stribeck_shapes") the farther
