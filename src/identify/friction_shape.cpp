@@ -216,6 +216,13 @@ ShapeFit FitShape(const std::vector<SlidingRow>& rows, const FixedSums& fixed, d
 
 }  // namespace
 
+FrictionShapeOptions FrictionShapeOptionsOf(const pneumatics::ActuatorParams& base) {
+  FrictionShapeOptions o;
+  o.own_exponent = base.friction.stribeck_exponent;
+  o.own_stribeck_velocity_m_per_s = base.friction.stribeck_velocity_m_per_s;
+  return o;
+}
+
 FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg, double area_m2,
                                           const FrictionShapeOptions& o) {
   FrictionShapeProfile out;
@@ -328,6 +335,22 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
     e.cost_increase = increase(costs[i]);
     e.admissible = e.cost_increase <= out.threshold;
   }
+  // the profile's own curve, where given: fitted at its shape and tested as the grid's
+  if (o.own_exponent > 0.0 && o.own_stribeck_velocity_m_per_s > 0.0) {
+    const ShapeFit fit =
+        FitShape(rows, fixed, o.own_exponent, std::log(o.own_stribeck_velocity_m_per_s));
+    FrictionShapeEntry& e = out.own_shape;
+    e.exponent = o.own_exponent;
+    e.stribeck_velocity_m_per_s = o.own_stribeck_velocity_m_per_s;
+    e.feasible = fit.feasible;
+    if (fit.feasible) {
+      e.coulomb_n = fit.c(0);
+      e.static_excess_n = fit.c(1);
+      e.viscous_n_s_per_m = fit.c(2);
+      e.cost_increase = increase(fit.cost);
+      e.admissible = e.cost_increase <= out.threshold;
+    }
+  }
   // the spread over every grid point the log cannot tell from the best
   out.viscous_low_n_s_per_m = out.coulomb_low_n = std::numeric_limits<double>::infinity();
   out.viscous_high_n_s_per_m = out.coulomb_high_n = -std::numeric_limits<double>::infinity();
@@ -371,12 +394,19 @@ FrictionFit ForceBalanceFriction(const FrictionShapeProfile& p,
     return value;
   };
   pneumatics::FrictionParams& f = out.params.friction;
+  // the profile's own curve where the log does not tell it from the best: then its
+  // F_c and C_f, its curve and the base's excess (the force balance does not see the
+  // breakaway) are held, and the profile's assumption stands
+  const bool own = p.own_shape.admissible &&
+                   p.own_shape.exponent == base.friction.stribeck_exponent &&
+                   p.own_shape.stribeck_velocity_m_per_s == base.friction.stribeck_velocity_m_per_s;
+  const FrictionShapeEntry& held = own ? p.own_shape : best;
   for (const CalibrationUnknown& u : PistonUnknowns(base)) {
     if (u.name == "coulomb_n") {
       f.coulomb_n =
-          add(u, best.coulomb_n, p.coulomb_std_error_n, p.coulomb_low_n, p.coulomb_high_n);
+          add(u, held.coulomb_n, p.coulomb_std_error_n, p.coulomb_low_n, p.coulomb_high_n);
     } else if (u.name == "viscous_n_s_per_m") {
-      f.viscous_n_s_per_m = add(u, best.viscous_n_s_per_m, p.viscous_std_error_n_s_per_m,
+      f.viscous_n_s_per_m = add(u, held.viscous_n_s_per_m, p.viscous_std_error_n_s_per_m,
                                 p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m);
     }
   }
@@ -385,7 +415,7 @@ FrictionFit ForceBalanceFriction(const FrictionShapeProfile& p,
   // velocity and exponent say nothing of the speeds below the rows, where the breakaway's
   // curve lies: on reference rig 0 v_s 2 mm/s with the exponent 3, against the rig's
   // 5.6 mm/s, and the chain drove the excess to its bound of 300 N)
-  if (best.static_excess_n > kSeenExcess * p.static_excess_std_error_n) {
+  if (!own && best.static_excess_n > kSeenExcess * p.static_excess_std_error_n) {
     f.static_n = f.coulomb_n + best.static_excess_n;
     f.stribeck_velocity_m_per_s = best.stribeck_velocity_m_per_s;
     f.stribeck_exponent = best.exponent;

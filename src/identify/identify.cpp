@@ -138,7 +138,7 @@ const std::vector<FrictionSourceChoice>& FrictionSources() {
       {"auto", Source::kAuto,
        "the chain's where its fit describes the log, at most 3 x the noise floor, else "
        "pressures"},
-      {"force-balance", Source::kForceBalance,
+      {kFrictionForceBalance, Source::kForceBalance,
        "where the force balance on the measured pressures pins C_f (the report's "
        "friction_shape_profile), F_c, C_f and the Stribeck curve's shape from it, held while "
        "the chain fits the valve, the breakaway and the delay; elsewhere the chain's"},

@@ -287,7 +287,8 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.duration_s = log.t_s.back() - log.t_s.front();
   r.timing = TimingOf(log);
   r.fit = FitPistonModel(log, base, mass_kg, options);
-  r.friction_shape_profile = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
+  r.friction_shape_profile =
+      ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2, FrictionShapeOptionsOf(base));
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
       p.valve.flow_model == pneumatics::ValveFlowModel::kLinear
@@ -306,6 +307,18 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
 
 namespace {
 
+// where a force-balance fit's Stribeck curve came from (ForceBalanceFriction's cases)
+std::string HeldCurveOf(const PistonReport& r) {
+  const FrictionShapeProfile& p = r.friction_shape_profile;
+  const pneumatics::FrictionParams& f = r.fit.params.friction;
+  if (p.own_shape.admissible) return "the profile's, admissible to the force balance";
+  if (p.computed && f.stribeck_exponent == p.shapes[p.best].exponent &&
+      f.stribeck_velocity_m_per_s == p.shapes[p.best].stribeck_velocity_m_per_s) {
+    return "the force balance's best shape";
+  }
+  return "the profile's (the sliding rows see no Stribeck excess)";
+}
+
 nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
   nlohmann::ordered_json j = {
       {"method",
@@ -318,8 +331,7 @@ nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
     j["reason"] = p.reason;
     return j;
   }
-  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
-  for (const FrictionShapeEntry& e : p.shapes) {
+  const auto entry = [](const FrictionShapeEntry& e) {
     nlohmann::ordered_json s = {{"exponent", e.exponent}, {"feasible", e.feasible}};
     if (e.feasible) {
       s["stribeck_velocity_m_per_s"] = e.stribeck_velocity_m_per_s;
@@ -329,8 +341,10 @@ nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
       s["cost_increase"] = e.cost_increase;
       s["admissible"] = e.admissible;
     }
-    shapes.push_back(s);
-  }
+    return s;
+  };
+  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
+  for (const FrictionShapeEntry& e : p.shapes) shapes.push_back(entry(e));
   j["rows"] = p.rows;
   j["speed_p50_m_per_s"] = p.speed_p50_m_per_s;
   j["speed_p99_m_per_s"] = p.speed_p99_m_per_s;
@@ -342,6 +356,7 @@ nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
   j["viscous_n_s_per_m_over_admissible"] = {p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m};
   j["coulomb_n_over_admissible"] = {p.coulomb_low_n, p.coulomb_high_n};
   j["viscous_pinned"] = p.viscous_pinned;
+  j["profile_shape"] = entry(p.own_shape);
   j["best_std_error"] = {{"of", "the best shape's, that shape held"},
                          {"coulomb_n", p.coulomb_std_error_n},
                          {"static_excess_n", p.static_excess_std_error_n},
@@ -360,6 +375,13 @@ std::string FrictionShapeText(const FrictionShapeProfile& p) {
       p.rows, 1e3 * p.speed_p99_m_per_s, best.exponent, 1e3 * best.stribeck_velocity_m_per_s,
       p.viscous_low_n_s_per_m, p.viscous_high_n_s_per_m, p.coulomb_low_n, p.coulomb_high_n,
       p.viscous_pinned ? "pinned" : "not pinned");
+  if (p.own_shape.feasible) {
+    s += Printf("  the profile's Stribeck curve (exponent %.3g at %.3g mm/s) against the force "
+                "balance: %s (its cost above the best's %.3g, the threshold %.3g)\n",
+                p.own_shape.exponent, 1e3 * p.own_shape.stribeck_velocity_m_per_s,
+                p.own_shape.admissible ? "admissible" : "rejected", p.own_shape.cost_increase,
+                p.threshold);
+  }
   const std::string advice = FrictionShapeAdvice(p);
   if (!advice.empty()) s += "  warning: " + advice + "\n";
   return s;
@@ -575,16 +597,18 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
   if (f.friction_from == "chain" || f.friction_from == kFrictionChainNotPinned) {
     j["friction_from"] = {{"source", f.friction_from},
                           {"method", "fitted with the valve and the delay by the whole chain"}};
-  } else if (f.friction_from == "force-balance") {
+  } else if (f.friction_from == kFrictionForceBalance) {
     const pneumatics::FrictionParams& held = f.params.friction;
     j["friction_from"] = {
         {"source", f.friction_from},
         {"method",
          "the force balance on the measured pressures (friction_shape_profile), which pins C_f: "
-         "F_c, C_f and the Stribeck curve's shape at its best shape's, held in the chain's fit "
-         "of the valve, the breakaway's excess F_s - F_c and the delay; F_c's and C_f's "
-         "intervals hold their spread over the admissible shapes (mismatch_by_split."
-         "stribeck_shapes)"},
+         "F_c and C_f held in the chain's fit of the valve, the breakaway's excess F_s - F_c "
+         "and the delay, with the profile's Stribeck curve where the force balance finds it "
+         "admissible (friction_shape_profile.profile_shape), else the best shape's where the "
+         "sliding rows see its excess, else the profile's; F_c's and C_f's intervals hold "
+         "their spread over the admissible shapes (mismatch_by_split.stribeck_shapes)"},
+        {"stribeck_curve", HeldCurveOf(r)},
         {"stribeck_velocity_m_per_s", held.stribeck_velocity_m_per_s},
         {"stribeck_exponent", held.stribeck_exponent}};
   } else {
@@ -726,10 +750,10 @@ std::string PistonReportText(const PistonReport& r) {
   }
   if (f.friction_from == kFrictionChainNotPinned) {
     s += "  friction from the chain: the force balance does not pin C_f (below)\n";
-  } else if (f.friction_from == "force-balance") {
-    s += Printf("  friction from the force balance on the measured pressures (below): F_c, C_f "
-                "and the Stribeck curve (v_s %.3g mm/s, exponent %.3g) held in the chain's fit\n",
-                1e3 * f.params.friction.stribeck_velocity_m_per_s,
+  } else if (f.friction_from == kFrictionForceBalance) {
+    s += Printf("  friction from the force balance on the measured pressures (below): F_c and C_f "
+                "held in the chain's fit, the Stribeck curve %s (v_s %.3g mm/s, exponent %.3g)\n",
+                HeldCurveOf(r).c_str(), 1e3 * f.params.friction.stribeck_velocity_m_per_s,
                 f.params.friction.stribeck_exponent);
   } else if (f.friction_from != "chain") {
     s += Printf("  friction from the measured pressures (%s): the mechanical fit's cost %.3g x the "

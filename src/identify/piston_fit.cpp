@@ -1780,7 +1780,8 @@ IntervalParts SumOfIndependent(const IntervalParts& a, const IntervalParts& b) {
 // of all six, its source saying why
 PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorParams& base,
                               double mass_kg, const PistonFitOptions& options) {
-  const FrictionShapeProfile profile = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2);
+  const FrictionShapeProfile profile =
+      ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2, FrictionShapeOptionsOf(base));
   if (!profile.computed || !profile.viscous_pinned) {
     PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
     chain.friction_from = kFrictionChainNotPinned;
@@ -1792,7 +1793,7 @@ PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorP
     if (u.name != "coulomb_n" && u.name != "viscous_n_s_per_m") kept.push_back(std::move(u));
   }
   PistonFit out = WithFriction(FitChain(log, friction.params, mass_kg, options, std::move(kept)),
-                               friction, base, "force-balance");
+                               friction, base, kFrictionForceBalance);
   // F_s: the force balance's F_c and the chain's excess
   std::size_t coulomb = out.unknowns.size(), excess = out.unknowns.size();
   for (std::size_t i = 0; i < out.unknowns.size(); ++i) {

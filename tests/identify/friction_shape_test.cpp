@@ -253,6 +253,36 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
   EXPECT_NEAR(g.params.friction.static_n - g.params.friction.coulomb_n,
               base.friction.static_n - base.friction.coulomb_n, 1e-12);
   EXPECT_EQ(g.params.friction.coulomb_n, q.shapes[q.best].coulomb_n);
+  // the profile's own curve tested: the law's own is admissible and is held with its
+  // fit's F_c and C_f; a curve without an excess the rows could see (exponent 3 at 2 mm/s) is rejected, and the
+  // best shape's is held
+  pneumatics::ActuatorParams own = base;
+  own.friction.stribeck_exponent = law.exponent;
+  own.friction.stribeck_velocity_m_per_s = law.stribeck_m_per_s;
+  const FrictionShapeProfile r = ProfileFrictionShape(SyntheticLog(law, 1.0, 20.0), kMass_kg,
+                                                      kArea_m2, FrictionShapeOptionsOf(own));
+  ASSERT_TRUE(r.own_shape.feasible);
+  EXPECT_TRUE(r.own_shape.admissible) << r.own_shape.cost_increase;
+  const FrictionFit h = ForceBalanceFriction(r, own);
+  EXPECT_EQ(h.params.friction.coulomb_n, r.own_shape.coulomb_n);
+  EXPECT_EQ(h.params.friction.viscous_n_s_per_m, r.own_shape.viscous_n_s_per_m);
+  EXPECT_EQ(h.params.friction.stribeck_exponent, law.exponent);
+  EXPECT_EQ(h.params.friction.stribeck_velocity_m_per_s, law.stribeck_m_per_s);
+  pneumatics::ActuatorParams far = base;
+  far.friction.stribeck_exponent = 3.0;
+  far.friction.stribeck_velocity_m_per_s = 0.002;
+  // (on 60 s of the log: the test's statistic grows with the rows, and on 20 s this
+  // curve lies at the threshold)
+  const FrictionShapeProfile w = ProfileFrictionShape(SyntheticLog(law, 1.0, 60.0), kMass_kg,
+                                                      kArea_m2, FrictionShapeOptionsOf(far));
+  std::printf("the law's own curve: cost increase %.3g; exponent 3 at 2 mm/s: %.3g (threshold "
+              "%.3g)\n",
+              r.own_shape.cost_increase, w.own_shape.cost_increase, w.threshold);
+  EXPECT_FALSE(w.own_shape.admissible);
+  const FrictionFit k = ForceBalanceFriction(w, far);
+  EXPECT_EQ(k.params.friction.stribeck_velocity_m_per_s,
+            w.shapes[w.best].stribeck_velocity_m_per_s);
+  EXPECT_EQ(k.params.friction.coulomb_n, w.shapes[w.best].coulomb_n);
   // a profile not computed gives the base's friction and no estimate
   const FrictionFit none = ForceBalanceFriction(FrictionShapeProfile{}, base);
   EXPECT_TRUE(none.unknowns.empty());

@@ -548,7 +548,7 @@ TEST(PistonFit, TheForceBalancesFrictionIsHeldWhereItPinsTheViscousFriction) {
   PistonFitOptions options;
   options.friction_from = PistonFitOptions::FrictionSource::kForceBalance;
   const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log), options);
-  EXPECT_EQ(fit.friction_from, "force-balance");
+  EXPECT_EQ(fit.friction_from, kFrictionForceBalance);
   const auto value_of = [&fit](const std::string& name, double* half) {
     for (std::size_t i = 0; i < fit.unknowns.size(); ++i) {
       if (fit.unknowns[i].name != name) continue;

@@ -65,6 +65,11 @@ struct FrictionShapeOptions {
   // within this much of the log's time (and within one piece) are one block, their
   // residuals free to correlate (the piston fit's 1 s segments) [s]
   double block_s = 1.0;
+  // the profile's own Stribeck curve (pneumatics.friction's exponent and velocity),
+  // fitted and tested against the best as the grid's shapes are (FrictionShapeProfile::
+  // own_shape) where both are positive; 0: not [-], [m/s]
+  double own_exponent = 0.0;
+  double own_stribeck_velocity_m_per_s = 0.0;
   // C_f is pinned when its spread over the shapes the log cannot tell apart is at most
   // this share of their mid value (the 10 % either way) [-]
   double pinned_spread = 0.2;
@@ -100,6 +105,8 @@ struct FrictionShapeProfile {
   double viscous_low_n_s_per_m = 0.0, viscous_high_n_s_per_m = 0.0;
   double coulomb_low_n = 0.0, coulomb_high_n = 0.0;
   bool viscous_pinned = false;  // the spread of C_f within options.pinned_spread
+  // the fit at options' own curve (not feasible where none was given)
+  FrictionShapeEntry own_shape;
   // the best shape's F_c, F_s - F_c and C_f standard errors with that shape held:
   // cluster-robust (the sandwich over blocks of options.block_s; a coefficient on its
   // bound of 0 keeps the unconstrained one's) [N], [N], [N s/m]
@@ -108,6 +115,10 @@ struct FrictionShapeProfile {
   double viscous_std_error_n_s_per_m = 0.0;
 };
 
+// the default options with `base`'s own Stribeck curve to test (own_exponent,
+// own_stribeck_velocity_m_per_s)
+FrictionShapeOptions FrictionShapeOptionsOf(const pneumatics::ActuatorParams& base);
+
 // the profile of a checked log with p1, p2 and the piston's equivalent mass [kg] and
 // area [m2]; a log without pressures, or with fewer than 200 sliding rows, gives
 // computed = false and the reason (a log the fits accept must not be refused here)
@@ -115,15 +126,21 @@ FrictionShapeProfile ProfileFrictionShape(const LogSignals& log, double mass_kg,
                                           const FrictionShapeOptions& options = {});
 
 // the friction a computed profile gives, as the piston fit holds it
-// (PistonFitOptions::FrictionSource::kForceBalance): `base` with F_c and C_f at the best
-// shape's, and F_s = F_c + the excess and the Stribeck curve's velocity and exponent at
-// its too where the rows see its excess (beyond 2 standard errors; else the base's); the
-// estimates F_c and C_f (PistonUnknowns' definitions; F_c raised to its lower bound, and
-// flagged there, where the best shape has less), each interval's robust part its
-// standard error at the best shape and its mismatch part ("stribeck_shapes") the farther
-// end of its spread over the admissible shapes over 1.96, so that the 95 % interval
-// holds that spread. F_s - F_c is not among them: the force balance leaves out the
-// breakaway, which the chain's fit sees (it fits the excess)
+// (PistonFitOptions::FrictionSource::kForceBalance): `base` with F_c and C_f held, and
+// the Stribeck curve
+// - the base's own where the profile fitted it (options' own_exponent and
+//   own_stribeck_velocity_m_per_s, the base's) and found it admissible: F_c and C_f its
+//   fit's, the excess the base's (the profile's assumption stands where the log does not
+//   contradict it);
+// - else the best shape's with its excess, where the sliding rows see that excess (beyond
+//   2 standard errors);
+// - else the base's curve and excess with the best shape's F_c and C_f.
+// The estimates F_c and C_f (PistonUnknowns' definitions; F_c raised to its lower bound,
+// and flagged there, where the fit has less): each interval's robust part the best
+// shape's standard error and its mismatch part ("stribeck_shapes") the farther end of its
+// spread over the admissible shapes over 1.96, so that the 95 % interval holds that
+// spread. F_s - F_c is not among them: the force balance leaves out the breakaway, which
+// the chain's fit sees (it fits the excess)
 FrictionFit ForceBalanceFriction(const FrictionShapeProfile& profile,
                                  const pneumatics::ActuatorParams& base);
 

@@ -73,6 +73,8 @@ std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::Actuato
 
 // PistonFit::friction_from where kForceBalance found the log does not pin C_f (or the
 // force balance had too few sliding rows) and the chain fitted the friction
+// PistonFit::friction_from where kForceBalance held the force balance's friction
+inline constexpr const char kFrictionForceBalance[] = "force-balance";
 inline constexpr const char kFrictionChainNotPinned[] =
     "chain (the force balance does not pin C_f)";
 
