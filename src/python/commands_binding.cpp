@@ -189,7 +189,7 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
                   std::optional<fs::path> robot, double mass_kg, double segment_s,
                   double validation_fraction, std::optional<fs::path> validate,
                   std::optional<double> time_tolerance, const std::vector<std::string>& optional,
-                  const std::string& friction_from) {
+                  std::optional<std::string> friction_from) {
   identify::IdentifyRequest request;
   request.log = log_file;
   if (robot) request.robot = *robot;
@@ -200,7 +200,7 @@ py::dict Identify(const fs::path& log_file, const std::string& model,
   request.validation_fraction = validation_fraction;
   if (time_tolerance) request.time_tolerance = *time_tolerance;
   request.optional = optional;
-  request.friction_from = friction_from;
+  if (friction_from) request.friction_from = *friction_from;  // else the command's default
   identify::IdentifyResult result;
   CallLibrary([&] { result = identify::Identify(identify::ReadIdentifyInputs(request)); });
   py::dict d;
@@ -241,7 +241,7 @@ void BindCommands(py::module_& m) {
         py::arg("robot") = py::none(), py::arg("mass_kg") = 0.0, py::arg("segment_s") = 1.0,
         py::arg("validation_fraction") = 0.25, py::arg("validate") = py::none(),
         py::arg("time_tolerance") = py::none(), py::arg("optional") = std::vector<std::string>{},
-        py::arg("friction_from") = "chain");
+        py::arg("friction_from") = py::none());
   m.def("inertia", &Inertia, py::arg("model") = py::none());
 }
 

@@ -101,7 +101,7 @@ TEST(Identify, ABadRequestIsRefusedBeforeAnyFit) {
   EXPECT_NE(Refusal(request).find("--friction-from: a choice of the piston model's fit"),
             std::string::npos)
       << Refusal(request);
-  request.friction_from = "chain";
+  request.friction_from = IdentifyRequest{}.friction_from;
   request.optional = {"polytropic_exponent"};
   EXPECT_NE(Refusal(request).find("--optional: a choice of the piston model's fit"),
             std::string::npos)

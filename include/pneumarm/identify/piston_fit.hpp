@@ -220,7 +220,12 @@ struct PistonFitOptions {
   // the chain fits the valve, the breakaway's excess and the delay, elsewhere kChain
   // (docs/identify.md, "The friction from the force balance")
   enum class FrictionSource { kChain, kPressures, kPressuresStart, kAuto, kForceBalance };
-  FrictionSource friction_from = FrictionSource::kChain;
+  // kForceBalance by default: on the reference rig's eight 100 ms logs it put F_c within
+  // 1.9 % and C_f within 1.4 % on the six it pins (kChain: 10.7 % and 7.7 %), the intervals
+  // 84 / 91 (kChain 84 / 92); on the model class's 40 rigs under 100 ms bits 264 / 280
+  // (kChain 265 / 280); a log it does not pin (the 40 ms PRBS's) gets kChain's fit
+  // (docs/identify.md, "The friction from the force balance")
+  FrictionSource friction_from = FrictionSource::kForceBalance;
   // the energy model's chambers: each segment's temperatures from a run-in over this
   // much of the log before its first row (SimulatePistonSegment) [s]; 0: at the
   // supply's temperature. The gas's wall heat exchange relaxes over about a second

@@ -125,14 +125,15 @@ def compare(comparison, out, jobs=0, shard=None, shards=(), slurm=False, array=0
 
 def identify(log, model="linear", robot=None, mass_kg=None, segment_s=1.0,
              validation_fraction=0.25, validate=None, time_tolerance=None, optional=(),
-             friction_from="chain"):
+             friction_from=None):
     """The plant's model from a log (a log.csv path or a Run), as ``pneumarm identify``:
     model "linear" (eq. 4 by output error), "piston" (the nonlinear piston model: valve,
     dead zone, friction, loop delay; needs p1, p2) or "both". Returns a dict with
     "report" (the command's --json), "text" (as printed) and "profile" (the robot profile
     fragment, or with the piston model a whole profile, as --robot-out writes it).
     validate, time_tolerance, optional and friction_from are the command's --validate
-    (another log.csv path), --time-tolerance, --optional (names) and --friction-from."""
+    (another log.csv path), --time-tolerance, --optional (names) and --friction-from
+    (None: the command's default)."""
     args = (model, None if robot is None else os.fspath(robot), mass_kg or 0.0, segment_s,
             validation_fraction, None if validate is None else os.fspath(validate),
             time_tolerance, list(optional), friction_from)
