@@ -254,8 +254,8 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
               base.friction.static_n - base.friction.coulomb_n, 1e-12);
   EXPECT_EQ(g.params.friction.coulomb_n, q.shapes[q.best].coulomb_n);
   // the profile's own curve tested: the law's own is admissible and is held with its
-  // fit's F_c and C_f; a curve without an excess the rows could see (exponent 3 at 2 mm/s) is rejected, and the
-  // best shape's is held
+  // fit's F_c and C_f; a curve without an excess the rows could see (exponent 3 at 2 mm/s)
+  // is rejected, and the best shape's is held
   pneumatics::ActuatorParams own = base;
   own.friction.stribeck_exponent = law.exponent;
   own.friction.stribeck_velocity_m_per_s = law.stribeck_m_per_s;
