@@ -140,8 +140,9 @@ const std::vector<FrictionSourceChoice>& FrictionSources() {
        "pressures"},
       {kFrictionForceBalance, Source::kForceBalance,
        "where the force balance on the measured pressures pins C_f (the report's "
-       "friction_shape_profile), F_c, C_f and the Stribeck curve's shape from it, held while "
-       "the chain fits the valve, the breakaway and the delay; elsewhere the chain's"},
+       "friction_shape_profile), F_c and C_f from it (with the profile's Stribeck curve where "
+       "the force balance admits it, else its own best shape's where it sees the curve), held "
+       "while the chain fits the valve, the breakaway and the delay; elsewhere the chain's"},
   };
   return sources;
 }

@@ -594,7 +594,8 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
                                                ? nlohmann::ordered_json(f.minima_nearest_outside)
                                                : nlohmann::ordered_json(nullptr)}};
   }
-  if (f.friction_from == "chain" || f.friction_from == kFrictionChainNotPinned) {
+  if (f.friction_from == "chain" || f.friction_from == kFrictionChainNotPinned ||
+      f.friction_from == kFrictionChainViscous) {
     j["friction_from"] = {{"source", f.friction_from},
                           {"method", "fitted with the valve and the delay by the whole chain"}};
   } else if (f.friction_from == kFrictionForceBalance) {
@@ -750,6 +751,8 @@ std::string PistonReportText(const PistonReport& r) {
   }
   if (f.friction_from == kFrictionChainNotPinned) {
     s += "  friction from the chain: the force balance does not pin C_f (below)\n";
+  } else if (f.friction_from == kFrictionChainViscous) {
+    s += "  friction from the chain: the profile's friction is viscous alone\n";
   } else if (f.friction_from == kFrictionForceBalance) {
     s += Printf("  friction from the force balance on the measured pressures (below): F_c and C_f "
                 "held in the chain's fit, the Stribeck curve %s (v_s %.3g mm/s, exponent %.3g)\n",

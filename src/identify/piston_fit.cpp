@@ -1776,10 +1776,15 @@ IntervalParts SumOfIndependent(const IntervalParts& a, const IntervalParts& b) {
 }
 
 // the chain's fit of the valve and the breakaway with the rest of the friction held at
-// the force balance's (identify/friction_shape) where it pins C_f; else the chain's fit
-// of all six, its source saying why
+// the force balance's (identify/friction_shape) where it pins C_f and the profile has a
+// dry friction; else the chain's fit of all six, its source saying why
 PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorParams& base,
                               double mass_kg, const PistonFitOptions& options) {
+  if (base.friction.model == pneumatics::FrictionModel::kViscous) {
+    PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
+    chain.friction_from = kFrictionChainViscous;
+    return chain;
+  }
   const FrictionShapeProfile profile =
       ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2, FrictionShapeOptionsOf(base));
   if (!profile.computed || !profile.viscous_pinned) {

@@ -77,6 +77,10 @@ std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::Actuato
 inline constexpr const char kFrictionForceBalance[] = "force-balance";
 inline constexpr const char kFrictionChainNotPinned[] =
     "chain (the force balance does not pin C_f)";
+// and where the profile's friction is viscous alone (pneumatics.friction.model viscous):
+// the force balance's law has the dry friction such a profile lacks
+inline constexpr const char kFrictionChainViscous[] =
+    "chain (the profile's friction is viscous alone)";
 
 struct PistonFitOptions;
 // those of PistonOptionalUnknowns that `options` tries (none without optional_unknowns),
@@ -215,10 +219,11 @@ struct PistonFitOptions {
   // describe the log makes its friction, the cheapest knob for a force error of the
   // simulated pressures, absorb the mismatch (docs/identify.md, "The friction from the
   // measured pressures"); kForceBalance, where the force balance on the measured
-  // pressures pins C_f (identify/friction_shape's profile), F_c, C_f and the Stribeck
-  // curve's shape held at its best shape's (its intervals: ForceBalanceFriction) while
-  // the chain fits the valve, the breakaway's excess and the delay, elsewhere kChain
-  // (docs/identify.md, "The friction from the force balance")
+  // pressures pins C_f (identify/friction_shape's profile) and the profile has a dry
+  // friction (lugre or stribeck), F_c, C_f and a Stribeck curve held at the force
+  // balance's (ForceBalanceFriction: which curve, the intervals) while the chain fits
+  // the valve, the breakaway's excess and the delay, elsewhere kChain (docs/identify.md,
+  // "The friction from the force balance")
   enum class FrictionSource { kChain, kPressures, kPressuresStart, kAuto, kForceBalance };
   // kForceBalance by default: on the reference rig's eight 100 ms logs it put F_c within
   // 1.9 % and C_f within 1.4 % on the six it pins (kChain: 10.7 % and 7.7 %), the intervals
