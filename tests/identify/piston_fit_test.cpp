@@ -503,7 +503,8 @@ TEST_P(PistonIdealPlant, RecoversTheScaledFlowGainAndViscousFriction) {
   EXPECT_NEAR(fit.values[5] / spec.pneumatics.friction.viscous_n_s_per_m, 1.0, 0.05);
   EXPECT_LE(fit.delay_s, 0.45e-3);
   // a viscous friction alone: the chain's fit, not the force balance's (whose law has the
-  // dry friction this profile lacks; held, it had put C_f 3-9 % off on four of the six)
+  // dry friction this profile lacks; held, it had put C_f 6-9 % off on three of the six
+  // logs and the flow gain beyond 5 % on a fourth)
   EXPECT_EQ(fit.friction_from, kFrictionChainViscous);
   // the profile's delays are whole periods and halved steps down to a physics step,
   // sorted, each tried once
