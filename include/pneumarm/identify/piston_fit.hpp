@@ -71,10 +71,10 @@ std::vector<CalibrationUnknown> PistonUnknowns(const pneumatics::ActuatorParams&
 // after the structure step where PistonFitOptions::friction_shape asks)
 std::vector<CalibrationUnknown> PistonOptionalUnknowns(const pneumatics::ActuatorParams& base);
 
-// PistonFit::friction_from where kForceBalance found the log does not pin C_f (or the
-// force balance had too few sliding rows) and the chain fitted the friction
 // PistonFit::friction_from where kForceBalance held the force balance's friction
 inline constexpr const char kFrictionForceBalance[] = "force-balance";
+// where kForceBalance found the log does not pin C_f (or the force balance had too few
+// sliding rows) and the chain fitted the friction
 inline constexpr const char kFrictionChainNotPinned[] =
     "chain (the force balance does not pin C_f)";
 // and where the profile's friction is viscous alone (pneumatics.friction.model viscous):
@@ -370,9 +370,9 @@ struct PistonFit {
   };
   std::vector<HeldSpread> held_constants;
   // where the friction came from (PistonFitOptions::friction_from: "chain", "pressures",
-  // "pressures-start", "force-balance" or, chosen by kAuto, "pressures (auto)", by
-  // kForceBalance, kFrictionChainNotPinned) and, for the mechanical fit's, its cost over
-  // its noise floor, its NRMSE of y and its segments
+  // "pressures-start", kFrictionForceBalance or, chosen by kAuto, "pressures (auto)", by
+  // kForceBalance, kFrictionChainNotPinned or kFrictionChainViscous) and, for the
+  // mechanical fit's, its cost over its noise floor, its NRMSE of y and its segments
   std::string friction_from = "chain";
   double friction_cost_ratio = 0.0;
   double friction_nrmse_y = 0.0;
