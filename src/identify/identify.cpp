@@ -96,6 +96,15 @@ nlohmann::ordered_json Validate(const IdentifyInputs& in, const IdentifyResult& 
   return v;
 }
 
+// names as a list of alternatives for a refusal: "a, b or c"
+std::string AlternativesOf(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  }
+  return s;
+}
+
 }  // namespace
 
 void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOptions* options) {
@@ -117,11 +126,10 @@ void ApplyOptionalRequest(const std::vector<std::string>& names, PistonFitOption
       // the names PistonOptionalUnknowns declares (a new one is listed with the rest)
       const std::vector<CalibrationUnknown> declared =
           PistonOptionalUnknowns(pneumatics::ActuatorParams{});
-      std::string known;
-      for (std::size_t i = 0; i < declared.size(); ++i) {
-        known += (i == 0 ? "" : i + 1 == declared.size() ? " or " : ", ") + declared[i].name;
-      }
-      throw InputError("--optional: unknown optional unknown '" + name + "' (" + known + ")");
+      std::vector<std::string> known;
+      for (const CalibrationUnknown& u : declared) known.push_back(u.name);
+      throw InputError("--optional: unknown optional unknown '" + name + "' (" +
+                       AlternativesOf(known) + ")");
     }
   }
 }
@@ -155,16 +163,15 @@ std::string FrictionSourceName(PistonFitOptions::FrictionSource source) {
 }
 
 void ApplyFrictionSource(const std::string& name, PistonFitOptions* options) {
-  std::string known;
-  const std::vector<FrictionSourceChoice>& sources = FrictionSources();
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    if (sources[i].name == name) {
-      options->friction_from = sources[i].source;
+  std::vector<std::string> known;
+  for (const FrictionSourceChoice& c : FrictionSources()) {
+    if (c.name == name) {
+      options->friction_from = c.source;
       return;
     }
-    known += (i == 0 ? "" : i + 1 == sources.size() ? " or " : ", ") + std::string(sources[i].name);
+    known.push_back(c.name);
   }
-  throw InputError("--friction-from: expected " + known + ", got '" + name + "'");
+  throw InputError("--friction-from: expected " + AlternativesOf(known) + ", got '" + name + "'");
 }
 
 IdentifyInputs ReadIdentifyInputs(const IdentifyRequest& request) {
