@@ -419,8 +419,11 @@ FrictionFit ForceBalanceFriction(const FrictionShapeProfile& p,
     f.static_n = f.coulomb_n + best.static_excess_n;
     f.stribeck_velocity_m_per_s = best.stribeck_velocity_m_per_s;
     f.stribeck_exponent = best.exponent;
+    out.stribeck_curve = "the force balance's best shape";
   } else {
     f.static_n = f.coulomb_n + std::max(base.friction.static_n - base.friction.coulomb_n, 0.0);
+    out.stribeck_curve = own ? "the profile's, admissible to the force balance"
+                             : "the profile's (the sliding rows see no Stribeck excess)";
   }
   out.static_n = f.static_n;
   out.converged = true;

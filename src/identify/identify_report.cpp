@@ -307,18 +307,6 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
 
 namespace {
 
-// where a force-balance fit's Stribeck curve came from (ForceBalanceFriction's cases)
-std::string HeldCurveOf(const PistonReport& r) {
-  const FrictionShapeProfile& p = r.friction_shape_profile;
-  const pneumatics::FrictionParams& f = r.fit.params.friction;
-  if (p.own_shape.admissible) return "the profile's, admissible to the force balance";
-  if (p.computed && f.stribeck_exponent == p.shapes[p.best].exponent &&
-      f.stribeck_velocity_m_per_s == p.shapes[p.best].stribeck_velocity_m_per_s) {
-    return "the force balance's best shape";
-  }
-  return "the profile's (the sliding rows see no Stribeck excess)";
-}
-
 nlohmann::ordered_json FrictionShapeJson(const FrictionShapeProfile& p) {
   nlohmann::ordered_json j = {
       {"method",
@@ -609,7 +597,7 @@ nlohmann::ordered_json PistonReportJson(const PistonReport& r) {
          "admissible (friction_shape_profile.profile_shape), else the best shape's where the "
          "sliding rows see its excess, else the profile's; F_c's and C_f's intervals hold "
          "their spread over the admissible shapes (mismatch_by_split.stribeck_shapes)"},
-        {"stribeck_curve", HeldCurveOf(r)},
+        {"stribeck_curve", f.friction_curve},
         {"stribeck_velocity_m_per_s", held.stribeck_velocity_m_per_s},
         {"stribeck_exponent", held.stribeck_exponent}};
   } else {
@@ -756,7 +744,7 @@ std::string PistonReportText(const PistonReport& r) {
   } else if (f.friction_from == kFrictionForceBalance) {
     s += Printf("  friction from the force balance on the measured pressures (below): F_c and C_f "
                 "held in the chain's fit, the Stribeck curve %s (v_s %.3g mm/s, exponent %.3g)\n",
-                HeldCurveOf(r).c_str(), 1e3 * f.params.friction.stribeck_velocity_m_per_s,
+                f.friction_curve.c_str(), 1e3 * f.params.friction.stribeck_velocity_m_per_s,
                 f.params.friction.stribeck_exponent);
   } else if (f.friction_from != "chain") {
     s += Printf("  friction from the measured pressures (%s): the mechanical fit's cost %.3g x the "

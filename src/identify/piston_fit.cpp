@@ -1695,6 +1695,7 @@ void NoteFrictionSource(PistonFit* fit, const FrictionFit& friction, const std::
   fit->friction_cost_ratio = friction.cost_ratio;
   fit->friction_nrmse_y = friction.nrmse_y;
   fit->friction_segments = friction.segments;
+  fit->friction_curve = friction.stribeck_curve;
 }
 
 // the chain's fit of the valve with the friction held at the mechanical fit's: the

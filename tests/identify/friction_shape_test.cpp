@@ -214,6 +214,7 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
   EXPECT_EQ(f.params.friction.viscous_n_s_per_m, best.viscous_n_s_per_m);
   EXPECT_EQ(f.params.friction.stribeck_velocity_m_per_s, best.stribeck_velocity_m_per_s);
   EXPECT_EQ(f.params.friction.stribeck_exponent, best.exponent);
+  EXPECT_EQ(f.stribeck_curve, "the force balance's best shape");
   ASSERT_EQ(f.unknowns.size(), 2u);
   const double spread_low[2] = {p.coulomb_low_n, p.viscous_low_n_s_per_m};
   const double spread_high[2] = {p.coulomb_high_n, p.viscous_high_n_s_per_m};
@@ -253,6 +254,7 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
   EXPECT_NEAR(g.params.friction.static_n - g.params.friction.coulomb_n,
               base.friction.static_n - base.friction.coulomb_n, 1e-12);
   EXPECT_EQ(g.params.friction.coulomb_n, q.shapes[q.best].coulomb_n);
+  EXPECT_EQ(g.stribeck_curve, "the profile's (the sliding rows see no Stribeck excess)");
   // the profile's own curve tested: the law's own is admissible and is held with its
   // fit's F_c and C_f; a curve without an excess the rows could see (exponent 3 at 2 mm/s)
   // is rejected, and the best shape's is held
@@ -268,6 +270,7 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
   EXPECT_EQ(h.params.friction.viscous_n_s_per_m, r.own_shape.viscous_n_s_per_m);
   EXPECT_EQ(h.params.friction.stribeck_exponent, law.exponent);
   EXPECT_EQ(h.params.friction.stribeck_velocity_m_per_s, law.stribeck_m_per_s);
+  EXPECT_EQ(h.stribeck_curve, "the profile's, admissible to the force balance");
   pneumatics::ActuatorParams far = base;
   far.friction.stribeck_exponent = 3.0;
   far.friction.stribeck_velocity_m_per_s = 0.002;
@@ -283,6 +286,7 @@ TEST(FrictionShape, TheForceBalancesFrictionIsTheBestShapeWithIntervalsOverTheSh
   EXPECT_EQ(k.params.friction.stribeck_velocity_m_per_s,
             w.shapes[w.best].stribeck_velocity_m_per_s);
   EXPECT_EQ(k.params.friction.coulomb_n, w.shapes[w.best].coulomb_n);
+  EXPECT_EQ(k.stribeck_curve, "the force balance's best shape");
   // a profile not computed gives the base's friction and no estimate
   const FrictionFit none = ForceBalanceFriction(FrictionShapeProfile{}, base);
   EXPECT_TRUE(none.unknowns.empty());

@@ -553,6 +553,8 @@ TEST(PistonFit, TheForceBalancesFrictionIsHeldWhereItPinsTheViscousFriction) {
   options.friction_from = PistonFitOptions::FrictionSource::kForceBalance;
   const PistonFit fit = FitPistonModel(log, PerturbedStart(truth), LogMass_kg(log), options);
   EXPECT_EQ(fit.friction_from, kFrictionForceBalance);
+  // the configured plant's curve is the profile's own, which the force balance admits
+  EXPECT_EQ(fit.friction_curve, "the profile's, admissible to the force balance");
   const auto value_of = [&fit](const std::string& name, double* half) {
     for (std::size_t i = 0; i < fit.unknowns.size(); ++i) {
       if (fit.unknowns[i].name != name) continue;

@@ -67,6 +67,9 @@ struct FrictionFit {
   double t_quantile = 1.96;                  // of the 95 % intervals [-]
   // the Stribeck velocity's decision (empty name when not tried)
   OptionalUnknown stribeck;
+  // where the held Stribeck curve came from (ForceBalanceFriction's rule, as the report
+  // says it; empty for the mechanical fit, which fits the velocity where it may)
+  std::string stribeck_curve;
   double cost = 0.0;              // 0.5 sum of squared residuals, y over its noise [-]
   double noise_floor_cost = 0.0;  // what the position sensor's noise alone gives [-]
   double cost_ratio = 0.0;        // cost over it [-]

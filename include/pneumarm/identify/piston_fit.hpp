@@ -377,6 +377,9 @@ struct PistonFit {
   double friction_cost_ratio = 0.0;
   double friction_nrmse_y = 0.0;
   std::size_t friction_segments = 0;
+  // with kFrictionForceBalance: where the Stribeck curve the fit held came from
+  // (FrictionFit::stribeck_curve)
+  std::string friction_curve;
 };
 
 // fits the unknowns to a log checked by CheckLogSignals that has the chamber pressures;
