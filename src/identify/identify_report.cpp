@@ -286,9 +286,10 @@ PistonReport IdentifyPiston(const LogSignals& log, const pneumatics::ActuatorPar
   r.period_s = log.period_s;
   r.duration_s = log.t_s.back() - log.t_s.front();
   r.timing = TimingOf(log);
-  r.fit = FitPistonModel(log, base, mass_kg, options);
+  // the force balance's profile once: the report's, and what the fit's default source reads
   r.friction_shape_profile =
       ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2, FrictionShapeOptionsOf(base));
+  r.fit = FitPistonModel(log, base, mass_kg, options, &r.friction_shape_profile);
   const pneumatics::ActuatorParams& p = r.fit.params;
   r.design_flow_gain_kg_per_s_v =
       p.valve.flow_model == pneumatics::ValveFlowModel::kLinear

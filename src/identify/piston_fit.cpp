@@ -1777,23 +1777,25 @@ IntervalParts SumOfIndependent(const IntervalParts& a, const IntervalParts& b) {
 }
 
 // the chain's fit of the valve and the breakaway with the rest of the friction held at
-// the force balance's (identify/friction_shape) where it pins C_f and the profile has a
-// dry friction; else the chain's fit of all six, its source saying why
+// the force balance's (identify/friction_shape; `profile` where the caller has it) where
+// it pins C_f and the profile has a dry friction; else the chain's fit of all six, its
+// source saying why
 PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorParams& base,
-                              double mass_kg, const PistonFitOptions& options) {
-  if (base.friction.model == pneumatics::FrictionModel::kViscous) {
+                              double mass_kg, const PistonFitOptions& options,
+                              const FrictionShapeProfile* profile) {
+  const bool viscous = base.friction.model == pneumatics::FrictionModel::kViscous;
+  FrictionShapeProfile computed;
+  if (!viscous && profile == nullptr) {
+    computed = ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2,
+                                    FrictionShapeOptionsOf(base));
+    profile = &computed;
+  }
+  if (viscous || !profile->computed || !profile->viscous_pinned) {
     PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
-    chain.friction_from = kFrictionChainViscous;
+    chain.friction_from = viscous ? kFrictionChainViscous : kFrictionChainNotPinned;
     return chain;
   }
-  const FrictionShapeProfile profile =
-      ProfileFrictionShape(log, mass_kg, base.cylinder.area_m2, FrictionShapeOptionsOf(base));
-  if (!profile.computed || !profile.viscous_pinned) {
-    PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));
-    chain.friction_from = kFrictionChainNotPinned;
-    return chain;
-  }
-  const FrictionFit friction = ForceBalanceFriction(profile, base);
+  const FrictionFit friction = ForceBalanceFriction(*profile, base);
   std::vector<CalibrationUnknown> kept;
   for (CalibrationUnknown& u : PistonUnknowns(friction.params)) {
     if (u.name != "coulomb_n" && u.name != "viscous_n_s_per_m") kept.push_back(std::move(u));
@@ -1817,10 +1819,11 @@ PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorP
 }  // namespace
 
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
-                         double mass_kg, const PistonFitOptions& options) {
+                         double mass_kg, const PistonFitOptions& options,
+                         const FrictionShapeProfile* profile) {
   using Source = PistonFitOptions::FrictionSource;
   if (options.friction_from == Source::kForceBalance) {
-    return FitWithForceBalance(log, base, mass_kg, options);
+    return FitWithForceBalance(log, base, mass_kg, options, profile);
   }
   if (options.friction_from == Source::kChain || options.friction_from == Source::kAuto) {
     PistonFit chain = FitChain(log, base, mass_kg, options, PistonUnknowns(base));

@@ -382,11 +382,16 @@ struct PistonFit {
   std::string friction_curve;
 };
 
+struct FrictionShapeProfile;
 // fits the unknowns to a log checked by CheckLogSignals that has the chamber pressures;
 // `base` gives everything not fitted and the starts, `mass_kg` the equivalent mass;
-// throws InputError for a log without pressures or too short for the segments
+// `profile`, where given, is the force balance's of this log (ProfileFrictionShape with
+// FrictionShapeOptionsOf(base) at mass_kg: what kForceBalance reads), else computed
+// where needed; throws InputError for a log without pressures or too short for the
+// segments
 PistonFit FitPistonModel(const LogSignals& log, const pneumatics::ActuatorParams& base,
-                         double mass_kg, const PistonFitOptions& options = {});
+                         double mass_kg, const PistonFitOptions& options = {},
+                         const FrictionShapeProfile* profile = nullptr);
 
 // how a profile predicts another log: the log cut into segments of options.segment_s
 // (none across a gap), each simulated from its measured state (the velocity from a
