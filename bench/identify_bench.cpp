@@ -160,17 +160,21 @@ void BM_PistonCoverage(benchmark::State& state) {
   PistonCoverage(state, pneumarm::testing::PrbsExperimentFile());
 }
 // the same rigs under the friction's excitation (excitation_friction_134.yaml, 100 ms
-// bits): what the intervals do on the log that pins C_f
+// bits): what the intervals do on the log that pins C_f, with the friction the chain's
+// (--friction-from chain, the baseline BM_PistonCoverageForceBalance is set beside; the
+// default source would make the two the same)
 void BM_PistonCoverageFriction(benchmark::State& state) {
-  PistonCoverage(state, pneumarm::testing::FrictionExperimentFile());
+  pneumarm::identify::PistonFitOptions options;
+  options.friction_from = pneumarm::identify::PistonFitOptions::FrictionSource::kChain;
+  PistonCoverage(state, pneumarm::testing::FrictionExperimentFile(), options);
 }
 BENCHMARK(BM_PistonCoverageFriction)
     ->Args({40, 0})
     ->ArgsProduct({{4}, benchmark::CreateDenseRange(0, 36, 4)})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
-// the same with the friction from the force balance (--friction-from force-balance) where
-// it pins C_f
+// the same with the friction from the force balance (--friction-from force-balance, the
+// default) where it pins C_f
 void BM_PistonCoverageForceBalance(benchmark::State& state) {
   pneumarm::identify::PistonFitOptions options;
   options.friction_from = pneumarm::identify::PistonFitOptions::FrictionSource::kForceBalance;
