@@ -1687,6 +1687,14 @@ PistonFit FitChain(const LogSignals& log, const pneumatics::ActuatorParams& base
   return std::move(stage.fit);
 }
 
+// the index of the unknown named `name` in `list`; list.size() where none is
+std::size_t IndexOfUnknown(const std::vector<CalibrationUnknown>& list, const std::string& name) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].name == name) return i;
+  }
+  return list.size();
+}
+
 // records in `fit` where its friction came from: the mechanical fit's figures and its
 // Stribeck decision (where it made one), the source named `source`
 void NoteFrictionSource(PistonFit* fit, const FrictionFit& friction, const std::string& source) {
@@ -1729,16 +1737,10 @@ PistonFit WithFriction(PistonFit fit, const FrictionFit& friction,
     take(friction.unknowns[i], friction.values[i], friction.std_error[i],
          friction.std_error_white[i], friction.at_bound[i], friction.interval[i]);
   };
-  const auto index_of = [](const std::vector<CalibrationUnknown>& list, const std::string& name) {
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (list[i].name == name) return i;
-    }
-    return list.size();
-  };
   std::vector<bool> used(nu, false), used_friction(friction.unknowns.size(), false);
   for (const CalibrationUnknown& u : PistonUnknowns(base)) {
-    const std::size_t i = index_of(fit.unknowns, u.name);
-    const std::size_t j = index_of(friction.unknowns, u.name);
+    const std::size_t i = IndexOfUnknown(fit.unknowns, u.name);
+    const std::size_t j = IndexOfUnknown(friction.unknowns, u.name);
     if (i < nu) {
       from_chain(i);
       used[i] = true;
@@ -1803,11 +1805,8 @@ PistonFit FitWithForceBalance(const LogSignals& log, const pneumatics::ActuatorP
   PistonFit out = WithFriction(FitChain(log, friction.params, mass_kg, options, std::move(kept)),
                                friction, base, kFrictionForceBalance);
   // F_s: the force balance's F_c and the chain's excess
-  std::size_t coulomb = out.unknowns.size(), excess = out.unknowns.size();
-  for (std::size_t i = 0; i < out.unknowns.size(); ++i) {
-    if (out.unknowns[i].name == "coulomb_n") coulomb = i;
-    if (out.unknowns[i].name == "static_excess_n") excess = i;
-  }
+  const std::size_t coulomb = IndexOfUnknown(out.unknowns, "coulomb_n");
+  const std::size_t excess = IndexOfUnknown(out.unknowns, "static_excess_n");
   if (coulomb < out.unknowns.size() && excess < out.unknowns.size()) {
     out.static_n = out.values[coulomb] + out.values[excess];
     out.static_interval = SumOfIndependent(out.interval[coulomb], out.interval[excess]);
